@@ -1,0 +1,67 @@
+"""Percepts: what perception tells the world models, all in the robot's body frame.
+
+Body frame: x forward, y left, bearings in radians counter-clockwise from x, distances in
+metres. Both camera modes (image and geometric) and the acoustic detector produce these types.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+
+@dataclass(frozen=True)
+class BallPercept:
+    distance: float
+    bearing: float
+    distance_from_size: float | None = None
+    distance_from_geometry: float | None = None
+
+
+@dataclass(frozen=True)
+class LandmarkPercept:
+    """A goal, goal post or beacon; ``name`` is a ``sim2d.field.Landmark`` name."""
+
+    name: str
+    kind: str  # "goal", "post", "beacon"
+    distance: float
+    bearing: float
+    distance_reliable: bool = True  # False when the object is cut by the image border
+
+
+@dataclass(frozen=True)
+class LinePoint:
+    x: float
+    y: float
+
+
+@dataclass(frozen=True)
+class LineCrossing:
+    x: float
+    y: float
+    kind: str = "unknown"  # "L", "T", "X" or "unknown"
+
+
+@dataclass(frozen=True)
+class RobotPercept:
+    team: str  # "red" or "blue"
+    distance: float
+    bearing: float
+
+
+@dataclass(frozen=True)
+class AcousticDetection:
+    sender: int  # teammate number
+    bearing: float
+    distance: float | None  # None without synchronised clocks
+    score: float = 0.0  # normalised correlation peak
+
+
+@dataclass
+class Percepts:
+    time: float
+    ball: BallPercept | None = None
+    landmarks: list[LandmarkPercept] = field(default_factory=list)
+    line_points: list[LinePoint] = field(default_factory=list)
+    crossings: list[LineCrossing] = field(default_factory=list)
+    robots: list[RobotPercept] = field(default_factory=list)
+    acoustic: list[AcousticDetection] = field(default_factory=list)

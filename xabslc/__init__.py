@@ -1,1 +1,86 @@
-"""xabslc package."""
+"""xabslc: the XABSL 2 compiler (cooperative dialect), byte-compatible with the original.
+
+>>> result = compile_file("agents.xabsl", write="out.dat")
+>>> result.ok, result.code, result.model, result.diagnostics
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from .diagnostics import Diagnostic, Reporter
+from .model import Program
+
+__all__ = ["CompileResult", "Diagnostic", "compile_file", "write_atomically"]
+
+
+@dataclass
+class CompileResult:
+    code: str | None  # intermediate code (CRLF line ends); None when there are errors
+    model: Program | None  # the checked program; None when the sources do not parse
+    diagnostics: list[Diagnostic] = field(default_factory=list)
+
+    @property
+    def ok(self) -> bool:
+        return not any(d.is_error for d in self.diagnostics)
+
+    @property
+    def errors(self) -> list[Diagnostic]:
+        return [d for d in self.diagnostics if d.is_error]
+
+    @property
+    def warnings(self) -> list[Diagnostic]:
+        return [d for d in self.diagnostics if not d.is_error]
+
+
+def compile_file(
+    path: str | os.PathLike[str], *, write: str | os.PathLike[str] | None = None, lint: bool = True
+) -> CompileResult:
+    """Compile the agents file ``path`` and everything it includes.
+
+    With ``write``, the intermediate code is written there (atomically) when there are no
+    errors. ``model`` is returned whenever every file parsed, even with semantic errors, so
+    tools can still show what was declared. ``lint=False`` skips the warnings beyond the
+    original compiler's (the activation-tree checks, which are errors, always run).
+    """
+    from .checker import check
+    from .codegen import generate
+    from .lint import check_activation, lint_program
+    from .sources import load
+
+    reporter = Reporter()
+    agents = os.fspath(path)
+    files = load(agents, reporter)
+    if reporter.errors:
+        return CompileResult(None, None, reporter.diagnostics)
+    program = check(files, reporter, agents)
+    if not reporter.errors:
+        check_activation(program, reporter)
+    if lint:
+        lint_program(program, reporter)
+    if reporter.errors:
+        return CompileResult(None, program, _ordered(reporter.diagnostics))
+    code = generate(program)
+    if write is not None:
+        write_atomically(Path(write), code)
+    return CompileResult(code, program, _ordered(reporter.diagnostics))
+
+
+def _ordered(diagnostics: list[Diagnostic]) -> list[Diagnostic]:
+    return diagnostics
+
+
+def write_atomically(target: Path, text: str) -> None:
+    """Write ``text`` to ``target`` through a temporary file and a rename."""
+    directory = target.parent if str(target.parent) else Path(".")
+    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", dir=directory)
+    try:
+        with os.fdopen(fd, "w", encoding="latin-1", newline="") as f:
+            f.write(text)
+        os.replace(tmp, target)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise

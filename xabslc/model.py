@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from enum import Enum
+from typing import ClassVar
 
 
 @dataclass(frozen=True)
@@ -139,3 +140,283 @@ class Program:
     options: dict = field(default_factory=dict)  # name -> Option (declaration order)
     agents: list[Agent] = field(default_factory=list)
     files: list[str] = field(default_factory=list)  # every source file, in the order read
+
+
+# ---- typed expressions ---------------------------------------------------------------------
+# Every node has a ``type`` and ``to_text()``, which gives source-like text with the fewest
+# parentheses that keep its meaning (``a + b * c``, ``(a + b) * c``). ``level`` is the binding
+# strength of LANGUAGE.md 4.1 (1 binds tightest).
+
+
+class Expression:
+    type: Type
+    level: ClassVar[int] = 0
+
+    def to_text(self) -> str:
+        raise NotImplementedError
+
+    def _wrapped(self, level: int) -> str:
+        text = self.to_text()
+        return f"({text})" if self.level > level else text
+
+
+@dataclass
+class Number(Expression):
+    """A decimal literal; ``text`` as written, ``literal`` after folding unary minus."""
+
+    text: str
+    literal: str
+    type: Type = DECIMAL
+
+    def to_text(self) -> str:
+        return self.text
+
+
+@dataclass
+class BooleanValue(Expression):
+    value: bool
+    type: Type = BOOLEAN
+
+    def to_text(self) -> str:
+        return "true" if self.value else "false"
+
+
+@dataclass
+class EnumValue(Expression):
+    value: str  # full name: ``color.red``
+    type: Type
+
+    def to_text(self) -> str:
+        return self.value
+
+
+@dataclass
+class ConstantRef(Expression):
+    name: str
+    text: str  # the constant's value text (``-07.5``)
+    type: Type = DECIMAL
+
+    def to_text(self) -> str:
+        return self.name
+
+
+@dataclass
+class Argument:
+    """``name = value`` in a call or a parameterised input."""
+
+    parameter: str  # full name (``walk.speed``)
+    short: str  # as written (``speed``)
+    type: Type
+    value: Expression
+    span: Span | None = None
+
+    def to_text(self) -> str:
+        return f"{self.short} = {self.value.to_text()}"
+
+
+@dataclass
+class SymbolRef(Expression):
+    """An input, output or internal symbol; inputs may carry arguments."""
+
+    name: str
+    kind: SymbolKind
+    type: Type
+    arguments: list[Argument] | None = None  # None when written without parentheses
+
+    def to_text(self) -> str:
+        if self.arguments is None:
+            return self.name
+        return f"{self.name}({', '.join(a.to_text() for a in self.arguments)})"
+
+
+@dataclass
+class ParameterRef(Expression):
+    name: str  # full name: ``chase_ball.stop.at``
+    short: str  # ``stop.at``
+    type: Type
+
+    def to_text(self) -> str:
+        return f"@{self.short}"
+
+
+@dataclass
+class Query(Expression):
+    """``state_time``, ``option_time`` (decimal), ``action_done``, ``conflict`` (boolean)."""
+
+    word: str
+    type: Type
+    span: Span | None = None
+
+    def to_text(self) -> str:
+        return self.word
+
+
+@dataclass
+class Unary(Expression):
+    op: str  # "-" (decimal) or "!" (boolean)
+    operand: Expression
+    type: Type
+    level: ClassVar[int] = 1
+
+    def to_text(self) -> str:
+        inner = self.operand._wrapped(1)
+        return f"{self.op} {inner}" if inner.startswith("-") else f"{self.op}{inner}"
+
+
+_LEVELS = {"*": 2, "/": 2, "%": 2, "+": 3, "-": 3, "&&": 5, "||": 6}
+
+
+@dataclass
+class Binary(Expression):
+    """Arithmetic (decimal) or comparison (boolean; operands decimal or one enumeration)."""
+
+    op: str
+    left: Expression
+    right: Expression
+    type: Type
+
+    @property
+    def level(self) -> int:  # type: ignore[override]
+        return _LEVELS.get(self.op, 4)
+
+    def to_text(self) -> str:
+        level = self.level
+        left_level = level if level in (2, 3) else level - 1  # arithmetic is left-associative
+        right_level = level - 1
+        return f"{self.left._wrapped(left_level)} {self.op} {self.right._wrapped(right_level)}"
+
+
+@dataclass
+class Logic(Expression):
+    """``&&`` or ``||`` over two or more operands (nested same operators are flattened)."""
+
+    op: str
+    operands: list[Expression]
+    type: Type = BOOLEAN
+
+    @property
+    def level(self) -> int:  # type: ignore[override]
+        return _LEVELS[self.op]
+
+    def to_text(self) -> str:
+        return f" {self.op} ".join(o._wrapped(self.level) for o in self.operands)
+
+
+@dataclass
+class Conditional(Expression):
+    condition: Expression
+    then: Expression
+    else_: Expression
+    type: Type
+    level: ClassVar[int] = 7
+
+    def to_text(self) -> str:
+        return f"{self.condition._wrapped(6)} ? {self.then._wrapped(6)} : {self.else_._wrapped(6)}"
+
+
+# ---- options ---------------------------------------------------------------------------------
+
+
+@dataclass
+class Transition:
+    """``goto state;`` or ``stay;`` (a transition to the current state)."""
+
+    state: str
+    span: Span | None = None
+    stay: bool = False
+
+
+@dataclass
+class If:
+    condition: Expression
+    then: Decision
+    else_: Decision | None  # None only at the end of a common decision
+    doc: str | None = None
+    else_doc: str | None = None
+    span: Span | None = None
+
+
+Decision = Transition | If
+
+
+@dataclass
+class Assignment:
+    symbol: str
+    kind: SymbolKind  # output or internal
+    type: Type
+    value: Expression
+    span: Span | None = None
+
+
+class CalleeKind(Enum):
+    OPTION = "option"
+    BEHAVIOR = "behavior"
+
+
+@dataclass
+class Call:
+    """A subsequent option or basic behaviour, with arguments in the order written."""
+
+    callee: str
+    kind: CalleeKind
+    arguments: list[Argument]
+    span: Span | None = None
+
+
+Action = Assignment | Call
+
+
+@dataclass
+class Coop:
+    """A cooperation attribute: ``capacity N`` or ``synchronized [N]`` (number text as written)."""
+
+    kind: str  # "capacity" | "synchronized"
+    number: str | None
+
+
+@dataclass
+class State:
+    name: str
+    initial: bool
+    target: bool
+    coop: Coop | None
+    decision: Decision | None  # the state's own tree (after its leading else); None: stays
+    actions: list[Action]  # the state's own items (the option's common action comes first)
+    span: Span | None = None
+    leading_else: bool = False
+    doc: str | None = None
+
+
+@dataclass
+class Option:
+    name: str
+    parameters: list[Parameter]
+    states: list[State]  # declaration order
+    initial: str
+    common_decision: If | None = None  # an if/else-if chain whose last else_ is None
+    common_action: list[Action] = field(default_factory=list)
+    doc: str | None = None
+    span: Span | None = None
+    file: str | None = None
+
+    def state(self, name: str) -> State:
+        return next(s for s in self.states if s.name == name)
+
+    def decision_of(self, state: State) -> Decision:
+        """The complete decision of ``state``: the common chain, then the state's own tree."""
+        own = state.decision or Transition(state.name, state.span, stay=True)
+        return _chain(self.common_decision, own) if self.common_decision else own
+
+    def actions_of(self, state: State) -> list[Action]:
+        """The common action items, then the state's own."""
+        return [*self.common_action, *state.actions]
+
+
+def _chain(node: Decision | None, tail: Decision) -> Decision:
+    if node is None:
+        return tail
+    if isinstance(node, Transition):
+        return node
+    return If(
+        node.condition, node.then, _chain(node.else_, tail), node.doc, node.else_doc, node.span
+    )

@@ -1,0 +1,315 @@
+"""Names, types and the rules of LANGUAGE.md: syntax objects in, the checked program out.
+
+All semantic errors are collected; a part that fails yields ``None`` and its parents stay
+silent, so one mistake gives one error.
+"""
+
+from __future__ import annotations
+
+import re
+
+from . import model as m
+from . import syntax as s
+from .diagnostics import Reporter, did_you_mean
+
+_TITLE = re.compile(r"title:([^\r\n]*)", re.IGNORECASE)
+_QUERY_TYPES = {
+    "state_time": m.DECIMAL,
+    "option_time": m.DECIMAL,
+    "action_done": m.BOOLEAN,
+    "conflict": m.BOOLEAN,
+}
+_ARITHMETIC = {"+", "-", "*", "/", "%"}
+_RELATIONAL = {"<", "<=", ">", ">="}
+_KIND_WORDS = {
+    m.SymbolKind.INPUT: "an input symbol",
+    m.SymbolKind.OUTPUT: "an output symbol",
+    m.SymbolKind.INTERNAL: "an internal symbol",
+}
+
+
+def title_of(header: str | None) -> str:
+    """The ``Title:`` field of an initial comment (LANGUAGE.md 2.3), or ``""``."""
+    found = _TITLE.search(header) if header else None
+    return found.group(1).strip(" \t\r\n\f\v") if found else ""
+
+
+def _type_word(t: m.Type) -> str:
+    return f"a value of enumeration `{t.enum}`" if t.kind is m.Kind.ENUM else f"a {t.kind.value}"
+
+
+class Checker:
+    def __init__(self, files: list[s.File], reporter: Reporter) -> None:
+        self.files = files
+        self.r = reporter
+        self.program = m.Program(title="")
+        self.inputs: dict[str, m.Symbol] = {}
+        self.outputs: dict[str, m.Symbol] = {}
+        self.internals: dict[str, m.Symbol] = {}
+        self.values: dict[str, dict[str, str]] = {}  # enum -> {short and full -> full}
+        self.option_decls: list[tuple[s.File, s.OptionDecl]] = []
+        self.file = ""
+
+    # ---- helpers -------------------------------------------------------------------------
+
+    def span(self, pos: s.Pos) -> m.Span:
+        return m.Span(self.file, pos[0], pos[1])
+
+    def error(self, message: str, pos: s.Pos, hint: str | None = None, length: int = 1) -> None:
+        self.r.error(message, self.file, pos, hint, length)
+
+    def warning(self, message: str, pos: s.Pos, hint: str | None = None) -> None:
+        self.r.warning(message, self.file, pos, hint)
+
+    def name_error(self, message: str, name: s.Name, hint: str | None = None) -> None:
+        self.error(message, name.pos, hint, len(name.text))
+
+    # ---- the whole program ---------------------------------------------------------------
+
+    def run(self, agents_path: str) -> m.Program:
+        p = self.program
+        p.files = [f.path for f in self.files]
+        first = self.files[0] if self.files and self.files[0].path == agents_path else None
+        p.title = title_of(first.header) if first else ""
+        for f in self.files:  # enumerations first: they may be used before their declaration
+            if isinstance(f.body, s.NamespaceDecl):
+                self.file = f.path
+                for item in f.body.items:
+                    if isinstance(item, s.EnumDecl):
+                        self._enum(item, f.body.name.text)
+        agents_file: str | None = None
+        for f in self.files:
+            self.file = f.path
+            body = f.body
+            if isinstance(body, s.NamespaceDecl):
+                self._namespace(body)
+            elif isinstance(body, s.OptionDecl):
+                self.option_decls.append((f, body))
+            elif isinstance(body, list):
+                if agents_file is not None:
+                    self.name_error(
+                        f"agents are already declared in `{agents_file}`",
+                        body[0].name,
+                        "only the agents file may declare agents",
+                    )
+                    continue
+                agents_file = f.path
+                for agent in body:
+                    self._agent_decl(agent)
+            else:
+                self.error(
+                    "the file declares nothing",
+                    f.end,
+                    "a source file holds one namespace, one option or the agents",
+                )
+        for f, decl in self.option_decls:
+            self.file = f.path
+            self._option_signature(decl)
+        for f, decl in self.option_decls:
+            self.file = f.path
+            if decl.name.text in p.options:
+                self._option_body(decl, p.options[decl.name.text])
+        for agent in p.agents:
+            if agent.root not in p.options:
+                self.file = agent.span.file
+                self.error(
+                    f"no option `{agent.root}` for agent `{agent.name}`",
+                    (agent.span.line, agent.span.column),
+                    did_you_mean(agent.root, p.options),
+                )
+        if agents_file is None and self.files:
+            self.file = agents_path
+            self.error("no agent is declared", (1, 1), 'declare one: agent id("Title", option);')
+        return p
+
+    # ---- namespaces ----------------------------------------------------------------------
+
+    def _namespace(self, ns: s.NamespaceDecl) -> None:
+        behaviors = bool(ns.items) and isinstance(ns.items[0], s.BehaviorDecl)
+        self.program.namespaces.append(
+            m.Namespace(ns.name.text, ns.title, behaviors, ns.doc, self.span(ns.name.pos))
+        )
+        if not ns.items:
+            self.name_error(f"namespace `{ns.name.text}` declares nothing", ns.name)
+        mixed = False
+        for item in ns.items:
+            if isinstance(item, s.BehaviorDecl) != behaviors and not mixed:
+                mixed = True
+                what = "symbols" if behaviors else "basic behaviours"
+                self.name_error(
+                    f"namespace `{ns.name.text}` mixes symbols and basic behaviours",
+                    item.name,
+                    f"move the {what} into a namespace of their own",
+                )
+            if isinstance(item, s.ConstDecl):
+                self._constant(item, ns.name.text)
+            elif isinstance(item, s.SymbolDecl):
+                self._symbol(item, ns.name.text)
+            elif isinstance(item, s.BehaviorDecl):
+                self._behavior(item, ns.name.text)
+
+    def _enum(self, decl: s.EnumDecl, namespace: str) -> None:
+        name = decl.name.text
+        if name in self.program.enumerations:
+            self.name_error(f"enumeration `{name}` is defined more than once", decl.name)
+            return
+        full: list[str] = []
+        lookup: dict[str, str] = {}
+        for value in decl.values:
+            f = f"{name}.{value.text}"
+            if f in full:
+                self.name_error(f"value `{value.text}` is defined more than once", value)
+                continue
+            full.append(f)
+            lookup[value.text] = f
+        for f in full:
+            lookup[f] = f
+        self.values[name] = lookup
+        self.program.enumerations[name] = m.Enumeration(
+            name, full, decl.internal, decl.doc, self.span(decl.name.pos), namespace
+        )
+
+    def _type(self, ref: s.TypeRef) -> m.Type | None:
+        if ref.kind == "float":
+            return m.DECIMAL
+        if ref.kind == "bool":
+            return m.BOOLEAN
+        assert ref.enum is not None
+        if ref.enum.text not in self.program.enumerations:
+            self.name_error(
+                f"no enumeration `{ref.enum.text}`",
+                ref.enum,
+                did_you_mean(ref.enum.text, self.program.enumerations),
+            )
+            return None
+        return m.Type(m.Kind.ENUM, ref.enum.text)
+
+    def _doc_only(self, t: m.Type, range_: str | None, measure: str | None, pos: s.Pos) -> None:
+        if t.kind is not m.Kind.DECIMAL and (range_ or measure):
+            self.warning(
+                f"a range or measure on a {t.kind.value} value is ignored",
+                pos,
+                "ranges and measures document decimal values only",
+            )
+
+    def _parameters(self, owner: str, decls: list[s.ParamDecl]) -> list[m.Parameter]:
+        params: list[m.Parameter] = []
+        for d in decls:
+            t = self._type(d.type)
+            short = d.name.text[1:] if d.name.text.startswith("@") else d.name.text
+            if any(p.short == short for p in params):
+                self.name_error(f"parameter `{d.name.text}` is defined more than once", d.name)
+                continue
+            if t is None:
+                continue
+            self._doc_only(t, d.range, d.measure, d.name.pos)
+            params.append(
+                m.Parameter(
+                    f"{owner}.{short}", short, t, d.range, d.measure, d.doc, self.span(d.name.pos)
+                )
+            )
+        return params
+
+    def _constant(self, decl: s.ConstDecl, namespace: str) -> None:
+        name = decl.name.text
+        if name in self.program.constants:
+            self.name_error(f"constant `{name}` is defined more than once", decl.name)
+            return
+        text = ("-" if decl.negative else "") + decl.text
+        self.program.constants[name] = m.Constant(
+            name, text, float(text), decl.measure, decl.doc, self.span(decl.name.pos), namespace
+        )
+
+    def _symbol(self, decl: s.SymbolDecl, namespace: str) -> None:
+        kind = m.SymbolKind(decl.kind)
+        table = self._table(kind)
+        name = decl.name.text
+        if name in table:
+            self.name_error(
+                f"{_KIND_WORDS[kind][3:]} `{name}` is defined more than once",
+                decl.name,
+                f"first defined at {_where(table[name].span)}",
+            )
+            return
+        if decl.params is not None and kind is not m.SymbolKind.INPUT:
+            self.name_error(
+                f"{_KIND_WORDS[kind]} cannot take parameters",
+                decl.name,
+                "only input symbols take parameters",
+            )
+            return
+        t = self._type(decl.type)
+        if t is None:
+            return
+        self._doc_only(t, decl.range, decl.measure, decl.name.pos)
+        params = self._parameters(name, decl.params or [])
+        symbol = m.Symbol(
+            name,
+            kind,
+            t,
+            params,
+            decl.range,
+            decl.measure,
+            decl.doc,
+            self.span(decl.name.pos),
+            namespace,
+        )
+        table[name] = symbol
+        self.program.symbols.append(symbol)
+
+    def _table(self, kind: m.SymbolKind) -> dict[str, m.Symbol]:
+        if kind is m.SymbolKind.INPUT:
+            return self.inputs
+        return self.outputs if kind is m.SymbolKind.OUTPUT else self.internals
+
+    def _behavior(self, decl: s.BehaviorDecl, namespace: str) -> None:
+        name = decl.name.text
+        if name in self.program.behaviors:
+            self.name_error(f"basic behaviour `{name}` is defined more than once", decl.name)
+            return
+        self.program.behaviors[name] = m.Behavior(
+            name,
+            self._parameters(name, decl.params),
+            decl.doc,
+            self.span(decl.name.pos),
+            namespace,
+        )
+
+    def _agent_decl(self, decl: s.AgentDecl) -> None:
+        if any(a.name == decl.name.text for a in self.program.agents):
+            self.name_error(f"agent `{decl.name.text}` is defined more than once", decl.name)
+            return
+        self.program.agents.append(
+            m.Agent(decl.name.text, decl.title, decl.root.text, decl.doc, self.span(decl.root.pos))
+        )
+
+    # ---- options -------------------------------------------------------------------------
+
+    def _option_signature(self, decl: s.OptionDecl) -> None:
+        name = decl.name.text
+        if name in self.program.options:
+            self.name_error(f"option `{name}` is defined more than once", decl.name)
+            return
+        option = m.Option(
+            name,
+            self._parameters(name, decl.params),
+            [],
+            "",
+            doc=decl.doc,
+            span=self.span(decl.name.pos),
+            file=self.file,
+        )
+        self.program.options[name] = option
+
+    def _option_body(self, decl: s.OptionDecl, option: m.Option) -> None:
+        from .check_option import OptionChecker
+
+        OptionChecker(self, decl, option).run()
+
+
+def _where(span: m.Span | None) -> str:
+    return f"{span.file}:{span.line}" if span else "elsewhere"
+
+
+def check(files: list[s.File], reporter: Reporter, agents_path: str) -> m.Program:
+    return Checker(files, reporter).run(agents_path)

@@ -1,0 +1,127 @@
+"""Diagnostics: what went wrong, where, and what to do about it; as text or JSON."""
+
+from __future__ import annotations
+
+import difflib
+import json
+from collections.abc import Iterable
+from dataclasses import asdict, dataclass
+
+
+@dataclass
+class Diagnostic:
+    severity: str  # "error" | "warning"
+    message: str
+    file: str
+    line: int
+    column: int
+    hint: str | None = None
+    source: str | None = None  # the source line, without its line end
+    length: int = 1  # how many characters the caret marks
+
+    def __str__(self) -> str:
+        return self.render()
+
+    @property
+    def is_error(self) -> bool:
+        return self.severity == "error"
+
+    def render(self) -> str:
+        """``file:line:col: severity: message``, the source line, a caret and the hint."""
+        lines = [f"{self.file}:{self.line}:{self.column}: {self.severity}: {self.message}"]
+        if self.source is not None:
+            shown = self.source.replace("\t", " ")
+            lines.append(f"  {shown}")
+            width = max(1, min(self.length, len(shown) - self.column + 1))
+            lines.append("  " + " " * (self.column - 1) + "^" + "~" * (width - 1))
+        if self.hint:
+            lines.append(f"  hint: {self.hint}")
+        return "\n".join(lines)
+
+    def to_json(self) -> dict:
+        data = asdict(self)
+        data.pop("length")
+        data["end_column"] = self.column + self.length
+        return data
+
+
+def render_all(diagnostics: Iterable[Diagnostic]) -> str:
+    return "\n".join(d.render() for d in diagnostics)
+
+
+def to_json(diagnostics: list[Diagnostic]) -> str:
+    """One JSON document: ``{"errors": n, "warnings": n, "diagnostics": [...]}``."""
+    errors = sum(d.is_error for d in diagnostics)
+    return json.dumps(
+        {
+            "errors": errors,
+            "warnings": len(diagnostics) - errors,
+            "diagnostics": [d.to_json() for d in diagnostics],
+        },
+        indent=2,
+    )
+
+
+def did_you_mean(name: str, candidates: Iterable[str]) -> str | None:
+    """A hint naming the closest candidate, if one is close enough."""
+    found = difflib.get_close_matches(name, list(candidates), n=1, cutoff=0.6)
+    return f"did you mean `{found[0]}`?" if found else None
+
+
+class Reporter:
+    """Collects diagnostics, attaching the source line each one points at."""
+
+    def __init__(self) -> None:
+        self.diagnostics: list[Diagnostic] = []
+        self._texts: dict[str, str] = {}
+        self._lines: dict[str, list[str]] = {}
+
+    def add_source(self, path: str, text: str) -> None:
+        self._texts[path] = text
+
+    def source_line(self, path: str, line: int) -> str | None:
+        if path not in self._lines:
+            if path not in self._texts:
+                return None
+            self._lines[path] = self._texts[path].split("\n")
+        lines = self._lines[path]
+        return lines[line - 1].rstrip("\r") if 0 < line <= len(lines) else None
+
+    def report(
+        self,
+        severity: str,
+        message: str,
+        file: str,
+        line: int,
+        column: int,
+        hint: str | None = None,
+        length: int = 1,
+    ) -> None:
+        source = self.source_line(file, line)
+        self.diagnostics.append(
+            Diagnostic(severity, message, file, line, column, hint, source, length)
+        )
+
+    def error(
+        self,
+        message: str,
+        file: str,
+        pos: tuple[int, int],
+        hint: str | None = None,
+        length: int = 1,
+    ) -> None:
+        self.report("error", message, file, pos[0], pos[1], hint, length)
+
+    def warning(
+        self,
+        message: str,
+        file: str,
+        pos: tuple[int, int],
+        hint: str | None = None,
+        length: int = 1,
+    ) -> None:
+        self.report("warning", message, file, pos[0], pos[1], hint, length)
+
+    @property
+    def errors(self) -> int:
+        return sum(d.is_error for d in self.diagnostics)

@@ -1,0 +1,79 @@
+"""Reading a set of source files: the agents file and everything it includes.
+
+Files are identified by the joined path text, not a normalised path (LANGUAGE.md section 3),
+so one file reached through two spellings is read twice, as the original does.
+"""
+
+from __future__ import annotations
+
+import os
+
+from . import syntax as s
+from .diagnostics import Reporter
+from .lexer import LexError, tokenize
+from .parser import SyntaxError_, leading_includes, parse_tokens
+
+EXTENSIONS = (".xabsl", ".yabsl")
+
+
+def read_text(path: str) -> str:
+    """Source bytes as text: latin-1 keeps every byte, so illegal ones reach the lexer."""
+    with open(path, "rb") as f:
+        return f.read().decode("latin-1")
+
+
+def load(agents_path: str, reporter: Reporter) -> list[s.File]:
+    """Parse the agents file and all included files, depth first in include order.
+
+    Lexical and syntax errors are reported (the first per file) and the file is left out;
+    the includes at its head are still followed.
+    """
+    files: list[s.File] = []
+    seen: set[str] = {agents_path}
+    pending: list[tuple[str, str | None, s.Pos]] = [(agents_path, None, (1, 1))]
+    while pending:
+        path, parent, pos = pending.pop()
+        try:
+            text = read_text(path)
+        except OSError as err:
+            reason = err.strerror or str(err)
+            if parent is None:
+                reporter.report("error", f"cannot read `{path}`: {reason}", path, 1, 1)
+            else:
+                reporter.error(f"cannot read included file `{path}`: {reason}", parent, pos)
+            continue
+        reporter.add_source(path, text)
+        includes = _parse(path, text, reporter, files)
+        here: set[str] = set()
+        found: list[tuple[str, str, s.Pos]] = []
+        for inc in includes:
+            if inc.path in here:
+                reporter.error(f"`{inc.path}` is included twice", path, inc.pos)
+                continue
+            here.add(inc.path)
+            if not inc.path.endswith(EXTENSIONS):
+                reporter.error(
+                    f"included file `{inc.path}` does not end in `.xabsl`", path, inc.pos
+                )
+                continue
+            joined = os.path.join(os.path.dirname(path), inc.path)
+            if joined not in seen:
+                seen.add(joined)
+                found.append((joined, path, inc.pos))
+        pending.extend(reversed(found))
+    return files
+
+
+def _parse(path: str, text: str, reporter: Reporter, files: list[s.File]) -> list[s.Include]:
+    try:
+        tokens = tokenize(text)
+    except LexError as err:
+        reporter.report("error", err.message, path, err.line, err.column, err.hint)
+        return []
+    try:
+        parsed = parse_tokens(tokens, path)
+    except SyntaxError_ as err:
+        reporter.report("error", err.message, path, err.line, err.column, err.hint, err.length)
+        return leading_includes(tokens)
+    files.append(parsed)
+    return parsed.includes

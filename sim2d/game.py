@@ -1,0 +1,299 @@
+"""The game controller and the rules: states, kick-off, goals, halves, ball out, penalties.
+
+States follow the 2008 league: INITIAL -> READY (robots walk to their kick-off positions) ->
+SET (robots that are not on a legal position are placed by hand; the ball is on the centre
+spot) -> PLAYING -> (goal: READY again, the conceding team kicks off) ... -> FINISHED.
+Sides swap at half time.
+
+Simplified rules (documented in the README): a ball that leaves the field is replaced on the
+throw-in line ``ball_out_inset`` inside the side line, ``ball_out_distance`` from where it
+left towards the own goal of the team that touched it last; a robot whose centre is more than
+``leaving_margin`` beyond a field line, or that walks into a touching opponent for
+``pushing_duration``, is taken off the field for ``penalty_duration`` and then placed on the
+side line in its own half, on the side away from the ball.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from typing import Any
+
+from sim2d.config import MatchConfig
+from sim2d.physics import Physics
+from sim2d.robot import Robot
+
+INITIAL, READY, SET, PLAYING, FINISHED = "INITIAL", "READY", "SET", "PLAYING", "FINISHED"
+
+Emit = Callable[..., None]  # emit(kind, **data)
+
+
+class Game:
+    """Rules and game state; :meth:`update` runs once per cognition tick after the physics."""
+
+    def __init__(
+        self, config: MatchConfig, physics: Physics, robots: list[Robot], emit: Emit
+    ) -> None:
+        self.config = config
+        self.rules = config.rules
+        self.physics = physics
+        self.robots = robots
+        self.emit = emit
+        self.teams = config.teams
+        self.state = INITIAL
+        self.state_since = 0.0
+        self.half = 1
+        self.half_played = 0.0  # PLAYING seconds of the current half
+        self.score = {team: 0 for team in self.teams}
+        self.kickoff_team: str | None = self.rules.first_kickoff
+        self._first_positive = self.teams[0] if self.rules.red_attacks_positive_x else self.teams[1]
+
+    # -- queries ----------------------------------------------------------------------------
+
+    def attack_sign(self, team: str) -> int:
+        """+1 when ``team`` attacks towards +x in the current half."""
+        first = 1 if team == self._first_positive else -1
+        return first if self.half % 2 == 1 else -first
+
+    @property
+    def can_walk(self) -> bool:
+        return self.state in (READY, PLAYING)
+
+    @property
+    def can_kick(self) -> bool:
+        return self.state == PLAYING
+
+    @property
+    def seconds_remaining(self) -> float:
+        return max(0.0, self.rules.half_duration - self.half_played)
+
+    def kickoff_pose(self, robot: Robot) -> tuple[float, float, float]:
+        geo = self.config.field
+        hl, r = geo.half_length, geo.centre_circle_radius
+        n = robot.id.number
+        if robot.id.team == self.kickoff_team:
+            spots = [(-hl + 0.3, 0.0), (-0.27, 0.0), (-1.0, 1.0), (-1.0, -1.0), (-1.8, 0.5)]
+        else:
+            spots = [(-hl + 0.3, 0.0), (-r - 0.3, 0.0), (-1.4, 0.9), (-1.4, -0.9), (-2.0, 0.5)]
+        spots.append((-2.0, -0.5))
+        x, y = spots[min(n, len(spots)) - 1]
+        s = self.attack_sign(robot.id.team)
+        return s * x, s * y, 0.0 if s > 0 else math.pi
+
+    def sideline_pose(self, robot: Robot) -> tuple[float, float, float]:
+        geo = self.config.field
+        s = self.attack_sign(robot.id.team)
+        x = -s * (0.5 + 0.6 * (robot.id.number - 1))
+        return x, -geo.half_width, math.pi / 2
+
+    def is_legal(self, robot: Robot) -> bool:
+        """May the robot stay where it is for the kick-off?"""
+        geo = self.config.field
+        x, y = robot.rb.body.position
+        s = self.attack_sign(robot.id.team)
+        if not geo.inside((x, y)) or s * x > 0.0:
+            return False
+        if robot.id.team != self.kickoff_team:
+            return math.hypot(x, y) >= geo.centre_circle_radius
+        return True
+
+    # -- state changes ----------------------------------------------------------------------
+
+    def start(self, time: float) -> None:
+        """Place robots and ball for the beginning of a half."""
+        self.state, self.state_since = INITIAL, time
+        self.emit("state", state=INITIAL, half=self.half)
+        for robot in self.robots:
+            if robot.penalized:
+                robot.penalized = False
+                robot.penalty_until = 0.0
+            sideline = self.rules.start_positions == "sideline"
+            x, y, theta = self.sideline_pose(robot) if sideline else self.kickoff_pose(robot)
+            self._place(robot, x, y, theta)
+        self.physics.set_ball(0.0, 0.0)
+
+    def _set_state(self, state: str, time: float) -> None:
+        self.state, self.state_since = state, time
+        self.emit("state", state=state, half=self.half)
+        if state == READY:
+            self.physics.set_ball(0.0, 0.0)
+        elif state == SET:
+            for robot in self.robots:
+                if not robot.penalized and not self.is_legal(robot):
+                    x, y, theta = self.kickoff_pose(robot)
+                    self._place(robot, x, y, theta)
+                    self.emit("placed", robot=robot.key, x=round(x, 3), y=round(y, 3))
+            self.physics.set_ball(0.0, 0.0)
+
+    def _place(self, robot: Robot, x: float, y: float, theta: float) -> None:
+        self.physics.place_robot(robot.rb.index, x, y, theta)
+        robot.walk = robot.target = (0.0, 0.0, 0.0)
+        robot.reset_odometry_reference()
+
+    def update(self, time: float, dt: float) -> None:
+        state, elapsed, rules = self.state, time - self.state_since, self.rules
+        self._expire_penalties(time)
+        if state == PLAYING:
+            self.half_played += dt
+            self._check_ball(time)
+            if self.state == PLAYING:
+                self._check_robots(time, dt)
+            if self.half_played >= rules.half_duration - 1e-9:
+                self._end_half(time)
+        elif state == INITIAL:
+            if elapsed >= rules.initial_duration - 1e-9:
+                self._set_state(READY, time)
+        elif state == READY:
+            if elapsed >= rules.ready_duration - 1e-9 or (elapsed >= 1.0 and self._all_ready()):
+                self._set_state(SET, time)
+        elif state == SET:
+            if elapsed >= rules.set_duration - 1e-9:
+                self._set_state(PLAYING, time)
+
+    def _all_ready(self) -> bool:
+        for robot in self.robots:
+            if robot.penalized:
+                continue
+            if robot.walk != (0.0, 0.0, 0.0) or not self.is_legal(robot):
+                return False
+        return True
+
+    def _end_half(self, time: float) -> None:
+        self.emit("half_end", half=self.half, score=dict(self.score))
+        if self.half >= self.rules.halves:
+            self.kickoff_team = None
+            self._set_state(FINISHED, time)
+            return
+        self.half += 1
+        self.half_played = 0.0
+        first = self.rules.first_kickoff
+        other = self.teams[1] if first == self.teams[0] else self.teams[0]
+        self.kickoff_team = first if self.half % 2 == 1 else other
+        self.start(time)
+
+    # -- ball -------------------------------------------------------------------------------
+
+    def _check_ball(self, time: float) -> None:
+        geo = self.config.field
+        hl, hw, r = geo.half_length, geo.half_width, geo.ball_radius
+        bx, by = self.physics.ball.position
+        if abs(bx) > hl + r:
+            if abs(by) < geo.goal_width / 2:
+                self._goal(bx, time)
+            else:
+                self._ball_out(bx, by, over_side=False)
+        elif abs(by) > hw + r:
+            self._ball_out(bx, by, over_side=True)
+
+    def _goal(self, bx: float, time: float) -> None:
+        scorer = next(t for t in self.teams if self.attack_sign(t) * bx > 0)
+        conceding = next(t for t in self.teams if t != scorer)
+        self.score[scorer] += 1
+        last = self.physics.last_touch
+        self.emit(
+            "goal",
+            team=scorer,
+            by=self.robots[last].key if last is not None else None,
+            score=dict(self.score),
+        )
+        self.kickoff_team = conceding
+        self._set_state(READY, time)
+
+    def _ball_out(self, bx: float, by: float, over_side: bool) -> None:
+        geo, rules = self.config.field, self.rules
+        hl, hw, inset = geo.half_length, geo.half_width, rules.ball_out_inset
+        last = self.physics.last_touch
+        team = self.robots[last].id.team if last is not None else None
+        towards = -self.attack_sign(team) if team is not None else 0
+        px = max(-(hl - inset), min(hl - inset, bx + towards * rules.ball_out_distance))
+        py = math.copysign(hw - inset, by)
+        self.physics.set_ball(px, py)
+        self.emit(
+            "ball_out",
+            line="side" if over_side else "goal",
+            at=[round(bx, 3), round(by, 3)],
+            touched=team,
+            replaced=[round(px, 3), round(py, 3)],
+        )
+
+    # -- robots -----------------------------------------------------------------------------
+
+    def _check_robots(self, time: float, dt: float) -> None:
+        geo, rules = self.config.field, self.rules
+        limit_x = geo.half_length + rules.leaving_margin
+        limit_y = geo.half_width + rules.leaving_margin
+        for robot in self.robots:
+            if robot.penalized:
+                continue
+            x, y = robot.rb.body.position
+            if abs(x) > limit_x or abs(y) > limit_y:
+                self.penalize(robot, "leaving_field", time)
+        pushing: set[int] = set()
+        touching = sorted(self.physics.touching)
+        robots = self.robots
+        for i, j in touching:
+            a, b = robots[i], robots[j]
+            if a.id.team == b.id.team or a.penalized or b.penalized:
+                continue
+            for p, q in ((a, b), (b, a)):
+                px, py = p.rb.body.position
+                qx, qy = q.rb.body.position
+                vx, vy = p.world_walk()
+                if vx * (qx - px) + vy * (qy - py) > 0.05 * math.hypot(qx - px, qy - py):
+                    pushing.add(p.rb.index)
+        for robot in robots:
+            if robot.rb.index in pushing and not robot.penalized:
+                robot.push_time += dt
+                if robot.push_time >= rules.pushing_duration - 1e-9:
+                    self.penalize(robot, "pushing", time)
+            else:
+                robot.push_time = 0.0
+
+    def penalize(self, robot: Robot, reason: str, time: float) -> None:
+        """Take a robot off the field for the penalty time."""
+        robot.penalized = True
+        robot.penalty_until = time + self.rules.penalty_duration
+        robot.penalty_reason = reason
+        robot.push_time = 0.0
+        robot.walk = robot.target = (0.0, 0.0, 0.0)
+        self.physics.remove_robot(robot.rb.index)
+        x, side = self._return_spot(robot)
+        geo = self.config.field
+        bench_y = side * (geo.half_width + geo.border + 0.4)
+        body = robot.rb.body
+        body.position = (x, bench_y)
+        body.velocity = (0.0, 0.0)
+        body.angular_velocity = 0.0
+        self.emit("penalty", robot=robot.key, reason=reason, until=round(robot.penalty_until, 3))
+
+    def _return_spot(self, robot: Robot) -> tuple[float, float]:
+        """x on the side line and the side (+1/-1) for a robot's return from a penalty."""
+        geo = self.config.field
+        by = self.physics.ball.position.y
+        side = -1.0 if by > 0 else 1.0
+        s = self.attack_sign(robot.id.team)
+        x = -s * geo.half_length / 2
+        others = [r.rb.body.position for r in self.robots if not r.penalized and r is not robot]
+        for _ in range(8):
+            if all(math.hypot(ox - x, oy - side * geo.half_width) > 0.4 for ox, oy in others):
+                break
+            x += s * 0.4
+        return x, side
+
+    def _expire_penalties(self, time: float) -> None:
+        for robot in self.robots:
+            if robot.penalized and time >= robot.penalty_until - 1e-9:
+                robot.penalized = False
+                x, side = self._return_spot(robot)
+                y = side * self.config.field.half_width
+                self._place(robot, x, y, -side * math.pi / 2)
+                self.emit("unpenalized", robot=robot.key, x=round(x, 3), y=round(y, 3))
+
+    def info(self) -> dict[str, Any]:
+        return {
+            "state": self.state,
+            "half": self.half,
+            "score": dict(self.score),
+            "kickoff_team": self.kickoff_team,
+            "seconds_remaining": self.seconds_remaining,
+        }

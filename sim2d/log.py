@@ -1,0 +1,127 @@
+"""The match log: JSON lines, one record a line, written in a fixed order so that the same
+seed and controllers give the same bytes.
+
+Records (``"type"`` tells which):
+
+- ``header`` (first line): ``format`` ("sim2d-match-log"), ``version``, ``seed``, ``config``
+  (the whole :class:`~sim2d.config.MatchConfig` as nested mappings), ``robots`` (keys such as
+  "red1" in body order), ``controllers`` (class name per robot key).
+- ``frame``: ``tick``, ``time`` (s), ``state``, ``half``, ``score`` ([first team, second team]),
+  ``ball`` ([x, y]), ``robots`` (per robot in header order: [x, y, theta, head pan,
+  penalized 0/1]) and, when a controller drew something, ``overlays`` (robot key -> overlay).
+  Frames are written at ``timing.log_rate_hz``; lengths are rounded to 0.1 mm, angles to 0.1 mrad.
+- ``event``: ``tick``, ``time``, ``kind`` (state, goal, ball_out, penalty, unpenalized, placed,
+  half_end, controller_error, radio) and the fields of that kind.
+- ``end`` (last line): ``tick``, ``time``, ``score`` (mapping team -> goals).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from collections.abc import Iterator
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+FORMAT = "sim2d-match-log"
+VERSION = 1
+
+
+class LogError(ValueError):
+    """A match log cannot be read; names the file and line."""
+
+
+def dumps(record: dict[str, Any]) -> str:
+    return json.dumps(record, separators=(",", ":"), allow_nan=False)
+
+
+class MatchLog:
+    """Collects the lines of a match log in memory."""
+
+    def __init__(self) -> None:
+        self.lines: list[str] = []
+
+    def add(self, record: dict[str, Any]) -> None:
+        self.lines.append(dumps(record))
+
+    def text(self) -> str:
+        return "".join(line + "\n" for line in self.lines)
+
+    def sha256(self) -> str:
+        return hashlib.sha256(self.text().encode()).hexdigest()
+
+    def write(self, path: str | Path) -> None:
+        Path(path).write_text(self.text(), encoding="utf-8")
+
+
+@dataclass
+class LoggedMatch:
+    """A match log read back: header, frames and events in log order."""
+
+    header: dict[str, Any]
+    frames: list[dict[str, Any]] = field(default_factory=list)
+    events: list[dict[str, Any]] = field(default_factory=list)
+    end: dict[str, Any] | None = None
+
+    @property
+    def robots(self) -> list[str]:
+        return list(self.header["robots"])
+
+    def replay(self) -> Iterator[ReplayFrame]:
+        """Frame by frame, each with the events that happened since the previous frame."""
+        pending = iter(self.events)
+        nxt = next(pending, None)
+        for frame in self.frames:
+            happened = []
+            while nxt is not None and nxt["tick"] <= frame["tick"]:
+                happened.append(nxt)
+                nxt = next(pending, None)
+            yield ReplayFrame(frame, happened)
+
+
+@dataclass
+class ReplayFrame:
+    frame: dict[str, Any]
+    events: list[dict[str, Any]]
+
+
+def read_log(source: str | Path) -> LoggedMatch:
+    """Read a match log file; a damaged line is reported with its file and line number."""
+    path = Path(source)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise LogError(f"{path}: cannot read the match log ({exc.strerror})") from None
+    return parse_log(text, str(path))
+
+
+def parse_log(text: str, name: str = "<log>") -> LoggedMatch:
+    match: LoggedMatch | None = None
+    for number, line in enumerate(text.splitlines(), start=1):
+        if not line.strip():
+            continue
+        try:
+            record = json.loads(line)
+        except json.JSONDecodeError as exc:
+            raise LogError(f"{name}:{number}:{exc.colno}: not JSON ({exc.msg})") from None
+        kind = record.get("type") if isinstance(record, dict) else None
+        if match is None:
+            if kind != "header" or record.get("format") != FORMAT:
+                raise LogError(f"{name}:{number}: expected a {FORMAT} header line")
+            if record.get("version") != VERSION:
+                raise LogError(
+                    f"{name}:{number}: unsupported log version {record.get('version')!r}"
+                )
+            match = LoggedMatch(record)
+        elif kind == "frame":
+            match.frames.append(record)
+        elif kind == "event":
+            match.events.append(record)
+        elif kind == "end":
+            match.end = record
+        else:
+            raise LogError(f"{name}:{number}: unknown record type {kind!r}")
+    if match is None:
+        raise LogError(f"{name}: empty match log")
+    return match

@@ -1,0 +1,384 @@
+"""The stepping loop: observations out, commands in, physics, rules, radio and the log.
+
+One cognition tick (``timing.cognition_hz``): deliver radio messages, give every controller its
+:class:`~sim2d.controller.Observation`, apply the returned commands (head, walk, kick, sound,
+message), step the physics ``timing.physics_substeps`` times, update odometry, run the rules
+and write a log frame when one is due. Everything random comes from streams seeded by the
+match seed, so the same seed and controllers give the same log, byte for byte.
+"""
+
+from __future__ import annotations
+
+import math
+import time as wallclock
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+from sim2d.config import MatchConfig
+from sim2d.controller import (
+    Command,
+    Controller,
+    GameInfo,
+    Kick,
+    Observation,
+    RobotId,
+    RobotTruth,
+    SensorFrame,
+    SoundEmission,
+)
+from sim2d.game import FINISHED, Game
+from sim2d.log import FORMAT, VERSION, MatchLog
+from sim2d.physics import Physics
+from sim2d.radio import SENT, Radio
+from sim2d.robot import KICK_KINDS, Robot
+
+MAX_LOGGED_ERRORS = 10  # per robot; later errors are only counted
+
+
+@dataclass
+class MatchResult:
+    score: dict[str, int]
+    events: list[dict[str, Any]]
+    log: MatchLog
+    ticks: int
+    time: float  # simulated seconds
+    controller_errors: dict[str, int] = field(default_factory=dict)
+    profile: dict[str, float] = field(default_factory=dict)  # wall seconds per phase
+
+
+class CommandError(ValueError):
+    """A controller returned something that is not a valid :class:`Command`."""
+
+
+def robot_key(rid: RobotId) -> str:
+    return f"{rid.team}{rid.number}"
+
+
+class Match:
+    """``Match(config, seed, controllers).run()``; controllers map robot keys or ids to
+    controllers (robots without one stand still)."""
+
+    def __init__(
+        self,
+        config: MatchConfig | None = None,
+        seed: int = 0,
+        controllers: Mapping[str | RobotId, Controller] | None = None,
+    ) -> None:
+        self.config = config = config if config is not None else MatchConfig()
+        self.seed = seed
+        self.dt = 1.0 / config.timing.cognition_hz
+        self.substeps = config.timing.physics_substeps
+        self.physics = Physics(config)
+        self.robots: list[Robot] = []
+        for team in config.teams:
+            for number in range(1, config.robots_per_team + 1):
+                rid = RobotId(team, number)
+                self.robots.append(Robot(rid, self.physics.add_robot(), config.robot, seed))
+        self.by_key = {r.key: r for r in self.robots}
+        self.controllers: dict[str, Controller | None] = {r.key: None for r in self.robots}
+        for key, controller in (controllers or {}).items():
+            name = robot_key(key) if isinstance(key, RobotId) else key
+            if name not in self.controllers:
+                known = ", ".join(self.controllers)
+                raise KeyError(f"controllers: no robot {name!r} in this match (robots: {known})")
+            self.controllers[name] = controller
+        self.radio = Radio(config.radio, [r.id for r in self.robots], seed)
+        self.log = MatchLog()
+        self.events: list[dict[str, Any]] = []
+        self.errors: dict[str, int] = {}
+        self.sounds: list[SoundEmission] = []
+        self.overlays: dict[str, dict] = {}
+        self.tick = 0
+        self.time = 0.0
+        self.profile = {"controllers": 0.0, "physics": 0.0, "rules": 0.0, "log": 0.0}
+        self._log_every = max(1, round(config.timing.cognition_hz / config.timing.log_rate_hz))
+        self.log.add(
+            {
+                "type": "header",
+                "format": FORMAT,
+                "version": VERSION,
+                "seed": seed,
+                "config": config.to_dict(),
+                "robots": list(self.by_key),
+                "controllers": {
+                    k: type(c).__name__ if c is not None else None
+                    for k, c in self.controllers.items()
+                },
+            }
+        )
+        self.game = Game(config, self.physics, self.robots, self._emit)
+        self.game.start(0.0)
+        self._log_frame()
+
+    # -- running ----------------------------------------------------------------------------
+
+    @property
+    def finished(self) -> bool:
+        return self.game.state == FINISHED
+
+    def run(self, duration: float | None = None) -> MatchResult:
+        """Step until FINISHED (or ``duration`` simulated seconds more) and return the result."""
+        stop = math.inf if duration is None else self.time + duration - 1e-9
+        while not self.finished and self.time < stop:
+            self.step()
+        return self.result()
+
+    def result(self) -> MatchResult:
+        if not self.log.lines[-1].startswith('{"type":"end"'):
+            self.log.add(
+                {
+                    "type": "end",
+                    "tick": self.tick,
+                    "time": round(self.time, 4),
+                    "score": dict(self.game.score),
+                }
+            )
+        return MatchResult(
+            dict(self.game.score),
+            list(self.events),
+            self.log,
+            self.tick,
+            self.time,
+            dict(self.errors),
+            dict(self.profile),
+        )
+
+    def step(self) -> None:
+        """One cognition tick."""
+        clock = wallclock.perf_counter
+        t0 = clock()
+        game = self.game
+        now = self.time
+        commands = self._think(now)
+        t1 = clock()
+        self._act(commands, now)
+        physics = self.physics
+        sub = self.dt / self.substeps
+        for _ in range(self.substeps):
+            physics.step(sub)
+        t2 = clock()
+        self.tick += 1
+        self.time = self.tick * self.dt
+        for robot in self.robots:
+            if not robot.penalized:
+                robot.update_odometry()
+        game.update(self.time, self.dt)
+        t3 = clock()
+        if self.tick % self._log_every == 0:
+            self._log_frame()
+        prof = self.profile
+        prof["controllers"] += t1 - t0
+        prof["physics"] += t2 - t1
+        prof["rules"] += t3 - t2
+        prof["log"] += clock() - t3
+
+    # -- controllers ------------------------------------------------------------------------
+
+    def _think(self, now: float) -> dict[str, Command | None]:
+        inbox = self.radio.deliver(now)
+        keep = self.config.robot.sound_keep
+        if self.sounds and now - self.sounds[0].start_time > keep:
+            self.sounds = [s for s in self.sounds if now - s.start_time <= keep]
+        commands: dict[str, Command | None] = {}
+        active = [(k, c) for k, c in self.controllers.items() if c is not None]
+        if not active:
+            return commands
+        robots = self.robots
+        truths = tuple(RobotTruth(r.id, r.pose(), r.penalized) for r in robots)
+        bx, by = self.physics.ball.position
+        ball = (bx, by)
+        sounds = tuple(self.sounds)
+        game = self.game
+        infos: dict[str, tuple[int, dict[str, int]]] = {
+            team: (game.attack_sign(team), dict(game.score)) for team in self.config.teams
+        }
+        remaining = game.seconds_remaining
+        index = {r.key: i for i, r in enumerate(robots)}
+        for key, controller in active:
+            robot = robots[index[key]]
+            head = robot.head()
+            sign, score = infos[robot.id.team]
+            info = GameInfo(
+                game.state,
+                robot.id.team,
+                sign,
+                game.kickoff_team,
+                score,
+                game.half,
+                remaining,
+                robot.penalized,
+                max(0.0, robot.penalty_until - now) if robot.penalized else 0.0,
+            )
+            sensors = SensorFrame(now, truths[index[key]].pose, head, ball, truths, sounds)
+            obs = Observation(
+                robot.id,
+                self.tick,
+                now,
+                robot.odometry,
+                head,
+                tuple(inbox.get(robot.id, ())),
+                info,
+                sensors,
+            )
+            try:
+                command = controller.step(obs)
+                check_command(command)
+            except Exception as exc:  # a controller's failure must not stop the match
+                self._controller_error(key, exc)
+                command = None
+            commands[key] = command
+        return commands
+
+    def _controller_error(self, key: str, exc: Exception) -> None:
+        count = self.errors.get(key, 0) + 1
+        self.errors[key] = count
+        if count <= MAX_LOGGED_ERRORS:
+            self._emit(
+                "controller_error",
+                robot=key,
+                error=f"{type(exc).__name__}: {exc}",
+                count=count,
+            )
+
+    def _act(self, commands: dict[str, Command | None], now: float) -> None:
+        game = self.game
+        dt = self.dt
+        can_walk, can_kick = game.can_walk, game.can_kick
+        physics = self.physics
+        overlays: dict[str, dict] = {}
+        for robot in self.robots:
+            command = commands.get(robot.key)
+            if command is None or robot.penalized:
+                robot.stop()
+            else:
+                robot.move_head(command.head_pan, command.head_tilt, dt)
+                if can_walk:
+                    robot.request_walk(*command.walk)
+                else:
+                    robot.stop()
+                if command.kick is not None and can_kick:
+                    velocity = robot.try_kick(
+                        command.kick,
+                        tuple(physics.ball.position),
+                        self.config.field.ball_radius,
+                        now,
+                    )
+                    if velocity is not None:
+                        physics.ball.velocity = velocity
+                        physics.last_touch = robot.rb.index
+                if command.sound:
+                    x, y = robot.rb.body.position
+                    self.sounds.append(SoundEmission(robot.id, (x, y), now))
+                if command.message is not None:
+                    status = self.radio.send(robot.id, command.message, now)
+                    if status != SENT and status != "too_soon":
+                        self._emit("radio", robot=robot.key, status=status)
+                if command.overlay:
+                    overlays[robot.key] = command.overlay
+            if not robot.penalized:
+                robot.update_walk(dt, now)
+        self.overlays = overlays
+
+    # -- log --------------------------------------------------------------------------------
+
+    def _emit(self, kind: str, **data: Any) -> None:
+        record = {"type": "event", "tick": self.tick, "time": round(self.time, 4), "kind": kind}
+        record.update(data)
+        self.events.append(record)
+        self.log.add(record)
+
+    def _log_frame(self) -> None:
+        game = self.game
+        bx, by = self.physics.ball.position
+        robots = []
+        for r in self.robots:
+            body = r.rb.body
+            x, y = body.position
+            robots.append(
+                [
+                    round(x, 4),
+                    round(y, 4),
+                    round(_wrap(body.angle), 4),
+                    round(r.pan, 4),
+                    int(r.penalized),
+                ]
+            )
+        record: dict[str, Any] = {
+            "type": "frame",
+            "tick": self.tick,
+            "time": round(self.time, 4),
+            "state": game.state,
+            "half": game.half,
+            "score": [game.score[t] for t in self.config.teams],
+            "ball": [round(bx, 4), round(by, 4)],
+            "robots": robots,
+        }
+        if self.overlays:
+            clean = {}
+            for key, overlay in sorted(self.overlays.items()):
+                try:
+                    clean[key] = _plain(overlay)
+                except (TypeError, ValueError) as exc:
+                    self._controller_error(key, CommandError(f"overlay: {exc}"))
+            if clean:
+                record["overlays"] = clean
+        self.log.add(record)
+
+
+def _wrap(angle: float) -> float:
+    return (angle + math.pi) % (2 * math.pi) - math.pi
+
+
+def _plain(value: Any, depth: int = 0) -> Any:
+    """A JSON-ready copy of an overlay (numbers rounded), or TypeError/ValueError."""
+    if depth > 6:
+        raise ValueError("nested too deeply")
+    if isinstance(value, bool) or value is None or isinstance(value, str):
+        return value
+    if isinstance(value, int | float):
+        if not math.isfinite(value):
+            raise ValueError(f"{value!r} is not a finite number")
+        return round(float(value), 4)
+    if isinstance(value, list | tuple):
+        return [_plain(v, depth + 1) for v in value]
+    if isinstance(value, dict):
+        return {str(k): _plain(v, depth + 1) for k, v in value.items()}
+    if hasattr(value, "tolist"):  # numpy arrays and scalars
+        return _plain(value.tolist(), depth + 1)
+    raise TypeError(f"cannot log a {type(value).__name__}")
+
+
+def _finite(value: Any, name: str) -> None:
+    if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
+        raise CommandError(f"{name} must be a finite number, got {value!r}")
+
+
+def check_command(command: Any) -> None:
+    """Raise :class:`CommandError` naming the field when ``command`` is not a valid Command."""
+    if not isinstance(command, Command):
+        raise CommandError(f"step() must return a Command, got {type(command).__name__}")
+    walk = command.walk
+    if not isinstance(walk, tuple | list) or len(walk) != 3:
+        raise CommandError(f"walk must be (vx, vy, omega), got {walk!r}")
+    for name, value in zip(("walk.vx", "walk.vy", "walk.omega"), walk, strict=True):
+        _finite(value, name)
+    _finite(command.head_pan, "head_pan")
+    _finite(command.head_tilt, "head_tilt")
+    kick = command.kick
+    if kick is not None:
+        if not isinstance(kick, Kick):
+            raise CommandError(f"kick must be a Kick or None, got {type(kick).__name__}")
+        if kick.kind not in KICK_KINDS:
+            raise CommandError(f"kick.kind must be one of {KICK_KINDS}, got {kick.kind!r}")
+        _finite(kick.strength, "kick.strength")
+        _finite(kick.direction, "kick.direction")
+    if not isinstance(command.sound, bool):
+        raise CommandError(f"sound must be true or false, got {command.sound!r}")
+    if command.message is not None and not isinstance(command.message, bytes | bytearray):
+        raise CommandError(f"message must be bytes or None, got {type(command.message).__name__}")
+    if not isinstance(command.overlay, dict):
+        raise CommandError(f"overlay must be a dict, got {type(command.overlay).__name__}")
+
+
+__all__ = ["Match", "MatchResult", "CommandError", "check_command", "robot_key"]

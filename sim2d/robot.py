@@ -1,0 +1,169 @@
+"""One simulated robot: walking with limits, head joints, kicks and noisy odometry.
+
+The body itself lives in :mod:`sim2d.physics`; this module turns a controller's requests into
+velocities of the robot's control body and keeps what the robot's own sensors report.
+"""
+
+from __future__ import annotations
+
+import math
+import random
+
+from sim2d.config import RobotConfig
+from sim2d.controller import HeadState, Kick, Pose2D, RobotId
+from sim2d.physics import RobotBody
+
+KICK_KINDS = ("forward", "left", "right", "dribble")
+_KICK_ANGLE = {"forward": 0.0, "left": math.pi / 2, "right": -math.pi / 2, "dribble": 0.0}
+
+
+def _clamp(value: float, lo: float, hi: float) -> float:
+    return lo if value < lo else hi if value > hi else value
+
+
+def _approach(current: float, target: float, step: float) -> float:
+    if target > current + step:
+        return current + step
+    if target < current - step:
+        return current - step
+    return target
+
+
+class Robot:
+    """Walking, head and kick state of one robot; ``rb`` is its physics body."""
+
+    def __init__(self, rid: RobotId, rb: RobotBody, config: RobotConfig, seed: int) -> None:
+        self.id = rid
+        self.key = f"{rid.team}{rid.number}"
+        self.rb = rb
+        self.config = config
+        self.rng = random.Random(f"{seed}:robot:{self.key}")
+        self.pan = 0.0
+        self.tilt = 0.0
+        self.walk = (0.0, 0.0, 0.0)  # current walking velocity in the robot frame
+        self.target = (0.0, 0.0, 0.0)  # requested walking velocity, already limited
+        self.busy_until = 0.0  # a kick in progress: no walking until then
+        self.odometry = Pose2D()
+        self.penalized = False
+        self.penalty_until = 0.0
+        self.penalty_reason = ""
+        self.push_time = 0.0
+        self._last_true = (0.0, 0.0, 0.0)
+
+    # -- truth ------------------------------------------------------------------------------
+
+    def pose(self) -> Pose2D:
+        x, y = self.rb.body.position
+        return Pose2D(x, y, _wrap(self.rb.body.angle))
+
+    def head(self) -> HeadState:
+        return HeadState(self.pan, self.tilt, self.config.camera_height)
+
+    # -- requests ---------------------------------------------------------------------------
+
+    def request_walk(self, vx: float, vy: float, omega: float) -> None:
+        c = self.config
+        self.target = (
+            _clamp(vx, -c.max_backward, c.max_forward),
+            _clamp(vy, -c.max_sideways, c.max_sideways),
+            _clamp(omega, -c.max_turn, c.max_turn),
+        )
+
+    def stop(self) -> None:
+        self.target = (0.0, 0.0, 0.0)
+
+    def move_head(self, pan: float, tilt: float, dt: float) -> None:
+        c = self.config
+        step = c.head_speed * dt
+        pan = _clamp(pan, -c.head_pan_limit, c.head_pan_limit)
+        tilt = _clamp(tilt, c.head_tilt_min, c.head_tilt_max)
+        self.pan = _approach(self.pan, pan, step)
+        self.tilt = _approach(self.tilt, tilt, step)
+
+    def update_walk(self, dt: float, time: float) -> None:
+        """Ramp the walking velocity towards the target and drive the control body."""
+        c = self.config
+        tx, ty, tw = self.target if time >= self.busy_until else (0.0, 0.0, 0.0)
+        vx, vy, w = self.walk
+        if (vx, vy, w) != (tx, ty, tw):
+            dv = c.max_acceleration * dt
+            vx, vy = _approach(vx, tx, dv), _approach(vy, ty, dv)
+            w = _approach(w, tw, c.max_angular_acceleration * dt)
+            self.walk = (vx, vy, w)
+        body = self.rb.body
+        control = self.rb.control
+        if vx or vy:
+            a = body.angle
+            ca, sa = math.cos(a), math.sin(a)
+            control.velocity = (vx * ca - vy * sa, vx * sa + vy * ca)
+        else:
+            control.velocity = (0.0, 0.0)
+        control.angular_velocity = w
+
+    def world_walk(self) -> tuple[float, float]:
+        """The current walking velocity in the field frame."""
+        vx, vy, _ = self.walk
+        a = self.rb.body.angle
+        ca, sa = math.cos(a), math.sin(a)
+        return vx * ca - vy * sa, vx * sa + vy * ca
+
+    def try_kick(
+        self, kick: Kick, ball: tuple[float, float], ball_radius: float, time: float
+    ) -> tuple[float, float] | None:
+        """The ball's new velocity when the ball is in reach in front, else ``None``."""
+        if time < self.busy_until:
+            return None
+        c = self.config
+        x, y = self.rb.body.position
+        a = self.rb.body.angle
+        ca, sa = math.cos(a), math.sin(a)
+        dx, dy = ball[0] - x, ball[1] - y
+        fx, fy = dx * ca + dy * sa, -dx * sa + dy * ca  # ball in the robot frame
+        front = c.length / 2
+        if not (0.0 < fx - front <= c.kick_reach + ball_radius and abs(fy) <= c.kick_half_width):
+            return None
+        if kick.kind == "dribble":
+            speed, duration = c.dribble_speed, c.dribble_duration
+        elif kick.kind == "forward":
+            speed, duration = c.forward_kick_speed, c.kick_duration
+        else:
+            speed, duration = c.side_kick_speed, c.kick_duration
+        strength = _clamp(kick.strength, 0.0, 1.0)
+        speed *= max(0.0, strength * (1.0 + self.rng.gauss(0.0, c.kick_strength_noise)))
+        angle = a + _KICK_ANGLE[kick.kind] + kick.direction
+        angle += self.rng.gauss(0.0, c.kick_direction_noise)
+        self.busy_until = time + duration
+        return speed * math.cos(angle), speed * math.sin(angle)
+
+    # -- odometry ---------------------------------------------------------------------------
+
+    def reset_odometry_reference(self) -> None:
+        """Forget the motion since the last update (after the robot was placed by hand)."""
+        x, y = self.rb.body.position
+        self._last_true = (x, y, self.rb.body.angle)
+
+    def update_odometry(self) -> None:
+        """Add the true motion since the last update, with noise, in the odometry frame."""
+        x, y = self.rb.body.position
+        a = self.rb.body.angle
+        lx, ly, la = self._last_true
+        self._last_true = (x, y, a)
+        dx, dy, da = x - lx, y - ly, a - la
+        if not (dx or dy or da):
+            return
+        c, s = math.cos(la), math.sin(la)
+        fx, fy = dx * c + dy * s, -dx * s + dy * c  # step in the previous robot frame
+        g = self.rng.gauss
+        nt, nr = self.config.odometry_noise_translation, self.config.odometry_noise_rotation
+        fx *= 1.0 + g(0.0, nt)
+        fy *= 1.0 + g(0.0, nt)
+        da *= 1.0 + g(0.0, nr)
+        o = self.odometry
+        co, so = math.cos(o.theta), math.sin(o.theta)
+        self.odometry = Pose2D(
+            o.x + fx * co - fy * so, o.y + fx * so + fy * co, _wrap(o.theta + da)
+        )
+
+
+def _wrap(angle: float) -> float:
+    return (angle + math.pi) % (2 * math.pi) - math.pi

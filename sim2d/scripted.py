@@ -1,0 +1,96 @@
+"""Scripted controllers for tests, examples and the benchmark.
+
+These are test scripts, not behaviour: they read the ground truth in ``observation.sensors``
+(which real behaviour must never do) so that a match can run without perception and world
+models.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from sim2d.controller import Command, Kick, Observation
+
+
+class StandStill:
+    """Does nothing at all."""
+
+    def step(self, observation: Observation) -> Command:
+        return Command()
+
+
+def _wrap(angle: float) -> float:
+    return (angle + math.pi) % (2 * math.pi) - math.pi
+
+
+def _clamp(value: float, limit: float) -> float:
+    return -limit if value < -limit else limit if value > limit else value
+
+
+@dataclass
+class ChaseBall:
+    """Walks behind the ball (seen from the opponent goal) and kicks it forward.
+
+    The goalie (number 1) stays on its goal line and follows the ball sideways. During READY
+    every robot walks to a spot in its own half and stops there.
+    """
+
+    field_half_length: float = 3.0
+    kick: str = "forward"
+    speak_every: int = 0  # emit the acoustic code every n ticks (0: never)
+    talk: bool = False  # send the own position to teammates each tick
+
+    def step(self, observation: Observation) -> Command:
+        game, me = observation.game, observation.sensors.pose
+        bx, by = observation.sensors.ball
+        sign = game.attack_sign
+        hl = self.field_half_length
+        sound = bool(self.speak_every) and observation.tick % self.speak_every == 0
+        message = f"{me.x:.2f},{me.y:.2f}".encode() if self.talk else None
+        pan = _clamp(_wrap(math.atan2(by - me.y, bx - me.x) - me.theta), 1.5)
+        command = Command(head_pan=pan, head_tilt=0.4, sound=sound, message=message)
+        number = observation.robot.number
+        if game.state == "READY":
+            gx, gy = (
+                -sign * (hl - 0.3 if number == 1 else 0.5 + 0.45 * number),
+                (number - 2.5) * 0.6,
+            )
+            command.walk = _go_to(me.x, me.y, me.theta, gx, gy, 0.0 if sign > 0 else math.pi)
+            return command
+        if game.state != "PLAYING" or game.penalized:
+            return command
+        if number == 1:
+            gx, gy = -sign * (hl - 0.25), max(-0.6, min(0.6, by))
+            command.walk = _go_to(me.x, me.y, me.theta, gx, gy, 0.0 if sign > 0 else math.pi)
+            return command
+        # aim from the ball at the opponent goal; approach a point behind the ball
+        goal_x = sign * hl
+        aim = math.atan2(-by, goal_x - bx)
+        behind = 0.22
+        tx, ty = bx - behind * math.cos(aim), by - behind * math.sin(aim)
+        dist = math.hypot(tx - me.x, ty - me.y)
+        facing = abs(_wrap(aim - me.theta))
+        if dist < 0.06 and facing < 0.35:
+            command.kick = Kick(self.kick, 1.0)
+            command.walk = (0.1, 0.0, 0.0)
+        else:
+            command.walk = _go_to(me.x, me.y, me.theta, tx, ty, aim)
+        return command
+
+
+def _go_to(
+    x: float, y: float, theta: float, tx: float, ty: float, heading: float
+) -> tuple[float, float, float]:
+    """Omnidirectional walk towards a target pose (robot frame velocities)."""
+    dx, dy = tx - x, ty - y
+    dist = math.hypot(dx, dy)
+    c, s = math.cos(theta), math.sin(theta)
+    fx, fy = dx * c + dy * s, -dx * s + dy * c
+    if dist < 0.03:
+        turn = _wrap(heading - theta)
+        return (0.0, 0.0, _clamp(3.0 * turn, 2.0)) if abs(turn) > 0.05 else (0.0, 0.0, 0.0)
+    speed = min(0.35, 1.5 * dist)
+    far = dist > 0.4
+    turn = _wrap((math.atan2(dy, dx) if far else heading) - theta)
+    return (speed * fx / dist, speed * fy / dist, _clamp(3.0 * turn, 2.0))

@@ -1,0 +1,192 @@
+"""Constraint-based localisation with minimal conservative intervals (GermanTeam 2008, Alg. 1).
+
+The belief is a box in pose space. Each update moves and widens it by odometry, turns the
+percepts into constraints and propagates them with the belief until the box stops changing, is
+empty, or the iteration bound is reached. A belief inconsistent with the percepts is widened
+first; when that does not help for a few updates it is reset to the percepts' own box.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+from perception.percepts import Percepts
+from sim2d.controller import Pose2D
+from sim2d.field import FieldGeometry
+from world.localization.angles import TAU, cos_range, sin_range
+from world.localization.box import Box, PoseBox, normalise, widen
+from world.localization.constraints import Constraint, PolarConstraint, build_constraints
+from world.localization.noise import SensorNoise
+
+
+@dataclass(frozen=True)
+class MciConfig:
+    noise: SensorNoise = field(default_factory=SensorNoise)
+    max_iterations: int = 4  # the time bound T of Algorithm 1
+    epsilon: float = 1e-3  # changes below this (m or rad) count as "nothing changed"
+    max_line_points: int = 6
+    odometry_trans_rel: float = 0.15  # worst-case odometry error per metre walked
+    odometry_rot_rel: float = 0.15  # worst-case rotation error per radian turned
+    odometry_rot_per_m: float = 0.10  # rad of heading error per metre walked
+    drift_xy: float = 0.002  # m added every update (slips, pushes)
+    drift_theta: float = math.radians(0.2)
+    widen_xy: float = 0.15  # first widening on inconsistency, doubled each further time
+    widen_theta: float = math.radians(10.0)
+    patience: int = 3  # inconsistent updates before the reset to the sensor box
+    gate_xy: float = 0.15  # line points must fit a line this near their predicted place...
+    gate_rel: float = 0.08  # ... plus this share of their distance
+
+
+@dataclass(frozen=True)
+class MciEstimate:
+    pose: Pose2D
+    box: PoseBox
+    confidence: float  # 1 for a tight box, towards 0 for a box as large as the field
+    consistent: bool  # False when this update's percepts disagreed with the belief
+    reset: bool  # True when the belief was reset to the sensor constraints this update
+
+
+Group = list[Constraint]  # the constraints of one percept
+
+
+def _apply_group(box: Box, group: Group) -> Box | None:
+    for constraint in group:
+        got = constraint.apply(box)
+        if got is None:
+            return None
+        box = got
+    return box
+
+
+def propagate(box: Box, groups: list[Group], iterations: int, eps: float) -> Box | None:
+    """Algorithm 1: narrow each variable by each constraint in turn until nothing changes,
+    the box is empty (None) or the iteration bound is reached."""
+    constraints = [c for g in groups for c in g]
+    for _ in range(iterations):
+        old = box
+        for constraint in constraints:
+            got = constraint.apply(box)
+            if got is None:
+                return None
+            box = got
+        if max(abs(a - b) for a, b in zip(box, old, strict=True)) < eps:
+            break
+    return box
+
+
+def move(box: Box, dx: float, dy: float, dtheta: float, config: MciConfig) -> Box:
+    """The box after a body-frame motion (dx, dy, dtheta), widened by the odometry error."""
+    x0, x1, y0, y1, t0, t1 = box
+    dist = math.hypot(dx, dy)
+    if dist > 0.0:
+        phi = math.atan2(dy, dx)
+        c0, c1 = cos_range(t0 + phi, t1 + phi)
+        s0, s1 = sin_range(t0 + phi, t1 + phi)
+        x0, x1, y0, y1 = x0 + dist * c0, x1 + dist * c1, y0 + dist * s0, y1 + dist * s1
+    e_xy = config.odometry_trans_rel * dist + config.drift_xy
+    e_t = (
+        config.odometry_rot_rel * abs(dtheta)
+        + config.odometry_rot_per_m * dist
+        + config.drift_theta
+    )
+    return widen((x0, x1, y0, y1, t0 + dtheta, t1 + dtheta), e_xy, e_t)
+
+
+class ConstraintLocalizer:
+    """One robot's constraint-based self-localisation."""
+
+    def __init__(
+        self,
+        field_geometry: FieldGeometry | None = None,
+        config: MciConfig | None = None,
+        start: PoseBox | None = None,
+    ) -> None:
+        self.field = field_geometry or FieldGeometry()
+        self.config = config or MciConfig()
+        hl = self.field.half_length + self.field.border
+        hw = self.field.half_width + self.field.border
+        self.universe: Box = (-hl, hl, -hw, hw, -math.pi, math.pi)
+        self.belief: Box = start.as_tuple() if start else self.universe
+        self.inconsistent = 0
+        self.resets = 0
+        self.rejected = 0  # constraints skipped as outliers
+
+    def reset(self, box: PoseBox | None = None) -> None:
+        self.belief = box.as_tuple() if box else self.universe
+        self.inconsistent = 0
+
+    def update(
+        self,
+        percepts: Percepts,
+        odometry: Pose2D,
+        extra: list[Group] | None = None,
+    ) -> MciEstimate:
+        """One cognition step; ``odometry`` is the body-frame motion since the last step."""
+        cfg = self.config
+        belief = self._clamp(move(self.belief, odometry.x, odometry.y, odometry.theta, cfg))
+        groups = build_constraints(percepts, self.field, cfg.noise, cfg.max_line_points)
+        groups += extra or []
+        groups = self._gate(groups, belief)
+        result = propagate(belief, groups, cfg.max_iterations, cfg.epsilon)
+        consistent, was_reset = result is not None, False
+        if result is None:
+            result, was_reset = self._inconsistent(belief, groups)
+        else:
+            self.inconsistent = 0
+        self.belief = normalise(result)
+        return self._estimate(consistent, was_reset)
+
+    def _inconsistent(self, belief: Box, groups: list[Group]) -> tuple[Box, bool]:
+        """Widen a belief that contradicts the percepts; reset it when that keeps failing."""
+        cfg = self.config
+        sensor = propagate(self.universe, groups, cfg.max_iterations, cfg.epsilon)
+        if sensor is None:  # the percepts contradict each other: trust none of them
+            self.rejected += len(groups)
+            return belief, False
+        self.inconsistent += 1
+        if self.inconsistent > cfg.patience:
+            self.inconsistent = 0
+            self.resets += 1
+            return sensor, True
+        grow = 2.0 ** (self.inconsistent - 1)
+        wider = self._clamp(widen(belief, cfg.widen_xy * grow, cfg.widen_theta * grow))
+        got = propagate(wider, groups, cfg.max_iterations, cfg.epsilon)
+        return (got if got is not None else wider), False
+
+    def _gate(self, groups: list[Group], belief: Box) -> list[Group]:
+        """Keep only the field regions a seen point can match from the belief box and near its
+        place predicted from the box centre; a point matching none is an outlier."""
+        cx, cy, ct = PoseBox.from_tuple(belief).centre
+        gated: list[Group] = []
+        for group in groups:
+            if len(group) == 1 and isinstance(group[0], PolarConstraint):
+                c = group[0].gate(belief, (cx, cy, ct), self.config.gate_xy, self.config.gate_rel)
+                if not c.regions:
+                    self.rejected += 1
+                    continue
+                group = [c]
+            gated.append(group)
+        return gated
+
+    def _clamp(self, box: Box) -> Box:
+        u = self.universe
+        x0, x1 = max(box[0], u[0]), min(box[1], u[1])
+        y0, y1 = max(box[2], u[2]), min(box[3], u[3])
+        if x0 > x1:
+            x0 = x1 = min(max(box[0], u[0]), u[1])
+        if y0 > y1:
+            y0 = y1 = min(max(box[2], u[2]), u[3])
+        t0, t1 = box[4], box[5]
+        if t1 - t0 > TAU:
+            t0, t1 = -math.pi, math.pi
+        return (x0, x1, y0, y1, t0, t1)
+
+    def _estimate(self, consistent: bool, was_reset: bool) -> MciEstimate:
+        box = PoseBox.from_tuple(self.belief)
+        x, y, theta = box.centre
+        hx, hy, ht = box.half_widths
+        u = self.universe
+        area = (2 * hx * 2 * hy) / ((u[1] - u[0]) * (u[3] - u[2]))
+        confidence = max(0.0, 1.0 - math.sqrt(area)) * max(0.0, 1.0 - ht / math.pi)
+        return MciEstimate(Pose2D(x, y, theta), box, confidence, consistent, was_reset)

@@ -1,0 +1,258 @@
+"""A pinhole camera on the robot's head: projection, clipping, horizon and back-projection.
+
+Frames: the body frame has x forward, y left, z up with its origin on the ground below the
+robot's centre. The camera sits at ``(0, 0, height)``; pan turns it to the left about z, tilt
+turns it down, roll turns the image clockwise about the optical axis. Image coordinates are
+continuous pixels: u to the right, v down, ``(0, 0)`` the top-left corner of the first pixel.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+ERS7_WIDTH = 208
+ERS7_HEIGHT = 160
+ERS7_HFOV = math.radians(56.9)
+ERS7_VFOV = math.radians(45.2)
+
+
+class CameraError(ValueError):
+    """An impossible camera parameter; the message names the field and its value."""
+
+
+@dataclass(frozen=True)
+class CameraIntrinsics:
+    width: int = ERS7_WIDTH
+    height: int = ERS7_HEIGHT
+    hfov: float = ERS7_HFOV  # radians
+    vfov: float = ERS7_VFOV
+
+    def __post_init__(self) -> None:
+        for name in ("width", "height"):
+            value = getattr(self, name)
+            if not isinstance(value, int) or value < 8 or value > 4096:
+                raise CameraError(f"camera {name}={value!r}: expected an integer in 8..4096 px")
+        for name in ("hfov", "vfov"):
+            value = getattr(self, name)
+            if not (isinstance(value, float | int) and 0.01 < value < math.pi - 0.01):
+                raise CameraError(
+                    f"camera {name}={value!r} rad: a field of view must lie in (0, pi)"
+                )
+
+    @property
+    def fx(self) -> float:
+        return self.width / 2 / math.tan(self.hfov / 2)
+
+    @property
+    def fy(self) -> float:
+        return self.height / 2 / math.tan(self.vfov / 2)
+
+    @property
+    def cx(self) -> float:
+        return self.width / 2
+
+    @property
+    def cy(self) -> float:
+        return self.height / 2
+
+
+ERS7 = CameraIntrinsics()
+MAX_CAMERA_HEIGHT = 3.0
+NEAR = 0.01  # metres in front of the lens; points nearer are clipped
+
+
+@dataclass(frozen=True)
+class Camera:
+    """The camera of one image: intrinsics plus the head pose (``HeadState`` values)."""
+
+    height: float
+    pan: float = 0.0
+    tilt: float = 0.0
+    roll: float = 0.0
+    intrinsics: CameraIntrinsics = field(default_factory=lambda: ERS7)
+
+    def __post_init__(self) -> None:
+        h = self.height
+        if not (isinstance(h, float | int) and math.isfinite(h) and 0.0 < h <= MAX_CAMERA_HEIGHT):
+            raise CameraError(
+                f"camera_height={h!r} m: must be above the ground and at most {MAX_CAMERA_HEIGHT}"
+            )
+        for name, limit in (("pan", math.pi), ("tilt", math.pi / 2), ("roll", math.pi / 2)):
+            value = getattr(self, name)
+            if not (isinstance(value, float | int) and math.isfinite(value)):
+                raise CameraError(f"camera {name}={value!r}: not a finite number of radians")
+            if abs(value) > limit + 1e-9:
+                raise CameraError(f"camera {name}={value!r} rad: outside +-{limit:.4f} rad")
+        object.__setattr__(self, "_rotation", _rotation(self.pan, self.tilt, self.roll))
+
+    @classmethod
+    def from_head(cls, head: object, intrinsics: CameraIntrinsics | None = None) -> Camera:
+        """Build from a ``sim2d.controller.HeadState`` (pan, tilt, camera_height)."""
+        return cls(
+            height=head.camera_height,  # type: ignore[attr-defined]
+            pan=head.pan,  # type: ignore[attr-defined]
+            tilt=head.tilt,  # type: ignore[attr-defined]
+            intrinsics=intrinsics or ERS7,
+        )
+
+    @property
+    def rotation(self) -> np.ndarray:
+        """Rows: the camera's right, down and forward axes in body coordinates."""
+        return self._rotation  # type: ignore[attr-defined]
+
+    @property
+    def position(self) -> np.ndarray:
+        return np.array([0.0, 0.0, self.height])
+
+    # -- projection ---------------------------------------------------------------------------
+
+    def to_camera(self, points: np.ndarray) -> np.ndarray:
+        """Body points (..., 3) to camera coordinates (right, down, depth)."""
+        p = np.asarray(points, dtype=float)
+        return (p - self.position) @ self.rotation.T
+
+    def project(self, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Body points (N, 3) to pixels (N, 2) and a mask of points in front of the camera."""
+        c = self.to_camera(np.atleast_2d(points))
+        front = c[:, 2] > NEAR
+        z = np.where(front, c[:, 2], 1.0)
+        k = self.intrinsics
+        uv = np.stack([k.cx + k.fx * c[:, 0] / z, k.cy + k.fy * c[:, 1] / z], axis=1)
+        return uv, front
+
+    def project_point(self, point: tuple[float, float, float]) -> tuple[float, float] | None:
+        uv, front = self.project(np.array([point], dtype=float))
+        return (float(uv[0, 0]), float(uv[0, 1])) if front[0] else None
+
+    def in_image(self, uv: np.ndarray, margin: float = 0.0) -> np.ndarray:
+        k = self.intrinsics
+        uv = np.atleast_2d(uv)
+        return (
+            (uv[:, 0] >= -margin)
+            & (uv[:, 0] <= k.width + margin)
+            & (uv[:, 1] >= -margin)
+            & (uv[:, 1] <= k.height + margin)
+        )
+
+    def project_segment(
+        self, a: tuple[float, float, float], b: tuple[float, float, float]
+    ) -> tuple[tuple[float, float], tuple[float, float]] | None:
+        """The image of segment ab clipped to the near plane and the image, or None."""
+        ca, cb = self.to_camera(np.array([a, b], dtype=float))
+        if ca[2] <= NEAR and cb[2] <= NEAR:
+            return None
+        if ca[2] <= NEAR or cb[2] <= NEAR:  # cut at the near plane
+            t = (NEAR - ca[2]) / (cb[2] - ca[2])
+            cut = ca + t * (cb - ca)
+            ca, cb = (cut, cb) if ca[2] <= NEAR else (ca, cut)
+        k = self.intrinsics
+        pa = (float(k.cx + k.fx * ca[0] / ca[2]), float(k.cy + k.fy * ca[1] / ca[2]))
+        pb = (float(k.cx + k.fx * cb[0] / cb[2]), float(k.cy + k.fy * cb[1] / cb[2]))
+        return clip_segment(pa, pb, k.width, k.height)
+
+    # -- horizon and back-projection ----------------------------------------------------------
+
+    def horizon(self) -> tuple[tuple[float, float], tuple[float, float]] | None:
+        """Two image points on the horizon (the image of the ground's far edge), left then right.
+
+        The line is returned even when it lies outside the image; None when the camera looks
+        straight down or up so that the horizon is at infinity.
+        """
+        r = self.rotation
+        # ground directions at infinity: d = (cos a, sin a, 0); in camera coordinates r @ d.
+        # The horizon is the line through the vanishing points of two ground directions.
+        fwd = np.array([math.cos(self.pan), math.sin(self.pan), 0.0])
+        side = np.array([-math.sin(self.pan), math.cos(self.pan), 0.0])
+        k = self.intrinsics
+        cf = r @ fwd
+        if cf[2] <= 1e-9:
+            return None
+        uf = (float(k.cx + k.fx * cf[0] / cf[2]), float(k.cy + k.fy * cf[1] / cf[2]))
+        # direction of the horizon in the image: image of the side direction at the same depth
+        cs = r @ side
+        du = float(k.fx * (cs[0] * cf[2] - cf[0] * cs[2]))
+        dv = float(k.fy * (cs[1] * cf[2] - cf[1] * cs[2]))
+        norm = math.hypot(du, dv)
+        if norm < 1e-12:
+            return None
+        du, dv = du / norm, dv / norm
+        if du > 0:  # the side (left) direction maps to the image's left: keep left to right
+            du, dv = -du, -dv
+        half = k.width
+        return (uf[0] + du * half, uf[1] + dv * half), (uf[0] - du * half, uf[1] - dv * half)
+
+    def horizon_v(self, u: float) -> float | None:
+        """Row of the horizon at column u (None when the horizon is vertical or at infinity)."""
+        line = self.horizon()
+        if line is None:
+            return None
+        (u0, v0), (u1, v1) = line
+        if abs(u1 - u0) < 1e-9:
+            return None
+        return v0 + (u - u0) * (v1 - v0) / (u1 - u0)
+
+    def ray(self, uv: np.ndarray) -> np.ndarray:
+        """Viewing directions in body coordinates (N, 3), unit length, for pixels (N, 2)."""
+        uv = np.atleast_2d(np.asarray(uv, dtype=float))
+        k = self.intrinsics
+        c = np.stack([(uv[:, 0] - k.cx) / k.fx, (uv[:, 1] - k.cy) / k.fy, np.ones(len(uv))], axis=1)
+        d = c @ self.rotation
+        return d / np.linalg.norm(d, axis=1, keepdims=True)
+
+    def back_project(self, uv: np.ndarray, z: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+        """Pixels (N, 2) to points on the plane at height z (N, 2 body x, y) and a validity mask.
+
+        A pixel is valid when its ray goes down to the plane (z below the camera) or up to it
+        (z above); rays nearly parallel to the plane are invalid.
+        """
+        d = self.ray(uv)
+        dz = z - self.height
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t = dz / d[:, 2]
+        valid = (np.abs(d[:, 2]) > 1e-6) & (t > 0)
+        t = np.where(valid, t, 0.0)
+        return d[:, :2] * t[:, None], valid
+
+    def back_project_point(self, u: float, v: float, z: float = 0.0) -> tuple[float, float] | None:
+        xy, valid = self.back_project(np.array([[u, v]]), z)
+        return (float(xy[0, 0]), float(xy[0, 1])) if valid[0] else None
+
+
+def _rotation(pan: float, tilt: float, roll: float) -> np.ndarray:
+    cp, sp, ct, st = math.cos(pan), math.sin(pan), math.cos(tilt), math.sin(tilt)
+    right = (sp, -cp, 0.0)
+    down = (-st * cp, -st * sp, -ct)  # forward x right
+    forward = (ct * cp, ct * sp, -st)
+    if roll:
+        cr, sr = math.cos(roll), math.sin(roll)
+        right, down = (
+            tuple(cr * r - sr * d for r, d in zip(right, down, strict=True)),
+            tuple(sr * r + cr * d for r, d in zip(right, down, strict=True)),
+        )
+    return np.array([right, down, forward])
+
+
+def clip_segment(
+    a: tuple[float, float], b: tuple[float, float], width: float, height: float
+) -> tuple[tuple[float, float], tuple[float, float]] | None:
+    """Liang-Barsky clipping of segment ab to the rectangle [0, width] x [0, height]."""
+    t0, t1 = 0.0, 1.0
+    du, dv = b[0] - a[0], b[1] - a[1]
+    for p, q in ((-du, a[0]), (du, width - a[0]), (-dv, a[1]), (dv, height - a[1])):
+        if p == 0:
+            if q < 0:
+                return None
+            continue
+        t = q / p
+        if p < 0:
+            if t > t1:
+                return None
+            t0 = max(t0, t)
+        else:
+            if t < t0:
+                return None
+            t1 = min(t1, t)
+    return (a[0] + t0 * du, a[1] + t0 * dv), (a[0] + t1 * du, a[1] + t1 * dv)

@@ -1,0 +1,109 @@
+"""The error model of the geometric camera mode, fitted from the image mode and kept as JSON.
+
+For each percept kind the model holds, per bin of true distance, the detection rate, the
+relative distance bias and spread, and the bearing spread (radians). The geometric mode draws
+errors from it so that its percepts err as the image mode's do.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+MODEL_FILE = Path(__file__).with_name("noise_model.json")
+KINDS = ("ball", "goal", "post", "beacon", "robot", "crossing", "line_point")
+DEFAULT_BINS = (0.0, 0.5, 1.0, 1.5, 2.0, 3.0, 4.0, 5.0, 8.0)
+
+
+class NoiseModelError(ValueError):
+    pass
+
+
+@dataclass
+class KindErrors:
+    detect: list[float]  # probability of detection per distance bin
+    dist_bias: list[float]  # relative distance error mean per bin
+    dist_sigma: list[float]  # relative distance error spread per bin
+    bearing_sigma: list[float]  # radians per bin
+
+    def arrays(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        return tuple(  # type: ignore[return-value]
+            np.asarray(v, dtype=float)
+            for v in (self.detect, self.dist_bias, self.dist_sigma, self.bearing_sigma)
+        )
+
+
+@dataclass
+class NoiseModel:
+    bins: list[float] = field(default_factory=lambda: list(DEFAULT_BINS))
+    kinds: dict[str, KindErrors] = field(default_factory=dict)
+    line_min_width_px: float = 0.6  # thinner lines are not found by the image mode
+    frames: int = 0  # how many image-mode frames the fit used (0: hand-set defaults)
+
+    def __post_init__(self) -> None:
+        n = len(self.bins) - 1
+        if n < 1 or any(b1 <= b0 for b0, b1 in zip(self.bins, self.bins[1:], strict=False)):
+            raise NoiseModelError(f"noise model bins={self.bins}: need increasing edges")
+        for kind in KINDS:
+            errs = self.kinds.setdefault(kind, default_errors(n))
+            for name, values in asdict(errs).items():
+                if len(values) != n:
+                    raise NoiseModelError(
+                        f"noise model {kind}.{name} has {len(values)} values, bins need {n}"
+                    )
+        edges = np.asarray(self.bins, dtype=float)
+        self._edges = edges[1:-1]
+        self._tables = {kind: self.kinds[kind].arrays() for kind in KINDS}
+        # (kind, bin, [detect, bias, sigma, bearing sigma]) in the order of KINDS
+        self.matrix = np.stack([np.stack(self._tables[k], axis=1) for k in KINDS])
+
+    def bin_of(self, distance: np.ndarray) -> np.ndarray:
+        return np.searchsorted(self._edges, distance)
+
+    def tables(self, kind: str) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        return self._tables[kind]
+
+    def to_json(self) -> str:
+        data = {
+            "bins": self.bins,
+            "line_min_width_px": self.line_min_width_px,
+            "frames": self.frames,
+            "kinds": {k: asdict(v) for k, v in self.kinds.items()},
+        }
+        return json.dumps(data, indent=1)
+
+    def save(self, path: Path = MODEL_FILE) -> None:
+        Path(path).write_text(self.to_json() + "\n")
+
+    @classmethod
+    def load(cls, path: Path = MODEL_FILE) -> NoiseModel:
+        path = Path(path)
+        try:
+            data = json.loads(path.read_text())
+            kinds = {k: KindErrors(**v) for k, v in data["kinds"].items()}
+            return cls(
+                bins=[float(b) for b in data["bins"]],
+                kinds=kinds,
+                line_min_width_px=float(data.get("line_min_width_px", 0.6)),
+                frames=int(data.get("frames", 0)),
+            )
+        except (OSError, ValueError, KeyError, TypeError) as exc:
+            raise NoiseModelError(f"{path}: not a noise model ({exc})") from exc
+
+
+def default_errors(n: int) -> KindErrors:
+    return KindErrors([0.9] * n, [0.0] * n, [0.08] * n, [0.03] * n)
+
+
+_cached: NoiseModel | None = None
+
+
+def default_model() -> NoiseModel:
+    """The fitted model shipped with the package (hand-set defaults if the file is missing)."""
+    global _cached
+    if _cached is None:
+        _cached = NoiseModel.load() if MODEL_FILE.exists() else NoiseModel()
+    return _cached

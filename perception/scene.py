@@ -1,0 +1,425 @@
+"""What one camera image contains: the field's features in the body frame, their images,
+clipping against the image border and occlusion by nearer robots.
+
+Both camera modes start here: the renderer draws these features, the geometric mode turns
+the visible ones straight into percepts.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+
+from perception.camera import NEAR, Camera
+from sim2d.controller import Pose2D, SensorFrame
+from sim2d.field import FieldGeometry, Landmark
+
+CIRCLE_PIECES = 24
+LANDMARK_KINDS = ("goal", "post", "beacon")
+
+
+@dataclass(frozen=True)
+class RobotLook:
+    """How a robot looks to a camera: a cylinder with a team-coloured jersey band."""
+
+    radius: float = 0.1
+    height: float = 0.28
+    jersey_bottom: float = 0.08
+    jersey_top: float = 0.2
+
+
+@dataclass(frozen=True)
+class FieldFeatures:
+    """Field-frame arrays of one ``FieldGeometry``, computed once.
+
+    ``points`` stacks every static 3-D point a camera projects: landmark feet, landmark
+    tops, line crossings, then line segment ends (two per segment).
+    """
+
+    segments: np.ndarray  # (M, 2, 2) line centre segments, centre circle as a polygon
+    crossings: np.ndarray  # (P, 2)
+    crossing_kinds: tuple[str, ...]
+    landmarks: tuple[Landmark, ...]
+    landmark_xy: np.ndarray  # (L, 2)
+    points: np.ndarray  # (2L + P + 2M, 3)
+    goal_posts: tuple[tuple[int, int, int], ...]  # (goal, left post, right post) landmark rows
+    landmark_half: np.ndarray  # (L,) half width of each landmark's coloured part
+    landmark_mid: np.ndarray  # (L,) middle height of each landmark's coloured part
+
+
+@lru_cache(maxsize=8)
+def field_features(field: FieldGeometry) -> FieldFeatures:
+    segs = [np.array(s, dtype=float) for s in field.lines]
+    (cx, cy), r = field.circles[0]
+    a = np.linspace(0.0, 2 * math.pi, CIRCLE_PIECES + 1)
+    ring = np.stack([cx + r * np.cos(a), cy + r * np.sin(a)], axis=1)
+    segs += [ring[i : i + 2] for i in range(CIRCLE_PIECES)]
+    points, kinds = _crossings(field)
+    # the centre circle crosses the halfway line: two X crossings
+    points += [(cx, cy + r), (cx, cy - r)]
+    kinds += ["X", "X"]
+    marks = field.landmarks
+    lm = np.array([m.position for m in marks], dtype=float)
+    half, z0, z1 = _object_extents(field, RobotLook(), [m.kind for m in marks])
+    segments = np.array(segs)
+    crossings = np.array(points, dtype=float)
+    flat = segments.reshape(-1, 2)
+    stack = np.concatenate(
+        [
+            np.column_stack([lm, z0]),
+            np.column_stack([lm, z1]),
+            np.column_stack([crossings, np.zeros(len(crossings))]),
+            np.column_stack([flat, np.zeros(len(flat))]),
+        ]
+    )
+    names = [m.name for m in marks]
+    goals = tuple(
+        (
+            names.index(f"{c}_goal"),
+            names.index(f"{c}_goal_left_post"),
+            names.index(f"{c}_goal_right_post"),
+        )
+        for c in ("yellow", "skyblue")
+    )
+    return FieldFeatures(
+        segments, crossings, tuple(kinds), marks, lm, stack, goals, half, (z0 + z1) / 2
+    )
+
+
+def _crossings(field: FieldGeometry) -> tuple[list[tuple[float, float]], list[str]]:
+    """Where two straight lines meet: L (two ends), T (one end), X (no end)."""
+    found: dict[tuple[float, float], str] = {}
+    lines = field.lines
+    for i, (a, b) in enumerate(lines):
+        for c, d in lines[i + 1 :]:
+            hit = _intersect(a, b, c, d)
+            if hit is None:
+                continue
+            point, end_ab, end_cd = hit
+            kind = "L" if end_ab and end_cd else "T" if end_ab or end_cd else "X"
+            key = (round(point[0], 6), round(point[1], 6))
+            found[key] = kind
+    return list(found), list(found.values())
+
+
+def _intersect(a, b, c, d, eps: float = 1e-9):  # type: ignore[no-untyped-def]
+    r = (b[0] - a[0], b[1] - a[1])
+    s = (d[0] - c[0], d[1] - c[1])
+    den = r[0] * s[1] - r[1] * s[0]
+    if abs(den) < eps:
+        return None
+    qp = (c[0] - a[0], c[1] - a[1])
+    t = (qp[0] * s[1] - qp[1] * s[0]) / den
+    u = (qp[0] * r[1] - qp[1] * r[0]) / den
+    if not (-eps <= t <= 1 + eps and -eps <= u <= 1 + eps):
+        return None
+    point = (a[0] + t * r[0], a[1] + t * r[1])
+    return point, min(t, 1 - t) < 1e-6, min(u, 1 - u) < 1e-6
+
+
+def _object_extents(
+    f: FieldGeometry, lk: RobotLook, kinds: list[str]
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Half width and the lowest and highest coloured height of each object kind."""
+    table = {
+        "ball": (f.ball_radius, 0.0, 2 * f.ball_radius),
+        "goal": (f.goal_width / 2, 0.0, f.goal_height),
+        "post": (f.post_radius, 0.0, f.goal_height),
+        "beacon": (f.beacon_radius, f.beacon_height / 2, f.beacon_height),
+        "robot": (lk.radius, lk.jersey_bottom, lk.jersey_top),
+    }
+    return tuple(np.array([table[k][j] for k in kinds]) for j in range(3))  # type: ignore
+
+
+def to_body(pose: Pose2D, xy: np.ndarray) -> np.ndarray:
+    """Field points (..., 2) to the body frame of a robot at ``pose``."""
+    c, s = math.cos(pose.theta), math.sin(pose.theta)
+    d = np.asarray(xy, dtype=float) - (pose.x, pose.y)
+    return d @ np.array([[c, -s], [s, c]])
+
+
+@dataclass(frozen=True)
+class View:
+    """An object as the camera sees it; ``x, y`` are body-frame ground coordinates."""
+
+    kind: str  # "ball", "goal", "post", "beacon", "robot", "crossing"
+    name: str  # landmark name, team colour of a robot, or crossing kind
+    x: float
+    y: float
+    u: float  # image of the reference point (may lie outside the image when cut)
+    v: float
+    cut: bool = False  # partly outside the image
+    size: float = 0.0  # apparent half width in pixels
+    box: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0)  # u0, v0, u1, v1
+    occluded: bool = False  # hidden behind a nearer robot
+
+    @property
+    def distance(self) -> float:
+        return math.hypot(self.x, self.y)
+
+    @property
+    def bearing(self) -> float:
+        return math.atan2(self.y, self.x)
+
+
+class Scene:
+    """Every feature of the field as one robot's camera sees it.
+
+    All points are moved from the field frame into the camera frame with one affine map; the
+    object table (ball, landmarks, robots) holds image boxes, border cuts and occlusion flags
+    as arrays, which the geometric mode reads directly and ``objects()`` turns into views.
+    """
+
+    def __init__(
+        self,
+        frame: SensorFrame,
+        field: FieldGeometry | None = None,
+        camera: Camera | None = None,
+        look: RobotLook | None = None,
+    ) -> None:
+        self.field = f = field or FieldGeometry()
+        self.camera = cam = camera or Camera.from_head(frame.head)
+        self.look = lk = look or RobotLook()
+        self.features = feats = field_features(f)
+        self.pose = pose = frame.pose
+        me = (pose.x, pose.y)
+        others = [
+            r
+            for r in frame.robots
+            if not r.penalized and (r.pose.x - me[0]) ** 2 + (r.pose.y - me[1]) ** 2 > 1e-12
+        ]
+        self.robot_teams = [r.id.team for r in others]
+        n_r = len(others)
+        dyn = np.empty((2 + 2 * n_r, 3))
+        dyn[0] = (frame.ball[0], frame.ball[1], 0.0)
+        dyn[1] = (frame.ball[0], frame.ball[1], 2 * f.ball_radius)
+        for i, r in enumerate(others):
+            dyn[2 + i] = (r.pose.x, r.pose.y, lk.jersey_bottom)
+            dyn[2 + n_r + i] = (r.pose.x, r.pose.y, lk.jersey_top)
+        pts = np.concatenate([feats.points, dyn])
+        # field -> body: rotate by -theta about the robot; body -> camera: rotation, height
+        c, s = math.cos(pose.theta), math.sin(pose.theta)
+        rb = np.array([[c, s, 0.0], [-s, c, 0.0], [0.0, 0.0, 1.0]])
+        tb = -rb @ np.array([pose.x, pose.y, 0.0])
+        body = pts @ rb.T + tb
+        self._body = body
+        self._cam = (body - (0.0, 0.0, cam.height)) @ cam.rotation.T
+        n_l = len(feats.landmarks)
+        self._n_l, self._n_r = n_l, n_r
+        p = len(feats.crossings)
+        self._cross = slice(2 * n_l, 2 * n_l + p)
+        self._segs = slice(2 * n_l + p, len(feats.points))
+        self._dyn = len(feats.points)
+        self.ball = body[self._dyn, :2]
+        self.robot_xy = body[self._dyn + 2 : self._dyn + 2 + n_r, :2]
+        self.landmark_xy = body[:n_l, :2]
+        self.segments = body[self._segs, :2].reshape(-1, 2, 2)
+        self._table: dict[str, np.ndarray] | None = None
+
+    # -- occlusion --------------------------------------------------------------------------
+
+    def occluded(self, xy: np.ndarray, z: float | np.ndarray = 0.0) -> np.ndarray:
+        """Which body points (N, 2) at height z hide behind a nearer robot's cylinder."""
+        xy = np.atleast_2d(xy)
+        if len(self.robot_xy) == 0:
+            return np.zeros(len(xy), dtype=bool)
+        dist = np.maximum(np.hypot(xy[:, 0], xy[:, 1]), 1e-9)
+        unit = xy / dist[:, None]
+        q = self.robot_xy  # (R, 2)
+        along = unit @ q.T  # (N, R)
+        across = np.abs(unit[:, 0:1] * q[None, :, 1] - unit[:, 1:2] * q[None, :, 0])
+        rad = self.look.radius
+        front = np.maximum(along - rad, 0.0)
+        h = self.camera.height
+        ray_z = h + (np.reshape(z, (-1, 1)) - h) * front / dist[:, None]
+        hidden = (across < rad) & (along > 0) & (along < dist[:, None]) & (ray_z < self.look.height)
+        return hidden.any(axis=1)
+
+    # -- objects ----------------------------------------------------------------------------
+
+    def kinds(self) -> list[str]:
+        marks = self.features.landmarks
+        return ["ball"] + [m.kind for m in marks] + ["robot"] * self._n_r
+
+    def names(self) -> list[str]:
+        return ["ball"] + [m.name for m in self.features.landmarks] + self.robot_teams
+
+    def table(self) -> dict[str, np.ndarray]:
+        """Arrays over all objects (ball, landmarks, robots): ``xy`` body ground position,
+        ``box`` (u0, v0, u1, v1), ``ref`` image of the reference point (ball centre, foot of
+        landmarks, jersey bottom of robots), ``size`` half width px, ``depth``, ``show`` (in
+        front and reaching into the image), ``cut``, ``hidden`` (behind a nearer robot)."""
+        if self._table is None:
+            self._table = self._compute_table()
+        return self._table
+
+    def _compute_table(self) -> dict[str, np.ndarray]:
+        f, lk, d, n_l, n_r = self.field, self.look, self._dyn, self._n_l, self._n_r
+        cam = self._cam
+        bottom = np.concatenate([cam[d : d + 1], cam[:n_l], cam[d + 2 : d + 2 + n_r]])
+        top = np.concatenate([cam[d + 1 : d + 2], cam[n_l : 2 * n_l], cam[d + 2 + n_r :]])
+        body = self._body
+        xy = np.concatenate([body[d : d + 1, :2], body[:n_l, :2], body[d + 2 : d + 2 + n_r, :2]])
+        half = np.concatenate(
+            [
+                [f.ball_radius],
+                self.features.landmark_half,
+                np.full(n_r, lk.radius),
+            ]
+        )
+        k = self.camera.intrinsics
+        zb, zt = bottom[:, 2], top[:, 2]
+        front = (zb > NEAR) & (zt > NEAR)
+        zb, zt = np.where(front, zb, 1.0), np.where(front, zt, 1.0)
+        ub, vb = k.cx + k.fx * bottom[:, 0] / zb, k.cy + k.fy * bottom[:, 1] / zb
+        ut, vt = k.cx + k.fx * top[:, 0] / zt, k.cy + k.fy * top[:, 1] / zt
+        depth = np.minimum(zb, zt)
+        size = k.fx * half / depth
+        box = np.stack(
+            [
+                np.minimum(ub, ut) - size,
+                np.minimum(vb, vt),
+                np.maximum(ub, ut) + size,
+                np.maximum(vb, vt),
+            ],
+            axis=1,
+        )
+        ref = np.stack([ub, vb], axis=1)
+        # the ball's reference point is its centre, its box a circle's
+        ref[0] = ((ub[0] + ut[0]) / 2, (vb[0] + vt[0]) / 2)
+        size[0] = k.fx * f.ball_radius / ((zb[0] + zt[0]) / 2)
+        box[0] = (
+            ref[0, 0] - size[0],
+            ref[0, 1] - size[0],
+            ref[0, 0] + size[0],
+            ref[0, 1] + size[0],
+        )
+        for g, left, right in self.features.goal_posts:  # a goal spans its two posts
+            gi, li, ri = g + 1, left + 1, right + 1
+            box[gi, 0] = min(box[li, 0], box[ri, 0])
+            box[gi, 2] = max(box[li, 2], box[ri, 2])
+            front[gi] = front[li] & front[ri]
+            size[gi] = (box[gi, 2] - box[gi, 0]) / 2
+        show = front & (box[:, 2] >= 0) & (box[:, 0] <= k.width)
+        show &= (box[:, 3] >= 0) & (box[:, 1] <= k.height) & (size >= 0.5)
+        cut = (box[:, 0] < 0) | (box[:, 2] > k.width) | (box[:, 1] < 0) | (box[:, 3] > k.height)
+        hidden = np.zeros(len(xy), dtype=bool)
+        if n_r and show.any():
+            heights = np.concatenate(
+                [
+                    [f.ball_radius],
+                    self.features.landmark_mid,
+                    np.full(n_r, lk.jersey_bottom),
+                ]
+            )
+            idx = np.nonzero(show)[0]
+            hidden[idx] = self.occluded(xy[idx] * (1 - 1e-3), heights[idx])
+        return {
+            "xy": xy,
+            "box": box,
+            "ref": ref,
+            "size": size,
+            "depth": depth,
+            "show": show,
+            "cut": cut,
+            "hidden": hidden,
+        }
+
+    def objects(self) -> list[View]:
+        """Objects reaching into the image, farthest first (the order a painter draws them),
+        occluded ones flagged."""
+        t = self.table()
+        kinds, names = self.kinds(), self.names()
+        idx = np.nonzero(t["show"])[0]
+        idx = idx[np.argsort(-t["depth"][idx], kind="stable")]
+        views = []
+        for i in idx:
+            box = tuple(float(x) for x in t["box"][i])
+            views.append(
+                View(
+                    kinds[i], names[i], float(t["xy"][i, 0]), float(t["xy"][i, 1]),
+                    float(t["ref"][i, 0]), float(t["ref"][i, 1]), bool(t["cut"][i]),
+                    float(t["size"][i]), box, bool(t["hidden"][i]),
+                )
+            )  # fmt: skip
+        return views
+
+    def visible(self, kind: str) -> list[View]:
+        return [o for o in self.objects() if o.kind == kind and not o.occluded]
+
+    def ball_view(self) -> View | None:
+        balls = self.visible("ball")
+        return balls[0] if balls else None
+
+    def landmark_views(self) -> list[View]:
+        return [o for o in self.objects() if o.kind in LANDMARK_KINDS and not o.occluded]
+
+    def robot_views(self) -> list[View]:
+        return self.visible("robot")
+
+    # -- crossings and lines ----------------------------------------------------------------
+
+    def crossing_table(self, margin: float = 4.0) -> tuple[np.ndarray, np.ndarray]:
+        """Body points (N, 2) of the visible line crossings and their rows in ``features``."""
+        c = self._cam[self._cross]
+        k = self.camera.intrinsics
+        z = np.where(c[:, 2] > NEAR, c[:, 2], -1.0)
+        u, v = k.cx + k.fx * c[:, 0] / z, k.cy + k.fy * c[:, 1] / z
+        inside = (z > 0) & (u >= margin) & (u <= k.width - margin)
+        inside &= (v >= margin) & (v <= k.height - margin)
+        idx = np.nonzero(inside)[0]
+        xy = self._body[self._cross][idx, :2]
+        if len(idx) and self._n_r:
+            keep = ~self.occluded(xy, 0.0)
+            idx, xy = idx[keep], xy[keep]
+        return xy, idx
+
+    def crossing_views(self, margin: float = 4.0) -> list[View]:
+        xy, idx = self.crossing_table(margin)
+        kinds = self.features.crossing_kinds
+        return [
+            View("crossing", kinds[i], float(p[0]), float(p[1]), 0.0, 0.0)
+            for p, i in zip(xy, idx, strict=True)
+        ]
+
+    def line_points(
+        self, columns: np.ndarray, min_width_px: float = 0.0, occlude: bool = True
+    ) -> np.ndarray:
+        """Ground points (N, 2) where the image columns ``columns`` cross a field line.
+
+        Only crossings in front of the camera, inside the image, at least ``min_width_px``
+        thick in the image (thin far lines vanish) and, with ``occlude``, not hidden by a
+        robot are kept.
+        """
+        k = self.camera.intrinsics
+        c = self._cam[self._segs]
+        a, dc = c[0::2], c[1::2] - c[0::2]
+        # the point A + s (B - A) seen in column u: (u - cx) / fx = x / z, linear in s
+        q = (columns - k.cx) / k.fx
+        with np.errstate(divide="ignore", invalid="ignore"):
+            s = (np.outer(a[:, 2], q) - a[:, 0:1]) / (dc[:, 0:1] - np.outer(dc[:, 2], q))
+        depth = a[:, 2:3] + s * dc[:, 2:3]
+        v = k.cy + k.fy * (a[:, 1:2] + s * dc[:, 1:2]) / depth
+        hit = (s >= 0) & (s <= 1) & (depth > NEAR) & (v >= 0) & (v < k.height)
+        si, ki = np.nonzero(hit)
+        body = self.segments
+        ground = body[si, 0] + s[si, ki][:, None] * (body[si, 1] - body[si, 0])
+        if min_width_px > 0 and len(si):
+            ground = ground[self._line_width_px(ground, body[si]) >= min_width_px]
+        if occlude and self._n_r and len(ground):
+            ground = ground[~self.occluded(ground, 0.0)]
+        return ground
+
+    def _line_width_px(self, ground: np.ndarray, segments: np.ndarray) -> np.ndarray:
+        """Vertical image thickness at ground points of lines of the field's line width."""
+        h = self.camera.height
+        d2 = ground[:, 0] ** 2 + ground[:, 1] ** 2
+        along = segments[:, 1] - segments[:, 0]
+        # |cos| of the angle between the viewing direction and the line's normal
+        cross = np.abs(ground[:, 0] * along[:, 1] - ground[:, 1] * along[:, 0])
+        cos = cross / np.sqrt(np.maximum(d2 * (along[:, 0] ** 2 + along[:, 1] ** 2), 1e-18))
+        fy = self.camera.intrinsics.fy
+        return fy * h * self.field.line_width / (np.maximum(cos, 0.05) * (h * h + d2))

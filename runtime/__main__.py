@@ -1,0 +1,43 @@
+"""``python -m runtime replay CASE_DIR --trace OUT.jsonl [--compare]``."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from runtime.errors import RuntimeEngineError
+from runtime.replay import compare_case, replay
+from runtime.trace import write_trace
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m runtime", description=__doc__)
+    commands = parser.add_subparsers(dest="command", required=True)
+    run = commands.add_parser("replay", help="replay a conformance run case")
+    run.add_argument("case", type=Path, help="folder with expected.dat, scenario.json, agents.xabsl")
+    run.add_argument("--trace", type=Path, help="write the trace (JSON lines) here")
+    run.add_argument(
+        "--compare", action="store_true", help="compare with the case's trace.jsonl"
+    )
+    args = parser.parse_args(argv)
+    try:
+        if args.trace:
+            header, records = replay(args.case)
+            write_trace(args.trace, header, records)
+            print(f"wrote {args.trace}")
+        if args.compare:
+            problems = compare_case(args.case)
+            for problem in problems:
+                print(f"{args.case.name}: {problem}")
+            if problems:
+                return 1
+            print(f"{args.case.name}: trace matches")
+    except (RuntimeEngineError, OSError) as error:
+        print(f"error: {error}", file=sys.stderr)
+        return 2
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

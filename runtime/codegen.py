@@ -1,0 +1,530 @@
+"""Option graph to Python source, for speed.
+
+The source is built only from numbers the reader parsed (printed with ``repr`` of a finite float)
+and from indices into the linker's tables (``IV[3]``, ``F2``, ``P0[1]``); no name or other text of
+the intermediate code ever reaches it. Each option becomes two functions: ``X<i>(now, cy)`` and
+the traced ``T<i>(now, cy, d)`` that also records the activation tree. Deep expressions and
+decision trees are split into helper functions so the generated code stays within the limits
+of Python's compiler.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from runtime.graph import (
+    ActionDone,
+    Arg,
+    Arith,
+    Assignment,
+    BoolConst,
+    Call,
+    Compare,
+    Conflict,
+    EnumEquals,
+    EnumValue,
+    Expr,
+    Graph,
+    If,
+    InputRef,
+    Kind,
+    Logic,
+    Not,
+    Number,
+    Option,
+    OptionTime,
+    ParamRef,
+    State,
+    Statement,
+    StateTime,
+    SymbolRef,
+    Ternary,
+    Transition,
+    Type,
+)
+from runtime.host import Host, Param, default_value
+from runtime.linker import Tables
+
+HOIST_EXPR = 24  # expression nesting that moves a sub-expression into a helper function
+HOIST_STMT = 12  # decision nesting that moves a sub-tree into a helper function
+_KIND_ORDER = {Kind.DECIMAL: 0, Kind.BOOLEAN: 1, Kind.ENUM: 2}
+
+
+@dataclass
+class CoopInfo:
+    index: int
+    option: int
+    state: int
+    kind: str  # "capacity" | "synchronized"
+    number: int
+
+
+@dataclass
+class Generated:
+    source: str
+    sites: list[tuple[str, str]]  # (option, state) of each modulo, for its runtime error
+    coop: list[CoopInfo]
+    option_params: list[list[Param]]
+    behavior_params: dict[int, tuple[Param, ...]] = field(default_factory=dict)
+
+
+@dataclass
+class _Ctx:
+    option: int
+    graph_option: Option
+    state: State
+    state_index: int
+    coop: int | None  # coop index of the state, when cooperative
+    sub_options: tuple[int, ...]  # options called by the state's actions (for action_done)
+    traced: bool
+
+
+def generate(graph: Graph, host: Host, tables: Tables) -> Generated:
+    return _Generator(graph, host, tables).run()
+
+
+def grouped(params: tuple[Param, ...] | list[Param]) -> list[int]:
+    """Indices of the declared parameters in assignment order: decimal, boolean, enumerated."""
+    return sorted(range(len(params)), key=lambda i: _KIND_ORDER[params[i].type.kind])
+
+
+class _Generator:
+    def __init__(self, graph: Graph, host: Host, tables: Tables) -> None:
+        self.graph, self.host, self.t = graph, host, tables
+        self.lines: list[str] = []
+        self.helpers: list[list[str]] = []
+        self.helper_count = 0
+        self.sites: list[tuple[str, str]] = []
+        self.index = {o.name: i for i, o in enumerate(graph.options)}
+        self.coop: list[CoopInfo] = []
+        self.coop_of: dict[tuple[int, int], int] = {}
+        for i, option in enumerate(graph.options):
+            for s, state in enumerate(option.states):
+                if state.coop != "n":
+                    kind = "capacity" if state.coop == "c" else "synchronized"
+                    self.coop_of[(i, s)] = len(self.coop)
+                    self.coop.append(CoopInfo(len(self.coop), i, s, kind, state.number))
+        self.option_params: list[list[Param]] = []
+        for option in graph.options:
+            params = []
+            for decl in option.params:
+                if decl.type.kind is Kind.ENUM and decl.type.enum not in tables.enums:
+                    self.t.problem(
+                        "enum",
+                        decl.type.enum,
+                        f"enumeration {decl.type.enum}: type of parameter {decl.name} of "
+                        f"option {option.name}, not registered",
+                    )
+                params.append(Param(decl.name, decl.type))
+            self.option_params.append(params)
+
+    # ------------------------------------------------------------ top level
+
+    def run(self) -> Generated:
+        for i, option in enumerate(self.graph.options):
+            for traced in (False, True):
+                self.option_function(i, option, traced)
+        for helper in self.helpers:
+            self.lines += helper
+        behavior_params = {
+            self.t.behaviors[name]: b.params for name, b in self.host.behaviors.items()
+        }
+        return Generated(
+            "\n".join(self.lines) + "\n", self.sites, self.coop, self.option_params,
+            behavior_params,
+        )
+
+    def option_function(self, i: int, option: Option, traced: bool) -> None:
+        out = self.lines
+        names = [s.name for s in option.states]
+        initial = names.index(option.initial)
+        head = f"def T{i}(now, cy, d):" if traced else f"def X{i}(now, cy):"
+        out += [head, f"    r = R{i}", "    if r.stamp == cy:", f"        return _twice({i})"]
+        out += ["    r.prev = r.stamp", "    if r.stamp != cy - 1:", "        r.t0 = now"]
+        out += [f"        r.st = {initial}", "        r.st0 = now", "    r.stamp = cy"]
+        out += ["    s = r.st"]
+        for s, state in enumerate(option.states):
+            ctx = self.context(i, option, s, state, traced)
+            out.append(f"    {'if' if s == 0 else 'elif'} s == {s}:")
+            coop = self.coop_of.get((i, s))
+            if coop is not None and state.coop == "c":
+                out.append(f"        C{coop}.update_conflict()")
+            self.decision(state.decision, ctx, names, "        ")
+            keyword = "if"  # only the check of the decided state runs
+            for target in sorted(self.targets(state.decision, names)):
+                target_coop = self.coop_of.get((i, target))
+                if target_coop is None:
+                    continue
+                out.append(f"        {keyword} n == {target}:")
+                keyword = "elif"
+                if target == s:
+                    out.append(f"            C{target_coop}.check()")
+                else:
+                    out.append(f"            if not C{target_coop}.check():")
+                    out.append(f"                n = {s}")
+            out += [f"        if n != {s}:", "            r.st = n", "            r.st0 = now"]
+        if traced:
+            params = ", ".join(f"P{i}[{k}]" for k in range(len(option.params)))
+            params = f"({params},)" if option.params else "()"
+            out.append(f"    TR.append((d, {i}, {params}, r.st, now - r.st0, now - r.t0))")
+        actions_present = [s for s, state in enumerate(option.states) if state.actions]
+        if actions_present:
+            out.append("    s = r.st")
+        first = True
+        for s, state in enumerate(option.states):
+            if not state.actions:
+                continue
+            ctx = self.context(i, option, s, state, traced)
+            out.append(f"    {'if' if first else 'elif'} s == {s}:")
+            first = False
+            for action in state.actions:
+                self.action(action, ctx, "        ")
+
+    def context(self, i: int, option: Option, s: int, state: State, traced: bool) -> _Ctx:
+        subs = tuple(
+            dict.fromkeys(
+                self.index[a.name]
+                for a in state.actions
+                if isinstance(a, Call) and a.option and a.name in self.index
+            )
+        )
+        return _Ctx(i, option, state, s, self.coop_of.get((i, s)), subs, traced)
+
+    @staticmethod
+    def targets(statement: Statement, names: list[str]) -> set[int]:
+        found, pending = set(), [statement]
+        while pending:
+            node = pending.pop()
+            if isinstance(node, If):
+                pending += [node.then, node.otherwise]
+            else:
+                found.add(names.index(node.state))
+        return found
+
+    # ------------------------------------------------------------ decisions
+
+    def decision(self, statement: Statement, ctx: _Ctx, names: list[str], indent: str) -> None:
+        self.statement(statement, ctx, names, indent, self.lines, "n = {}", 0)
+
+    def statement(
+        self, node: Statement, ctx: _Ctx, names: list[str], indent: str, out: list[str],
+        leaf: str, level: int,
+    ) -> None:
+        if isinstance(node, Transition):
+            out.append(indent + leaf.format(names.index(node.state)))
+            return
+        if level >= HOIST_STMT:
+            name = self.helper_name("_s")
+            body = [f"def {name}(now, cy):"]
+            self.statement(node, ctx, names, "    ", body, "return {}", 0)
+            self.helpers.append(body)
+            out.append(indent + leaf.format(f"{name}(now, cy)"))
+            return
+        keyword = "if"
+        while isinstance(node, If):
+            out.append(f"{indent}{keyword} {self.expr(node.condition, ctx, 0)}:")
+            self.statement(node.then, ctx, names, indent + "    ", out, leaf, level + 1)
+            keyword, node = "elif", node.otherwise
+        out.append(f"{indent}else:")
+        out.append(indent + "    " + leaf.format(names.index(node.state)))
+
+    def helper_name(self, prefix: str) -> str:
+        self.helper_count += 1
+        return f"{prefix}{self.helper_count}"
+
+    # ------------------------------------------------------------ actions
+
+    def action(self, action: Assignment | Call, ctx: _Ctx, indent: str) -> None:
+        out = self.lines
+        if isinstance(action, Assignment):
+            slot = self.t.slots.get(action.symbol)
+            expected = Type(action.kind)
+            if slot is None or slot.type.kind is not action.kind:
+                self.t.problem(
+                    "output",
+                    action.symbol,
+                    f"output symbol {action.symbol}: {action.kind.value}, "
+                    + ("not registered" if slot is None else f"registered as {slot.type}")
+                    + f" (assigned at line {action.line})",
+                )
+                self.expr(action.value, ctx, 0)
+                return
+            expected = slot.type
+            value = self.typed(action.value, expected, ctx, 0)
+            if slot.store is not None:
+                out.append(f"{indent}OV[{slot.store}] = {value}")
+            elif slot.type.kind is Kind.ENUM:
+                out.append(f"{indent}S{slot.index}(EN{self.t.enum_index[slot.type.enum]}[{value}])")
+            else:
+                out.append(f"{indent}S{slot.index}({value})")
+            return
+        if action.option:
+            self.option_call(action, ctx, indent)
+        else:
+            self.behavior_call(action, ctx, indent)
+
+    def option_call(self, call: Call, ctx: _Ctx, indent: str) -> None:
+        callee = self.index.get(call.name)
+        if callee is None:
+            self.t.problem("option", call.name, f"option {call.name}: not in the code")
+            return
+        params = self.option_params[callee]
+        values = self.arguments(call.args, params, ctx, f"option {call.name}", call.line)
+        for k in grouped(params):
+            self.lines.append(f"{indent}P{callee}[{k}] = {values[k]}")
+        if ctx.traced:
+            self.lines.append(f"{indent}T{callee}(now, cy, d + 1)")
+        else:
+            self.lines.append(f"{indent}X{callee}(now, cy)")
+
+    def behavior_call(self, call: Call, ctx: _Ctx, indent: str) -> None:
+        behavior = self.host.behaviors.get(call.name)
+        if behavior is None:
+            declared = ", ".join(f"{a.name}: {a.type}" for a in call.args)
+            self.t.problem(
+                "behavior", call.name, f"basic behaviour {call.name}({declared}): not registered"
+            )
+            for arg in call.args:
+                self.expr(arg.value, ctx, 0)
+            return
+        k = self.t.behaviors[call.name]
+        params = behavior.params
+        values = self.arguments(call.args, params, ctx, f"basic behaviour {call.name}", call.line)
+        out = self.lines
+        for j in grouped(params):
+            out.append(f"{indent}_a{j} = {self.host_form(values[j], params[j].type)}")
+        args = "".join(f"_a{j}, " for j in range(len(params)))
+        out += [f"{indent}b = B{k}", f"{indent}if b.stamp < cy - 1:", f"{indent}    b.t0 = now"]
+        out.append(f"{indent}b.stamp = cy")
+        if ctx.traced:
+            out.append(f"{indent}TR.append((d + 1, ~{k}, ({args}), now - b.t0))")
+        out.append(f"{indent}BF{k}({args})")
+
+    def arguments(
+        self, args: tuple[Arg, ...], params: tuple[Param, ...] | list[Param], ctx: _Ctx,
+        owner: str, line: int,
+    ) -> list[str]:
+        """Python text of every declared parameter's value, omitted ones at their default."""
+        by_name = {p.name: i for i, p in enumerate(params)}
+        values = [self.default_text(p.type) for p in params]
+        for arg in args:
+            k = by_name.get(arg.name)
+            if k is None or params[k].type.kind is not arg.type.kind:
+                have = "not declared" if k is None else f"declared as {params[k].type}"
+                self.t.problem(
+                    "param",
+                    arg.name,
+                    f"parameter {arg.name} ({arg.type}) of {owner}: {have} (line {arg.line})",
+                )
+                self.expr(arg.value, ctx, 0)
+                continue
+            values[k] = self.typed(arg.value, params[k].type, ctx, 1)
+        return values
+
+    def default_text(self, type_: Type) -> str:
+        if type_.kind is Kind.ENUM and type_.enum not in self.t.enums:
+            return "0"
+        return repr(default_value(type_, self.t.enums))
+
+    def host_form(self, text: str, type_: Type) -> str:
+        """Enumerated values go to the host as element names."""
+        if type_.kind is Kind.ENUM and type_.enum in self.t.enum_index:
+            return f"EN{self.t.enum_index[type_.enum]}[{text}]"
+        return text
+
+    # ------------------------------------------------------------ expressions
+
+    def typed(self, e: Expr, expected: Type, ctx: _Ctx, depth: int) -> str:
+        if expected.kind is Kind.ENUM:
+            return self.enum_expr(e, expected.enum, ctx, depth)
+        return self.expr(e, ctx, depth)
+
+    def enum_of(self, e: Expr, ctx: _Ctx) -> str | None:
+        while isinstance(e, Ternary):
+            found = self.enum_of(e.then, ctx)
+            if found is not None:
+                return found
+            e = e.otherwise
+        if isinstance(e, EnumValue):
+            owner = self.t.elements.get(e.element)
+            return owner[0] if owner else None
+        if isinstance(e, InputRef):
+            slot = self.t.inputs.get(e.name)
+        elif isinstance(e, SymbolRef):
+            slot = self.t.slots.get(e.name)
+        elif isinstance(e, ParamRef):
+            slot = next((p for p in self.option_params[ctx.option] if p.name == e.name), None)
+        else:
+            return None
+        return slot.type.enum if slot is not None and slot.type.kind is Kind.ENUM else None
+
+    def enum_expr(self, e: Expr, enum: str | None, ctx: _Ctx, depth: int) -> str:
+        if isinstance(e, EnumValue):
+            if enum is not None and enum in self.t.enums:
+                value = self.t.enums[enum].values.get(e.element)
+                if value is None:
+                    self.t.problem(
+                        "element",
+                        e.element,
+                        f"enumeration element {e.element}: not an element of enumeration "
+                        f"{enum} (line {e.line})",
+                    )
+                    return "0"
+                return repr(value)
+            owner = self.t.elements.get(e.element)
+            if owner is None:
+                self.t.problem(
+                    "element", e.element, f"enumeration element {e.element}: not registered "
+                    f"(line {e.line})",
+                )
+                return "0"
+            return repr(owner[1])
+        if isinstance(e, Ternary):
+            if depth >= HOIST_EXPR:
+                return self.hoist(e, ctx, enum)
+            cond = self.expr(e.condition, ctx, depth + 1)
+            a = self.enum_expr(e.then, enum, ctx, depth + 1)
+            b = self.enum_expr(e.otherwise, enum, ctx, depth + 1)
+            return f"({a} if {cond} else {b})"
+        actual = self.enum_of(e, ctx)
+        if enum is not None and actual is not None and actual != enum:
+            self.t.problem(
+                "type", f"{e.line}:{enum}", f"line {e.line}: a value of enumeration {actual} "
+                f"where enumeration {enum} is expected",
+            )
+        return self.expr(e, ctx, depth)
+
+    def hoist(self, e: Expr, ctx: _Ctx, enum: str | None = None) -> str:
+        name = self.helper_name("_h")
+        body = self.enum_expr(e, enum, ctx, 0) if e is not None and enum else self.expr(e, ctx, 0)
+        self.helpers.append([f"def {name}(now, cy):", f"    return {body}"])
+        return f"{name}(now, cy)"
+
+    def has_calls(self, e: Expr) -> bool:
+        pending = [e]
+        while pending:
+            node = pending.pop()
+            if isinstance(node, InputRef):
+                slot = self.t.inputs.get(node.name)
+                if slot is None or slot.function:
+                    return True
+            for name in ("left", "right", "operand", "condition", "then", "otherwise"):
+                child = getattr(node, name, None)
+                if child is not None:
+                    pending.append(child)
+            pending += getattr(node, "operands", ())
+        return False
+
+    def expr(self, e: Expr, ctx: _Ctx, depth: int) -> str:
+        if depth >= HOIST_EXPR and not isinstance(
+            e, Number | BoolConst | EnumValue | SymbolRef | ParamRef
+        ):
+            return self.hoist(e, ctx)
+        d = depth + 1
+        match e:
+            case Number(value=value):
+                return f"({value!r})" if value < 0 else repr(value)
+            case BoolConst(value=value):
+                return repr(value)
+            case EnumValue():
+                return self.enum_expr(e, None, ctx, depth)
+            case InputRef():
+                return self.input_ref(e, ctx, d)
+            case SymbolRef(kind=kind, name=name, line=line):
+                slot = self.t.slots.get(name)
+                if slot is None or slot.type.kind is not kind:
+                    how = "not registered" if slot is None else f"registered as {slot.type}"
+                    self.t.problem(
+                        "output", name, f"output symbol {name}: {kind.value}, {how} "
+                        f"(read at line {line})"
+                    )
+                    return self.default_text(Type(kind))
+                if slot.store is not None:
+                    return f"OV[{slot.store}]"
+                if kind is Kind.ENUM:
+                    return f"EV{self.t.enum_index[slot.type.enum]}[G{slot.index}()]"
+                return f"G{slot.index}()"
+            case ParamRef(kind=kind, name=name, line=line):
+                params = self.option_params[ctx.option]
+                k = next((j for j, p in enumerate(params) if p.name == name), None)
+                if k is None or params[k].type.kind is not kind:
+                    self.t.problem(
+                        "param", name, f"parameter {name} ({kind.value}) read at line {line} "
+                        f"is not a parameter of option {ctx.graph_option.name}",
+                    )
+                    return self.default_text(Type(kind))
+                return f"P{ctx.option}[{k}]"
+            case StateTime():
+                return f"(now - R{ctx.option}.st0)"
+            case OptionTime():
+                return f"(now - R{ctx.option}.t0)"
+            case ActionDone():
+                if not ctx.sub_options:
+                    return "False"
+                records = ", ".join(f"R{i}" for i in ctx.sub_options)
+                return f"_done(cy, {records})"
+            case Conflict():
+                if ctx.coop is not None and ctx.state.coop == "c":
+                    return f"C{ctx.coop}.conflict"
+                return "False"
+            case Arith(op=op, left=left, right=right):
+                a, b = self.expr(left, ctx, d), self.expr(right, ctx, d)
+                if op == "%":
+                    self.sites.append((ctx.graph_option.name, ctx.state.name))
+                    return f"_mod({a}, {b}, {len(self.sites) - 1})"
+                if op == "/":
+                    if self.has_calls(left) and self.has_calls(right):
+                        return f"_div({b}, {a})"  # the divisor is evaluated first
+                    return f"({a} / ({b} or 1e-07))"
+                return f"({a} {op} {b})"
+            case Compare(op=op, left=left, right=right):
+                return f"({self.expr(left, ctx, d)} {op} {self.expr(right, ctx, d)})"
+            case EnumEquals(left=left, right=right):
+                enum = self.enum_of(left, ctx) or self.enum_of(right, ctx)
+                a = self.enum_expr(left, enum, ctx, d)
+                b = self.enum_expr(right, enum, ctx, d)
+                return f"({a} == {b})"
+            case Not(operand=operand):
+                return f"(not {self.expr(operand, ctx, d)})"
+            case Logic(op=op, operands=operands):
+                return "(" + f" {op} ".join(self.expr(o, ctx, d) for o in operands) + ")"
+            case Ternary(kind=kind, condition=condition, then=then, otherwise=otherwise):
+                if kind is Kind.ENUM:
+                    return self.enum_expr(e, self.enum_of(e, ctx), ctx, depth)
+                a, b = self.expr(then, ctx, d), self.expr(otherwise, ctx, d)
+                return f"({a} if {self.expr(condition, ctx, d)} else {b})"
+        raise AssertionError(f"unknown expression {e!r}")
+
+    def input_ref(self, e: InputRef, ctx: _Ctx, depth: int) -> str:
+        slot = self.t.inputs.get(e.name)
+        if slot is None or slot.type.kind is not e.kind:
+            how = "not registered" if slot is None else f"registered as {slot.type}"
+            declared = "".join(f", parameter {a.name}: {a.type}" for a in e.args)
+            self.t.problem(
+                "input", e.name, f"input symbol {e.name}: {e.kind.value}{declared}, {how} "
+                f"(line {e.line})",
+            )
+            return self.default_text(Type(e.kind))
+        if not slot.function:
+            if e.args:
+                self.t.problem(
+                    "input", e.name, f"input symbol {e.name}: called with parameters at line "
+                    f"{e.line}, registered as a variable",
+                )
+            return f"IV[{slot.store}]"
+        values = self.arguments(e.args, slot.params, ctx, f"input symbol {e.name}", e.line)
+        texts = [self.host_form(v, p.type) for v, p in zip(values, slot.params, strict=True)]
+        order = grouped(slot.params)
+        if order != sorted(order) and sum(self.has_calls(a.value) for a in e.args) > 1:
+            group = "".join(f"{texts[k]}, " for k in order)  # evaluated in assignment order
+            positions = "".join(f"{order.index(k)}, " for k in range(len(order)))
+            args = f"_perm(({group}), ({positions}))"
+            call = f"F{slot.index}(*{args})"
+        else:
+            args = "(" + "".join(f"{t}, " for t in texts) + ")"
+            call = f"F{slot.index}({', '.join(texts)})"
+        if ctx.traced and slot.params:
+            call = f"_ic({slot.index}, F{slot.index}, {args})"
+        if slot.type.kind is Kind.ENUM:
+            return f"EV{self.t.enum_index[slot.type.enum]}[{call}]"
+        return call

@@ -1,0 +1,468 @@
+"""The engine: load intermediate code against a host's registrations and execute it.
+
+    engine = Engine(dat_text, host, clock=lambda: now_ms)
+    engine.set_input("ball.distance", 812.0)
+    engine.execute()                          # one cycle (ENGINE.md section 2)
+    engine.outputs["head.mode"]               # "head_mode.search"
+
+Team play: pass the teammates' messages of the previous tick to ``execute(messages=...)``
+(``TeamMessage`` objects or their bytes) and send ``engine.message`` / ``message_bytes()``.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Iterable
+from types import CodeType
+from typing import Any
+
+from runtime.codegen import Generated, generate
+from runtime.coop import (
+    CoopState,
+    TeamMessage,
+    TeamSettings,
+    decode_message,
+    encode_message,
+    fingerprint,
+    message_for,
+    process_message,
+)
+from runtime.errors import ExecutionError, MissingRegistrations, RegistrationError
+from runtime.graph import Graph, Kind, Type
+from runtime.host import Host, default_value
+from runtime.linker import Tables, link_tables
+from runtime.loops import check_loops
+from runtime.reader import read_code
+from runtime.trace import Activation, BehaviorEntry, InputCall, OptionEntry
+
+INACTIVE = -(10**9)  # the stamp of an option or basic behaviour that never ran
+_CODE_CACHE: dict[str, CodeType] = {}
+
+
+class OptionRecord:
+    """Run-time state of one option: last cycle executed, activation and state times."""
+
+    __slots__ = ("stamp", "prev", "t0", "st", "st0", "targets")
+
+    def __init__(self, targets: tuple[bool, ...]) -> None:
+        self.stamp = self.prev = INACTIVE
+        self.t0 = self.st0 = 0.0
+        self.st = 0
+        self.targets = targets
+
+
+class BehaviorRecord:
+    __slots__ = ("stamp", "t0")
+
+    def __init__(self) -> None:
+        self.stamp = INACTIVE
+        self.t0 = 0.0
+
+
+class EnumValues(dict):
+    """Element name (or integer value) to integer value, with a clear error for anything else."""
+
+    def __init__(self, enum: str, values: dict[str, int]) -> None:
+        super().__init__(values)
+        self.update({v: v for v in values.values()})
+        self.enum = enum
+
+    def __missing__(self, key: Any) -> int:
+        raise ExecutionError(f"{key!r} is not an element of enumeration {self.enum}")
+
+
+class Engine:
+    """One agent's XABSL engine running intermediate code with a host's registrations."""
+
+    def __init__(
+        self,
+        code: str | Graph,
+        host: Host,
+        *,
+        clock: Callable[[], float] | None = None,
+        source: str = "<code>",
+        agent: str | None = None,
+    ) -> None:
+        self.host = host
+        self.clock = clock
+        self.team = TeamSettings()
+        self.tracing = False
+        self.activation: Activation | None = None  # the last traced cycle
+        self.warnings: list[str] = []
+        self._cycle = 0
+        self._load(read_code(code, source) if isinstance(code, str) else code)
+        self.select_agent(agent or self.agents[0])
+
+    # ------------------------------------------------------------ loading
+
+    def _load(self, graph: Graph) -> None:
+        tables = link_tables(graph, self.host)
+        generated = generate(graph, self.host, tables)
+        if tables.problems:
+            raise MissingRegistrations(list(tables.problems.values()))
+        check_loops(graph)
+        self.graph, self._tables, self._gen = graph, tables, generated
+        code = _CODE_CACHE.get(generated.source)
+        if code is None:
+            code = compile(generated.source, f"<xabsl {graph.source}>", "exec")
+            _CODE_CACHE[generated.source] = code
+        ns = self._namespace(graph, tables, generated)
+        exec(code, ns)  # generated from indices and parsed numbers only, see codegen
+        self._ns = ns
+        self.agents = [a.name for a in graph.agents]
+
+    def _namespace(self, graph: Graph, tables: Tables, gen: Generated) -> dict[str, Any]:
+        enums = tables.enums
+        ns: dict[str, Any] = {"__builtins__": {}}
+        self._enum_values: dict[str, EnumValues] = {}
+        self._enum_names: dict[str, dict[int, str]] = {}
+        for name, e in tables.enum_index.items():
+            values = EnumValues(name, enums[name].values)
+            names: dict[int, str] = {}
+            for element, value in enums[name].values.items():
+                names.setdefault(value, element)
+            self._enum_values[name], self._enum_names[name] = values, names
+            ns[f"EV{e}"], ns[f"EN{e}"] = values, names
+        self._records = []
+        for i, option in enumerate(graph.options):
+            record = OptionRecord(tuple(s.target for s in option.states))
+            self._records.append(record)
+            ns[f"R{i}"] = record
+            ns[f"P{i}"] = [default_value(p.type, enums) for p in gen.option_params[i]]
+        self._inputs = [0.0] * tables.input_values
+        for slot in tables.inputs.values():
+            symbol = self.host.inputs[slot.name]
+            if slot.function:
+                ns[f"F{slot.index}"] = symbol.function
+            else:
+                initial = symbol.initial
+                self._inputs[slot.store] = (
+                    default_value(slot.type, enums)
+                    if initial is None
+                    else self._internal(slot.type, initial, f"input symbol {slot.name}")
+                )
+        self._store = [None] * tables.stored_values
+        for slot in tables.slots.values():
+            if slot.store is not None:
+                initial = slot.initial
+                self._store[slot.store] = (
+                    default_value(slot.type, enums)
+                    if initial is None
+                    else self._internal(slot.type, initial, f"output symbol {slot.name}")
+                )
+            else:
+                output = self.host.outputs[slot.name]
+                ns[f"S{slot.index}"], ns[f"G{slot.index}"] = output.setter, output.getter
+        self._behavior_records = {}
+        for name, k in tables.behaviors.items():
+            record = BehaviorRecord()
+            self._behavior_records[name] = record
+            ns[f"B{k}"], ns[f"BF{k}"] = record, self.host.behaviors[name].function
+        self._coop = []
+        for info in gen.coop:
+            option = graph.options[info.option]
+            coop = CoopState(
+                info.index,
+                option.name,
+                option.states[info.state].name,
+                info.state,
+                info.kind,
+                info.number,
+                self.team,
+            )
+            coop.record = self._records[info.option]
+            self._coop.append(coop)
+            ns[f"C{info.index}"] = coop
+        self.fingerprint = fingerprint(self._coop)
+        self._trace: list[tuple] = []
+        self._calls: list[tuple] = []
+        ns.update(IV=self._inputs, OV=self._store, TR=self._trace)
+        ns.update(_mod=self._modulo, _div=_divide, _perm=_permute, _done=_done)
+        ns.update(_twice=self._twice, _ic=self._input_call)
+        return ns
+
+    def _input_call(self, k: int, function: Callable[..., Any], args: tuple) -> Any:
+        value = function(*args)
+        self._calls.append((k, args, value))
+        return value
+
+    def _modulo(self, a: float, b: float, site: int) -> float:
+        option, state = self._gen.sites[site]
+        try:
+            dividend, divisor = math.trunc(a), math.trunc(b)
+        except (ValueError, OverflowError):
+            raise ExecutionError(
+                f"modulo of {a!r} by {b!r} in option {option}, state {state}: not a number"
+            ) from None
+        if divisor == 0:
+            raise ExecutionError(
+                f"modulo by {b!r} (a divisor between -1 and 1) in option {option}, state {state}"
+            )
+        rest = abs(dividend) % abs(divisor)
+        return float(-rest if dividend < 0 else rest)
+
+    def _twice(self, option: int) -> None:
+        name = self.graph.options[option].name
+        self.warnings.append(f"cycle {self._cycle}: option {name} executed twice; skipped")
+
+    def _internal(self, type_: Type, value: Any, what: str) -> Any:
+        """Host form to engine form: floats, bools and integer enumeration values."""
+        if type_.kind is Kind.DECIMAL:
+            if isinstance(value, bool) or not isinstance(value, int | float):
+                raise RegistrationError(f"{what}: expected a decimal, got {value!r}")
+            return float(value)
+        if type_.kind is Kind.BOOLEAN:
+            if not isinstance(value, bool):
+                raise RegistrationError(f"{what}: expected a boolean, got {value!r}")
+            return value
+        values = self._enum_values[type_.enum]
+        if value not in values or isinstance(value, bool):
+            raise RegistrationError(
+                f"{what}: {value!r} is not an element of enumeration {type_.enum}"
+            )
+        return values[value]
+
+    def _host_form(self, type_: Type, value: Any) -> Any:
+        if type_.kind is Kind.DECIMAL:
+            return float(value)
+        if type_.kind is Kind.ENUM:
+            return self._enum_names[type_.enum][self._enum_values[type_.enum][value]]
+        return value
+
+    # ------------------------------------------------------------ the host's controls
+
+    def select_agent(self, name: str) -> None:
+        agent = next((a for a in self.graph.agents if a.name == name), None)
+        if agent is None:
+            raise RegistrationError(f"no agent {name}; the code has {', '.join(self.agents)}")
+        self.agent = name
+        root = next(i for i, o in enumerate(self.graph.options) if o.name == agent.root)
+        self._root = self._ns[f"X{root}"]
+        self._root_traced = self._ns[f"T{root}"]
+        self._root_params = self._ns[f"P{root}"]
+        self._root_defaults = list(self._root_params)
+
+    @property
+    def priority(self) -> int:
+        return self.team.priority
+
+    @priority.setter
+    def priority(self, value: int) -> None:
+        self.team.priority = value
+
+    @property
+    def synchronization_ticks(self) -> int:
+        return self.team.synchronization_ticks
+
+    @synchronization_ticks.setter
+    def synchronization_ticks(self, value: int) -> None:
+        self.team.synchronization_ticks = value
+
+    def set_input(self, name: str, value: Any) -> None:
+        """Set an input symbol registered as a variable."""
+        slot = self._tables.inputs.get(name)
+        if slot is None or slot.function:
+            how = "not registered" if slot is None else "registered as a function"
+            raise RegistrationError(f"input symbol {name} is {how}, not a variable")
+        self._inputs[slot.store] = self._internal(slot.type, value, f"input symbol {name}")
+
+    def input_value(self, name: str) -> Any:
+        slot = self._tables.inputs[name]
+        if slot.function:
+            return self._host_form(slot.type, slot_function(self.host, name)())
+        return self._host_form(slot.type, self._inputs[slot.store])
+
+    @property
+    def outputs(self) -> dict[str, Any]:
+        """Every registered output symbol's current value, in host form."""
+        return {
+            name: self._slot_value(slot)
+            for name, slot in self._tables.slots.items()
+            if not slot.internal
+        }
+
+    @property
+    def internals(self) -> dict[str, Any]:
+        """Every internal symbol's current value."""
+        return {
+            name: self._slot_value(slot)
+            for name, slot in self._tables.slots.items()
+            if slot.internal
+        }
+
+    def _slot_value(self, slot: Any) -> Any:
+        if slot.store is None:
+            return self.host.outputs[slot.name].getter()
+        return self._host_form(slot.type, self._store[slot.store])
+
+    def execute(
+        self, now: float | None = None, messages: Iterable[TeamMessage | bytes] = ()
+    ) -> Activation | None:
+        """One cycle; returns the activation tree when ``tracing`` is on.
+
+        ``now`` (ms) defaults to the host clock; ``messages`` are the teammates' last messages.
+        """
+        if now is None:
+            if self.clock is None:
+                raise RegistrationError("execute() needs `now` or an engine clock")
+            now = self.clock()
+        now = float(now)
+        coop = self._coop
+        for state in coop:
+            state.prepare()
+        for message in messages:
+            if not isinstance(message, TeamMessage):
+                message = decode_message(message, self.fingerprint, len(coop))
+            process_message(coop, message)
+        self._cycle += 1
+        self._root_params[:] = self._root_defaults
+        if not self.tracing:
+            self._root(now, self._cycle)
+            return None
+        self._trace.clear()
+        self._calls.clear()
+        self._root_traced(now, self._cycle, 0)
+        self.activation = self._activation()
+        return self.activation
+
+    def _activation(self) -> Activation:
+        graph, gen, host = self.graph, self._gen, self.host
+        behaviors = list(host.behaviors.values())
+        tree: list[OptionEntry | BehaviorEntry] = []
+        for entry in self._trace:
+            if len(entry) == 6:
+                depth, i, values, st, state_time, option_time = entry
+                option = graph.options[i]
+                params = {
+                    p.name: self._host_form(p.type, v)
+                    for p, v in zip(gen.option_params[i], values, strict=True)
+                }
+                state = option.states[st]
+                tree.append(
+                    OptionEntry(
+                        depth, option.name, params, state.name, state.target,
+                        int(state_time), int(option_time),
+                    )
+                )
+            else:
+                depth, k, values, time = entry
+                behavior = behaviors[~k]
+                params = {
+                    p.name: float(v) if p.type.kind is Kind.DECIMAL else v
+                    for p, v in zip(behavior.params, values, strict=True)
+                }
+                tree.append(BehaviorEntry(depth, behavior.name, params, int(time)))
+        inputs = list(self._tables.inputs.values())
+        calls = []
+        for k, args, value in self._calls:
+            slot = inputs[k]
+            shown = {
+                p.name: float(v) if p.type.kind is Kind.DECIMAL else v
+                for p, v in zip(slot.params, args, strict=True)
+            }
+            calls.append(InputCall(slot.name, shown, self._host_form(slot.type, value)))
+        return Activation(tree, calls)
+
+    @property
+    def message(self) -> TeamMessage:
+        """The outgoing team message of the last cycle."""
+        return message_for(self._coop, self._cycle, self.team.priority)
+
+    def message_bytes(self) -> bytes:
+        return encode_message(self.message, self.fingerprint)
+
+    def decode(self, data: bytes) -> TeamMessage:
+        """A teammate's message bytes, checked against this behaviour's cooperative states."""
+        return decode_message(data, self.fingerprint, len(self._coop))
+
+    @property
+    def coop_states(self) -> list[CoopState]:
+        """The cooperative state table in message index order."""
+        return list(self._coop)
+
+    # ------------------------------------------------------------ restarting and reloading
+
+    def reset(self) -> None:
+        """Mark every option and basic behaviour inactive: the next cycle starts afresh."""
+        for record in self._records:
+            record.stamp = record.prev = INACTIVE
+        for record in self._behavior_records.values():
+            record.stamp = INACTIVE
+
+    def reload(self, code: str | Graph, source: str = "<code>") -> None:
+        """Swap in new code, keeping each active option's state where both still exist."""
+        graph = read_code(code, source) if isinstance(code, str) else code
+        old_graph, old_records = self.graph, self._records
+        old_params = {o.name: list(self._ns[f"P{i}"]) for i, o in enumerate(old_graph.options)}
+        old_behaviors = self._behavior_records
+        old_values = {
+            name: self._store[slot.store]
+            for name, slot in self._tables.slots.items()
+            if slot.store is not None
+        }
+        old_inputs = {
+            name: self._inputs[slot.store]
+            for name, slot in self._tables.inputs.items()
+            if slot.store is not None
+        }
+        old_coop = {(c.option, c.state): c for c in self._coop}
+        agent = self.agent
+        old_types = {
+            name: slot.type for name, slot in self._tables.slots.items() if slot.store is not None
+        }
+        self._load(graph)
+        for i, option in enumerate(graph.options):
+            j = next((j for j, o in enumerate(old_graph.options) if o.name == option.name), None)
+            if j is None:
+                continue
+            old, new = old_records[j], self._records[i]
+            state = option.state(old_graph.options[j].states[old.st].name)
+            if state is None:
+                continue
+            new.stamp, new.prev, new.t0, new.st0 = old.stamp, old.prev, old.t0, old.st0
+            new.st = option.states.index(state)
+            old_by_name = dict(
+                zip((p.name for p in old_graph.options[j].params), old_params[option.name],
+                    strict=True)
+            ) if option.name in old_params else {}
+            params = self._ns[f"P{i}"]
+            for k, decl in enumerate(option.params):
+                if decl.name in old_by_name:
+                    params[k] = old_by_name[decl.name]
+        for name, record in self._behavior_records.items():
+            if name in old_behaviors:
+                record.stamp, record.t0 = old_behaviors[name].stamp, old_behaviors[name].t0
+        for name, slot in self._tables.slots.items():
+            if slot.store is not None and name in old_values and old_types[name] == slot.type:
+                self._store[slot.store] = old_values[name]
+        for name, slot in self._tables.inputs.items():
+            if slot.store is not None and name in old_inputs:
+                self._inputs[slot.store] = old_inputs[name]
+        for coop in self._coop:
+            old = old_coop.get((coop.option, coop.state))
+            if old is not None:
+                coop.flag, coop.counter, coop.conflict = old.flag, old.counter, old.conflict
+        self.select_agent(agent if agent in self.agents else self.agents[0])
+
+
+def slot_function(host: Host, name: str) -> Callable[..., Any]:
+    return host.inputs[name].function
+
+
+def _divide(divisor: float, dividend: float) -> float:
+    """Division with the divisor evaluated first (it is the first argument)."""
+    return dividend / (divisor or 1e-07)
+
+
+def _permute(values: tuple, positions: tuple) -> tuple:
+    """Arguments evaluated in assignment order, handed over in declaration order."""
+    return tuple(values[p] for p in positions)
+
+
+def _done(cycle: int, *records: OptionRecord) -> bool:
+    """action_done: a sub option active in the previous cycle is in a target state."""
+    for r in records:
+        was = r.prev == cycle - 1 if r.stamp == cycle else r.stamp == cycle - 1
+        if was and r.targets[r.st]:
+            return True
+    return False

@@ -1,0 +1,254 @@
+"""Replaying a conformance run case: ``expected.dat`` driven by ``scenario.json``.
+
+Formats: ``../shared/xabsl/conformance/run/README.md``. The team loop is ENGINE.md section 5:
+per tick and robot, the teammates' messages of the previous tick (minus the dropped ones) are
+processed, the inputs set, ``execute`` run and the outgoing message generated.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Iterator
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from runtime.coop import TeamMessage
+from runtime.declarations import Declarations, InputDecl, load_declarations
+from runtime.engine import Engine
+from runtime.errors import LoadError
+from runtime.graph import Kind, Type
+from runtime.host import Host
+from runtime.trace import TickRecord
+
+
+class ScenarioError(LoadError):
+    """A scenario.json that does not describe a run; names the field."""
+
+
+@dataclass
+class Scenario:
+    team_size: int
+    synchronization_ticks: int
+    priorities: list[int]
+    agent: str | None
+    ticks: list[dict]
+
+    @classmethod
+    def read(cls, path: Path) -> Scenario:
+        try:
+            data = json.loads(path.read_text(encoding="utf-8"))
+        except (OSError, ValueError) as error:
+            raise ScenarioError(f"{path}: {error}") from None
+        if not isinstance(data, dict):
+            raise ScenarioError(f"{path}: expected a JSON object")
+
+        def field(name: str, kind: type, default: Any) -> Any:
+            value = data.get(name, default)
+            if not isinstance(value, kind) or isinstance(value, bool) and kind is not bool:
+                raise ScenarioError(f"{path}: field {name!r} must be {kind.__name__}")
+            return value
+
+        size = field("team_size", int, 1)
+        if size < 1:
+            raise ScenarioError(f"{path}: field 'team_size' must be at least 1")
+        priorities = field("priorities", list, list(range(1, size + 1)))
+        if len(priorities) != size or not all(isinstance(p, int) for p in priorities):
+            raise ScenarioError(f"{path}: field 'priorities' must list {size} integers")
+        ticks = field("ticks", list, [])
+        for index, tick in enumerate(ticks):
+            if not isinstance(tick, dict) or not isinstance(tick.get("time"), int | float):
+                raise ScenarioError(f"{path}: ticks[{index}] needs a numeric 'time'")
+        agent = data.get("agent")
+        if agent is not None and not isinstance(agent, str):
+            raise ScenarioError(f"{path}: field 'agent' must be a string")
+        return cls(size, field("synchronization_ticks", int, 0), priorities, agent, ticks)
+
+
+class _Table:
+    """The value of a parameterised input: a plain value or cases matched on the arguments."""
+
+    def __init__(self, decl: InputDecl, default: Any) -> None:
+        self.decl, self.spec, self.default = decl, default, default
+
+    def __call__(self, *args: Any) -> Any:
+        spec = self.spec
+        if not isinstance(spec, dict):
+            return spec
+        named = {p.name: a for p, a in zip(self.decl.params, args, strict=True)}
+        for case in spec.get("cases", []):
+            if all(_same(named.get(k), v) for k, v in case.get("args", {}).items()):
+                return case["value"]
+        return spec.get("default", self.default)
+
+
+def _same(actual: Any, wanted: Any) -> bool:
+    if isinstance(actual, bool) or isinstance(wanted, bool):
+        return actual is wanted
+    return actual == wanted
+
+
+def _default(type_: Type, enumerations: dict[str, list[str]]) -> Any:
+    if type_.kind is Kind.DECIMAL:
+        return 0.0
+    if type_.kind is Kind.BOOLEAN:
+        return False
+    return enumerations[type_.enum][0] if type_.enum in enumerations else None
+
+
+def _host(decls: Declarations, code_enums: dict[str, list[str]]) -> tuple[Host, dict]:
+    host = Host()
+    for name, elements in decls.enumerations.items():
+        host.enumeration(name, elements)
+    everything = {**decls.enumerations, **code_enums}
+    tables: dict[str, _Table] = {}
+    for decl in decls.inputs:
+        if decl.params:
+            table = _Table(decl, _default(decl.type, everything))
+            tables[decl.name] = table
+            host.input(decl.name, decl.type, table, params=[(p.name, p.type) for p in decl.params])
+        else:
+            host.input(decl.name, decl.type)
+    for name, type_ in decls.outputs:
+        host.output(name, type_)
+    for name, params in decls.behaviors.items():
+        host.behavior(name, _ignore, params=[(p.name, p.type) for p in params])
+    return host, tables
+
+
+def _ignore(*args: Any) -> None:
+    """Basic behaviours of a replay do nothing; the trace shows their calls."""
+
+
+def replay(case: Path | str) -> tuple[dict, Iterator[TickRecord]]:
+    """Header and tick records of a run case, produced lazily tick by tick."""
+    case = Path(case)
+    scenario = Scenario.read(case / "scenario.json")
+    code = (case / "expected.dat").read_text(encoding="utf-8")
+    decls = load_declarations(case / "agents.xabsl")
+    robots = []
+    for r in range(scenario.team_size):
+        engine = None
+        host, tables = _host(decls, {})
+        engine = Engine(code, host, source=str(case / "expected.dat"), agent=scenario.agent)
+        engine.priority = scenario.priorities[r]
+        engine.synchronization_ticks = scenario.synchronization_ticks
+        engine.tracing = True
+        robots.append((engine, tables))
+    first = robots[0][0]
+    header = {
+        "type": "header",
+        "format": 1,
+        "case": case.name,
+        "team_size": scenario.team_size,
+        "synchronization_ticks": scenario.synchronization_ticks,
+        "priorities": scenario.priorities,
+        "coop_states": [
+            {"index": c.index, "option": c.option, "state": c.state, "kind": c.kind,
+             "number": c.number}
+            for c in first.coop_states
+        ],
+    }
+    return header, _ticks(scenario, robots, decls)
+
+
+def _ticks(scenario: Scenario, robots: list, decls: Declarations) -> Iterator[TickRecord]:
+    size = scenario.team_size
+    previous: list[TeamMessage | None] = [None] * size
+    inputs = {d.name: d for d in decls.inputs}
+    for number, tick in enumerate(scenario.ticks):
+        dropped_all, dropped = set(), set()
+        for item in tick.get("drop", []):
+            if isinstance(item, list) and len(item) == 2:
+                dropped.add((item[0], item[1]))
+            elif isinstance(item, int):
+                dropped_all.add(item)
+            else:
+                raise ScenarioError(f"ticks[{number}].drop: {item!r} is not a robot or a pair")
+        sent: list[TeamMessage | None] = [None] * size
+        for r, (engine, tables) in enumerate(robots, start=1):
+            received, messages = [], []
+            for other in range(1, size + 1):
+                message = previous[other - 1]
+                if other == r or message is None:
+                    continue
+                if other in dropped_all or (other, r) in dropped:
+                    continue
+                received.append(other)
+                messages.append(message)
+            given = tick.get("inputs", {})
+            for key in ("*", str(r)):
+                for name, value in given.get(key, {}).items():
+                    if name not in inputs:
+                        raise ScenarioError(f"ticks[{number}].inputs: no input symbol {name}")
+                    if name in tables:
+                        tables[name].spec = value
+                    else:
+                        engine.set_input(name, value)
+            activation = engine.execute(tick["time"], messages)
+            message = engine.message
+            sent[r - 1] = message
+            yield TickRecord(
+                number, tick["time"], r, received, activation, engine.outputs,
+                engine.internals, message.to_json(),
+            )
+        previous = sent
+
+
+def first_difference(expected: Any, actual: Any, path: str = "") -> str | None:
+    """The first place where two parsed JSON values differ, or None."""
+    if isinstance(expected, dict) and isinstance(actual, dict):
+        for key in expected:
+            if key not in actual:
+                return f"{path}.{key}: missing (expected {expected[key]!r})".lstrip(".")
+            found = first_difference(expected[key], actual[key], f"{path}.{key}")
+            if found:
+                return found
+        for key in actual:
+            if key not in expected:
+                return f"{path}.{key}: unexpected (got {actual[key]!r})".lstrip(".")
+        return None
+    if isinstance(expected, list) and isinstance(actual, list):
+        for i, (a, b) in enumerate(zip(expected, actual, strict=False)):
+            found = first_difference(a, b, f"{path}[{i}]")
+            if found:
+                return found
+        if len(expected) != len(actual):
+            return f"{path}: {len(expected)} items expected, got {len(actual)}".lstrip(".")
+        return None
+    numbers = (int, float)
+    if (
+        isinstance(expected, numbers)
+        and isinstance(actual, numbers)
+        and not isinstance(expected, bool)
+        and not isinstance(actual, bool)
+    ):
+        if expected == actual or math.isclose(expected, actual, rel_tol=1e-9, abs_tol=0.0):
+            return None
+    elif type(expected) is type(actual) and expected == actual:
+        return None
+    return f"{path}: expected {expected!r}, got {actual!r}".lstrip(".")
+
+
+def compare_case(case: Path | str) -> list[str]:
+    """Replay a case and compare it with its ``trace.jsonl``; the mismatches, first per line."""
+    case = Path(case)
+    header, records = replay(case)
+    lines = (case / "trace.jsonl").read_text(encoding="utf-8").splitlines()
+    expected = [json.loads(line) for line in lines if line.strip()]
+    problems = []
+    difference = first_difference(expected[0], header)
+    if difference:
+        problems.append(f"header: {difference}")
+    produced = 0
+    for want, record in zip(expected[1:], records, strict=False):
+        produced += 1
+        got = json.loads(json.dumps(record.to_json()))
+        difference = first_difference(want, got)
+        if difference:
+            problems.append(f"tick {want.get('tick')}, agent {want.get('agent')}: {difference}")
+            break
+    if not problems and produced != len(expected) - 1:
+        problems.append(f"{len(expected) - 1} tick lines expected, {produced} produced")
+    return problems

@@ -1,0 +1,175 @@
+"""The activation tree of a tick, its indented print and the JSON-lines trace file.
+
+The trace line format is that of the conformance cases (``conformance/run/README.md``): a
+header object, then one ``tick`` object per tick per robot.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Iterable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+Value = float | bool | str
+
+
+@dataclass
+class OptionEntry:
+    depth: int
+    option: str
+    params: dict[str, Value]
+    state: str
+    target: bool
+    state_time: int
+    option_time: int
+
+    def to_json(self) -> dict:
+        return {
+            "depth": self.depth,
+            "option": self.option,
+            "params": self.params,
+            "state": self.state,
+            "target": self.target,
+            "state_time": self.state_time,
+            "option_time": self.option_time,
+        }
+
+
+@dataclass
+class BehaviorEntry:
+    depth: int
+    behavior: str
+    params: dict[str, Value]
+    time: int  # ms since the basic behaviour became active
+
+    def to_json(self) -> dict:
+        return {"depth": self.depth, "behavior": self.behavior, "params": self.params}
+
+
+@dataclass
+class InputCall:
+    symbol: str
+    args: dict[str, Value]
+    value: Value
+
+    def to_json(self) -> dict:
+        return {"symbol": self.symbol, "args": self.args, "value": self.value}
+
+
+@dataclass
+class Activation:
+    """What one ``execute()`` ran, depth first in execution order."""
+
+    tree: list[OptionEntry | BehaviorEntry] = field(default_factory=list)
+    input_calls: list[InputCall] = field(default_factory=list)
+
+    @property
+    def behaviors(self) -> list[BehaviorEntry]:
+        return [e for e in self.tree if isinstance(e, BehaviorEntry)]
+
+    def pretty(self) -> str:
+        """The tree as indented text, one behaviour a line."""
+        lines = []
+        for entry in self.tree:
+            pad = "  " * entry.depth
+            params = ", ".join(f"{k}={_show(v)}" for k, v in entry.params.items())
+            params = f"({params})" if params else ""
+            if isinstance(entry, OptionEntry):
+                target = " [target]" if entry.target else ""
+                lines.append(
+                    f"{pad}{entry.option}{params} -> {entry.state}{target}"
+                    f"  state_time={entry.state_time} option_time={entry.option_time}"
+                )
+            else:
+                lines.append(f"{pad}{entry.behavior}{params}  (basic behaviour, {entry.time} ms)")
+        return "\n".join(lines)
+
+
+def _show(value: Value) -> str:
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, float) and value.is_integer():
+        return str(int(value))
+    return str(value)
+
+
+@dataclass
+class TickRecord:
+    """One trace line: one robot after one tick."""
+
+    tick: int
+    time: int
+    agent: int
+    received: list[int]
+    activation: Activation
+    outputs: dict[str, Value]
+    internal: dict[str, Value]
+    message: dict[str, Any]
+
+    def to_json(self) -> dict:
+        return {
+            "type": "tick",
+            "tick": self.tick,
+            "time": self.time,
+            "agent": self.agent,
+            "received": self.received,
+            "tree": [e.to_json() for e in self.activation.tree],
+            "behaviors": [
+                {"name": b.behavior, "params": b.params, "time": b.time}
+                for b in self.activation.behaviors
+            ],
+            "outputs": self.outputs,
+            "internal": self.internal,
+            "input_calls": [c.to_json() for c in self.activation.input_calls],
+            "message": self.message,
+        }
+
+    @classmethod
+    def from_json(cls, data: dict) -> TickRecord:
+        times = iter(b["time"] for b in data.get("behaviors", []))
+        tree: list[OptionEntry | BehaviorEntry] = []
+        for e in data["tree"]:
+            if "option" in e:
+                tree.append(
+                    OptionEntry(
+                        e["depth"], e["option"], e["params"], e["state"], e["target"],
+                        e["state_time"], e["option_time"],
+                    )
+                )
+            else:
+                tree.append(BehaviorEntry(e["depth"], e["behavior"], e["params"], next(times, 0)))
+        calls = [InputCall(c["symbol"], c["args"], c["value"]) for c in data["input_calls"]]
+        return cls(
+            data["tick"], data["time"], data["agent"], data["received"],
+            Activation(tree, calls), data["outputs"], data["internal"], data["message"],
+        )
+
+
+def write_trace(path: Path | str, header: dict, records: Iterable[TickRecord]) -> None:
+    with open(path, "w", encoding="utf-8") as out:
+        out.write(json.dumps(header) + "\n")
+        for record in records:
+            out.write(json.dumps(record.to_json()) + "\n")
+
+
+def read_trace(path: Path | str) -> tuple[dict, list[TickRecord]]:
+    """Read a trace file back: its header and its tick records."""
+    header: dict | None = None
+    records = []
+    with open(path, encoding="utf-8") as lines:
+        for number, line in enumerate(lines, start=1):
+            if not line.strip():
+                continue
+            try:
+                data = json.loads(line)
+                if data.get("type") == "header":
+                    header = data
+                else:
+                    records.append(TickRecord.from_json(data))
+            except (ValueError, KeyError, TypeError, AttributeError) as error:
+                raise ValueError(f"{path}:{number}: not a trace line ({error})") from None
+    if header is None:
+        raise ValueError(f"{path}: no header line")
+    return header, records

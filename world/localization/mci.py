@@ -182,6 +182,10 @@ class ConstraintLocalizer:
             t0, t1 = -math.pi, math.pi
         return (x0, x1, y0, y1, t0, t1)
 
+    def estimate(self) -> MciEstimate:
+        """The current belief (as after a consistent update)."""
+        return self._estimate(True, False)
+
     def _estimate(self, consistent: bool, was_reset: bool) -> MciEstimate:
         box = PoseBox.from_tuple(self.belief)
         x, y, theta = box.centre

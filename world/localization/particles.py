@@ -140,7 +140,7 @@ class ParticleLocalizer:
             self._resample()
 
     def _resample(self) -> None:
-        cfg, n = self.config, self.config.count
+        n = self.config.count
         positions = (self.rng.random() + np.arange(n)) / n
         idx = np.minimum(np.searchsorted(np.cumsum(self.weights), positions), n - 1)
         self.particles = self.particles[idx]

@@ -1,0 +1,136 @@
+"""What behaviour reads (``WorldState``) and the facade that keeps it (``WorldModel``)."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+from perception.percepts import Percepts
+from sim2d.controller import Pose2D
+from sim2d.field import FieldGeometry
+from world.ball import BallConfig, BallEstimate, BallModel
+from world.localization.box import PoseBox
+from world.localization.mci import ConstraintLocalizer, MciConfig
+from world.messages import BallMessage, TeammateMessage
+from world.odometry import odometry_delta
+from world.team_ball import TeamBall, TeamBallConfig, TeamBallModel
+from world.teammates import Teammate, TeammateConfig, TeammateTracker
+from world.validate import clean_percepts
+
+
+@dataclass(frozen=True)
+class WorldState:
+    time: float
+    pose: Pose2D  # field frame
+    pose_box: PoseBox
+    pose_confidence: float  # 0..1
+    ball: BallEstimate
+    ball_seen_age: float  # s since the own camera last saw the ball (inf: never)
+    team_ball: TeamBall | None
+    teammates: tuple[Teammate, ...]
+    rejected_percepts: int  # percepts dropped as impossible since the start
+    localization_resets: int
+
+    @property
+    def ball_valid(self) -> bool:
+        return self.ball.valid
+
+
+@dataclass(frozen=True)
+class WorldModelConfig:
+    mci: MciConfig = field(default_factory=MciConfig)
+    ball: BallConfig = field(default_factory=BallConfig)
+    team_ball: TeamBallConfig = field(default_factory=TeamBallConfig)
+    teammates: TeammateConfig = field(default_factory=TeammateConfig)
+    share_own_ball: bool = True  # the own ball estimate joins the team ball's measurements
+    share_max_age: float = 0.5  # s: an own ball estimate older than this is not shared
+
+
+class WorldModel:
+    """One robot's world models, updated once per cognition tick."""
+
+    def __init__(
+        self,
+        number: int,
+        field_geometry: FieldGeometry | None = None,
+        config: WorldModelConfig | None = None,
+        start: PoseBox | None = None,
+    ) -> None:
+        self.number = number
+        self.field = field_geometry or FieldGeometry()
+        self.config = cfg = config or WorldModelConfig()
+        self.localizer = ConstraintLocalizer(self.field, cfg.mci, start)
+        self.ball = BallModel(cfg.ball, cfg.mci.noise)
+        self.team_ball = TeamBallModel(cfg.team_ball, self.field)
+        self.teammates = TeammateTracker(number, cfg.teammates, cfg.mci.noise)
+        self._odometry: Pose2D | None = None
+        self.rejected = 0
+        self.state: WorldState | None = None
+
+    def update(
+        self,
+        percepts: Percepts,
+        odometry: Pose2D,
+        team_ball_messages: list[BallMessage] = (),  # type: ignore[assignment]
+        teammate_messages: list[TeammateMessage] = (),  # type: ignore[assignment]
+        dt: float = 1.0 / 30.0,
+    ) -> WorldState:
+        """``odometry`` is the accumulated odometry pose of the robot (as the simulator reports
+        it); messages are what teammates sent since the last tick."""
+        percepts, dropped = clean_percepts(percepts, self.field)
+        self.rejected += dropped
+        motion = Pose2D() if self._odometry is None else odometry_delta(self._odometry, odometry)
+        self._odometry = odometry
+        time = percepts.time if math.isfinite(percepts.time) else 0.0
+
+        previous = self.localizer.estimate()
+        self.teammates.receive(list(teammate_messages), time)
+        mates, agreeing = self.teammates.update(
+            previous.pose, self._position_sigma(previous.box), percepts.acoustic, time
+        )
+        loc = self.localizer.update(percepts, motion, agreeing)
+
+        self.ball.predict(motion, dt)
+        if percepts.ball is not None:
+            self.ball.update(percepts.ball)
+        hx, hy, ht = loc.box.half_widths
+        ball = self.ball.estimate(loc.pose, (0.5 * math.hypot(hx, hy), 0.5 * ht))
+
+        shared = list(team_ball_messages)
+        if self.config.share_own_ball and ball.valid and ball.seen_age <= self.config.share_max_age:
+            shared.append(self.ball_message(ball))
+        team = self.team_ball.update(shared, dt)
+
+        self.state = WorldState(
+            time=time,
+            pose=loc.pose,
+            pose_box=loc.box,
+            pose_confidence=loc.confidence,
+            ball=ball,
+            ball_seen_age=ball.seen_age,
+            team_ball=team,
+            teammates=tuple(mates),
+            rejected_percepts=self.rejected + self.ball.rejected,
+            localization_resets=self.localizer.resets,
+        )
+        return self.state
+
+    @staticmethod
+    def _position_sigma(box: PoseBox) -> float:
+        hx, hy, _ = box.half_widths
+        return 0.5 * math.hypot(hx, hy)
+
+    def ball_message(self, ball: BallEstimate | None = None) -> BallMessage:
+        """The own ball estimate as teammates should receive it."""
+        ball = ball or (self.state.ball if self.state else None)
+        if ball is None:
+            raise ValueError("no ball estimate yet: call update() first")
+        return BallMessage(self.number, ball.field_position, ball.field_covariance)
+
+    def pose_message(self) -> TeammateMessage:
+        """The own pose as teammates should receive it."""
+        if self.state is None:
+            raise ValueError("no pose estimate yet: call update() first")
+        hx, hy, ht = self.state.pose_box.half_widths
+        p = self.state.pose
+        return TeammateMessage(self.number, p.x, p.y, p.theta, 0.5 * math.hypot(hx, hy), 0.5 * ht)

@@ -1,15 +1,14 @@
 """The XABSL lexer: one compiled regular expression, reproducing the original's quirks.
 
-It yields lark tokens whose types are the terminal names declared in ``xabsl.lark``. Lexical
-errors are fatal for their file (LANGUAGE.md section 2) and raise :class:`LexError`.
+It yields ``(terminal, text, line, column)`` tuples whose terminal names are those declared in
+``xabsl.lark``. Lexical errors are fatal for their file (LANGUAGE.md section 2) and raise
+:class:`LexError`.
 """
 
 from __future__ import annotations
 
 import re
 from dataclasses import dataclass
-
-from lark import Token
 
 KEYWORDS: frozenset[str] = frozenset(
     "option state initial target common decision action if else goto stay true false "
@@ -58,97 +57,105 @@ TERMINAL_TEXT: dict[str, str] = {
     "$END": "the end of the file",
 }
 
+# Keywords first, accepted only when the whole run of name characters and `-` is the keyword.
+# Blanks and tabs are eaten in front of every token; a line break run is a match of its own.
+# Keywords are recognised afterwards, only when no `-` follows (the run quirk of 2.4).
 _MASTER = re.compile(
-    r"""
-    (?P<ws>[ \t\r\n]+)
+    r"""[ \t]*(?:
+    (?P<ws>[\r\n][ \t\r\n]*)
+  | (?P<name>@?[A-Za-z_][A-Za-z0-9_.]*)
+  | (?P<op><=|>=|==|!=|&&|\|\||[%!<>{}();+\-=,?:|])
+  | (?P<number>[0-9]+(?:\.[0-9]*)?)
   | (?P<header>/\*\*\*.*?\*/)
   | (?P<doc>/\*\*.*?\*/)
   | (?P<block>/\*.*?\*/)
   | (?P<open>/\*)
   | (?P<line>//[^\r\n]*[\r\n])
   | (?P<stray>\*/)
-  | (?P<word>[A-Za-z_][A-Za-z0-9_.\-]*)
-  | (?P<param>@[A-Za-z_][A-Za-z0-9_.]*)
-  | (?P<number>[0-9]+(?:\.[0-9]*)?)
+  | (?P<star>[*/])
   | (?P<string>"[^"]*")
   | (?P<openstring>")
   | (?P<range>\[[^\]]*\])
   | (?P<openrange>\[)
-  | (?P<op><=|>=|==|!=|&&|\|\||[%!<>{}();+\-*/=,?:|])
-    """,
+  | (?P<bad>.)
+  | $)""",
     re.VERBOSE | re.DOTALL,
 )
-_NAME_END = re.compile(r"[A-Za-z0-9_.]*")
 _KEYWORD_TYPE = {word: word.upper() for word in KEYWORDS}
+
+# A token: (terminal name, text, line, column). Tuples keep the lexer fast.
+Tok = tuple[str, str, int, int]
 
 
 @dataclass
 class LexError(Exception):
-    """A fatal lexical error at a 1-based line and column."""
+    """A fatal lexical error at a 1-based line and column; ``tokens`` are those before it."""
 
     message: str
     line: int
     column: int
     hint: str | None = None
+    tokens: list[Tok] | None = None
 
     def __str__(self) -> str:
         return f"{self.line}:{self.column}: {self.message}"
 
 
-def tokenize(text: str) -> list[Token]:
+_SIMPLE = {"number": "NUMBER", "range": "RANGE"}
+_FAIL = {
+    "open": ("comment is never closed", "close it with `*/`"),
+    "stray": ("`*/` outside a comment", None),
+    "openstring": ("string is never closed", 'close it with `"`'),
+    "openrange": ("range is never closed", "close it with `]`"),
+}
+
+
+def tokenize(text: str) -> list[Tok]:
     """All tokens of ``text`` (comments dropped, doc and initial comments kept)."""
-    tokens: list[Token] = []
+    tokens: list[Tok] = []
     append = tokens.append
-    match = _MASTER.match
-    pos, line, line_start, size = 0, 1, 0, len(text)
-    while pos < size:
-        m = match(text, pos)
-        column = pos - line_start + 1
-        if m is None:
-            raise LexError(
-                f"illegal character `{_show(text[pos])}`",
-                line,
-                column,
-                "a number needs a digit before the point (`0.5`)" if text[pos] == "." else None,
-            )
+    line, line_start = 1, 0
+    for m in _MASTER.finditer(text):
         kind = m.lastgroup
-        end = m.end()
-        value = m.group()
-        if kind == "word":
-            if value in _KEYWORD_TYPE:
-                append(Token(_KEYWORD_TYPE[value], value, pos, line, column))
+        if kind is None:  # blanks at the very end
+            continue
+        value = m.group(kind)
+        pos = m.start(kind)
+        if kind == "name":
+            if value in _KEYWORD_TYPE and not text.startswith("-", m.end()):
+                append((_KEYWORD_TYPE[value], value, line, pos - line_start + 1))
             else:
-                if "-" in value:  # the keyword run is cut back to a name (LANGUAGE.md 2.4)
-                    end = _NAME_END.match(text, pos + 1).end()
-                    value = text[pos:end]
-                append(Token("IDENT", value, pos, line, column))
-        elif kind == "op":
-            append(Token(PUNCTUATION[value], value, pos, line, column))
-        elif kind == "number":
-            append(Token("NUMBER", value, pos, line, column))
-        elif kind == "param":
-            append(Token("IDENT", value, pos, line, column))
+                append(("IDENT", value, line, pos - line_start + 1))
+            continue
+        if kind == "op" or kind == "star":
+            append((PUNCTUATION[value], value, line, pos - line_start + 1))
+            continue
+        if kind == "ws" or kind == "line" or kind == "block":
+            newlines = value.count("\n")
+            if newlines:
+                line += newlines
+                line_start = pos + value.rindex("\n") + 1
+            continue
+        column = pos - line_start + 1
+        if kind == "number" or kind == "range":
+            append((_SIMPLE[kind], value, line, column))
         elif kind == "doc":
-            append(Token("DOC", value[3:-2].strip(), pos, line, column))
+            append(("DOC", value[3:-2].strip(), line, column))
         elif kind == "string":
-            append(Token("STRING", value[1:-1], pos, line, column))
-        elif kind == "range":
-            append(Token("RANGE", value, pos, line, column))
+            append(("STRING", value[1:-1], line, column))
         elif kind == "header":
-            append(Token("HEADER", value[4:-2], pos, line, column))
-        elif kind == "open":
-            raise LexError("comment is never closed", line, column, "close it with `*/`")
-        elif kind == "openstring":
-            raise LexError("string is never closed", line, column, 'close it with `"`')
-        elif kind == "openrange":
-            raise LexError("range is never closed", line, column, "close it with `]`")
-        elif kind == "stray":
-            raise LexError("`*/` outside a comment", line, column)
-        newlines = value.count("\n") if kind != "word" else 0
-        if newlines:
-            line += newlines
-            line_start = pos + value.rindex("\n") + 1
-        pos = end
+            append(("HEADER", value[4:-2], line, column))
+        elif kind == "bad":
+            hint = "a number needs a digit before the point (`0.5`)" if value == "." else None
+            raise LexError(f"illegal character `{_show(value)}`", line, column, hint, tokens)
+        else:
+            message, hint = _FAIL[kind]
+            raise LexError(message, line, column, hint, tokens)
+        if kind != "number":
+            newlines = value.count("\n")
+            if newlines:
+                line += newlines
+                line_start = pos + value.rindex("\n") + 1
     return tokens
 
 

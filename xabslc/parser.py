@@ -1,7 +1,8 @@
 """Parse one file's tokens into syntax objects with lark's LALR(1) parser.
 
-The rule callbacks run during parsing (no parse tree is built), which keeps the parser fast.
-The lark parser itself is built once per process, from a cached analysis of the grammar.
+lark analyses the grammar (cached) and supplies the LALR tables and the rule callbacks; a small
+driver loop runs them over the lexer's tuples. No parse tree is built: the callbacks make the
+syntax objects directly, which keeps parsing fast.
 """
 
 from __future__ import annotations
@@ -10,12 +11,12 @@ from dataclasses import dataclass
 from functools import cache
 from pathlib import Path
 
-from lark import Lark, Token, Transformer
-from lark.exceptions import UnexpectedInput, UnexpectedToken
+from lark import Lark, Transformer
 from lark.lexer import Lexer
+from lark.parsers.lalr_analysis import Shift
 
 from . import syntax as s
-from .lexer import TERMINAL_TEXT, tokenize
+from .lexer import KEYWORDS, TERMINAL_TEXT, Tok, tokenize
 
 GRAMMAR = Path(__file__).with_name("xabsl.lark")
 
@@ -31,20 +32,19 @@ class SyntaxError_(Exception):
     length: int = 1
 
 
-def _pos(token: Token) -> s.Pos:
-    return (token.line, token.column)
+def _pos(token: Tok) -> s.Pos:
+    return (token[2], token[3])
 
 
-def _name(token: Token) -> s.Name:
-    return s.Name(str(token), (token.line, token.column))
+def _name(token: Tok) -> s.Name:
+    return s.Name(token[1], (token[2], token[3]))
 
 
-def _doc(token: Token | None) -> str | None:
-    return None if token is None else str(token)
+def _text(token: Tok | None) -> str | None:
+    return None if token is None else token[1]
 
 
-def _text(token: Token | None) -> str | None:
-    return None if token is None else str(token)
+_doc = _text
 
 
 class _Build(Transformer):
@@ -57,14 +57,14 @@ class _Build(Transformer):
         return c
 
     def include(self, c):
-        return s.Include(str(c[1]), _pos(c[1]))
+        return s.Include(c[1][1], _pos(c[1]))
 
     def namespace(self, c):
-        return s.NamespaceDecl(_name(c[2]), str(c[4]), c[7:-1], _doc(c[0]))
+        return s.NamespaceDecl(_name(c[2]), c[4][1], c[7:-1], _doc(c[0]))
 
     def const_decl(self, c):
         doc, _float, _const, name, _eq, minus, number, measure, _semi = c
-        return s.ConstDecl(_name(name), str(number), minus is not None, _text(measure), _doc(doc))
+        return s.ConstDecl(_name(name), number[1], minus is not None, _text(measure), _doc(doc))
 
     def symbol_decl(self, c):
         doc, (kind, type_, pos), name, range_, measure, params, _semi = c
@@ -73,24 +73,24 @@ class _Build(Transformer):
         )
 
     def symbol_head(self, c):
-        first = c[0]
-        if isinstance(first, Token) and first.type == "FLOAT":
-            return (c[1][0], s.TypeRef("float"), _pos(first))
-        if isinstance(first, Token) and first.type == "BOOL":
-            return (c[1][0], s.TypeRef("bool"), _pos(first))
-        if isinstance(first, Token) and first.type == "ENUM":
-            return (c[2][0], s.TypeRef("enum", _name(c[1])), _pos(first))
-        return (first[0], s.TypeRef("float"), first[1])
+        first = c[0][0]
+        if first == "FLOAT":
+            return (c[1][0], s.TypeRef("float"), _pos(c[0]))
+        if first == "BOOL":
+            return (c[1][0], s.TypeRef("bool"), _pos(c[0]))
+        if first == "ENUM":
+            return (c[2][0], s.TypeRef("enum", _name(c[1])), _pos(c[0]))
+        return (c[0][0], s.TypeRef("float"), c[0][1])  # c[0] is (kind, pos) from `kind`
 
     def kind(self, c):
-        return (str(c[0]), _pos(c[0]))
+        return (c[0][1], _pos(c[0]))
 
     def sym_params(self, c):
         return c[1:-1]
 
     def enum_decl(self, c):
         doc, _enum, name, internal = c[:4]
-        values = [_name(t) for t in c[5:-2] if t.type == "IDENT"]
+        values = [_name(t) for t in c[5:-2] if t[0] == "IDENT"]
         return s.EnumDecl(_name(name), internal is not None, values, _doc(doc))
 
     def behavior_decl(self, c):
@@ -103,12 +103,12 @@ class _Build(Transformer):
         )
 
     def param_type(self, c):
-        if c[0].type == "ENUM":
+        if c[0][0] == "ENUM":
             return s.TypeRef("enum", _name(c[1]))
-        return s.TypeRef("float" if c[0].type == "FLOAT" else "bool")
+        return s.TypeRef("float" if c[0][0] == "FLOAT" else "bool")
 
     def agent(self, c):
-        return s.AgentDecl(_name(c[2]), str(c[4]), _name(c[6]), _doc(c[0]))
+        return s.AgentDecl(_name(c[2]), c[4][1], _name(c[6]), _doc(c[0]))
 
     def option(self, c):
         doc, _opt, name, _lb = c[:4]
@@ -131,7 +131,7 @@ class _Build(Transformer):
         )
 
     def coop(self, c):
-        return (str(c[0]), _text(c[1]) if len(c) > 1 else None)
+        return (c[0][1], _text(c[1]) if len(c) > 1 else None)
 
     def decision(self, c):
         return s.Decision(c[2], False, _pos(c[0]))
@@ -151,7 +151,7 @@ class _Build(Transformer):
         return s.IfTree(cond, then, None, _pos(if_), _doc(doc))
 
     def transition(self, c):
-        if c[0].type == "GOTO":
+        if c[0][0] == "GOTO":
             return s.Goto(_name(c[1]), _pos(c[0]))
         return s.Goto(None, _pos(c[0]))
 
@@ -166,7 +166,7 @@ class _Build(Transformer):
         return s.CallItem(_name(name), kind, args or [])
 
     def call_kind(self, c):
-        return str(c[0])
+        return c[0][1]
 
     def arguments(self, c):
         return c[::2]
@@ -178,19 +178,19 @@ class _Build(Transformer):
         return s.Cond(c[0], c[2], c[4], _pos(c[1]))
 
     def logic(self, c):
-        return s.Binary(str(c[1]), c[0], c[2], _pos(c[1]))
+        return s.Binary(c[1][1], c[0], c[2], _pos(c[1]))
 
     def binary(self, c):
-        return s.Binary(str(c[1]), c[0], c[2], _pos(c[1]))
+        return s.Binary(c[1][1], c[0], c[2], _pos(c[1]))
 
     def unary(self, c):
-        return s.Unary(str(c[0]), c[1], _pos(c[0]))
+        return s.Unary(c[0][1], c[1], _pos(c[0]))
 
     def number(self, c):
-        return s.Num(str(c[0]), _pos(c[0]))
+        return s.Num(c[0][1], _pos(c[0]))
 
     def boolean(self, c):
-        return s.Bool(c[0].type == "TRUE", _pos(c[0]))
+        return s.Bool(c[0][0] == "TRUE", _pos(c[0]))
 
     def name(self, c):
         return s.Ref(_name(c[0]), None, _pos(c[0]))
@@ -199,25 +199,35 @@ class _Build(Transformer):
         return s.Ref(_name(c[0]), c[2] or [], _pos(c[0]))
 
     def primitive(self, c):
-        return s.Prim(str(c[0]), _pos(c[0]))
+        return s.Prim(c[0][1], _pos(c[0]))
 
     def paren(self, c):
         return c[1]
 
 
 class _Tokens(Lexer):
-    """Lark lexer that passes through a token list made by :func:`lexer.tokenize`."""
+    """Placeholder lexer: lark only lends its tables and rule callbacks to :func:`_drive`."""
 
     def __init__(self, lexer_conf) -> None:  # noqa: ANN001 (lark's interface)
         pass
 
-    def lex(self, data):  # noqa: ANN001
+    def lex(self, data):  # noqa: ANN001  # pragma: no cover - never called
         return iter(data)
 
 
+@dataclass
+class _Tables:
+    actions: list[dict[str, object]]  # state -> terminal -> next state (int) or reduction
+    gotos: list[dict[str, int]]  # state -> rule name -> next state
+    start: int
+    end: int
+    units: dict[tuple[int, int, str], int]  # memo of unit-reduction chains
+
+
 @cache
-def _lark() -> Lark:
-    return Lark(
+def _tables() -> _Tables:
+    """LALR tables from lark's (cached) analysis, reshaped for a tight driver loop."""
+    lark = Lark(
         GRAMMAR.read_text(),
         start="file",
         parser="lalr",
@@ -226,17 +236,92 @@ def _lark() -> Lark:
         maybe_placeholders=True,
         cache=True,
     )
+    inner = lark.parser.parser.parser
+    table, callbacks = inner.parse_table, inner.callbacks
+    count = max(table.states) + 1
+    actions: list[dict[str, object]] = [{} for _ in range(count)]
+    gotos: list[dict[str, int]] = [{} for _ in range(count)]
+    reductions: dict[object, tuple] = {}
+    for state, row in table.states.items():
+        for symbol, (action, arg) in row.items():
+            if action is Shift and not symbol.isupper():
+                gotos[state][symbol] = arg
+            elif action is Shift:
+                actions[state][symbol] = arg
+            else:
+                if arg not in reductions:
+                    size = len(arg.expansion)
+                    # `?rule` with one child: the child is the value, no call needed
+                    unit = size == 1 and arg.options.expand1 and not arg.alias
+                    callback = None if unit else callbacks[arg]
+                    reductions[arg] = (size, callback, arg.origin.name)
+                actions[state][symbol] = reductions[arg]
+    return _Tables(actions, gotos, table.start_states["file"], table.end_states["file"], {})
 
 
-def parse_tokens(tokens: list[Token], path: str) -> s.File:
+def _drive(tokens: list[Tok]) -> list:
+    """Run the LALR(1) automaton; raises :class:`_Stuck` at the first token not accepted."""
+    t = _tables()
+    actions, gotos, end, units = t.actions, t.gotos, t.end, t.units
+    states = [t.start]
+    values: list = []
+    append, push = states.append, values.append
+    for index, token in enumerate([*tokens, _END]):
+        kind = token[0]
+        while True:
+            act = actions[states[-1]].get(kind)
+            if act is None:
+                if kind == "$END" and states[-1] == end:
+                    return values[-1]
+                raise _Stuck(index, states[-1])
+            if type(act) is int:
+                append(act)
+                push(token)
+                break
+            size, callback, origin = act
+            if callback is None:  # a chain of unit reductions keeps the value: one step
+                key = (states[-2], states[-1], kind)
+                top = units.get(key)
+                if top is None:
+                    top = units[key] = _unit_chain(t, states[-2], states[-1], kind)
+                states[-1] = top
+                continue
+            if size:
+                children = values[-size:]
+                del values[-size:]
+                del states[-size:]
+            else:
+                children = []
+            push(callback(children))
+            append(gotos[states[-1]][origin])
+    raise AssertionError("unreachable: $END ends the loop")  # pragma: no cover
+
+
+_END: Tok = ("$END", "", 0, 0)
+
+
+def _unit_chain(t: _Tables, below: int, top: int, kind: str) -> int:
+    """The state reached from ``top`` over ``below`` after all unit reductions on ``kind``."""
+    while True:
+        act = t.actions[top].get(kind)
+        if type(act) is not tuple or act[1] is not None:
+            return top
+        top = t.gotos[below][act[2]]
+
+
+@dataclass
+class _Stuck(Exception):
+    index: int
+    state: int
+
+
+def parse_tokens(tokens: list[Tok], path: str) -> s.File:
     """Parse a file's tokens; raises :class:`SyntaxError_` at the first token not accepted."""
     try:
-        header, *includes, body = _lark().parse(tokens)
-    except UnexpectedToken as err:
-        raise _syntax_error(err, tokens) from None
-    except UnexpectedInput as err:  # pragma: no cover - lark raises UnexpectedToken for LALR
-        raise SyntaxError_("syntax error", err.line, err.column) from None
-    end = (tokens[-1].line, tokens[-1].column) if tokens else (1, 1)
+        header, *includes, body = _drive(tokens)
+    except _Stuck as stuck:
+        raise _syntax_error(stuck, tokens) from None
+    end = (tokens[-1][2], tokens[-1][3]) if tokens else (1, 1)
     return s.File(path, _text(header), includes, body, end)
 
 
@@ -244,58 +329,56 @@ def parse_text(text: str, path: str) -> s.File:
     return parse_tokens(tokenize(text), path)
 
 
-def leading_includes(tokens: list[Token]) -> list[s.Include]:
+def leading_includes(tokens: list[Tok]) -> list[s.Include]:
     """The includes at the head of a file whose later part does not parse."""
     found: list[s.Include] = []
-    i = 1 if tokens and tokens[0].type == "HEADER" else 0
-    while i + 2 < len(tokens) and tokens[i].type == "INCLUDE" and tokens[i + 1].type == "STRING":
-        if tokens[i + 2].type != "SEMI":
+    i = 1 if tokens and tokens[0][0] == "HEADER" else 0
+    while i + 2 < len(tokens) and tokens[i][0] == "INCLUDE" and tokens[i + 1][0] == "STRING":
+        if tokens[i + 2][0] != "SEMI":
             break
-        found.append(s.Include(str(tokens[i + 1]), _pos(tokens[i + 1])))
+        found.append(s.Include(tokens[i + 1][1], _pos(tokens[i + 1])))
         i += 3
     return found
 
 
-def _syntax_error(err: UnexpectedToken, tokens: list[Token]) -> SyntaxError_:
-    token = err.token
-    expected = sorted(TERMINAL_TEXT.get(t, t) for t in err.expected)
-    if token.type == "$END":
-        last = tokens[-1] if tokens else None
-        line, column = (last.line, last.column) if last else (1, 1)
-        message = "unexpected end of file"
-        length = len(last) if last else 1
+_WORDS = frozenset(k.upper() for k in KEYWORDS)
+
+
+def _syntax_error(stuck: _Stuck, tokens: list[Tok]) -> SyntaxError_:
+    t = _tables()
+    expected_kinds = set(t.actions[stuck.state])
+    expected = sorted(TERMINAL_TEXT.get(k, k) for k in expected_kinds)
+    before = tokens[stuck.index - 1] if stuck.index > 0 else None
+    if stuck.index >= len(tokens):
+        line, column = (before[2], before[3]) if before else (1, 1)
+        length = len(before[1]) if before else 1
+        return SyntaxError_("unexpected end of file", line, column, _expect(expected), length)
+    kind, text, line, column = tokens[stuck.index]
+    what = {"DOC": "documentation comment", "HEADER": "initial comment"}.get(kind)
+    message = f"unexpected {what}" if what else f"unexpected `{text}`"
+    length = 3 if what else max(1, len(text))
+    if kind == "DOC":
+        hint = "documentation comments stand only before declarations, `if` and `else`"
+    elif kind == "HEADER":
+        hint = "a comment starting with `/***` is allowed only at the very start of a file"
+    elif before is not None and before[0] == "DOC":
+        hint = f"a documentation comment cannot stand before `{text}`"
+    elif kind in _WORDS and "IDENT" in expected_kinds:
+        hint = f"`{text}` is a keyword and cannot be used as a name"
+    elif "SEMI" in expected_kinds and before is not None and before[2] < line:
+        hint = f"missing `;` at the end of line {before[2]}?"
+    elif kind == "IDENT" and text[:1].isalpha() and before and before[0] == "NUMBER":
+        hint = "numbers have no exponent or suffix; write the value in full"
+    elif kind in ("QMARK", "LT", "LE", "GT", "GE", "EQ", "NE"):
+        hint = _expect(expected) or "comparisons and `? :` do not chain; add parentheses"
+        if kind == "QMARK":
+            hint = "a `? :` inside a branch needs parentheses: `c ? 1 : (d ? 2 : 3)`"
+        else:
+            hint = "comparisons do not chain: write `a < b && b < c`"
     else:
-        line, column = token.line, token.column
-        shown = token.type if token.type in ("DOC", "HEADER") else repr(str(token))[1:-1]
-        what = {"DOC": "documentation comment", "HEADER": "initial comment"}.get(shown)
-        message = f"unexpected {what}" if what else f"unexpected `{shown}`"
-        length = 3 if what else max(1, len(str(token)))
-    hint = _hint(token, expected)
+        hint = _expect(expected)
     return SyntaxError_(message, line, column, hint, length)
 
 
-def _hint(token: Token, expected: list[str]) -> str | None:
-    if (
-        token.type in TERMINAL_TEXT
-        and token.type.isalpha()
-        and token.type
-        not in (
-            "IDENT",
-            "NUMBER",
-            "STRING",
-            "RANGE",
-            "DOC",
-            "HEADER",
-            "$END",
-        )
-        and "a name" in expected
-        and str(token).isidentifier()
-    ):
-        return f"`{token}` is a keyword and cannot be used as a name"
-    if token.type == "DOC":
-        return "documentation comments are allowed only before declarations, `if` and `else`"
-    if token.type == "HEADER":
-        return "a comment starting with `/***` is allowed only at the very start of a file"
-    if len(expected) <= 6:
-        return "expected " + " or ".join(expected)
-    return None
+def _expect(expected: list[str]) -> str | None:
+    return "expected " + " or ".join(expected) if 0 < len(expected) <= 6 else None

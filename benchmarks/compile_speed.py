@@ -1,0 +1,174 @@
+"""Compile speed of a whole command-line run (start-up included) on a generated corpus.
+
+Prints a table and, as the last line, JSON with the keys lines, seconds, lines_per_s, peak_mib.
+Baselines measured in the same run: the interpreter start-up alone and lark's own
+lexer-plus-LALR parse of the same files (a parse tree, no checks); the original compiler's
+quoted speed (about 2,000 lines/s: 9,400 lines in 4 to 5 s) is listed for reference.
+"""
+
+from __future__ import annotations
+
+import json
+import resource
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+OPTIONS = 120
+STATES = 6
+TARGET_LINES_PER_S = 20_000
+ORIGINAL_LINES_PER_S = 2_000
+
+
+def _symbols(n: int) -> str:
+    lines = ['namespace bench_symbols("Benchmark symbols") {']
+    lines.append("  enum mode { idle, walk, run, jump };")
+    lines.append("  enum phase internal { one, two, three };")
+    for i in range(n):
+        lines.append(f'  float input sensor{i}.value [0..1000] "mm";')
+        lines.append(f"  bool input sensor{i}.ok;")
+        lines.append(f"  float output actuator{i}.speed;")
+        lines.append(f"  float internal memo{i};")
+    lines.append("  enum mode input mode.now;")
+    lines.append("  enum mode output mode.wanted;")
+    lines.append("  enum phase internal phase.now;")
+    lines.append("  float input distance.to(float x; float y;);")
+    lines.append("  const limit = 250;")
+    lines.append("}")
+    behaviors = ['namespace bench_behaviors("Benchmark behaviours") {']
+    behaviors += ["  behavior walk { float speed; bool careful; enum mode style; }"]
+    behaviors += ["  behavior stand { }", "}"]
+    return "\n".join(lines) + "\n", "\n".join(behaviors) + "\n"
+
+
+def _option(i: int, n_symbols: int) -> str:
+    name = f"opt{i:03d}"
+    child = f"opt{i + 1:03d}" if i + 1 < OPTIONS and i % 10 != 9 else None
+    k = i % n_symbols
+    out = [
+        f"/** option number {i} */",
+        f"option {name} {{",
+        "  float @gain [0..10];",
+        "  bool @fast;",
+    ]
+    out += ["  common decision {", f"    if (!sensor{k}.ok && @fast)", "      goto s0;", "  }"]
+    for s in range(STATES):
+        head = "initial state" if s == 0 else ("target state" if s == STATES - 1 else "state")
+        coop = " capacity 2" if s == 2 else (" synchronized" if s == 3 else "")
+        nxt = f"s{(s + 1) % STATES}"
+        out += [f"  {head} s{s}{coop} {{", "    decision {"]
+        out += [f"      else if (sensor{k}.value * @gain > limit + {s}.5 && state_time > 1000)"]
+        out += [f"        goto {nxt};", f"      else if (mode.now == run || sensor{k}.value < -3)"]
+        out += ["        stay;", "      else", f"        goto {nxt};", "    }", "    action {"]
+        out += [f"      actuator{k}.speed = @fast ? distance.to(x = 1, y = -2) : 10 - @gain;"]
+        out += [f"      memo{k} = memo{k} + 1;", "      mode.wanted = @fast ? run : walk;"]
+        if child and s % 2 == 0:
+            out += [f"      {child}(gain = @gain * 2, fast = !@fast);"]
+        elif s == 1:
+            out += ["      walk(speed = 100, careful = true, style = jump);"]
+        out += ["    }", "  }"]
+    out.append("}")
+    return "\n".join(out) + "\n"
+
+
+def make_corpus(folder: Path) -> tuple[Path, int]:
+    n_symbols = 40
+    symbols, behaviors = _symbols(n_symbols)
+    files = {"symbols.xabsl": symbols, "behaviors.xabsl": behaviors}
+    for i in range(OPTIONS):
+        files[f"options/opt{i:03d}.xabsl"] = _option(i, n_symbols)
+    includes = "".join(f'include "{f}";\n' for f in files)
+    agents = [f'agent a{i}("Agent {i}", opt{i:03d});' for i in range(0, OPTIONS, 10)]
+    files["agents.xabsl"] = "/***\nTitle: Benchmark\n*/\n" + includes + "\n".join(agents) + "\n"
+    (folder / "options").mkdir()
+    for name, text in files.items():
+        (folder / name).write_text(text)
+    return folder / "agents.xabsl", sum(t.count("\n") for t in files.values())
+
+
+def _best(command: list[str], cwd: Path) -> float:
+    best = float("inf")
+    for _ in range(3):
+        start = time.perf_counter()
+        done = subprocess.run(command, cwd=cwd, capture_output=True, text=True)
+        best = min(best, time.perf_counter() - start)
+        if done.returncode != 0:
+            sys.exit(f"benchmark command failed: {' '.join(command)}\n{done.stderr[-2000:]}")
+    return best
+
+
+def _lark_parse_seconds(folder: Path) -> float:
+    """lark's standard lexer + LALR building a parse tree for every file (in process)."""
+    from lark import Lark
+
+    grammar = _plain_grammar()
+    parser = Lark(grammar, parser="lalr", start="file")
+    texts = [p.read_text() for p in sorted(folder.rglob("*.xabsl"))]
+    start = time.perf_counter()
+    for t in texts:
+        parser.parse(t)
+    return time.perf_counter() - start
+
+
+def _plain_grammar() -> str:
+    """The project grammar with lark's own terminals instead of the hand-written lexer."""
+    from xabslc.lexer import KEYWORDS, PUNCTUATION
+
+    text = Path(__file__).resolve().parent.parent.joinpath("xabslc", "xabsl.lark").read_text()
+    text = "\n".join(line for line in text.splitlines() if not line.startswith("%declare"))
+    defs = [f'{word.upper()}.2: "{word}"' for word in sorted(KEYWORDS)]
+    defs += [f'{name}: "{op}"' for op, name in PUNCTUATION.items()]
+    defs += [
+        r"IDENT: /@?[A-Za-z_][A-Za-z0-9_.]*/",
+        r"NUMBER: /[0-9]+(\.[0-9]*)?/",
+        r'STRING: /"[^"]*"/',
+        r"RANGE: /\[[^\]]*\]/",
+        r"DOC: /\/\*\*(?!\*).*?\*\//s",
+        r"HEADER: /\/\*\*\*.*?\*\//s",
+        r"%ignore /[ \t\r\n]+/",
+        r"%ignore /\/\/[^\n]*\n/",
+    ]
+    return text + "\n" + "\n".join(defs) + "\n"
+
+
+def main() -> None:
+    with tempfile.TemporaryDirectory() as tmp:
+        folder = Path(tmp)
+        agents, lines = make_corpus(folder)
+        startup = _best([sys.executable, "-c", "pass"], folder)
+        seconds = _best([sys.executable, "-m", "xabslc", agents.name, "-i", "out.dat"], folder)
+        lark_seconds = _lark_parse_seconds(folder)
+        subprocess.run(
+            [sys.executable, "-m", "xabslc", agents.name, "-i", "out.dat"], cwd=folder, check=True
+        )
+    peak_mib = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024
+    rate = lines / seconds
+    rows = [
+        ("xabslc command line (best of 3)", seconds, rate),
+        ("python start-up alone", startup, None),
+        ("lark lexer + LALR parse tree only", lark_seconds, lines / lark_seconds),
+        ("original compiler (quoted)", lines / ORIGINAL_LINES_PER_S, ORIGINAL_LINES_PER_S),
+    ]
+    print(f"corpus: {lines} lines, {OPTIONS} options, {OPTIONS * STATES} states")
+    print(f"{'run':<36} {'seconds':>8} {'lines/s':>10} {'vs original':>12}")
+    for label, secs, lps in rows:
+        ratio = f"{lps / ORIGINAL_LINES_PER_S:.1f}x" if lps else ""
+        print(f"{label:<36} {secs:8.3f} {lps or 0:10.0f} {ratio:>12}")
+    verdict = "meets" if rate >= TARGET_LINES_PER_S else "MISSES"
+    print(f"target {TARGET_LINES_PER_S} lines/s: {verdict}; peak memory {peak_mib:.1f} MiB")
+    print(
+        json.dumps(
+            {
+                "lines": lines,
+                "seconds": round(seconds, 4),
+                "lines_per_s": round(rate),
+                "peak_mib": round(peak_mib, 1),
+            }
+        )
+    )
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,95 @@
+"""Command line: ``xabslc agents.xabsl -i out.dat``, like the original compiler.
+
+Exit status: 0 success (warnings allowed), 1 errors in the sources, 2 misuse.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+USAGE_EXAMPLES = """\
+examples:
+  xabslc agents.xabsl -i out.dat           compile, writing the intermediate code
+  xabslc agents.xabsl                      check only
+  xabslc agents.xabsl --diagnostics json   diagnostics as one JSON document on stdout
+  xabslc agents.xabsl --doc site/          also write the documentation site
+"""
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str) -> None:  # misuse: exit status 2, short message
+        self.print_usage(sys.stderr)
+        print(f"xabslc: error: {message}", file=sys.stderr)
+        sys.exit(2)
+
+
+def _arguments() -> argparse.ArgumentParser:
+    p = _Parser(
+        prog="xabslc",
+        description="Compile XABSL 2 behaviour (cooperative dialect) into intermediate code.",
+        epilog=USAGE_EXAMPLES,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    p.add_argument("agents", help="the agents file; it includes all other source files")
+    p.add_argument(
+        "-i", "--intermediate-code", metavar="FILE", help="write the intermediate code to FILE"
+    )
+    p.add_argument(
+        "--diagnostics",
+        choices=("text", "json"),
+        default="text",
+        help="text (default, on stderr) or json (one document on stdout)",
+    )
+    p.add_argument("--doc", metavar="DIR", help="write the HTML documentation into DIR")
+    p.add_argument("--no-lint", action="store_true", help="skip the warnings beyond the original")
+    p.add_argument("-q", "--quiet", action="store_true", help="do not print warnings")
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = _arguments().parse_args(argv)
+    from . import compile_file
+    from .diagnostics import render_all, to_json
+
+    if not Path(args.agents).is_file():
+        print(f"xabslc: error: no such file: {args.agents}", file=sys.stderr)
+        return 2
+    if args.intermediate_code and Path(args.intermediate_code).is_dir():
+        print(f"xabslc: error: {args.intermediate_code} is a directory", file=sys.stderr)
+        return 2
+    try:
+        result = compile_file(args.agents, write=args.intermediate_code, lint=not args.no_lint)
+    except OSError as err:
+        print(f"xabslc: error: cannot write {args.intermediate_code}: {err}", file=sys.stderr)
+        return 2
+    shown = [d for d in result.diagnostics if d.is_error or not args.quiet]
+    if args.diagnostics == "json":
+        print(to_json(shown))
+    elif shown:
+        errors = len(result.errors)
+        summary = f"{errors} error{'s' * (errors != 1)}"
+        warnings = len(shown) - errors
+        if warnings:
+            summary += f", {warnings} warning{'s' * (warnings != 1)}"
+        print(render_all(shown) + "\n" + summary, file=sys.stderr)
+    if not result.ok:
+        return 1
+    if args.doc:
+        return _doc(result.model, Path(args.doc))
+    return 0
+
+
+def _doc(model: object, folder: Path) -> int:
+    try:
+        from .docs import write_site
+    except ImportError as err:
+        print(f"xabslc: error: documentation generator unavailable ({err})", file=sys.stderr)
+        return 2
+    write_site(model, folder)
+    return 0
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

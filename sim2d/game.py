@@ -89,7 +89,7 @@ class Game:
     def is_legal(self, robot: Robot) -> bool:
         """May the robot stay where it is for the kick-off?"""
         geo = self.config.field
-        x, y = robot.rb.body.position
+        x, y, _ = robot.xya
         s = self.attack_sign(robot.id.team)
         if not geo.inside((x, y)) or s * x > 0.0:
             return False
@@ -126,8 +126,8 @@ class Game:
             self.physics.set_ball(0.0, 0.0)
 
     def _place(self, robot: Robot, x: float, y: float, theta: float) -> None:
-        self.physics.place_robot(robot.rb.index, x, y, theta)
-        robot.walk = robot.target = (0.0, 0.0, 0.0)
+        self.physics.place_robot(robot.index, x, y, theta)
+        robot.halt()
         robot.reset_odometry_reference()
 
     def update(self, time: float, dt: float) -> None:
@@ -176,7 +176,7 @@ class Game:
     def _check_ball(self, time: float) -> None:
         geo = self.config.field
         hl, hw, r = geo.half_length, geo.half_width, geo.ball_radius
-        bx, by = self.physics.ball.position
+        bx, by = self.physics.ball_xy
         if abs(bx) > hl + r:
             if abs(by) < geo.goal_width / 2:
                 self._goal(bx, time)
@@ -225,7 +225,7 @@ class Game:
         for robot in self.robots:
             if robot.penalized:
                 continue
-            x, y = robot.rb.body.position
+            x, y, _ = robot.xya
             if abs(x) > limit_x or abs(y) > limit_y:
                 self.penalize(robot, "leaving_field", time)
         pushing: set[int] = set()
@@ -236,13 +236,13 @@ class Game:
             if a.id.team == b.id.team or a.penalized or b.penalized:
                 continue
             for p, q in ((a, b), (b, a)):
-                px, py = p.rb.body.position
-                qx, qy = q.rb.body.position
+                px, py, _ = p.xya
+                qx, qy, _ = q.xya
                 vx, vy = p.world_walk()
                 if vx * (qx - px) + vy * (qy - py) > 0.05 * math.hypot(qx - px, qy - py):
-                    pushing.add(p.rb.index)
+                    pushing.add(p.index)
         for robot in robots:
-            if robot.rb.index in pushing and not robot.penalized:
+            if robot.index in pushing and not robot.penalized:
                 robot.push_time += dt
                 if robot.push_time >= rules.pushing_duration - 1e-9:
                     self.penalize(robot, "pushing", time)
@@ -255,27 +255,24 @@ class Game:
         robot.penalty_until = time + self.rules.penalty_duration
         robot.penalty_reason = reason
         robot.push_time = 0.0
-        robot.walk = robot.target = (0.0, 0.0, 0.0)
-        self.physics.remove_robot(robot.rb.index)
+        robot.halt()
+        self.physics.remove_robot(robot.index)
         x, side = self._return_spot(robot)
         geo = self.config.field
         bench_y = side * (geo.half_width + geo.border + 0.4)
-        body = robot.rb.body
-        body.position = (x, bench_y)
-        body.velocity = (0.0, 0.0)
-        body.angular_velocity = 0.0
+        self.physics.park_robot(robot.index, x, bench_y, -side * math.pi / 2)
         self.emit("penalty", robot=robot.key, reason=reason, until=round(robot.penalty_until, 3))
 
     def _return_spot(self, robot: Robot) -> tuple[float, float]:
         """x on the side line and the side (+1/-1) for a robot's return from a penalty."""
         geo = self.config.field
-        by = self.physics.ball.position.y
+        by = self.physics.ball_xy[1]
         side = -1.0 if by > 0 else 1.0
         s = self.attack_sign(robot.id.team)
         x = -s * geo.half_length / 2
-        others = [r.rb.body.position for r in self.robots if not r.penalized and r is not robot]
+        others = [r.xya for r in self.robots if not r.penalized and r is not robot]
         for _ in range(8):
-            if all(math.hypot(ox - x, oy - side * geo.half_width) > 0.4 for ox, oy in others):
+            if all(math.hypot(ox - x, oy - side * geo.half_width) > 0.4 for ox, oy, _ in others):
                 break
             x += s * 0.4
         return x, side

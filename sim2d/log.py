@@ -32,8 +32,12 @@ class LogError(ValueError):
     """A match log cannot be read; names the file and line."""
 
 
+_ENCODER = json.JSONEncoder(separators=(",", ":"), allow_nan=False)
+
+
 def dumps(record: dict[str, Any]) -> str:
-    return json.dumps(record, separators=(",", ":"), allow_nan=False)
+    """One record as one compact line (a shared encoder: much cheaper than json.dumps)."""
+    return _ENCODER.encode(record)
 
 
 class MatchLog:

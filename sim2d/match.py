@@ -12,7 +12,7 @@ from __future__ import annotations
 import math
 import time as wallclock
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 from sim2d.config import MatchConfig
@@ -22,15 +22,16 @@ from sim2d.controller import (
     GameInfo,
     Kick,
     Observation,
+    Pose2D,
     RobotId,
     RobotTruth,
     SensorFrame,
     SoundEmission,
 )
 from sim2d.game import FINISHED, Game
-from sim2d.log import FORMAT, VERSION, MatchLog
+from sim2d.log import FORMAT, VERSION, MatchLog, dumps
 from sim2d.physics import Physics
-from sim2d.radio import SENT, Radio
+from sim2d.radio import SENT, TOO_SOON, Radio
 from sim2d.robot import KICK_KINDS, Robot
 
 MAX_LOGGED_ERRORS = 10  # per robot; later errors are only counted
@@ -74,7 +75,7 @@ class Match:
         for team in config.teams:
             for number in range(1, config.robots_per_team + 1):
                 rid = RobotId(team, number)
-                self.robots.append(Robot(rid, self.physics.add_robot(), config.robot, seed))
+                self.robots.append(Robot(rid, self.physics, config.robot, seed))
         self.by_key = {r.key: r for r in self.robots}
         self.controllers: dict[str, Controller | None] = {r.key: None for r in self.robots}
         for key, controller in (controllers or {}).items():
@@ -83,6 +84,12 @@ class Match:
                 known = ", ".join(self.controllers)
                 raise KeyError(f"controllers: no robot {name!r} in this match (robots: {known})")
             self.controllers[name] = controller
+        self._active = [
+            (i, self.controllers[r.key])
+            for i, r in enumerate(self.robots)
+            if self.controllers[r.key] is not None
+        ]
+        self._truth_cache: list[tuple | None] = [None] * len(self.robots)
         self.radio = Radio(config.radio, [r.id for r in self.robots], seed)
         self.log = MatchLog()
         self.events: list[dict[str, Any]] = []
@@ -157,6 +164,7 @@ class Match:
         sub = self.dt / self.substeps
         for _ in range(self.substeps):
             physics.step(sub)
+        physics.snapshot()
         t2 = clock()
         self.tick += 1
         self.time = self.tick * self.dt
@@ -175,60 +183,74 @@ class Match:
 
     # -- controllers ------------------------------------------------------------------------
 
-    def _think(self, now: float) -> dict[str, Command | None]:
+    def _think(self, now: float) -> list[Command | None]:
+        """Ask every controller; the commands are in robot order (None: stand still)."""
         inbox = self.radio.deliver(now)
         keep = self.config.robot.sound_keep
         if self.sounds and now - self.sounds[0].start_time > keep:
             self.sounds = [s for s in self.sounds if now - s.start_time <= keep]
-        commands: dict[str, Command | None] = {}
-        active = [(k, c) for k, c in self.controllers.items() if c is not None]
-        if not active:
-            return commands
         robots = self.robots
-        truths = tuple(RobotTruth(r.id, r.pose(), r.penalized) for r in robots)
-        bx, by = self.physics.ball.position
-        ball = (bx, by)
+        commands: list[Command | None] = [None] * len(robots)
+        if not self._active:
+            return commands
+        truths = self._truths()
+        ball = self.physics.ball_xy
         sounds = tuple(self.sounds)
         game = self.game
-        infos: dict[str, tuple[int, dict[str, int]]] = {
-            team: (game.attack_sign(team), dict(game.score)) for team in self.config.teams
-        }
-        remaining = game.seconds_remaining
-        index = {r.key: i for i, r in enumerate(robots)}
-        for key, controller in active:
-            robot = robots[index[key]]
-            head = robot.head()
-            sign, score = infos[robot.id.team]
-            info = GameInfo(
+        infos: dict[str, GameInfo] = {}
+        for team in self.config.teams:
+            infos[team] = GameInfo(
                 game.state,
-                robot.id.team,
-                sign,
+                team,
+                game.attack_sign(team),
                 game.kickoff_team,
-                score,
+                dict(game.score),
                 game.half,
-                remaining,
-                robot.penalized,
-                max(0.0, robot.penalty_until - now) if robot.penalized else 0.0,
+                game.seconds_remaining,
+                False,
             )
-            sensors = SensorFrame(now, truths[index[key]].pose, head, ball, truths, sounds)
+        tick = self.tick
+        for i, controller in self._active:
+            robot = robots[i]
+            head = robot.head()
+            info = infos[robot.id.team]
+            if robot.penalized:
+                info = replace(
+                    info, penalized=True, penalty_seconds_remaining=robot.penalty_until - now
+                )
+            truth = truths[i]
             obs = Observation(
                 robot.id,
-                self.tick,
+                tick,
                 now,
                 robot.odometry,
                 head,
                 tuple(inbox.get(robot.id, ())),
                 info,
-                sensors,
+                SensorFrame(now, truth.pose, head, ball, truths, sounds),
             )
             try:
                 command = controller.step(obs)
                 check_command(command)
             except Exception as exc:  # a controller's failure must not stop the match
-                self._controller_error(key, exc)
+                self._controller_error(robot.key, exc)
                 command = None
-            commands[key] = command
+            commands[i] = command
         return commands
+
+    def _truths(self) -> tuple[RobotTruth, ...]:
+        """Every robot's true pose; unchanged entries are reused from the previous tick."""
+        cache = self._truth_cache
+        out = []
+        for i, robot in enumerate(self.robots):
+            xya = robot.xya
+            entry = cache[i]
+            if entry is None or entry[0] != xya or entry[1].penalized != robot.penalized:
+                x, y, a = xya
+                entry = (xya, RobotTruth(robot.id, Pose2D(x, y, _wrap(a)), robot.penalized))
+                cache[i] = entry
+            out.append(entry[1])
+        return tuple(out)
 
     def _controller_error(self, key: str, exc: Exception) -> None:
         count = self.errors.get(key, 0) + 1
@@ -241,15 +263,16 @@ class Match:
                 count=count,
             )
 
-    def _act(self, commands: dict[str, Command | None], now: float) -> None:
+    def _act(self, commands: list[Command | None], now: float) -> None:
         game = self.game
         dt = self.dt
         can_walk, can_kick = game.can_walk, game.can_kick
         physics = self.physics
         overlays: dict[str, dict] = {}
-        for robot in self.robots:
-            command = commands.get(robot.key)
-            if command is None or robot.penalized:
+        for robot, command in zip(self.robots, commands, strict=True):
+            if robot.penalized:
+                continue
+            if command is None:
                 robot.stop()
             else:
                 robot.move_head(command.head_pan, command.head_tilt, dt)
@@ -259,25 +282,21 @@ class Match:
                     robot.stop()
                 if command.kick is not None and can_kick:
                     velocity = robot.try_kick(
-                        command.kick,
-                        tuple(physics.ball.position),
-                        self.config.field.ball_radius,
-                        now,
+                        command.kick, physics.ball_xy, self.config.field.ball_radius, now
                     )
                     if velocity is not None:
-                        physics.ball.velocity = velocity
-                        physics.last_touch = robot.rb.index
+                        physics.set_ball_velocity(*velocity)
+                        physics.last_touch = robot.index
                 if command.sound:
-                    x, y = robot.rb.body.position
+                    x, y, _ = robot.xya
                     self.sounds.append(SoundEmission(robot.id, (x, y), now))
                 if command.message is not None:
                     status = self.radio.send(robot.id, command.message, now)
-                    if status != SENT and status != "too_soon":
+                    if status != SENT and status != TOO_SOON:
                         self._emit("radio", robot=robot.key, status=status)
                 if command.overlay:
                     overlays[robot.key] = command.overlay
-            if not robot.penalized:
-                robot.update_walk(dt, now)
+            robot.update_walk(dt, now)
         self.overlays = overlays
 
     # -- log --------------------------------------------------------------------------------
@@ -289,31 +308,20 @@ class Match:
         self.log.add(record)
 
     def _log_frame(self) -> None:
+        """One frame line, formatted by hand (fixed decimals) because it is the hot path."""
         game = self.game
-        bx, by = self.physics.ball.position
-        robots = []
-        for r in self.robots:
-            body = r.rb.body
-            x, y = body.position
-            robots.append(
-                [
-                    round(x, 4),
-                    round(y, 4),
-                    round(_wrap(body.angle), 4),
-                    round(r.pan, 4),
-                    int(r.penalized),
-                ]
-            )
-        record: dict[str, Any] = {
-            "type": "frame",
-            "tick": self.tick,
-            "time": round(self.time, 4),
-            "state": game.state,
-            "half": game.half,
-            "score": [game.score[t] for t in self.config.teams],
-            "ball": [round(bx, 4), round(by, 4)],
-            "robots": robots,
-        }
+        bx, by = self.physics.ball_xy
+        two_pi, pi = 2 * math.pi, math.pi
+        robots = ",".join(
+            f"[{x:.4f},{y:.4f},{(a + pi) % two_pi - pi:.4f},{r.pan:.4f},{r.penalized:d}]"
+            for r in self.robots
+            for x, y, a in (r.xya,)
+        )
+        score = ",".join(str(game.score[t]) for t in self.config.teams)
+        line = (
+            f'{{"type":"frame","tick":{self.tick},"time":{self.time:.4f},"state":"{game.state}",'
+            f'"half":{game.half},"score":[{score}],"ball":[{bx:.4f},{by:.4f}],"robots":[{robots}]'
+        )
         if self.overlays:
             clean = {}
             for key, overlay in sorted(self.overlays.items()):
@@ -322,8 +330,8 @@ class Match:
                 except (TypeError, ValueError) as exc:
                     self._controller_error(key, CommandError(f"overlay: {exc}"))
             if clean:
-                record["overlays"] = clean
-        self.log.add(record)
+                line += ',"overlays":' + dumps(clean)
+        self.log.lines.append(line + "}")
 
 
 def _wrap(angle: float) -> float:
@@ -356,6 +364,26 @@ def _finite(value: Any, name: str) -> None:
 
 def check_command(command: Any) -> None:
     """Raise :class:`CommandError` naming the field when ``command`` is not a valid Command."""
+    if type(command) is Command:  # the common case, checked quickly
+        walk = command.walk
+        if type(walk) is tuple and len(walk) == 3:
+            a, b, c = walk
+            p, t = command.head_pan, command.head_tilt
+            if type(a) is float and type(b) is float and type(c) is float:
+                if type(p) is float and type(t) is float:
+                    total = a + b + c + p + t
+                    if (
+                        total - total == 0.0
+                        and command.kick is None
+                        and command.sound is False
+                        and command.message is None
+                        and type(command.overlay) is dict
+                    ):
+                        return
+    _check_command(command)
+
+
+def _check_command(command: Any) -> None:
     if not isinstance(command, Command):
         raise CommandError(f"step() must return a Command, got {type(command).__name__}")
     walk = command.walk

@@ -16,6 +16,11 @@ import pymunk
 
 from sim2d.config import MatchConfig
 
+try:  # pymunk's property wrappers cost ~2 us an access; hot paths call Chipmunk directly
+    from pymunk._chipmunk import lib as cp
+except ImportError:  # pragma: no cover - older pymunk
+    from pymunk._chipmunk_cffi import lib as cp  # type: ignore[no-redef]
+
 ROBOT, BALL, WALL = 1, 2, 3
 
 
@@ -27,6 +32,15 @@ class RobotBody:
     control: pymunk.Body
     joints: tuple[pymunk.Constraint, ...]
     in_space: bool = False
+
+    @property
+    def ptr(self) -> object:
+        """The Chipmunk body (for :data:`cp` calls on hot paths)."""
+        return self.body._body
+
+    @property
+    def control_ptr(self) -> object:
+        return self.control._body
 
 
 class Physics:
@@ -44,6 +58,8 @@ class Physics:
         self.touching: set[tuple[int, int]] = set()  # robot index pairs, smaller first
         self.last_touch: int | None = None  # robot index
         self.touch_count = 0  # robot-ball contacts so far
+        self.poses: list[tuple[float, float, float]] = []  # robot x, y, angle after the last step
+        self.ball_xy = (0.0, 0.0)  # ball position after the last step
         self._build_walls()
         ball_cfg = config.ball
         r = geo.ball_radius
@@ -56,6 +72,8 @@ class Physics:
         space.add(self.ball, shape)
         space.on_collision(ROBOT, ROBOT, begin=self._robots_begin, separate=self._robots_separate)
         space.on_collision(ROBOT, BALL, begin=self._ball_touched)
+        self._ball_ptr = self.ball._body
+        self._ptrs: list[object] = []
         self._decel = ball_cfg.rolling_deceleration
         self._max_ball_speed = ball_cfg.max_speed
 
@@ -109,6 +127,8 @@ class Physics:
         gear.max_force = rc.push_torque
         robot = RobotBody(index, body, shape, control, (pivot, gear))
         self.robots.append(robot)
+        self._ptrs.append(body._body)
+        self.poses.append((0.0, 0.0, 0.0))
         return robot
 
     def place_robot(self, index: int, x: float, y: float, theta: float) -> None:
@@ -126,6 +146,16 @@ class Physics:
             self.space.add(rb.body, rb.shape, rb.control, *rb.joints)
             rb.in_space = True
         self.space.reindex_shapes_for_body(rb.body)
+        self.poses[index] = (x, y, theta)
+
+    def park_robot(self, index: int, x: float, y: float, theta: float) -> None:
+        """Move a robot that is off the field (not in the space), e.g. to the bench."""
+        rb = self.robots[index]
+        rb.body.position = (x, y)
+        rb.body.angle = theta
+        rb.body.velocity = (0.0, 0.0)
+        rb.body.angular_velocity = 0.0
+        self.poses[index] = (x, y, theta)
 
     def remove_robot(self, index: int) -> None:
         """Take a robot off the field (a penalty)."""
@@ -140,22 +170,38 @@ class Physics:
         self.ball.velocity = (vx, vy)
         self.ball.angular_velocity = 0.0
         self.space.reindex_shapes_for_body(self.ball)
+        self.ball_xy = (x, y)
+
+    def set_ball_velocity(self, vx: float, vy: float) -> None:
+        cp.cpBodySetVelocity(self._ball_ptr, (vx, vy))
 
     # -- stepping ---------------------------------------------------------------------------
 
     def step(self, dt: float) -> None:
         """One physics step; rolling friction slows the ball by a constant deceleration."""
-        ball = self.ball
-        vx, vy = ball.velocity
+        ball = self._ball_ptr
+        v = cp.cpBodyGetVelocity(ball)
+        vx, vy = v.x, v.y
         if vx or vy:
             speed = math.hypot(vx, vy)
             new = min(speed - self._decel * dt, self._max_ball_speed)
             if new <= 0.0:
-                ball.velocity = (0.0, 0.0)
+                cp.cpBodySetVelocity(ball, (0.0, 0.0))
             elif new != speed:
                 k = new / speed
-                ball.velocity = (vx * k, vy * k)
+                cp.cpBodySetVelocity(ball, (vx * k, vy * k))
         self.space.step(dt)
+
+    def snapshot(self) -> None:
+        """Read robot poses and the ball position into :attr:`poses` and :attr:`ball_xy`."""
+        get_pos, get_angle = cp.cpBodyGetPosition, cp.cpBodyGetAngle
+        poses = self.poses
+        for i, ptr in enumerate(self._ptrs):
+            if self.robots[i].in_space:
+                p = get_pos(ptr)
+                poses[i] = (p.x, p.y, get_angle(ptr))
+        p = get_pos(self._ball_ptr)
+        self.ball_xy = (p.x, p.y)
 
     # -- collision callbacks ----------------------------------------------------------------
 

@@ -6,12 +6,15 @@ velocities of the robot's control body and keeps what the robot's own sensors re
 
 from __future__ import annotations
 
+import hashlib
 import math
 import random
 
+import numpy as np
+
 from sim2d.config import RobotConfig
 from sim2d.controller import HeadState, Kick, Pose2D, RobotId
-from sim2d.physics import RobotBody
+from sim2d.physics import Physics, cp
 
 KICK_KINDS = ("forward", "left", "right", "dribble")
 _KICK_ANGLE = {"forward": 0.0, "left": math.pi / 2, "right": -math.pi / 2, "dribble": 0.0}
@@ -29,19 +32,45 @@ def _approach(current: float, target: float, step: float) -> float:
     return target
 
 
-class Robot:
-    """Walking, head and kick state of one robot; ``rb`` is its physics body."""
+class NormalStream:
+    """Standard normal numbers drawn in batches from a seeded numpy generator (fast per draw)."""
 
-    def __init__(self, rid: RobotId, rb: RobotBody, config: RobotConfig, seed: int) -> None:
+    def __init__(self, seed: str, batch: int = 1024) -> None:
+        digest = hashlib.sha256(seed.encode()).digest()
+        self._gen = np.random.default_rng(int.from_bytes(digest[:8], "little"))
+        self._batch = batch
+        self._values: list[float] = []
+        self._i = 0
+
+    def __call__(self) -> float:
+        i = self._i
+        if i >= len(self._values):
+            self._values = self._gen.standard_normal(self._batch).tolist()
+            i = 0
+        self._i = i + 1
+        return self._values[i]
+
+
+class Robot:
+    """Walking, head and kick state of one robot; its body is ``physics.robots[index]``."""
+
+    def __init__(self, rid: RobotId, physics: Physics, config: RobotConfig, seed: int) -> None:
         self.id = rid
         self.key = f"{rid.team}{rid.number}"
-        self.rb = rb
+        self.rb = physics.add_robot()
+        self.index = self.rb.index
+        self._poses = physics.poses  # shared, refreshed by Physics.snapshot()
+        self._control = self.rb.control_ptr
+        self._control_moving = False
         self.config = config
         self.rng = random.Random(f"{seed}:robot:{self.key}")
+        self.normal = NormalStream(f"{seed}:odometry:{self.key}")
+        self._head = HeadState(0.0, 0.0, config.camera_height)
         self.pan = 0.0
         self.tilt = 0.0
         self.walk = (0.0, 0.0, 0.0)  # current walking velocity in the robot frame
         self.target = (0.0, 0.0, 0.0)  # requested walking velocity, already limited
+        self._request: tuple[float, float, float] | None = None  # the last raw request
         self.busy_until = 0.0  # a kick in progress: no walking until then
         self.odometry = Pose2D()
         self.penalized = False
@@ -52,16 +81,28 @@ class Robot:
 
     # -- truth ------------------------------------------------------------------------------
 
+    @property
+    def xya(self) -> tuple[float, float, float]:
+        """True x, y and (unwrapped) angle after the last physics step."""
+        return self._poses[self.index]
+
     def pose(self) -> Pose2D:
-        x, y = self.rb.body.position
-        return Pose2D(x, y, _wrap(self.rb.body.angle))
+        x, y, a = self._poses[self.index]
+        return Pose2D(x, y, _wrap(a))
 
     def head(self) -> HeadState:
-        return HeadState(self.pan, self.tilt, self.config.camera_height)
+        head = self._head
+        if head.pan != self.pan or head.tilt != self.tilt:
+            head = self._head = HeadState(self.pan, self.tilt, self.config.camera_height)
+        return head
 
     # -- requests ---------------------------------------------------------------------------
 
     def request_walk(self, vx: float, vy: float, omega: float) -> None:
+        request = (vx, vy, omega)
+        if request == self._request:
+            return
+        self._request = request
         c = self.config
         self.target = (
             _clamp(vx, -c.max_backward, c.max_forward),
@@ -71,8 +112,16 @@ class Robot:
 
     def stop(self) -> None:
         self.target = (0.0, 0.0, 0.0)
+        self._request = None
+
+    def halt(self) -> None:
+        """Stand still at once (placed by hand or taken off the field)."""
+        self.walk = self.target = (0.0, 0.0, 0.0)
+        self._request = None
 
     def move_head(self, pan: float, tilt: float, dt: float) -> None:
+        if pan == self.pan and tilt == self.tilt:
+            return
         c = self.config
         step = c.head_speed * dt
         pan = _clamp(pan, -c.head_pan_limit, c.head_pan_limit)
@@ -90,20 +139,21 @@ class Robot:
             vx, vy = _approach(vx, tx, dv), _approach(vy, ty, dv)
             w = _approach(w, tw, c.max_angular_acceleration * dt)
             self.walk = (vx, vy, w)
-        body = self.rb.body
-        control = self.rb.control
-        if vx or vy:
-            a = body.angle
+        if vx or vy or w:
+            a = self._poses[self.index][2]
             ca, sa = math.cos(a), math.sin(a)
-            control.velocity = (vx * ca - vy * sa, vx * sa + vy * ca)
-        else:
-            control.velocity = (0.0, 0.0)
-        control.angular_velocity = w
+            cp.cpBodySetVelocity(self._control, (vx * ca - vy * sa, vx * sa + vy * ca))
+            cp.cpBodySetAngularVelocity(self._control, w)
+            self._control_moving = True
+        elif self._control_moving:
+            cp.cpBodySetVelocity(self._control, (0.0, 0.0))
+            cp.cpBodySetAngularVelocity(self._control, 0.0)
+            self._control_moving = False
 
     def world_walk(self) -> tuple[float, float]:
         """The current walking velocity in the field frame."""
         vx, vy, _ = self.walk
-        a = self.rb.body.angle
+        a = self._poses[self.index][2]
         ca, sa = math.cos(a), math.sin(a)
         return vx * ca - vy * sa, vx * sa + vy * ca
 
@@ -114,8 +164,7 @@ class Robot:
         if time < self.busy_until:
             return None
         c = self.config
-        x, y = self.rb.body.position
-        a = self.rb.body.angle
+        x, y, a = self._poses[self.index]
         ca, sa = math.cos(a), math.sin(a)
         dx, dy = ball[0] - x, ball[1] - y
         fx, fy = dx * ca + dy * sa, -dx * sa + dy * ca  # ball in the robot frame
@@ -139,25 +188,23 @@ class Robot:
 
     def reset_odometry_reference(self) -> None:
         """Forget the motion since the last update (after the robot was placed by hand)."""
-        x, y = self.rb.body.position
-        self._last_true = (x, y, self.rb.body.angle)
+        self._last_true = self._poses[self.index]
 
     def update_odometry(self) -> None:
         """Add the true motion since the last update, with noise, in the odometry frame."""
-        x, y = self.rb.body.position
-        a = self.rb.body.angle
+        x, y, a = pose = self._poses[self.index]
         lx, ly, la = self._last_true
-        self._last_true = (x, y, a)
+        self._last_true = pose
         dx, dy, da = x - lx, y - ly, a - la
         if not (dx or dy or da):
             return
         c, s = math.cos(la), math.sin(la)
         fx, fy = dx * c + dy * s, -dx * s + dy * c  # step in the previous robot frame
-        g = self.rng.gauss
+        g = self.normal
         nt, nr = self.config.odometry_noise_translation, self.config.odometry_noise_rotation
-        fx *= 1.0 + g(0.0, nt)
-        fy *= 1.0 + g(0.0, nt)
-        da *= 1.0 + g(0.0, nr)
+        fx *= 1.0 + nt * g()
+        fy *= 1.0 + nt * g()
+        da *= 1.0 + nr * g()
         o = self.odometry
         co, so = math.cos(o.theta), math.sin(o.theta)
         self.odometry = Pose2D(

@@ -73,6 +73,7 @@ class Physics:
         space.on_collision(ROBOT, ROBOT, begin=self._robots_begin, separate=self._robots_separate)
         space.on_collision(ROBOT, BALL, begin=self._ball_touched)
         self._ball_ptr = self.ball._body
+        self._space_ptr = space._space
         self._ptrs: list[object] = []
         self._decel = ball_cfg.rolling_deceleration
         self._max_ball_speed = ball_cfg.max_speed
@@ -190,7 +191,11 @@ class Physics:
             elif new != speed:
                 k = new / speed
                 cp.cpBodySetVelocity(ball, (vx * k, vy * k))
-        self.space.step(dt)
+        space = self.space
+        if space._add_later or space._remove_later or space._removed_shapes:
+            space.step(dt)
+        else:  # nothing deferred: skip the wrapper's bookkeeping (the callbacks still run)
+            cp.cpSpaceStep(self._space_ptr, dt)
 
     def snapshot(self) -> None:
         """Read robot poses and the ball position into :attr:`poses` and :attr:`ball_xy`."""

@@ -72,7 +72,10 @@ class Robot:
         self.target = (0.0, 0.0, 0.0)  # requested walking velocity, already limited
         self._request: tuple[float, float, float] | None = None  # the last raw request
         self.busy_until = 0.0  # a kick in progress: no walking until then
-        self.odometry = Pose2D()
+        self._odometry = (0.0, 0.0, 0.0)
+        self._odometry_pose: Pose2D | None = None
+        self._noise_t = config.odometry_noise_translation
+        self._noise_r = config.odometry_noise_rotation
         self.penalized = False
         self.penalty_until = 0.0
         self.penalty_reason = ""
@@ -192,24 +195,32 @@ class Robot:
 
     def update_odometry(self) -> None:
         """Add the true motion since the last update, with noise, in the odometry frame."""
-        x, y, a = pose = self._poses[self.index]
-        lx, ly, la = self._last_true
-        self._last_true = pose
-        dx, dy, da = x - lx, y - ly, a - la
-        if not (dx or dy or da):
+        pose = self._poses[self.index]
+        last = self._last_true
+        if pose == last:
             return
+        self._last_true = pose
+        x, y, a = pose
+        lx, ly, la = last
+        dx, dy, da = x - lx, y - ly, a - la
         c, s = math.cos(la), math.sin(la)
         fx, fy = dx * c + dy * s, -dx * s + dy * c  # step in the previous robot frame
         g = self.normal
-        nt, nr = self.config.odometry_noise_translation, self.config.odometry_noise_rotation
-        fx *= 1.0 + nt * g()
-        fy *= 1.0 + nt * g()
-        da *= 1.0 + nr * g()
-        o = self.odometry
-        co, so = math.cos(o.theta), math.sin(o.theta)
-        self.odometry = Pose2D(
-            o.x + fx * co - fy * so, o.y + fx * so + fy * co, _wrap(o.theta + da)
-        )
+        fx *= 1.0 + self._noise_t * g()
+        fy *= 1.0 + self._noise_t * g()
+        da *= 1.0 + self._noise_r * g()
+        ox, oy, ot = self._odometry
+        co, so = math.cos(ot), math.sin(ot)
+        self._odometry = (ox + fx * co - fy * so, oy + fx * so + fy * co, _wrap(ot + da))
+        self._odometry_pose = None
+
+    @property
+    def odometry(self) -> Pose2D:
+        """The accumulated noisy odometry (the robot's own frame starts where it was placed)."""
+        pose = self._odometry_pose
+        if pose is None:
+            pose = self._odometry_pose = Pose2D(*self._odometry)
+        return pose
 
 
 def _wrap(angle: float) -> float:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import time as clock
 from dataclasses import dataclass, field
 
 from perception.percepts import Percepts
@@ -65,6 +66,7 @@ class WorldModel:
         self.teammates = TeammateTracker(number, cfg.teammates, cfg.mci.noise)
         self._odometry: Pose2D | None = None
         self.rejected = 0
+        self.last_localization_seconds = 0.0  # wall time of the last localisation update
         self.state: WorldState | None = None
 
     def update(
@@ -88,7 +90,9 @@ class WorldModel:
         mates, agreeing = self.teammates.update(
             previous.pose, self._position_sigma(previous.box), percepts.acoustic, time
         )
+        began = clock.perf_counter()
         loc = self.localizer.update(percepts, motion, agreeing)
+        self.last_localization_seconds = clock.perf_counter() - began
 
         self.ball.predict(motion, dt)
         if percepts.ball is not None:

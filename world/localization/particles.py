@@ -15,6 +15,7 @@ import numpy as np
 from perception.percepts import Percepts
 from sim2d.controller import Pose2D
 from sim2d.field import FieldGeometry
+from world.localization.box import PoseBox
 from world.localization.noise import SensorNoise
 
 
@@ -48,7 +49,7 @@ class ParticleLocalizer:
         self,
         field_geometry: FieldGeometry | None = None,
         config: ParticleConfig | None = None,
-        start: Pose2D | None = None,
+        start: PoseBox | None = None,
     ) -> None:
         self.field = field_geometry or FieldGeometry()
         self.config = config or ParticleConfig()
@@ -61,8 +62,10 @@ class ParticleLocalizer:
         self.w_slow = self.w_fast = 0.0
         n = self.config.count
         self.particles = self._random(n)
-        if start is not None:
-            self.particles[:] = (start.x, start.y, start.theta)
+        if start is not None:  # spread uniformly over the known start box
+            lo, hi = np.array(start.as_tuple()[0::2]), np.array(start.as_tuple()[1::2])
+            self.particles = lo + (hi - lo) * self.rng.random((n, 3))
+            self.particles[:, 2] = _wrap(self.particles[:, 2])
         self.weights = np.full(n, 1.0 / n)
 
     def _random(self, n: int) -> np.ndarray:

@@ -1,0 +1,267 @@
+"""World-model figures on seeded runs: MCI vs particle localisation, team ball, kidnap recovery.
+
+Percepts come from ``perception.geometric`` (the fast camera mode with its fitted noise model)
+on true poses of robots walking to random waypoints with noisy odometry; the world models'
+expected noise is read from the same noise model. Prints a table, then one JSON line.
+
+    .venv/bin/python benchmarks/world_models.py [--seconds 45] [--seed 1]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import statistics
+import time
+
+import numpy as np
+
+from perception.geometric import GeometricPerception
+from perception.noise import default_model
+from sim2d.controller import HeadState, Pose2D, RobotId, RobotTruth, SensorFrame
+from sim2d.field import FieldGeometry
+from world import (
+    MciConfig,
+    ParticleConfig,
+    ParticleLocalizer,
+    PoseBox,
+    SensorNoise,
+    TeamBallModel,
+    WorldModel,
+    WorldModelConfig,
+)
+from world.messages import BallMessage
+from world.odometry import odometry_delta
+from world.synthetic import Walker
+
+DT = 1.0 / 30.0
+FIELD = FieldGeometry()
+CAMERA_HEIGHT, TILT = 0.25, 0.25
+
+
+def noise_from_perception() -> SensorNoise:
+    """The world models' expected noise from perception's fitted error tables (worst bin)."""
+    model = default_model()
+
+    def worst(kind: str, up_to: float) -> tuple[float, float]:
+        _, bias, sigma, bearing = model.tables(kind)
+        n = int(np.searchsorted(model.bins, up_to))
+        return float(np.max(np.abs(bias[:n]) + sigma[:n])), float(np.max(bearing[:n]))
+
+    mark_rel, mark_b = max(worst(k, 8.0) for k in ("goal", "post", "beacon"))
+    line_rel, line_b = worst("line_point", 3.0)
+    ball_rel, ball_b = worst("ball", 4.0)
+    return SensorNoise(
+        landmark_distance_abs=0.03,
+        landmark_distance_rel=mark_rel,
+        landmark_bearing=mark_b,
+        line_distance_abs=0.01,
+        line_distance_rel=line_rel,
+        line_bearing=line_b,
+        ball_distance_abs=0.02,
+        ball_distance_rel=ball_rel,
+        ball_bearing=ball_b,
+    )
+
+
+class Ball:
+    """A rolling ball with friction, kicked somewhere every few seconds, bouncing off lines."""
+
+    def __init__(self, rng: np.random.Generator) -> None:
+        self.rng, self.p, self.v, self.next_kick = rng, np.zeros(2), np.zeros(2), 1.0
+
+    def step(self, t: float) -> tuple[float, float]:
+        if t >= self.next_kick:
+            angle = self.rng.uniform(-math.pi, math.pi)
+            self.v = self.rng.uniform(0.4, 1.2) * np.array([math.cos(angle), math.sin(angle)])
+            self.next_kick = t + self.rng.uniform(3.0, 6.0)
+        self.p = self.p + self.v * DT
+        self.v = self.v * math.exp(-0.8 * DT)
+        for i, half in ((0, FIELD.half_length), (1, FIELD.half_width)):
+            if abs(self.p[i]) > half - 0.1:
+                self.p[i] = math.copysign(half - 0.1, self.p[i])
+                self.v[i] = -self.v[i]
+        return float(self.p[0]), float(self.p[1])
+
+
+def head_pan(t: float, pose: Pose2D, ball: tuple[float, float], phase: float) -> float:
+    """Track the ball two seconds out of three, scan for landmarks in the third."""
+    if (t + phase) % 3.0 < 2.0:
+        bearing = math.atan2(ball[1] - pose.y, ball[0] - pose.x) - pose.theta
+        return max(-1.5, min(1.5, (bearing + math.pi) % (2 * math.pi) - math.pi))
+    return 1.5 * math.sin(2 * math.pi * ((t + phase) % 3.0 - 2.0))
+
+
+def frame(t: float, me: int, walkers: list[Walker], pan: float, ball) -> SensorFrame:  # noqa: ANN001
+    robots = tuple(RobotTruth(RobotId("red", i + 1), w.pose) for i, w in enumerate(walkers))
+    return SensorFrame(t, walkers[me].pose, HeadState(pan, TILT, CAMERA_HEIGHT), ball, robots)
+
+
+def start_box(p: Pose2D, xy: float = 0.25, th: float = 0.25) -> PoseBox:
+    return PoseBox(p.x - xy, p.x + xy, p.y - xy, p.y + xy, p.theta - th, p.theta + th)
+
+
+def angle_error(a: float, b: float) -> float:
+    return abs((a - b + math.pi) % (2 * math.pi) - math.pi)
+
+
+def rmse(values: list[float]) -> float:
+    return math.sqrt(sum(v * v for v in values) / len(values)) if values else math.nan
+
+
+def match(seconds: float, seed: int, noise: SensorNoise, robots: int = 4) -> dict:
+    rng = np.random.default_rng(seed)
+    config = WorldModelConfig(mci=MciConfig(noise=noise))
+    starts = [Pose2D(-2.0 + 1.3 * i, (-1) ** i * 0.8, 0.5 * i) for i in range(robots)]
+    walkers = [Walker(np.random.default_rng(seed * 100 + i), p) for i, p in enumerate(starts)]
+    cams = [GeometricPerception(FIELD, seed=seed * 100 + i) for i in range(robots)]
+    models = [WorldModel(i + 1, FIELD, config, start_box(p)) for i, p in enumerate(starts)]
+    pfs = [
+        ParticleLocalizer(FIELD, ParticleConfig(noise=noise, seed=seed + i), start_box(p))
+        for i, p in enumerate(starts)
+    ]
+    team, mirrored = TeamBallModel(field_geometry=FIELD), TeamBallModel(field_geometry=FIELD)
+    ball = Ball(rng)
+    odo = [w.odometry for w in walkers]
+    out = {k: [] for k in ("mci_pos", "mci_th", "in_box", "pf_pos", "pf_th", "team", "team_m",
+                           "avg")}  # fmt: skip
+    single: dict[int, list[float]] = {i: [] for i in range(robots)}
+    mci_time = pf_time = 0.0
+    for k in range(int(seconds / DT)):
+        t = k * DT
+        truth_ball = ball.step(t)
+        messages: list[BallMessage] = []
+        seeing: list[int] = []
+        for i, (w, cam, wm, pf) in enumerate(zip(walkers, cams, models, pfs, strict=True)):
+            w.step(DT)
+            pan = head_pan(t, w.pose, truth_ball, 0.7 * i)
+            percepts = cam.perceive(frame(t, i, walkers, pan, truth_ball))
+            state = wm.update(percepts, w.odometry, dt=DT)
+            t1 = time.perf_counter()
+            est = pf.update(percepts, odometry_delta(odo[i], w.odometry))
+            pf_time += time.perf_counter() - t1
+            odo[i] = w.odometry
+            mci_time += wm.last_localization_seconds
+            p = w.pose
+            if t > 2.0:
+                out["mci_pos"].append(math.hypot(state.pose.x - p.x, state.pose.y - p.y))
+                out["mci_th"].append(angle_error(state.pose.theta, p.theta))
+                out["in_box"].append(state.pose_box.contains(p.x, p.y, p.theta))
+                out["pf_pos"].append(math.hypot(est.pose.x - p.x, est.pose.y - p.y))
+                out["pf_th"].append(angle_error(est.pose.theta, p.theta))
+            if state.ball.valid and state.ball.seen_age <= 0.5:
+                seeing.append(i)
+            if k % 3 == i % 3 and state.ball.valid and state.ball.seen_age <= 0.5:
+                messages.append(wm.ball_message())
+        tb = team.update(messages, DT)
+        flipped = [
+            BallMessage(m.sender, (-m.position[0], -m.position[1]), m.covariance)
+            if m.sender == robots
+            else m
+            for m in messages
+        ]
+        tbm = mirrored.update(flipped, DT)
+        if len(seeing) >= 2 and t > 2.0 and tb is not None and tbm is not None:
+            bx, by = truth_ball
+            out["team"].append(math.hypot(tb.position[0] - bx, tb.position[1] - by))
+            out["team_m"].append(math.hypot(tbm.position[0] - bx, tbm.position[1] - by))
+            pts = [models[i].state.ball.field_position for i in seeing]
+            ax, ay = sum(q[0] for q in pts) / len(pts), sum(q[1] for q in pts) / len(pts)
+            out["avg"].append(math.hypot(ax - bx, ay - by))
+            for i in seeing:
+                fx, fy = models[i].state.ball.field_position
+                single[i].append(math.hypot(fx - bx, fy - by))
+    updates = len(walkers) * int(seconds / DT)
+    out["mci_ms"] = 1e3 * mci_time / updates
+    out["pf_ms"] = 1e3 * pf_time / updates
+    out["single"] = {i: rmse(v) for i, v in single.items() if len(v) > 30}
+    out["resets"] = sum(wm.localizer.resets for wm in models)
+    return out
+
+
+def kidnap(trials: int, seed: int, noise: SensorNoise) -> list[float]:
+    """Seconds until the MCI error stays below 0.3 m (for 1 s) after a robot is carried away."""
+    config = WorldModelConfig(mci=MciConfig(noise=noise))
+    times: list[float] = []
+    for trial in range(trials):
+        rng = np.random.default_rng(seed * 1000 + trial)
+        start = Pose2D(float(rng.uniform(-2, 2)), float(rng.uniform(-1.5, 1.5)), 0.0)
+        w = Walker(np.random.default_rng(seed * 1000 + trial + 1), start)
+        cam = GeometricPerception(FIELD, seed=seed * 1000 + trial)
+        wm = WorldModel(1, FIELD, config, start_box(start))
+        ball = (0.0, 0.0)
+        carried_at, good_since, recovered = 6.0, None, math.inf
+        for k in range(int(26.0 / DT)):
+            t = k * DT
+            if abs(t - carried_at) < DT / 2:
+                p = w.pose
+                w.teleport(Pose2D(-p.x, -p.y * 0.5 + 0.6, p.theta + 2.0))
+            w.step(DT)
+            pan = 1.5 * math.sin(2 * math.pi * t / 3.0)
+            state = wm.update(cam.perceive(frame(t, 0, [w], pan, ball)), w.odometry, dt=DT)
+            if t <= carried_at:
+                continue
+            err = math.hypot(state.pose.x - w.pose.x, state.pose.y - w.pose.y)
+            if err < 0.3:
+                good_since = t if good_since is None else good_since
+                if t - good_since >= 1.0:
+                    recovered = good_since - carried_at
+                    break
+            else:
+                good_since = None
+        times.append(recovered)
+    return times
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--seconds", type=float, default=40.0)
+    parser.add_argument("--seed", type=int, default=1)
+    parser.add_argument("--kidnaps", type=int, default=5)
+    args = parser.parse_args()
+    noise = noise_from_perception()
+    began = time.perf_counter()
+    r = match(args.seconds, args.seed, noise)
+    recovery = kidnap(args.kidnaps, args.seed, noise)
+    best = min(r["single"].values())
+    fig = {
+        "mci_pos_rmse_m": rmse(r["mci_pos"]),
+        "mci_heading_rmse_deg": math.degrees(rmse(r["mci_th"])),
+        "mci_truth_in_box": sum(r["in_box"]) / len(r["in_box"]),
+        "mci_ms_per_update": r["mci_ms"],
+        "pf_pos_rmse_m": rmse(r["pf_pos"]),
+        "pf_heading_rmse_deg": math.degrees(rmse(r["pf_th"])),
+        "pf_ms_per_update": r["pf_ms"],
+        "teamball_rmse_m": rmse(r["team"]),
+        "best_single_rmse_m": best,
+        "average_rmse_m": rmse(r["avg"]),
+        "teamball_rmse_mirrored_m": rmse(r["team_m"]),
+        "recovery_s": statistics.median(recovery),
+    }
+    print(f"percepts: perception.geometric (noise model frames={default_model().frames}), "
+          f"4 robots x {args.seconds:.0f} s at 30 Hz, seed {args.seed}")  # fmt: skip
+    print(f"{'localisation':<14}{'pos RMSE m':>12}{'head RMSE deg':>15}{'ms/update':>11}")
+    print(f"{'MCI':<14}{fig['mci_pos_rmse_m']:>12.3f}{fig['mci_heading_rmse_deg']:>15.2f}"
+          f"{fig['mci_ms_per_update']:>11.3f}   truth in box {fig['mci_truth_in_box']:.1%}"
+          f"   resets {r['resets']}")  # fmt: skip
+    print(f"{'particles':<14}{fig['pf_pos_rmse_m']:>12.3f}{fig['pf_heading_rmse_deg']:>15.2f}"
+          f"{fig['pf_ms_per_update']:>11.3f}")  # fmt: skip
+    print(f"{'MCI / PF':<14}{fig['mci_pos_rmse_m'] / fig['pf_pos_rmse_m']:>12.2f}"
+          f"{fig['mci_heading_rmse_deg'] / fig['pf_heading_rmse_deg']:>15.2f}"
+          f"{fig['mci_ms_per_update'] / fig['pf_ms_per_update']:>11.2f}")  # fmt: skip
+    print(f"team ball (ticks with >= 2 robots seeing: {len(r['team'])})")
+    singles = "  ".join(f"#{i + 1} {v:.3f}" for i, v in sorted(r["single"].items()))
+    print(f"  single robots RMSE m: {singles}")
+    for name, key in (("team ball", "teamball_rmse_m"), ("best single", "best_single_rmse_m"),
+                      ("plain average", "average_rmse_m"),
+                      ("team ball, #4 mirrored", "teamball_rmse_mirrored_m")):  # fmt: skip
+        print(f"  {name:<24}{fig[key]:>8.3f} m   ratio to best single {fig[key] / best:.2f}")
+    shown = ", ".join(f"{v:.2f}" for v in recovery)
+    print(f"kidnap recovery s (error < 0.3 m for 1 s): {shown}; median {fig['recovery_s']:.2f}")
+    print(f"benchmark took {time.perf_counter() - began:.1f} s")
+    print(json.dumps(fig))
+
+
+if __name__ == "__main__":
+    main()

@@ -15,11 +15,11 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m runtime", description=__doc__)
     commands = parser.add_subparsers(dest="command", required=True)
     run = commands.add_parser("replay", help="replay a conformance run case")
-    run.add_argument("case", type=Path, help="folder with expected.dat, scenario.json, agents.xabsl")
-    run.add_argument("--trace", type=Path, help="write the trace (JSON lines) here")
     run.add_argument(
-        "--compare", action="store_true", help="compare with the case's trace.jsonl"
+        "case", type=Path, help="folder with expected.dat, scenario.json, agents.xabsl"
     )
+    run.add_argument("--trace", type=Path, help="write the trace (JSON lines) here")
+    run.add_argument("--compare", action="store_true", help="compare with the case's trace.jsonl")
     args = parser.parse_args(argv)
     try:
         if args.trace:

@@ -130,7 +130,10 @@ class _Generator:
             self.t.behaviors[name]: b.params for name, b in self.host.behaviors.items()
         }
         return Generated(
-            "\n".join(self.lines) + "\n", self.sites, self.coop, self.option_params,
+            "\n".join(self.lines) + "\n",
+            self.sites,
+            self.coop,
+            self.option_params,
             behavior_params,
         )
 
@@ -207,8 +210,14 @@ class _Generator:
         self.statement(statement, ctx, names, indent, self.lines, "n = {}", 0)
 
     def statement(
-        self, node: Statement, ctx: _Ctx, names: list[str], indent: str, out: list[str],
-        leaf: str, level: int,
+        self,
+        node: Statement,
+        ctx: _Ctx,
+        names: list[str],
+        indent: str,
+        out: list[str],
+        leaf: str,
+        level: int,
     ) -> None:
         if isinstance(node, Transition):
             out.append(indent + leaf.format(names.index(node.state)))
@@ -301,8 +310,12 @@ class _Generator:
         out.append(f"{indent}BF{k}({args})")
 
     def arguments(
-        self, args: tuple[Arg, ...], params: tuple[Param, ...] | list[Param], ctx: _Ctx,
-        owner: str, line: int,
+        self,
+        args: tuple[Arg, ...],
+        params: tuple[Param, ...] | list[Param],
+        ctx: _Ctx,
+        owner: str,
+        line: int,
     ) -> list[str]:
         """Python text of every declared parameter's value, omitted ones at their default."""
         by_name = {p.name: i for i, p in enumerate(params)}
@@ -374,8 +387,9 @@ class _Generator:
             owner = self.t.elements.get(e.element)
             if owner is None:
                 self.t.problem(
-                    "element", e.element, f"enumeration element {e.element}: not registered "
-                    f"(line {e.line})",
+                    "element",
+                    e.element,
+                    f"enumeration element {e.element}: not registered (line {e.line})",
                 )
                 return "0"
             return repr(owner[1])
@@ -389,7 +403,9 @@ class _Generator:
         actual = self.enum_of(e, ctx)
         if enum is not None and actual is not None and actual != enum:
             self.t.problem(
-                "type", f"{e.line}:{enum}", f"line {e.line}: a value of enumeration {actual} "
+                "type",
+                f"{e.line}:{enum}",
+                f"line {e.line}: a value of enumeration {actual} "
                 f"where enumeration {enum} is expected",
             )
         return self.expr(e, ctx, depth)
@@ -435,8 +451,9 @@ class _Generator:
                 if slot is None or slot.type.kind is not kind:
                     how = "not registered" if slot is None else f"registered as {slot.type}"
                     self.t.problem(
-                        "output", name, f"output symbol {name}: {kind.value}, {how} "
-                        f"(read at line {line})"
+                        "output",
+                        name,
+                        f"output symbol {name}: {kind.value}, {how} (read at line {line})",
                     )
                     return self.default_text(Type(kind))
                 if slot.store is not None:
@@ -449,7 +466,9 @@ class _Generator:
                 k = next((j for j, p in enumerate(params) if p.name == name), None)
                 if k is None or params[k].type.kind is not kind:
                     self.t.problem(
-                        "param", name, f"parameter {name} ({kind.value}) read at line {line} "
+                        "param",
+                        name,
+                        f"parameter {name} ({kind.value}) read at line {line} "
                         f"is not a parameter of option {ctx.graph_option.name}",
                     )
                     return self.default_text(Type(kind))
@@ -501,14 +520,17 @@ class _Generator:
             how = "not registered" if slot is None else f"registered as {slot.type}"
             declared = "".join(f", parameter {a.name}: {a.type}" for a in e.args)
             self.t.problem(
-                "input", e.name, f"input symbol {e.name}: {e.kind.value}{declared}, {how} "
-                f"(line {e.line})",
+                "input",
+                e.name,
+                f"input symbol {e.name}: {e.kind.value}{declared}, {how} (line {e.line})",
             )
             return self.default_text(Type(e.kind))
         if not slot.function:
             if e.args:
                 self.t.problem(
-                    "input", e.name, f"input symbol {e.name}: called with parameters at line "
+                    "input",
+                    e.name,
+                    f"input symbol {e.name}: called with parameters at line "
                     f"{e.line}, registered as a variable",
                 )
             return f"IV[{slot.store}]"

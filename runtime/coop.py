@@ -162,9 +162,7 @@ def encode_message(message: TeamMessage, table: int = 0) -> bytes:
     return bytes(out)
 
 
-def decode_message(
-    data: bytes, table: int | None = None, states: int | None = None
-) -> TeamMessage:
+def decode_message(data: bytes, table: int | None = None, states: int | None = None) -> TeamMessage:
     """Read a message; check the fingerprint and the index range when given."""
     if not isinstance(data, bytes | bytearray | memoryview):
         raise MessageError(f"a team message is bytes, not {type(data).__name__}")

@@ -109,6 +109,7 @@ class Engine:
         ns = self._namespace(graph, tables, generated)
         exec(code, ns)  # generated from indices and parsed numbers only, see codegen
         self._ns = ns
+        self._view = _View(graph, generated, self.host, tables, self._enum_values, self._enum_names)
         self.agents = [a.name for a in graph.agents]
 
     def _namespace(self, graph: Graph, tables: Tables, gen: Generated) -> dict[str, Any]:
@@ -223,11 +224,7 @@ class Engine:
         return values[value]
 
     def _host_form(self, type_: Type, value: Any) -> Any:
-        if type_.kind is Kind.DECIMAL:
-            return float(value)
-        if type_.kind is Kind.ENUM:
-            return self._enum_names[type_.enum][self._enum_values[type_.enum][value]]
-        return value
+        return host_form(self._enum_values, self._enum_names, type_, value)
 
     # ------------------------------------------------------------ the host's controls
 
@@ -319,49 +316,12 @@ class Engine:
         if not self.tracing:
             self._root(now, self._cycle)
             return None
-        self._trace.clear()
-        self._calls.clear()
+        trace, calls = [], []
+        self._ns["TR"], self._calls = trace, calls
         self._root_traced(now, self._cycle, 0)
-        self.activation = self._activation()
+        view = self._view
+        self.activation = Activation(loader=lambda: view.entries(trace, calls))
         return self.activation
-
-    def _activation(self) -> Activation:
-        graph, gen, host = self.graph, self._gen, self.host
-        behaviors = list(host.behaviors.values())
-        tree: list[OptionEntry | BehaviorEntry] = []
-        for entry in self._trace:
-            if len(entry) == 6:
-                depth, i, values, st, state_time, option_time = entry
-                option = graph.options[i]
-                params = {
-                    p.name: self._host_form(p.type, v)
-                    for p, v in zip(gen.option_params[i], values, strict=True)
-                }
-                state = option.states[st]
-                tree.append(
-                    OptionEntry(
-                        depth, option.name, params, state.name, state.target,
-                        int(state_time), int(option_time),
-                    )
-                )
-            else:
-                depth, k, values, time = entry
-                behavior = behaviors[~k]
-                params = {
-                    p.name: float(v) if p.type.kind is Kind.DECIMAL else v
-                    for p, v in zip(behavior.params, values, strict=True)
-                }
-                tree.append(BehaviorEntry(depth, behavior.name, params, int(time)))
-        inputs = list(self._tables.inputs.values())
-        calls = []
-        for k, args, value in self._calls:
-            slot = inputs[k]
-            shown = {
-                p.name: float(v) if p.type.kind is Kind.DECIMAL else v
-                for p, v in zip(slot.params, args, strict=True)
-            }
-            calls.append(InputCall(slot.name, shown, self._host_form(slot.type, value)))
-        return Activation(tree, calls)
 
     @property
     def message(self) -> TeamMessage:
@@ -421,10 +381,17 @@ class Engine:
                 continue
             new.stamp, new.prev, new.t0, new.st0 = old.stamp, old.prev, old.t0, old.st0
             new.st = option.states.index(state)
-            old_by_name = dict(
-                zip((p.name for p in old_graph.options[j].params), old_params[option.name],
-                    strict=True)
-            ) if option.name in old_params else {}
+            old_by_name = (
+                dict(
+                    zip(
+                        (p.name for p in old_graph.options[j].params),
+                        old_params[option.name],
+                        strict=True,
+                    )
+                )
+                if option.name in old_params
+                else {}
+            )
             params = self._ns[f"P{i}"]
             for k, decl in enumerate(option.params):
                 if decl.name in old_by_name:
@@ -443,6 +410,72 @@ class Engine:
             if old is not None:
                 coop.flag, coop.counter, coop.conflict = old.flag, old.counter, old.conflict
         self.select_agent(agent if agent in self.agents else self.agents[0])
+
+
+class _View:
+    """The names behind the indices of one loaded program, for building activation trees."""
+
+    def __init__(self, graph: Graph, gen: Generated, host: Host, tables: Tables, values, names):
+        self.graph, self.gen = graph, gen
+        self.behaviors = list(host.behaviors.values())
+        self.inputs = list(tables.inputs.values())
+        self.enum_values, self.enum_names = values, names
+
+    def entries(self, trace: list[tuple], calls: list[tuple]) -> tuple[list, list]:
+        """Activation entries from the raw tuples the generated code recorded."""
+        graph, gen, behaviors = self.graph, self.gen, self.behaviors
+        tree: list[OptionEntry | BehaviorEntry] = []
+        for entry in trace:
+            if len(entry) == 6:
+                depth, i, values, st, state_time, option_time = entry
+                option = graph.options[i]
+                params = {
+                    p.name: host_form(self.enum_values, self.enum_names, p.type, v)
+                    for p, v in zip(gen.option_params[i], values, strict=True)
+                }
+                state = option.states[st]
+                tree.append(
+                    OptionEntry(
+                        depth,
+                        option.name,
+                        params,
+                        state.name,
+                        state.target,
+                        int(state_time),
+                        int(option_time),
+                    )
+                )
+            else:
+                depth, k, values, time = entry
+                behavior = behaviors[~k]
+                params = {
+                    p.name: float(v) if p.type.kind is Kind.DECIMAL else v
+                    for p, v in zip(behavior.params, values, strict=True)
+                }
+                tree.append(BehaviorEntry(depth, behavior.name, params, int(time)))
+        inputs = self.inputs
+        shown_calls = []
+        for k, args, value in calls:
+            slot = inputs[k]
+            shown = {
+                p.name: float(v) if p.type.kind is Kind.DECIMAL else v
+                for p, v in zip(slot.params, args, strict=True)
+            }
+            shown_calls.append(
+                InputCall(
+                    slot.name, shown, host_form(self.enum_values, self.enum_names, slot.type, value)
+                )
+            )
+        return tree, shown_calls
+
+
+def host_form(values: dict, names: dict, type_: Type, value: Any) -> Any:
+    """Engine form to host form: decimals as floats, enumerated values as element names."""
+    if type_.kind is Kind.DECIMAL:
+        return float(value)
+    if type_.kind is Kind.ENUM:
+        return names[type_.enum][values[type_.enum][value]]
+    return value
 
 
 def slot_function(host: Host, name: str) -> Callable[..., Any]:

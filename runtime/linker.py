@@ -58,8 +58,11 @@ def link_tables(graph: Graph, host: Host) -> Tables:
     tables = Tables(enums)
     for decl in graph.enumerations:
         if decl.name in enums:
-            tables.problem("enum", decl.name, f"enumeration {decl.name}: internal in the code, "
-                           "so the host must not register it")
+            tables.problem(
+                "enum",
+                decl.name,
+                f"enumeration {decl.name}: internal in the code, so the host must not register it",
+            )
         enums[decl.name] = Enumeration(
             decl.name, {e: i for i, e in enumerate(decl.elements)}, internal=True
         )
@@ -74,8 +77,12 @@ def link_tables(graph: Graph, host: Host) -> Tables:
             del tables.elements[element]  # ambiguous without context; resolved per enumeration
     for decl in graph.internals:
         if decl.type.kind is Kind.ENUM and decl.type.enum not in enums:
-            tables.problem("enum", decl.type.enum, f"enumeration {decl.type.enum}: used by "
-                           f"internal symbol {decl.name}, not registered")
+            tables.problem(
+                "enum",
+                decl.type.enum,
+                f"enumeration {decl.type.enum}: used by "
+                f"internal symbol {decl.name}, not registered",
+            )
             continue
         initial = default_value(decl.type, enums)
         tables.slots[decl.name] = Slot(
@@ -86,8 +93,12 @@ def link_tables(graph: Graph, host: Host) -> Tables:
         if output.name in tables.slots:
             continue
         if output.type.kind is Kind.ENUM and output.type.enum not in enums:
-            tables.problem("enum", output.type.enum, f"enumeration {output.type.enum}: "
-                           f"type of output symbol {output.name}, not registered")
+            tables.problem(
+                "enum",
+                output.type.enum,
+                f"enumeration {output.type.enum}: "
+                f"type of output symbol {output.name}, not registered",
+            )
             continue
         store = None if output.setter else tables.stored_values
         if store is not None:
@@ -97,15 +108,23 @@ def link_tables(graph: Graph, host: Host) -> Tables:
         )
     for symbol in host.inputs.values():
         if symbol.type.kind is Kind.ENUM and symbol.type.enum not in enums:
-            tables.problem("enum", symbol.type.enum, f"enumeration {symbol.type.enum}: "
-                           f"type of input symbol {symbol.name}, not registered")
+            tables.problem(
+                "enum",
+                symbol.type.enum,
+                f"enumeration {symbol.type.enum}: "
+                f"type of input symbol {symbol.name}, not registered",
+            )
             continue
         store = None if symbol.function else tables.input_values
         if store is not None:
             tables.input_values += 1
         tables.inputs[symbol.name] = InputSlot(
-            symbol.name, symbol.type, len(tables.inputs), symbol.function is not None,
-            symbol.params, store,
+            symbol.name,
+            symbol.type,
+            len(tables.inputs),
+            symbol.function is not None,
+            symbol.params,
+            store,
         )
     for index, name in enumerate(host.behaviors):
         tables.behaviors[name] = index

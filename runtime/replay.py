@@ -117,6 +117,12 @@ def _host(decls: Declarations, code_enums: dict[str, list[str]]) -> tuple[Host, 
     return host, tables
 
 
+def declared_host(agents_file: Path | str) -> Host:
+    """A host registering everything ``agents_file`` declares: inputs at their defaults,
+    engine-held outputs and basic behaviours that do nothing."""
+    return _host(load_declarations(agents_file), {})[0]
+
+
 def _ignore(*args: Any) -> None:
     """Basic behaviours of a replay do nothing; the trace shows their calls."""
 
@@ -129,7 +135,6 @@ def replay(case: Path | str) -> tuple[dict, Iterator[TickRecord]]:
     decls = load_declarations(case / "agents.xabsl")
     robots = []
     for r in range(scenario.team_size):
-        engine = None
         host, tables = _host(decls, {})
         engine = Engine(code, host, source=str(case / "expected.dat"), agent=scenario.agent)
         engine.priority = scenario.priorities[r]
@@ -145,8 +150,13 @@ def replay(case: Path | str) -> tuple[dict, Iterator[TickRecord]]:
         "synchronization_ticks": scenario.synchronization_ticks,
         "priorities": scenario.priorities,
         "coop_states": [
-            {"index": c.index, "option": c.option, "state": c.state, "kind": c.kind,
-             "number": c.number}
+            {
+                "index": c.index,
+                "option": c.option,
+                "state": c.state,
+                "kind": c.kind,
+                "number": c.number,
+            }
             for c in first.coop_states
         ],
     }
@@ -190,8 +200,14 @@ def _ticks(scenario: Scenario, robots: list, decls: Declarations) -> Iterator[Ti
             message = engine.message
             sent[r - 1] = message
             yield TickRecord(
-                number, tick["time"], r, received, activation, engine.outputs,
-                engine.internals, message.to_json(),
+                number,
+                tick["time"],
+                r,
+                received,
+                activation,
+                engine.outputs,
+                engine.internals,
+                message.to_json(),
             )
         previous = sent
 

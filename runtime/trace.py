@@ -7,8 +7,8 @@ header object, then one ``tick`` object per tick per robot.
 from __future__ import annotations
 
 import json
-from collections.abc import Iterable
-from dataclasses import dataclass, field
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -58,12 +58,45 @@ class InputCall:
         return {"symbol": self.symbol, "args": self.args, "value": self.value}
 
 
-@dataclass
 class Activation:
-    """What one ``execute()`` ran, depth first in execution order."""
+    """What one ``execute()`` ran, depth first in execution order.
 
-    tree: list[OptionEntry | BehaviorEntry] = field(default_factory=list)
-    input_calls: list[InputCall] = field(default_factory=list)
+    The engine records raw tuples while executing and builds the entries on first access, so
+    recording stays cheap when nobody looks."""
+
+    def __init__(
+        self,
+        tree: list[OptionEntry | BehaviorEntry] | None = None,
+        input_calls: list[InputCall] | None = None,
+        *,
+        loader: Callable[[], tuple[list, list]] | None = None,
+    ) -> None:
+        self._tree, self._calls, self._loader = tree, input_calls, loader
+        if loader is None:
+            self._tree, self._calls = tree or [], input_calls or []
+
+    def _load(self) -> None:
+        if self._loader is not None:
+            self._tree, self._calls = self._loader()
+            self._loader = None
+
+    @property
+    def tree(self) -> list[OptionEntry | BehaviorEntry]:
+        self._load()
+        return self._tree
+
+    @property
+    def input_calls(self) -> list[InputCall]:
+        self._load()
+        return self._calls
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, Activation):
+            return NotImplemented
+        return self.tree == other.tree and self.input_calls == other.input_calls
+
+    def __repr__(self) -> str:
+        return f"Activation(tree={self.tree!r}, input_calls={self.input_calls!r})"
 
     @property
     def behaviors(self) -> list[BehaviorEntry]:
@@ -134,16 +167,27 @@ class TickRecord:
             if "option" in e:
                 tree.append(
                     OptionEntry(
-                        e["depth"], e["option"], e["params"], e["state"], e["target"],
-                        e["state_time"], e["option_time"],
+                        e["depth"],
+                        e["option"],
+                        e["params"],
+                        e["state"],
+                        e["target"],
+                        e["state_time"],
+                        e["option_time"],
                     )
                 )
             else:
                 tree.append(BehaviorEntry(e["depth"], e["behavior"], e["params"], next(times, 0)))
         calls = [InputCall(c["symbol"], c["args"], c["value"]) for c in data["input_calls"]]
         return cls(
-            data["tick"], data["time"], data["agent"], data["received"],
-            Activation(tree, calls), data["outputs"], data["internal"], data["message"],
+            data["tick"],
+            data["time"],
+            data["agent"],
+            data["received"],
+            Activation(tree, calls),
+            data["outputs"],
+            data["internal"],
+            data["message"],
         )
 
 

@@ -1,14 +1,228 @@
-"""Checks beyond the original compiler."""
+"""Checks beyond the original compiler.
+
+``check_activation`` reports errors: the engine refuses a program in which an option or basic
+behaviour could occur twice in one activation tree (ENGINE.md 1.5), subsequent-option cycles
+included. ``lint_program`` reports warnings about things that are legal but probably wrong.
+"""
 
 from __future__ import annotations
+
+from collections.abc import Iterator
 
 from . import model as m
 from .diagnostics import Reporter
 
+Key = tuple[m.CalleeKind, str]
+
+
+def _calls(option: m.Option, state: m.State) -> list[m.Call]:
+    return [a for a in option.actions_of(state) if isinstance(a, m.Call)]
+
+
+def _at(span: m.Span | None) -> tuple[str, tuple[int, int]]:
+    return (span.file, (span.line, span.column)) if span else ("", (1, 1))
+
+
+def _show(key: Key) -> str:
+    return f"{'option' if key[0] is m.CalleeKind.OPTION else 'basic behaviour'} `{key[1]}`"
+
+
+class _Activation:
+    def __init__(self, program: m.Program, reporter: Reporter) -> None:
+        self.options = program.options
+        self.r = reporter
+        self.below: dict[str, frozenset[Key]] = {}  # everything an option may activate
+        self.active: list[str] = []  # the options being visited (a path from a root)
+
+    def visit(self, name: str) -> frozenset[Key]:
+        if name in self.below:
+            return self.below[name]
+        option = self.options[name]
+        self.active.append(name)
+        below: set[Key] = set()
+        for state in option.states:
+            seen: dict[Key, m.Call] = {}
+            for call in _calls(option, state):
+                key = (call.kind, call.callee)
+                sub = {key}
+                if call.kind is m.CalleeKind.OPTION and call.callee in self.options:
+                    if call.callee in self.active:
+                        path = self.active[self.active.index(call.callee) :] + [call.callee]
+                        file, pos = _at(call.span)
+                        self.r.error(
+                            "subsequent options form a cycle: " + " -> ".join(path),
+                            file,
+                            pos,
+                            "the engine refuses behaviour that can activate an option inside "
+                            "itself",
+                            len(call.callee),
+                        )
+                        continue
+                    sub |= self.visit(call.callee)
+                twice = sorted(k for k in sub if k in seen)
+                if twice:
+                    first = seen[twice[0]]
+                    file, pos = _at(call.span)
+                    via = "" if first.callee == twice[0][1] else f" (through `{first.callee}`)"
+                    self.r.error(
+                        f"{_show(twice[0])} could run twice in one activation tree: in state "
+                        f"`{state.name}` of `{name}` through `{call.callee}` and{via} "
+                        f"line {first.span.line if first.span else '?'}",
+                        file,
+                        pos,
+                        "the engine refuses this; call it from one place only",
+                        len(call.callee),
+                    )
+                for k in sub:
+                    seen.setdefault(k, call)
+            below |= seen.keys()
+        self.active.pop()
+        self.below[name] = frozenset(below)
+        return self.below[name]
+
 
 def check_activation(program: m.Program, reporter: Reporter) -> None:
-    pass
+    """Errors for anything that could occur twice in one activation tree of some agent."""
+    walker = _Activation(program, reporter)
+    for agent in program.agents:
+        if agent.root in program.options:
+            walker.visit(agent.root)
+
+
+# ---- warnings --------------------------------------------------------------------------------
+
+
+def walk(e: m.Expression) -> Iterator[m.Expression]:
+    """``e`` and all its sub-expressions (call arguments included)."""
+    yield e
+    if isinstance(e, m.SymbolRef):
+        for a in e.arguments or []:
+            yield from walk(a.value)
+    elif isinstance(e, m.Unary):
+        yield from walk(e.operand)
+    elif isinstance(e, m.Binary):
+        yield from walk(e.left)
+        yield from walk(e.right)
+    elif isinstance(e, m.Logic):
+        for o in e.operands:
+            yield from walk(o)
+    elif isinstance(e, m.Conditional):
+        yield from walk(e.condition)
+        yield from walk(e.then)
+        yield from walk(e.else_)
+
+
+def decision_expressions(d: m.Decision | None) -> Iterator[m.Expression]:
+    while isinstance(d, m.If):
+        yield d.condition
+        yield from decision_expressions(d.then)
+        d = d.else_
+
+
+def action_expressions(actions: list[m.Action]) -> Iterator[m.Expression]:
+    for a in actions:
+        if isinstance(a, m.Assignment):
+            yield a.value
+        else:
+            for arg in a.arguments:
+                yield arg.value
+
+
+def targets(d: m.Decision | None) -> Iterator[str]:
+    """The states a decision tree can lead to."""
+    while isinstance(d, m.If):
+        yield from targets(d.then)
+        d = d.else_
+    if isinstance(d, m.Transition):
+        yield d.state
 
 
 def lint_program(program: m.Program, reporter: Reporter) -> None:
-    pass
+    def warn(message: str, span: m.Span | None, hint: str | None = None, length: int = 1) -> None:
+        file, pos = _at(span)
+        reporter.warning(message, file, pos, hint, length)
+
+    used_symbols: set[str] = set()
+    used_constants: set[str] = set()
+    called: set[str] = {a.root for a in program.agents}
+    for option in program.options.values():
+        used_params: set[str] = set()
+        common = [
+            *decision_expressions(option.common_decision),
+            *action_expressions(option.common_action),
+        ]
+        has_capacity = any(s.coop and s.coop.kind == "capacity" for s in option.states)
+        for e in common:
+            for node in walk(e):
+                if isinstance(node, m.Query) and node.word == "conflict" and not has_capacity:
+                    warn(
+                        "`conflict` in an option without capacity states is always false",
+                        node.span,
+                        length=8,
+                    )
+        for state in option.states:
+            own = [*decision_expressions(state.decision), *action_expressions(state.actions)]
+            for e in own:
+                for node in walk(e):
+                    if isinstance(node, m.Query) and node.word == "conflict":
+                        if not (state.coop and state.coop.kind == "capacity"):
+                            warn(
+                                f"`conflict` outside a capacity state is always false "
+                                f"(state `{state.name}`)",
+                                node.span,
+                                length=8,
+                            )
+            for e in [*common, *own]:
+                for node in walk(e):
+                    if isinstance(node, m.SymbolRef):
+                        used_symbols.add(node.name)
+                    elif isinstance(node, m.ConstantRef):
+                        used_constants.add(node.name)
+                    elif isinstance(node, m.ParameterRef):
+                        used_params.add(node.name)
+            for a in option.actions_of(state):
+                if isinstance(a, m.Assignment):
+                    used_symbols.add(a.symbol)
+                elif a.kind is m.CalleeKind.OPTION:
+                    called.add(a.callee)
+        for p in option.parameters:
+            if p.name not in used_params:
+                warn(f"parameter `@{p.short}` of option `{option.name}` is never read", p.span)
+        _states(option, warn)
+    for option in program.options.values():
+        if option.name not in called:
+            warn(
+                f"option `{option.name}` is never used", option.span, "no agent or option calls it"
+            )
+    for symbol in program.symbols:
+        if symbol.name not in used_symbols:
+            warn(f"{symbol.kind.value} symbol `{symbol.name}` is never used", symbol.span)
+    for constant in program.constants.values():
+        if constant.name not in used_constants:
+            warn(f"constant `{constant.name}` is never used", constant.span)
+
+
+def _states(option: m.Option, warn) -> None:  # noqa: ANN001 (the local warn of lint_program)
+    leads = {s.name: set(targets(option.decision_of(s))) for s in option.states}
+    reached: set[str] = set()
+    todo = [option.initial] if option.initial in leads else []
+    while todo:
+        name = todo.pop()
+        if name not in reached:
+            reached.add(name)
+            todo.extend(leads[name] - reached)
+    for s in option.states:
+        if s.name not in reached and option.initial:
+            warn(
+                f"state `{s.name}` of option `{option.name}` can never be reached",
+                s.span,
+                f"no transition from `{option.initial}` leads there",
+                len(s.name),
+            )
+        elif not s.target and len(option.states) > 1 and leads[s.name] <= {s.name}:
+            warn(
+                f"state `{s.name}` of option `{option.name}` can never be left",
+                s.span,
+                "add a decision that leaves it, or mark it `target state`",
+                len(s.name),
+            )

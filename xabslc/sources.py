@@ -30,9 +30,9 @@ def load(agents_path: str, reporter: Reporter) -> list[s.File]:
     """
     files: list[s.File] = []
     seen: set[str] = {agents_path}
-    pending: list[tuple[str, str | None, s.Pos]] = [(agents_path, None, (1, 1))]
+    pending: list[tuple[str, str | None, s.Pos, str]] = [(agents_path, None, (1, 1), "")]
     while pending:
-        path, parent, pos = pending.pop()
+        path, parent, pos, written = pending.pop()
         try:
             text = read_text(path)
         except OSError as err:
@@ -40,12 +40,18 @@ def load(agents_path: str, reporter: Reporter) -> list[s.File]:
             if parent is None:
                 reporter.report("error", f"cannot read `{path}`: {reason}", path, 1, 1)
             else:
-                reporter.error(f"cannot read included file `{path}`: {reason}", parent, pos)
+                reporter.error(
+                    f"cannot read included file `{written}`: {reason}",
+                    parent,
+                    pos,
+                    f"the path is relative to the including file's folder: {path}",
+                    len(written) + 2,
+                )
             continue
         reporter.add_source(path, text)
         includes = _parse(path, text, reporter, files)
         here: set[str] = set()
-        found: list[tuple[str, str, s.Pos]] = []
+        found: list[tuple[str, str, s.Pos, str]] = []
         for inc in includes:
             if inc.path in here:
                 reporter.error(f"`{inc.path}` is included twice", path, inc.pos)
@@ -59,7 +65,7 @@ def load(agents_path: str, reporter: Reporter) -> list[s.File]:
             joined = os.path.join(os.path.dirname(path), inc.path)
             if joined not in seen:
                 seen.add(joined)
-                found.append((joined, path, inc.pos))
+                found.append((joined, path, inc.pos, inc.path))
         pending.extend(reversed(found))
     return files
 

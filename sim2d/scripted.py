@@ -37,6 +37,7 @@ class ChaseBall:
     """
 
     field_half_length: float = 3.0
+    field_half_width: float = 2.0
     kick: str = "forward"
     speak_every: int = 0  # emit the acoustic code every n ticks (0: never)
     talk: bool = False  # send the own position to teammates each tick
@@ -69,6 +70,8 @@ class ChaseBall:
         aim = math.atan2(-by, goal_x - bx)
         behind = 0.22
         tx, ty = bx - behind * math.cos(aim), by - behind * math.sin(aim)
+        lx, ly = hl + 0.05, self.field_half_width + 0.05  # stay inside the leaving margin
+        tx, ty = max(-lx, min(lx, tx)), max(-ly, min(ly, ty))
         dist = math.hypot(tx - me.x, ty - me.y)
         facing = abs(_wrap(aim - me.theta))
         if dist < 0.06 and facing < 0.35:

@@ -184,6 +184,7 @@ def soccer_engine() -> Engine | None:
 
         result = compile_file(agents, lint=False)
         if not result.ok:
+            print(f"(soccer behaviour not timed: {len(result.errors)} compile errors)")
             return None
         host = declared_host(agents)
         return Engine(result.code, host, source=str(agents))

@@ -43,8 +43,9 @@ def compile_file(
 
     With ``write``, the intermediate code is written there (atomically) when there are no
     errors. ``model`` is returned whenever every file parsed, even with semantic errors, so
-    tools can still show what was declared. ``lint=False`` skips the warnings beyond the
-    original compiler's (the activation-tree checks, which are errors, always run).
+    tools can still show what was declared. The warnings beyond the original compiler's come
+    only for error-free programs; ``lint=False`` skips them (the activation-tree checks, which
+    are errors, always run).
     """
     from .checker import check
     from .codegen import generate
@@ -59,18 +60,14 @@ def compile_file(
     program = check(files, reporter, agents)
     if not reporter.errors:
         check_activation(program, reporter)
+    if reporter.errors:  # warnings about a broken program would only be noise
+        return CompileResult(None, program, reporter.diagnostics)
     if lint:
         lint_program(program, reporter)
-    if reporter.errors:
-        return CompileResult(None, program, _ordered(reporter.diagnostics))
     code = generate(program)
     if write is not None:
         write_atomically(Path(write), code)
-    return CompileResult(code, program, _ordered(reporter.diagnostics))
-
-
-def _ordered(diagnostics: list[Diagnostic]) -> list[Diagnostic]:
-    return diagnostics
+    return CompileResult(code, program, reporter.diagnostics)
 
 
 def write_atomically(target: Path, text: str) -> None:
@@ -80,6 +77,9 @@ def write_atomically(target: Path, text: str) -> None:
     try:
         with os.fdopen(fd, "w", encoding="latin-1", newline="") as f:
             f.write(text)
+        umask = os.umask(0o022)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)
         os.replace(tmp, target)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)

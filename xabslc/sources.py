@@ -35,8 +35,8 @@ def load(agents_path: str, reporter: Reporter) -> list[s.File]:
         path, parent, pos, written = pending.pop()
         try:
             text = read_text(path)
-        except OSError as err:
-            reason = err.strerror or str(err)
+        except (OSError, ValueError) as err:  # ValueError: a NUL byte in the path
+            reason = getattr(err, "strerror", None) or str(err)
             if parent is None:
                 reporter.report("error", f"cannot read `{path}`: {reason}", path, 1, 1)
             else:

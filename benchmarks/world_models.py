@@ -98,6 +98,11 @@ def frame(t: float, me: int, walkers: list[Walker], pan: float, ball) -> SensorF
     return SensorFrame(t, walkers[me].pose, HeadState(pan, TILT, CAMERA_HEIGHT), ball, robots)
 
 
+def _mirror(m: BallMessage) -> BallMessage:
+    """The message of a robot whose localisation is mirrored through the centre spot."""
+    return BallMessage(m.sender, (-m.position[0], -m.position[1]), m.covariance)
+
+
 def start_box(p: Pose2D, xy: float = 0.25, th: float = 0.25) -> PoseBox:
     return PoseBox(p.x - xy, p.x + xy, p.y - xy, p.y + xy, p.theta - th, p.theta + th)
 
@@ -121,7 +126,8 @@ def match(seconds: float, seed: int, noise: SensorNoise, robots: int = 4) -> dic
         ParticleLocalizer(FIELD, ParticleConfig(noise=noise, seed=seed + i), start_box(p))
         for i, p in enumerate(starts)
     ]
-    team, mirrored = TeamBallModel(field_geometry=FIELD), TeamBallModel(field_geometry=FIELD)
+    team = [TeamBallModel(field_geometry=FIELD) for _ in range(robots)]
+    mirrored = [TeamBallModel(field_geometry=FIELD) for _ in range(robots)]
     ball = Ball(rng)
     odo = [w.odometry for w in walkers]
     out = {k: [] for k in ("mci_pos", "mci_th", "in_box", "pf_pos", "pf_th", "team", "team_m",
@@ -154,18 +160,21 @@ def match(seconds: float, seed: int, noise: SensorNoise, robots: int = 4) -> dic
                 seeing.append(i)
             if k % 3 == i % 3 and state.ball.valid and state.ball.seen_age <= 0.5:
                 messages.append(wm.ball_message())
-        tb = team.update(messages, DT)
-        flipped = [
-            BallMessage(m.sender, (-m.position[0], -m.position[1]), m.covariance)
-            if m.sender == robots
-            else m
-            for m in messages
-        ]
-        tbm = mirrored.update(flipped, DT)
-        if len(seeing) >= 2 and t > 2.0 and tb is not None and tbm is not None:
+        # every robot keeps its own team ball: its own estimate each tick plus the radio
+        radio = messages
+        errors, errors_m = [], []
+        for i in range(robots - 1):  # the correctly localised robots' view
+            mine = [models[i].ball_message()] if i in seeing else []
+            heard = [m for m in radio if m.sender != i + 1]
+            flipped = [_mirror(m) if m.sender == robots else m for m in heard]
+            tb, tbm = team[i].update(mine + heard, DT), mirrored[i].update(mine + flipped, DT)
+            if tb is not None and tbm is not None:
+                errors.append(math.dist(tb.position, truth_ball))
+                errors_m.append(math.dist(tbm.position, truth_ball))
+        if len(seeing) >= 2 and t > 2.0 and errors:
             bx, by = truth_ball
-            out["team"].append(math.hypot(tb.position[0] - bx, tb.position[1] - by))
-            out["team_m"].append(math.hypot(tbm.position[0] - bx, tbm.position[1] - by))
+            out["team"] += errors
+            out["team_m"] += errors_m
             pts = [models[i].state.ball.field_position for i in seeing]
             ax, ay = sum(q[0] for q in pts) / len(pts), sum(q[1] for q in pts) / len(pts)
             out["avg"].append(math.hypot(ax - bx, ay - by))
@@ -250,7 +259,8 @@ def main() -> None:
     print(f"{'MCI / PF':<14}{fig['mci_pos_rmse_m'] / fig['pf_pos_rmse_m']:>12.2f}"
           f"{fig['mci_heading_rmse_deg'] / fig['pf_heading_rmse_deg']:>15.2f}"
           f"{fig['mci_ms_per_update'] / fig['pf_ms_per_update']:>11.2f}")  # fmt: skip
-    print(f"team ball (ticks with >= 2 robots seeing: {len(r['team'])})")
+    print(f"team ball (robots #1-#3's own team balls, ticks with >= 2 robots seeing: "
+          f"{len(r['avg'])})")  # fmt: skip
     singles = "  ".join(f"#{i + 1} {v:.3f}" for i, v in sorted(r["single"].items()))
     print(f"  single robots RMSE m: {singles}")
     for name, key in (("team ball", "teamball_rmse_m"), ("best single", "best_single_rmse_m"),

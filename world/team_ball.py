@@ -13,6 +13,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numpy as np
+
 from sim2d.field import FieldGeometry
 from world.messages import BallMessage
 
@@ -21,48 +23,52 @@ from world.messages import BallMessage
 class TeamBallConfig:
     gate_distance: float = 1.0  # m between a message's mean and a filter's mean
     max_missed: int = 10  # iterations without a measurement before a filter is dropped
-    process_noise: float = 0.5  # m^2/s: how fast a filter's variance grows
+    accel_noise: float = 8.0  # m/s^2: process noise of the ball's velocity (kicks)
+    position_noise: float = 0.1  # m^2/s: random walk of the position on top
+    friction: float = 0.8  # 1/s, as in the own ball model
+    initial_speed_sigma: float = 0.5  # m/s for a new filter
     field_margin: float = 0.5  # valid coordinates lie at most this far outside the lines
     max_variance: float = 25.0  # m^2: a message claiming less certainty is not valid
 
 
-@dataclass
 class BallFilter:
-    """A position Kalman filter on the field (plain floats: 2x2 algebra stays cheap)."""
+    """A Kalman filter of the ball's field position and velocity, started on one message."""
 
-    x: float
-    y: float
-    pxx: float
-    pxy: float
-    pyy: float
-    missed: int = 0
-    measurements: int = 1
+    def __init__(self, z: np.ndarray, R: np.ndarray, speed_sigma: float) -> None:
+        self.x = np.array([z[0], z[1], 0.0, 0.0])
+        self.P = np.zeros((4, 4))
+        self.P[:2, :2] = R
+        self.P[2, 2] = self.P[3, 3] = speed_sigma**2
+        self.missed = 0
+        self.measurements = 1
+
+    @property
+    def position(self) -> tuple[float, float]:
+        return float(self.x[0]), float(self.x[1])
 
     @property
     def variance(self) -> float:
-        return self.pxx + self.pyy
+        return float(self.P[0, 0] + self.P[1, 1])
 
-    def time_update(self, q: float) -> None:
-        self.pxx += q
-        self.pyy += q
+    def time_update(
+        self, dt: float, friction: float, accel_noise: float, position_noise: float = 0.0
+    ) -> None:
+        decay = math.exp(-friction * dt)
+        F = np.eye(4)
+        F[0, 2] = F[1, 3] = (1.0 - decay) / friction if friction > 0 else dt
+        F[2, 2] = F[3, 3] = decay
+        q = accel_noise**2
+        walk = position_noise * dt
+        Q = np.diag([0.25 * dt**4 * q + walk, 0.25 * dt**4 * q + walk, dt * dt * q, dt * dt * q])
+        self.x = F @ self.x
+        self.P = F @ self.P @ F.T + Q
+        self.missed += 1
 
-    def measure(self, zx: float, zy: float, rxx: float, rxy: float, ryy: float) -> None:
-        sxx, sxy, syy = self.pxx + rxx, self.pxy + rxy, self.pyy + ryy
-        det = sxx * syy - sxy * sxy
-        ixx, ixy, iyy = syy / det, -sxy / det, sxx / det
-        # K = P S^-1
-        kxx = self.pxx * ixx + self.pxy * ixy
-        kxy = self.pxx * ixy + self.pxy * iyy
-        kyx = self.pxy * ixx + self.pyy * ixy
-        kyy = self.pxy * ixy + self.pyy * iyy
-        dx, dy = zx - self.x, zy - self.y
-        self.x += kxx * dx + kxy * dy
-        self.y += kyx * dx + kyy * dy
-        # P = (I - K) P
-        pxx = (1 - kxx) * self.pxx - kxy * self.pxy
-        pxy = (1 - kxx) * self.pxy - kxy * self.pyy
-        pyy = -kyx * self.pxy + (1 - kyy) * self.pyy
-        self.pxx, self.pxy, self.pyy = pxx, pxy, pyy
+    def measure(self, z: np.ndarray, R: np.ndarray) -> None:
+        S = self.P[:2, :2] + R
+        K = self.P[:, :2] @ np.linalg.inv(S)
+        self.x = self.x + K @ (z - self.x[:2])
+        self.P = self.P - K @ self.P[:2, :]
         self.missed = 0
         self.measurements += 1
 
@@ -97,18 +103,18 @@ class TeamBallModel:
         """One iteration: time update, then every valid message as a measurement."""
         cfg = self.config
         for f in self.filters:
-            f.time_update(cfg.process_noise * dt)
-            f.missed += 1
+            f.time_update(dt, cfg.friction, cfg.accel_noise, cfg.position_noise)
         for m in messages:
             if not self.valid(m):
                 self.rejected += 1
                 continue
             (zx, zy), (rxx, rxy, ryy) = m.position, m.covariance
-            near = min(self.filters, key=lambda f: math.hypot(f.x - zx, f.y - zy), default=None)
-            if near is not None and math.hypot(near.x - zx, near.y - zy) <= cfg.gate_distance:
-                near.measure(zx, zy, rxx, rxy, ryy)
+            z, R = np.array([zx, zy]), np.array([[rxx, rxy], [rxy, ryy]])
+            near = min(self.filters, key=lambda f: math.dist(f.position, (zx, zy)), default=None)
+            if near is not None and math.dist(near.position, (zx, zy)) <= cfg.gate_distance:
+                near.measure(z, R)
             else:
-                self.filters.append(BallFilter(zx, zy, rxx, rxy, ryy))
+                self.filters.append(BallFilter(z, R, cfg.initial_speed_sigma))
         # "not updated by a measurement within max_missed iterations": erased
         self.filters = [f for f in self.filters if f.missed < cfg.max_missed]
         return self.best()
@@ -117,4 +123,6 @@ class TeamBallModel:
         if not self.filters:
             return None
         f = min(self.filters, key=lambda f: f.variance)
-        return TeamBall((f.x, f.y), (f.pxx, f.pxy, f.pyy), len(self.filters), f.measurements)
+        P = f.P
+        cov = (float(P[0, 0]), float(P[0, 1]), float(P[1, 1]))
+        return TeamBall(f.position, cov, len(self.filters), f.measurements)

@@ -8,7 +8,7 @@ A ``TeamMessage`` is plain data. Its byte form is compact and versioned::
     3 lists       executing, entering, in_option: a varint count, then the ascending
                   indices as varints of the gaps (first index, then difference - 1)
 
-so a message of a robot in two cooperative states takes about ten bytes. Decoding rejects
+so the message of a robot near two cooperative states takes about a dozen bytes. Decoding rejects
 truncated or trailing bytes, another version, another behaviour (fingerprint) and indices
 beyond the table, with a ``MessageError`` that says which.
 """

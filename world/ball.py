@@ -102,10 +102,10 @@ class BallModel:
         S = self.P[:2, :2] + Rz
         if float(y @ np.linalg.solve(S, y)) > self.config.gate:
             self.gated += 1
-            self.rejected += 1
             if self.gated >= self.config.reset_after:
                 self._start(z, Rz)
                 return True
+            self.rejected += 1
             return False
         K = self.P @ H.T @ np.linalg.inv(S)
         self.x = self.x + K @ y

@@ -1,0 +1,74 @@
+"""Team ball: validity check, 1 m gating, new filters, pruning after 10 iterations, choice by
+smallest variance."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from world.messages import BallMessage
+from world.team_ball import TeamBallConfig, TeamBallModel
+
+
+def msg(x: float, y: float, var: float = 0.04, sender: int = 2) -> BallMessage:
+    return BallMessage(sender, (x, y), (var, 0.0, var))
+
+
+def test_messages_within_one_metre_join_one_filter() -> None:
+    model = TeamBallModel()
+    model.update([msg(1.0, 0.0), msg(1.5, 0.3, sender=3)], 1 / 30)
+    assert len(model.filters) == 1 and model.filters[0].measurements == 2
+    x, y = model.filters[0].position
+    assert 1.0 < x < 1.5 and 0.0 < y < 0.3
+
+
+def test_a_far_message_starts_a_new_filter() -> None:
+    model = TeamBallModel(TeamBallConfig(gate_distance=1.0))
+    model.update([msg(1.0, 0.0), msg(-1.0, 0.0, sender=3)], 1 / 30)
+    assert len(model.filters) == 2
+
+
+def test_invalid_messages_are_rejected_and_counted() -> None:
+    model = TeamBallModel()
+    bad = [
+        msg(math.nan, 0.0),
+        msg(50.0, 0.0),
+        BallMessage(2, (0.0, 0.0), (-1.0, 0.0, 0.1)),
+        BallMessage(2, (0.0, 0.0), (0.1, 0.5, 0.1)),  # not positive definite
+    ]
+    assert model.update(bad, 1 / 30) is None
+    assert model.rejected == 4 and not model.filters
+
+
+def test_a_filter_without_measurements_for_ten_iterations_is_dropped() -> None:
+    model = TeamBallModel(TeamBallConfig(max_missed=10))
+    model.update([msg(1.0, 0.0)], 1 / 30)
+    for _ in range(9):
+        assert model.update([], 1 / 30) is not None
+    assert model.update([], 1 / 30) is None
+
+
+def test_every_filter_is_time_updated() -> None:
+    model = TeamBallModel()
+    model.update([msg(1.0, 0.0)], 1 / 30)
+    before = model.filters[0].variance
+    model.update([], 1 / 30)
+    assert model.filters[0].variance > before
+
+
+def test_team_ball_is_the_filter_with_smallest_variance() -> None:
+    model = TeamBallModel()
+    # three robots agree near (1, 1); one mislocalised robot reports the mirrored ball
+    for _ in range(5):
+        team = model.update(
+            [
+                msg(1.0, 1.0),
+                msg(1.1, 0.9, sender=3),
+                msg(0.9, 1.0, sender=4),
+                msg(-1, -1, sender=5),
+            ],
+            1 / 30,
+        )
+    assert team is not None and team.hypotheses == 2
+    assert team.position == pytest.approx((1.0, 0.97), abs=0.05)

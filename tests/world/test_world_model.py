@@ -1,0 +1,54 @@
+"""The facade: bad percepts are dropped and counted, the state carries every model's output."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from perception.percepts import BallPercept, LandmarkPercept, LinePoint, Percepts
+from sim2d.controller import Pose2D
+from sim2d.field import FieldGeometry
+from world import PoseBox, WorldModel, clean_percepts
+from world.messages import BallMessage
+from world.synthetic import SyntheticCamera, Walker
+
+
+def test_nan_and_impossible_percepts_are_rejected_and_counted() -> None:
+    bad = Percepts(
+        time=0.0,
+        ball=BallPercept(math.nan, 0.0),
+        landmarks=[
+            LandmarkPercept("yellow_goal", "goal", -1.0, 0.0),
+            LandmarkPercept("no_such_flag", "beacon", 2.0, 0.0),
+            LandmarkPercept("beacon_left", "beacon", 2.0, 9.0),
+            LandmarkPercept("beacon_left", "beacon", 2.0, 0.1),
+        ],
+        line_points=[LinePoint(math.inf, 0.0), LinePoint(1.0, 0.0)],
+    )
+    cleaned, dropped = clean_percepts(bad, FieldGeometry())
+    assert dropped == 5
+    assert cleaned.ball is None and len(cleaned.landmarks) == 1 and len(cleaned.line_points) == 1
+    model = WorldModel(1)
+    state = model.update(bad, Pose2D())
+    assert state.rejected_percepts == 5
+    assert all(math.isfinite(v) for v in (state.pose.x, state.pose.y, state.pose.theta))
+
+
+def test_world_state_tracks_pose_ball_and_team_ball() -> None:
+    rng = np.random.default_rng(7)
+    cam, walker = SyntheticCamera(outlier_rate=0.0), Walker(rng, Pose2D(0.0, -1.0, 0.5))
+    model = WorldModel(2, start=PoseBox(-0.2, 0.2, -1.2, -0.8, 0.3, 0.7))
+    ball = (1.0, -0.3)
+    for k in range(90):
+        walker.step(1 / 30)
+        bearing = math.atan2(ball[1] - walker.pose.y, ball[0] - walker.pose.x) - walker.pose.theta
+        pan = (bearing + math.pi) % (2 * math.pi) - math.pi if k % 30 < 20 else math.sin(k)
+        percepts = cam.perceive(walker.pose, pan, rng, k / 30, ball)
+        state = model.update(
+            percepts, walker.odometry, [BallMessage(3, (1.05, -0.3), (0.05, 0, 0.05))]
+        )
+    assert math.hypot(state.pose.x - walker.pose.x, state.pose.y - walker.pose.y) < 0.3
+    assert state.ball.valid and math.dist(state.ball.field_position, ball) < 0.3
+    assert state.team_ball is not None and math.dist(state.team_ball.position, ball) < 0.3
+    assert model.ball_message().sender == 2 and model.pose_message().sender == 2

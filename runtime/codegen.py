@@ -293,8 +293,9 @@ class _Generator:
             self.t.problem(
                 "behavior", call.name, f"basic behaviour {call.name}({declared}): not registered"
             )
+            self.check_arg_enums(call.args)
             for arg in call.args:
-                self.expr(arg.value, ctx, 0)
+                self.typed(arg.value, arg.type, ctx, 0)
             return
         k = self.t.behaviors[call.name]
         params = behavior.params
@@ -322,7 +323,7 @@ class _Generator:
         values = [self.default_text(p.type) for p in params]
         for arg in args:
             k = by_name.get(arg.name)
-            if k is None or params[k].type.kind is not arg.type.kind:
+            if k is None or params[k].type != arg.type:
                 have = "not declared" if k is None else f"declared as {params[k].type}"
                 self.t.problem(
                     "param",
@@ -333,6 +334,16 @@ class _Generator:
                 continue
             values[k] = self.typed(arg.value, params[k].type, ctx, 1)
         return values
+
+    def check_arg_enums(self, args: tuple[Arg, ...]) -> None:
+        for arg in args:
+            enum = arg.type.enum
+            if enum is not None and enum not in self.t.enums:
+                self.t.problem(
+                    "enum",
+                    enum,
+                    f"enumeration {enum}: not registered (argument {arg.name}, line {arg.line})",
+                )
 
     def default_text(self, type_: Type) -> str:
         if type_.kind is Kind.ENUM and type_.enum not in self.t.enums:
@@ -373,7 +384,9 @@ class _Generator:
 
     def enum_expr(self, e: Expr, enum: str | None, ctx: _Ctx, depth: int) -> str:
         if isinstance(e, EnumValue):
-            if enum is not None and enum in self.t.enums:
+            if enum is not None and enum not in self.t.enums:
+                return "0"  # the enumeration itself is reported
+            if enum is not None:
                 value = self.t.enums[enum].values.get(e.element)
                 if value is None:
                     self.t.problem(
@@ -524,6 +537,7 @@ class _Generator:
                 e.name,
                 f"input symbol {e.name}: {e.kind.value}{declared}, {how} (line {e.line})",
             )
+            self.check_arg_enums(e.args)
             return self.default_text(Type(e.kind))
         if not slot.function:
             if e.args:

@@ -244,15 +244,18 @@ def message_for(states: Sequence[CoopState], cycle: int, priority: int) -> TeamM
     return TeamMessage(tuple(executing), tuple(entering), tuple(in_option), priority)
 
 
-def process_message(states: Sequence[CoopState], message: TeamMessage) -> None:
-    """processIncomingMessage for one teammate's message."""
-    size = len(states)
+def check_message(message: TeamMessage, size: int) -> None:
+    """Every index of ``message`` names one of ``size`` cooperative states."""
     for group in (message.executing, message.entering, message.in_option):
         for index in group:
-            if not 0 <= index < size:
+            if not isinstance(index, int) or not 0 <= index < size:
                 raise MessageError(
-                    f"team message names cooperative state {index}, but the behaviour has {size}"
+                    f"team message names cooperative state {index!r}, but the behaviour has {size}"
                 )
+
+
+def process_message(states: Sequence[CoopState], message: TeamMessage) -> None:
+    """processIncomingMessage for one teammate's message (checked with ``check_message``)."""
     for index in message.executing:
         states[index].executing += 1
     for index in message.in_option:

@@ -21,6 +21,7 @@ from runtime.coop import (
     CoopState,
     TeamMessage,
     TeamSettings,
+    check_message,
     decode_message,
     encode_message,
     fingerprint,
@@ -305,11 +306,12 @@ class Engine:
             now = self.clock()
         now = float(now)
         coop = self._coop
+        received = [m if isinstance(m, TeamMessage) else self.decode(m) for m in messages]
+        for message in received:
+            check_message(message, len(coop))
         for state in coop:
             state.prepare()
-        for message in messages:
-            if not isinstance(message, TeamMessage):
-                message = decode_message(message, self.fingerprint, len(coop))
+        for message in received:
             process_message(coop, message)
         self._cycle += 1
         self._root_params[:] = self._root_defaults

@@ -141,6 +141,7 @@ def test_one_error_lists_every_missing_registration_with_its_type():
         "input symbol role: enumerated",
         "basic behaviour walk(walk.m: enumerated (mode))",
         "input symbol ball.seen: boolean",
+        "enumeration mode: not registered",
     ]:
         assert words in text
     assert "output symbol seen: boolean" in text and len(error.value.problems) == 8

@@ -12,6 +12,7 @@ Team play: pass the teammates' messages of the previous tick to ``execute(messag
 from __future__ import annotations
 
 import math
+import os
 from collections.abc import Callable, Iterable
 from types import CodeType
 from typing import Any
@@ -33,7 +34,7 @@ from runtime.graph import Graph, Kind, Type
 from runtime.host import Host, default_value
 from runtime.linker import Tables, link_tables
 from runtime.loops import check_loops
-from runtime.reader import read_code
+from runtime.reader import read_code, read_file
 from runtime.trace import Activation, BehaviorEntry, InputCall, OptionEntry
 
 INACTIVE = -(10**9)  # the stamp of an option or basic behaviour that never ran
@@ -77,7 +78,7 @@ class Engine:
 
     def __init__(
         self,
-        code: str | Graph,
+        code: str | bytes | Graph,
         host: Host,
         *,
         clock: Callable[[], float] | None = None,
@@ -91,8 +92,13 @@ class Engine:
         self.activation: Activation | None = None  # the last traced cycle
         self.warnings: list[str] = []
         self._cycle = 0
-        self._load(read_code(code, source) if isinstance(code, str) else code)
+        self._load(code if isinstance(code, Graph) else read_code(code, source))
         self.select_agent(agent or self.agents[0])
+
+    @classmethod
+    def from_file(cls, path: str | os.PathLike[str], host: Host, **options: Any) -> Engine:
+        """An engine running the .dat file at ``path``."""
+        return cls(read_file(path), host, **options)
 
     # ------------------------------------------------------------ loading
 
@@ -351,9 +357,9 @@ class Engine:
         for record in self._behavior_records.values():
             record.stamp = INACTIVE
 
-    def reload(self, code: str | Graph, source: str = "<code>") -> None:
+    def reload(self, code: str | bytes | Graph, source: str = "<code>") -> None:
         """Swap in new code, keeping each active option's state where both still exist."""
-        graph = read_code(code, source) if isinstance(code, str) else code
+        graph = code if isinstance(code, Graph) else read_code(code, source)
         old_graph, old_records = self.graph, self._records
         old_params = {o.name: list(self._ns[f"P{i}"]) for i, o in enumerate(old_graph.options)}
         old_behaviors = self._behavior_records

@@ -9,9 +9,11 @@ exhaust Python's recursion; nesting beyond ``max_depth`` is rejected with a clea
 from __future__ import annotations
 
 import math
+import os
 import re
 from collections.abc import Callable
 from dataclasses import dataclass
+from pathlib import Path
 
 from runtime.errors import CodeError
 from runtime.graph import (
@@ -73,9 +75,22 @@ class _Frame:
     arg_heads: list | None = None  # (type, name, line) of each argument read so far
 
 
-def read_code(text: str, source: str = "<code>", max_depth: int = MAX_DEPTH) -> Graph:
+def read_code(text: str | bytes, source: str = "<code>", max_depth: int = MAX_DEPTH) -> Graph:
     """Read intermediate code; raise CodeError naming the line and token at fault."""
+    if isinstance(text, bytes | bytearray):
+        try:
+            text = bytes(text).decode("utf-8")
+        except UnicodeDecodeError as error:
+            line = bytes(text).count(b"\n", 0, error.start) + 1
+            raise CodeError(source, line, None, "the code is not UTF-8 text") from None
+    if not isinstance(text, str):
+        raise TypeError(f"intermediate code is text, not {type(text).__name__}")
     return _Reader(text, source, max_depth).graph()
+
+
+def read_file(path: str | os.PathLike[str], max_depth: int = MAX_DEPTH) -> Graph:
+    """Read a .dat file."""
+    return read_code(Path(path).read_bytes(), str(path), max_depth)
 
 
 class _Reader:

@@ -20,6 +20,7 @@ from runtime.engine import Engine
 from runtime.errors import LoadError
 from runtime.graph import Kind, Type
 from runtime.host import Host
+from runtime.reader import read_file
 from runtime.trace import TickRecord
 
 
@@ -131,12 +132,12 @@ def replay(case: Path | str) -> tuple[dict, Iterator[TickRecord]]:
     """Header and tick records of a run case, produced lazily tick by tick."""
     case = Path(case)
     scenario = Scenario.read(case / "scenario.json")
-    code = (case / "expected.dat").read_text(encoding="utf-8")
+    code = read_file(case / "expected.dat")
     decls = load_declarations(case / "agents.xabsl")
     robots = []
     for r in range(scenario.team_size):
         host, tables = _host(decls, {})
-        engine = Engine(code, host, source=str(case / "expected.dat"), agent=scenario.agent)
+        engine = Engine(code, host, agent=scenario.agent)
         engine.priority = scenario.priorities[r]
         engine.synchronization_ticks = scenario.synchronization_ticks
         engine.tracing = True

@@ -10,6 +10,7 @@ from conftest import CONFORMANCE, require_conformance
 
 from runtime import CodeError, Kind, read_code
 from runtime.graph import Arith, If, InputRef, Logic, Ternary, Transition
+from runtime.reader import read_file
 
 sys.path.insert(0, str(Path(__file__).parent))
 from runtime_cases import dat, one_state  # noqa: E402
@@ -93,3 +94,13 @@ def test_garbage_is_rejected_cleanly():
     for text in ["", "\x00\x01", "1 2 3", "// only a comment", "0 0 1 root 99999999999"]:
         with pytest.raises(CodeError):
             read_code(text)
+
+
+def test_bytes_and_files_are_read(tmp_path):
+    code = one_state(0)
+    assert read_code(code.encode()).options[0].name == "root"
+    with pytest.raises(CodeError, match="not UTF-8"):
+        read_code(code.encode() + b"\xff\xfe")
+    path = tmp_path / "x.dat"
+    path.write_bytes(code.encode())
+    assert read_file(path).source == str(path)

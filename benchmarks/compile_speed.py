@@ -64,6 +64,7 @@ def _option(i: int, n_symbols: int) -> str:
         out += ["        stay;", "      else", f"        goto {nxt};", "    }", "    action {"]
         out += [f"      actuator{k}.speed = @fast ? distance.to(x = 1, y = -2) : 10 - @gain;"]
         out += [f"      memo{k} = memo{k} + 1;", "      mode.wanted = @fast ? run : walk;"]
+        out += ["      phase.now = mode.now == idle ? one : two;"]
         if child and s % 2 == 0:
             out += [f"      {child}(gain = @gain * 2, fast = !@fast);"]
         elif s == 1:
@@ -141,7 +142,10 @@ def main() -> None:
         seconds = _best([sys.executable, "-m", "xabslc", agents.name, "-i", "out.dat"], folder)
         lark_seconds = _lark_parse_seconds(folder)
         subprocess.run(
-            [sys.executable, "-m", "xabslc", agents.name, "-i", "out.dat"], cwd=folder, check=True
+            [sys.executable, "-m", "xabslc", agents.name, "-i", "out.dat"],
+            cwd=folder,
+            check=True,
+            capture_output=True,
         )
     peak_mib = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024
     rate = lines / seconds

@@ -7,9 +7,7 @@
 from __future__ import annotations
 
 import os
-import tempfile
 from dataclasses import dataclass, field
-from pathlib import Path
 
 from .diagnostics import Diagnostic, Reporter
 from .model import Program
@@ -66,14 +64,17 @@ def compile_file(
         lint_program(program, reporter)
     code = generate(program)
     if write is not None:
-        write_atomically(Path(write), code)
+        write_atomically(os.fspath(write), code)
     return CompileResult(code, program, reporter.diagnostics)
 
 
-def write_atomically(target: Path, text: str) -> None:
+def write_atomically(target: str | os.PathLike[str], text: str) -> None:
     """Write ``text`` to ``target`` through a temporary file and a rename."""
-    directory = target.parent if str(target.parent) else Path(".")
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", dir=directory)
+    import tempfile
+
+    target = os.fspath(target)
+    directory, name = os.path.split(target)
+    fd, tmp = tempfile.mkstemp(prefix=f".{name}.", dir=directory or ".")
     try:
         with os.fdopen(fd, "w", encoding="latin-1", newline="") as f:
             f.write(text)
@@ -82,5 +83,6 @@ def write_atomically(target: Path, text: str) -> None:
         os.chmod(tmp, 0o666 & ~umask)
         os.replace(tmp, target)
     except BaseException:
-        Path(tmp).unlink(missing_ok=True)
+        if os.path.exists(tmp):
+            os.unlink(tmp)
         raise

@@ -246,7 +246,7 @@ class OptionChecker:
         got = self.exp(e, want.enum if want.kind is m.Kind.ENUM else None)
         if got is None:
             return None
-        if got.type != want:
+        if got.type is not want and got.type != want:
             if want.kind is m.Kind.ENUM and got.type.kind is m.Kind.ENUM:
                 message = (
                     f"mismatching enumeration: expected a value of `{want.enum}`, "
@@ -254,7 +254,8 @@ class OptionChecker:
                 )
             else:
                 message = f"wrong type: expected {_type_word(want)}, found {_type_word(got.type)}"
-            self.error(message, start(e), f"`{got.to_text()}` is {_type_word(got.type)}")
+            length = len(e.name.text) if isinstance(e, s.Ref) and e.args is None else 1
+            self.error(message, start(e), f"`{got.to_text()}` is {_type_word(got.type)}", length)
             return None
         return got
 
@@ -355,26 +356,32 @@ class OptionChecker:
                 c.name_error(f"parameter `{name}` takes no arguments", e.name)
                 return None
             return m.ParameterRef(p.name, p.short, p.type)
-        found: list[m.Expression] = []
-        if enum is not None and name in c.values.get(enum, ()):
-            found.append(m.EnumValue(c.values[enum][name], m.Type(m.Kind.ENUM, enum)))
-        if name in c.program.constants:
-            k = c.program.constants[name]
-            found.append(m.ConstantRef(name, k.text))
-        for table in (c.inputs, c.outputs, c.internals):
-            symbol = table.get(name)
-            if symbol is not None:
-                found.append(m.SymbolRef(name, symbol.kind, symbol.type))
-        if not found:
+        hits = c.readable().get(name, ())
+        value = c.values[enum].get(name) if enum is not None else None
+        if value is not None and not hits:
+            if e.args is not None:
+                c.name_error(f"`{name}` takes no arguments", e.name)
+                return None
+            return m.EnumValue(value, c.enum_type(enum))
+        if not hits:
             c.name_error(f"no matching symbol `{name}`", e.name, self.unknown_hint(name, enum))
             for arg in e.args or []:
                 self.exp(arg.value, None)
             return None
-        if len(found) > 1:
-            kinds = ", ".join(type(f).__name__ for f in found)
-            c.name_error(f"multiple matching symbols for `{name}` ({kinds})", e.name)
+        if len(hits) > 1 or value is not None:
+            kinds = [
+                "a constant" if isinstance(h, m.Constant) else f"an {h.kind.value} symbol"
+                for h in hits
+            ]
+            if value is not None:
+                kinds.append(f"a value of enumeration `{enum}`")
+            c.name_error(f"multiple matching symbols: `{name}` is {' and '.join(kinds)}", e.name)
             return None
-        got = found[0]
+        hit = hits[0]
+        if isinstance(hit, m.Constant):
+            got: m.Expression = m.ConstantRef(name, hit.text)
+        else:
+            got = m.SymbolRef(name, hit.kind, hit.type)
         if e.args is not None:
             if not isinstance(got, m.SymbolRef) or got.kind is not m.SymbolKind.INPUT:
                 c.name_error(

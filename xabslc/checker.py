@@ -49,6 +49,26 @@ class Checker:
         self.values: dict[str, dict[str, str]] = {}  # enum -> {short and full -> full}
         self.option_decls: list[tuple[s.File, s.OptionDecl]] = []
         self.file = ""
+        self._readable: dict[str, tuple[m.Symbol | m.Constant, ...]] | None = None
+        self._enum_types: dict[str, m.Type] = {}
+
+    def enum_type(self, name: str) -> m.Type:
+        """One shared Type object per enumeration (type checks compare by identity first)."""
+        t = self._enum_types.get(name)
+        if t is None:
+            t = self._enum_types[name] = m.Type(m.Kind.ENUM, name)
+        return t
+
+    def readable(self) -> dict[str, tuple[m.Symbol | m.Constant, ...]]:
+        """Every name an expression may read: constants, inputs, outputs, internals."""
+        if self._readable is None:
+            found: dict[str, tuple[m.Symbol | m.Constant, ...]] = {}
+            tables = (self.program.constants, self.inputs, self.outputs, self.internals)
+            for table in tables:
+                for name, item in table.items():
+                    found[name] = (*found.get(name, ()), item)
+            self._readable = found
+        return self._readable
 
     # ---- helpers -------------------------------------------------------------------------
 
@@ -182,7 +202,7 @@ class Checker:
                 did_you_mean(ref.enum.text, self.program.enumerations),
             )
             return None
-        return m.Type(m.Kind.ENUM, ref.enum.text)
+        return self.enum_type(ref.enum.text)
 
     def _doc_only(self, t: m.Type, range_: str | None, measure: str | None, pos: s.Pos) -> None:
         if t.kind is not m.Kind.DECIMAL and (range_ or measure):

@@ -6,8 +6,8 @@ Exit status: 0 success (warnings allowed), 1 errors in the sources, 2 misuse.
 from __future__ import annotations
 
 import argparse
+import os
 import sys
-from pathlib import Path
 
 USAGE_EXAMPLES = """\
 examples:
@@ -53,10 +53,10 @@ def main(argv: list[str] | None = None) -> int:
     from . import compile_file
     from .diagnostics import render_all, to_json
 
-    if not Path(args.agents).is_file():
+    if not os.path.isfile(args.agents):
         print(f"xabslc: error: no such file: {args.agents}", file=sys.stderr)
         return 2
-    if args.intermediate_code and Path(args.intermediate_code).is_dir():
+    if args.intermediate_code and os.path.isdir(args.intermediate_code):
         print(f"xabslc: error: {args.intermediate_code} is a directory", file=sys.stderr)
         return 2
     try:
@@ -77,17 +77,19 @@ def main(argv: list[str] | None = None) -> int:
     if not result.ok:
         return 1
     if args.doc:
-        return _doc(result.model, Path(args.doc))
+        return _doc(result.model, args.doc)
     return 0
 
 
-def _doc(model: object, folder: Path) -> int:
+def _doc(model: object, folder: str) -> int:
+    from pathlib import Path
+
     try:
         from .docs import write_site
     except ImportError as err:
         print(f"xabslc: error: documentation generator unavailable ({err})", file=sys.stderr)
         return 2
-    write_site(model, folder)
+    write_site(model, Path(folder))
     return 0
 
 

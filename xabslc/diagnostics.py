@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import difflib
-import json
 from collections.abc import Iterable
 from dataclasses import asdict, dataclass
 
@@ -51,6 +49,8 @@ def render_all(diagnostics: Iterable[Diagnostic]) -> str:
 
 def to_json(diagnostics: list[Diagnostic]) -> str:
     """One JSON document: ``{"errors": n, "warnings": n, "diagnostics": [...]}``."""
+    import json
+
     errors = sum(d.is_error for d in diagnostics)
     return json.dumps(
         {
@@ -64,6 +64,8 @@ def to_json(diagnostics: list[Diagnostic]) -> str:
 
 def did_you_mean(name: str, candidates: Iterable[str]) -> str | None:
     """A hint naming the closest candidate, if one is close enough."""
+    import difflib
+
     found = difflib.get_close_matches(name, list(candidates), n=1, cutoff=0.6)
     return f"did you mean `{found[0]}`?" if found else None
 

@@ -1,24 +1,19 @@
-"""Parse one file's tokens into syntax objects with lark's LALR(1) parser.
+"""Parse one file's tokens into syntax objects with the LALR(1) tables of ``xabsl.lark``.
 
-lark analyses the grammar (cached) and supplies the LALR tables and the rule callbacks; a small
-driver loop runs them over the lexer's tuples. No parse tree is built: the callbacks make the
-syntax objects directly, which keeps parsing fast.
+lark analyses the grammar (once, stored by tables.py); a small driver loop runs the tables
+over the lexer's tuples and calls the rule methods of ``_Build``, which make the syntax objects
+directly. No parse tree is built and lark is not even imported, which keeps start-up and
+parsing fast.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import cache
-from pathlib import Path
-
-from lark import Lark, Transformer
-from lark.lexer import Lexer
-from lark.parsers.lalr_analysis import Shift
 
 from . import syntax as s
 from .lexer import KEYWORDS, TERMINAL_TEXT, Tok, tokenize
-
-GRAMMAR = Path(__file__).with_name("xabsl.lark")
+from .tables import load as load_tables
 
 
 @dataclass
@@ -47,7 +42,7 @@ def _text(token: Tok | None) -> str | None:
 _doc = _text
 
 
-class _Build(Transformer):
+class _Build:
     """Rule callbacks: children are tokens, syntax objects or None for absent optionals."""
 
     def file(self, c):
@@ -205,16 +200,6 @@ class _Build(Transformer):
         return c[1]
 
 
-class _Tokens(Lexer):
-    """Placeholder lexer: lark only lends its tables and rule callbacks to :func:`_drive`."""
-
-    def __init__(self, lexer_conf) -> None:  # noqa: ANN001 (lark's interface)
-        pass
-
-    def lex(self, data):  # noqa: ANN001  # pragma: no cover - never called
-        return iter(data)
-
-
 @dataclass
 class _Tables:
     actions: list[dict[str, object]]  # state -> terminal -> next state (int) or reduction
@@ -224,39 +209,60 @@ class _Tables:
     units: dict[tuple[int, int, str], int]  # memo of unit-reduction chains
 
 
+def _callback(build: _Build, method: str, shape: list | None, expand1: bool, helper: bool):
+    """How one rule turns its children into a value (lark's tree-shaping rules).
+
+    ``shape`` says where absent optionals get ``None`` and which children are repetition
+    helpers whose lists are spliced in; a helper rule's value is its list of children; an
+    ``?rule`` with one child left is that child.
+    """
+    target = list if helper else getattr(build, method)
+    if expand1:
+        inner = target
+
+        def target(c: list):  # noqa: ANN202
+            return c[0] if len(c) == 1 else inner(c)
+
+    if shape is None:
+        return target
+    positions, trailing = shape
+
+    def shaped(children: list):  # noqa: ANN202
+        out: list = []
+        for (nones, inline), child in zip(positions, children, strict=True):
+            if nones:
+                out.extend([None] * nones)
+            if inline:
+                out.extend(child)
+            else:
+                out.append(child)
+        if trailing:
+            out.extend([None] * trailing)
+        return target(out)
+
+    return shaped
+
+
 @cache
 def _tables() -> _Tables:
-    """LALR tables from lark's (cached) analysis, reshaped for a tight driver loop."""
-    lark = Lark(
-        GRAMMAR.read_text(),
-        start="file",
-        parser="lalr",
-        lexer=_Tokens,
-        transformer=_Build(),
-        maybe_placeholders=True,
-        cache=True,
-    )
-    inner = lark.parser.parser.parser
-    table, callbacks = inner.parse_table, inner.callbacks
-    count = max(table.states) + 1
+    """The LALR tables (prebuilt, see tables.py) with the rule callbacks attached."""
+    data = load_tables()
+    build = _Build()
+    reductions = []
+    for origin, method, size, unit, shape, expand1 in data["rules"]:
+        helper = origin.startswith("_")
+        callback = None if unit else _callback(build, method, shape, expand1, helper)
+        reductions.append((size, callback, origin))
+    count = 1 + max(int(k) for k in (*data["actions"], *data["gotos"]))
     actions: list[dict[str, object]] = [{} for _ in range(count)]
     gotos: list[dict[str, int]] = [{} for _ in range(count)]
-    reductions: dict[object, tuple] = {}
-    for state, row in table.states.items():
-        for symbol, (action, arg) in row.items():
-            if action is Shift and not symbol.isupper():
-                gotos[state][symbol] = arg
-            elif action is Shift:
-                actions[state][symbol] = arg
-            else:
-                if arg not in reductions:
-                    size = len(arg.expansion)
-                    # `?rule` with one child: the child is the value, no call needed
-                    unit = size == 1 and arg.options.expand1 and not arg.alias
-                    callback = None if unit else callbacks[arg]
-                    reductions[arg] = (size, callback, arg.origin.name)
-                actions[state][symbol] = reductions[arg]
-    return _Tables(actions, gotos, table.start_states["file"], table.end_states["file"], {})
+    for state, row in data["actions"].items():
+        actions[int(state)] = {
+            k: (v if type(v) is int else reductions[v[0]]) for k, v in row.items()
+        }
+    for state, row in data["gotos"].items():
+        gotos[int(state)] = row
+    return _Tables(actions, gotos, data["start"], data["end"], {})
 
 
 def _drive(tokens: list[Tok]) -> list:

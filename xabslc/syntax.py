@@ -5,18 +5,18 @@ Positions are ``(line, column)`` pairs within the file; the file itself is on :c
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 Pos = tuple[int, int]
 
 
-@dataclass(slots=True)
+@dataclass
 class Name:
     text: str
     pos: Pos
 
 
-@dataclass(slots=True)
+@dataclass
 class TypeRef:
     kind: str  # "float" | "bool" | "enum"
     enum: Name | None = None
@@ -25,19 +25,19 @@ class TypeRef:
 # ---- expressions -----------------------------------------------------------------------------
 
 
-@dataclass(slots=True)
+@dataclass
 class Num:
     text: str
     pos: Pos
 
 
-@dataclass(slots=True)
+@dataclass
 class Bool:
     value: bool
     pos: Pos
 
 
-@dataclass(slots=True)
+@dataclass
 class Ref:
     """A name in an expression; ``args`` is a list for a call ``name(...)``, else None."""
 
@@ -46,20 +46,20 @@ class Ref:
     pos: Pos
 
 
-@dataclass(slots=True)
+@dataclass
 class Prim:
     word: str  # state_time | option_time | action_done | conflict
     pos: Pos
 
 
-@dataclass(slots=True)
+@dataclass
 class Unary:
     op: str  # "-" | "!"
     operand: Exp
     pos: Pos
 
 
-@dataclass(slots=True)
+@dataclass
 class Binary:
     op: str
     left: Exp
@@ -67,7 +67,7 @@ class Binary:
     pos: Pos  # the operator
 
 
-@dataclass(slots=True)
+@dataclass
 class Cond:
     cond: Exp
     then: Exp
@@ -78,7 +78,7 @@ class Cond:
 Exp = Num | Bool | Ref | Prim | Unary | Binary | Cond
 
 
-@dataclass(slots=True)
+@dataclass
 class Arg:
     name: Name
     value: Exp
@@ -87,13 +87,13 @@ class Arg:
 # ---- options ---------------------------------------------------------------------------------
 
 
-@dataclass(slots=True)
+@dataclass
 class Goto:
     target: Name | None  # None for `stay`
     pos: Pos
 
 
-@dataclass(slots=True)
+@dataclass
 class IfTree:
     cond: Exp
     then: Tree
@@ -106,13 +106,13 @@ class IfTree:
 Tree = Goto | IfTree
 
 
-@dataclass(slots=True)
+@dataclass
 class Assign:
     target: Name
     value: Exp
 
 
-@dataclass(slots=True)
+@dataclass
 class CallItem:
     callee: Name
     kind: str | None  # "option" | "behavior" | None
@@ -122,7 +122,7 @@ class CallItem:
 ActionItem = Assign | CallItem
 
 
-@dataclass(slots=True)
+@dataclass
 class Decision:
     tree: Tree
     leading_else: bool
@@ -130,7 +130,7 @@ class Decision:
     doc: str | None = None
 
 
-@dataclass(slots=True)
+@dataclass
 class StateDecl:
     name: Name
     initial: bool
@@ -141,7 +141,7 @@ class StateDecl:
     actions: list[ActionItem]
 
 
-@dataclass(slots=True)
+@dataclass
 class ParamDecl:
     name: Name
     type: TypeRef
@@ -150,7 +150,7 @@ class ParamDecl:
     doc: str | None
 
 
-@dataclass(slots=True)
+@dataclass
 class OptionDecl:
     name: Name
     params: list[ParamDecl]
@@ -163,7 +163,7 @@ class OptionDecl:
 # ---- namespaces and agents ------------------------------------------------------------------
 
 
-@dataclass(slots=True)
+@dataclass
 class ConstDecl:
     name: Name
     text: str
@@ -172,7 +172,7 @@ class ConstDecl:
     doc: str | None
 
 
-@dataclass(slots=True)
+@dataclass
 class SymbolDecl:
     name: Name
     kind: str  # input | output | internal
@@ -184,7 +184,7 @@ class SymbolDecl:
     pos: Pos  # the first token of the declaration
 
 
-@dataclass(slots=True)
+@dataclass
 class EnumDecl:
     name: Name
     internal: bool
@@ -192,7 +192,7 @@ class EnumDecl:
     doc: str | None
 
 
-@dataclass(slots=True)
+@dataclass
 class BehaviorDecl:
     name: Name
     params: list[ParamDecl]
@@ -202,7 +202,7 @@ class BehaviorDecl:
 NsItem = ConstDecl | SymbolDecl | EnumDecl | BehaviorDecl
 
 
-@dataclass(slots=True)
+@dataclass
 class NamespaceDecl:
     name: Name
     title: str
@@ -210,7 +210,7 @@ class NamespaceDecl:
     doc: str | None
 
 
-@dataclass(slots=True)
+@dataclass
 class AgentDecl:
     name: Name
     title: str
@@ -218,7 +218,7 @@ class AgentDecl:
     doc: str | None
 
 
-@dataclass(slots=True)
+@dataclass
 class Include:
     path: str
     pos: Pos
@@ -233,4 +233,3 @@ class File:
     includes: list[Include]
     body: NamespaceDecl | OptionDecl | list[AgentDecl] | None
     end: Pos = (1, 1)
-    extra: dict = field(default_factory=dict)

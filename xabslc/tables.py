@@ -1,0 +1,105 @@
+"""The LALR(1) tables of ``xabsl.lark``, prebuilt so that compiling needs no grammar analysis.
+
+lark analyses the grammar; the result (actions, gotos and how each rule shapes its children)
+is stored as ``xabsl_tables.json`` beside the grammar, tagged with the grammar's hash. When the
+file is missing or stale the tables are rebuilt in memory with lark. Regenerate the file after
+editing the grammar with ``python -m xabslc.tables``.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import sys
+
+GRAMMAR = os.path.join(os.path.dirname(__file__), "xabsl.lark")
+STORED = os.path.join(os.path.dirname(__file__), "xabsl_tables.json")
+
+
+def grammar_hash(text: str) -> str:
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
+def build(text: str) -> dict:
+    """Analyse the grammar with lark and return plain, JSON-ready tables."""
+    from lark import Lark
+    from lark.parsers.lalr_analysis import Shift
+
+    lark = Lark(text, start="file", parser="lalr", lexer="basic", maybe_placeholders=True)
+    table = lark.parser.parser.parser.parse_table
+    rules: list[list] = []
+    index: dict[object, int] = {}
+    actions: dict[int, dict[str, int | list]] = {}
+    gotos: dict[int, dict[str, int]] = {}
+    for state, row in table.states.items():
+        for symbol, (action, arg) in row.items():
+            if action is Shift and not symbol.isupper():
+                gotos.setdefault(state, {})[symbol] = arg
+            elif action is Shift:
+                actions.setdefault(state, {})[symbol] = arg
+            else:
+                if arg not in index:
+                    index[arg] = len(rules)
+                    rules.append(_rule(arg))
+                actions.setdefault(state, {})[symbol] = [index[arg]]
+    return {
+        "grammar": grammar_hash(text),
+        "start": table.start_states["file"],
+        "end": table.end_states["file"],
+        "rules": rules,
+        "actions": {str(k): v for k, v in actions.items()},
+        "gotos": {str(k): v for k, v in gotos.items()},
+    }
+
+
+def _rule(rule) -> list:  # noqa: ANN001 (a lark Rule)
+    """[origin, method, size, unit, shape]: shape is [[nones before, splice], ...] + trailing."""
+    size = len(rule.expansion)
+    unit = bool(size == 1 and rule.options.expand1 and not rule.alias)
+    empty = rule.options.empty_indices or [False] * size
+    nones = [len(ones) for ones in "".join(str(int(b)) for b in empty).split("0")]
+    shape = [
+        [nones[i], not sym.is_term and sym.name.startswith("_")]
+        for i, sym in enumerate(rule.expansion)
+    ]
+    plain = not any(n or x for n, x in shape) and not nones[size]
+    name = str(rule.alias or rule.origin.name)
+    expand1 = bool(rule.options.expand1 and not rule.alias)
+    return [
+        rule.origin.name,
+        name,
+        size,
+        unit,
+        None if plain else [shape, nones[size]],
+        expand1,
+    ]
+
+
+def _read(path: str) -> str:
+    with open(path, encoding="utf-8") as f:
+        return f.read()
+
+
+def load() -> dict:
+    """The stored tables when they match the grammar, else freshly built ones."""
+    text = _read(GRAMMAR)
+    try:
+        stored = json.loads(_read(STORED))
+        if stored.get("grammar") == grammar_hash(text):
+            return stored
+    except (OSError, ValueError):
+        pass
+    return build(text)
+
+
+def main() -> int:
+    tables = build(_read(GRAMMAR))
+    with open(STORED, "w", encoding="utf-8") as f:
+        f.write(json.dumps(tables, separators=(",", ":")) + "\n")
+    print(f"wrote {STORED} ({len(tables['rules'])} rules, {len(tables['actions'])} states)")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -29,7 +29,7 @@ from sim2d.controller import (
     SoundEmission,
 )
 from sim2d.game import FINISHED, Game
-from sim2d.log import FORMAT, VERSION, MatchLog, dumps
+from sim2d.log import FORMAT, VERSION, LoggedMatch, MatchLog, dumps
 from sim2d.physics import Physics
 from sim2d.radio import SENT, TOO_SOON, Radio
 from sim2d.robot import KICK_KINDS, Robot
@@ -409,4 +409,17 @@ def _check_command(command: Any) -> None:
         raise CommandError(f"overlay must be a dict, got {type(command.overlay).__name__}")
 
 
-__all__ = ["Match", "MatchResult", "CommandError", "check_command", "robot_key"]
+__all__ = ["Match", "MatchResult", "CommandError", "check_command", "rerun", "robot_key"]
+
+
+def rerun(logged: LoggedMatch, controllers: Mapping[str | RobotId, Controller]) -> MatchResult:
+    """Play a logged match again from its seed and configuration, as far as the log went.
+
+    With the same controllers the new log equals the old one byte for byte.
+    """
+    config = MatchConfig.from_dict(logged.header["config"])
+    match = Match(config, logged.header["seed"], controllers)
+    last = logged.end["tick"] if logged.end else (logged.frames[-1]["tick"] if logged.frames else 0)
+    while match.tick < last and not match.finished:
+        match.step()
+    return match.result()

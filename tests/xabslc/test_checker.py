@@ -142,3 +142,9 @@ def test_namespace_mixing_kinds(tmp_path: Path) -> None:
     moves = 'namespace moves("M") {\n  behavior stand {}\n  float input x;\n}\n'
     result = build(tmp_path, moves_xabsl=moves)
     assert any("mixes symbols and basic behaviours" in m for m in errors(result))
+
+
+def test_very_long_expression_is_a_clean_error_or_compiles(tmp_path: Path) -> None:
+    long_sum = " + ".join(["counter"] * 5000)
+    result = with_main(tmp_path, state_program(f"head.pan = {long_sum};"))
+    assert result.ok or "nested too deeply" in result.errors[0].message

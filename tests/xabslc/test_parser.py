@@ -1,0 +1,60 @@
+"""Syntax errors and the stored parse tables."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from xabslc import tables
+from xabslc.parser import SyntaxError_, parse_text
+
+
+def test_stored_tables_match_the_grammar() -> None:
+    stored = json.loads(open(tables.STORED, encoding="utf-8").read())
+    assert stored["grammar"] == tables.grammar_hash(tables._read(tables.GRAMMAR)), (
+        "run `python -m xabslc.tables` after editing xabsl.lark"
+    )
+    fresh = tables.build(tables._read(tables.GRAMMAR))  # state numbers vary between builds
+    assert len(fresh["rules"]) == len(stored["rules"])
+
+
+@pytest.mark.parametrize(
+    ("text", "line", "hint"),
+    [
+        (
+            "option o {\n  initial state s {\n    action { x = 1\n    y = 2; }\n  }\n}",
+            4,
+            "missing `;`",
+        ),
+        ("option o {\n  /** d */\n  initial state s { action { } }\n}", 3, "documentation"),
+        ("option o { initial state s { action { x = a < b < c; } } }", 1, "do not chain"),
+        ("option o { initial state s { action { x = a ? 1 : b ? 2 : 3; } } }", 1, "parentheses"),
+        ('namespace n("N") { behavior b { bool target; } }', 1, "is a keyword"),
+        ("option o { initial state s { action { x = 1.5E3; } } }", 1, None),
+    ],
+)
+def test_syntax_errors_have_place_and_hint(text: str, line: int, hint: str | None) -> None:
+    with pytest.raises(SyntaxError_) as err:
+        parse_text(text, "f.xabsl")
+    assert err.value.line == line
+    if hint:
+        assert hint in (err.value.hint or "")
+
+
+def test_unexpected_end_of_file() -> None:
+    with pytest.raises(SyntaxError_) as err:
+        parse_text("option o { initial state s { action { }", "f.xabsl")
+    assert err.value.message == "unexpected end of file"
+
+
+def test_parse_keeps_docs_and_structure() -> None:
+    f = parse_text(
+        "/** top */ option o { /** p */ float @a; initial target state s capacity 02 "
+        "{ decision { /** d */ if (x) goto s; else stay; } action { } } }",
+        "f.xabsl",
+    )
+    assert f.body.doc == "top" and f.body.params[0].doc == "p"
+    state = f.body.states[0]
+    assert state.initial and state.target and (state.coop, state.coop_number) == ("capacity", "02")
+    assert state.decision.tree.doc == "d"

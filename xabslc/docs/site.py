@@ -1,0 +1,6 @@
+class DocsError(Exception):
+    pass
+
+
+def write_site(*a):
+    pass

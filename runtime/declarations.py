@@ -43,7 +43,10 @@ def load_declarations(agents_file: Path | str) -> Declarations:
     """Declarations of ``agents_file`` and everything it includes."""
     from xabslc import compile_file
 
-    result = compile_file(agents_file, lint=False)
+    try:
+        result = compile_file(agents_file, lint=False)
+    except Exception as error:  # the compiler's own failure must not look like ours
+        raise LoadError(f"the compiler failed on {agents_file}: {error!r}") from error
     program = result.model
     if program is None:
         errors = "\n".join(str(d) for d in result.errors)

@@ -61,11 +61,18 @@ class CoopInfo:
 
 @dataclass
 class Generated:
-    source: str
+    source: str  # the untraced functions X<i>
     sites: list[tuple[str, str]]  # (option, state) of each modulo, for its runtime error
     coop: list[CoopInfo]
     option_params: list[list[Param]]
-    behavior_params: dict[int, tuple[Param, ...]] = field(default_factory=dict)
+    generator: _Generator | None = field(default=None, repr=False)
+    _traced: str | None = field(default=None, repr=False)
+
+    def traced_source(self) -> str:
+        """The traced functions T<i>, generated on first request."""
+        if self._traced is None:
+            self._traced = self.generator.run(traced=True)
+        return self._traced
 
 
 @dataclass
@@ -80,7 +87,7 @@ class _Ctx:
 
 
 def generate(graph: Graph, host: Host, tables: Tables) -> Generated:
-    return _Generator(graph, host, tables).run()
+    return _Generator(graph, host, tables).generated()
 
 
 def grouped(params: tuple[Param, ...] | list[Param]) -> list[int]:
@@ -120,22 +127,18 @@ class _Generator:
 
     # ------------------------------------------------------------ top level
 
-    def run(self) -> Generated:
+    def generated(self) -> Generated:
+        source = self.run(traced=False)
+        return Generated(source, self.sites, self.coop, self.option_params, self)
+
+    def run(self, traced: bool) -> str:
+        """The source of every option's function, untraced or traced."""
+        self.lines, self.helpers = [], []
         for i, option in enumerate(self.graph.options):
-            for traced in (False, True):
-                self.option_function(i, option, traced)
+            self.option_function(i, option, traced)
         for helper in self.helpers:
             self.lines += helper
-        behavior_params = {
-            self.t.behaviors[name]: b.params for name, b in self.host.behaviors.items()
-        }
-        return Generated(
-            "\n".join(self.lines) + "\n",
-            self.sites,
-            self.coop,
-            self.option_params,
-            behavior_params,
-        )
+        return "\n".join(self.lines) + "\n"
 
     def option_function(self, i: int, option: Option, traced: bool) -> None:
         out = self.lines

@@ -88,7 +88,7 @@ class Engine:
         self.host = host
         self.clock = clock
         self.team = TeamSettings()
-        self.tracing = False
+        self._tracing = False
         self.activation: Activation | None = None  # the last traced cycle
         self.warnings: list[str] = []
         self._cycle = 0
@@ -109,13 +109,11 @@ class Engine:
             raise MissingRegistrations(list(tables.problems.values()))
         check_loops(graph)
         self.graph, self._tables, self._gen = graph, tables, generated
-        code = _CODE_CACHE.get(generated.source)
-        if code is None:
-            code = compile(generated.source, f"<xabsl {graph.source}>", "exec")
-            _CODE_CACHE[generated.source] = code
         ns = self._namespace(graph, tables, generated)
-        exec(code, ns)  # generated from indices and parsed numbers only, see codegen
+        exec(_compiled(generated.source, graph.source), ns)  # indices and numbers only
         self._ns = ns
+        if self._tracing:
+            exec(_compiled(generated.traced_source(), graph.source), ns)
         self._view = _View(graph, generated, self.host, tables, self._enum_values, self._enum_names)
         self.agents = [a.name for a in graph.agents]
 
@@ -235,14 +233,27 @@ class Engine:
 
     # ------------------------------------------------------------ the host's controls
 
+    @property
+    def tracing(self) -> bool:
+        """Record the activation tree of every cycle (``execute`` returns it)."""
+        return self._tracing
+
+    @tracing.setter
+    def tracing(self, on: bool) -> None:
+        if on and "T0" not in self._ns:
+            exec(_compiled(self._gen.traced_source(), self.graph.source), self._ns)
+            self._root_traced = self._ns[self._root_name.replace("X", "T", 1)]
+        self._tracing = bool(on)
+
     def select_agent(self, name: str) -> None:
         agent = next((a for a in self.graph.agents if a.name == name), None)
         if agent is None:
             raise RegistrationError(f"no agent {name}; the code has {', '.join(self.agents)}")
         self.agent = name
         root = next(i for i, o in enumerate(self.graph.options) if o.name == agent.root)
+        self._root_name = f"X{root}"
         self._root = self._ns[f"X{root}"]
-        self._root_traced = self._ns[f"T{root}"]
+        self._root_traced = self._ns.get(f"T{root}")
         self._root_params = self._ns[f"P{root}"]
         self._root_defaults = list(self._root_params)
 
@@ -321,7 +332,7 @@ class Engine:
             process_message(coop, message)
         self._cycle += 1
         self._root_params[:] = self._root_defaults
-        if not self.tracing:
+        if not self._tracing:
             self._root(now, self._cycle)
             return None
         trace, calls = [], []
@@ -484,6 +495,15 @@ def host_form(values: dict, names: dict, type_: Type, value: Any) -> Any:
     if type_.kind is Kind.ENUM:
         return names[type_.enum][values[type_.enum][value]]
     return value
+
+
+def _compiled(source: str, name: str) -> CodeType:
+    """Compile generated source once per distinct text (robots of a team share it)."""
+    code = _CODE_CACHE.get(source)
+    if code is None:
+        code = compile(source, f"<xabsl {name}>", "exec")
+        _CODE_CACHE[source] = code
+    return code
 
 
 def slot_function(host: Host, name: str) -> Callable[..., Any]:

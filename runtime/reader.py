@@ -185,10 +185,14 @@ class _Reader:
             options.append(Option(name, params, line))
         for option in options:
             self.option_body(option)
-        agents = []
+        agents: list[AgentDecl] = []
         count = self.count("the number of agents")
+        if count == 0:
+            raise self.fail("the code declares no agent")
         for _ in range(count):
             name, line = self.name("an agent name")
+            if any(a.name == name for a in agents):
+                raise self.fail(f"agent {name} is declared twice")
             root, _ = self.name(f"the root option of agent {name}")
             if not any(o.name == root for o in options):
                 raise self.fail(f"agent {name} names unknown option {root}")

@@ -104,3 +104,10 @@ def test_bytes_and_files_are_read(tmp_path):
     path = tmp_path / "x.dat"
     path.write_bytes(code.encode())
     assert read_file(path).source == str(path)
+
+
+def test_agents_must_exist_and_be_unique():
+    with pytest.raises(CodeError, match="no agent"):
+        read_code(one_state(0).replace("1\r\nmain root", "0"))
+    with pytest.raises(CodeError, match="agent main is declared twice"):
+        read_code(one_state(0).replace("1\r\nmain root", "2\r\nmain root main root"))

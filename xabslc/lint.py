@@ -8,6 +8,7 @@ included. ``lint_program`` reports warnings about things that are legal but prob
 from __future__ import annotations
 
 from collections.abc import Iterator
+from dataclasses import dataclass, field
 
 from . import model as m
 from .diagnostics import Reporter
@@ -93,23 +94,24 @@ def check_activation(program: m.Program, reporter: Reporter) -> None:
 
 
 def walk(e: m.Expression) -> Iterator[m.Expression]:
-    """``e`` and all its sub-expressions (call arguments included)."""
-    yield e
-    if isinstance(e, m.SymbolRef):
-        for a in e.arguments or []:
-            yield from walk(a.value)
-    elif isinstance(e, m.Unary):
-        yield from walk(e.operand)
-    elif isinstance(e, m.Binary):
-        yield from walk(e.left)
-        yield from walk(e.right)
-    elif isinstance(e, m.Logic):
-        for o in e.operands:
-            yield from walk(o)
-    elif isinstance(e, m.Conditional):
-        yield from walk(e.condition)
-        yield from walk(e.then)
-        yield from walk(e.else_)
+    """``e`` and all its sub-expressions (call arguments included), parents first."""
+    stack = [e]
+    while stack:
+        node = stack.pop()
+        yield node
+        t = type(node)
+        if t is m.SymbolRef:
+            if node.arguments:
+                stack.extend(a.value for a in reversed(node.arguments))
+        elif t is m.Binary:
+            stack.append(node.right)
+            stack.append(node.left)
+        elif t is m.Logic:
+            stack.extend(reversed(node.operands))
+        elif t is m.Unary:
+            stack.append(node.operand)
+        elif t is m.Conditional:
+            stack.extend((node.else_, node.then, node.condition))
 
 
 def decision_expressions(d: m.Decision | None) -> Iterator[m.Expression]:
@@ -137,56 +139,65 @@ def targets(d: m.Decision | None) -> Iterator[str]:
         yield d.state
 
 
+@dataclass
+class _Uses:
+    """What a group of expressions reads."""
+
+    names: set[str] = field(default_factory=set)  # symbols and constants
+    parameters: set[str] = field(default_factory=set)
+    conflicts: list[m.Query] = field(default_factory=list)
+
+    def add(self, expressions: Iterator[m.Expression]) -> _Uses:
+        for e in expressions:
+            for node in walk(e):
+                t = type(node)
+                if t is m.SymbolRef or t is m.ConstantRef:
+                    self.names.add(node.name)
+                elif t is m.ParameterRef:
+                    self.parameters.add(node.name)
+                elif t is m.Query and node.word == "conflict":
+                    self.conflicts.append(node)
+        return self
+
+
+def _reads(decision: m.Decision | None, actions: list[m.Action]) -> _Uses:
+    return _Uses().add(decision_expressions(decision)).add(action_expressions(actions))
+
+
 def lint_program(program: m.Program, reporter: Reporter) -> None:
     def warn(message: str, span: m.Span | None, hint: str | None = None, length: int = 1) -> None:
         file, pos = _at(span)
         reporter.warning(message, file, pos, hint, length)
 
-    used_symbols: set[str] = set()
-    used_constants: set[str] = set()
+    used: set[str] = set()  # symbols (read or set) and constants
     called: set[str] = {a.root for a in program.agents}
     for option in program.options.values():
-        used_params: set[str] = set()
-        common = [
-            *decision_expressions(option.common_decision),
-            *action_expressions(option.common_action),
-        ]
+        common = _reads(option.common_decision, option.common_action)
         has_capacity = any(s.coop and s.coop.kind == "capacity" for s in option.states)
-        for e in common:
-            for node in walk(e):
-                if isinstance(node, m.Query) and node.word == "conflict" and not has_capacity:
+        if not has_capacity:
+            for q in common.conflicts:
+                warn("`conflict` in an option without capacity states is always false", q.span)
+        parameters = set(common.parameters)
+        used |= common.names
+        for state in option.states:
+            own = _reads(state.decision, state.actions)
+            if not (state.coop and state.coop.kind == "capacity"):
+                for q in own.conflicts:
                     warn(
-                        "`conflict` in an option without capacity states is always false",
-                        node.span,
+                        f"`conflict` outside a capacity state is always false "
+                        f"(state `{state.name}`)",
+                        q.span,
                         length=8,
                     )
-        for state in option.states:
-            own = [*decision_expressions(state.decision), *action_expressions(state.actions)]
-            for e in own:
-                for node in walk(e):
-                    if isinstance(node, m.Query) and node.word == "conflict":
-                        if not (state.coop and state.coop.kind == "capacity"):
-                            warn(
-                                f"`conflict` outside a capacity state is always false "
-                                f"(state `{state.name}`)",
-                                node.span,
-                                length=8,
-                            )
-            for e in [*common, *own]:
-                for node in walk(e):
-                    if isinstance(node, m.SymbolRef):
-                        used_symbols.add(node.name)
-                    elif isinstance(node, m.ConstantRef):
-                        used_constants.add(node.name)
-                    elif isinstance(node, m.ParameterRef):
-                        used_params.add(node.name)
-            for a in option.actions_of(state):
-                if isinstance(a, m.Assignment):
-                    used_symbols.add(a.symbol)
-                elif a.kind is m.CalleeKind.OPTION:
-                    called.add(a.callee)
+            parameters |= own.parameters
+            used |= own.names
+        for a in [*option.common_action, *(a for st in option.states for a in st.actions)]:
+            if isinstance(a, m.Assignment):
+                used.add(a.symbol)
+            elif a.kind is m.CalleeKind.OPTION:
+                called.add(a.callee)
         for p in option.parameters:
-            if p.name not in used_params:
+            if p.name not in parameters:
                 warn(f"parameter `@{p.short}` of option `{option.name}` is never read", p.span)
         _states(option, warn)
     for option in program.options.values():
@@ -195,10 +206,10 @@ def lint_program(program: m.Program, reporter: Reporter) -> None:
                 f"option `{option.name}` is never used", option.span, "no agent or option calls it"
             )
     for symbol in program.symbols:
-        if symbol.name not in used_symbols:
+        if symbol.name not in used:
             warn(f"{symbol.kind.value} symbol `{symbol.name}` is never used", symbol.span)
     for constant in program.constants.values():
-        if constant.name not in used_constants:
+        if constant.name not in used:
             warn(f"constant `{constant.name}` is never used", constant.span)
 
 

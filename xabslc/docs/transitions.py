@@ -96,7 +96,7 @@ def _deciding(paths: list[list[tuple[Expression, bool]]]) -> str:
     for path in paths:
         held = conjunction([c for c, yes in path if yes])
         texts.append(held.to_text() if held is not None else ("else" if path else ""))
-    return " | ".join(dict.fromkeys(texts))
+    return " or ".join(dict.fromkeys(texts))
 
 
 def _either(terms: list[Expression]) -> Expression:

@@ -1,0 +1,220 @@
+"""Graphs as DOT text: state machines, decision trees and option-call graphs.
+
+Node names are quoted and escaped, so any name is safe; every graph gets an ``id`` so that the
+SVG ids of several graphs inlined in one page do not collide.
+"""
+
+from __future__ import annotations
+
+import textwrap
+from collections.abc import Iterable
+
+from ..model import CalleeKind, Decision, If, Option, Program, State, Transition
+from .links import BEHAVIORS, behavior_anchor, option_page, slug, state_anchor
+from .transitions import Edge
+from .xref import calls
+
+FONT = "Helvetica"  # graphviz-pure has metrics for it; SVG viewers fall back to sans-serif
+CAPACITY_FILL = "#fde2b8"
+SYNCHRONIZED_FILL = "#cfe3fa"
+COMMON_COLOR = "#7a7a7a"
+START = "(start)"  # not an identifier, so no state can have this name
+
+
+def quote(text: str) -> str:
+    """A DOT double-quoted string; newlines become centred line breaks."""
+    escaped = text.replace("\\", "\\\\").replace('"', '\\"')
+    return '"' + escaped.replace("\r", "").replace("\n", "\\n") + '"'
+
+
+def shorten(text: str, width: int = 26, lines: int = 3) -> str:
+    """``text`` wrapped to ``lines`` lines of about ``width`` characters, cut with an ellipsis."""
+    wrapped = textwrap.wrap(text, width, break_long_words=True, break_on_hyphens=False)
+    if len(wrapped) > lines:
+        wrapped = wrapped[:lines]
+        wrapped[-1] = wrapped[-1][: width - 3].rstrip() + "..."
+    return "\n".join(wrapped)
+
+
+def _attributes(**values: str | None) -> str:
+    parts = [f"{key}={quote(value)}" for key, value in values.items() if value is not None]
+    return f" [{', '.join(parts)}]" if parts else ""
+
+
+def _header(name: str, graph_id: str, rankdir: str = "TB") -> list[str]:
+    graph = _attributes(
+        id=graph_id,
+        rankdir=rankdir,
+        fontname=FONT,
+        bgcolor="transparent",
+        nodesep="0.35",
+        ranksep="0.45",
+        tooltip=name,
+    )
+    node = _attributes(
+        shape="box",
+        style="rounded,filled",
+        fillcolor="white",
+        fontname=FONT,
+        fontsize="11",
+        margin="0.12,0.06",
+    )
+    edge = _attributes(fontname=FONT, fontsize="9", color="#404040", arrowsize="0.7")
+    return [f"digraph {quote(name)} {{", f"  graph{graph};", f"  node{node};", f"  edge{edge};"]
+
+
+def coop_label(state: State) -> str | None:
+    """``capacity N``, ``synchronized [N]`` or ``synchronized`` (all team members)."""
+    if state.coop is None:
+        return None
+    if state.coop.kind == "capacity":
+        return f"capacity {state.coop.number}"
+    return f"synchronized [{state.coop.number}]" if state.coop.number else "synchronized"
+
+
+def state_machine(option: Option, edges: Iterable[Edge], self_loops: bool = False) -> str:
+    """The states of ``option`` and one arrow per transition (own solid, common dashed)."""
+    lines = _header(option.name, f"sm-{slug(option.name)}")
+    start = _attributes(
+        shape="point", width="0.14", label="", tooltip="initial state", fillcolor="black"
+    )
+    lines.append(f"  {quote(START)}{start};")
+    for state in option.states:
+        marks = [m for m in (coop_label(state), "target" * state.target) if m]
+        fill = None
+        if state.coop is not None:
+            fill = CAPACITY_FILL if state.coop.kind == "capacity" else SYNCHRONIZED_FILL
+        label = state.name + "".join(f"\n{m}" for m in marks)
+        tooltip = state.name + (f": {state.doc.strip()}" if state.doc else "")
+        attributes = _attributes(
+            label=label,
+            URL=f"#{state_anchor(state.name)}",
+            tooltip=tooltip,
+            fillcolor=fill,
+            peripheries="2" if state.target else None,
+            penwidth="2" if state.name == option.initial else None,
+        )
+        lines.append(f"  {quote(state.name)}{attributes};")
+    lines.append(f"  {quote(START)} -> {quote(option.initial)};")
+    for edge in edges:
+        if edge.self_loop and not self_loops:
+            continue
+        full = edge.condition or "always"
+        if edge.common:
+            full = f"common decision: {full}"
+        lines.append(
+            f"  {quote(edge.source)} -> {quote(edge.target)}"
+            + _attributes(
+                label=shorten(edge.label) if edge.label else None,
+                tooltip=full,
+                labeltooltip=full,
+                URL=f"#{state_anchor(edge.source)}",
+                style="dashed" if edge.common else None,
+                color=COMMON_COLOR if edge.common else None,
+                fontcolor=COMMON_COLOR if edge.common else None,
+            )
+            + ";"
+        )
+    lines.append("}")
+    return "\n".join(lines) + "\n"
+
+
+def decision_tree(option: Option, state: State) -> str:
+    """The complete decision of ``state`` as a tree: conditions branch into yes and no."""
+    lines = _header(f"{option.name}.{state.name}", f"dt-{slug(option.name)}-{slug(state.name)}")
+    counter = iter(range(1_000_000))
+
+    def node(decision: Decision, common: bool) -> str:
+        name = f"n{next(counter)}"
+        if isinstance(decision, If):
+            text = decision.condition.to_text()
+            doc = f"\n{decision.doc.strip()}" if decision.doc else ""
+            lines.append(
+                f"  {name}"
+                + _attributes(
+                    label=shorten(text, 30, 4),
+                    tooltip=text + doc,
+                    shape="box",
+                    style="dashed,filled" if common else "filled",
+                    fillcolor="#f4f4f4",
+                    color=COMMON_COLOR if common else None,
+                )
+                + ";"
+            )
+            yes = node(decision.then, common)
+            lines.append(f"  {name} -> {yes}{_attributes(label='yes')};")
+            if decision.else_ is not None:
+                no = node(decision.else_, common)
+            else:
+                no = node(own, False)  # the end of the common decision
+            lines.append(f"  {name} -> {no}{_attributes(label='no')};")
+            return name
+        assert isinstance(decision, Transition)
+        target = state.name if decision.stay else decision.state
+        lines.append(
+            f"  {name}"
+            + _attributes(
+                label=f"stay ({target})" if decision.stay else target,
+                URL=f"#{state_anchor(target)}",
+                tooltip=f"go to state {target}",
+                shape="ellipse",
+                style="filled",
+                fillcolor="#e8f3e8",
+            )
+            + ";"
+        )
+        return name
+
+    own = state.decision or Transition(state.name, state.span, stay=True)
+    node(option.common_decision or own, option.common_decision is not None)
+    lines.append("}")
+    return "\n".join(lines) + "\n"
+
+
+def call_graph(program: Program, root: str, options: list[str], graph_id: str) -> str:
+    """The options reachable from ``root`` (``options``) and what each calls."""
+    lines = _header(root, graph_id, rankdir="LR")
+    behaviors: dict[str, None] = {}
+    arrows: dict[tuple[str, str], list[str]] = {}
+    for name in options:
+        option = program.options[name]
+        tooltip = name + (f": {option.doc.strip()}" if option.doc else "")
+        attributes = _attributes(
+            label=name,
+            URL=option_page(name),
+            tooltip=tooltip,
+            penwidth="2" if name == root else None,
+            fillcolor="#fff8dc" if name == root else None,
+        )
+        lines.append(f"  {quote('option ' + name)}{attributes};")
+        for call, state in calls(option):
+            kind = "option" if call.kind is CalleeKind.OPTION else "behavior"
+            if kind == "behavior":
+                behaviors.setdefault(call.callee)
+            where = arrows.setdefault((name, f"{kind} {call.callee}"), [])
+            where.append(state or "common action")
+    for name in behaviors:
+        behavior = program.behaviors.get(name)
+        tooltip = f"basic behaviour {name}" + (
+            f": {behavior.doc.strip()}" if behavior and behavior.doc else ""
+        )
+        lines.append(
+            f"  {quote('behavior ' + name)}"
+            + _attributes(
+                label=name,
+                URL=f"{BEHAVIORS}#{behavior_anchor(name)}",
+                tooltip=tooltip,
+                shape="box",
+                style="filled",
+                fillcolor="#ececec",
+                fontsize="10",
+            )
+            + ";"
+        )
+    for (caller, callee), states in arrows.items():
+        tooltip = f"{caller} calls {callee.split(' ', 1)[1]} in " + ", ".join(dict.fromkeys(states))
+        lines.append(
+            f"  {quote('option ' + caller)} -> {quote(callee)}{_attributes(tooltip=tooltip)};"
+        )
+    lines.append("}")
+    return "\n".join(lines) + "\n"

@@ -10,7 +10,7 @@ of Python's compiler.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 from runtime.graph import (
     ActionDone,
@@ -84,6 +84,7 @@ class _Ctx:
     coop: int | None  # coop index of the state, when cooperative
     sub_options: tuple[int, ...]  # options called by the state's actions (for action_done)
     traced: bool
+    local: bool = True  # inside the option's function, where ``r`` and ``st_`` exist
 
 
 def generate(graph: Graph, host: Host, tables: Tables) -> Generated:
@@ -152,6 +153,8 @@ class _Generator:
         for s, state in enumerate(option.states):
             ctx = self.context(i, option, s, state, traced)
             out.append(f"    {'if' if s == 0 else 'elif'} s == {s}:")
+            if _uses_state_time([state.decision]):
+                out.append("        st_ = now - r.st0")
             coop = self.coop_of.get((i, s))
             if coop is not None and state.coop == "c":
                 out.append(f"        C{coop}.update_conflict()")
@@ -176,6 +179,8 @@ class _Generator:
         actions_present = [s for s, state in enumerate(option.states) if state.actions]
         if actions_present:
             out.append("    s = r.st")
+            if _uses_state_time([a for s in option.states for a in s.actions]):
+                out.append("    st_ = now - r.st0")
         first = True
         for s, state in enumerate(option.states):
             if not state.actions:
@@ -228,6 +233,7 @@ class _Generator:
         if level >= HOIST_STMT:
             name = self.helper_name("_s")
             body = [f"def {name}(now, cy):"]
+            ctx = replace(ctx, local=False)
             self.statement(node, ctx, names, "    ", body, "return {}", 0)
             self.helpers.append(body)
             out.append(indent + leaf.format(f"{name}(now, cy)"))
@@ -428,6 +434,7 @@ class _Generator:
 
     def hoist(self, e: Expr, ctx: _Ctx, enum: str | None = None) -> str:
         name = self.helper_name("_h")
+        ctx = replace(ctx, local=False)
         body = self.enum_expr(e, enum, ctx, 0) if e is not None and enum else self.expr(e, ctx, 0)
         self.helpers.append([f"def {name}(now, cy):", f"    return {body}"])
         return f"{name}(now, cy)"
@@ -490,9 +497,9 @@ class _Generator:
                     return self.default_text(Type(kind))
                 return f"P{ctx.option}[{k}]"
             case StateTime():
-                return f"(now - R{ctx.option}.st0)"
+                return "st_" if ctx.local else f"(now - R{ctx.option}.st0)"
             case OptionTime():
-                return f"(now - R{ctx.option}.t0)"
+                return "(now - r.t0)" if ctx.local else f"(now - R{ctx.option}.t0)"
             case ActionDone():
                 if not ctx.sub_options:
                     return "False"
@@ -567,3 +574,22 @@ class _Generator:
         if slot.type.kind is Kind.ENUM:
             return f"EV{self.t.enum_index[slot.type.enum]}[{call}]"
         return call
+
+
+def _children(node: object) -> list:
+    """The sub-expressions, arguments and sub-statements of a node."""
+    found = [getattr(node, n, None) for n in ("left", "right", "operand", "condition")]
+    found += [getattr(node, n, None) for n in ("then", "otherwise", "value")]
+    found += list(getattr(node, "operands", ()))
+    found += [a.value for a in getattr(node, "args", ())]
+    return [c for c in found if c is not None]
+
+
+def _uses_state_time(roots: list) -> bool:
+    pending = list(roots)
+    while pending:
+        node = pending.pop()
+        if isinstance(node, StateTime):
+            return True
+        pending += _children(node)
+    return False

@@ -323,15 +323,17 @@ class Engine:
             now = self.clock()
         now = float(now)
         coop = self._coop
-        received = [m if isinstance(m, TeamMessage) else self.decode(m) for m in messages]
-        for message in received:
-            check_message(message, len(coop))
-        for state in coop:
-            state.prepare()
-        for message in received:
-            process_message(coop, message)
+        if coop or messages:
+            received = [m if isinstance(m, TeamMessage) else self.decode(m) for m in messages]
+            for message in received:
+                check_message(message, len(coop))
+            for state in coop:
+                state.prepare()
+            for message in received:
+                process_message(coop, message)
         self._cycle += 1
-        self._root_params[:] = self._root_defaults
+        if self._root_defaults:
+            self._root_params[:] = self._root_defaults
         if not self._tracing:
             self._root(now, self._cycle)
             return None

@@ -258,3 +258,13 @@ def test_deep_expressions_and_decisions_run():
     )  # fmt: skip
     engine.execute(0)
     assert engine.outputs == {"y": 182.0, "f": True}
+
+
+def test_state_time_inside_deep_expressions():
+    engine = Engine(
+        one_state(1, "d y", "+ " * 60 + "s " * 61, decision="i " + "! " * 40 + "> s v 5 t s t s"),
+        host_with(y=float),
+    )
+    engine.execute(0)
+    engine.execute(7)
+    assert engine.outputs["y"] == 61 * 7.0

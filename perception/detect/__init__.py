@@ -1,0 +1,5 @@
+"""Percepts from scan-line segments: ball, goals and posts, beacons, field lines, robots."""
+
+from perception.detect.context import Blob, VisionContext, blobs
+
+__all__ = ["Blob", "VisionContext", "blobs"]

@@ -1,0 +1,79 @@
+"""What every detector reads: the camera, the scan lines with their samples and classes,
+and blobs (runs of one colour on neighbouring scan lines that touch, merged)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import cv2
+import numpy as np
+
+from perception.camera import Camera
+from perception.colortable import ColorTable
+from perception.scanlines import ScanLines
+from perception.scene import RobotLook
+from sim2d.field import FieldGeometry
+
+
+@dataclass
+class VisionContext:
+    camera: Camera
+    image: np.ndarray  # (H, W, 3) YUV
+    lines: ScanLines
+    samples: np.ndarray  # (L, S, 3) YUV along the scan lines
+    classes: np.ndarray  # (L, S) colour classes along the scan lines
+    table: ColorTable
+    field: FieldGeometry
+    look: RobotLook
+
+    def pixel(self, line: np.ndarray, sample: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Image coordinates (pixel centres) of scan line samples."""
+        return self.lines.u[line, sample] + 0.5, self.lines.v[line, sample] + 0.5
+
+    def row_classes(self, v: int, u0: int, u1: int) -> np.ndarray:
+        """Colour classes of image row ``v`` from column u0 to u1 (clipped to the image)."""
+        k = self.camera.intrinsics
+        v = min(max(v, 0), k.height - 1)
+        u0, u1 = max(u0, 0), min(u1, k.width)
+        return self.table.classify(self.image[v, u0:u1])
+
+
+@dataclass
+class Blob:
+    """Samples of one colour connected across neighbouring scan lines."""
+
+    line: np.ndarray  # scan line index per sample
+    sample: np.ndarray  # sample index per sample
+
+    @property
+    def area(self) -> int:
+        return len(self.line)
+
+    def per_line(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Scan lines of the blob with its first and last sample on each."""
+        order = np.lexsort((self.sample, self.line))
+        line, sample = self.line[order], self.sample[order]
+        first = np.ones(len(line), dtype=bool)
+        first[1:] = line[1:] != line[:-1]
+        starts = np.nonzero(first)[0]
+        ends = np.append(starts[1:], len(line)) - 1
+        return line[starts], sample[starts], sample[ends]
+
+
+def blobs(mask: np.ndarray, min_area: int = 1) -> list[Blob]:
+    """Connected parts of a (L, S) mask, largest first."""
+    if not mask.any():
+        return []
+    n, labels, stats, _ = cv2.connectedComponentsWithStats(mask.view(np.uint8), connectivity=8)
+    line, sample = np.nonzero(labels)
+    lab = labels[line, sample]
+    order = np.argsort(lab, kind="stable")
+    line, sample, lab = line[order], sample[order], lab[order]
+    bounds = np.searchsorted(lab, np.arange(1, n + 1))
+    out = [
+        Blob(line[bounds[i - 1] : bounds[i]], sample[bounds[i - 1] : bounds[i]])
+        for i in range(1, n)
+        if stats[i, cv2.CC_STAT_AREA] >= min_area
+    ]
+    out.sort(key=lambda b: -b.area)
+    return out

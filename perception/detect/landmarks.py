@@ -1,0 +1,135 @@
+"""Goals, goal posts and beacons from yellow and sky-blue blobs.
+
+A beacon is a yellow and a sky-blue blob stacked on the same scan lines; its upper colour
+names it, the rays to its top and bottom give its distance. Any other large blob of a goal
+colour is a goal: its left and right ends (refined on a full-resolution row) are the posts,
+with distances from the rays to their feet on the ground. The goal itself is reported when
+both posts are seen.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from perception.colors import ColorClass
+from perception.detect.context import Blob, VisionContext, blobs
+from perception.percepts import LandmarkPercept
+
+GOAL_COLORS = {ColorClass.YELLOW: "yellow", ColorClass.SKYBLUE: "skyblue"}
+MIN_GOAL_AREA = 6
+
+
+def detect_landmarks(ctx: VisionContext) -> list[LandmarkPercept]:
+    found = {c: blobs(ctx.classes == c, min_area=2) for c in GOAL_COLORS}
+    out: list[LandmarkPercept] = []
+    used: set[int] = set()
+    for upper_class, lower_class in (
+        (ColorClass.YELLOW, ColorClass.SKYBLUE),
+        (ColorClass.SKYBLUE, ColorClass.YELLOW),
+    ):
+        for a in found[upper_class]:
+            for b in found[lower_class]:
+                if id(a) in used or id(b) in used:
+                    continue
+                beacon = _beacon(ctx, a, b, GOAL_COLORS[upper_class])
+                if beacon is not None:
+                    out.append(beacon)
+                    used |= {id(a), id(b)}
+    for cls, color in GOAL_COLORS.items():
+        rest = [b for b in found[cls] if id(b) not in used and b.area >= MIN_GOAL_AREA]
+        if rest:
+            out += _goal(ctx, rest[0], color)
+    return out
+
+
+def _beacon(
+    ctx: VisionContext, upper: Blob, lower: Blob, upper_color: str
+) -> LandmarkPercept | None:
+    lu, fu, eu = upper.per_line()
+    ll, fl, el = lower.per_line()
+    common, iu, il = np.intersect1d(lu, ll, return_indices=True)
+    if len(common) == 0:
+        return None
+    # stacked: the lower blob starts right where the upper one ends on the shared lines
+    v_end_upper = ctx.lines.v[common, eu[iu]]
+    v_start_lower = ctx.lines.v[common, fl[il]]
+    if np.median(np.abs(v_start_lower - v_end_upper - 1)) > 3:
+        return None
+    name = "beacon_left" if upper_color == "yellow" else "beacon_right"
+    mark = ctx.field.landmark(name)
+    if mark.color != upper_color:  # a field with swapped beacon colours
+        name = "beacon_right" if name == "beacon_left" else "beacon_left"
+    k = ctx.camera.intrinsics
+    j = len(common) // 2
+    line = common[j]
+    u = ctx.lines.u[line, 0] + 0.5
+    v_top = float(ctx.lines.v[line, fu[iu[j]]])
+    v_bottom = float(ctx.lines.v[line, el[il[j]]] + 1)
+    rays = ctx.camera.ray(np.array([[u, v_top], [u, v_bottom]]))
+    tan = rays[:, 2] / np.hypot(rays[:, 0], rays[:, 1])
+    h = ctx.field.beacon_height
+    cut_top, cut_bottom = v_top <= 0, v_bottom >= k.height
+    if not cut_top and not cut_bottom and tan[0] - tan[1] > 1e-6:
+        distance = (h / 2) / (tan[0] - tan[1])
+    elif not cut_bottom and tan[1] < -1e-6:
+        distance = (h / 2 - ctx.camera.height) / tan[1]
+    elif not cut_top:
+        distance = (h - ctx.camera.height) / tan[0] if abs(tan[0]) > 1e-6 else 0.0
+    else:
+        return None
+    cut_side = common.min() == 0 or common.max() == len(ctx.lines.u) - 1
+    bearing = math.atan2(rays[0, 1], rays[0, 0])
+    reliable = not (cut_top and cut_bottom) and not cut_side
+    return LandmarkPercept(name, "beacon", abs(float(distance)), bearing, reliable)
+
+
+def _goal(ctx: VisionContext, blob: Blob, color: str) -> list[LandmarkPercept]:
+    lines, first, last = blob.per_line()
+    runs = last - first + 1
+    full = runs >= 0.5 * np.median(runs)  # drop blended scraps at the goal's ends
+    lines, first, last = lines[full], first[full], last[full]
+    k = ctx.camera.intrinsics
+    lv = ctx.lines
+    bottoms = lv.v[lines, last] + 1.0
+    mid = int(np.median((lv.v[lines, first] + bottoms) / 2))
+    step = lv.step
+    out = []
+    feet = {}
+    n_lines = len(lv.u)
+    for side, line, bottom in (("left", lines[0], bottoms[0]), ("right", lines[-1], bottoms[-1])):
+        at_border = line == 0 if side == "left" else line == n_lines - 1
+        u_line = int(lv.u[line, 0])
+        u0, u1 = (u_line - step, u_line + 1) if side == "left" else (u_line, u_line + step + 1)
+        row = ctx.row_classes(mid, u0, u1) == _class_of(color)
+        if at_border or not row.any():
+            continue
+        hit = np.nonzero(row)[0] + max(u0, 0)
+        edge = float(hit[0]) if side == "left" else float(hit[-1] + 1)
+        if edge <= 0.5 or edge >= k.width - 0.5:
+            continue
+        foot = ctx.camera.back_project_point(edge, bottom, 0.0)
+        if foot is None:
+            continue
+        d = math.hypot(*foot)
+        # the post's centre is one post radius inside the goal's outer edge
+        inward = -1.0 if side == "left" else 1.0
+        bearing = math.atan2(foot[1], foot[0]) + inward * ctx.field.post_radius / max(d, 0.1)
+        reliable = bottom < k.height
+        name = f"{color}_goal_{side}_post"
+        out.append(LandmarkPercept(name, "post", d, bearing, reliable))
+        feet[side] = (d * math.cos(bearing), d * math.sin(bearing), reliable)
+    if len(feet) == 2:
+        (xl, yl, rl), (xr, yr, rr) = feet["left"], feet["right"]
+        cx, cy = (xl + xr) / 2, (yl + yr) / 2
+        out.append(
+            LandmarkPercept(
+                f"{color}_goal", "goal", math.hypot(cx, cy), math.atan2(cy, cx), rl and rr
+            )
+        )
+    return out
+
+
+def _class_of(color: str) -> ColorClass:
+    return ColorClass.YELLOW if color == "yellow" else ColorClass.SKYBLUE

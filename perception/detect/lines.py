@@ -1,0 +1,154 @@
+"""Field line points from intensity segments, and line crossings from the points.
+
+Along each scan line below the horizon, a line is a rise in brightness followed, within a
+few samples, by a fall, on green carpet, with a bright and grey (unsaturated) middle. Its
+centre is back-projected onto the ground. Crossings come from straight lines fitted to the
+ground points (RANSAC): two lines meeting at a steep angle cross where they intersect; an
+L, T or X by whether each line ends there or runs on.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from perception.camera import Camera
+from perception.colors import ColorClass
+from perception.detect.context import VisionContext
+from perception.percepts import LineCrossing, LinePoint
+from perception.scanlines import FALLING, RISING, intensity_segments
+
+THRESHOLD = 10  # Y step that counts as a rise or fall
+MAX_GAP = 3  # flat samples allowed on top of a line
+MAX_CHROMA = 40  # |U - 128| + |V - 128| of a white line's middle
+TOLERANCE_PX = 1.2  # RANSAC inlier distance from a line in the image
+MIN_LENGTH_PX = 16
+MAX_BEND = 0.0015  # half the curvature (1/px) a fitted line may have
+
+
+def detect_line_points(ctx: VisionContext) -> tuple[np.ndarray, np.ndarray]:
+    """Where scan lines cross field lines: image points (N, 2) and their ground points in
+    the body frame (N, 2)."""
+    y = ctx.samples[..., 0]
+    seg = intensity_segments(y, THRESHOLD)
+    n = len(seg)
+    if n < 2:
+        return np.zeros((0, 2)), np.zeros((0, 2))
+    kind = seg.value
+    # rise, fall directly after; or rise, short flat, fall
+    i = np.arange(n - 1)
+    direct = (kind[i] == RISING) & (kind[i + 1] == FALLING) & (seg.line[i] == seg.line[i + 1])
+    j = np.arange(n - 2)
+    gap = (
+        (kind[j] == RISING)
+        & (kind[j + 2] == FALLING)
+        & (seg.line[j] == seg.line[j + 2])
+        & (seg.end[j + 1] - seg.start[j + 1] <= MAX_GAP)
+    )
+    rise = np.concatenate([i[direct], j[gap]])
+    fall = np.concatenate([i[direct] + 1, j[gap] + 2])
+    line = seg.line[rise]
+    # edge positions in sample coordinates: step k lies between samples k and k + 1
+    up = (seg.start[rise] + seg.end[rise] + 1) / 2
+    down = (seg.start[fall] + seg.end[fall] + 1) / 2
+    centre = (up + down) / 2
+    before = np.maximum(seg.start[rise] - 1, 0)
+    middle = np.minimum(np.floor(centre).astype(int), y.shape[1] - 1)
+    below = middle >= ctx.lines.horizon[line] + 1
+    mid_yuv = ctx.samples[line, middle].astype(int)
+    grey = np.abs(mid_yuv[:, 1] - 128) + np.abs(mid_yuv[:, 2] - 128) <= MAX_CHROMA
+    on_green = ctx.classes[line, before] == ColorClass.GREEN
+    rise_height = mid_yuv[:, 0] - y[line, before].astype(int)
+    ok = below & grey & on_green & (rise_height >= 2 * THRESHOLD)
+    line, centre = line[ok], centre[ok]
+    if len(line) == 0:
+        return np.zeros((0, 2)), np.zeros((0, 2))
+    u = ctx.lines.u[line, 0] + 0.5
+    if ctx.lines.columns is None:  # rolled scan lines: interpolate the sample's pixel
+        s = np.floor(centre).astype(int)
+        u = ctx.lines.u[line, s] + 0.5
+        v = ctx.lines.v[line, s] + (centre - s)
+    else:
+        v = centre
+    uv = np.column_stack([u, v])
+    xy, valid = ctx.camera.back_project(uv, 0.0)
+    return uv[valid], xy[valid]
+
+
+def to_line_points(xy: np.ndarray) -> list[LinePoint]:
+    return [LinePoint(x, y) for x, y in xy.tolist()]
+
+
+def detect_crossings(
+    uv: np.ndarray, camera: Camera, rng: np.random.Generator, max_lines: int = 4
+) -> list[LineCrossing]:
+    """Crossings of straight lines fitted to line points in the image (where their errors
+    are about a pixel, unlike on the ground far away), back-projected onto the ground."""
+    lines = _fit_lines(uv, rng, max_lines)
+    out = []
+    for a in range(len(lines)):
+        for b in range(a + 1, len(lines)):
+            hit = _crossing(lines[a], lines[b])
+            if hit is None:
+                continue
+            ground = camera.back_project_point(hit[0], hit[1], 0.0)
+            if ground is not None:
+                out.append(LineCrossing(ground[0], ground[1], hit[2]))
+    return out
+
+
+def _fit_lines(
+    points: np.ndarray, rng: np.random.Generator, max_lines: int, min_points: int = 6
+) -> list[tuple[np.ndarray, np.ndarray, float, float]]:
+    """Straight image lines as (point, direction, t_min, t_max) by repeated RANSAC."""
+    rest = points
+    out = []
+    for _ in range(max_lines):
+        if len(rest) < min_points:
+            break
+        pairs = rng.integers(len(rest), size=(48, 2))
+        p, q = rest[pairs[:, 0]], rest[pairs[:, 1]]
+        d = q - p
+        norm = np.hypot(d[:, 0], d[:, 1])
+        good = norm > 6.0
+        p, d, norm = p[good], d[good], norm[good]
+        if len(p) == 0:
+            break
+        n = np.stack([-d[:, 1], d[:, 0]], axis=1) / norm[:, None]
+        off = np.abs(n @ rest.T - (n * p).sum(axis=1)[:, None])  # (pairs, points)
+        inl = off < TOLERANCE_PX
+        best = int(np.argmax(inl.sum(axis=1)))
+        mask = inl[best]
+        if mask.sum() < min_points:
+            break
+        pts = rest[mask]
+        rest = rest[~mask]
+        centre = pts.mean(axis=0)
+        _, _, vt = np.linalg.svd(pts - centre, full_matrices=False)
+        direction = vt[0]
+        t = (pts - centre) @ direction
+        off = (pts - centre) @ np.array([-direction[1], direction[0]])
+        bend = np.polyfit(t, off, 2)[0]  # half the curvature: arcs of the circle bend
+        if t.max() - t.min() < MIN_LENGTH_PX or abs(bend) > MAX_BEND:
+            continue
+        out.append((centre, direction, float(t.min()), float(t.max())))
+    return out
+
+
+def _crossing(a, b, margin: float = 5.0) -> tuple[float, float, str] | None:  # type: ignore[no-untyped-def]
+    (pa, da, a0, a1), (pb, db, b0, b1) = a, b
+    cross = da[0] * db[1] - da[1] * db[0]
+    if abs(cross) < math.sin(math.radians(20)):
+        return None
+    w = pb - pa
+    ta = (w[0] * db[1] - w[1] * db[0]) / cross
+    tb = (w[0] * da[1] - w[1] * da[0]) / cross
+    through = 0
+    for t, t0, t1 in ((ta, a0, a1), (tb, b0, b1)):
+        if t0 + margin < t < t1 - margin:
+            through += 1
+        elif not t0 - margin <= t <= t1 + margin:
+            return None
+    u, v = pa + ta * da
+    return float(u), float(v), {2: "X", 1: "T", 0: "L"}[through]

@@ -1,0 +1,34 @@
+"""Robots of each team from their jersey colour: bearing and distance from the lowest
+jersey pixel seen (its ray meets the plane at the jersey's lower edge)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from perception.colors import TEAM_CLASS
+from perception.detect.context import VisionContext, blobs
+from perception.percepts import RobotPercept
+
+MIN_AREA = 4
+
+
+def detect_robots(ctx: VisionContext) -> list[RobotPercept]:
+    out = []
+    z = ctx.look.jersey_bottom
+    for team, cls in TEAM_CLASS.items():
+        for blob in blobs(ctx.classes == cls, min_area=MIN_AREA):
+            lines, _, last = blob.per_line()
+            u = ctx.lines.u[lines, 0] + 0.5
+            bottoms = ctx.lines.v[lines, last] + 1.0
+            # the lowest part seen, at the middle of the blob's width
+            v = float(np.max(bottoms))
+            uc = float((u.min() + u.max()) / 2)
+            foot = ctx.camera.back_project_point(uc, v, z)
+            if foot is None:
+                continue
+            # the jersey's front is one robot radius before its centre
+            d = math.hypot(*foot) + ctx.look.radius
+            out.append(RobotPercept(team, d, math.atan2(foot[1], foot[0])))
+    return out

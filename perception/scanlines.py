@@ -1,0 +1,124 @@
+"""Scan lines perpendicular to the horizon, and the segments found along them.
+
+A scan line runs down the image across the horizon, one sample per pixel. Colour segments
+are runs of samples of one colour class; intensity segments are runs of samples whose
+brightness (Y) rises, falls or stays flat from one sample to the next against a fixed
+threshold.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from perception.camera import Camera
+
+RISING, FLAT, FALLING = 1, 0, -1
+
+
+@dataclass(frozen=True)
+class ScanLines:
+    """Sample pixels of all scan lines: ``u``, ``v`` (L, S) ints, ``valid`` inside the image,
+    ``horizon`` (L,) the first sample below the horizon. ``columns`` is set when the lines
+    are image columns (no roll), which makes sampling a slice."""
+
+    u: np.ndarray
+    v: np.ndarray
+    valid: np.ndarray
+    horizon: np.ndarray
+    step: int
+    columns: np.ndarray | None = None
+
+    def sample(self, image: np.ndarray) -> np.ndarray:
+        """Image values along the scan lines: (L, S, ...) (invalid samples read pixel 0, 0)."""
+        if self.columns is not None:
+            return np.swapaxes(image[:, self.columns], 0, 1)
+        return image[self.v, self.u]
+
+
+def scan_lines(camera: Camera, step: int = 4) -> ScanLines:
+    k = camera.intrinsics
+    if step < 1:
+        raise ValueError(f"scan line step={step}: must be at least one pixel")
+    line = camera.horizon()
+    level = line is not None and abs(line[0][1] - line[1][1]) < 1e-6 * k.width
+    if line is None or level:
+        cols = np.arange(step // 2, k.width, step)
+        rows = np.arange(k.height)
+        u = np.broadcast_to(cols[:, None], (len(cols), k.height))
+        v = np.broadcast_to(rows[None, :], (len(cols), k.height))
+        hv = 0.0 if line is None else line[0][1]
+        start = int(min(max(math.ceil(hv), 0), k.height))
+        return ScanLines(u, v, np.ones(u.shape, bool), np.full(len(cols), start), step, cols)
+    # a rolled horizon: lines along its normal, spaced along it, covering the whole image
+    (u0, v0), (u1, v1) = line
+    du, dv = u1 - u0, v1 - v0
+    norm = math.hypot(du, dv)
+    du, dv = du / norm, dv / norm
+    nu, nv = -dv, du  # normal; make it point down the image
+    if nv < 0:
+        nu, nv = -nu, -nv
+    diag = math.hypot(k.width, k.height)
+    cu, cv = k.cx, k.cy
+    # foot of the image centre on the horizon
+    t = (cu - u0) * du + (cv - v0) * dv
+    fu, fv = u0 + t * du, v0 + t * dv
+    offsets = np.arange(-diag, diag, step)
+    s = np.arange(-int(diag) - int(abs(t)), int(diag) + int(abs(t)))
+    uu = np.rint(fu + offsets[:, None] * du + s[None, :] * nu).astype(int)
+    vv = np.rint(fv + offsets[:, None] * dv + s[None, :] * nv).astype(int)
+    valid = (uu >= 0) & (uu < k.width) & (vv >= 0) & (vv < k.height)
+    keep = valid.any(axis=1)
+    uu, vv, valid = uu[keep], vv[keep], valid[keep]
+    horizon = np.full(len(uu), int(np.searchsorted(s, 0)))
+    return ScanLines(np.where(valid, uu, 0), np.where(valid, vv, 0), valid, horizon, step)
+
+
+@dataclass(frozen=True)
+class Segments:
+    """Runs along scan lines: scan line index, first sample, end sample (exclusive), value."""
+
+    line: np.ndarray
+    start: np.ndarray
+    end: np.ndarray
+    value: np.ndarray
+
+    def __len__(self) -> int:
+        return len(self.line)
+
+
+def runs(values: np.ndarray) -> Segments:
+    """Run-length segments of each row of ``values`` (L, S)."""
+    n_lines, n = values.shape
+    change = np.ones((n_lines, n), dtype=bool)
+    change[:, 1:] = values[:, 1:] != values[:, :-1]
+    line, start = np.nonzero(change)
+    end = np.empty_like(start)
+    end[:-1] = start[1:]
+    if len(end):
+        end[-1] = n
+    last = np.ones(len(line), dtype=bool)
+    last[:-1] = line[1:] != line[:-1]
+    end[last] = n
+    return Segments(line, start, end, values[line, start])
+
+
+def color_segments(classes: np.ndarray, lines: ScanLines, invalid: int = 255) -> Segments:
+    """Colour segments of the colour classes sampled along the scan lines (L, S)."""
+    if lines.columns is None:
+        classes = np.where(lines.valid, classes, invalid)
+    return runs(classes)
+
+
+def intensity_states(y: np.ndarray, threshold: int) -> np.ndarray:
+    """Per step between samples (L, S-1): RISING, FALLING or FLAT Y against ``threshold``."""
+    d = np.diff(y.astype(np.int16), axis=1)
+    return (d > threshold).astype(np.int8) - (d < -threshold).astype(np.int8)
+
+
+def intensity_segments(y: np.ndarray, threshold: int = 12) -> Segments:
+    """Runs of rising, falling or flat brightness; a run's samples are the steps between
+    sample ``start`` .. ``end`` and their successors."""
+    return runs(intensity_states(y, threshold))

@@ -46,6 +46,9 @@ class Game:
         self.half_played = 0.0  # PLAYING seconds of the current half
         self.score = {team: 0 for team in self.teams}
         self.kickoff_team: str | None = self.rules.first_kickoff
+        # the referee looks at the robots (leaving the field, pushing) ten times a second
+        self._referee_period = max(1, round(config.timing.cognition_hz / 10))
+        self._ticks = 0
         self._first_positive = self.teams[0] if self.rules.red_attacks_positive_x else self.teams[1]
 
     # -- queries ----------------------------------------------------------------------------
@@ -136,8 +139,9 @@ class Game:
         if state == PLAYING:
             self.half_played += dt
             self._check_ball(time)
-            if self.state == PLAYING:
-                self._check_robots(time, dt)
+            self._ticks += 1
+            if self.state == PLAYING and self._ticks % self._referee_period == 0:
+                self._check_robots(time, dt * self._referee_period)
             if self.half_played >= rules.half_duration - 1e-9:
                 self._end_half(time)
         elif state == INITIAL:

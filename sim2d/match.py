@@ -185,7 +185,7 @@ class Match:
 
     def _think(self, now: float) -> list[Command | None]:
         """Ask every controller; the commands are in robot order (None: stand still)."""
-        inbox = self.radio.deliver(now)
+        inbox = self.radio.deliver_indexed(now)
         keep = self.config.robot.sound_keep
         if self.sounds and now - self.sounds[0].start_time > keep:
             self.sounds = [s for s in self.sounds if now - s.start_time <= keep]
@@ -225,7 +225,7 @@ class Match:
                 now,
                 robot.odometry,
                 head,
-                tuple(inbox.get(robot.id, ())),
+                tuple(inbox[i]) if inbox is not None else (),
                 info,
                 SensorFrame(now, truth.pose, head, ball, truths, sounds),
             )
@@ -291,7 +291,7 @@ class Match:
                     x, y, _ = robot.xya
                     self.sounds.append(SoundEmission(robot.id, (x, y), now))
                 if command.message is not None:
-                    status = self.radio.send(robot.id, command.message, now)
+                    status = self.radio.send(robot.index, command.message, now)
                     if status != SENT and status != TOO_SOON:
                         self._emit("radio", robot=robot.key, status=status)
                 if command.overlay:
@@ -372,15 +372,26 @@ def check_command(command: Any) -> None:
             if type(a) is float and type(b) is float and type(c) is float:
                 if type(p) is float and type(t) is float:
                     total = a + b + c + p + t
+                    kick, message = command.kick, command.message
                     if (
                         total - total == 0.0
-                        and command.kick is None
-                        and command.sound is False
-                        and command.message is None
+                        and (kick is None or _kick_ok(kick))
+                        and (command.sound is False or command.sound is True)
+                        and (message is None or type(message) is bytes)
                         and type(command.overlay) is dict
                     ):
                         return
     _check_command(command)
+
+
+def _kick_ok(kick: Any) -> bool:
+    if type(kick) is not Kick or kick.kind not in KICK_KINDS:
+        return False
+    strength, direction = kick.strength, kick.direction
+    if type(strength) is not float or type(direction) is not float:
+        return False
+    total = strength + direction
+    return total - total == 0.0
 
 
 def _check_command(command: Any) -> None:

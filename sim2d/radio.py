@@ -12,53 +12,74 @@ SENT, TOO_LONG, TOO_SOON, NOT_BYTES = "sent", "too_long", "too_soon", "not_bytes
 
 
 class Radio:
-    """Broadcasts within a team; every random draw comes from one seeded stream."""
+    """Broadcasts within a team; every random draw comes from one seeded stream.
+
+    Robots are addressed by their position in ``robots`` internally (hashing the frozen
+    ``RobotId`` dataclass on every message would dominate the cost).
+    """
 
     def __init__(self, config: RadioConfig, robots: list[RobotId], seed: int) -> None:
         self.config = config
         self.robots = list(robots)
         self.rng = random.Random(f"{seed}:radio")
-        self._queue: list[tuple[float, int, RobotId, Message]] = []
+        self._index = {rid: i for i, rid in enumerate(self.robots)}
+        self._mates = [
+            [j for j, other in enumerate(self.robots) if other.team == rid.team and j != i]
+            for i, rid in enumerate(self.robots)
+        ]
+        self._queue: list[tuple[float, int, int, Message]] = []
         self._order = 0
-        self._next_send: dict[RobotId, float] = {}
+        self._next_send = [0.0] * len(self.robots)
         self.sent = 0
         self.delivered = 0
         self.lost = 0
         self.rejected = 0
 
-    def send(self, sender: RobotId, payload: object, time: float) -> str:
+    def index(self, rid: RobotId) -> int:
+        return self._index[rid]
+
+    def send(self, sender: RobotId | int, payload: object, time: float) -> str:
         """Queue ``payload`` for the sender's teammates; the status tells what happened."""
         c = self.config
+        i = sender if isinstance(sender, int) else self._index[sender]
         if not isinstance(payload, bytes | bytearray):
             self.rejected += 1
             return NOT_BYTES
         if len(payload) > c.max_bytes:
             self.rejected += 1
             return TOO_LONG
-        if time + 1e-9 < self._next_send.get(sender, 0.0):
+        if time + 1e-9 < self._next_send[i]:
             self.rejected += 1
             return TOO_SOON
-        self._next_send[sender] = time + 1.0 / c.send_rate_hz
+        self._next_send[i] = time + 1.0 / c.send_rate_hz
         self.sent += 1
-        message = Message(sender.number, bytes(payload))
-        rng = self.rng
-        for other in self.robots:
-            if other.team != sender.team or other == sender:
-                continue
-            if c.loss and rng.random() < c.loss:
+        message = Message(self.robots[i].number, bytes(payload))
+        rng, loss, jitter = self.rng, c.loss, c.latency_jitter
+        queue = self._queue
+        for j in self._mates[i]:
+            if loss and rng.random() < loss:
                 self.lost += 1
                 continue
-            delay = c.latency + (rng.random() * c.latency_jitter if c.latency_jitter else 0.0)
+            delay = c.latency + (rng.random() * jitter if jitter else 0.0)
             self._order += 1
-            heapq.heappush(self._queue, (time + delay, self._order, other, message))
+            heapq.heappush(queue, (time + delay, self._order, j, message))
         return SENT
+
+    def deliver_indexed(self, time: float) -> list[list[Message]] | None:
+        """Messages that arrived by ``time`` per robot index (None when there are none)."""
+        queue = self._queue
+        if not queue or queue[0][0] > time + 1e-9:
+            return None
+        out: list[list[Message]] = [[] for _ in self.robots]
+        while queue and queue[0][0] <= time + 1e-9:
+            _, _, j, message = heapq.heappop(queue)
+            out[j].append(message)
+            self.delivered += 1
+        return out
 
     def deliver(self, time: float) -> dict[RobotId, list[Message]]:
         """Messages that arrived by ``time``, per recipient, in arrival order."""
-        out: dict[RobotId, list[Message]] = {}
-        queue = self._queue
-        while queue and queue[0][0] <= time + 1e-9:
-            _, _, recipient, message = heapq.heappop(queue)
-            out.setdefault(recipient, []).append(message)
-            self.delivered += 1
-        return out
+        out = self.deliver_indexed(time)
+        if out is None:
+            return {}
+        return {self.robots[j]: ms for j, ms in enumerate(out) if ms}

@@ -62,6 +62,7 @@ class Robot:
         self._poses = physics.poses  # shared, refreshed by Physics.snapshot()
         self._control = self.rb.control_ptr
         self._control_moving = False
+        self._control_w = 0.0
         self.config = config
         self.rng = random.Random(f"{seed}:robot:{self.key}")
         self.normal = NormalStream(f"{seed}:odometry:{self.key}")
@@ -118,9 +119,11 @@ class Robot:
         self._request = None
 
     def halt(self) -> None:
-        """Stand still at once (placed by hand or taken off the field)."""
+        """Stand still at once (after Physics.place_robot, which stops the control body)."""
         self.walk = self.target = (0.0, 0.0, 0.0)
         self._request = None
+        self._control_moving = False
+        self._control_w = 0.0
 
     def move_head(self, pan: float, tilt: float, dt: float) -> None:
         if pan == self.pan and tilt == self.tilt:
@@ -134,24 +137,30 @@ class Robot:
 
     def update_walk(self, dt: float, time: float) -> None:
         """Ramp the walking velocity towards the target and drive the control body."""
-        c = self.config
-        tx, ty, tw = self.target if time >= self.busy_until else (0.0, 0.0, 0.0)
-        vx, vy, w = self.walk
-        if (vx, vy, w) != (tx, ty, tw):
-            dv = c.max_acceleration * dt
-            vx, vy = _approach(vx, tx, dv), _approach(vy, ty, dv)
-            w = _approach(w, tw, c.max_angular_acceleration * dt)
-            self.walk = (vx, vy, w)
-        if vx or vy or w:
+        target = self.target if time >= self.busy_until else (0.0, 0.0, 0.0)
+        walk = self.walk
+        if walk != target:
+            c = self.config
+            dv, dw = c.max_acceleration * dt, c.max_angular_acceleration * dt
+            vx, vy, w = walk
+            tx, ty, tw = target
+            vx = tx if -dv <= tx - vx <= dv else vx + (dv if tx > vx else -dv)
+            vy = ty if -dv <= ty - vy <= dv else vy + (dv if ty > vy else -dv)
+            w = tw if -dw <= tw - w <= dw else w + (dw if tw > w else -dw)
+            walk = self.walk = (vx, vy, w)
+        else:
+            vx, vy, w = walk
+        if vx or vy:
             a = self._poses[self.index][2]
             ca, sa = math.cos(a), math.sin(a)
             cp.cpBodySetVelocity(self._control, (vx * ca - vy * sa, vx * sa + vy * ca))
-            cp.cpBodySetAngularVelocity(self._control, w)
             self._control_moving = True
         elif self._control_moving:
             cp.cpBodySetVelocity(self._control, (0.0, 0.0))
-            cp.cpBodySetAngularVelocity(self._control, 0.0)
             self._control_moving = False
+        if w != self._control_w:
+            cp.cpBodySetAngularVelocity(self._control, w)
+            self._control_w = w
 
     def world_walk(self) -> tuple[float, float]:
         """The current walking velocity in the field frame."""

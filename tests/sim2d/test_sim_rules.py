@@ -104,7 +104,7 @@ def test_leaving_the_field_is_penalized_and_the_robot_returns_on_the_side_line(s
     red3 = match.by_key["red3"]
     geo = match.config.field
     match.physics.place_robot(red3.index, 0.5, geo.half_width + 0.3, 0.0)
-    match.step()
+    sim.play_until(match, lambda m: red3.penalized, 0.2)  # the referee looks 10 times a second
     penalty = kinds(match, "penalty")
     assert [(e["robot"], e["reason"]) for e in penalty] == [("red3", "leaving_field")]
     assert red3.penalized and not red3.rb.in_space

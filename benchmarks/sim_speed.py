@@ -1,0 +1,107 @@
+"""Simulator speed: a 10-minute 4-a-side half with scripted chase-the-ball controllers.
+
+Rows (all measured in this run, simulated seconds per wall-clock second):
+
+- physics only (baseline): the pymunk space with 8 robots steered straight at the ball, no
+  rules, no observations, no log;
+- physics + rules + radio + log: the full match minus the time spent building observations
+  and running the controllers (the simulator alone; the target is >= 300x);
+- full match: everything, including the 8 scripted controllers and their observations.
+
+The match runs twice with one seed; both runs must print the same log hash.
+Last line: JSON with ``realtime_factor`` (physics + rules alone) and ``log_sha256``.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import time
+
+from sim2d.config import MatchConfig, RulesConfig
+from sim2d.match import Match
+from sim2d.physics import Physics, cp
+from sim2d.scripted import ChaseBall
+
+SEED = 2008
+HALF = 600.0
+
+
+def config() -> MatchConfig:
+    return MatchConfig(rules=RulesConfig(halves=1, half_duration=HALF))
+
+
+def physics_only(seconds: float) -> tuple[float, float]:
+    """Baseline: step the space with robots driven at the ball; (simulated s, wall s)."""
+    cfg = config()
+    physics = Physics(cfg)
+    for i in range(8):
+        physics.add_robot()
+        physics.place_robot(i, -2.5 + 0.7 * i, (-1) ** i * 0.8, 0.0)
+    physics.set_ball(0.0, 0.0, 1.0, 0.7)
+    dt = 1.0 / cfg.timing.cognition_hz
+    sub = dt / cfg.timing.physics_substeps
+    ticks = round(seconds / dt)
+    controls = [rb.control_ptr for rb in physics.robots]
+    start = time.perf_counter()
+    for tick in range(ticks):
+        bx, by = physics.ball_xy
+        for (x, y, _), control in zip(physics.poses, controls, strict=True):
+            d = math.hypot(bx - x, by - y) or 1.0
+            cp.cpBodySetVelocity(control, (0.3 * (bx - x) / d, 0.3 * (by - y) / d))
+        if tick % 150 == 0:  # keep the ball moving
+            physics.set_ball_velocity(1.5 * math.cos(tick), 1.5 * math.sin(tick))
+        for _ in range(cfg.timing.physics_substeps):
+            physics.step(sub)
+        physics.snapshot()
+    return ticks * dt, time.perf_counter() - start
+
+
+def full_match() -> tuple[Match, float]:
+    cfg = config()
+    hl, hw = cfg.field.half_length, cfg.field.half_width
+    controllers = {
+        f"{team}{n}": ChaseBall(hl, hw, talk=True)
+        for team in cfg.teams
+        for n in range(1, cfg.robots_per_team + 1)
+    }
+    match = Match(cfg, SEED, controllers)
+    start = time.perf_counter()
+    match.run()
+    return match, time.perf_counter() - start
+
+
+def main() -> None:
+    runs = [full_match() for _ in range(2)]  # one seed twice: the hashes must agree
+    hashes = [m.result().log.sha256() for m, _ in runs]
+    match, wall = min(runs, key=lambda r: r[1])  # the faster run (the machine is shared)
+    result = match.result()
+    sim = result.time
+    prof = result.profile
+    core = prof["physics"] + prof["rules"] + prof["log"]
+    base_sim, base_wall = min((physics_only(sim) for _ in range(2)), key=lambda r: r[1])
+    rows = [
+        ("physics only (baseline)", base_sim, base_wall),
+        ("physics + rules + radio + log", sim, core),
+        ("full match (8 scripted controllers)", sim, wall),
+    ]
+    base_rtf = base_sim / base_wall
+    print(f"sim2d speed: one {HALF:.0f} s half, 4 vs 4, seed {SEED}, {result.ticks} ticks")
+    print("(best of two runs each; x real = simulated seconds per wall-clock second)")
+    print(f"{'configuration':40} {'sim s':>8} {'wall s':>8} {'x real':>8} {'/ base':>7}")
+    for name, s, w in rows:
+        print(f"{name:40} {s:8.1f} {w:8.2f} {s / w:8.0f} {s / w / base_rtf:7.2f}")
+    print(
+        "phases (wall s): "
+        + ", ".join(f"{k} {v:.2f}" for k, v in prof.items())
+        + f"; score {result.score}; radio sent {match.radio.sent}, delivered "
+        f"{match.radio.delivered}"
+    )
+    same = "same" if hashes[0] == hashes[1] else "DIFFERENT"
+    print(f"log sha256 run 1 {hashes[0]}")
+    print(f"log sha256 run 2 {hashes[1]}  ({same})")
+    print(json.dumps({"realtime_factor": round(sim / core, 1), "log_sha256": hashes[0]}))
+
+
+if __name__ == "__main__":
+    main()

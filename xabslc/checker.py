@@ -73,7 +73,7 @@ class Checker:
     # ---- helpers -------------------------------------------------------------------------
 
     def span(self, pos: s.Pos) -> m.Span:
-        return m.Span(self.file, pos[0], pos[1])
+        return m.Span(self.file, *self.r.where(self.file, pos))
 
     def error(self, message: str, pos: s.Pos, hint: str | None = None, length: int = 1) -> None:
         self.r.error(message, self.file, pos, hint, length)
@@ -131,15 +131,16 @@ class Checker:
                 self._option_body(decl, p.options[decl.name.text])
         for agent in p.agents:
             if agent.root not in p.options:
-                self.file = agent.span.file
-                self.error(
+                self.r.at_span(
+                    "error",
                     f"no option `{agent.root}` for agent `{agent.name}`",
-                    (agent.span.line, agent.span.column),
+                    agent.span,
                     did_you_mean(agent.root, p.options),
+                    len(agent.root),
                 )
         if agents_file is None and self.files:
             self.file = agents_path
-            self.error("no agent is declared", (1, 1), 'declare one: agent id("Title", option);')
+            self.error("no agent is declared", 0, 'declare one: agent id("Title", option);')
         return p
 
     # ---- namespaces ----------------------------------------------------------------------

@@ -5,6 +5,9 @@ from __future__ import annotations
 from collections.abc import Iterable
 from dataclasses import asdict, dataclass
 
+from .lexer import LineTable
+from .model import Span
+
 
 @dataclass
 class Diagnostic:
@@ -77,6 +80,7 @@ class Reporter:
         self.diagnostics: list[Diagnostic] = []
         self._texts: dict[str, str] = {}
         self._lines: dict[str, list[str]] = {}
+        self._tables: dict[str, LineTable] = {}
 
     def add_source(self, path: str, text: str) -> None:
         self._texts[path] = text
@@ -104,25 +108,35 @@ class Reporter:
             Diagnostic(severity, message, file, line, column, hint, source, length)
         )
 
+    def where(self, file: str, offset: int) -> tuple[int, int]:
+        """Line and column of a character offset in a source file."""
+        table = self._tables.get(file)
+        if table is None:
+            table = self._tables[file] = LineTable(self._texts.get(file, ""))
+        return table(offset)
+
     def error(
-        self,
-        message: str,
-        file: str,
-        pos: tuple[int, int],
-        hint: str | None = None,
-        length: int = 1,
+        self, message: str, file: str, offset: int, hint: str | None = None, length: int = 1
     ) -> None:
-        self.report("error", message, file, pos[0], pos[1], hint, length)
+        self.report("error", message, file, *self.where(file, offset), hint, length)
 
     def warning(
+        self, message: str, file: str, offset: int, hint: str | None = None, length: int = 1
+    ) -> None:
+        self.report("warning", message, file, *self.where(file, offset), hint, length)
+
+    def at_span(
         self,
+        severity: str,
         message: str,
-        file: str,
-        pos: tuple[int, int],
+        span: Span | None,
         hint: str | None = None,
         length: int = 1,
     ) -> None:
-        self.report("warning", message, file, pos[0], pos[1], hint, length)
+        if span is None:
+            self.report(severity, message, "", 1, 1, hint, length)
+        else:
+            self.report(severity, message, span.file, span.line, span.column, hint, length)
 
     @property
     def errors(self) -> int:

@@ -1,6 +1,6 @@
 """The XABSL lexer: one compiled regular expression, reproducing the original's quirks.
 
-It yields ``(terminal, text, line, column)`` tuples whose terminal names are those declared in
+It yields ``(terminal, text, offset)`` tuples whose terminal names are those declared in
 ``xabsl.lark``. Lexical errors are fatal for their file (LANGUAGE.md section 2) and raise
 :class:`LexError`.
 """
@@ -8,6 +8,7 @@ It yields ``(terminal, text, line, column)`` tuples whose terminal names are tho
 from __future__ import annotations
 
 import re
+from bisect import bisect_right
 from dataclasses import dataclass
 
 KEYWORDS: frozenset[str] = frozenset(
@@ -58,12 +59,11 @@ TERMINAL_TEXT: dict[str, str] = {
 }
 
 # Keywords first, accepted only when the whole run of name characters and `-` is the keyword.
-# Blanks and tabs are eaten in front of every token; a line break run is a match of its own.
+# White space is eaten in front of every token; positions are offsets (see line_column).
 # Keywords are recognised afterwards, only when no `-` follows (the run quirk of 2.4).
 _MASTER = re.compile(
-    r"""[ \t]*(?:
-    (?P<ws>[\r\n][ \t\r\n]*)
-  | (?P<name>@?[A-Za-z_][A-Za-z0-9_.]*)
+    r"""[ \t\r\n]*(?:
+    (?P<name>@?[A-Za-z_][A-Za-z0-9_.]*)
   | (?P<op><=|>=|==|!=|&&|\|\||[%!<>{}();+\-=,?:|])
   | (?P<number>[0-9]+(?:\.[0-9]*)?)
   | (?P<header>/\*\*\*.*?\*/)
@@ -83,8 +83,8 @@ _MASTER = re.compile(
 )
 _KEYWORD_TYPE = {word: word.upper() for word in KEYWORDS}
 
-# A token: (terminal name, text, line, column). Tuples keep the lexer fast.
-Tok = tuple[str, str, int, int]
+# A token: (terminal name, text, offset). Tuples keep the lexer fast.
+Tok = tuple[str, str, int]
 
 
 @dataclass
@@ -101,7 +101,6 @@ class LexError(Exception):
         return f"{self.line}:{self.column}: {self.message}"
 
 
-_SIMPLE = {"number": "NUMBER", "range": "RANGE"}
 _FAIL = {
     "open": ("comment is never closed", "close it with `*/`"),
     "stray": ("`*/` outside a comment", None),
@@ -114,49 +113,60 @@ def tokenize(text: str) -> list[Tok]:
     """All tokens of ``text`` (comments dropped, doc and initial comments kept)."""
     tokens: list[Tok] = []
     append = tokens.append
-    line, line_start = 1, 0
     for m in _MASTER.finditer(text):
         kind = m.lastgroup
-        if kind is None:  # blanks at the very end
-            continue
-        value = m.group(kind)
-        pos = m.start(kind)
         if kind == "name":
+            value = m.group(kind)
             if value in _KEYWORD_TYPE and not text.startswith("-", m.end()):
-                append((_KEYWORD_TYPE[value], value, line, pos - line_start + 1))
+                append((_KEYWORD_TYPE[value], value, m.start(kind)))
             else:
-                append(("IDENT", value, line, pos - line_start + 1))
-            continue
-        if kind == "op" or kind == "star":
-            append((PUNCTUATION[value], value, line, pos - line_start + 1))
-            continue
-        if kind == "ws" or kind == "line" or kind == "block":
-            newlines = value.count("\n")
-            if newlines:
-                line += newlines
-                line_start = pos + value.rindex("\n") + 1
-            continue
-        column = pos - line_start + 1
-        if kind == "number" or kind == "range":
-            append((_SIMPLE[kind], value, line, column))
-        elif kind == "doc":
-            append(("DOC", value[3:-2].strip(), line, column))
-        elif kind == "string":
-            append(("STRING", value[1:-1], line, column))
-        elif kind == "header":
-            append(("HEADER", value[4:-2], line, column))
-        elif kind == "bad":
-            hint = "a number needs a digit before the point (`0.5`)" if value == "." else None
-            raise LexError(f"illegal character `{_show(value)}`", line, column, hint, tokens)
+                append(("IDENT", value, m.start(kind)))
+        elif kind == "op" or kind == "star":
+            value = m.group(kind)
+            append((PUNCTUATION[value], value, m.start(kind)))
+        elif kind == "number":
+            append(("NUMBER", m.group(kind), m.start(kind)))
+        elif kind is None or kind == "line" or kind == "block":
+            continue  # white space at the end, comments
         else:
-            message, hint = _FAIL[kind]
-            raise LexError(message, line, column, hint, tokens)
-        if kind != "number":
-            newlines = value.count("\n")
-            if newlines:
-                line += newlines
-                line_start = pos + value.rindex("\n") + 1
+            _other(kind, m.group(kind), m.start(kind), text, tokens)
     return tokens
+
+
+def _other(kind: str, value: str, pos: int, text: str, tokens: list[Tok]) -> None:
+    if kind == "range":
+        tokens.append(("RANGE", value, pos))
+    elif kind == "doc":
+        tokens.append(("DOC", value[3:-2].strip(), pos))
+    elif kind == "string":
+        tokens.append(("STRING", value[1:-1], pos))
+    elif kind == "header":
+        tokens.append(("HEADER", value[4:-2], pos))
+    elif kind == "bad":
+        hint = "a number needs a digit before the point (`0.5`)" if value == "." else None
+        line, column = line_column(text, pos)
+        raise LexError(f"illegal character `{_show(value)}`", line, column, hint, tokens)
+    else:
+        message, hint = _FAIL[kind]
+        line, column = line_column(text, pos)
+        raise LexError(message, line, column, hint, tokens)
+
+
+def line_column(text: str, offset: int) -> tuple[int, int]:
+    """1-based line (counting LF) and column of a character offset."""
+    line = text.count("\n", 0, offset) + 1
+    return line, offset - (text.rfind("\n", 0, offset) + 1) + 1
+
+
+class LineTable:
+    """Offsets to lines and columns for one text, by binary search over its line starts."""
+
+    def __init__(self, text: str) -> None:
+        self.starts = [0] + [m.end() for m in re.finditer("\n", text)]
+
+    def __call__(self, offset: int) -> tuple[int, int]:
+        line = bisect_right(self.starts, offset)
+        return line, offset - self.starts[line - 1] + 1
 
 
 def _show(char: str) -> str:

@@ -20,10 +20,6 @@ def _calls(option: m.Option, state: m.State) -> list[m.Call]:
     return [a for a in option.actions_of(state) if isinstance(a, m.Call)]
 
 
-def _at(span: m.Span | None) -> tuple[str, tuple[int, int]]:
-    return (span.file, (span.line, span.column)) if span else ("", (1, 1))
-
-
 def _show(key: Key) -> str:
     return f"{'option' if key[0] is m.CalleeKind.OPTION else 'basic behaviour'} `{key[1]}`"
 
@@ -49,11 +45,10 @@ class _Activation:
                 if call.kind is m.CalleeKind.OPTION and call.callee in self.options:
                     if call.callee in self.active:
                         path = self.active[self.active.index(call.callee) :] + [call.callee]
-                        file, pos = _at(call.span)
-                        self.r.error(
+                        self.r.at_span(
+                            "error",
                             "subsequent options form a cycle: " + " -> ".join(path),
-                            file,
-                            pos,
+                            call.span,
                             "the engine refuses behaviour that can activate an option inside "
                             "itself",
                             len(call.callee),
@@ -63,14 +58,13 @@ class _Activation:
                 twice = sorted(k for k in sub if k in seen)
                 if twice:
                     first = seen[twice[0]]
-                    file, pos = _at(call.span)
                     via = "" if first.callee == twice[0][1] else f" (through `{first.callee}`)"
-                    self.r.error(
+                    self.r.at_span(
+                        "error",
                         f"{_show(twice[0])} could run twice in one activation tree: in state "
                         f"`{state.name}` of `{name}` through `{call.callee}` and{via} "
                         f"line {first.span.line if first.span else '?'}",
-                        file,
-                        pos,
+                        call.span,
                         "the engine refuses this; call it from one place only",
                         len(call.callee),
                     )
@@ -166,8 +160,7 @@ def _reads(decision: m.Decision | None, actions: list[m.Action]) -> _Uses:
 
 def lint_program(program: m.Program, reporter: Reporter) -> None:
     def warn(message: str, span: m.Span | None, hint: str | None = None, length: int = 1) -> None:
-        file, pos = _at(span)
-        reporter.warning(message, file, pos, hint, length)
+        reporter.at_span("warning", message, span, hint, length)
 
     used: set[str] = set()  # symbols (read or set) and constants
     called: set[str] = {a.root for a in program.agents}

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 from functools import cache
 
 from . import syntax as s
-from .lexer import KEYWORDS, TERMINAL_TEXT, Tok, tokenize
+from .lexer import KEYWORDS, TERMINAL_TEXT, Tok, line_column, tokenize
 from .tables import load as load_tables
 
 
@@ -28,11 +28,11 @@ class SyntaxError_(Exception):
 
 
 def _pos(token: Tok) -> s.Pos:
-    return (token[2], token[3])
+    return token[2]
 
 
 def _name(token: Tok) -> s.Name:
-    return s.Name(token[1], (token[2], token[3]))
+    return s.Name(token[1], token[2])
 
 
 def _text(token: Tok | None) -> str | None:
@@ -321,18 +321,18 @@ class _Stuck(Exception):
     state: int
 
 
-def parse_tokens(tokens: list[Tok], path: str) -> s.File:
+def parse_tokens(tokens: list[Tok], path: str, text: str) -> s.File:
     """Parse a file's tokens; raises :class:`SyntaxError_` at the first token not accepted."""
     try:
         header, *includes, body = _drive(tokens)
     except _Stuck as stuck:
-        raise _syntax_error(stuck, tokens) from None
-    end = (tokens[-1][2], tokens[-1][3]) if tokens else (1, 1)
+        raise _syntax_error(stuck, tokens, text) from None
+    end = tokens[-1][2] if tokens else 0
     return s.File(path, _text(header), includes, body, end)
 
 
 def parse_text(text: str, path: str) -> s.File:
-    return parse_tokens(tokenize(text), path)
+    return parse_tokens(tokenize(text), path, text)
 
 
 def leading_includes(tokens: list[Tok]) -> list[s.Include]:
@@ -350,37 +350,35 @@ def leading_includes(tokens: list[Tok]) -> list[s.Include]:
 _WORDS = frozenset(k.upper() for k in KEYWORDS)
 
 
-def _syntax_error(stuck: _Stuck, tokens: list[Tok]) -> SyntaxError_:
+def _syntax_error(stuck: _Stuck, tokens: list[Tok], text: str) -> SyntaxError_:
     t = _tables()
     expected_kinds = set(t.actions[stuck.state])
     expected = sorted(TERMINAL_TEXT.get(k, k) for k in expected_kinds)
     before = tokens[stuck.index - 1] if stuck.index > 0 else None
     if stuck.index >= len(tokens):
-        line, column = (before[2], before[3]) if before else (1, 1)
+        line, column = line_column(text, before[2]) if before else (1, 1)
         length = len(before[1]) if before else 1
         return SyntaxError_("unexpected end of file", line, column, _expect(expected), length)
-    kind, text, line, column = tokens[stuck.index]
+    kind, value, offset = tokens[stuck.index]
+    line, column = line_column(text, offset)
+    before_line = line_column(text, before[2])[0] if before else 0
     what = {"DOC": "documentation comment", "HEADER": "initial comment"}.get(kind)
-    message = f"unexpected {what}" if what else f"unexpected `{text}`"
-    length = 3 if what else max(1, len(text))
+    message = f"unexpected {what}" if what else f"unexpected `{value}`"
+    length = 3 if what else max(1, len(value))
     if kind == "DOC":
         hint = "documentation comments stand only before declarations, `if` and `else`"
     elif kind == "HEADER":
         hint = "a comment starting with `/***` is allowed only at the very start of a file"
     elif before is not None and before[0] == "DOC":
-        hint = f"a documentation comment cannot stand before `{text}`"
+        hint = f"a documentation comment cannot stand before `{value}`"
     elif kind in _WORDS and "IDENT" in expected_kinds:
-        hint = f"`{text}` is a keyword and cannot be used as a name"
-    elif "SEMI" in expected_kinds and before is not None and before[2] < line:
-        hint = f"missing `;` at the end of line {before[2]}?"
-    elif kind == "IDENT" and text[:1].isalpha() and before and before[0] == "NUMBER":
-        hint = "numbers have no exponent or suffix; write the value in full"
-    elif kind in ("QMARK", "LT", "LE", "GT", "GE", "EQ", "NE"):
-        hint = _expect(expected) or "comparisons and `? :` do not chain; add parentheses"
-        if kind == "QMARK":
-            hint = "a `? :` inside a branch needs parentheses: `c ? 1 : (d ? 2 : 3)`"
-        else:
-            hint = "comparisons do not chain: write `a < b && b < c`"
+        hint = f"`{value}` is a keyword and cannot be used as a name"
+    elif "SEMI" in expected_kinds and before is not None and before_line < line:
+        hint = f"missing `;` at the end of line {before_line}?"
+    elif kind == "QMARK":
+        hint = "a `? :` inside a branch needs parentheses: `c ? 1 : (d ? 2 : 3)`"
+    elif kind in ("LT", "LE", "GT", "GE", "EQ", "NE"):
+        hint = "comparisons do not chain: write `a < b && b < c`"
     else:
         hint = _expect(expected)
     return SyntaxError_(message, line, column, hint, length)

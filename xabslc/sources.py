@@ -30,7 +30,7 @@ def load(agents_path: str, reporter: Reporter) -> list[s.File]:
     """
     files: list[s.File] = []
     seen: set[str] = {agents_path}
-    pending: list[tuple[str, str | None, s.Pos, str]] = [(agents_path, None, (1, 1), "")]
+    pending: list[tuple[str, str | None, s.Pos, str]] = [(agents_path, None, 0, "")]
     while pending:
         path, parent, pos, written = pending.pop()
         try:
@@ -75,9 +75,9 @@ def _parse(path: str, text: str, reporter: Reporter, files: list[s.File]) -> lis
         tokens = tokenize(text)
     except LexError as err:
         reporter.report("error", err.message, path, err.line, err.column, err.hint)
-        return []
+        return leading_includes(err.tokens or [])
     try:
-        parsed = parse_tokens(tokens, path)
+        parsed = parse_tokens(tokens, path, text)
     except SyntaxError_ as err:
         reporter.report("error", err.message, path, err.line, err.column, err.hint, err.length)
         return leading_includes(tokens)

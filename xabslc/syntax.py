@@ -1,13 +1,14 @@
 """Syntax objects: what one source file says, before names and types are checked.
 
-Positions are ``(line, column)`` pairs within the file; the file itself is on :class:`File`.
+Positions are character offsets within the file (the file itself is on :class:`File`); the
+checker turns them into lines and columns only where a span or a diagnostic needs them.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 
-Pos = tuple[int, int]
+Pos = int
 
 
 @dataclass
@@ -232,4 +233,4 @@ class File:
     header: str | None
     includes: list[Include]
     body: NamespaceDecl | OptionDecl | list[AgentDecl] | None
-    end: Pos = (1, 1)
+    end: Pos = 0

@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import subprocess
 import sys
+import types
 from pathlib import Path
 
 import pytest
@@ -70,12 +71,19 @@ def test_module_entry_point_and_help(tmp_path: Path) -> None:
     assert helped.returncode == 0 and "-i FILE" in helped.stdout
 
 
-def test_doc_option_calls_the_docs_generator_or_fails_clearly(tmp_path: Path, capsys) -> None:
+def test_doc_option_calls_the_docs_generator(tmp_path: Path, monkeypatch) -> None:
+    calls = []
+    fake = types.ModuleType("xabslc.docs")
+    fake.write_site = lambda model, folder: calls.append((model, folder))
+    monkeypatch.setitem(sys.modules, "xabslc.docs", fake)
     agents = write(tmp_path, files())
-    code = main([str(agents), "--doc", str(tmp_path / "site")])
-    try:
-        import xabslc.docs  # noqa: F401
-    except ImportError:
-        assert code == 2 and "documentation generator unavailable" in capsys.readouterr().err
-    else:
-        assert code == 0
+    assert main([str(agents), "--doc", str(tmp_path / "site")]) == 0
+    ((model, folder),) = calls
+    assert folder == tmp_path / "site" and "main" in model.options
+
+
+def test_doc_option_without_generator_exits_2(tmp_path: Path, monkeypatch, capsys) -> None:
+    monkeypatch.setitem(sys.modules, "xabslc.docs", None)  # makes the import fail
+    agents = write(tmp_path, files())
+    assert main([str(agents), "--doc", str(tmp_path / "site")]) == 2
+    assert "documentation generator unavailable" in capsys.readouterr().err

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from xabslc.lexer import LexError, tokenize
+from xabslc.lexer import LexError, LineTable, line_column, tokenize
 
 
 def kinds(text: str) -> list[tuple[str, str]]:
@@ -53,8 +53,10 @@ def test_line_comment_at_end_of_file_without_line_break_is_division() -> None:
 
 
 def test_line_and_column_count_lf_and_ignore_cr() -> None:
-    tokens = tokenize("a\r\n  b\n\tc")
-    assert [(t[2], t[3]) for t in tokens] == [(1, 1), (2, 3), (3, 2)]
+    text = "a\r\n  b\n\tc"
+    table = LineTable(text)
+    places = [(line_column(text, t[2]), table(t[2])) for t in tokenize(text)]
+    assert places == [((1, 1), (1, 1)), ((2, 3), (2, 3)), ((3, 2), (3, 2))]
 
 
 def test_strings_and_ranges_are_verbatim() -> None:

@@ -6,7 +6,7 @@ SVG ids of several graphs inlined in one page do not collide.
 
 from __future__ import annotations
 
-import textwrap
+import re
 from collections.abc import Iterable
 
 from ..model import CalleeKind, Decision, If, Option, Program, State, Transition
@@ -27,13 +27,21 @@ def quote(text: str) -> str:
     return '"' + escaped.replace("\r", "").replace("\n", "\\n") + '"'
 
 
-def shorten(text: str, width: int = 26, lines: int = 3) -> str:
-    """``text`` wrapped to ``lines`` lines of about ``width`` characters, cut with an ellipsis."""
-    wrapped = textwrap.wrap(text, width, break_long_words=True, break_on_hyphens=False)
-    if len(wrapped) > lines:
-        wrapped = wrapped[:lines]
-        wrapped[-1] = wrapped[-1][: width - 3].rstrip() + "..."
-    return "\n".join(wrapped)
+def shorten(text: str, width: int = 34, lines: int = 3) -> str:
+    """``text`` broken after ``&&``, ``||`` and ``or`` into at most ``lines`` lines of about
+    ``width`` characters, cut with ``...`` when longer."""
+    pieces = re.split(r"(?<= &&) | (?=\|\|)|(?<= or) ", text)
+    packed: list[str] = []
+    for piece in pieces:
+        if packed and len(packed[-1]) + 1 + len(piece) <= width:
+            packed[-1] += " " + piece
+        else:
+            packed.append(piece)
+    cut = len(packed) > lines or any(len(line) > 2 * width for line in packed)
+    packed = [line[: 2 * width] for line in packed[:lines]]
+    if cut:
+        packed[-1] = packed[-1][: 2 * width - 3].rstrip() + "..."
+    return "\n".join(packed)
 
 
 def _attributes(**values: str | None) -> str:
@@ -132,7 +140,7 @@ def decision_tree(option: Option, state: State) -> str:
             lines.append(
                 f"  {name}"
                 + _attributes(
-                    label=shorten(text, 30, 4),
+                    label=shorten(text, 34, 4),
                     tooltip=text + doc,
                     shape="box",
                     style="dashed,filled" if common else "filled",

@@ -4,7 +4,7 @@ The generated behaviour's active path is 8 options deep; each option evaluates 1
 (an else-if chain none of whose branches fires) and makes 5 assignments before calling the
 next option. The tree walker below runs the same graph by interpreting its nodes; it is the
 baseline the ratio refers to. With behaviors/soccer present, the soccer behaviour is timed too
-(every input at its default value). Last line: one JSON object.
+(a playing striker that sees the ball). Last line: one JSON object.
 
     .venv/bin/python benchmarks/engine_tick.py
 """
@@ -160,17 +160,21 @@ class TreeWalker:
         return False
 
 
-def per_tick(step, ticks: int = 2000, repeats: int = 9) -> float:
-    """Median microseconds per call of ``step(now)``."""
-    samples = []
+def per_tick(steps: dict[str, tuple], rounds: int = 15) -> dict[str, float]:
+    """Median microseconds per call of each ``step(now)``, measured in interleaved rounds.
+
+    ``steps`` maps a name to ``(step, ticks per round)``; interleaving spreads the load of a
+    shared machine evenly over the variants, so their ratios stay meaningful."""
+    samples: dict[str, list[float]] = {name: [] for name in steps}
     now = 0.0
-    for _ in range(repeats):
-        start = time.perf_counter()
-        for _ in range(ticks):
-            now += 10.0
-            step(now)
-        samples.append((time.perf_counter() - start) / ticks * 1e6)
-    return statistics.median(samples)
+    for _ in range(rounds):
+        for name, (step, ticks) in steps.items():
+            start = time.perf_counter()
+            for _ in range(ticks):
+                now += 10.0
+                step(now)
+            samples[name].append((time.perf_counter() - start) / ticks * 1e6)
+    return {name: statistics.median(values) for name, values in samples.items()}
 
 
 def soccer_engine() -> Engine | None:
@@ -187,21 +191,51 @@ def soccer_engine() -> Engine | None:
             print(f"(soccer behaviour not timed: {len(result.errors)} compile errors)")
             return None
         host = declared_host(agents)
-        return Engine(result.code, host, source=str(agents))
+        engine = Engine(result.code, host, source=str(agents))
+        _set_soccer_inputs(engine, host)
+        return engine
     except Exception as error:  # the soccer figure is optional; say why it is missing
         print(f"(soccer behaviour not timed: {error})")
         return None
 
 
+def _set_soccer_inputs(engine: Engine, host: Host) -> None:
+    """A striker that is playing and sees the ball 900 mm ahead: a realistic active path."""
+    playing = host.inputs.get("game.state")
+    if playing is not None:
+        values = host.enumerations[playing.type.enum].values
+        engine.set_input("game.state", next((v for v in values if "play" in v), next(iter(values))))
+    wanted = {
+        "ball.seen": True,
+        "ball.distance": 900.0,
+        "ball.angle": 0.2,
+        "ball.x": 500.0,
+        "team_ball.valid": True,
+        "team.ball_distance_rank": 1.0,
+    }
+    for name, value in wanted.items():
+        symbol = host.inputs.get(name)
+        if symbol is not None and symbol.function is None:
+            engine.set_input(name, value)
+
+
 def main() -> None:
     code = deep_code()
     engine = Engine(code, deep_host())
-    untraced = per_tick(lambda now: engine.execute(now))
-    engine.tracing = True
-    traced = per_tick(lambda now: engine.execute(now))
-    assert len(engine.activation.tree) == DEPTH + 1
+    traced_engine = Engine(code, deep_host())
+    traced_engine.tracing = True
     walker = TreeWalker(read_code(code), deep_host())
-    treewalk = per_tick(walker.tick, ticks=500, repeats=5)
+    steps = {
+        "untraced": (engine.execute, 1000),
+        "traced": (traced_engine.execute, 1000),
+        "treewalk": (walker.tick, 50),
+    }
+    soccer = soccer_engine()
+    if soccer is not None:
+        steps["soccer"] = (soccer.execute, 500)
+    us = per_tick(steps)
+    assert len(traced_engine.activation.tree) == DEPTH + 1
+    untraced, traced, treewalk = us["untraced"], us["traced"], us["treewalk"]
     rows = [
         ("8 deep, untraced", untraced),
         ("8 deep, traced", traced),
@@ -212,11 +246,11 @@ def main() -> None:
         "us_per_tick_8deep_traced": round(traced, 2),
         "us_per_tick_treewalk": round(treewalk, 2),
     }
-    soccer = soccer_engine()
     if soccer is not None:
-        soccer_us = per_tick(lambda now: soccer.execute(now), ticks=500, repeats=5)
-        rows.append(("soccer behaviour, untraced", soccer_us))
-        result["us_per_tick_soccer"] = round(soccer_us, 2)
+        soccer.tracing = True
+        size = len(soccer.execute(0).tree)
+        rows.append((f"soccer behaviour ({size} in tree)", us["soccer"]))
+        result["us_per_tick_soccer"] = round(us["soccer"], 2)
     print(f"{'path':34} {'us/tick':>9} {'vs tree walker':>15}")
     for name, us in rows:
         print(f"{name:34} {us:9.2f} {us / treewalk:14.3f}x")

@@ -146,10 +146,10 @@ class _Generator:
         names = [s.name for s in option.states]
         initial = names.index(option.initial)
         head = f"def T{i}(now, cy, d):" if traced else f"def X{i}(now, cy):"
-        out += [head, f"    r = R{i}", "    if r.stamp == cy:", f"        return _twice({i})"]
-        out += ["    r.prev = r.stamp", "    if r.stamp != cy - 1:", "        r.t0 = now"]
-        out += [f"        r.st = {initial}", "        r.st0 = now", "    r.stamp = cy"]
-        out += ["    s = r.st"]
+        out += [head, f"    r = R{i}", "    t = r.stamp", "    if t != cy - 1:"]
+        out += ["        if t == cy:", f"            return _twice({i})", "        r.t0 = now"]
+        out += [f"        r.st = {initial}", "        r.st0 = now", "    r.prev = t"]
+        out += ["    r.stamp = cy", "    s = r.st"]
         for s, state in enumerate(option.states):
             ctx = self.context(i, option, s, state, traced)
             out.append(f"    {'if' if s == 0 else 'elif'} s == {s}:")

@@ -1,0 +1,436 @@
+"""The soccer agent: one robot's cognition loop, a ``sim2d`` controller.
+
+Each cognition tick: perception (camera percepts and acoustic detections) -> world models (own
+ball, team ball from the teammates' messages, localisation, teammates) -> input symbols ->
+XABSL engine cycle (with the teammates' cooperative messages and a priority from the distance
+to the ball) -> the basic behaviours' requests become walk, head, kick and sound commands ->
+the outgoing team message.
+
+Only perception's sensor models read ``Observation.sensors`` (the ground truth they simulate
+sensors from); behaviour and world models see percepts, odometry and messages.
+"""
+
+from __future__ import annotations
+
+import math
+import time as wallclock
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any, Protocol
+
+from behaviors import motion as walk
+from behaviors.bindings import SIM_GAME_STATE, Inputs, Requests, register
+from behaviors.frames import TeamFrame, to_body, wrap
+from behaviors.message import TeamMessage as SoccerMessage
+from behaviors.motion import (
+    ball_in_reach,
+    creep_to_ball,
+    look_at,
+    scan,
+)
+from behaviors.team import TeamView, ball_distance
+from perception.percepts import Percepts
+from runtime import Engine, Host, MessageError
+from sim2d.config import MatchConfig
+from sim2d.controller import Command, Kick, Observation, Pose2D, SensorFrame
+from world import BallMessage, PoseBox, TeammateMessage, WorldModel, WorldState
+
+# kick-off places in the team frame (mm): the kicking-off team and the other one
+KICKOFF_SPOTS = {
+    True: ((-2700.0, 0.0), (-270.0, 0.0), (-1000.0, 1000.0), (-1000.0, -1000.0)),
+    False: ((-2700.0, 0.0), (-925.0, 0.0), (-1400.0, 900.0), (-1400.0, -900.0)),
+}
+LAYERS = ("perception", "world", "behaviour")
+
+
+class Camera(Protocol):
+    def perceive(self, frame: SensorFrame) -> Percepts: ...
+
+
+def make_camera(mode: str, config: MatchConfig, seed: int) -> Camera:
+    """The camera model of a perception mode: ``geometric`` (fast) or ``image`` (pixels)."""
+    if mode == "geometric":
+        from perception.geometric import GeometricPerception
+
+        return GeometricPerception(config.field, seed=seed, scan_step=16)
+    if mode == "image":
+        try:
+            from perception.pipeline import ImagePerception  # type: ignore[import-not-found]
+        except ImportError:
+            raise ValueError(
+                "perception mode 'image': the image pipeline (perception.pipeline) is not "
+                "available in this checkout; use --perception geometric"
+            ) from None
+        return ImagePerception(config.field, seed=seed)
+    raise ValueError(f"perception mode {mode!r}: expected 'geometric' or 'image'")
+
+
+@dataclass(frozen=True)
+class AgentOptions:
+    perception: str = "geometric"
+    acoustic: bool = True  # detect teammates' acoustic codes (and emit the own one)
+    synchronization_ticks: int = 3  # engine ticks a capacity/synchronized state must be wanted
+    cognition_hz: float = 10.0  # perception, world models and behaviour; motion runs every tick
+    message_interval: float = 0.1  # s between team messages (the radio allows 10 per second)
+    message_max_age: float = 0.6  # s a teammate's message stays valid
+    overlay: bool = False  # draw estimates in videos (costs log space)
+    uncertain_sigma: float = 0.35  # m: position uncertainty above which we scan for landmarks
+
+
+class SoccerAgent:
+    """A ``sim2d`` controller playing the XABSL behaviour in ``code`` as robot ``number``."""
+
+    def __init__(
+        self,
+        code: str,
+        team: str,
+        number: int,
+        config: MatchConfig | None = None,
+        options: AgentOptions | None = None,
+        seed: int = 0,
+        camera: Camera | None = None,
+    ) -> None:
+        self.config = config or MatchConfig()
+        self.options = opts = options or AgentOptions()
+        self.team, self.number = team, number
+        self.inputs = Inputs(is_goalie=number == 1)
+        self.requests = Requests()
+        host = Host()
+        register(host, self.inputs, self.requests)
+        self.engine = Engine(code, host, source=f"{team}{number}")
+        self.engine.synchronization_ticks = opts.synchronization_ticks
+        roles = {(s.option, s.state): s.index for s in self.engine.coop_states}
+        self._striker_index = roles.get(("field_player", "striker"))
+        self._supporter_index = roles.get(("field_player", "supporter"))
+        self._role_names = {s.index: s.state for s in self.engine.coop_states}
+        self.camera = camera or make_camera(opts.perception, self.config, seed)
+        self.acoustic = None
+        if opts.acoustic:
+            from perception.acoustic import AcousticDetector
+            from sim2d.controller import RobotId
+
+            self.acoustic = AcousticDetector(
+                RobotId(team, number),
+                range(1, self.config.robots_per_team + 1),
+                field=self.config.field,
+            )
+        self.world: WorldModel | None = None
+        self.state: WorldState | None = None
+        self.view = TeamView(number, opts.message_max_age)
+        self.frame = TeamFrame(1)
+        self.half = 0
+        self.last_sent = -math.inf
+        self.last_sound = -math.inf
+        self._sound_was = False
+        self._heard: set[tuple[int, float]] = set()
+        self.pass_target = 0
+        self.role = ""  # the capacity state executed in the last tick ("" when none)
+        self.kicked = False  # a kick was commanded this tick
+        self.foreign_messages = 0
+        self.profile = dict.fromkeys(LAYERS, 0.0)
+        self.cycles = 0  # cognition cycles run
+        self._last: Command | None = None
+        self._next_cycle = -math.inf
+        self._coop: dict[int, tuple[bytes, Any]] = {}  # sender -> (coop bytes, decoded)
+
+    # -- the loop ---------------------------------------------------------------------------
+
+    def step(self, obs: Observation) -> Command:
+        """A cognition cycle when one is due, else the last walk and head request again."""
+        game = obs.game
+        if game.half != self.half or self.world is None:
+            self._start_half(obs)
+            self._next_cycle = -math.inf
+        if obs.time < self._next_cycle - 1e-6 and self._last is not None:
+            last = self._last
+            return Command(last.walk, last.head_pan, last.head_tilt, overlay=last.overlay)
+        period = 1.0 / self.options.cognition_hz
+        self._next_cycle = max(self._next_cycle + period, obs.time)
+        self.cycles += 1
+        self._last = command = self._think(obs)
+        return command
+
+    def _think(self, obs: Observation) -> Command:
+        clock = wallclock.perf_counter
+        t0 = clock()
+        percepts = self.camera.perceive(obs.sensors)
+        if self.acoustic is not None:
+            percepts.acoustic = self._listen(obs.sensors)
+        t1 = clock()
+        fresh = self.view.receive(obs.messages, obs.time)
+        balls = [
+            BallMessage(m.sender, m.ball, m.ball_covariance)
+            for m in fresh
+            if m.ball_seen and m.ball_age_ms <= 500 and not m.penalized
+        ]
+        mates = [
+            TeammateMessage(m.sender, *m.pose, 0.15 if m.localization_trusted else 1.0)
+            for m in fresh
+        ]
+        assert self.world is not None
+        dt = 1.0 / self.options.cognition_hz
+        state = self.state = self.world.update(percepts, obs.odometry, balls, mates, dt)
+        t2 = clock()
+        ball = self._ball(state)
+        self._set_inputs(obs, state, ball)
+        self.engine.priority = 0 if ball is None else max(0, int(10000 - 1000 * ball[2]))
+        self.requests.clear()
+        self.engine.execute(1000.0 * obs.time, self._coop_messages())
+        command = self._command(obs, state, ball, percepts)
+        t3 = clock()
+        prof = self.profile
+        prof["perception"] += t1 - t0
+        prof["world"] += t2 - t1
+        prof["behaviour"] += t3 - t2
+        return command
+
+    def _start_half(self, obs: Observation) -> None:
+        """New half (sides swap): the world models restart from the known start place."""
+        self.half = obs.game.half
+        self.frame = TeamFrame(obs.game.attack_sign)
+        x, y, theta = start_pose(self.config, obs.game.attack_sign, self.number)
+        box = PoseBox(x - 0.2, x + 0.2, y - 0.2, y + 0.2, theta - 0.2, theta + 0.2)
+        self.world = WorldModel(self.number, self.config.field, start=box)
+
+    def _listen(self, frame: SensorFrame) -> list:
+        """Acoustic detections, computed once per new teammate emission."""
+        new = {
+            (s.sender.number, s.start_time)
+            for s in frame.sounds
+            if s.sender.team == self.team and s.sender.number != self.number
+        }
+        if not new - self._heard:
+            return []
+        self._heard = new
+        assert self.acoustic is not None
+        return self.acoustic.detect(frame)
+
+    # -- inputs -----------------------------------------------------------------------------
+
+    def _ball(self, state: WorldState) -> tuple[float, float, float] | None:
+        """The ball this robot plays: field x, y (m) and distance, own model first."""
+        own = state.ball
+        p = state.pose
+        if own.valid and own.seen_age < 2.0:
+            bx, by = own.field_position
+        elif state.team_ball is not None:
+            bx, by = state.team_ball.position
+        elif own.valid:
+            bx, by = own.field_position
+        else:
+            return None
+        return bx, by, math.hypot(bx - p.x, by - p.y)
+
+    def _set_inputs(
+        self, obs: Observation, state: WorldState, ball: tuple[float, float, float] | None
+    ) -> None:
+        inp, frame, game = self.inputs, self.frame, obs.game
+        pose = state.pose
+        inp.game_state = SIM_GAME_STATE.get(game.state, "init")
+        inp.penalized = game.penalized
+        inp.x, inp.y = frame.point_to_team(pose.x, pose.y)
+        inp.theta = frame.angle_to_team(pose.theta)
+        hx, hy, _ = state.pose_box.half_widths
+        inp.localization_uncertain = 0.5 * math.hypot(hx, hy) > self.options.uncertain_sigma
+        own = state.ball
+        inp.ball_seen = own.valid and own.seen_age < 0.5
+        inp.ball_time_since_seen = min(1e6, 1000.0 * own.seen_age) if own.valid else 1e6
+        inp.team_ball_valid = state.team_ball is not None
+        if ball is None:
+            inp.ball_distance, inp.ball_angle = 8000.0, 0.0
+            inp.ball_x, inp.ball_y = 0.0, 0.0
+        else:
+            bx, by, d = ball
+            if inp.ball_seen:
+                lx, ly = own.position
+            else:
+                lx, ly = to_body((pose.x, pose.y, pose.theta), bx, by)
+            inp.ball_distance = 1000.0 * math.hypot(lx, ly)
+            inp.ball_angle = math.degrees(math.atan2(ly, lx))
+            inp.ball_x, inp.ball_y = frame.point_to_team(bx, by)
+        self._team_inputs(state, ball)
+        kicking_off = game.kickoff_team == self.team
+        spots = KICKOFF_SPOTS[kicking_off]
+        inp.kickoff_x, inp.kickoff_y = spots[min(self.number, len(spots)) - 1]
+
+    def _team_inputs(self, state: WorldState, ball: tuple[float, float, float] | None) -> None:
+        inp, frame = self.inputs, self.frame
+        pose = state.pose
+        players = self.view.field_players()
+        if ball is None:
+            inp.ball_distance_rank = 0.0
+        else:
+            mine = ball[2]
+            ball_xy = (ball[0], ball[1])
+            inp.ball_distance_rank = float(
+                sum(1 for m in players if ball_distance(m, ball_xy) < mine)
+            )
+        offer = next((m for m in players if m.pass_intent and m.pass_target == self.number), None)
+        partner = offer
+        if offer is None:
+            partner = self._best_receiver(players)
+        inp.pass_offered = offer is not None
+        inp.receiver_available = offer is None and partner is not None
+        self.pass_target = partner.sender if partner is not None and offer is None else 0
+        if partner is None:
+            inp.partner_x = inp.partner_y = inp.partner_angle = 0.0
+            return
+        px, py, _ = partner.pose
+        inp.partner_x, inp.partner_y = frame.point_to_team(px, py)
+        lx, ly = to_body((pose.x, pose.y, pose.theta), px, py)
+        inp.partner_angle = math.degrees(math.atan2(ly, lx))
+
+    def _best_receiver(self, players: list[SoccerMessage]) -> SoccerMessage | None:
+        """A supporter ahead of this robot and at a passing distance (the most advanced)."""
+        if self.state is None:
+            return None
+        pose = self.state.pose
+        mx, _ = self.frame.point_to_team(pose.x, pose.y)
+        best, best_x = None, -math.inf
+        for m in players:
+            if not self._is_supporter(m):
+                continue
+            x, y, _ = m.pose
+            tx, _ = self.frame.point_to_team(x, y)
+            d = math.hypot(x - pose.x, y - pose.y)
+            if tx > mx + 300.0 and 0.7 < d < 2.5 and tx > best_x:
+                best, best_x = m, tx
+        return best
+
+    def _is_supporter(self, mate: SoccerMessage) -> bool:
+        if self._supporter_index is None:
+            return True
+        coop = self._decoded(mate)
+        return coop is not None and self._supporter_index in coop.executing
+
+    def _decoded(self, mate: SoccerMessage) -> Any:
+        """A teammate's cooperative message (decoded once), None when foreign or empty."""
+        cached = self._coop.get(mate.sender)
+        if cached is not None and cached[0] == mate.coop:
+            return cached[1]
+        decoded = None
+        if mate.coop:
+            try:
+                decoded = self.engine.decode(mate.coop)
+            except MessageError:
+                self.foreign_messages += 1
+        self._coop[mate.sender] = (mate.coop, decoded)
+        return decoded
+
+    def _coop_messages(self) -> list[Any]:
+        return [c for c in map(self._decoded, self.view.mates()) if c is not None]
+
+    # -- outputs ----------------------------------------------------------------------------
+
+    def _command(
+        self,
+        obs: Observation,
+        state: WorldState,
+        ball: tuple[float, float, float] | None,
+        percepts: Percepts,
+    ) -> Command:
+        req, frame = self.requests, self.frame
+        pose = state.pose
+        me = (pose.x, pose.y, pose.theta)
+        own = state.ball
+        if own.valid and own.seen_age < 0.5:
+            ball_body: tuple[float, float] | None = own.position
+        elif ball is not None:
+            ball_body = to_body(me, ball[0], ball[1])
+        else:
+            ball_body = None
+        obstacles = [
+            (r.distance * math.cos(r.bearing), r.distance * math.sin(r.bearing))
+            for r in percepts.robots
+            if r.distance < 0.6
+        ]
+        name, args = req.motion
+        command = Command()
+        self.kicked = False
+        if name == "walk_to":
+            tx, ty = frame.point_to_field(args[0], args[1])
+            heading = frame.angle_to_field(args[2])
+            command.walk = walk.go_to(to_body(me, tx, ty), wrap(heading - pose.theta), obstacles)
+        elif name == "approach_ball" and ball_body is not None:
+            ax, ay = frame.point_to_field(args[0], args[1])
+            command.walk = walk.approach_ball(ball_body, to_body(me, ax, ay), obstacles)
+        elif name == "kick" and ball_body is not None:
+            if own.valid and own.seen_age < 0.3 and ball_in_reach(ball_body):
+                kind = str(args[0]).removeprefix("kick_kind.")
+                command.kick = Kick(kind, float(args[1]))
+                self.kicked = True
+            else:
+                command.walk = creep_to_ball(ball_body)
+        elif name == "intercept_ball" and ball_body is not None:
+            command.walk = walk.intercept(ball_body, own.velocity, obstacles)
+        elif name == "turn":
+            command.walk = walk.limit(0.0, 0.0, math.radians(args[0]))
+        head, hargs = req.head
+        if head == "scan_head":
+            command.head_pan, command.head_tilt = scan(obs.time, hargs[0])
+        else:
+            command.head_pan, command.head_tilt = look_at(ball_body)
+        command.walk = tuple(float(v) for v in command.walk)  # type: ignore[assignment]
+        if req.sound and not self._sound_was and obs.time - self.last_sound > 1.5:
+            command.sound = self.acoustic is not None
+            self.last_sound = obs.time
+        self._sound_was = req.sound
+        executing = self.engine.message.executing
+        self.role = next((self._role_names[i] for i in executing), "")
+        if self.number == 1:
+            self.role = "goalie"
+        if obs.time - self.last_sent >= self.options.message_interval - 1e-9:
+            command.message = self._message(obs, state).encode()
+            self.last_sent = obs.time
+        if self.options.overlay:
+            command.overlay = {
+                "pose": [pose.x, pose.y, pose.theta],
+                "text": self.role or name,
+            }
+            if ball is not None:
+                command.overlay["ball"] = [ball[0], ball[1]]
+        return command
+
+    def _message(self, obs: Observation, state: WorldState) -> SoccerMessage:
+        own = state.ball
+        pose = state.pose
+        hx, hy, _ = state.pose_box.half_widths
+        return SoccerMessage(
+            sender=self.number,
+            pose=(pose.x, pose.y, pose.theta),
+            ball=own.field_position,
+            ball_covariance=own.field_covariance,
+            ball_age_ms=int(min(own.seen_age, 60.0) * 1000) if own.valid else 0xFFFF,
+            ball_seen=own.valid and own.seen_age < 0.5,
+            pass_intent=self.requests.pass_intent,
+            pass_target=self.pass_target if self.requests.pass_intent else 0,
+            penalized=obs.game.penalized,
+            localization_trusted=0.5 * math.hypot(hx, hy) <= self.options.uncertain_sigma,
+            coop=self.engine.message_bytes(),
+        )
+
+    # -- for statistics ---------------------------------------------------------------------
+
+    @property
+    def pose(self) -> Pose2D | None:
+        """The pose estimate in the field frame (None before the first tick)."""
+        return None if self.state is None else self.state.pose
+
+    @property
+    def is_striker(self) -> bool:
+        if self._striker_index is None:
+            return self.role == "striker"
+        return self._striker_index in self.engine.message.executing
+
+
+def start_pose(config: MatchConfig, attack_sign: int, number: int) -> tuple[float, float, float]:
+    """Where the referee puts a robot at the start of a half (as ``sim2d.game`` does)."""
+    geo = config.field
+    s = attack_sign
+    if config.rules.start_positions == "sideline":
+        return -s * (0.5 + 0.6 * (number - 1)), -geo.half_width, math.pi / 2
+    x, y = KICKOFF_SPOTS[False][min(number, 4) - 1]
+    return s * x / 1000, s * y / 1000, 0.0 if s > 0 else math.pi
+
+
+AgentFactory = Callable[[str, int], SoccerAgent]

@@ -187,7 +187,8 @@ def write_video(images: Iterable[np.ndarray], path: str | Path, fps: float) -> i
         animation = cv2.Animation()
         animation.frames = frames
         animation.durations = [max(10, int(round(1000 / fps)))] * len(frames)
-        if not cv2.imwriteanimation(str(path), animation):
+        # a small fixed palette keeps long animations small (the field has few colours)
+        if not cv2.imwriteanimation(str(path), animation, [cv2.IMWRITE_GIF_QUALITY, 1]):
             raise RenderError(f"{path}: cannot write the animated GIF")
         return len(frames)
     writer: cv2.VideoWriter | None = None

@@ -35,7 +35,7 @@ from runtime.host import Host, default_value
 from runtime.linker import Tables, link_tables
 from runtime.loops import check_loops
 from runtime.reader import read_code, read_file
-from runtime.trace import Activation, BehaviorEntry, InputCall, OptionEntry
+from runtime.trace import Activation, BehaviorEntry, InputCall, OptionEntry, TickRecord
 
 INACTIVE = -(10**9)  # the stamp of an option or basic behaviour that never ran
 _CODE_CACHE: dict[str, CodeType] = {}
@@ -343,6 +343,23 @@ class Engine:
         view = self._view
         self.activation = Activation(loader=lambda: view.entries(trace, calls))
         return self.activation
+
+    def tick_record(
+        self, tick: int, time: int, agent: int = 1, received: Iterable[int] = ()
+    ) -> TickRecord:
+        """The trace line of the last (traced) cycle: tree, outputs, internals, message."""
+        if self.activation is None:
+            raise RegistrationError("tick_record() needs a traced cycle (set engine.tracing)")
+        return TickRecord(
+            tick,
+            time,
+            agent,
+            list(received),
+            self.activation,
+            self.outputs,
+            self.internals,
+            self.message.to_json(),
+        )
 
     @property
     def message(self) -> TeamMessage:

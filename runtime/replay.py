@@ -21,7 +21,7 @@ from runtime.errors import LoadError
 from runtime.graph import Kind, Type
 from runtime.host import Host
 from runtime.reader import read_file
-from runtime.trace import TickRecord
+from runtime.trace import TickRecord, trace_header
 
 
 class ScenarioError(LoadError):
@@ -143,24 +143,9 @@ def replay(case: Path | str) -> tuple[dict, Iterator[TickRecord]]:
         engine.tracing = True
         robots.append((engine, tables))
     first = robots[0][0]
-    header = {
-        "type": "header",
-        "format": 1,
-        "case": case.name,
-        "team_size": scenario.team_size,
-        "synchronization_ticks": scenario.synchronization_ticks,
-        "priorities": scenario.priorities,
-        "coop_states": [
-            {
-                "index": c.index,
-                "option": c.option,
-                "state": c.state,
-                "kind": c.kind,
-                "number": c.number,
-            }
-            for c in first.coop_states
-        ],
-    }
+    header = trace_header(
+        case.name, first, scenario.team_size, scenario.synchronization_ticks, scenario.priorities
+    )
     return header, _ticks(scenario, robots, decls)
 
 
@@ -197,19 +182,9 @@ def _ticks(scenario: Scenario, robots: list, decls: Declarations) -> Iterator[Ti
                         tables[name].spec = value
                     else:
                         engine.set_input(name, value)
-            activation = engine.execute(tick["time"], messages)
-            message = engine.message
-            sent[r - 1] = message
-            yield TickRecord(
-                number,
-                tick["time"],
-                r,
-                received,
-                activation,
-                engine.outputs,
-                engine.internals,
-                message.to_json(),
-            )
+            engine.execute(tick["time"], messages)
+            sent[r - 1] = engine.message
+            yield engine.tick_record(number, tick["time"], r, received)
         previous = sent
 
 

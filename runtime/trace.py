@@ -191,6 +191,50 @@ class TickRecord:
         )
 
 
+def trace_header(
+    case: str, engine: Any, team_size: int, synchronization_ticks: int, priorities: list[int]
+) -> dict:
+    """The first line of a trace file; ``engine`` gives the cooperative state table."""
+    return {
+        "type": "header",
+        "format": 1,
+        "case": case,
+        "team_size": team_size,
+        "synchronization_ticks": synchronization_ticks,
+        "priorities": priorities,
+        "coop_states": [
+            {
+                "index": c.index,
+                "option": c.option,
+                "state": c.state,
+                "kind": c.kind,
+                "number": c.number,
+            }
+            for c in engine.coop_states
+        ],
+    }
+
+
+class TraceWriter:
+    """Append tick records to a JSON-lines trace file as a run goes on."""
+
+    def __init__(self, path: Path | str, header: dict) -> None:
+        self.file = open(path, "w", encoding="utf-8")  # noqa: SIM115 - closed by close()
+        self.file.write(json.dumps(header) + "\n")
+
+    def write(self, record: TickRecord) -> None:
+        self.file.write(json.dumps(record.to_json()) + "\n")
+
+    def close(self) -> None:
+        self.file.close()
+
+    def __enter__(self) -> TraceWriter:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+
 def write_trace(path: Path | str, header: dict, records: Iterable[TickRecord]) -> None:
     with open(path, "w", encoding="utf-8") as out:
         out.write(json.dumps(header) + "\n")

@@ -12,7 +12,7 @@ from conftest import CONFORMANCE, require_conformance
 from runtime import Engine, Host, read_trace
 from runtime.__main__ import main
 from runtime.replay import first_difference, replay
-from runtime.trace import write_trace
+from runtime.trace import TraceWriter, trace_header, write_trace
 
 sys.path.insert(0, str(Path(__file__).parent))
 from runtime_cases import dat  # noqa: E402
@@ -101,3 +101,17 @@ def test_unreadable_trace_lines_name_the_line(tmp_path, bad):
     path.write_text('{"type": "header"}\n' + bad + "\n")
     with pytest.raises(ValueError, match=":2:"):
         read_trace(path)
+
+
+def test_a_live_run_is_written_and_read_back(tmp_path):
+    engine = _engine()
+    path = tmp_path / "live.jsonl"
+    with TraceWriter(path, trace_header("live", engine, 1, 0, [1])) as writer:
+        for tick, now in enumerate((0, 100, 200)):
+            engine.execute(now)
+            writer.write(engine.tick_record(tick, now))
+    header, records = read_trace(path)
+    assert header["case"] == "live" and header["coop_states"] == []
+    assert [r.time for r in records] == [0, 100, 200]
+    assert records[2].activation.tree[1].option == "sub"
+    assert records[2].activation.behaviors[0].time == 200

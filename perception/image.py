@@ -16,7 +16,7 @@ import numpy as np
 
 from perception.camera import NEAR, Camera
 from perception.colors import PALETTE, SURFACE_CLASS
-from perception.scene import Scene
+from perception.scene import Scene, to_body
 
 SHIFT = 4  # fractional bits of OpenCV's sub-pixel drawing
 SCALE = 1 << SHIFT
@@ -108,6 +108,7 @@ class Renderer:
         if lines:
             cv2.fillPoly(image, lines, colors["line"], line_type, SHIFT)
         f, lk = scene.field, scene.look
+        centre = to_body(scene.pose, np.zeros(2))  # the field centre in the body frame
         posts = {
             m.name: xy for m, xy in zip(scene.features.landmarks, scene.landmark_xy, strict=True)
         }
@@ -117,13 +118,15 @@ class Renderer:
                 centre = (round(obj.u * SCALE), round(obj.v * SCALE))
                 radius = max(1, round(obj.size * SCALE))
                 cv2.circle(image, centre, radius, colors["ball"], -1, line_type, SHIFT)
-            elif obj.kind == "goal":
+            elif obj.kind == "goal":  # back wall, then the side walls (the mouth is open)
                 color = obj.name.split("_")[0]
                 left, right = posts[f"{color}_goal_left_post"], posts[f"{color}_goal_right_post"]
-                face = np.array(
-                    [(*left, 0.0), (*right, 0.0), (*right, f.goal_height), (*left, f.goal_height)]
-                )
-                _fill(image, cam, face, colors[color], line_type)
+                back = _goal_back(left, right, f.goal_depth, centre)
+                for a, b in ((back[0], back[1]), (left, back[0]), (right, back[1])):
+                    wall = np.array(
+                        [(*a, 0.0), (*b, 0.0), (*b, f.goal_height), (*a, f.goal_height)]
+                    )
+                    _fill(image, cam, wall, colors[color], line_type)
             elif obj.kind == "post":
                 color = obj.name.split("_")[0]
                 _fill(
@@ -172,6 +175,18 @@ class Renderer:
             plus[i, dv : dv + height, du : du + width],
             minus[i, dv : dv + height, du : du + width],
         )
+
+
+def _goal_back(
+    left: np.ndarray, right: np.ndarray, depth: float, centre: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Back corners of the goal with posts at ``left`` and ``right``: ``depth`` behind the
+    goal line, away from the field's ``centre`` (all in the body frame)."""
+    along = right - left
+    normal = np.array([-along[1], along[0]]) / (np.hypot(*along) or 1.0)
+    if np.dot(normal, centre - (left + right) / 2) > 0:
+        normal = -normal
+    return left + normal * depth, right + normal * depth
 
 
 def _upright(xy: np.ndarray, half: float, z0: float, z1: float) -> np.ndarray:

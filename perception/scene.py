@@ -289,8 +289,10 @@ class Scene:
         )
         ref = np.stack([ub, vb], axis=1)
         # the ball's reference point is its centre, its box a circle's
-        ref[0] = ((ub[0] + ut[0]) / 2, (vb[0] + vt[0]) / 2)
-        size[0] = k.fx * f.ball_radius / ((zb[0] + zt[0]) / 2)
+        centre = (bottom[0] + top[0]) / 2  # camera coordinates are linear: the centre
+        cz = max(centre[2], NEAR)
+        ref[0] = (k.cx + k.fx * centre[0] / cz, k.cy + k.fy * centre[1] / cz)
+        size[0] = k.fx * f.ball_radius / math.sqrt(max(cz * cz - f.ball_radius**2, NEAR * NEAR))
         box[0] = (
             ref[0, 0] - size[0],
             ref[0, 1] - size[0],

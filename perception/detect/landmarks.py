@@ -89,36 +89,40 @@ def _goal(ctx: VisionContext, blob: Blob, color: str) -> list[LandmarkPercept]:
     lines, first, last = blob.per_line()
     runs = last - first + 1
     full = runs >= 0.5 * np.median(runs)  # drop blended scraps at the goal's ends
-    lines, first, last = lines[full], first[full], last[full]
+    lines, last = lines[full], last[full]
     k = ctx.camera.intrinsics
     lv = ctx.lines
     bottoms = lv.v[lines, last] + 1.0
-    mid = int(np.median((lv.v[lines, first] + bottoms) / 2))
-    step = lv.step
     out = []
     feet = {}
-    n_lines = len(lv.u)
-    for side, line, bottom in (("left", lines[0], bottoms[0]), ("right", lines[-1], bottoms[-1])):
-        at_border = line == 0 if side == "left" else line == n_lines - 1
-        u_line = int(lv.u[line, 0])
-        u0, u1 = (u_line - step, u_line + 1) if side == "left" else (u_line, u_line + step + 1)
-        row = ctx.row_classes(mid, u0, u1) == _class_of(color)
-        if at_border or not row.any():
-            continue
-        hit = np.nonzero(row)[0] + max(u0, 0)
-        edge = float(hit[0]) if side == "left" else float(hit[-1] + 1)
-        if edge <= 0.5 or edge >= k.width - 0.5:
+    n_lines, half = len(lv.u), max(1, (len(lines) + 1) // 2)
+    cls = _class_of(color)
+    for side in ("left", "right"):
+        # a post stands in front of the goal's side wall: its foot is the lowest bottom
+        # on its half of the goal
+        part = slice(0, half) if side == "left" else slice(len(lines) - half, len(lines))
+        sub_lines, sub_bottoms = lines[part], bottoms[part]
+        j = (
+            int(np.argmax(sub_bottoms))
+            if side == "left"
+            else len(sub_bottoms) - 1 - int(np.argmax(sub_bottoms[::-1]))
+        )
+        line, bottom = int(sub_lines[j]), float(sub_bottoms[j])
+        outer = lines[0] if side == "left" else lines[-1]
+        if (side == "left" and outer == 0) or (side == "right" and outer == n_lines - 1):
+            continue  # the goal runs out of the image on this side
+        edge = _outer_edge(ctx, cls, int(lv.u[line, 0]), int(bottom) - 2, side)
+        if edge is None or edge <= 0.5 or edge >= k.width - 0.5:
             continue
         foot = ctx.camera.back_project_point(edge, bottom, 0.0)
         if foot is None:
             continue
-        d = math.hypot(*foot)
-        # the post's centre is one post radius inside the goal's outer edge
+        d = math.hypot(*foot) + ctx.field.post_radius  # the foot seen is the post's front
+        # the post's centre is one post radius inside its outer edge
         inward = -1.0 if side == "left" else 1.0
         bearing = math.atan2(foot[1], foot[0]) + inward * ctx.field.post_radius / max(d, 0.1)
         reliable = bottom < k.height
-        name = f"{color}_goal_{side}_post"
-        out.append(LandmarkPercept(name, "post", d, bearing, reliable))
+        out.append(LandmarkPercept(f"{color}_goal_{side}_post", "post", d, bearing, reliable))
         feet[side] = (d * math.cos(bearing), d * math.sin(bearing), reliable)
     if len(feet) == 2:
         (xl, yl, rl), (xr, yr, rr) = feet["left"], feet["right"]
@@ -129,6 +133,23 @@ def _goal(ctx: VisionContext, blob: Blob, color: str) -> list[LandmarkPercept]:
             )
         )
     return out
+
+
+def _outer_edge(ctx: VisionContext, cls: int, u: int, v: int, side: str) -> float | None:
+    """Outer end, on image row v, of the run of class ``cls`` that contains column u."""
+    reach = 3 * ctx.lines.step
+    u0 = max(u - reach, 0)
+    row = ctx.row_classes(v, u0, u + reach + 1) == cls
+    i = u - u0
+    if i >= len(row) or not row[i]:
+        return None
+    if side == "left":
+        gaps = np.nonzero(~row[: i + 1])[0]
+        start = gaps[-1] + 1 if len(gaps) else 0
+        return float(u0 + start) if start > 0 or u0 > 0 else 0.0
+    gaps = np.nonzero(~row[i:])[0]
+    end = i + gaps[0] if len(gaps) else len(row)
+    return float(u0 + end)
 
 
 def _class_of(color: str) -> ColorClass:

@@ -20,7 +20,7 @@ from perception.percepts import LineCrossing, LinePoint
 from perception.scanlines import FALLING, RISING, intensity_segments
 
 THRESHOLD = 10  # Y step that counts as a rise or fall
-MAX_GAP = 3  # flat samples allowed on top of a line
+MAX_GAP = 30  # flat samples allowed on top of a (near, thick) line
 MAX_CHROMA = 40  # |U - 128| + |V - 128| of a white line's middle
 TOLERANCE_PX = 1.2  # RANSAC inlier distance from a line in the image
 MIN_LENGTH_PX = 16

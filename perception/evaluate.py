@@ -1,0 +1,145 @@
+"""Comparing percepts with the truth of their scene: the errors the noise model is fitted to
+and the benchmark reports. Also random test situations for both."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from perception.camera import ERS7_HFOV
+from perception.percepts import Percepts
+from perception.scene import Scene, View
+from sim2d.controller import HeadState, Pose2D, RobotId, RobotTruth, SensorFrame
+from sim2d.field import FieldGeometry
+
+
+@dataclass(frozen=True)
+class Outcome:
+    """One truly visible feature: found or not, and if found, its errors."""
+
+    kind: str
+    distance: float  # true distance
+    found: bool
+    rel_error: float = 0.0  # (measured - true) / true distance
+    bearing_error: float = 0.0  # radians
+
+
+def random_frame(rng: np.random.Generator, field: FieldGeometry | None = None) -> SensorFrame:
+    """A robot somewhere on the field looking somewhere, the ball mostly in view (its
+    distance spread evenly to 5 m), and three other robots around."""
+    f = field or FieldGeometry()
+    pose = Pose2D(
+        float(rng.uniform(-f.half_length, f.half_length)),
+        float(rng.uniform(-f.half_width, f.half_width)),
+        float(rng.uniform(-math.pi, math.pi)),
+    )
+    pan = float(rng.uniform(-0.9, 0.9))
+    head = HeadState(pan, float(rng.uniform(-0.1, 0.55)), float(rng.uniform(0.18, 0.26)))
+    d = float(rng.uniform(0.15, 5.0))
+    a = pose.theta + pan + float(rng.uniform(-0.6, 0.6) * ERS7_HFOV)
+    ball = (pose.x + d * math.cos(a), pose.y + d * math.sin(a))
+    me = RobotTruth(RobotId("red", 2), pose)
+    others = []
+    for i in range(3):
+        while True:
+            x = float(rng.uniform(-f.half_length, f.half_length))
+            y = float(rng.uniform(-f.half_width, f.half_width))
+            if (
+                math.hypot(x - pose.x, y - pose.y) > 0.35
+                and math.hypot(x - ball[0], y - ball[1]) > 0.15
+            ):
+                break
+        team = "blue" if i else "red"
+        others.append(RobotTruth(RobotId(team, i + 1 if i else 3), Pose2D(x, y, 0.0)))
+    return SensorFrame(0.0, pose, head, ball, (me, *others))
+
+
+def fully_in_view(view: View, width: int) -> bool:
+    """Landmarks count as seen only with both sides in the image (the image mode needs
+    the edges)."""
+    return view.box[0] >= 0 and view.box[2] <= width
+
+
+def compare(scene: Scene, percepts: Percepts) -> list[Outcome]:
+    """Outcomes of the ball, landmarks, robots and crossings of one frame."""
+    out: list[Outcome] = []
+    ball = scene.ball_view()
+    if ball is not None:
+        b = percepts.ball
+        out.append(_outcome("ball", ball, None if b is None else (b.distance, b.bearing)))
+    width = scene.camera.intrinsics.width
+    found = {m.name: m for m in percepts.landmarks}
+    for view in scene.landmark_views():
+        if not fully_in_view(view, width):
+            continue
+        m = found.get(view.name)
+        out.append(_outcome(view.kind, view, None if m is None else (m.distance, m.bearing)))
+    robots = list(percepts.robots)
+    for view in sorted(scene.robot_views(), key=lambda v: v.distance):
+        if view.cut:
+            continue
+        best = min(
+            (r for r in robots if r.team == view.name),
+            key=lambda r: abs(_wrap(r.bearing - view.bearing)),
+            default=None,
+        )
+        if best is not None and abs(_wrap(best.bearing - view.bearing)) < 0.15:
+            robots.remove(best)
+            out.append(_outcome("robot", view, (best.distance, best.bearing)))
+        else:
+            out.append(_outcome("robot", view, None))
+    crossings = [(c.x, c.y) for c in percepts.crossings]
+    for view in scene.crossing_views():
+        near = [c for c in crossings if math.dist(c, (view.x, view.y)) < 0.2 + 0.15 * view.distance]
+        hit = min(near, key=lambda c: math.dist(c, (view.x, view.y)), default=None)
+        if hit is not None:
+            crossings.remove(hit)
+        measured = None if hit is None else (math.hypot(*hit), math.atan2(hit[1], hit[0]))
+        out.append(_outcome("crossing", view, measured))
+    return out
+
+
+def false_positives(scene: Scene, percepts: Percepts) -> dict[str, int]:
+    """Percepts without anything true behind them (ball, landmarks by name)."""
+    names = {v.name for v in scene.landmark_views()}
+    return {
+        "ball": int(percepts.ball is not None and scene.ball_view() is None),
+        "landmark": sum(1 for m in percepts.landmarks if m.name not in names),
+    }
+
+
+def line_point_errors(scene: Scene, points: np.ndarray) -> np.ndarray:
+    """(N, 2) true distance and relative range error of detected ground points: the truth
+    is the field line met by the same viewing direction nearest in range."""
+    if len(points) == 0:
+        return np.zeros((0, 2))
+    segs = scene.segments
+    d = np.hypot(points[:, 0], points[:, 1])
+    u = points / d[:, None]
+    a, b = segs[:, 0], segs[:, 1]
+    e = b - a
+    # ray r * u meets a + s e: solve per point and segment
+    den = u[:, None, 0] * e[None, :, 1] - u[:, None, 1] * e[None, :, 0]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        r = (a[None, :, 0] * e[None, :, 1] - a[None, :, 1] * e[None, :, 0]) / den
+        s = (a[None, :, 0] * u[:, None, 1] - a[None, :, 1] * u[:, None, 0]) / den
+    ok = (s >= -0.02) & (s <= 1.02) & (r > 0) & np.isfinite(r)
+    r = np.where(ok, r, np.inf)
+    nearest = np.take_along_axis(r, np.argmin(np.abs(r - d[:, None]), axis=1)[:, None], 1)[:, 0]
+    good = np.isfinite(nearest)
+    return np.column_stack([nearest[good], d[good] / nearest[good] - 1])
+
+
+def _outcome(kind: str, view: View, measured: tuple[float, float] | None) -> Outcome:
+    if measured is None:
+        return Outcome(kind, view.distance, False)
+    d, b = measured
+    return Outcome(
+        kind, view.distance, True, d / max(view.distance, 1e-6) - 1, _wrap(b - view.bearing)
+    )
+
+
+def _wrap(a: float) -> float:
+    return (a + math.pi) % (2 * math.pi) - math.pi

@@ -1,0 +1,139 @@
+"""Fit the geometric mode's noise model from image-mode runs and save it.
+
+    python -m perception.fit_noise [--frames N] [--seed S] [--out PATH]
+
+Random situations (``evaluate.random_frame``) are rendered and run through the vision; per
+percept kind and distance bin the detection rate, the relative distance bias and spread and
+the bearing spread are measured against the scene's truth (spreads robustly, from the median
+absolute deviation, so that rare gross errors do not inflate them).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections import defaultdict
+from pathlib import Path
+
+import numpy as np
+
+from perception.evaluate import compare, line_point_errors, random_frame
+from perception.noise import DEFAULT_BINS, KINDS, MODEL_FILE, KindErrors, NoiseModel
+from perception.pipeline import ImagePerception
+from perception.scene import Scene
+
+LINE_MIN_WIDTH_PX = 0.3
+
+
+def fit(frames: int = 1500, seed: int = 0) -> NoiseModel:
+    bins = list(DEFAULT_BINS)
+    edges = np.asarray(bins[1:-1])
+    n_bins = len(bins) - 1
+    rng = np.random.default_rng(seed)
+    found: dict[str, list[list[tuple[float, float]]]] = defaultdict(
+        lambda: [[] for _ in range(n_bins)]
+    )
+    seen: dict[str, np.ndarray] = defaultdict(lambda: np.zeros(n_bins))
+    hits: dict[str, np.ndarray] = defaultdict(lambda: np.zeros(n_bins))
+    line_errs = []
+    candidates = np.zeros(n_bins)
+    perception = ImagePerception(seed=seed)
+    columns = None
+    for i in range(frames):
+        if i % 100 == 0:  # lighting of another match now and then
+            perception = ImagePerception(seed=seed * 1000 + i)
+        frame = random_frame(rng)
+        percepts = perception.perceive(frame)
+        scene = Scene(frame, perception.field, look=perception.look)
+        for o in compare(scene, percepts):
+            b = int(np.searchsorted(edges, o.distance))
+            seen[o.kind][b] += 1
+            if o.found:
+                hits[o.kind][b] += 1
+                found[o.kind][b].append((o.rel_error, o.bearing_error))
+        result = perception.last
+        assert result is not None
+        line_errs.append(line_point_errors(scene, result.line_points))
+        if columns is None:
+            columns = result.lines.u[:, 0] + 0.5
+        cand = scene.line_points(columns, LINE_MIN_WIDTH_PX)
+        candidates += np.bincount(
+            np.searchsorted(edges, np.hypot(cand[:, 0], cand[:, 1])), minlength=n_bins
+        )[:n_bins]
+    kinds = {}
+    for kind in KINDS:
+        if kind == "line_point":
+            errs = np.concatenate(line_errs) if line_errs else np.zeros((0, 2))
+            per_bin = [[] for _ in range(n_bins)]
+            for d, e in errs:
+                per_bin[int(np.searchsorted(edges, d))].append((e, 0.0))
+            counts = np.array([len(p) for p in per_bin], dtype=float)
+            detect = np.minimum(counts / np.maximum(candidates, 1), 1.0)
+            kinds[kind] = _errors(per_bin, detect, candidates)
+            continue
+        detect = hits[kind] / np.maximum(seen[kind], 1)
+        kinds[kind] = _errors(found[kind], detect, seen[kind])
+    return NoiseModel(bins, kinds, LINE_MIN_WIDTH_PX, frames)
+
+
+def _errors(
+    per_bin: list[list[tuple[float, float]]], detect: np.ndarray, seen: np.ndarray
+) -> KindErrors:
+    """Robust per-bin statistics; thin bins borrow from their neighbours."""
+    n = len(per_bin)
+    stats = []
+    for b in range(n):
+        pool = list(per_bin[b])
+        reach = 1
+        while len(pool) < 12 and reach < n:
+            for j in (b - reach, b + reach):
+                if 0 <= j < n:
+                    pool += per_bin[j]
+            reach += 1
+        if not pool:
+            stats.append((0.0, 0.1, 0.05))
+            continue
+        e = np.array(pool)
+        med = np.median(e, axis=0)
+        mad = 1.4826 * np.median(np.abs(e - med), axis=0)
+        stats.append((float(med[0]), float(max(mad[0], 1e-3)), float(max(mad[1], 1e-3))))
+    rate = [float(detect[b]) if seen[b] >= 5 else float("nan") for b in range(n)]
+    rate = _fill_nan(rate)
+    return KindErrors(
+        detect=[round(r, 4) for r in rate],
+        dist_bias=[round(s[0], 5) for s in stats],
+        dist_sigma=[round(s[1], 5) for s in stats],
+        bearing_sigma=[round(s[2], 5) for s in stats],
+    )
+
+
+def _fill_nan(values: list[float]) -> list[float]:
+    known = [(i, v) for i, v in enumerate(values) if v == v]
+    if not known:
+        return [0.9] * len(values)
+    return [
+        v if v == v else min(known, key=lambda kv: abs(kv[0] - i))[1] for i, v in enumerate(values)
+    ]
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(
+        prog="python -m perception.fit_noise", description=__doc__.split("\n")[0]
+    )
+    parser.add_argument("--frames", type=int, default=1500)
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--out", type=Path, default=MODEL_FILE)
+    args = parser.parse_args(argv)
+    if args.frames < 10:
+        parser.error(f"--frames={args.frames}: need at least 10 frames for a fit")
+    model = fit(args.frames, args.seed)
+    model.save(args.out)
+    print(f"noise model from {args.frames} image-mode frames written to {args.out}")
+    for kind in KINDS:
+        e = model.kinds[kind]
+        print(f"  {kind:10s} detect {e.detect}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

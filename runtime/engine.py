@@ -12,6 +12,7 @@ Team play: pass the teammates' messages of the previous tick to ``execute(messag
 from __future__ import annotations
 
 import math
+import numbers
 import os
 from collections.abc import Callable, Iterable
 from types import CodeType
@@ -214,13 +215,13 @@ class Engine:
     def _internal(self, type_: Type, value: Any, what: str) -> Any:
         """Host form to engine form: floats, bools and integer enumeration values."""
         if type_.kind is Kind.DECIMAL:
-            if isinstance(value, bool) or not isinstance(value, int | float):
+            if _is_bool(value) or not isinstance(value, numbers.Real):
                 raise RegistrationError(f"{what}: expected a decimal, got {value!r}")
             return float(value)
         if type_.kind is Kind.BOOLEAN:
-            if not isinstance(value, bool):
+            if not _is_bool(value):
                 raise RegistrationError(f"{what}: expected a boolean, got {value!r}")
-            return value
+            return bool(value)
         values = self._enum_values[type_.enum]
         if value not in values or isinstance(value, bool):
             raise RegistrationError(
@@ -282,9 +283,13 @@ class Engine:
         self._inputs[slot.store] = self._internal(slot.type, value, f"input symbol {name}")
 
     def input_value(self, name: str) -> Any:
-        slot = self._tables.inputs[name]
+        """The current value of an input symbol without parameters, in host form."""
+        slot = self._tables.inputs.get(name)
+        if slot is None or slot.params:
+            how = "not registered" if slot is None else "has parameters"
+            raise RegistrationError(f"input symbol {name} {how}")
         if slot.function:
-            return self._host_form(slot.type, slot_function(self.host, name)())
+            return self._host_form(slot.type, self.host.inputs[name].function())
         return self._host_form(slot.type, self._inputs[slot.store])
 
     @property
@@ -525,8 +530,10 @@ def _compiled(source: str, name: str) -> CodeType:
     return code
 
 
-def slot_function(host: Host, name: str) -> Callable[..., Any]:
-    return host.inputs[name].function
+def _is_bool(value: Any) -> bool:
+    """``bool`` or numpy's ``bool_`` (world models hand those over)."""
+    kind = type(value)
+    return kind is bool or (kind.__module__ == "numpy" and kind.__name__ in ("bool", "bool_"))
 
 
 def _divide(divisor: float, dividend: float) -> float:

@@ -268,3 +268,21 @@ def test_state_time_inside_deep_expressions():
     engine.execute(0)
     engine.execute(7)
     assert engine.outputs["y"] == 61 * 7.0
+
+
+def test_input_values_are_checked_and_numpy_scalars_accepted():
+    import numpy as np
+
+    host = host_with(y=float)
+    host.input("x", float)
+    host.input("b", bool)
+    engine = Engine(one_state(1, "d y", "i x 0"), host)
+    engine.set_input("x", np.float32(2.5))
+    engine.set_input("b", np.bool_(True))
+    assert engine.input_value("x") == 2.5 and engine.input_value("b") is True
+    with pytest.raises(RegistrationError, match="expected a boolean, got 1"):
+        engine.set_input("b", 1)
+    with pytest.raises(RegistrationError, match="expected a decimal"):
+        engine.set_input("x", "far")
+    with pytest.raises(RegistrationError, match="not registered"):
+        engine.set_input("z", 1.0)

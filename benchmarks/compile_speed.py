@@ -1,9 +1,11 @@
 """Compile speed of a whole command-line run (start-up included) on a generated corpus.
 
-Prints a table and, as the last line, JSON with the keys lines, seconds, lines_per_s, peak_mib.
-Baselines measured in the same run: the interpreter start-up alone and lark's own
-lexer-plus-LALR parse of the same files (a parse tree, no checks); the original compiler's
-quoted speed (about 2,000 lines/s: 9,400 lines in 4 to 5 s) is listed for reference.
+Prints a table and, as the last line, JSON with the keys lines, seconds, lines_per_s, peak_mib
+(seconds: best wall-clock time of three runs; the table also shows CPU time, which depends less
+on what else the machine runs). Baselines measured in the same run: the interpreter start-up
+alone and lark's own lexer-plus-LALR parse of the same files (a parse tree, no checks); the
+original compiler's quoted speed (about 2,000 lines/s: 9,400 lines in 4 to 5 s) is listed for
+reference. The corpus is dense code: every line holds code, no comment or blank lines.
 """
 
 from __future__ import annotations
@@ -89,15 +91,20 @@ def make_corpus(folder: Path) -> tuple[Path, int]:
     return folder / "agents.xabsl", sum(t.count("\n") for t in files.values())
 
 
-def _best(command: list[str], cwd: Path) -> float:
-    best = float("inf")
+def _best(command: list[str], cwd: Path) -> tuple[float, float]:
+    """Best wall-clock and best CPU seconds (user + system) of three runs."""
+    best, best_cpu = float("inf"), float("inf")
     for _ in range(3):
+        before = resource.getrusage(resource.RUSAGE_CHILDREN)
         start = time.perf_counter()
         done = subprocess.run(command, cwd=cwd, capture_output=True, text=True)
         best = min(best, time.perf_counter() - start)
+        after = resource.getrusage(resource.RUSAGE_CHILDREN)
+        cpu = after.ru_utime - before.ru_utime + after.ru_stime - before.ru_stime
+        best_cpu = min(best_cpu, cpu)
         if done.returncode != 0:
             sys.exit(f"benchmark command failed: {' '.join(command)}\n{done.stderr[-2000:]}")
-    return best
+    return best, best_cpu
 
 
 def _lark_parse_seconds(folder: Path) -> float:
@@ -138,30 +145,31 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)
         agents, lines = make_corpus(folder)
-        startup = _best([sys.executable, "-c", "pass"], folder)
-        seconds = _best([sys.executable, "-m", "xabslc", agents.name, "-i", "out.dat"], folder)
+        startup, startup_cpu = _best([sys.executable, "-c", "pass"], folder)
+        command = [sys.executable, "-m", "xabslc", agents.name, "-i", "out.dat"]
+        seconds, cpu = _best(command, folder)
         lark_seconds = _lark_parse_seconds(folder)
-        subprocess.run(
-            [sys.executable, "-m", "xabslc", agents.name, "-i", "out.dat"],
-            cwd=folder,
-            check=True,
-            capture_output=True,
-        )
     peak_mib = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024
     rate = lines / seconds
     rows = [
-        ("xabslc command line (best of 3)", seconds, rate),
-        ("python start-up alone", startup, None),
-        ("lark lexer + LALR parse tree only", lark_seconds, lines / lark_seconds),
-        ("original compiler (quoted)", lines / ORIGINAL_LINES_PER_S, ORIGINAL_LINES_PER_S),
+        ("xabslc command line (best of 3)", seconds, cpu, rate),
+        ("python start-up alone", startup, startup_cpu, None),
+        ("lark lexer + LALR parse tree only", lark_seconds, None, lines / lark_seconds),
+        ("original compiler (quoted)", lines / ORIGINAL_LINES_PER_S, None, ORIGINAL_LINES_PER_S),
     ]
     print(f"corpus: {lines} lines, {OPTIONS} options, {OPTIONS * STATES} states")
-    print(f"{'run':<36} {'seconds':>8} {'lines/s':>10} {'vs original':>12}")
-    for label, secs, lps in rows:
+    print(f"{'run':<36} {'wall s':>8} {'cpu s':>7} {'lines/s':>10} {'vs original':>12}")
+    for label, secs, cpu_s, lps in rows:
         ratio = f"{lps / ORIGINAL_LINES_PER_S:.1f}x" if lps else ""
-        print(f"{label:<36} {secs:8.3f} {lps or 0:10.0f} {ratio:>12}")
+        cpu_text = f"{cpu_s:7.3f}" if cpu_s is not None else " " * 7
+        lps_text = f"{lps:10.0f}" if lps else " " * 10
+        print(f"{label:<36} {secs:8.3f} {cpu_text} {lps_text} {ratio:>12}")
+    print(f"xabslc vs lark parse alone: {seconds / lark_seconds:.2f} of its time")
     verdict = "meets" if rate >= TARGET_LINES_PER_S else "MISSES"
-    print(f"target {TARGET_LINES_PER_S} lines/s: {verdict}; peak memory {peak_mib:.1f} MiB")
+    print(
+        f"target {TARGET_LINES_PER_S} lines/s: {verdict} (by CPU time: "
+        f"{lines / cpu:.0f} lines/s); peak memory {peak_mib:.1f} MiB"
+    )
     print(
         json.dumps(
             {

@@ -42,6 +42,7 @@ class OptionChecker:
         self.params = {p.short: p for p in option.parameters}
         self.state_names: set[str] = set()
         self.state = ""  # the state being checked, for `stay`
+        self.readable = checker.readable()
 
     def error(self, message: str, pos: s.Pos, hint: str | None = None, length: int = 1) -> None:
         self.c.error(message, pos, hint, length)
@@ -261,29 +262,35 @@ class OptionChecker:
 
     def exp(self, e: s.Exp, enum: str | None) -> m.Expression | None:
         """Check an expression; ``enum`` names the enumeration context (LANGUAGE.md 8.4)."""
-        if isinstance(e, s.Ref):
+        t = type(e)
+        if t is s.Ref:
             return self.ref(e, enum)
-        if isinstance(e, s.Binary):
+        if t is s.Binary:
             return self.binary(e)
-        if isinstance(e, s.Num):
+        if t is s.Num:
             if math.isinf(float(e.text)):
                 self.error("number is too large", e.pos, length=len(e.text))
                 return None
             return m.Number(e.text, e.text)
-        if isinstance(e, s.Bool):
+        if t is s.Bool:
             return m.BooleanValue(e.value)
-        if isinstance(e, s.Prim):
+        if t is s.Prim:
             return m.Query(e.word, _QUERY_TYPES[e.word], self.c.span(e.pos))
-        if isinstance(e, s.Unary):
-            if e.op == "!":
-                operand = self.typed(e.operand, m.BOOLEAN)
-                return None if operand is None else m.Unary("!", operand, m.BOOLEAN)
-            operand = self.typed(e.operand, m.DECIMAL)
-            if isinstance(operand, m.Number):  # folded into the literal (INTERMEDIATE_CODE 4.4)
-                text = f"- {operand.text}" if operand.text.startswith("-") else f"-{operand.text}"
-                return m.Number(text, negated_text(operand.literal))
-            return None if operand is None else m.Unary("-", operand, m.DECIMAL)
-        assert isinstance(e, s.Cond)
+        if t is s.Unary:
+            return self.unary(e)
+        return self.conditional(e, enum)
+
+    def unary(self, e: s.Unary) -> m.Expression | None:
+        if e.op == "!":
+            operand = self.typed(e.operand, m.BOOLEAN)
+            return None if operand is None else m.Unary("!", operand, m.BOOLEAN)
+        operand = self.typed(e.operand, m.DECIMAL)
+        if isinstance(operand, m.Number):  # folded into the literal (INTERMEDIATE_CODE 4.4)
+            text = f"- {operand.text}" if operand.text.startswith("-") else f"-{operand.text}"
+            return m.Number(text, negated_text(operand.literal))
+        return None if operand is None else m.Unary("-", operand, m.DECIMAL)
+
+    def conditional(self, e: s.Cond, enum: str | None) -> m.Expression | None:
         cond = self.typed(e.cond, m.BOOLEAN)
         then = self.exp(e.then, enum)
         else_ = self.exp(e.else_, enum)
@@ -356,7 +363,7 @@ class OptionChecker:
                 c.name_error(f"parameter `{name}` takes no arguments", e.name)
                 return None
             return m.ParameterRef(p.name, p.short, p.type)
-        hits = c.readable().get(name, ())
+        hits = self.readable.get(name, ())
         value = c.values[enum].get(name) if enum is not None else None
         if value is not None and not hits:
             if e.args is not None:

@@ -24,19 +24,20 @@ class _Writer:
 
     def exp(self, e: m.Expression) -> None:
         out = self.out
-        if isinstance(e, m.SymbolRef):
+        t = type(e)
+        if t is m.SymbolRef:
             if e.kind is m.SymbolKind.INPUT:
                 out(f"i {e.name}")
                 self.arguments(e.arguments or [])
             else:
                 out(f"o {e.name}")
-        elif isinstance(e, m.Number):
+        elif t is m.Number:
             out(f"v {literal_text(e.literal)}")
-        elif isinstance(e, m.Logic):
+        elif t is m.Logic:
             out(f"{'&' if e.op == '&&' else '|'} {len(e.operands)}")
             for o in e.operands:
                 self.exp(o)
-        elif isinstance(e, m.Binary):
+        elif t is m.Binary:
             if e.left.type.kind is m.Kind.ENUM:
                 if e.op == "!=":
                     out("!")
@@ -45,24 +46,24 @@ class _Writer:
                 out(_BINARY[e.op])
             self.exp(e.left)
             self.exp(e.right)
-        elif isinstance(e, m.ParameterRef):
+        elif t is m.ParameterRef:
             out(f"p {e.name}")
-        elif isinstance(e, m.ConstantRef):
+        elif t is m.ConstantRef:
             out(f"c {e.text}")
-        elif isinstance(e, m.EnumValue):
+        elif t is m.EnumValue:
             out(f"v {e.value} ")
-        elif isinstance(e, m.BooleanValue):
+        elif t is m.BooleanValue:
             out("v true" if e.value else "v false")
-        elif isinstance(e, m.Query):
+        elif t is m.Query:
             out(_QUERY[e.word])
-        elif isinstance(e, m.Unary):
+        elif t is m.Unary:
             if e.op == "!":
                 out("!")
             else:
                 out("-")
                 out("v 0")
             self.exp(e.operand)
-        elif isinstance(e, m.Conditional):
+        elif t is m.Conditional:
             out("q")
             self.exp(e.condition)
             self.exp(e.then)

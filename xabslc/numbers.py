@@ -10,11 +10,11 @@ def float_text(x: float) -> str:
     if not s[k - 1].isdigit():
         s = f"{x:#.14e}"
         k = s.find("e") if "e" in s else len(s)
-    mantissa, exponent = s[:k], s[k:]
-    end = len(mantissa)
-    while end >= 2 and mantissa[end - 1] == "0" and mantissa[end - 2].isdigit():
-        end -= 1
-    return mantissa[:end] + exponent
+    # `#` keeps the point, so stripping zeros stops at it; one digit stays after the point
+    mantissa = s[:k].rstrip("0")
+    if mantissa.endswith("."):
+        mantissa += "0"
+    return mantissa + s[k:]
 
 
 def number_text(x: float) -> str:

@@ -182,13 +182,15 @@ class _Build:
         return s.Unary(c[0][1], c[1], _pos(c[0]))
 
     def number(self, c):
-        return s.Num(c[0][1], _pos(c[0]))
+        t = c[0]
+        return s.Num(t[1], t[2])
 
     def boolean(self, c):
         return s.Bool(c[0][0] == "TRUE", _pos(c[0]))
 
     def name(self, c):
-        return s.Ref(_name(c[0]), None, _pos(c[0]))
+        t = c[0]
+        return s.Ref(s.Name(t[1], t[2]), None, t[2])
 
     def function(self, c):
         return s.Ref(_name(c[0]), c[2] or [], _pos(c[0]))
@@ -233,7 +235,10 @@ def _callback(build: _Build, method: str, shape: list | None, expand1: bool, hel
             if nones:
                 out.extend([None] * nones)
             if inline:
-                out.extend(child)
+                if out:
+                    out.extend(child)
+                else:  # a left-recursive repetition grows its own fresh list
+                    out = child
             else:
                 out.append(child)
         if trailing:
@@ -269,28 +274,30 @@ def _drive(tokens: list[Tok]) -> list:
     """Run the LALR(1) automaton; raises :class:`_Stuck` at the first token not accepted."""
     t = _tables()
     actions, gotos, end, units = t.actions, t.gotos, t.end, t.units
-    states = [t.start]
+    state = t.start
+    states = [state]
     values: list = []
     append, push = states.append, values.append
     for index, token in enumerate([*tokens, _END]):
         kind = token[0]
         while True:
-            act = actions[states[-1]].get(kind)
-            if act is None:
-                if kind == "$END" and states[-1] == end:
-                    return values[-1]
-                raise _Stuck(index, states[-1])
-            if type(act) is int:
+            act = actions[state].get(kind)
+            if type(act) is int:  # shift
                 append(act)
                 push(token)
+                state = act
                 break
+            if act is None:
+                if kind == "$END" and state == end:
+                    return values[-1]
+                raise _Stuck(index, state)
             size, callback, origin = act
             if callback is None:  # a chain of unit reductions keeps the value: one step
-                key = (states[-2], states[-1], kind)
+                key = (states[-2], state, kind)
                 top = units.get(key)
                 if top is None:
-                    top = units[key] = _unit_chain(t, states[-2], states[-1], kind)
-                states[-1] = top
+                    top = units[key] = _unit_chain(t, states[-2], state, kind)
+                states[-1] = state = top
                 continue
             if size:
                 children = values[-size:]
@@ -299,11 +306,12 @@ def _drive(tokens: list[Tok]) -> list:
             else:
                 children = []
             push(callback(children))
-            append(gotos[states[-1]][origin])
+            state = gotos[states[-1]][origin]
+            append(state)
     raise AssertionError("unreachable: $END ends the loop")  # pragma: no cover
 
 
-_END: Tok = ("$END", "", 0, 0)
+_END: Tok = ("$END", "", 0)
 
 
 def _unit_chain(t: _Tables, below: int, top: int, kind: str) -> int:

@@ -6,9 +6,11 @@ import sys
 from pathlib import Path
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from xabslc import model as m
-from xabslc.numbers import literal_text, negated_text
+from xabslc.numbers import float_text, literal_text, negated_text
 
 sys.path.insert(0, str(Path(__file__).parent))
 from xabslc_cases import state_program, with_main  # noqa: E402
@@ -100,3 +102,22 @@ def test_common_decision_is_lowered_into_every_state(tmp_path: Path) -> None:
     full = option.decision_of(option.state("b"))
     assert isinstance(full, m.If) and isinstance(full.else_, m.Transition)
     assert full.else_.state == "b" and full.else_.stay
+
+
+def _reference_float_text(x: float) -> str:
+    """INTERMEDIATE_CODE.md 5.1, step 2, as the specification writes it."""
+    s = "%#.15g" % x  # noqa: UP031 (the specification's own formulation)
+    k = s.find("e") if "e" in s else len(s)
+    if not s[k - 1].isdigit():
+        s = "%#.14e" % x  # noqa: UP031
+        k = s.find("e") if "e" in s else len(s)
+    m_, e = s[:k], s[k:]
+    while len(m_) >= 2 and m_[-1] == "0" and m_[-2].isdigit():
+        m_ = m_[:-1]
+    return m_ + e
+
+
+@settings(max_examples=300, derandomize=True)
+@given(st.floats(allow_nan=False, allow_infinity=False))
+def test_float_text_follows_the_specification(x: float) -> None:
+    assert float_text(x) == _reference_float_text(x)

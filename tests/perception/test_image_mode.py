@@ -1,0 +1,92 @@
+import math
+
+import numpy as np
+import pytest
+
+from perception.camera import Camera
+from perception.colors import ColorClass
+from perception.debug import save_debug_image
+from perception.evaluate import line_point_errors
+from perception.image import Lighting, Renderer
+from perception.pipeline import ImagePerception, Vision
+from perception.scene import Scene
+
+
+def test_render_gives_a_yuv_image_with_the_ball_where_it_projects(frame):
+    f = frame(ball=(1.0, 0.1))
+    scene = Scene(f)
+    renderer = Renderer(seed=3)
+    image = renderer.render(scene)
+    assert image.shape == (160, 208, 3) and image.dtype == np.uint8
+    ball = scene.ball_view()
+    labels = renderer.labels(scene)
+    assert labels[int(ball.v), int(ball.u)] == ColorClass.ORANGE
+    assert labels[159, 5] == ColorClass.GREEN
+
+
+def test_lighting_varies_per_match_and_repeats_with_the_seed(frame):
+    scene = Scene(frame())
+    assert Lighting.for_match(1) != Lighting.for_match(2)
+    a, b = Renderer(seed=5).render(scene), Renderer(seed=5).render(scene)
+    np.testing.assert_array_equal(a, b)
+    assert not np.array_equal(a, Renderer(seed=6).render(scene))
+
+
+@pytest.mark.parametrize("distance,side", [(0.6, 0.1), (1.2, -0.2), (2.0, 0.3)])
+def test_ball_distance_and_bearing_from_the_image(frame, distance, side):
+    f = frame(x=-1.0, ball=(distance - 1.0, side), tilt=0.15)
+    ball = ImagePerception(seed=1).perceive(f).ball
+    assert ball is not None
+    assert ball.distance == pytest.approx(math.hypot(distance, side), rel=0.05)
+    assert ball.bearing == pytest.approx(math.atan2(side, distance), abs=0.02)
+    assert ball.distance_from_size == pytest.approx(math.hypot(distance, side), rel=0.12)
+
+
+def test_robots_are_told_apart_by_team_colour(frame):
+    f = frame(x=-1.0, others=(("blue", 1, 0.0, 0.35), ("red", 3, 0.5, -0.5)), ball=(3.0, 1.9))
+    robots = sorted(ImagePerception(seed=2).perceive(f).robots, key=lambda r: r.team)
+    assert [r.team for r in robots] == ["blue", "red"]
+    assert robots[0].distance == pytest.approx(math.hypot(1.0, 0.35), rel=0.1)
+    assert robots[1].bearing == pytest.approx(math.atan2(-0.5, 1.5), abs=0.03)
+
+
+def test_goal_posts_and_goal_from_the_image(frame):
+    f = frame(x=0.5, y=-0.3, tilt=0.05, ball=(2.5, 1.8))
+    marks = {m.name: m for m in ImagePerception(seed=1).perceive(f).landmarks}
+    assert {"yellow_goal", "yellow_goal_left_post", "yellow_goal_right_post"} <= set(marks)
+    left = marks["yellow_goal_left_post"]
+    assert left.distance == pytest.approx(math.hypot(2.5, 1.0), rel=0.08)
+    assert left.bearing == pytest.approx(math.atan2(1.0, 2.5), abs=0.02)
+
+
+def test_beacon_is_named_by_its_upper_colour(frame):
+    f = frame(x=-1.5, y=0.0, theta=math.atan2(2.3, 1.5), tilt=-0.05, ball=(-2.5, 0.0))
+    marks = {m.name: m for m in ImagePerception(seed=1).perceive(f).landmarks}
+    assert "beacon_left" in marks
+    assert marks["beacon_left"].distance == pytest.approx(math.hypot(1.5, 2.3), rel=0.1)
+
+
+def test_line_points_lie_on_the_field_lines(frame):
+    f = frame(x=-0.4, tilt=0.3, ball=(-2.0, 1.0))
+    perception = ImagePerception(seed=1)
+    pts = perception.perceive(f).line_points
+    assert len(pts) > 20
+    xy = np.array([(p.x, p.y) for p in pts])
+    errors = line_point_errors(Scene(f), xy)
+    assert len(errors) == len(xy)
+    near = errors[:, 0] < 1.5
+    assert np.abs(errors[near, 1]).max() < 0.03
+    assert np.median(np.abs(errors[:, 1])) < 0.03
+
+
+def test_vision_rejects_an_image_of_the_wrong_size():
+    with pytest.raises(ValueError, match=r"image shape=\(10, 10, 3\)"):
+        Vision().process(np.zeros((10, 10, 3), np.uint8), Camera(0.2))
+
+
+def test_debug_image_is_written(frame, tmp_path):
+    f = frame(others=(("blue", 1, 1.5, 0.3),))
+    perception = ImagePerception(seed=1)
+    perception.perceive(f)
+    out = save_debug_image(tmp_path / "dbg" / "cam.png", perception.last, Camera.from_head(f.head))
+    assert out.exists() and out.stat().st_size > 1000

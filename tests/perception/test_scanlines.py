@@ -1,0 +1,41 @@
+import math
+
+import numpy as np
+
+from perception.camera import Camera
+from perception.scanlines import FALLING, FLAT, RISING, intensity_states, runs, scan_lines
+
+
+def test_level_horizon_gives_columns_starting_at_the_horizon():
+    cam = Camera(0.2, tilt=0.2)
+    lines = scan_lines(cam, step=4)
+    assert lines.columns is not None and len(lines.columns) == 52
+    assert (lines.u[:, 0] == lines.columns).all()
+    assert lines.horizon[0] == math.ceil(cam.horizon_v(0))
+
+
+def test_rolled_camera_scans_perpendicular_to_the_horizon():
+    cam = Camera(0.2, tilt=0.2, roll=0.2)
+    lines = scan_lines(cam, step=4)
+    (u0, v0), (u1, v1) = cam.horizon()
+    along = np.array([u1 - u0, v1 - v0]) / math.hypot(u1 - u0, v1 - v0)
+    i = len(lines.u) // 2
+    ok = lines.valid[i]
+    pts = np.column_stack([lines.u[i][ok], lines.v[i][ok]]).astype(float)
+    direction = pts[-1] - pts[0]
+    assert abs(direction @ along) / np.linalg.norm(direction) < 0.05
+
+
+def test_runs_split_at_changes_and_line_ends():
+    seg = runs(np.array([[1, 1, 2, 2, 2], [2, 2, 2, 3, 3]]))
+    assert list(zip(seg.line, seg.start, seg.end, seg.value, strict=True)) == [
+        (0, 0, 2, 1),
+        (0, 2, 5, 2),
+        (1, 0, 3, 2),
+        (1, 3, 5, 3),
+    ]
+
+
+def test_intensity_states_against_the_threshold():
+    y = np.array([[100, 100, 130, 160, 160, 120, 119]])
+    assert intensity_states(y, 10).tolist() == [[FLAT, RISING, RISING, FLAT, FALLING, FLAT]]

@@ -171,14 +171,13 @@ class _Generator:
                 else:
                     out.append(f"            if not C{target_coop}.check():")
                     out.append(f"                n = {s}")
-            out += [f"        if n != {s}:", "            r.st = n", "            r.st0 = now"]
+            out += [f"        if n != {s}:", "            r.st = s = n", "            r.st0 = now"]
         if traced:
             params = ", ".join(f"P{i}[{k}]" for k in range(len(option.params)))
             params = f"({params},)" if option.params else "()"
-            out.append(f"    TR.append((d, {i}, {params}, r.st, now - r.st0, now - r.t0))")
+            out.append(f"    TR.append((d, {i}, {params}, s, now - r.st0, now - r.t0))")
         actions_present = [s for s, state in enumerate(option.states) if state.actions]
         if actions_present:
-            out.append("    s = r.st")
             if _uses_state_time([a for s in option.states for a in s.actions]):
                 out.append("    st_ = now - r.st0")
         first = True

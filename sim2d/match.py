@@ -21,6 +21,7 @@ from sim2d.controller import (
     Controller,
     GameInfo,
     Kick,
+    Message,
     Observation,
     Pose2D,
     RobotId,
@@ -98,7 +99,13 @@ class Match:
         self.overlays: dict[str, dict] = {}
         self.tick = 0
         self.time = 0.0
-        self.profile = {"controllers": 0.0, "physics": 0.0, "rules": 0.0, "log": 0.0}
+        self.profile = {
+            "controllers": 0.0,  # building observations and running the controllers
+            "physics": 0.0,  # applying commands (walk, head, kicks) and stepping pymunk
+            "rules": 0.0,  # odometry and the game controller
+            "radio": 0.0,
+            "log": 0.0,
+        }
         self._log_every = max(1, round(config.timing.cognition_hz / config.timing.log_rate_hz))
         self.log.add(
             {
@@ -155,37 +162,43 @@ class Match:
         """One cognition tick."""
         clock = wallclock.perf_counter
         t0 = clock()
-        game = self.game
         now = self.time
-        commands = self._think(now)
+        inbox = self.radio.deliver_indexed(now)
         t1 = clock()
-        self._act(commands, now)
+        commands = self._think(now, inbox)
+        t2 = clock()
+        outgoing = self._act(commands, now)
         physics = self.physics
         sub = self.dt / self.substeps
         for _ in range(self.substeps):
             physics.step(sub)
         physics.snapshot()
-        t2 = clock()
+        t3 = clock()
+        for index, message in outgoing:
+            status = self.radio.send(index, message, now)
+            if status != SENT and status != TOO_SOON:
+                self._emit("radio", robot=self.robots[index].key, status=status)
+        t4 = clock()
         self.tick += 1
         self.time = self.tick * self.dt
         for robot in self.robots:
             if not robot.penalized:
                 robot.update_odometry()
-        game.update(self.time, self.dt)
-        t3 = clock()
+        self.game.update(self.time, self.dt)
+        t5 = clock()
         if self.tick % self._log_every == 0:
             self._log_frame()
         prof = self.profile
-        prof["controllers"] += t1 - t0
-        prof["physics"] += t2 - t1
-        prof["rules"] += t3 - t2
-        prof["log"] += clock() - t3
+        prof["radio"] += t1 - t0 + t4 - t3
+        prof["controllers"] += t2 - t1
+        prof["physics"] += t3 - t2
+        prof["rules"] += t5 - t4
+        prof["log"] += clock() - t5
 
     # -- controllers ------------------------------------------------------------------------
 
-    def _think(self, now: float) -> list[Command | None]:
+    def _think(self, now: float, inbox: list[list[Message]] | None) -> list[Command | None]:
         """Ask every controller; the commands are in robot order (None: stand still)."""
-        inbox = self.radio.deliver_indexed(now)
         keep = self.config.robot.sound_keep
         if self.sounds and now - self.sounds[0].start_time > keep:
             self.sounds = [s for s in self.sounds if now - s.start_time <= keep]
@@ -263,23 +276,27 @@ class Match:
                 count=count,
             )
 
-    def _act(self, commands: list[Command | None], now: float) -> None:
+    def _act(self, commands: list[Command | None], now: float) -> list[tuple[int, bytes]]:
+        """Apply the commands; returns the outgoing radio messages (robot index, bytes)."""
         game = self.game
         dt = self.dt
         can_walk, can_kick = game.can_walk, game.can_kick
         physics = self.physics
         overlays: dict[str, dict] = {}
+        outgoing: list[tuple[int, bytes]] = []
         for robot, command in zip(self.robots, commands, strict=True):
             if robot.penalized:
                 continue
             if command is None:
                 robot.stop()
             else:
-                robot.move_head(command.head_pan, command.head_tilt, dt)
-                if can_walk:
-                    robot.request_walk(*command.walk)
-                else:
+                pan, tilt = command.head_pan, command.head_tilt
+                if pan != robot.pan or tilt != robot.tilt:
+                    robot.move_head(pan, tilt, dt)
+                if not can_walk:
                     robot.stop()
+                elif command.walk != robot.last_request:
+                    robot.request_walk(*command.walk)
                 if command.kick is not None and can_kick:
                     velocity = robot.try_kick(
                         command.kick, physics.ball_xy, self.config.field.ball_radius, now
@@ -291,13 +308,12 @@ class Match:
                     x, y, _ = robot.xya
                     self.sounds.append(SoundEmission(robot.id, (x, y), now))
                 if command.message is not None:
-                    status = self.radio.send(robot.index, command.message, now)
-                    if status != SENT and status != TOO_SOON:
-                        self._emit("radio", robot=robot.key, status=status)
+                    outgoing.append((robot.index, command.message))
                 if command.overlay:
                     overlays[robot.key] = command.overlay
             robot.update_walk(dt, now)
         self.overlays = overlays
+        return outgoing
 
     # -- log --------------------------------------------------------------------------------
 

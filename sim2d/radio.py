@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import heapq
 import random
+from collections.abc import Sequence
 
 from sim2d.config import RadioConfig
 from sim2d.controller import Message, RobotId
@@ -27,7 +28,7 @@ class Radio:
             [j for j, other in enumerate(self.robots) if other.team == rid.team and j != i]
             for i, rid in enumerate(self.robots)
         ]
-        self._queue: list[tuple[float, int, int, Message]] = []
+        self._queue: list[tuple[float, int, Sequence[int], Message]] = []
         self._order = 0
         self._next_send = [0.0] * len(self.robots)
         self.sent = 0
@@ -42,39 +43,48 @@ class Radio:
         """Queue ``payload`` for the sender's teammates; the status tells what happened."""
         c = self.config
         i = sender if isinstance(sender, int) else self._index[sender]
+        if time + 1e-9 < self._next_send[i]:
+            self.rejected += 1
+            return TOO_SOON
         if not isinstance(payload, bytes | bytearray):
             self.rejected += 1
             return NOT_BYTES
         if len(payload) > c.max_bytes:
             self.rejected += 1
             return TOO_LONG
-        if time + 1e-9 < self._next_send[i]:
-            self.rejected += 1
-            return TOO_SOON
         self._next_send[i] = time + 1.0 / c.send_rate_hz
         self.sent += 1
         message = Message(self.robots[i].number, bytes(payload))
-        rng, loss, jitter = self.rng, c.loss, c.latency_jitter
-        queue = self._queue
-        for j in self._mates[i]:
-            if loss and rng.random() < loss:
-                self.lost += 1
-                continue
-            delay = c.latency + (rng.random() * jitter if jitter else 0.0)
-            self._order += 1
-            heapq.heappush(queue, (time + delay, self._order, j, message))
+        mates, jitter = self._mates[i], c.latency_jitter
+        self._order += 1
+        if not jitter:  # one entry for all teammates
+            heapq.heappush(self._queue, (time + c.latency, self._order, mates, message))
+        else:
+            rng = self.rng
+            for j in mates:
+                delay = c.latency + rng.random() * jitter
+                heapq.heappush(self._queue, (time + delay, self._order, (j,), message))
         return SENT
 
     def deliver_indexed(self, time: float) -> list[list[Message]] | None:
-        """Messages that arrived by ``time`` per robot index (None when there are none)."""
+        """Messages that arrived by ``time`` per robot index (None when there are none).
+
+        Loss is drawn here, once per recipient, in delivery order.
+        """
         queue = self._queue
-        if not queue or queue[0][0] > time + 1e-9:
+        limit = time + 1e-9
+        if not queue or queue[0][0] > limit:
             return None
         out: list[list[Message]] = [[] for _ in self.robots]
-        while queue and queue[0][0] <= time + 1e-9:
-            _, _, j, message = heapq.heappop(queue)
-            out[j].append(message)
-            self.delivered += 1
+        loss, rng = self.config.loss, self.rng
+        while queue and queue[0][0] <= limit:
+            _, _, recipients, message = heapq.heappop(queue)
+            for j in recipients:
+                if loss and rng.random() < loss:
+                    self.lost += 1
+                    continue
+                out[j].append(message)
+                self.delivered += 1
         return out
 
     def deliver(self, time: float) -> dict[RobotId, list[Message]]:

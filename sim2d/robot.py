@@ -71,7 +71,7 @@ class Robot:
         self.tilt = 0.0
         self.walk = (0.0, 0.0, 0.0)  # current walking velocity in the robot frame
         self.target = (0.0, 0.0, 0.0)  # requested walking velocity, already limited
-        self._request: tuple[float, float, float] | None = None  # the last raw request
+        self.last_request: tuple[float, float, float] | None = None  # raw, before the limits
         self.busy_until = 0.0  # a kick in progress: no walking until then
         self._odometry = (0.0, 0.0, 0.0)
         self._odometry_pose: Pose2D | None = None
@@ -104,9 +104,9 @@ class Robot:
 
     def request_walk(self, vx: float, vy: float, omega: float) -> None:
         request = (vx, vy, omega)
-        if request == self._request:
+        if request == self.last_request:
             return
-        self._request = request
+        self.last_request = request
         c = self.config
         self.target = (
             _clamp(vx, -c.max_backward, c.max_forward),
@@ -116,12 +116,12 @@ class Robot:
 
     def stop(self) -> None:
         self.target = (0.0, 0.0, 0.0)
-        self._request = None
+        self.last_request = None
 
     def halt(self) -> None:
         """Stand still at once (after Physics.place_robot, which stops the control body)."""
         self.walk = self.target = (0.0, 0.0, 0.0)
-        self._request = None
+        self.last_request = None
         self._control_moving = False
         self._control_w = 0.0
 

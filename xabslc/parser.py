@@ -209,6 +209,7 @@ class _Tables:
     start: int
     end: int
     units: dict[tuple[int, int, str], int]  # memo of unit-reduction chains
+    after: dict[tuple[int, str, str], int]  # memo: (state below, rule, lookahead) -> state
 
 
 def _callback(build: _Build, method: str, shape: list | None, expand1: bool, helper: bool):
@@ -267,13 +268,13 @@ def _tables() -> _Tables:
         }
     for state, row in data["gotos"].items():
         gotos[int(state)] = row
-    return _Tables(actions, gotos, data["start"], data["end"], {})
+    return _Tables(actions, gotos, data["start"], data["end"], {}, {})
 
 
 def _drive(tokens: list[Tok]) -> list:
     """Run the LALR(1) automaton; raises :class:`_Stuck` at the first token not accepted."""
     t = _tables()
-    actions, gotos, end, units = t.actions, t.gotos, t.end, t.units
+    actions, gotos, end, units, after = t.actions, t.gotos, t.end, t.units, t.after
     state = t.start
     states = [state]
     values: list = []
@@ -306,7 +307,11 @@ def _drive(tokens: list[Tok]) -> list:
             else:
                 children = []
             push(callback(children))
-            state = gotos[states[-1]][origin]
+            key = (states[-1], origin, kind)  # goto, then any unit reductions, in one step
+            state = after.get(key)
+            if state is None:
+                below = states[-1]
+                state = after[key] = _unit_chain(t, below, gotos[below][origin], kind)
             append(state)
     raise AssertionError("unreachable: $END ends the loop")  # pragma: no cover
 

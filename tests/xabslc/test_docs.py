@@ -185,3 +185,61 @@ def test_bundled_renderer_found_beside_python(tmp_path: Path, monkeypatch) -> No
     monkeypatch.delenv("XABSLC_DOT", raising=False)
     monkeypatch.setenv("PATH", str(tmp_path))  # no system dot
     assert find_renderer().name == "graphviz-pure"
+
+
+HOSTILE = r"""/***
+Title: <b>bold</b> & "quoted"
+*/
+include "hostile_symbols.xabsl";
+include "hostile_option.xabsl";
+/** agent </title><script>alert(1)</script> */
+agent a_gent("Agent \ <i>", hostile);
+"""
+HOSTILE_SYMBOLS = r"""namespace syms("Sym <s>") {
+  /** symbol doc with "quotes" and \backslash\ and <tags> */
+  float input x;
+  float output y;
+}
+"""
+HOSTILE_OPTION = r"""/** option doc ]]> --> <script>alert("x")</script> \N \G */
+option hostile {
+  /** param "doc" <b> */
+  float @p;
+  initial state s1 {
+    decision {
+        /** if doc "quoted" \ <svg onload=alert(1)> */
+        if (x < 3 && @p > 1)
+          goto s2;
+        else
+          stay;
+    }
+    action { y = x; }
+  }
+  target state s2 capacity 3 {
+    action { y = 0; }
+  }
+}
+"""
+
+
+def test_hostile_doc_text_is_escaped_in_pages_and_graphs(tmp_path: Path) -> None:
+    (tmp_path / "agents.xabsl").write_text(HOSTILE)
+    (tmp_path / "hostile_symbols.xabsl").write_text(HOSTILE_SYMBOLS)
+    (tmp_path / "hostile_option.xabsl").write_text(HOSTILE_OPTION)
+    result = compile_file(tmp_path / "agents.xabsl")
+    assert result.ok, result.errors
+    site = tmp_path / "docs"
+    write_site(result.model, site)
+    assert broken_links(site) == []
+    for page in site.glob("*.html"):
+        text = page.read_text()
+        assert "<script" not in text and "<b>" not in text and "<svg onload" not in text, page
+    option = (site / "option-hostile.html").read_text()
+    assert "&lt;script&gt;" in option and "&lt;svg onload=alert(1)&gt;" in option
+    tree = (site / "graphs" / "option-hostile--s1.dot").read_text()
+    assert 'if doc \\"quoted\\" \u29f5 <svg' in tree  # quotes escaped, backslash a look-alike
+    calls = (site / "graphs" / "agent-a_gent.dot").read_text()
+    assert "\u29f5N \u29f5G" in calls  # not the renderer's \\N (node name) escape
+    assert "\u29f5N \u29f5G" in (site / "graphs" / "agent-a_gent.svg").read_text()
+    svg = (site / "graphs" / "option-hostile.svg").read_text()
+    assert "<script" not in svg and "s2" in svg

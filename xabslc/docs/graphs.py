@@ -22,8 +22,12 @@ START = "(start)"  # not an identifier, so no state can have this name
 
 
 def quote(text: str) -> str:
-    """A DOT double-quoted string; newlines become centred line breaks."""
-    escaped = text.replace("\\", "\\\\").replace('"', '\\"')
+    """A DOT double-quoted string; newlines become centred line breaks.
+
+    Renderers disagree on backslash escapes (``\\N`` may become the node name), so free text
+    shows a backslash as the look-alike U+29F5 instead.
+    """
+    escaped = text.replace("\\", "\u29f5").replace('"', '\\"')
     return '"' + escaped.replace("\r", "").replace("\n", "\\n") + '"'
 
 

@@ -129,6 +129,7 @@ class SoccerAgent:
         self.foreign_messages = 0
         self.profile = dict.fromkeys(LAYERS, 0.0)
         self.cycles = 0  # cognition cycles run
+        self._executing: tuple[int, ...] = ()
         self._last: Command | None = None
         self._next_cycle = -math.inf
         self._coop: dict[int, tuple[bytes, Any]] = {}  # sender -> (coop bytes, decoded)
@@ -173,6 +174,7 @@ class SoccerAgent:
         t2 = clock()
         ball = self._ball(state)
         self._set_inputs(obs, state, ball)
+        self.inputs.apply(self.engine)
         self.engine.priority = 0 if ball is None else max(0, int(10000 - 1000 * ball[2]))
         self.requests.clear()
         self.engine.execute(1000.0 * obs.time, self._coop_messages())
@@ -375,7 +377,7 @@ class SoccerAgent:
             command.sound = self.acoustic is not None
             self.last_sound = obs.time
         self._sound_was = req.sound
-        executing = self.engine.message.executing
+        executing = self._executing = self.engine.message.executing
         self.role = next((self._role_names[i] for i in executing), "")
         if self.number == 1:
             self.role = "goalie"
@@ -420,7 +422,7 @@ class SoccerAgent:
     def is_striker(self) -> bool:
         if self._striker_index is None:
             return self.role == "striker"
-        return self._striker_index in self.engine.message.executing
+        return self._striker_index in self._executing
 
 
 def start_pose(config: MatchConfig, attack_sign: int, number: int) -> tuple[float, float, float]:

@@ -1,0 +1,111 @@
+"""Command line: ``python -m behaviors match ...`` and ``python -m behaviors tournament ...``.
+
+Exit status: 0 played, 1 a behaviour does not compile (the compiler's diagnostics are
+printed, nothing is played), 2 misuse (bad option or value).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections.abc import Sequence
+
+from behaviors.build import DEFAULT_BEHAVIOR, BehaviorError, load_behavior
+from behaviors.match import (
+    MatchSpec,
+    format_report,
+    format_tournament,
+    run_match,
+    run_tournament,
+)
+from sim2d.config import ConfigError
+
+
+def _common(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--home", default=str(DEFAULT_BEHAVIOR), help="home behaviour folder (red)")
+    p.add_argument("--away", default=str(DEFAULT_BEHAVIOR), help="away behaviour folder (blue)")
+    p.add_argument(
+        "--duration", type=float, default=600.0, help="playing seconds in all (default 600)"
+    )
+    p.add_argument("--halves", type=int, default=2, help="halves (default 2)")
+    p.add_argument(
+        "--perception",
+        choices=("geometric", "image"),
+        default="geometric",
+        help="camera mode (default geometric)",
+    )
+    p.add_argument("--radio-loss", type=float, default=0.0, help="message loss 0..1 (default 0)")
+    p.add_argument("--no-acoustic", action="store_true", help="no acoustic robot detection")
+    p.add_argument("--json", action="store_true", help="also print the report as JSON")
+
+
+def parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="python -m behaviors", description=__doc__.split("\n")[0])
+    sub = p.add_subparsers(dest="command", required=True)
+    m = sub.add_parser("match", help="play one match and print the score and statistics")
+    _common(m)
+    m.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    m.add_argument("--video", metavar="PATH", help="write a top-down video (.mp4 or .gif)")
+    m.add_argument("--log", metavar="PATH", help="write the match log (JSON lines)")
+    t = sub.add_parser("tournament", help="play seeded matches in parallel processes")
+    _common(t)
+    t.add_argument("--matches", type=int, default=4, help="number of matches (default 4)")
+    t.add_argument("--first-seed", type=int, default=0, help="seed of the first match")
+    t.add_argument("--jobs", type=int, default=2, help="parallel processes (default 2)")
+    return p
+
+
+def _spec(ns: argparse.Namespace, seed: int, **extra: object) -> MatchSpec:
+    if ns.duration <= 0:
+        raise ConfigError("--duration", f"{ns.duration} must be positive")
+    spec = MatchSpec(
+        home=ns.home,
+        away=ns.away,
+        seed=seed,
+        duration=ns.duration,
+        halves=ns.halves,
+        perception=ns.perception,
+        radio_loss=ns.radio_loss,
+        acoustic=not ns.no_acoustic,
+        **extra,  # type: ignore[arg-type]
+    )
+    spec.config()  # validates halves, durations and the radio loss
+    return spec
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    ns = parser().parse_args(argv)
+    try:
+        # compile both teams first: errors stop everything before kick-off
+        load_behavior(ns.home)
+        load_behavior(ns.away)
+        if ns.command == "match":
+            spec = _spec(ns, ns.seed, video=ns.video, log=ns.log)
+            report = run_match(spec)
+            print(format_report(report))
+            if ns.video:
+                print(f"video written to {ns.video}")
+            if ns.log:
+                print(f"log written to {ns.log}")
+            if ns.json:
+                print(json.dumps(report.to_dict()))
+            return 0
+        if ns.matches < 1 or ns.jobs < 1:
+            raise ConfigError("--matches/--jobs", "must be at least 1")
+        specs = [_spec(ns, ns.first_seed + i) for i in range(ns.matches)]
+        reports = run_tournament(specs, jobs=ns.jobs)
+        print(format_tournament(reports))
+        if ns.json:
+            print(json.dumps([r.to_dict() for r in reports]))
+        return 0
+    except BehaviorError as exc:
+        print(exc, file=sys.stderr)
+        return 1
+    except (ConfigError, ValueError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,298 @@
+"""Matches between two behaviour folders, and tournaments of seeded matches.
+
+    report = run_match(MatchSpec(home="behaviors/soccer", away="my_team", seed=3))
+    print(format_report(report))
+
+    reports = run_tournament([MatchSpec(seed=s) for s in range(8)], jobs=2)
+
+The home team plays red (and kicks off first), the away team blue. Reports are plain data
+(picklable and JSON-ready) so that matches can run in other processes or on other machines:
+``run_tournament`` accepts any ``concurrent.futures.Executor``-like object (``submit`` returning
+futures), e.g. ``dask.distributed.Client(...).get_executor()``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import sys
+import time
+from collections.abc import Callable, Iterable, Sequence
+from concurrent.futures import Executor, Future, ProcessPoolExecutor, as_completed
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, TextIO
+
+from behaviors.agent import LAYERS, AgentOptions, SoccerAgent
+from behaviors.build import DEFAULT_BEHAVIOR, Behavior, load_behavior
+from behaviors.stats import StatsRecorder, TeamStats
+from sim2d.config import MatchConfig, RadioConfig, RulesConfig
+from sim2d.match import Match
+
+
+@dataclass(frozen=True)
+class MatchSpec:
+    """Everything that decides a match; the same spec gives the same match."""
+
+    home: str = str(DEFAULT_BEHAVIOR)
+    away: str = str(DEFAULT_BEHAVIOR)
+    seed: int = 0
+    duration: float = 600.0  # s of PLAYING time in all, split over the halves
+    halves: int = 2
+    perception: str = "geometric"
+    radio_loss: float = 0.0
+    acoustic: bool = True
+    video: str | None = None
+    log: str | None = None
+    video_every: int = 3  # draw every n-th log frame (the log holds 10 frames per second)
+
+    def config(self) -> MatchConfig:
+        rules = RulesConfig(halves=self.halves, half_duration=self.duration / self.halves)
+        return MatchConfig(rules=rules, radio=RadioConfig(loss=self.radio_loss))
+
+
+@dataclass
+class MatchReport:
+    spec: MatchSpec
+    teams: dict[str, str]  # colour -> behaviour name
+    score: dict[str, int]
+    stats: dict[str, TeamStats]
+    simulated: float  # s
+    wall: float  # s
+    cpu: float  # s of this process
+    profile: dict[str, float] = field(default_factory=dict)  # cpu/wall s per layer
+    controller_errors: dict[str, int] = field(default_factory=dict)
+
+    @property
+    def realtime(self) -> float:
+        """Simulated seconds per second of this process's CPU time (one core)."""
+        return self.simulated / self.cpu if self.cpu > 0 else math.inf
+
+    def goal_difference(self, team: str = "red") -> int:
+        other = next(t for t in self.score if t != team)
+        return self.score[team] - self.score[other]
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "spec": dataclasses.asdict(self.spec),
+            "teams": self.teams,
+            "score": self.score,
+            "stats": {t: s.to_dict() for t, s in self.stats.items()},
+            "simulated": self.simulated,
+            "wall": self.wall,
+            "cpu": self.cpu,
+            "realtime": self.realtime,
+            "profile": self.profile,
+            "controller_errors": self.controller_errors,
+        }
+
+
+def build_agents(
+    config: MatchConfig,
+    behaviors: dict[str, Behavior],
+    seed: int,
+    options: AgentOptions,
+) -> dict[str, SoccerAgent]:
+    """One agent per robot; ``behaviors`` maps team colours to compiled behaviours."""
+    agents = {}
+    for t, team in enumerate(config.teams):
+        for number in range(1, config.robots_per_team + 1):
+            agent_seed = seed * 1000 + 100 * t + number
+            agents[f"{team}{number}"] = SoccerAgent(
+                behaviors[team].code, team, number, config, options, seed=agent_seed
+            )
+    return agents
+
+
+def run_match(
+    spec: MatchSpec,
+    progress: Callable[[float], None] | None = None,
+) -> MatchReport:
+    """Play one match. Raises ``BehaviorError`` (compile errors) before kick-off."""
+    home, away = load_behavior(spec.home), load_behavior(spec.away)
+    config = spec.config()
+    red, blue = config.teams
+    options = AgentOptions(
+        perception=spec.perception,
+        acoustic=spec.acoustic,
+        overlay=spec.video is not None or spec.log is not None,
+    )
+    agents = build_agents(config, {red: home, blue: away}, spec.seed, options)
+    match = Match(config, spec.seed, agents)
+    recorder = StatsRecorder(match, agents)
+    wall0, cpu0 = time.perf_counter(), time.process_time()
+    last_report = 0.0
+    while not match.finished:
+        match.step()
+        recorder.tick()
+        if progress is not None and match.time - last_report >= 5.0:
+            last_report = match.time
+            progress(match.time)
+    result = match.result()
+    wall, cpu = time.perf_counter() - wall0, time.process_time() - cpu0
+    profile = {layer: sum(a.profile[layer] for a in agents.values()) for layer in LAYERS}
+    profile["physics"] = result.profile.get("physics", 0.0) + result.profile.get("rules", 0.0)
+    profile["log"] = result.profile.get("log", 0.0)
+    if spec.log is not None:
+        result.log.write(spec.log)
+    if spec.video is not None:
+        from sim2d.log import parse_log
+        from sim2d.render import render_log
+
+        Path(spec.video).parent.mkdir(parents=True, exist_ok=True)
+        render_log(parse_log(result.log.text(), "<match>"), spec.video, None, spec.video_every)
+    return MatchReport(
+        spec=spec,
+        teams={red: home.name, blue: away.name},
+        score=dict(result.score),
+        stats=recorder.result(result.score),
+        simulated=result.time,
+        wall=wall,
+        cpu=cpu,
+        profile=profile,
+        controller_errors=dict(result.controller_errors),
+    )
+
+
+# -- tournaments ----------------------------------------------------------------------------
+
+
+class InlineExecutor(Executor):
+    """Runs each submitted call at once in this process (``--jobs 1``, tests)."""
+
+    def submit(self, fn: Callable[..., Any], /, *args: Any, **kwargs: Any) -> Future:
+        future: Future = Future()
+        try:
+            future.set_result(fn(*args, **kwargs))
+        except BaseException as exc:  # noqa: BLE001 - handed to the caller through the future
+            future.set_exception(exc)
+        return future
+
+
+def run_tournament(
+    specs: Sequence[MatchSpec],
+    jobs: int = 1,
+    executor: Executor | None = None,
+    out: TextIO | None = sys.stderr,
+) -> list[MatchReport]:
+    """Play ``specs`` on ``executor`` (default: ``jobs`` processes) with a progress bar on
+    ``out``; the reports come back in the order of ``specs``."""
+    own = executor is None
+    if executor is None:
+        executor = InlineExecutor() if jobs <= 1 else ProcessPoolExecutor(max_workers=jobs)
+    try:
+        futures = {executor.submit(run_match, spec): i for i, spec in enumerate(specs)}
+        reports: list[MatchReport | None] = [None] * len(specs)
+        bar = ProgressBar(len(specs), out)
+        for future in as_completed(futures):
+            reports[futures[future]] = future.result()
+            bar.advance()
+        bar.close()
+    finally:
+        if own:
+            executor.shutdown(wait=True, cancel_futures=True)
+    return [r for r in reports if r is not None]
+
+
+@dataclass
+class ProgressBar:
+    total: int
+    out: TextIO | None
+    done: int = 0
+    started: float = field(default_factory=time.perf_counter)
+
+    def __post_init__(self) -> None:
+        self._draw()
+
+    def advance(self) -> None:
+        self.done += 1
+        self._draw()
+
+    def _draw(self) -> None:
+        if self.out is None:
+            return
+        width = 30
+        filled = width * self.done // max(self.total, 1)
+        elapsed = time.perf_counter() - self.started
+        self.out.write(
+            f"\r[{'#' * filled}{'.' * (width - filled)}] {self.done}/{self.total} matches"
+            f"  {elapsed:5.0f} s"
+        )
+        self.out.flush()
+
+    def close(self) -> None:
+        if self.out is not None:
+            self.out.write("\n")
+            self.out.flush()
+
+
+# -- text -----------------------------------------------------------------------------------
+
+
+def format_report(report: MatchReport) -> str:
+    """The score and a statistics table, as ``python -m behaviors match`` prints them."""
+    teams = list(report.score)
+    a, b = teams
+    lines = [
+        f"{a} ({report.teams[a]}) {report.score[a]} : {report.score[b]} ({report.teams[b]}) {b}",
+        f"{report.simulated:.0f} s simulated in {report.wall:.1f} s "
+        f"({report.realtime:.1f}x real time on one core), seed {report.spec.seed}, "
+        f"{report.spec.perception} perception, radio loss {report.spec.radio_loss:.0%}",
+        "",
+        f"{'':24}{a:>10}{b:>10}",
+    ]
+    sa, sb = report.stats[a], report.stats[b]
+    rows: list[tuple[str, str, str]] = [
+        ("goals", str(sa.goals), str(sb.goals)),
+        ("possession", f"{sa.possession:.0%}", f"{sb.possession:.0%}"),
+        ("shots", str(sa.shots), str(sb.shots)),
+        ("passes completed", str(sa.passes), str(sb.passes)),
+        (
+            "localisation error",
+            f"{sa.localization_error * 100:.0f} cm",
+            f"{sb.localization_error * 100:.0f} cm",
+        ),
+        ("multi-striker time", f"{sa.multi_striker_share:.1%}", f"{sb.multi_striker_share:.1%}"),
+    ]
+    lines += [f"{name:24}{x:>10}{y:>10}" for name, x, y in rows]
+    total = sum(report.profile.get(k, 0.0) for k in (*LAYERS, "physics")) or 1e-9
+    split = ", ".join(
+        f"{k} {100 * report.profile.get(k, 0.0) / total:.0f}%" for k in ("physics", *LAYERS)
+    )
+    lines += ["", f"time by layer: {split}"]
+    if report.controller_errors:
+        lines.append(f"controller errors: {report.controller_errors}")
+    return "\n".join(lines)
+
+
+def format_tournament(reports: Iterable[MatchReport]) -> str:
+    """One row per match and the home team's record."""
+    reports = list(reports)
+    header = (
+        f"{'seed':>5} {'score':>7} {'poss':>6} {'shots':>7} {'passes':>7} {'loc cm':>8} "
+        f"{'multi-striker':>14}"
+    )
+    lines = [header]
+    wins = draws = losses = gd = 0
+    for r in reports:
+        red, blue = list(r.score)
+        s, t = r.stats[red], r.stats[blue]
+        diff = r.goal_difference(red)
+        gd += diff
+        wins, draws, losses = wins + (diff > 0), draws + (diff == 0), losses + (diff < 0)
+        lines.append(
+            f"{r.spec.seed:>5} {r.score[red]:>3}:{r.score[blue]:<3} {s.possession:>6.0%} "
+            f"{s.shots:>3}/{t.shots:<3} {s.passes:>3}/{t.passes:<3} "
+            f"{100 * s.localization_error:>3.0f}/{100 * t.localization_error:<4.0f}"
+            f"{s.multi_striker_share:>7.1%}/{t.multi_striker_share:<6.1%}"
+        )
+    if reports:
+        names = reports[0].teams
+        red, blue = list(reports[0].score)
+        lines += [
+            "",
+            f"home ({names[red]}, red) against away ({names[blue]}, blue): "
+            f"{wins} wins, {draws} draws, {losses} losses, goal difference {gd:+d}",
+            "columns: home/away; poss = home possession",
+        ]
+    return "\n".join(lines)

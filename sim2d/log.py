@@ -117,10 +117,14 @@ def parse_log(text: str, name: str = "<log>") -> LoggedMatch:
                 raise LogError(
                     f"{name}:{number}: unsupported log version {record.get('version')!r}"
                 )
+            _check_header(record, f"{name}:{number}")
             match = LoggedMatch(record)
         elif kind == "frame":
+            _check_frame(record, len(match.header["robots"]), f"{name}:{number}")
             match.frames.append(record)
         elif kind == "event":
+            if not isinstance(record.get("tick"), int) or not isinstance(record.get("kind"), str):
+                raise LogError(f"{name}:{number}: an event needs an integer tick and a kind")
             match.events.append(record)
         elif kind == "end":
             match.end = record
@@ -129,3 +133,37 @@ def parse_log(text: str, name: str = "<log>") -> LoggedMatch:
     if match is None:
         raise LogError(f"{name}: empty match log")
     return match
+
+
+def _number(value: Any) -> bool:
+    return isinstance(value, int | float) and not isinstance(value, bool)
+
+
+def _check_header(record: dict[str, Any], where: str) -> None:
+    robots = record.get("robots")
+    if not isinstance(robots, list) or not all(isinstance(r, str) for r in robots):
+        raise LogError(f"{where}: header.robots must be a list of robot keys")
+    if not isinstance(record.get("config"), dict) or not isinstance(record.get("seed"), int):
+        raise LogError(f"{where}: the header needs a config mapping and an integer seed")
+
+
+def _check_frame(record: dict[str, Any], robots: int, where: str) -> None:
+    """Frames are read by the renderer: check the fields it relies on."""
+    if not isinstance(record.get("tick"), int) or not _number(record.get("time")):
+        raise LogError(f"{where}: frame.tick and frame.time must be numbers")
+    if not isinstance(record.get("state"), str) or not isinstance(record.get("half"), int):
+        raise LogError(f"{where}: frame.state must be a name and frame.half a whole number")
+    score = record.get("score")
+    if not isinstance(score, list) or len(score) != 2 or not all(_number(v) for v in score):
+        raise LogError(f"{where}: frame.score must be two numbers")
+    ball = record.get("ball")
+    if not isinstance(ball, list) or len(ball) != 2 or not all(_number(v) for v in ball):
+        raise LogError(f"{where}: frame.ball must be [x, y]")
+    rows = record.get("robots")
+    if not isinstance(rows, list) or len(rows) != robots:
+        raise LogError(f"{where}: frame.robots must list the {robots} robots of the header")
+    for i, row in enumerate(rows):
+        if not isinstance(row, list) or len(row) != 5 or not all(_number(v) for v in row):
+            raise LogError(f"{where}: frame.robots[{i}] must be [x, y, theta, pan, penalized]")
+    if "overlays" in record and not isinstance(record["overlays"], dict):
+        raise LogError(f"{where}: frame.overlays must be a mapping")

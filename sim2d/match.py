@@ -13,6 +13,7 @@ import math
 import time as wallclock
 from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
+from numbers import Real
 from typing import Any
 
 from sim2d.config import MatchConfig
@@ -374,7 +375,7 @@ def _plain(value: Any, depth: int = 0) -> Any:
 
 
 def _finite(value: Any, name: str) -> None:
-    if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
+    if isinstance(value, bool) or not isinstance(value, Real) or not math.isfinite(value):
         raise CommandError(f"{name} must be a finite number, got {value!r}")
 
 

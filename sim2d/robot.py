@@ -109,9 +109,9 @@ class Robot:
         self.last_request = request
         c = self.config
         self.target = (
-            _clamp(vx, -c.max_backward, c.max_forward),
-            _clamp(vy, -c.max_sideways, c.max_sideways),
-            _clamp(omega, -c.max_turn, c.max_turn),
+            _clamp(float(vx), -c.max_backward, c.max_forward),
+            _clamp(float(vy), -c.max_sideways, c.max_sideways),
+            _clamp(float(omega), -c.max_turn, c.max_turn),
         )
 
     def stop(self) -> None:
@@ -130,8 +130,8 @@ class Robot:
             return
         c = self.config
         step = c.head_speed * dt
-        pan = _clamp(pan, -c.head_pan_limit, c.head_pan_limit)
-        tilt = _clamp(tilt, c.head_tilt_min, c.head_tilt_max)
+        pan = _clamp(float(pan), -c.head_pan_limit, c.head_pan_limit)
+        tilt = _clamp(float(tilt), c.head_tilt_min, c.head_tilt_max)
         self.pan = _approach(self.pan, pan, step)
         self.tilt = _approach(self.tilt, tilt, step)
 
@@ -189,7 +189,7 @@ class Robot:
             speed, duration = c.forward_kick_speed, c.kick_duration
         else:
             speed, duration = c.side_kick_speed, c.kick_duration
-        strength = _clamp(kick.strength, 0.0, 1.0)
+        strength = _clamp(float(kick.strength), 0.0, 1.0)
         speed *= max(0.0, strength * (1.0 + self.rng.gauss(0.0, c.kick_strength_noise)))
         angle = a + _KICK_ANGLE[kick.kind] + kick.direction
         angle += self.rng.gauss(0.0, c.kick_direction_noise)

@@ -84,3 +84,18 @@ def test_unloggable_overlay_is_reported_but_the_frame_is_written(sim) -> None:
 def test_unknown_robot_key_is_rejected() -> None:
     with pytest.raises(KeyError, match="no robot 'green1'"):
         Match(controllers={"green1": ChaseBall()})
+
+
+def test_numpy_numbers_are_accepted(sim) -> None:
+    import numpy as np
+
+    class Numpy:
+        def step(self, observation: Observation) -> Command:
+            return Command(
+                walk=(np.float32(0.2), np.int64(0), np.float64(0.1)), head_pan=np.int32(1)
+            )
+
+    match = Match(sim.config(), seed=1, controllers={"red3": Numpy()})
+    result = match.run(1.5)
+    assert result.controller_errors == {}
+    assert match.by_key["red3"].walk[0] == pytest.approx(0.2, abs=1e-6)

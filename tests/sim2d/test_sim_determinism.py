@@ -6,7 +6,7 @@ import json
 
 import pytest
 
-from sim2d.config import MatchConfig, RadioConfig, RulesConfig
+from sim2d.config import ConfigError, MatchConfig, RadioConfig, RulesConfig
 from sim2d.log import LogError, parse_log, read_log
 from sim2d.match import Match, rerun
 from sim2d.scripted import ChaseBall
@@ -85,3 +85,34 @@ def test_damaged_log_is_reported_with_file_and_line(played: str, tmp_path) -> No
         parse_log(json.dumps({"type": "frame"}))
     with pytest.raises(LogError, match="cannot read"):
         read_log(tmp_path / "missing.jsonl")
+
+
+@pytest.mark.parametrize(
+    ("change", "fragment"),
+    [
+        (lambda f: f.pop("robots"), "frame.robots must list the 8 robots"),
+        (lambda f: f.update(ball="__import__('os')"), "frame.ball must be [x, y]"),
+        (lambda f: f["robots"].__setitem__(2, [0, 0, "x", 0, 0]), "frame.robots[2]"),
+        (lambda f: f.update(score=[1]), "frame.score must be two numbers"),
+        (lambda f: f.update(overlays=[1, 2]), "frame.overlays must be a mapping"),
+    ],
+)
+def test_hostile_frames_are_rejected_with_their_line(played: str, change, fragment: str) -> None:
+    lines = played.splitlines()
+    number = next(i for i, line in enumerate(lines) if '"type":"frame"' in line)
+    frame = json.loads(lines[number])
+    change(frame)
+    lines[number] = json.dumps(frame)
+    with pytest.raises(LogError) as info:
+        parse_log("\n".join(lines), "evil.jsonl")
+    assert f"evil.jsonl:{number + 1}:" in str(info.value)
+    assert fragment in str(info.value)
+
+
+def test_hostile_header_config_is_a_config_error(played: str) -> None:
+    lines = played.splitlines()
+    header = json.loads(lines[0])
+    header["config"]["radio"]["loss"] = 7
+    logged = parse_log("\n".join([json.dumps(header), *lines[1:]]))
+    with pytest.raises(ConfigError, match="radio.loss"):
+        rerun(logged, {})

@@ -243,3 +243,19 @@ def test_hostile_doc_text_is_escaped_in_pages_and_graphs(tmp_path: Path) -> None
     assert "\u29f5N \u29f5G" in (site / "graphs" / "agent-a_gent.svg").read_text()
     svg = (site / "graphs" / "option-hostile.svg").read_text()
     assert "<script" not in svg and "s2" in svg
+
+
+def test_site_does_not_depend_on_where_the_sources_lie(site: Path, tmp_path, monkeypatch) -> None:
+    monkeypatch.chdir(ROOT)
+    relative = compile_file("behaviors/soccer/agents.xabsl").model
+    write_site(relative, tmp_path / "docs")
+    assert site_bytes(tmp_path / "docs") == site_bytes(site)
+    assert "<code>options/pass_play.xabsl:" in (site / "option-pass_play.html").read_text()
+
+
+def test_command_line_writes_the_site(tmp_path: Path, capsys) -> None:
+    from xabslc.cli import main
+
+    assert main([str(SOCCER), "--doc", str(tmp_path / "docs"), "-q"]) == 0
+    assert (tmp_path / "docs" / "option-field_player.html").is_file()
+    assert broken_links(tmp_path / "docs") == []

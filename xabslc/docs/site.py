@@ -121,6 +121,7 @@ class _Builder:
             place_href=place_href,
             place_text=place_text,
             coop_label=graphs.coop_label,
+            source_name=self.source_name,
             SymbolKind=SymbolKind,
         )
 
@@ -190,6 +191,15 @@ class _Builder:
             self_loops=self.self_loops,
             title=f"Option {option.name}",
         )
+
+    def source_name(self, file: str) -> str:
+        """``file`` relative to the agents file's folder, so pages do not depend on the checkout."""
+        if not self.program.files:
+            return file
+        try:
+            return Path(os.path.relpath(file, os.path.dirname(self.program.files[0]))).as_posix()
+        except ValueError:  # another drive
+            return file
 
     def type_html(self, type_: Type) -> Markup:
         if type_.enum is None:

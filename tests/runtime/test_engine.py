@@ -286,3 +286,18 @@ def test_input_values_are_checked_and_numpy_scalars_accepted():
         engine.set_input("x", "far")
     with pytest.raises(RegistrationError, match="not registered"):
         engine.set_input("z", 1.0)
+
+
+def test_reload_keeps_internal_symbols_and_survives_bad_code():
+    code = one_state(1, "d count", "+ o count v 1", internals=("d count",))
+    engine = Engine(code, Host())
+    engine.execute(0)
+    engine.execute(1)
+    assert engine.internals == {"count": 2.0}
+    with pytest.raises(MissingRegistrations):
+        engine.reload(one_state(1, "d count", "i unknown 0", internals=("d count",)))
+    engine.execute(2)  # still the old code
+    assert engine.internals == {"count": 3.0}
+    engine.reload(one_state(1, "d count", "+ o count v 10", internals=("d count",)))
+    engine.execute(3)
+    assert engine.internals == {"count": 13.0}

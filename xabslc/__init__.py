@@ -40,7 +40,8 @@ def compile_file(
     """Compile the agents file ``path`` and everything it includes.
 
     With ``write``, the intermediate code is written there (atomically) when there are no
-    errors. ``model`` is returned whenever every file parsed, even with semantic errors, so
+    errors. Files with syntax errors are left out and the rest is still checked. ``model``
+    is returned whenever every file parsed, even with semantic errors, so
     tools can still show what was declared. The warnings beyond the original compiler's come
     only for error-free programs; ``lint=False`` skips them (the activation-tree checks, which
     are errors, always run).
@@ -68,7 +69,8 @@ def _compile(agents: str, write: str | os.PathLike[str] | None, lint: bool) -> C
 
     reporter = Reporter()
     files = load(agents, reporter)
-    if reporter.errors:
+    if reporter.errors:  # still check what parsed, leaving out errors about unknown names
+        check(files, reporter, agents, complete=False)
         return CompileResult(None, None, reporter.diagnostics)
     program = check(files, reporter, agents)
     if not reporter.errors:

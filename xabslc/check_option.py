@@ -166,9 +166,9 @@ class OptionChecker:
                 hint = "option parameters are set by the caller"
             else:
                 hint = did_you_mean(name, [*c.outputs, *c.internals])
-            c.name_error(
-                f"no matching symbol: no output or internal symbol `{name}`", a.target, hint
-            )
+            known = name in c.inputs or name in c.program.constants or name.startswith("@")
+            report = c.name_error if known else c.missing  # known: a real error in any case
+            report(f"no matching symbol: no output or internal symbol `{name}`", a.target, hint)
             self.exp(a.value, None)  # report errors inside the value too
             return None
         value = self.typed(a.value, symbol.type)
@@ -193,7 +193,7 @@ class OptionChecker:
                 item.kind or "", "option or basic behaviour"
             )
             pool = [*c.program.options, *c.program.behaviors]
-            c.name_error(f"no {what} `{name}`", item.callee, did_you_mean(name, pool))
+            c.missing(f"no {what} `{name}`", item.callee, did_you_mean(name, pool))
             for arg in item.args:
                 self.exp(arg.value, None)
             return None
@@ -371,7 +371,7 @@ class OptionChecker:
                 return None
             return m.EnumValue(value, c.enum_type(enum))
         if not hits:
-            c.name_error(f"no matching symbol `{name}`", e.name, self.unknown_hint(name, enum))
+            c.missing(f"no matching symbol `{name}`", e.name, self.unknown_hint(name, enum))
             for arg in e.args or []:
                 self.exp(arg.value, None)
             return None

@@ -39,9 +39,12 @@ def _type_word(t: m.Type) -> str:
 
 
 class Checker:
-    def __init__(self, files: list[s.File], reporter: Reporter) -> None:
+    def __init__(self, files: list[s.File], reporter: Reporter, complete: bool = True) -> None:
         self.files = files
         self.r = reporter
+        # False when some file did not parse: names it declares are then unknown, so errors
+        # about missing names could be wrong and are left out.
+        self.complete = complete
         self.program = m.Program(title="")
         self.inputs: dict[str, m.Symbol] = {}
         self.outputs: dict[str, m.Symbol] = {}
@@ -83,6 +86,11 @@ class Checker:
 
     def name_error(self, message: str, name: s.Name, hint: str | None = None) -> None:
         self.error(message, name.pos, hint, len(name.text))
+
+    def missing(self, message: str, name: s.Name, hint: str | None = None) -> None:
+        """An unknown name: an error only when every source file parsed."""
+        if self.complete:
+            self.name_error(message, name, hint)
 
     # ---- the whole program ---------------------------------------------------------------
 
@@ -130,7 +138,7 @@ class Checker:
             if decl.name.text in p.options:
                 self._option_body(decl, p.options[decl.name.text])
         for agent in p.agents:
-            if agent.root not in p.options:
+            if agent.root not in p.options and self.complete:
                 self.r.at_span(
                     "error",
                     f"no option `{agent.root}` for agent `{agent.name}`",
@@ -138,7 +146,7 @@ class Checker:
                     did_you_mean(agent.root, p.options),
                     len(agent.root),
                 )
-        if agents_file is None and self.files:
+        if agents_file is None and self.files and self.complete:
             self.file = agents_path
             self.error("no agent is declared", 0, 'declare one: agent id("Title", option);')
         return p
@@ -197,7 +205,7 @@ class Checker:
             return m.BOOLEAN
         assert ref.enum is not None
         if ref.enum.text not in self.program.enumerations:
-            self.name_error(
+            self.missing(
                 f"no enumeration `{ref.enum.text}`",
                 ref.enum,
                 did_you_mean(ref.enum.text, self.program.enumerations),
@@ -332,5 +340,7 @@ def _where(span: m.Span | None) -> str:
     return f"{span.file}:{span.line}" if span else "elsewhere"
 
 
-def check(files: list[s.File], reporter: Reporter, agents_path: str) -> m.Program:
-    return Checker(files, reporter).run(agents_path)
+def check(
+    files: list[s.File], reporter: Reporter, agents_path: str, complete: bool = True
+) -> m.Program:
+    return Checker(files, reporter, complete).run(agents_path)

@@ -137,7 +137,7 @@ class Program:
     constants: dict[str, Constant] = field(default_factory=dict)
     behaviors: dict[str, Behavior] = field(default_factory=dict)
     namespaces: list[Namespace] = field(default_factory=list)
-    options: dict = field(default_factory=dict)  # name -> Option (declaration order)
+    options: dict[str, Option] = field(default_factory=dict)  # declaration order
     agents: list[Agent] = field(default_factory=list)
     files: list[str] = field(default_factory=list)  # every source file, in the order read
 

@@ -148,3 +148,16 @@ def test_very_long_expression_is_a_clean_error_or_compiles(tmp_path: Path) -> No
     long_sum = " + ".join(["counter"] * 5000)
     result = with_main(tmp_path, state_program(f"head.pan = {long_sum};"))
     assert result.ok or "nested too deeply" in result.errors[0].message
+
+
+def test_files_that_parse_are_checked_beside_a_syntax_error(tmp_path: Path) -> None:
+    broken_moves = 'namespace moves("M") {\n  behavior walk { float speed }\n}\n'
+    result = build(
+        tmp_path,
+        moves_xabsl=broken_moves,
+        main_xabsl=state_program("led.on = 1; walk(speed = 1);"),
+    )
+    found = sorted((Path(d.file).name, d.message.split(":")[0]) for d in result.errors)
+    # the syntax error, and the type error in main; not "no basic behaviour `walk`"
+    assert found == [("main.xabsl", "wrong type"), ("moves.xabsl", "unexpected `}`")]
+    assert result.model is None and result.code is None

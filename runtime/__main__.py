@@ -1,4 +1,4 @@
-"""``python -m runtime replay CASE_DIR --trace OUT.jsonl [--compare]``."""
+"""``python -m runtime replay CASE_DIR [--trace OUT.jsonl] [--compare] [--show]``."""
 
 from __future__ import annotations
 
@@ -20,8 +20,17 @@ def main(argv: list[str] | None = None) -> int:
     )
     run.add_argument("--trace", type=Path, help="write the trace (JSON lines) here")
     run.add_argument("--compare", action="store_true", help="compare with the case's trace.jsonl")
+    run.add_argument(
+        "--show", action="store_true", help="print every tick's activation tree and outputs"
+    )
     args = parser.parse_args(argv)
     try:
+        if args.show:
+            _, records = replay(args.case)
+            for record in records:
+                print(f"tick {record.tick} (t = {record.time} ms), robot {record.agent}:")
+                print("  " + record.activation.pretty().replace("\n", "\n  "))
+                print(f"  outputs: {record.outputs}  message: {record.message}")
         if args.trace:
             header, records = replay(args.case)
             write_trace(args.trace, header, records)

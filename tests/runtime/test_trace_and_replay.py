@@ -115,3 +115,12 @@ def test_a_live_run_is_written_and_read_back(tmp_path):
     assert [r.time for r in records] == [0, 100, 200]
     assert records[2].activation.tree[1].option == "sub"
     assert records[2].activation.behaviors[0].time == 200
+
+
+def test_replay_show_prints_the_trees(capsys):
+    require_conformance()
+    case = CONFORMANCE / "run" / "13-capacity-conflict-t0"
+    assert main(["replay", str(case), "--show"]) == 0
+    out = capsys.readouterr().out
+    assert "tick 1 (t = 100 ms), robot 1:\n  root -> on" in out
+    assert "contest -> shared  state_time=0 option_time=100" in out

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import pytest
 
@@ -116,3 +117,29 @@ def test_hostile_header_config_is_a_config_error(played: str) -> None:
     logged = parse_log("\n".join([json.dumps(header), *lines[1:]]))
     with pytest.raises(ConfigError, match="radio.loss"):
         rerun(logged, {})
+
+
+def test_same_log_in_another_process_with_another_hash_seed(tmp_path) -> None:
+    import os
+    import subprocess
+    import sys
+
+    script = (
+        "from sim2d.match import Match; from sim2d.scripted import ChaseBall;"
+        "c={f'{t}{n}': ChaseBall(talk=True) for t in ('red','blue') for n in (1,2,3,4)};"
+        "print(Match(seed=4, controllers=c).run(20.0).log.sha256())"
+    )
+    hashes = set()
+    for hash_seed in ("1", "2"):
+        env = {**os.environ, "PYTHONHASHSEED": hash_seed}
+        root = Path(__file__).resolve().parents[2]
+        out = subprocess.run(
+            [sys.executable, "-c", script],
+            env=env,
+            cwd=root,
+            capture_output=True,
+            text=True,
+            check=True,
+        )
+        hashes.add(out.stdout.strip())
+    assert len(hashes) == 1

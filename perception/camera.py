@@ -86,7 +86,9 @@ class Camera:
                 raise CameraError(f"camera {name}={value!r}: not a finite number of radians")
             if abs(value) > limit + 1e-9:
                 raise CameraError(f"camera {name}={value!r} rad: outside +-{limit:.4f} rad")
-        object.__setattr__(self, "_rotation", _rotation(self.pan, self.tilt, self.roll))
+        rot = _rotation(self.pan, self.tilt, self.roll)
+        object.__setattr__(self, "_rotation", rot)
+        object.__setattr__(self, "_rows", tuple(tuple(float(x) for x in r) for r in rot))
 
     @classmethod
     def from_head(cls, head: object, intrinsics: CameraIntrinsics | None = None) -> Camera:
@@ -124,8 +126,24 @@ class Camera:
         return uv, front
 
     def project_point(self, point: tuple[float, float, float]) -> tuple[float, float] | None:
-        uv, front = self.project(np.array([point], dtype=float))
-        return (float(uv[0, 0]), float(uv[0, 1])) if front[0] else None
+        """One body point to a pixel (plain floats, no arrays: cheap for single points)."""
+        (r0, r1, r2), (d0, d1, d2), (f0, f1, f2) = self._rows  # type: ignore[attr-defined]
+        x, y, z = point[0], point[1], point[2] - self.height
+        depth = f0 * x + f1 * y + f2 * z
+        if depth <= NEAR:
+            return None
+        k = self.intrinsics
+        return (
+            k.cx + k.fx * (r0 * x + r1 * y + r2 * z) / depth,
+            k.cy + k.fy * (d0 * x + d1 * y + d2 * z) / depth,
+        )
+
+    def ray_point(self, u: float, v: float) -> tuple[float, float, float]:
+        """Viewing direction (not normalised) of one pixel in body coordinates."""
+        k = self.intrinsics
+        a, b = (u - k.cx) / k.fx, (v - k.cy) / k.fy
+        (r0, r1, r2), (d0, d1, d2), (f0, f1, f2) = self._rows  # type: ignore[attr-defined]
+        return (a * r0 + b * d0 + f0, a * r1 + b * d1 + f1, a * r2 + b * d2 + f2)
 
     def in_image(self, uv: np.ndarray, margin: float = 0.0) -> np.ndarray:
         k = self.intrinsics
@@ -217,8 +235,14 @@ class Camera:
         return d[:, :2] * t[:, None], valid
 
     def back_project_point(self, u: float, v: float, z: float = 0.0) -> tuple[float, float] | None:
-        xy, valid = self.back_project(np.array([[u, v]]), z)
-        return (float(xy[0, 0]), float(xy[0, 1])) if valid[0] else None
+        dx, dy, dz = self.ray_point(u, v)
+        norm = math.sqrt(dx * dx + dy * dy + dz * dz)
+        if abs(dz) <= 1e-6 * norm:
+            return None
+        t = (z - self.height) / dz
+        if t <= 0:
+            return None
+        return (dx * t, dy * t)
 
 
 def _rotation(pan: float, tilt: float, roll: float) -> np.ndarray:

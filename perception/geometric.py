@@ -54,7 +54,14 @@ class GeometricPerception:
 
     def from_scene(self, scene: Scene, time: float = 0.0) -> Percepts:
         t = scene.table()
-        rows = np.nonzero(t["show"] & ~t["hidden"])[0]
+        box, width, height = t["box"], scene.camera.intrinsics.width, scene.camera.intrinsics.height
+        seen = t["show"] & ~t["hidden"]
+        # goals, posts and beacons need both sides in the image (the image mode finds their
+        # edges); their distance is reliable when their foot is in the image
+        n_l = len(scene.features.landmarks)
+        marks = slice(1, 1 + n_l)
+        seen[marks] &= (box[marks, 0] >= 0) & (box[marks, 2] <= width)
+        rows = np.nonzero(seen)[0]
         kinds, names = scene.kinds(), scene.names()
         cross_xy, cross_rows = scene.crossing_table()
         lines = scene.line_points(self.columns, self.noise.line_min_width_px)
@@ -68,6 +75,7 @@ class GeometricPerception:
             ]
         ).astype(int)
         d, b, seen = self._draw(xy, codes)
+        foot_cut = box[:, 3] > height
         out = Percepts(time=time)
         ck = scene.features.crossing_kinds
         cut = t["cut"]
@@ -79,7 +87,8 @@ class GeometricPerception:
             elif kind == "robot":
                 out.robots.append(RobotPercept(names[i], dj, bj))
             else:
-                out.landmarks.append(LandmarkPercept(names[i], kind, dj, bj, not bool(cut[i])))
+                reliable = not bool(foot_cut[i])
+                out.landmarks.append(LandmarkPercept(names[i], kind, dj, bj, reliable))
         px, py = d * np.cos(b), d * np.sin(b)
         out.crossings = [
             LineCrossing(float(px[j]), float(py[j]), ck[cross_rows[j - n_o]])

@@ -10,16 +10,19 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import lru_cache
 
 import cv2
 import numpy as np
 
 from perception.camera import NEAR, Camera
 from perception.colors import PALETTE, SURFACE_CLASS
-from perception.scene import Scene, to_body
+from perception.scene import Scene
+from sim2d.field import FieldGeometry
 
 SHIFT = 4  # fractional bits of OpenCV's sub-pixel drawing
 SCALE = 1 << SHIFT
+LIMIT = 1 << 20  # keeps huge near polygons inside OpenCV's fixed-point range
 
 
 @dataclass(frozen=True)
@@ -76,6 +79,7 @@ class Renderer:
         self._bank_size = bank
         self._noise: tuple[np.ndarray, np.ndarray] | None = None
         self._shape: tuple[int, int] = (0, 0)
+        self._templates: dict = {}
 
     def render(self, scene: Scene) -> np.ndarray:
         k = scene.camera.intrinsics
@@ -100,60 +104,76 @@ class Renderer:
 
     def _paint(self, scene: Scene, image: np.ndarray, colors: dict, line_type: int) -> None:
         cam = scene.camera
-        image[:] = colors["carpet"]
+        np.copyto(image, self._template(image.shape, colors["carpet"]))
         sky = _sky_polygon(cam)
         if sky is not None:
-            cv2.fillPoly(image, [sky], colors["background"], line_type, SHIFT)
+            cv2.fillConvexPoly(image, sky, colors["background"], line_type, SHIFT)
         lines = _ground_quads(scene)
         if lines:
             cv2.fillPoly(image, lines, colors["line"], line_type, SHIFT)
+        objects = scene.objects()
+        if not objects:
+            return
+        # every object as polygons (camera coordinates, in drawing order) or a circle
         f, lk = scene.field, scene.look
-        centre = to_body(scene.pose, np.zeros(2))  # the field centre in the body frame
-        posts = {
-            m.name: xy for m, xy in zip(scene.features.landmarks, scene.landmark_xy, strict=True)
-        }
-        for obj in scene.objects():
-            xy = np.array([obj.x, obj.y])
-            if obj.kind == "ball":
-                centre = (round(obj.u * SCALE), round(obj.v * SCALE))
-                radius = max(1, round(obj.size * SCALE))
-                cv2.circle(image, centre, radius, colors["ball"], -1, line_type, SHIFT)
-            elif obj.kind == "goal":  # back wall, then the side walls (the mouth is open)
+        walls = _goal_walls(f)
+        body: list[tuple[float, float, float]] = []
+        cam_polys: list[np.ndarray] = []
+        items: list[tuple[str, int, object]] = []  # ("body", index, colour) / ("cam", ...)
+        for obj in objects:
+            kind, x, y = obj.kind, obj.x, obj.y
+            if kind == "ball":
+                items.append(("ball", 0, obj))
+            elif kind == "goal":
                 color = obj.name.split("_")[0]
-                left, right = posts[f"{color}_goal_left_post"], posts[f"{color}_goal_right_post"]
-                back = _goal_back(left, right, f.goal_depth, centre)
-                for a, b in ((back[0], back[1]), (left, back[0]), (right, back[1])):
-                    wall = np.array(
-                        [(*a, 0.0), (*b, 0.0), (*b, f.goal_height), (*a, f.goal_height)]
-                    )
-                    _fill(image, cam, wall, colors[color], line_type)
-            elif obj.kind == "post":
+                for wall in scene.field_to_camera(walls[color]):
+                    items.append(("cam", len(cam_polys), colors[color]))
+                    cam_polys.append(wall)
+            elif kind == "post":
                 color = obj.name.split("_")[0]
-                _fill(
-                    image,
-                    cam,
-                    _upright(xy, f.post_radius, 0.0, f.goal_height),
-                    colors[color],
-                    line_type,
-                )
-            elif obj.kind == "beacon":
-                mark = scene.field.landmark(obj.name)
+                items.append(("body", len(body), colors[color]))
+                body += _upright(x, y, f.post_radius, 0.0, f.goal_height)
+            elif kind == "beacon":
+                mark = f.landmark(obj.name)
                 h, r = f.beacon_height, f.beacon_radius
-                _fill(image, cam, _upright(xy, r, 0.0, h / 2), colors["pole"], line_type)
-                _fill(
-                    image,
-                    cam,
-                    _upright(xy, r, h / 2, 3 * h / 4),
-                    colors[mark.second_color],
-                    line_type,
-                )
-                _fill(image, cam, _upright(xy, r, 3 * h / 4, h), colors[mark.color], line_type)
-            elif obj.kind == "robot":
-                _fill(
-                    image, cam, _upright(xy, lk.radius, 0.0, lk.height), colors["robot"], line_type
-                )
-                band = _upright(xy, lk.radius, lk.jersey_bottom, lk.jersey_top)
-                _fill(image, cam, band, colors[obj.name], line_type)
+                for z0, z1, color in ((0.0, h / 2, "pole"), (h / 2, 0.75 * h, mark.second_color),
+                                      (0.75 * h, h, mark.color)):  # fmt: skip
+                    items.append(("body", len(body), colors[color]))
+                    body += _upright(x, y, r, z0, z1)
+            elif kind == "robot":
+                items.append(("body", len(body), colors["robot"]))
+                body += _upright(x, y, lk.radius, 0.0, lk.height)
+                items.append(("body", len(body), colors[obj.name]))
+                body += _upright(x, y, lk.radius, lk.jersey_bottom, lk.jersey_top)
+        body_cam = cam.to_camera(np.array(body)) if body else np.zeros((0, 3))
+        front = body_cam[:, 2] > 2 * NEAR
+        k = cam.intrinsics
+        depth = np.where(front, body_cam[:, 2], 1.0)
+        pix = np.empty((len(body_cam), 2), dtype=np.int32)
+        pix[:, 0] = ((k.cx + k.fx * body_cam[:, 0] / depth) * SCALE).clip(-LIMIT, LIMIT)
+        pix[:, 1] = ((k.cy + k.fy * body_cam[:, 1] / depth) * SCALE).clip(-LIMIT, LIMIT)
+        for what, i, arg in items:
+            if what == "ball":
+                ball = arg
+                centre = (round(ball.u * SCALE), round(ball.v * SCALE))  # type: ignore[attr-defined]
+                radius = max(1, round(ball.size * SCALE))  # type: ignore[attr-defined]
+                cv2.circle(image, centre, radius, colors["ball"], -1, line_type, SHIFT)
+                continue
+            if what == "body" and front[i : i + 4].all():
+                poly = pix[i : i + 4]
+            else:
+                poly = _to_pixels(cam, body_cam[i : i + 4] if what == "body" else cam_polys[i])
+                if poly is None:
+                    continue
+            cv2.fillConvexPoly(image, poly, arg, line_type, SHIFT)
+
+    def _template(self, shape: tuple[int, ...], color: object) -> np.ndarray:
+        key = (shape, color)
+        if key not in self._templates:
+            img = np.empty(shape, dtype=np.uint8)
+            img[:] = color
+            self._templates[key] = img
+        return self._templates[key]
 
     def _noise_frame(self, height: int, width: int) -> tuple[np.ndarray, np.ndarray]:
         """A random window of a precomputed noise bank: fresh-looking noise at the cost of a
@@ -177,36 +197,28 @@ class Renderer:
         )
 
 
-def _goal_back(
-    left: np.ndarray, right: np.ndarray, depth: float, centre: np.ndarray
-) -> tuple[np.ndarray, np.ndarray]:
-    """Back corners of the goal with posts at ``left`` and ``right``: ``depth`` behind the
-    goal line, away from the field's ``centre`` (all in the body frame)."""
-    along = right - left
-    normal = np.array([-along[1], along[0]]) / (np.hypot(*along) or 1.0)
-    if np.dot(normal, centre - (left + right) / 2) > 0:
-        normal = -normal
-    return left + normal * depth, right + normal * depth
+@lru_cache(maxsize=4)
+def _goal_walls(f: FieldGeometry) -> dict[str, np.ndarray]:
+    """Field-frame quads of each goal: back wall, then the two side walls (the mouth open)."""
+    out = {}
+    for color in ("yellow", "skyblue"):
+        gx = f.goal_x(color)
+        bx = gx + math.copysign(f.goal_depth, gx)
+        w, h = f.goal_width / 2, f.goal_height
+        walls = [((bx, -w), (bx, w)), ((gx, -w), (bx, -w)), ((gx, w), (bx, w))]
+        out[color] = np.array(
+            [[(*a, 0.0), (*b, 0.0), (*b, h), (*a, h)] for a, b in walls], dtype=float
+        )
+    return out
 
 
-def _upright(xy: np.ndarray, half: float, z0: float, z1: float) -> np.ndarray:
+def _upright(
+    x: float, y: float, half: float, z0: float, z1: float
+) -> list[tuple[float, float, float]]:
     """The silhouette of an upright cylinder as a vertical rectangle facing the camera."""
-    d = math.hypot(xy[0], xy[1]) or 1.0
-    sx, sy = -xy[1] / d * half, xy[0] / d * half
-    return np.array(
-        [
-            (xy[0] + sx, xy[1] + sy, z0),
-            (xy[0] - sx, xy[1] - sy, z0),
-            (xy[0] - sx, xy[1] - sy, z1),
-            (xy[0] + sx, xy[1] + sy, z1),
-        ]
-    )
-
-
-def _fill(image: np.ndarray, cam: Camera, body: np.ndarray, color, line_type: int) -> None:  # type: ignore[no-untyped-def]
-    poly = _to_pixels(cam, cam.to_camera(body))
-    if poly is not None:
-        cv2.fillConvexPoly(image, poly, color, line_type, SHIFT)
+    d = math.hypot(x, y) or 1.0
+    sx, sy = -y / d * half, x / d * half
+    return [(x + sx, y + sy, z0), (x - sx, y - sy, z0), (x - sx, y - sy, z1), (x + sx, y + sy, z1)]
 
 
 def _to_pixels(cam: Camera, c: np.ndarray) -> np.ndarray | None:
@@ -240,30 +252,23 @@ def _clip_near(c: np.ndarray) -> np.ndarray:
 
 def _ground_quads(scene: Scene) -> list[np.ndarray]:
     """Pixel polygons of the field lines as ground stripes of the line width."""
-    segs = scene.segments  # (M, 2, 2) body frame
-    along = segs[:, 1] - segs[:, 0]
-    normal = np.stack([-along[:, 1], along[:, 0]], axis=1)
-    normal *= (scene.field.line_width / 2) / np.linalg.norm(normal, axis=1, keepdims=True)
-    # extend each stripe by half a line width so that corners close
-    ext = along / np.linalg.norm(along, axis=1, keepdims=True) * (scene.field.line_width / 2)
-    a, b = segs[:, 0] - ext, segs[:, 1] + ext
-    quads = np.stack([a + normal, b + normal, b - normal, a - normal], axis=1)  # (M, 4, 2)
+    c = scene.field_to_camera(scene.features.line_quads)  # (M, 4, 3)
     cam = scene.camera
-    c = cam.to_camera(np.concatenate([quads, np.zeros((*quads.shape[:2], 1))], axis=2))
-    depth = c[..., 2]
     k = cam.intrinsics
+    depth = c[..., 2]
+    near = depth > 2 * NEAR
+    front = near.all(axis=1)
     polys = []
-    front = (depth > 2 * NEAR).all(axis=1)
     if front.any():
         cf = c[front]
-        u = (k.cx + k.fx * cf[..., 0] / cf[..., 2]) * SCALE
-        v = (k.cy + k.fy * cf[..., 1] / cf[..., 2]) * SCALE
-        pix = np.stack([u, v], axis=2)
+        pix = np.empty((len(cf), 4, 2))
+        pix[..., 0] = (k.cx + k.fx * cf[..., 0] / cf[..., 2]) * SCALE
+        pix[..., 1] = (k.cy + k.fy * cf[..., 1] / cf[..., 2]) * SCALE
         lo, hi = pix.min(axis=1), pix.max(axis=1)
         inside = (hi[:, 0] >= 0) & (lo[:, 0] <= k.width * SCALE)
         inside &= (hi[:, 1] >= 0) & (lo[:, 1] <= k.height * SCALE)
-        polys += list(pix[inside].clip(-(1 << 20), 1 << 20).astype(np.int32))
-    for i in np.nonzero(~front & (depth > 2 * NEAR).any(axis=1))[0]:
+        polys += list(pix[inside].clip(-LIMIT, LIMIT).astype(np.int32))
+    for i in np.nonzero(~front & near.any(axis=1))[0]:
         poly = _to_pixels(cam, c[i])
         if poly is not None:
             polys.append(poly)
@@ -273,23 +278,22 @@ def _ground_quads(scene: Scene) -> list[np.ndarray]:
 def _sky_polygon(cam: Camera) -> np.ndarray | None:
     """Everything above the horizon as one polygon in fixed-point pixels."""
     line = cam.horizon()
-    k = cam.intrinsics
     if line is None:
         return None
+    k = cam.intrinsics
     (u0, v0), (u1, v1) = line
     du, dv = u1 - u0, v1 - v0
     norm = math.hypot(du, dv)
-    nu, nv = dv / norm, -du / norm  # left normal of the left-to-right direction
-    # the sky is on the side where viewing rays point up
-    probe = cam.ray(np.array([[(u0 + u1) / 2 + nu * 10, (v0 + v1) / 2 + nv * 10]]))[0]
-    if probe[2] < 0:
+    du, dv = du / norm, dv / norm
+    nu, nv = dv, -du  # normal to the left of left-to-right: up the image without roll
+    # the sky is where viewing rays point up
+    if cam.ray_point((u0 + u1) / 2 + nu * 10, (v0 + v1) / 2 + nv * 10)[2] < 0:
         nu, nv = -nu, -nv
     far = 4 * (k.width + k.height)
-    ext = (du / norm * far, dv / norm * far)
     pts = [
-        (u0 - ext[0], v0 - ext[1]),
-        (u1 + ext[0], v1 + ext[1]),
-        (u1 + ext[0] + nu * far, v1 + ext[1] + nv * far),
-        (u0 - ext[0] + nu * far, v0 - ext[1] + nv * far),
+        (u0 - du * far, v0 - dv * far),
+        (u1 + du * far, v1 + dv * far),
+        (u1 + (du + nu) * far, v1 + (dv + nv) * far),
+        (u0 + (nu - du) * far, v0 + (nv - dv) * far),
     ]
-    return (np.array(pts) * SCALE).clip(-(1 << 20), 1 << 20).astype(np.int32)
+    return (np.array(pts) * SCALE).clip(-LIMIT, LIMIT).astype(np.int32)

@@ -48,6 +48,7 @@ class FieldFeatures:
     goal_posts: tuple[tuple[int, int, int], ...]  # (goal, left post, right post) landmark rows
     landmark_half: np.ndarray  # (L,) half width of each landmark's coloured part
     landmark_mid: np.ndarray  # (L,) middle height of each landmark's coloured part
+    line_quads: np.ndarray  # (M, 4, 3) ground stripes of the lines' width, ends overlapping
 
 
 @lru_cache(maxsize=8)
@@ -84,9 +85,20 @@ def field_features(field: FieldGeometry) -> FieldFeatures:
         )
         for c in ("yellow", "skyblue")
     )
+    quads = _stripes(segments, field.line_width)
     return FieldFeatures(
-        segments, crossings, tuple(kinds), marks, lm, stack, goals, half, (z0 + z1) / 2
+        segments, crossings, tuple(kinds), marks, lm, stack, goals, half, (z0 + z1) / 2, quads
     )
+
+
+def _stripes(segments: np.ndarray, width: float) -> np.ndarray:
+    along = segments[:, 1] - segments[:, 0]
+    along /= np.linalg.norm(along, axis=1, keepdims=True)
+    normal = np.stack([-along[:, 1], along[:, 0]], axis=1) * (width / 2)
+    a = segments[:, 0] - along * (width / 2)
+    b = segments[:, 1] + along * (width / 2)
+    quads = np.stack([a + normal, b + normal, b - normal, a - normal], axis=1)
+    return np.concatenate([quads, np.zeros((*quads.shape[:2], 1))], axis=2)
 
 
 def _crossings(field: FieldGeometry) -> tuple[list[tuple[float, float]], list[str]]:
@@ -206,7 +218,10 @@ class Scene:
         tb = -rb @ np.array([pose.x, pose.y, 0.0])
         body = pts @ rb.T + tb
         self._body = body
-        self._cam = (body - (0.0, 0.0, cam.height)) @ cam.rotation.T
+        # field -> camera in one affine map: rotation a, offset b
+        self._a = cam.rotation @ rb
+        self._b = cam.rotation @ (tb - (0.0, 0.0, cam.height))
+        self._cam = body @ cam.rotation.T - cam.rotation @ (0.0, 0.0, cam.height)
         n_l = len(feats.landmarks)
         self._n_l, self._n_r = n_l, n_r
         p = len(feats.crossings)
@@ -218,6 +233,10 @@ class Scene:
         self.landmark_xy = body[:n_l, :2]
         self.segments = body[self._segs, :2].reshape(-1, 2, 2)
         self._table: dict[str, np.ndarray] | None = None
+
+    def field_to_camera(self, points: np.ndarray) -> np.ndarray:
+        """Field-frame points (..., 3) to this camera's coordinates."""
+        return points @ self._a.T + self._b
 
     # -- occlusion --------------------------------------------------------------------------
 

@@ -14,7 +14,7 @@ import math
 import numpy as np
 
 from perception.colors import ColorClass
-from perception.detect.context import VisionContext, blobs
+from perception.detect.context import VisionContext
 from perception.percepts import BallPercept
 
 CENTRE_PX_ERROR = 0.4  # expected error of the fitted centre, pixels
@@ -22,7 +22,7 @@ RADIUS_PX_ERROR = 0.5
 
 
 def detect_ball(ctx: VisionContext) -> BallPercept | None:
-    found = blobs(ctx.classes == ColorClass.ORANGE, min_area=2)
+    found = [b for b in ctx.blobs_of(ColorClass.ORANGE) if b.area >= 2]
     if not found:
         return None
     blob = found[0]
@@ -81,8 +81,10 @@ def _fit_circle(pts: np.ndarray) -> tuple[float, float, float] | None:
     """Algebraic least-squares circle through outline points (u, v)."""
     x, y = pts[:, 0], pts[:, 1]
     a = np.column_stack([2 * x, 2 * y, np.ones(len(x))])
-    b = x * x + y * y
-    sol, *_ = np.linalg.lstsq(a, b, rcond=None)
+    try:
+        sol = np.linalg.solve(a.T @ a, a.T @ (x * x + y * y))
+    except np.linalg.LinAlgError:
+        return None
     cu, cv, c = sol
     r2 = c + cu * cu + cv * cv
     if not np.isfinite(r2) or r2 <= 0:

@@ -9,6 +9,7 @@ import cv2
 import numpy as np
 
 from perception.camera import Camera
+from perception.colors import ColorClass
 from perception.colortable import ColorTable
 from perception.scanlines import ScanLines
 from perception.scene import RobotLook
@@ -25,6 +26,13 @@ class VisionContext:
     table: ColorTable
     field: FieldGeometry
     look: RobotLook
+    _blobs: dict[int, list[Blob]] | None = None
+
+    def blobs_of(self, cls: int) -> list[Blob]:
+        """Blobs of one object colour class, largest first (all classes found in one pass)."""
+        if self._blobs is None:
+            self._blobs = blobs_by_class(self.classes, OBJECT_CLASSES)
+        return self._blobs.get(int(cls), [])
 
     def pixel(self, line: np.ndarray, sample: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Image coordinates (pixel centres) of scan line samples."""
@@ -58,6 +66,39 @@ class Blob:
         starts = np.nonzero(first)[0]
         ends = np.append(starts[1:], len(line)) - 1
         return line[starts], sample[starts], sample[ends]
+
+
+OBJECT_CLASSES = (
+    ColorClass.ORANGE,
+    ColorClass.YELLOW,
+    ColorClass.SKYBLUE,
+    ColorClass.RED,
+    ColorClass.BLUE,
+)
+
+
+def blobs_by_class(classes: np.ndarray, wanted: tuple[int, ...]) -> dict[int, list[Blob]]:
+    """Blobs of each wanted class: one connected-components pass over the samples of any
+    wanted class, split by class (so touching parts of two colours stay apart)."""
+    lut = np.zeros(256, dtype=bool)
+    lut[list(wanted)] = True
+    mask = lut[classes]
+    out: dict[int, list[Blob]] = {}
+    if not mask.any():
+        return out
+    n, labels = cv2.connectedComponents(mask.view(np.uint8), connectivity=8)
+    line, sample = np.nonzero(labels)
+    key = labels[line, sample].astype(np.int64) * 256 + classes[line, sample]
+    order = np.argsort(key, kind="stable")
+    line, sample, key = line[order], sample[order], key[order]
+    cut = np.nonzero(np.diff(key))[0] + 1
+    starts = np.concatenate([[0], cut])
+    ends = np.concatenate([cut, [len(key)]])
+    for a, b in zip(starts.tolist(), ends.tolist(), strict=True):
+        out.setdefault(int(key[a] % 256), []).append(Blob(line[a:b], sample[a:b]))
+    for found in out.values():
+        found.sort(key=lambda blob: -blob.area)
+    return out
 
 
 def blobs(mask: np.ndarray, min_area: int = 1) -> list[Blob]:

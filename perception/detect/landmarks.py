@@ -14,7 +14,7 @@ import math
 import numpy as np
 
 from perception.colors import ColorClass
-from perception.detect.context import Blob, VisionContext, blobs
+from perception.detect.context import Blob, VisionContext
 from perception.percepts import LandmarkPercept
 
 GOAL_COLORS = {ColorClass.YELLOW: "yellow", ColorClass.SKYBLUE: "skyblue"}
@@ -22,7 +22,7 @@ MIN_GOAL_AREA = 6
 
 
 def detect_landmarks(ctx: VisionContext) -> list[LandmarkPercept]:
-    found = {c: blobs(ctx.classes == c, min_area=2) for c in GOAL_COLORS}
+    found = {c: [b for b in ctx.blobs_of(c) if b.area >= 2] for c in GOAL_COLORS}
     out: list[LandmarkPercept] = []
     used: set[int] = set()
     for upper_class, lower_class in (

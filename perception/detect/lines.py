@@ -24,7 +24,8 @@ MAX_GAP = 30  # flat samples allowed on top of a (near, thick) line
 MAX_CHROMA = 40  # |U - 128| + |V - 128| of a white line's middle
 TOLERANCE_PX = 1.2  # RANSAC inlier distance from a line in the image
 MIN_LENGTH_PX = 16
-MAX_BEND = 0.0015  # half the curvature (1/px) a fitted line may have
+MAX_SAGITTA_PX = 0.6  # a straight line's middle may lie this far off its ends' line
+MAX_BEND = 0.004  # ... plus this fraction of its length (an arc bends more)
 
 
 def detect_line_points(ctx: VisionContext) -> tuple[np.ndarray, np.ndarray]:
@@ -107,7 +108,7 @@ def _fit_lines(
     for _ in range(max_lines):
         if len(rest) < min_points:
             break
-        pairs = rng.integers(len(rest), size=(48, 2))
+        pairs = rng.integers(len(rest), size=(32, 2))
         p, q = rest[pairs[:, 0]], rest[pairs[:, 1]]
         d = q - p
         norm = np.hypot(d[:, 0], d[:, 1])
@@ -125,15 +126,27 @@ def _fit_lines(
         pts = rest[mask]
         rest = rest[~mask]
         centre = pts.mean(axis=0)
-        _, _, vt = np.linalg.svd(pts - centre, full_matrices=False)
-        direction = vt[0]
-        t = (pts - centre) @ direction
-        off = (pts - centre) @ np.array([-direction[1], direction[0]])
-        bend = np.polyfit(t, off, 2)[0]  # half the curvature: arcs of the circle bend
-        if t.max() - t.min() < MIN_LENGTH_PX or abs(bend) > MAX_BEND:
+        q = pts - centre
+        sxx, syy, sxy = float(q[:, 0] @ q[:, 0]), float(q[:, 1] @ q[:, 1]), float(q[:, 0] @ q[:, 1])
+        angle = 0.5 * math.atan2(2 * sxy, sxx - syy)  # principal axis of the points
+        direction = np.array([math.cos(angle), math.sin(angle)])
+        t = q @ direction
+        off = q @ np.array([-direction[1], direction[0]])
+        length = float(t.max() - t.min())
+        if length < MIN_LENGTH_PX or _sagitta(t, off) > MAX_SAGITTA_PX + length * MAX_BEND:
             continue
         out.append((centre, direction, float(t.min()), float(t.max())))
     return out
+
+
+def _sagitta(t: np.ndarray, off: np.ndarray) -> float:
+    """How far the middle third of the points lies off the line through the outer thirds."""
+    t0, span = float(t.min()), float(t.max() - t.min())
+    lo, hi = t0 + span / 3, t0 + 2 * span / 3
+    mid = (t >= lo) & (t <= hi)
+    if mid.all() or not mid.any():
+        return 0.0
+    return abs(float(off[mid].mean() - off[~mid].mean()))
 
 
 def _crossing(a, b, margin: float = 5.0) -> tuple[float, float, str] | None:  # type: ignore[no-untyped-def]

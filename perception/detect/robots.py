@@ -8,7 +8,7 @@ import math
 import numpy as np
 
 from perception.colors import TEAM_CLASS
-from perception.detect.context import VisionContext, blobs
+from perception.detect.context import VisionContext
 from perception.percepts import RobotPercept
 
 MIN_AREA = 4
@@ -18,7 +18,7 @@ def detect_robots(ctx: VisionContext) -> list[RobotPercept]:
     out = []
     z = ctx.look.jersey_bottom
     for team, cls in TEAM_CLASS.items():
-        for blob in blobs(ctx.classes == cls, min_area=MIN_AREA):
+        for blob in (b for b in ctx.blobs_of(cls) if b.area >= MIN_AREA):
             lines, _, last = blob.per_line()
             u = ctx.lines.u[lines, 0] + 0.5
             bottoms = ctx.lines.v[lines, last] + 1.0

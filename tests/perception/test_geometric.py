@@ -22,10 +22,10 @@ def exact_model() -> NoiseModel:
 
 def test_without_noise_percepts_are_the_truth_in_the_body_frame(frame):
     geo = GeometricPerception(noise=exact_model())
-    p = geo.perceive(frame(x=-1.0, y=0.5, theta=0.2, tilt=0.1, ball=(0.0, 0.6)))
+    p = geo.perceive(frame(x=-1.0, y=0.5, theta=-0.1, tilt=0.1, ball=(0.0, 0.4)))
     assert isinstance(p, Percepts)
-    dx, dy = 1.0, 0.1
-    c, s = math.cos(-0.2), math.sin(-0.2)
+    dx, dy = 1.0, -0.1
+    c, s = math.cos(0.1), math.sin(0.1)
     bx, by = c * dx - s * dy, s * dx + c * dy
     assert math.isclose(p.ball.distance, math.hypot(bx, by), rel_tol=1e-9)
     assert math.isclose(p.ball.bearing, math.atan2(by, bx), abs_tol=1e-9)

@@ -93,3 +93,12 @@ def test_malformed_messages_are_rejected_clearly(data, words):
 def test_encoding_refuses_unsorted_lists():
     with pytest.raises(MessageError, match="ascending"):
         encode_message(TeamMessage((2, 1)), 0)
+
+
+@given(st.binary(max_size=40))
+def test_random_bytes_decode_or_raise_message_error(data):
+    try:
+        message = decode_message(data, None, states=8)
+    except MessageError:
+        return
+    assert all(0 <= i < 8 for i in message.executing + message.entering + message.in_option)

@@ -45,9 +45,14 @@ class MatchSpec:
     video: str | None = None
     log: str | None = None
     video_every: int = 3  # draw every n-th log frame (the log holds 10 frames per second)
+    rules: tuple[
+        tuple[str, Any], ...
+    ] = ()  # further RulesConfig settings, e.g. (("set_duration", 1.0),)
 
     def config(self) -> MatchConfig:
-        rules = RulesConfig(halves=self.halves, half_duration=self.duration / self.halves)
+        rules = RulesConfig(
+            halves=self.halves, half_duration=self.duration / self.halves, **dict(self.rules)
+        )
         return MatchConfig(rules=rules, radio=RadioConfig(loss=self.radio_loss))
 
 

@@ -1,0 +1,204 @@
+"""Perception figures: both camera modes and the acoustic detector against ground truth.
+
+    .venv/bin/python benchmarks/perception.py [--frames N] [--trials N] [--seed S]
+
+Image mode: detection rates and errors by true distance, side by side with the geometric
+mode on the same frames (its fitted noise model should make the two agree); time of one
+frame (render plus vision) and of one geometric frame on one core. Acoustic: three robots
+emitting at once at -15 dB per-chip SNR (noise set from the wanted sender's received
+amplitude), 0.3 ms clock error, senders out to the field's diagonal. The last line is one
+JSON object with the figures the issue names.
+"""
+
+from __future__ import annotations
+
+import os
+
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # one core, also for numpy
+os.environ.setdefault("OMP_NUM_THREADS", "1")
+
+import argparse  # noqa: E402
+import json  # noqa: E402
+import math  # noqa: E402
+import sys  # noqa: E402
+import time  # noqa: E402
+from collections import defaultdict  # noqa: E402
+from pathlib import Path  # noqa: E402
+
+import cv2  # noqa: E402
+import numpy as np  # noqa: E402
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+
+from perception.acoustic import AcousticChannel, AcousticDetector, Microphones  # noqa: E402
+from perception.evaluate import compare, line_point_errors, random_frame  # noqa: E402
+from perception.geometric import GeometricPerception  # noqa: E402
+from perception.pipeline import ImagePerception  # noqa: E402
+from perception.scene import Scene  # noqa: E402
+from sim2d.controller import Pose2D, RobotId, SoundEmission  # noqa: E402
+from sim2d.field import FieldGeometry  # noqa: E402
+
+BINS = (0.0, 0.5, 1.0, 1.5, 2.0, 3.0, 4.0, 5.0)
+
+
+def camera_figures(frames: int, seed: int) -> dict:
+    rng = np.random.default_rng(seed)
+    image = ImagePerception(seed=seed)
+    geo = GeometricPerception(seed=seed)
+    situations = [random_frame(rng) for _ in range(frames)]
+    stats = {"image": defaultdict(list), "geometric": defaultdict(list)}
+    line_errs = {"image": [], "geometric": []}
+    t_image, t_geo = [], []
+    for i, frame in enumerate(situations):
+        if i % 100 == 0 and i:
+            image = ImagePerception(seed=seed * 1000 + i)  # another match's lighting
+        t0 = time.perf_counter()
+        p_img = image.perceive(frame)
+        t1 = time.perf_counter()
+        p_geo = geo.perceive(frame)
+        t2 = time.perf_counter()
+        t_image.append(t1 - t0)
+        t_geo.append(t2 - t1)
+        scene = Scene(frame)
+        for mode, p in (("image", p_img), ("geometric", p_geo)):
+            for o in compare(scene, p):
+                stats[mode][o.kind].append(o)
+            pts = np.array([(q.x, q.y) for q in p.line_points]).reshape(-1, 2)
+            line_errs[mode].append(line_point_errors(scene, pts))
+    return {
+        "stats": stats,
+        "lines": {m: np.concatenate(v) for m, v in line_errs.items()},
+        "t_image": np.array(t_image),
+        "t_geo": np.array(t_geo),
+    }
+
+
+def by_distance(outcomes: list, lo: float, hi: float) -> tuple[int, float, float, float]:
+    """Count, detection rate, median |relative distance error|, bearing RMSE (deg)."""
+    sel = [o for o in outcomes if lo <= o.distance < hi]
+    if not sel:
+        return 0, float("nan"), float("nan"), float("nan")
+    hit = [o for o in sel if o.found]
+    rel = np.median([abs(o.rel_error) for o in hit]) if hit else float("nan")
+    bearing = (
+        math.degrees(math.sqrt(np.mean([o.bearing_error**2 for o in hit]))) if hit else float("nan")
+    )
+    return len(sel), len(hit) / len(sel), float(rel), bearing
+
+
+def print_camera(fig: dict) -> None:
+    stats = fig["stats"]
+    print("Camera percepts against ground truth (image mode | geometric mode, same frames)")
+    print(f"{'kind':9s} {'distance':>9s} {'n':>5s} | {'rate':>5s} {'|rel d|':>7s} {'bear°':>6s} |"
+          f" {'rate':>5s} {'|rel d|':>7s} {'bear°':>6s}")  # fmt: skip
+    for kind in ("ball", "goal", "post", "beacon", "robot", "crossing"):
+        for lo, hi in zip(BINS, BINS[1:], strict=False):
+            n, r1, e1, b1 = by_distance(stats["image"][kind], lo, hi)
+            _, r2, e2, b2 = by_distance(stats["geometric"][kind], lo, hi)
+            if n == 0:
+                continue
+            print(f"{kind:9s} {lo:3.1f}-{hi:3.1f} m {n:5d} | {r1:5.2f} {e1:7.3f} {b1:6.2f} |"
+                  f" {r2:5.2f} {e2:7.3f} {b2:6.2f}")  # fmt: skip
+    print()
+    print("Line points: median |relative range error| by true distance (image | geometric)")
+    for lo, hi in zip(BINS, BINS[1:], strict=False):
+        row = []
+        for mode in ("image", "geometric"):
+            e = fig["lines"][mode]
+            sel = e[(e[:, 0] >= lo) & (e[:, 0] < hi)] if len(e) else e
+            row.append(
+                (len(sel), float(np.median(np.abs(sel[:, 1]))) if len(sel) else float("nan"))
+            )
+        print(f"  {lo:3.1f}-{hi:3.1f} m  image {row[0][0]:6d} pts {row[0][1]:7.4f} |"
+              f"  geometric {row[1][0]:6d} pts {row[1][1]:7.4f}")  # fmt: skip
+    print()
+
+
+def acoustic_figures(trials: int, seed: int, snr_db: float = -15.0) -> dict:
+    rng = np.random.default_rng(seed)
+    field = FieldGeometry()
+    me = RobotId("red", 1)
+    hits = false = silent = 0
+    bearing_err, range_err = [], []
+    for trial in range(trials):
+        pose = Pose2D(
+            float(rng.uniform(-field.half_length, field.half_length)),
+            float(rng.uniform(-field.half_width, field.half_width)),
+            float(rng.uniform(-math.pi, math.pi)),
+        )
+        pan = float(rng.uniform(-0.5, 0.5))
+        bearing = float(rng.uniform(-math.pi / 3, math.pi / 3))  # within +-60 deg of the head
+        distance = float(rng.uniform(0.5, field.diagonal))
+        a = pose.theta + pan + bearing
+        wanted = (pose.x + distance * math.cos(a), pose.y + distance * math.sin(a))
+        sounds = [SoundEmission(RobotId("red", 2), wanted, 1.0)]
+        for who in (RobotId("blue", 2), RobotId("blue", 3)):  # two more robots at once
+            while True:
+                q = (float(rng.uniform(-3, 3)), float(rng.uniform(-2, 2)))
+                if math.dist(q, (pose.x, pose.y)) > 0.4 and math.dist(q, wanted) > 0.4:
+                    break
+            sounds.append(SoundEmission(who, q, 1.0 + float(rng.uniform(-0.01, 0.01))))
+        channel = AcousticChannel(clock_error=0.0003, seed=seed * 100003 + trial)
+        amp = channel.received_amplitude(distance)
+        channel.noise_std = amp / 10 ** (snr_db / 20)
+        detector = AcousticDetector(me, (1, 2, 3, 4), channel=channel)
+        start, n = channel.window(tuple(sounds), detector.max_range)
+        signal = channel.record(tuple(sounds), Microphones.on_head(pose, pan), start, n)
+        found = {d.sender: d for d in detector.detect(signal, {2: 1.0, 3: 1.0, 4: 1.0}, pan)}
+        if 2 in found:
+            hits += 1
+            err = (found[2].bearing - (pan + bearing) + math.pi) % (2 * math.pi) - math.pi
+            bearing_err.append(err)
+            range_err.append(found[2].distance - distance)
+        silent += 2
+        false += sum(1 for k in (3, 4) if k in found)
+    return {
+        "detect": hits / trials,
+        "false": false / silent,
+        "bearing_rmse_deg": math.degrees(math.sqrt(np.mean(np.square(bearing_err)))),
+        "range_rmse_m": float(math.sqrt(np.mean(np.square(range_err)))),
+        "trials": trials,
+    }
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--frames", type=int, default=600)
+    parser.add_argument("--trials", type=int, default=400)
+    parser.add_argument("--seed", type=int, default=2026)
+    args = parser.parse_args(argv)
+    cv2.setNumThreads(1)
+    fig = camera_figures(args.frames, args.seed)
+    print_camera(fig)
+    img_ms = float(np.median(fig["t_image"]) * 1e3)
+    geo_ms = float(np.median(fig["t_geo"]) * 1e3)
+    print("Time per frame on one core (median over the frames above)")
+    print(f"  {'mode':28s} {'ms':>8s} {'ratio':>8s}")
+    print(f"  {'geometric (baseline)':28s} {geo_ms:8.3f} {1.0:8.2f}")
+    print(f"  {'image: render + vision':28s} {img_ms:8.3f} {img_ms / geo_ms:8.2f}")
+    print()
+    balls = fig["stats"]["image"]["ball"]
+    found = [o for o in balls if o.found]
+    ac = acoustic_figures(args.trials, args.seed)
+    print(f"Acoustic ({ac['trials']} trials, 3 robots emitting, -15 dB per chip, 0.3 ms clocks)")
+    print(f"  right sender detected   {ac['detect']:.3f}   (target >= 0.95)")
+    print(f"  false detections        {ac['false']:.4f}  (target <= 0.01)")
+    print(f"  bearing RMSE, +-60 deg  {ac['bearing_rmse_deg']:.2f} deg (target <= 5)")
+    diagonal = FieldGeometry().diagonal
+    print(f"  range RMSE to {diagonal:.1f} m    {ac['range_rmse_m']:.3f} m  (target <= 0.15)")
+    result = {
+        "frame_ms_median": round(img_ms, 3),
+        "geometric_speedup": round(img_ms / geo_ms, 2),
+        "ball_detect_rate": round(len(found) / max(len(balls), 1), 4),
+        "ball_distance_rel_error": round(float(np.median([abs(o.rel_error) for o in found])), 4),
+        "acoustic_detect_rate_m15db": round(ac["detect"], 4),
+        "acoustic_false_rate": round(ac["false"], 4),
+        "bearing_rmse_deg": round(ac["bearing_rmse_deg"], 3),
+        "range_rmse_m": round(ac["range_rmse_m"], 4),
+    }
+    print(json.dumps(result))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -11,14 +11,21 @@ from runtime.errors import LoadError
 from runtime.graph import Call, Graph, Option
 
 Ref = tuple[bool, str]  # (is option, name)
+MAX_DEPTH = 400  # options on one activation path; each is a Python call when executing
 
 
 def check_loops(graph: Graph) -> None:
     """Raise LoadError when an agent's option graph contains loops."""
     options = {o.name: o for o in graph.options}
     reach: dict[str, frozenset[Ref]] = {}  # option -> every behaviour possibly below it
+    depth: dict[str, int] = {}  # option -> the longest chain of options from it down
     for agent in graph.agents:
-        _reach_from(agent.root, options, reach)
+        _reach_from(agent.root, options, reach, depth)
+        if depth[agent.root] > MAX_DEPTH:
+            raise LoadError(
+                f"the activation tree of agent {agent.name} can be {depth[agent.root]} options "
+                f"deep; at most {MAX_DEPTH} are supported"
+            )
         for name in _reachable(agent.root, options):
             _check_states(options[name], reach, agent.name)
 
@@ -38,7 +45,9 @@ def _reachable(root: str, options: dict[str, Option]) -> list[str]:
     return sorted(seen)
 
 
-def _reach_from(root: str, options: dict[str, Option], reach: dict[str, frozenset[Ref]]) -> None:
+def _reach_from(
+    root: str, options: dict[str, Option], reach: dict[str, frozenset[Ref]], depth: dict[str, int]
+) -> None:
     """Post-order walk computing ``reach``; a call back into the current path is a loop."""
     on_path: set[str] = set()
     stack: list[tuple[str, bool]] = [(root, False)]
@@ -47,12 +56,15 @@ def _reach_from(root: str, options: dict[str, Option], reach: dict[str, frozense
         if done:
             on_path.discard(name)
             below: set[Ref] = set()
+            deepest = 0
             for calls in _calls(options[name]):
                 for call in calls:
                     below.add((call.option, call.name))
                     if call.option:
                         below |= reach[call.name]
+                        deepest = max(deepest, depth[call.name])
             reach[name] = frozenset(below)
+            depth[name] = deepest + 1
             continue
         if name in reach:
             continue

@@ -301,3 +301,19 @@ def test_reload_keeps_internal_symbols_and_survives_bad_code():
     engine.reload(one_state(1, "d count", "+ o count v 10", internals=("d count",)))
     engine.execute(3)
     assert engine.internals == {"count": 13.0}
+
+
+def _chain(size: int) -> str:
+    lines = ["0", "0", str(size)] + [f"o{k} 0" for k in range(size)]
+    for k in range(size):
+        calls = ["1", f"o o{k + 1} 0"] if k < size - 1 else ["0"]
+        lines += ["1", "s n", "s", "0", *calls, "t s"]
+    return dat(*lines, "1", "main o0")
+
+
+def test_deep_activation_paths_run_or_are_refused_cleanly():
+    engine = Engine(_chain(400), Host())
+    engine.tracing = True
+    assert len(engine.execute(0).tree) == 400
+    with pytest.raises(LoadError, match="401 options deep"):
+        Engine(_chain(401), Host())

@@ -38,6 +38,9 @@ BGR = {
 _LIGHT = {"red": (140, 140, 255), "blue": (255, 180, 120)}
 
 
+GIF_MEMORY = 512 * 2**20  # bytes of frames an animated GIF may hold before it is written
+
+
 class RenderError(ValueError):
     """A picture or video cannot be written (names the path)."""
 
@@ -213,9 +216,17 @@ def render_log(
     every: int = 1,
     scale: float = 100.0,
 ) -> int:
-    """Draw a logged match into a video and/or numbered PNG frames; returns the frame count."""
+    """Draw a logged match into a video and/or numbered PNG frames; returns the frame count.
+
+    An animated GIF is built in memory, so a long match is thinned (``every`` raised) to keep
+    it under :data:`GIF_MEMORY` bytes; an MP4 is written frame by frame.
+    """
     config = MatchConfig.from_dict(logged.header["config"])
     renderer = Renderer(config, logged.robots, scale)
+    if video is not None and Path(video).suffix.lower() == ".gif":
+        frame_bytes = renderer.width * renderer.height * 3
+        needed = math.ceil(len(logged.frames) * frame_bytes / GIF_MEMORY)
+        every = max(every, needed)
     fps = config.timing.log_rate_hz / max(1, every)
     if frames_dir is not None:
         Path(frames_dir).mkdir(parents=True, exist_ok=True)

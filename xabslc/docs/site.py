@@ -24,6 +24,7 @@ from .xref import CrossReference, Place, reachable
 HERE = Path(__file__).parent
 MARKER = ".xabslc-docs"  # marks a folder this module wrote, so that it may replace it
 SELF_LOOPS = "XABSLC_DOC_SELF_LOOPS"  # "1": draw stay transitions in state-machine graphs
+_OFF = ("", "0", "false", "no", "off")
 
 
 class DocsError(Exception):
@@ -55,7 +56,7 @@ def write_site(
     target = Path(out_dir)
     _check_target(target)
     if self_loops is None:
-        self_loops = os.environ.get(SELF_LOOPS, "0").strip() not in ("", "0")
+        self_loops = os.environ.get(SELF_LOOPS, "").strip().lower() not in _OFF
     try:
         renderer = find_renderer()
     except RenderError as err:

@@ -339,6 +339,13 @@ class OptionChecker:
                 2,
             )
             return None
+        if type(left) is m.Conditional and left.type.kind is m.Kind.ENUM:
+            self.error(  # the original compiler fails on this form
+                f"a `? :` of enumeration values cannot be the left operand of `{op}`",
+                start(e.left),
+                "put an enumerated symbol on the left: `symbol == value`",
+            )
+            return None
         right = self.typed(e.right, left.type)
         if right is None:
             return None

@@ -68,6 +68,8 @@ def test_all_semantic_errors_are_reported_in_one_run(tmp_path: Path) -> None:
         ("head.pan = state_time-100;", "no matching symbol `state_time`", "write a blank"),
         ("led.on = green == color.seen;", "no matching symbol `green`", "left of `==`"),
         ("head.pan = counter(x = 1);", "`counter` takes no arguments", None),
+        ("led.on = (led.on ? color.seen : color.seen) == red;", "cannot be the left", "left"),
+        ("led.on = red == color.seen;", "no matching symbol `red`", "left of `==`"),
     ],
 )
 def test_semantic_errors(tmp_path: Path, action: str, message: str, hint: str | None) -> None:

@@ -255,7 +255,6 @@ class _Generator:
         out = self.lines
         if isinstance(action, Assignment):
             slot = self.t.slots.get(action.symbol)
-            expected = Type(action.kind)
             if slot is None or slot.type.kind is not action.kind:
                 self.t.problem(
                     "output",
@@ -266,8 +265,7 @@ class _Generator:
                 )
                 self.expr(action.value, ctx, 0)
                 return
-            expected = slot.type
-            value = self.typed(action.value, expected, ctx, 0)
+            value = self.typed(action.value, slot.type, ctx, 0)
             if slot.store is not None:
                 out.append(f"{indent}OV[{slot.store}] = {value}")
             elif slot.type.kind is Kind.ENUM:

@@ -16,7 +16,7 @@ from dataclasses import dataclass, field, replace
 from numbers import Real
 from typing import Any
 
-from sim2d.config import MatchConfig
+from sim2d.config import ConfigError, MatchConfig
 from sim2d.controller import (
     Command,
     Controller,
@@ -69,7 +69,10 @@ class Match:
         controllers: Mapping[str | RobotId, Controller] | None = None,
     ) -> None:
         self.config = config = config if config is not None else MatchConfig()
+        if isinstance(seed, bool) or not isinstance(seed, int):
+            raise ConfigError("seed", f"{seed!r} must be a whole number")
         self.seed = seed
+        self._end_written = False
         self.dt = 1.0 / config.timing.cognition_hz
         self.substeps = config.timing.physics_substeps
         self.physics = Physics(config)
@@ -140,7 +143,8 @@ class Match:
         return self.result()
 
     def result(self) -> MatchResult:
-        if not self.log.lines[-1].startswith('{"type":"end"'):
+        """The result so far; the log ends with an ``end`` line (taken back if play goes on)."""
+        if not self._end_written:
             self.log.add(
                 {
                     "type": "end",
@@ -149,6 +153,7 @@ class Match:
                     "score": dict(self.game.score),
                 }
             )
+            self._end_written = True
         return MatchResult(
             dict(self.game.score),
             list(self.events),
@@ -161,6 +166,9 @@ class Match:
 
     def step(self) -> None:
         """One cognition tick."""
+        if self._end_written:  # playing on after result(): the end line moves to the end
+            self.log.lines.pop()
+            self._end_written = False
         clock = wallclock.perf_counter
         t0 = clock()
         now = self.time

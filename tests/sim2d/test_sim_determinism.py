@@ -143,3 +143,11 @@ def test_same_log_in_another_process_with_another_hash_seed(tmp_path) -> None:
         )
         hashes.add(out.stdout.strip())
     assert len(hashes) == 1
+
+
+def test_playing_in_pieces_gives_the_same_log_as_in_one_go() -> None:
+    whole = Match(CONFIG, seed=3, controllers=chasers()).run(6.0).log.text()
+    match = Match(CONFIG, seed=3, controllers=chasers())
+    match.run(2.5)
+    match.result()
+    assert match.run(3.5).log.text() == whole

@@ -259,3 +259,15 @@ def test_command_line_writes_the_site(tmp_path: Path, capsys) -> None:
     assert main([str(SOCCER), "--doc", str(tmp_path / "docs"), "-q"]) == 0
     assert (tmp_path / "docs" / "option-field_player.html").is_file()
     assert broken_links(tmp_path / "docs") == []
+
+
+def test_transition_conditions_read_like_the_source(program) -> None:
+    from xabslc.docs.transitions import edges
+
+    option = program.options["pass_play"]
+    found = {e.target: e for e in edges(option, option.state("prepare"))}
+    assert found["execute_pass"].condition == "state_time <= 7000 && action_done"
+    assert found["execute_pass"].label == "action_done"
+    assert found["prepare"].self_loop and found["prepare"].label == "else"
+    (done,) = edges(option, option.state("finished"))
+    assert done.self_loop and done.condition == ""

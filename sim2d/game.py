@@ -86,7 +86,8 @@ class Game:
     def sideline_pose(self, robot: Robot) -> tuple[float, float, float]:
         geo = self.config.field
         s = self.attack_sign(robot.id.team)
-        x = -s * (0.5 + 0.6 * (robot.id.number - 1))
+        spacing = min(0.6, (geo.half_length - 0.6) / max(1, self.config.robots_per_team - 1))
+        x = -s * (0.5 + spacing * (robot.id.number - 1))
         return x, -geo.half_width, math.pi / 2
 
     def is_legal(self, robot: Robot) -> bool:

@@ -13,15 +13,21 @@ import argparse
 import json
 import math
 import statistics
+import sys
 import time
+from dataclasses import replace
+from pathlib import Path
 
-import numpy as np
+# this folder holds scripts named like the packages (perception.py): import the packages
+sys.path[:] = [p for p in sys.path if Path(p or ".").resolve() != Path(__file__).resolve().parent]
 
-from perception.geometric import GeometricPerception
-from perception.noise import default_model
-from sim2d.controller import HeadState, Pose2D, RobotId, RobotTruth, SensorFrame
-from sim2d.field import FieldGeometry
-from world import (
+import numpy as np  # noqa: E402
+
+from perception.geometric import GeometricPerception  # noqa: E402
+from perception.noise import default_model  # noqa: E402
+from sim2d.controller import HeadState, Pose2D, RobotId, RobotTruth, SensorFrame  # noqa: E402
+from sim2d.field import FieldGeometry  # noqa: E402
+from world import (  # noqa: E402
     MciConfig,
     ParticleConfig,
     ParticleLocalizer,
@@ -31,11 +37,12 @@ from world import (
     WorldModel,
     WorldModelConfig,
 )
-from world.messages import BallMessage
-from world.odometry import odometry_delta
-from world.synthetic import Walker
+from world.messages import BallMessage  # noqa: E402
+from world.odometry import odometry_delta  # noqa: E402
+from world.synthetic import Walker  # noqa: E402
 
 DT = 1.0 / 30.0
+RADIO = 3  # ticks between two messages of a robot (10 Hz)
 FIELD = FieldGeometry()
 CAMERA_HEIGHT, TILT = 0.25, 0.25
 
@@ -100,7 +107,8 @@ def frame(t: float, me: int, walkers: list[Walker], pan: float, ball) -> SensorF
 
 def _mirror(m: BallMessage) -> BallMessage:
     """The message of a robot whose localisation is mirrored through the centre spot."""
-    return BallMessage(m.sender, (-m.position[0], -m.position[1]), m.covariance)
+    v = None if m.velocity is None else (-m.velocity[0], -m.velocity[1])
+    return replace(m, position=(-m.position[0], -m.position[1]), velocity=v)
 
 
 def start_box(p: Pose2D, xy: float = 0.25, th: float = 0.25) -> PoseBox:
@@ -127,11 +135,12 @@ def match(seconds: float, seed: int, noise: SensorNoise, robots: int = 4) -> dic
         for i, p in enumerate(starts)
     ]
     team = [TeamBallModel(field_geometry=FIELD) for _ in range(robots)]
-    mirrored = [TeamBallModel(field_geometry=FIELD) for _ in range(robots)]
+    mirrored = [[TeamBallModel(field_geometry=FIELD) for _ in range(robots)] for _ in range(robots)]
     ball = Ball(rng)
     odo = [w.odometry for w in walkers]
+    pending: list[list[BallMessage]] = [[] for _ in range(robots)]
     out = {k: [] for k in ("mci_pos", "mci_th", "in_box", "pf_pos", "pf_th", "team", "team_m",
-                           "avg")}  # fmt: skip
+                           "avg", "team_m2")}  # fmt: skip
     single: dict[int, list[float]] = {i: [] for i in range(robots)}
     mci_time = pf_time = 0.0
     for k in range(int(seconds / DT)):
@@ -158,23 +167,35 @@ def match(seconds: float, seed: int, noise: SensorNoise, robots: int = 4) -> dic
                 out["pf_th"].append(angle_error(est.pose.theta, p.theta))
             if state.ball.valid and state.ball.seen_age <= 0.5:
                 seeing.append(i)
-            if k % 3 == i % 3 and state.ball.valid and state.ball.seen_age <= 0.5:
-                messages.append(wm.ball_message())
-        # every robot keeps its own team ball: its own estimate each tick plus the radio
-        radio = messages
+            seen_now = wm.percept_message()
+            if seen_now is not None:  # a message carries the percepts since the last one
+                pending[i].append(seen_now)
+            if k % RADIO == i % RADIO:
+                messages += pending[i]
+                pending[i] = []
+        # every robot keeps its own team ball: its own percepts each tick plus the radio;
+        # mirrored[j][i]: robot i's team ball while robot j's localisation is mirrored
         errors, errors_m = [], []
-        for i in range(robots - 1):  # the correctly localised robots' view
-            mine = [models[i].ball_message()] if i in seeing else []
-            heard = [m for m in radio if m.sender != i + 1]
-            flipped = [_mirror(m) if m.sender == robots else m for m in heard]
-            tb, tbm = team[i].update(mine + heard, DT), mirrored[i].update(mine + flipped, DT)
-            if tb is not None and tbm is not None:
+        for i in range(robots):
+            own = models[i].percept_message()
+            mine = [own] if own is not None else []
+            heard = [m for m in messages if m.sender != i + 1]
+            tb = team[i].update(mine + heard, DT)
+            if tb is not None:
                 errors.append(math.dist(tb.position, truth_ball))
-                errors_m.append(math.dist(tbm.position, truth_ball))
+            for j in range(robots):
+                if j == i:
+                    continue
+                flipped = [_mirror(m) if m.sender == j + 1 else m for m in heard]
+                tbm = mirrored[j][i].update(mine + flipped, DT)
+                if tbm is not None:
+                    good = sum(1 for q in seeing if q != j)  # correctly localised, seeing
+                    errors_m.append((good, math.dist(tbm.position, truth_ball)))
         if len(seeing) >= 2 and t > 2.0 and errors:
             bx, by = truth_ball
             out["team"] += errors
-            out["team_m"] += errors_m
+            out["team_m"] += [e for _, e in errors_m]
+            out["team_m2"] += [e for good, e in errors_m if good >= 2]
             pts = [models[i].state.ball.field_position for i in seeing]
             ax, ay = sum(q[0] for q in pts) / len(pts), sum(q[1] for q in pts) / len(pts)
             out["avg"].append(math.hypot(ax - bx, ay - by))
@@ -259,13 +280,13 @@ def main() -> None:
     print(f"{'MCI / PF':<14}{fig['mci_pos_rmse_m'] / fig['pf_pos_rmse_m']:>12.2f}"
           f"{fig['mci_heading_rmse_deg'] / fig['pf_heading_rmse_deg']:>15.2f}"
           f"{fig['mci_ms_per_update'] / fig['pf_ms_per_update']:>11.2f}")  # fmt: skip
-    print(f"team ball (robots #1-#3's own team balls, ticks with >= 2 robots seeing: "
-          f"{len(r['avg'])})")  # fmt: skip
+    print(f"team ball (every robot's own team ball; ticks with >= 2 robots seeing: "
+          f"{len(r['avg'])}; mirrored: each robot in turn, the others' team balls)")  # fmt: skip
     singles = "  ".join(f"#{i + 1} {v:.3f}" for i, v in sorted(r["single"].items()))
     print(f"  single robots RMSE m: {singles}")
     for name, key in (("team ball", "teamball_rmse_m"), ("best single", "best_single_rmse_m"),
                       ("plain average", "average_rmse_m"),
-                      ("team ball, #4 mirrored", "teamball_rmse_mirrored_m")):  # fmt: skip
+                      ("team ball, one mirrored", "teamball_rmse_mirrored_m")):  # fmt: skip
         print(f"  {name:<24}{fig[key]:>8.3f} m   ratio to best single {fig[key] / best:.2f}")
     shown = ", ".join(f"{v:.2f}" for v in recovery)
     print(f"kidnap recovery s (error < 0.3 m for 1 s): {shown}; median {fig['recovery_s']:.2f}")

@@ -37,6 +37,7 @@ class BallEstimate:
     field_position: tuple[float, float]
     field_velocity: tuple[float, float]
     field_covariance: tuple[float, float, float]  # xx, xy, yy in the field frame
+    field_velocity_covariance: tuple[float, float, float]
     seen_age: float  # seconds since the last accepted percept (inf: never)
     valid: bool  # False before the first percept and once the ball is lost
 
@@ -136,6 +137,7 @@ class BallModel:
         tangent = np.array([-math.sin(bearing), math.cos(bearing)])
         C = C + np.eye(2) * pose_sigma[0] ** 2
         C = C + np.outer(tangent, tangent) * (dist * pose_sigma[1]) ** 2
+        V = R @ self.P[2:, 2:] @ R.T
         valid = self.initialised and self.seen_age <= self.config.lost_after
         return BallEstimate(
             (float(body[0]), float(body[1])),
@@ -143,6 +145,7 @@ class BallModel:
             (float(fp[0]), float(fp[1])),
             (float(fv[0]), float(fv[1])),
             (float(C[0, 0]), float(C[0, 1]), float(C[1, 1])),
+            (float(V[0, 0]), float(V[0, 1]), float(V[1, 1])),
             self.seen_age,
             valid,
         )

@@ -6,7 +6,7 @@ import math
 import time as clock
 from dataclasses import dataclass, field
 
-from perception.percepts import Percepts
+from perception.percepts import BallPercept, Percepts
 from sim2d.controller import Pose2D
 from sim2d.field import FieldGeometry
 from world.ball import BallConfig, BallEstimate, BallModel
@@ -67,6 +67,7 @@ class WorldModel:
         self._odometry: Pose2D | None = None
         self.rejected = 0
         self.last_localization_seconds = 0.0  # wall time of the last localisation update
+        self.seen_ball: BallMessage | None = None
         self.state: WorldState | None = None
 
     def update(
@@ -95,10 +96,12 @@ class WorldModel:
         self.last_localization_seconds = clock.perf_counter() - began
 
         self.ball.predict(motion, dt)
-        if percepts.ball is not None:
-            self.ball.update(percepts.ball)
         hx, hy, ht = loc.box.half_widths
-        ball = self.ball.estimate(loc.pose, (0.5 * math.hypot(hx, hy), 0.5 * ht))
+        pose_sigma = (0.5 * math.hypot(hx, hy), 0.5 * ht)
+        self.seen_ball: BallMessage | None = None
+        if percepts.ball is not None and self.ball.update(percepts.ball):
+            self.seen_ball = self._percept_message(percepts.ball, loc.pose, pose_sigma)
+        ball = self.ball.estimate(loc.pose, pose_sigma)
 
         shared = list(team_ball_messages)
         if self.config.share_own_ball and ball.valid and ball.seen_age <= self.config.share_max_age:
@@ -118,6 +121,26 @@ class WorldModel:
             localization_resets=self.localizer.resets,
         )
         return self.state
+
+    def _percept_message(
+        self, percept: BallPercept, pose: Pose2D, pose_sigma: tuple[float, float]
+    ) -> BallMessage:
+        """This tick's ball percept as a field measurement: unlike the filtered estimate, its
+        error is independent from tick to tick, which the team ball's Kalman filters assume."""
+        z, R = self.ball.measurement(percept)
+        c, s = math.cos(pose.theta), math.sin(pose.theta)
+        fx, fy = pose.x + c * z[0] - s * z[1], pose.y + s * z[0] + c * z[1]
+        # rotate R into the field frame and add the own pose's uncertainty
+        rxx = c * c * R[0, 0] - 2 * c * s * R[0, 1] + s * s * R[1, 1]
+        ryy = s * s * R[0, 0] + 2 * c * s * R[0, 1] + c * c * R[1, 1]
+        rxy = c * s * (R[0, 0] - R[1, 1]) + (c * c - s * s) * R[0, 1]
+        d = math.hypot(z[0], z[1])
+        extra = pose_sigma[0] ** 2 + (d * pose_sigma[1]) ** 2
+        return BallMessage(self.number, (fx, fy), (rxx + extra, rxy, ryy + extra))
+
+    def percept_message(self) -> BallMessage | None:
+        """The ball seen this tick as a field measurement for teammates (None when unseen)."""
+        return self.seen_ball
 
     @staticmethod
     def _position_sigma(box: PoseBox) -> float:

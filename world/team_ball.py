@@ -23,8 +23,8 @@ from world.messages import BallMessage
 class TeamBallConfig:
     gate_distance: float = 1.0  # m between a message's mean and a filter's mean
     max_missed: int = 10  # iterations without a measurement before a filter is dropped
-    accel_noise: float = 8.0  # m/s^2: process noise of the ball's velocity (kicks)
-    position_noise: float = 0.1  # m^2/s: random walk of the position on top
+    accel_noise: float = 4.0  # m/s^2: process noise of the ball's velocity (kicks)
+    position_noise: float = 0.0  # m^2/s: random walk of the position on top
     friction: float = 0.8  # 1/s, as in the own ball model
     initial_speed_sigma: float = 0.5  # m/s for a new filter
     field_margin: float = 0.5  # valid coordinates lie at most this far outside the lines

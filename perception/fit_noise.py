@@ -20,6 +20,7 @@ import numpy as np
 from perception.evaluate import compare, line_point_errors, random_frame
 from perception.noise import DEFAULT_BINS, KINDS, MODEL_FILE, KindErrors, NoiseModel
 from perception.pipeline import ImagePerception
+from perception.scanlines import ROW_STEP
 from perception.scene import Scene
 
 LINE_MIN_WIDTH_PX = 0.3
@@ -56,7 +57,7 @@ def fit(frames: int = 1500, seed: int = 0) -> NoiseModel:
         line_errs.append(line_point_errors(scene, result.line_points))
         if columns is None:
             columns = result.lines.u[:, 0] + 0.5
-        cand = scene.line_points(columns, LINE_MIN_WIDTH_PX)
+        cand = scene.line_points(columns, LINE_MIN_WIDTH_PX, rows=scene.scan_rows(ROW_STEP))
         candidates += np.bincount(
             np.searchsorted(edges, np.hypot(cand[:, 0], cand[:, 1])), minlength=n_bins
         )[:n_bins]

@@ -16,6 +16,7 @@ from perception.percepts import (
     Percepts,
     RobotPercept,
 )
+from perception.scanlines import ROW_STEP
 from perception.scene import RobotLook, Scene
 from sim2d.controller import SensorFrame
 from sim2d.field import FieldGeometry
@@ -64,7 +65,8 @@ class GeometricPerception:
         rows = np.nonzero(seen)[0]
         kinds, names = scene.kinds(), scene.names()
         cross_xy, cross_rows = scene.crossing_table()
-        lines = scene.line_points(self.columns, self.noise.line_min_width_px)
+        scan_rows = scene.scan_rows(ROW_STEP)
+        lines = scene.line_points(self.columns, self.noise.line_min_width_px, rows=scan_rows)
         n_o, n_c = len(rows), len(cross_rows)
         xy = np.concatenate([t["xy"][rows], cross_xy, lines])
         codes = np.concatenate(

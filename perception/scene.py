@@ -407,9 +407,14 @@ class Scene:
         ]
 
     def line_points(
-        self, columns: np.ndarray, min_width_px: float = 0.0, occlude: bool = True
+        self,
+        columns: np.ndarray,
+        min_width_px: float = 0.0,
+        occlude: bool = True,
+        rows: np.ndarray | None = None,
     ) -> np.ndarray:
-        """Ground points (N, 2) where the image columns ``columns`` cross a field line.
+        """Ground points (N, 2) where the image columns ``columns`` (and image ``rows``)
+        cross a field line.
 
         Only crossings in front of the camera, inside the image, at least ``min_width_px``
         thick in the image (thin far lines vanish) and, with ``occlude``, not hidden by a
@@ -418,21 +423,48 @@ class Scene:
         k = self.camera.intrinsics
         c = self._cam[self._segs]
         a, dc = c[0::2], c[1::2] - c[0::2]
-        # the point A + s (B - A) seen in column u: (u - cx) / fx = x / z, linear in s
-        q = (columns - k.cx) / k.fx
-        with np.errstate(divide="ignore", invalid="ignore"):
-            s = (np.outer(a[:, 2], q) - a[:, 0:1]) / (dc[:, 0:1] - np.outer(dc[:, 2], q))
-        depth = a[:, 2:3] + s * dc[:, 2:3]
-        v = k.cy + k.fy * (a[:, 1:2] + s * dc[:, 1:2]) / depth
-        hit = (s >= 0) & (s <= 1) & (depth > NEAR) & (v >= 0) & (v < k.height)
-        si, ki = np.nonzero(hit)
         body = self.segments
-        ground = body[si, 0] + s[si, ki][:, None] * (body[si, 1] - body[si, 0])
-        if min_width_px > 0 and len(si):
-            ground = ground[self._line_width_px(ground, body[si]) >= min_width_px]
+        found = []
+        # the point A + s (B - A) seen in column u: (u - cx) / fx = x / z, linear in s;
+        # in row v: (v - cy) / fy = y / z
+        for axis, pos, centre, focal, other, o_centre, o_focal, o_size in (
+            (0, columns, k.cx, k.fx, 1, k.cy, k.fy, k.height),
+            (1, rows, k.cy, k.fy, 0, k.cx, k.fx, k.width),
+        ):
+            if pos is None or len(pos) == 0:
+                continue
+            q = (pos - centre) / focal
+            with np.errstate(divide="ignore", invalid="ignore"):
+                s = (np.outer(a[:, 2], q) - a[:, axis : axis + 1]) / (
+                    dc[:, axis : axis + 1] - np.outer(dc[:, 2], q)
+                )
+                depth = a[:, 2:3] + s * dc[:, 2:3]
+                w = (
+                    o_centre
+                    + o_focal * (a[:, other : other + 1] + s * dc[:, other : other + 1]) / depth
+                )
+            hit = (s >= 0) & (s <= 1) & (depth > NEAR) & (w >= 0) & (w < o_size)
+            si, ki = np.nonzero(hit)
+            found.append((body[si], s[si, ki]))
+        if not found:
+            return np.zeros((0, 2))
+        segs = np.concatenate([f[0] for f in found])
+        s = np.concatenate([f[1] for f in found])
+        ground = segs[:, 0] + s[:, None] * (segs[:, 1] - segs[:, 0])
+        if min_width_px > 0 and len(ground):
+            ground = ground[self._line_width_px(ground, segs) >= min_width_px]
         if occlude and self._n_r and len(ground):
             ground = ground[~self.occluded(ground, 0.0)]
         return ground
+
+    def scan_rows(self, step: int) -> np.ndarray:
+        """The image rows the image mode scans along (below the horizon, without roll)."""
+        k = self.camera.intrinsics
+        hv = self.camera.horizon_v(k.cx) if self.camera.roll == 0 else None
+        if hv is None:
+            return np.zeros(0)
+        start = max(int(math.ceil(hv)), 0)
+        return np.arange(start + step // 2, k.height, step) + 0.5
 
     def _line_width_px(self, ground: np.ndarray, segments: np.ndarray) -> np.ndarray:
         """Vertical image thickness at ground points of lines of the field's line width."""

@@ -17,7 +17,7 @@ from perception.camera import Camera
 from perception.colors import ColorClass
 from perception.detect.context import VisionContext
 from perception.percepts import LineCrossing, LinePoint
-from perception.scanlines import FALLING, RISING, intensity_segments
+from perception.scanlines import FALLING, RISING, ROW_STEP, intensity_segments
 
 THRESHOLD = 10  # Y step that counts as a rise or fall
 MAX_GAP = 30  # flat samples allowed on top of a (near, thick) line
@@ -30,14 +30,38 @@ MAX_BEND = 0.004  # ... plus this fraction of its length (an arc bends more)
 
 def detect_line_points(ctx: VisionContext) -> tuple[np.ndarray, np.ndarray]:
     """Where scan lines cross field lines: image points (N, 2) and their ground points in
-    the body frame (N, 2)."""
-    y = ctx.samples[..., 0]
+    the body frame (N, 2). Scan lines run down the image; lines that run down the image
+    too are found on extra scans along image rows below the horizon."""
+    line, centre = _stripes(ctx, ctx.samples)
+    keep = centre >= ctx.lines.horizon[line] + 1
+    line, centre = line[keep], centre[keep]
+    if ctx.lines.columns is None:  # rolled scan lines: interpolate the sample's pixel
+        s = np.floor(centre).astype(int)
+        u = ctx.lines.u[line, s] + 0.5
+        v = ctx.lines.v[line, s] + (centre - s)
+    else:
+        u, v = ctx.lines.u[line, 0] + 0.5, centre
+    uv = [np.column_stack([u, v])]
+    k = ctx.camera.intrinsics
+    if ctx.lines.columns is not None and ctx.lines.horizon[0] < k.height - ROW_STEP:
+        rows = np.arange(int(ctx.lines.horizon[0]) + ROW_STEP // 2, k.height, ROW_STEP)
+        r, c = _stripes(ctx, ctx.image[rows])
+        uv.append(np.column_stack([c, rows[r] + 0.5]))
+    uv = np.concatenate(uv)
+    xy, valid = ctx.camera.back_project(uv, 0.0)
+    return uv[valid], xy[valid]
+
+
+def _stripes(ctx: VisionContext, yuv: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Bright, grey stripes on green along the rows of ``yuv`` (L, S, 3): row index and
+    centre position (sample coordinates, continuous)."""
+    y = yuv[..., 0]
     seg = intensity_segments(y, THRESHOLD)
     n = len(seg)
     if n < 2:
-        return np.zeros((0, 2)), np.zeros((0, 2))
+        return np.zeros(0, dtype=int), np.zeros(0)
     kind = seg.value
-    # rise, fall directly after; or rise, short flat, fall
+    # rise, fall directly after; or rise, flat top, fall
     i = np.arange(n - 1)
     direct = (kind[i] == RISING) & (kind[i + 1] == FALLING) & (seg.line[i] == seg.line[i + 1])
     j = np.arange(n - 2)
@@ -56,25 +80,13 @@ def detect_line_points(ctx: VisionContext) -> tuple[np.ndarray, np.ndarray]:
     centre = (up + down) / 2
     before = np.maximum(seg.start[rise] - 1, 0)
     middle = np.minimum(np.floor(centre).astype(int), y.shape[1] - 1)
-    below = middle >= ctx.lines.horizon[line] + 1
-    mid_yuv = ctx.samples[line, middle].astype(int)
+    mid_yuv = yuv[line, middle].astype(int)
     grey = np.abs(mid_yuv[:, 1] - 128) + np.abs(mid_yuv[:, 2] - 128) <= MAX_CHROMA
-    on_green = ctx.classes[line, before] == ColorClass.GREEN
     rise_height = mid_yuv[:, 0] - y[line, before].astype(int)
-    ok = below & grey & on_green & (rise_height >= 2 * THRESHOLD)
-    line, centre = line[ok], centre[ok]
-    if len(line) == 0:
-        return np.zeros((0, 2)), np.zeros((0, 2))
-    u = ctx.lines.u[line, 0] + 0.5
-    if ctx.lines.columns is None:  # rolled scan lines: interpolate the sample's pixel
-        s = np.floor(centre).astype(int)
-        u = ctx.lines.u[line, s] + 0.5
-        v = ctx.lines.v[line, s] + (centre - s)
-    else:
-        v = centre
-    uv = np.column_stack([u, v])
-    xy, valid = ctx.camera.back_project(uv, 0.0)
-    return uv[valid], xy[valid]
+    ok = grey & (rise_height >= 2 * THRESHOLD)
+    line, centre, before = line[ok], centre[ok], before[ok]
+    on_green = ctx.table.classify(yuv[line, before]) == ColorClass.GREEN
+    return line[on_green], centre[on_green]
 
 
 def to_line_points(xy: np.ndarray) -> list[LinePoint]:

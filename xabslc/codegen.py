@@ -85,14 +85,25 @@ class _Writer:
             self.out(f"{'o' if a.kind is m.CalleeKind.OPTION else 'a'} {a.callee}")
             self.arguments(a.arguments)
 
-    def decision(self, d: m.Decision) -> None:
+    def decision(self, d: m.Decision | None) -> None:
+        """A decision tree; a ``None`` else-part (the end of a common decision) writes nothing."""
         while isinstance(d, m.If):
             self.out("i")
             self.exp(d.condition)
             self.decision(d.then)
-            assert d.else_ is not None
             d = d.else_
-        self.out(f"t {d.state}")
+        if d is not None:
+            self.out(f"t {d.state}")
+
+    def common_prefix(self, o: m.Option) -> list[str]:
+        """The lines of the common decision, which every state's decision continues (3.4)."""
+        if o.common_decision is None:
+            return []
+        start = len(self.lines)
+        self.decision(o.common_decision)
+        prefix = self.lines[start:]
+        del self.lines[start:]
+        return prefix
 
     def option(self, o: m.Option) -> None:
         out = self.out
@@ -106,13 +117,15 @@ class _Writer:
                 out(f"{st.name} s {st.coop.number or '0'}")
         out("")
         out(o.initial)
+        prefix = self.common_prefix(o)
         for st in o.states:
             out("1" if st.target else "0")
             actions = o.actions_of(st)
             out(str(len(actions)))
             for a in actions:
                 self.action(a)
-            self.decision(o.decision_of(st))
+            self.lines.extend(prefix)  # == decision_of(st), with the common chain rendered once
+            self.decision(st.decision or m.Transition(st.name))
         out("")
         out("")
         out("")

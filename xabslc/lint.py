@@ -142,15 +142,30 @@ class _Uses:
     conflicts: list[m.Query] = field(default_factory=list)
 
     def add(self, expressions: Iterator[m.Expression]) -> _Uses:
-        for e in expressions:
-            for node in walk(e):
-                t = type(node)
-                if t is m.SymbolRef or t is m.ConstantRef:
-                    self.names.add(node.name)
-                elif t is m.ParameterRef:
-                    self.parameters.add(node.name)
-                elif t is m.Query and node.word == "conflict":
-                    self.conflicts.append(node)
+        stack = list(expressions)  # the walk of `walk`, inlined: this runs over every node
+        names, parameters = self.names, self.parameters
+        while stack:
+            node = stack.pop()
+            t = type(node)
+            if t is m.SymbolRef:
+                names.add(node.name)
+                if node.arguments:
+                    stack.extend(a.value for a in node.arguments)
+            elif t is m.Binary:
+                stack.append(node.left)
+                stack.append(node.right)
+            elif t is m.Logic:
+                stack.extend(node.operands)
+            elif t is m.ConstantRef:
+                names.add(node.name)
+            elif t is m.ParameterRef:
+                parameters.add(node.name)
+            elif t is m.Unary:
+                stack.append(node.operand)
+            elif t is m.Conditional:
+                stack.extend((node.condition, node.then, node.else_))
+            elif t is m.Query and node.word == "conflict":
+                self.conflicts.append(node)
         return self
 
 

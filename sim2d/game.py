@@ -28,6 +28,39 @@ INITIAL, READY, SET, PLAYING, FINISHED = "INITIAL", "READY", "SET", "PLAYING", "
 Emit = Callable[..., None]  # emit(kind, **data)
 
 
+def kickoff_pose(
+    config: MatchConfig, attack_sign: int, number: int, kicks_off: bool
+) -> tuple[float, float, float]:
+    """Where robot ``number`` is placed for a kick-off (field frame: x, y, theta)."""
+    geo = config.field
+    hl, r = geo.half_length, geo.centre_circle_radius
+    if kicks_off:
+        spots = [(-hl + 0.3, 0.0), (-0.27, 0.0), (-1.0, 1.0), (-1.0, -1.0), (-1.8, 0.5)]
+    else:
+        spots = [(-hl + 0.3, 0.0), (-r - 0.3, 0.0), (-1.4, 0.9), (-1.4, -0.9), (-2.0, 0.5)]
+    spots.append((-2.0, -0.5))
+    x, y = spots[min(number, len(spots)) - 1]
+    s = attack_sign
+    return s * x, s * y, 0.0 if s > 0 else math.pi
+
+
+def sideline_pose(config: MatchConfig, attack_sign: int, number: int) -> tuple[float, float, float]:
+    """Where robot ``number`` stands in INITIAL with ``rules.start_positions == "sideline"``."""
+    geo = config.field
+    spacing = min(0.6, (geo.half_length - 0.6) / max(1, config.robots_per_team - 1))
+    x = -attack_sign * (0.5 + spacing * (number - 1))
+    return x, -geo.half_width, math.pi / 2
+
+
+def start_pose(
+    config: MatchConfig, attack_sign: int, number: int, kicks_off: bool = False
+) -> tuple[float, float, float]:
+    """Where the referee puts a robot at the start of a half (odometry starts there)."""
+    if config.rules.start_positions == "sideline":
+        return sideline_pose(config, attack_sign, number)
+    return kickoff_pose(config, attack_sign, number, kicks_off)
+
+
 class Game:
     """Rules and game state; :meth:`update` runs once per cognition tick after the physics."""
 
@@ -71,24 +104,13 @@ class Game:
         return max(0.0, self.rules.half_duration - self.half_played)
 
     def kickoff_pose(self, robot: Robot) -> tuple[float, float, float]:
-        geo = self.config.field
-        hl, r = geo.half_length, geo.centre_circle_radius
-        n = robot.id.number
-        if robot.id.team == self.kickoff_team:
-            spots = [(-hl + 0.3, 0.0), (-0.27, 0.0), (-1.0, 1.0), (-1.0, -1.0), (-1.8, 0.5)]
-        else:
-            spots = [(-hl + 0.3, 0.0), (-r - 0.3, 0.0), (-1.4, 0.9), (-1.4, -0.9), (-2.0, 0.5)]
-        spots.append((-2.0, -0.5))
-        x, y = spots[min(n, len(spots)) - 1]
-        s = self.attack_sign(robot.id.team)
-        return s * x, s * y, 0.0 if s > 0 else math.pi
+        kicks_off = robot.id.team == self.kickoff_team
+        return kickoff_pose(
+            self.config, self.attack_sign(robot.id.team), robot.id.number, kicks_off
+        )
 
     def sideline_pose(self, robot: Robot) -> tuple[float, float, float]:
-        geo = self.config.field
-        s = self.attack_sign(robot.id.team)
-        spacing = min(0.6, (geo.half_length - 0.6) / max(1, self.config.robots_per_team - 1))
-        x = -s * (0.5 + spacing * (robot.id.number - 1))
-        return x, -geo.half_width, math.pi / 2
+        return sideline_pose(self.config, self.attack_sign(robot.id.team), robot.id.number)
 
     def is_legal(self, robot: Robot) -> bool:
         """May the robot stay where it is for the kick-off?"""
@@ -111,8 +133,9 @@ class Game:
             if robot.penalized:
                 robot.penalized = False
                 robot.penalty_until = 0.0
-            sideline = self.rules.start_positions == "sideline"
-            x, y, theta = self.sideline_pose(robot) if sideline else self.kickoff_pose(robot)
+            kicks_off = robot.id.team == self.kickoff_team
+            sign = self.attack_sign(robot.id.team)
+            x, y, theta = start_pose(self.config, sign, robot.id.number, kicks_off)
             self._place(robot, x, y, theta)
         self.physics.set_ball(0.0, 0.0)
 

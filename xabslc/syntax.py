@@ -2,235 +2,333 @@
 
 Positions are character offsets within the file (the file itself is on :class:`File`); the
 checker turns them into lines and columns only where a span or a diagnostic needs them.
+Plain slotted classes rather than dataclasses: the parser makes tens of thousands of them and
+the compiler's start-up time counts (a dataclass costs about a millisecond to define).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 Pos = int
 
 
-@dataclass
 class Name:
-    text: str
-    pos: Pos
+    __slots__ = ("text", "pos")
+
+    def __init__(self, text: str, pos: Pos) -> None:
+        self.text = text
+        self.pos = pos
 
 
-@dataclass
 class TypeRef:
-    kind: str  # "float" | "bool" | "enum"
-    enum: Name | None = None
+    __slots__ = ("kind", "enum")
+
+    def __init__(self, kind: str, enum: Name | None = None) -> None:
+        self.kind = kind  # "float" | "bool" | "enum"
+        self.enum = enum
 
 
 # ---- expressions -----------------------------------------------------------------------------
 
 
-@dataclass
 class Num:
-    text: str
-    pos: Pos
+    __slots__ = ("text", "pos")
+
+    def __init__(self, text: str, pos: Pos) -> None:
+        self.text = text
+        self.pos = pos
 
 
-@dataclass
 class Bool:
-    value: bool
-    pos: Pos
+    __slots__ = ("value", "pos")
+
+    def __init__(self, value: bool, pos: Pos) -> None:
+        self.value = value
+        self.pos = pos
 
 
-@dataclass
 class Ref:
     """A name in an expression; ``args`` is a list for a call ``name(...)``, else None."""
 
-    name: Name
-    args: list[Arg] | None
-    pos: Pos
+    __slots__ = ("name", "args", "pos")
+
+    def __init__(self, name: Name, args: list[Arg] | None, pos: Pos) -> None:
+        self.name = name
+        self.args = args
+        self.pos = pos
 
 
-@dataclass
 class Prim:
-    word: str  # state_time | option_time | action_done | conflict
-    pos: Pos
+    __slots__ = ("word", "pos")
+
+    def __init__(self, word: str, pos: Pos) -> None:
+        self.word = word  # state_time | option_time | action_done | conflict
+        self.pos = pos
 
 
-@dataclass
 class Unary:
-    op: str  # "-" | "!"
-    operand: Exp
-    pos: Pos
+    __slots__ = ("op", "operand", "pos")
+
+    def __init__(self, op: str, operand: Exp, pos: Pos) -> None:
+        self.op = op  # "-" | "!"
+        self.operand = operand
+        self.pos = pos
 
 
-@dataclass
 class Binary:
-    op: str
-    left: Exp
-    right: Exp
-    pos: Pos  # the operator
+    __slots__ = ("op", "left", "right", "pos")
+
+    def __init__(self, op: str, left: Exp, right: Exp, pos: Pos) -> None:
+        self.op = op
+        self.left = left
+        self.right = right
+        self.pos = pos  # the operator
 
 
-@dataclass
 class Cond:
-    cond: Exp
-    then: Exp
-    else_: Exp
-    pos: Pos  # the `?`
+    __slots__ = ("cond", "then", "else_", "pos")
+
+    def __init__(self, cond: Exp, then: Exp, else_: Exp, pos: Pos) -> None:
+        self.cond = cond
+        self.then = then
+        self.else_ = else_
+        self.pos = pos  # the `?`
 
 
 Exp = Num | Bool | Ref | Prim | Unary | Binary | Cond
 
 
-@dataclass
 class Arg:
-    name: Name
-    value: Exp
+    __slots__ = ("name", "value")
+
+    def __init__(self, name: Name, value: Exp) -> None:
+        self.name = name
+        self.value = value
 
 
 # ---- options ---------------------------------------------------------------------------------
 
 
-@dataclass
 class Goto:
-    target: Name | None  # None for `stay`
-    pos: Pos
+    __slots__ = ("target", "pos")
+
+    def __init__(self, target: Name | None, pos: Pos) -> None:
+        self.target = target  # None for `stay`
+        self.pos = pos
 
 
-@dataclass
 class IfTree:
-    cond: Exp
-    then: Tree
-    else_: Tree | None  # None only in a common decision's last `if`
-    pos: Pos
-    doc: str | None = None
-    else_doc: str | None = None
+    __slots__ = ("cond", "then", "else_", "pos", "doc", "else_doc")
+
+    def __init__(
+        self,
+        cond: Exp,
+        then: Tree,
+        else_: Tree | None,
+        pos: Pos,
+        doc: str | None = None,
+        else_doc: str | None = None,
+    ) -> None:
+        self.cond = cond
+        self.then = then
+        self.else_ = else_  # None only in a common decision's last `if`
+        self.pos = pos
+        self.doc = doc
+        self.else_doc = else_doc
 
 
 Tree = Goto | IfTree
 
 
-@dataclass
 class Assign:
-    target: Name
-    value: Exp
+    __slots__ = ("target", "value")
+
+    def __init__(self, target: Name, value: Exp) -> None:
+        self.target = target
+        self.value = value
 
 
-@dataclass
 class CallItem:
-    callee: Name
-    kind: str | None  # "option" | "behavior" | None
-    args: list[Arg]
+    __slots__ = ("callee", "kind", "args")
+
+    def __init__(self, callee: Name, kind: str | None, args: list[Arg]) -> None:
+        self.callee = callee
+        self.kind = kind  # "option" | "behavior" | None
+        self.args = args
 
 
 ActionItem = Assign | CallItem
 
 
-@dataclass
 class Decision:
-    tree: Tree
-    leading_else: bool
-    pos: Pos
-    doc: str | None = None
+    __slots__ = ("tree", "leading_else", "pos", "doc")
+
+    def __init__(self, tree: Tree, leading_else: bool, pos: Pos, doc: str | None = None) -> None:
+        self.tree = tree
+        self.leading_else = leading_else
+        self.pos = pos
+        self.doc = doc
 
 
-@dataclass
 class StateDecl:
-    name: Name
-    initial: bool
-    target: bool
-    coop: str | None  # "capacity" | "synchronized"
-    coop_number: str | None
-    decision: Decision | None
-    actions: list[ActionItem]
+    __slots__ = ("name", "initial", "target", "coop", "coop_number", "decision", "actions")
+
+    def __init__(
+        self,
+        name: Name,
+        initial: bool,
+        target: bool,
+        coop: str | None,
+        coop_number: str | None,
+        decision: Decision | None,
+        actions: list[ActionItem],
+    ) -> None:
+        self.name = name
+        self.initial = initial
+        self.target = target
+        self.coop = coop  # "capacity" | "synchronized"
+        self.coop_number = coop_number
+        self.decision = decision
+        self.actions = actions
 
 
-@dataclass
 class ParamDecl:
-    name: Name
-    type: TypeRef
-    range: str | None
-    measure: str | None
-    doc: str | None
+    __slots__ = ("name", "type", "range", "measure", "doc")
+
+    def __init__(
+        self, name: Name, type: TypeRef, range: str | None, measure: str | None, doc: str | None
+    ) -> None:
+        self.name = name
+        self.type = type
+        self.range = range
+        self.measure = measure
+        self.doc = doc
 
 
-@dataclass
 class OptionDecl:
-    name: Name
-    params: list[ParamDecl]
-    common_decision: Tree | None
-    common_action: list[ActionItem] | None
-    states: list[StateDecl]
-    doc: str | None
+    __slots__ = ("name", "params", "common_decision", "common_action", "states", "doc")
+
+    def __init__(
+        self,
+        name: Name,
+        params: list[ParamDecl],
+        common_decision: Tree | None,
+        common_action: list[ActionItem] | None,
+        states: list[StateDecl],
+        doc: str | None,
+    ) -> None:
+        self.name = name
+        self.params = params
+        self.common_decision = common_decision
+        self.common_action = common_action
+        self.states = states
+        self.doc = doc
 
 
 # ---- namespaces and agents ------------------------------------------------------------------
 
 
-@dataclass
 class ConstDecl:
-    name: Name
-    text: str
-    negative: bool
-    measure: str | None
-    doc: str | None
+    __slots__ = ("name", "text", "negative", "measure", "doc")
+
+    def __init__(
+        self, name: Name, text: str, negative: bool, measure: str | None, doc: str | None
+    ) -> None:
+        self.name = name
+        self.text = text
+        self.negative = negative
+        self.measure = measure
+        self.doc = doc
 
 
-@dataclass
 class SymbolDecl:
-    name: Name
-    kind: str  # input | output | internal
-    type: TypeRef
-    range: str | None
-    measure: str | None
-    params: list[ParamDecl] | None
-    doc: str | None
-    pos: Pos  # the first token of the declaration
+    __slots__ = ("name", "kind", "type", "range", "measure", "params", "doc", "pos")
+
+    def __init__(
+        self,
+        name: Name,
+        kind: str,
+        type: TypeRef,
+        range: str | None,
+        measure: str | None,
+        params: list[ParamDecl] | None,
+        doc: str | None,
+        pos: Pos,
+    ) -> None:
+        self.name = name
+        self.kind = kind  # input | output | internal
+        self.type = type
+        self.range = range
+        self.measure = measure
+        self.params = params
+        self.doc = doc
+        self.pos = pos  # the first token of the declaration
 
 
-@dataclass
 class EnumDecl:
-    name: Name
-    internal: bool
-    values: list[Name]
-    doc: str | None
+    __slots__ = ("name", "internal", "values", "doc")
+
+    def __init__(self, name: Name, internal: bool, values: list[Name], doc: str | None) -> None:
+        self.name = name
+        self.internal = internal
+        self.values = values
+        self.doc = doc
 
 
-@dataclass
 class BehaviorDecl:
-    name: Name
-    params: list[ParamDecl]
-    doc: str | None
+    __slots__ = ("name", "params", "doc")
+
+    def __init__(self, name: Name, params: list[ParamDecl], doc: str | None) -> None:
+        self.name = name
+        self.params = params
+        self.doc = doc
 
 
 NsItem = ConstDecl | SymbolDecl | EnumDecl | BehaviorDecl
 
 
-@dataclass
 class NamespaceDecl:
-    name: Name
-    title: str
-    items: list[NsItem]
-    doc: str | None
+    __slots__ = ("name", "title", "items", "doc")
+
+    def __init__(self, name: Name, title: str, items: list[NsItem], doc: str | None) -> None:
+        self.name = name
+        self.title = title
+        self.items = items
+        self.doc = doc
 
 
-@dataclass
 class AgentDecl:
-    name: Name
-    title: str
-    root: Name
-    doc: str | None
+    __slots__ = ("name", "title", "root", "doc")
+
+    def __init__(self, name: Name, title: str, root: Name, doc: str | None) -> None:
+        self.name = name
+        self.title = title
+        self.root = root
+        self.doc = doc
 
 
-@dataclass
 class Include:
-    path: str
-    pos: Pos
+    __slots__ = ("path", "pos")
+
+    def __init__(self, path: str, pos: Pos) -> None:
+        self.path = path
+        self.pos = pos
 
 
-@dataclass
 class File:
     """One parsed source file; ``body`` is None for a file holding only includes."""
 
-    path: str
-    header: str | None
-    includes: list[Include]
-    body: NamespaceDecl | OptionDecl | list[AgentDecl] | None
-    end: Pos = 0
+    __slots__ = ("path", "header", "includes", "body", "end")
+
+    def __init__(
+        self,
+        path: str,
+        header: str | None,
+        includes: list[Include],
+        body: NamespaceDecl | OptionDecl | list[AgentDecl] | None,
+        end: Pos = 0,
+    ) -> None:
+        self.path = path
+        self.header = header
+        self.includes = includes
+        self.body = body
+        self.end = end

@@ -92,7 +92,7 @@ class RulesConfig:
     leaving_margin: float = _num(0.15, 0.0, 2.0)  # robot centre this far beyond a line is out
     ball_out_distance: float = _num(1.0, 0.0, 10.0)  # replaced this far towards the kicker's goal
     ball_out_inset: float = _num(0.2, 0.0, 2.0)  # replacement point this far inside the lines
-    red_attacks_positive_x: bool = True  # in the first half; sides swap at half time
+    red_attacks_positive_x: bool = True  # the first team colour, in the first half; sides swap
     first_kickoff: str = "red"
     start_positions: str = "sideline"  # "sideline" (walk in during READY) or "kickoff"
 
@@ -156,8 +156,14 @@ def validate(config: MatchConfig) -> None:
             raise ConfigError(f"field.{name}", f"{value!r} is outside the allowed range (0, 100]")
     if geo.yellow_goal_x_sign not in (-1, 1):
         raise ConfigError("field.yellow_goal_x_sign", f"{geo.yellow_goal_x_sign!r} must be 1 or -1")
-    if len(geo.team_colors) != 2 or geo.team_colors[0] == geo.team_colors[1]:
-        raise ConfigError("field.team_colors", f"{geo.team_colors!r} must be two distinct names")
+    colors = geo.team_colors
+    if (
+        not isinstance(colors, tuple)
+        or len(colors) != 2
+        or not all(isinstance(c, str) and c.isalpha() for c in colors)
+        or colors[0] == colors[1]
+    ):
+        raise ConfigError("field.team_colors", f"{colors!r} must be two distinct names (letters)")
     if geo.goal_width >= geo.width:
         raise ConfigError("field.goal_width", f"{geo.goal_width} must be less than field.width")
     rob, rules = config.robot, config.rules

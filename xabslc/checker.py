@@ -13,14 +13,6 @@ from . import syntax as s
 from .diagnostics import Reporter, did_you_mean
 
 _TITLE = re.compile(r"title:([^\r\n]*)", re.IGNORECASE)
-_QUERY_TYPES = {
-    "state_time": m.DECIMAL,
-    "option_time": m.DECIMAL,
-    "action_done": m.BOOLEAN,
-    "conflict": m.BOOLEAN,
-}
-_ARITHMETIC = {"+", "-", "*", "/", "%"}
-_RELATIONAL = {"<", "<=", ">", ">="}
 _KIND_WORDS = {
     m.SymbolKind.INPUT: "an input symbol",
     m.SymbolKind.OUTPUT: "an output symbol",
@@ -32,10 +24,6 @@ def title_of(header: str | None) -> str:
     """The ``Title:`` field of an initial comment (LANGUAGE.md 2.3), or ``""``."""
     found = _TITLE.search(header) if header else None
     return found.group(1).strip(" \t\r\n\f\v") if found else ""
-
-
-def _type_word(t: m.Type) -> str:
-    return f"a value of enumeration `{t.enum}`" if t.kind is m.Kind.ENUM else f"a {t.kind.value}"
 
 
 class Checker:
@@ -51,7 +39,8 @@ class Checker:
         self.internals: dict[str, m.Symbol] = {}
         self.values: dict[str, dict[str, str]] = {}  # enum -> {short and full -> full}
         self.option_decls: list[tuple[s.File, s.OptionDecl]] = []
-        self.file = ""
+        self._file = ""
+        self._where = reporter.lines("")
         self._readable: dict[str, tuple[m.Symbol | m.Constant, ...]] | None = None
         self._enum_types: dict[str, m.Type] = {}
 
@@ -75,8 +64,18 @@ class Checker:
 
     # ---- helpers -------------------------------------------------------------------------
 
+    @property
+    def file(self) -> str:
+        """The file being checked; positions are offsets into it."""
+        return self._file
+
+    @file.setter
+    def file(self, path: str) -> None:
+        self._file = path
+        self._where = self.r.lines(path)
+
     def span(self, pos: s.Pos) -> m.Span:
-        return m.Span(self.file, *self.r.where(self.file, pos))
+        return m.Span(self._file, *self._where(pos))
 
     def error(self, message: str, pos: s.Pos, hint: str | None = None, length: int = 1) -> None:
         self.r.error(message, self.file, pos, hint, length)

@@ -108,12 +108,16 @@ class Reporter:
             Diagnostic(severity, message, file, line, column, hint, source, length)
         )
 
-    def where(self, file: str, offset: int) -> tuple[int, int]:
-        """Line and column of a character offset in a source file."""
+    def lines(self, file: str) -> LineTable:
+        """The offset-to-line table of a source file."""
         table = self._tables.get(file)
         if table is None:
             table = self._tables[file] = LineTable(self._texts.get(file, ""))
-        return table(offset)
+        return table
+
+    def where(self, file: str, offset: int) -> tuple[int, int]:
+        """Line and column of a character offset in a source file."""
+        return self.lines(file)(offset)
 
     def error(
         self, message: str, file: str, offset: int, hint: str | None = None, length: int = 1

@@ -19,6 +19,7 @@ from perception.percepts import LandmarkPercept
 
 GOAL_COLORS = {ColorClass.YELLOW: "yellow", ColorClass.SKYBLUE: "skyblue"}
 MIN_GOAL_AREA = 6
+OPEN_CLASSES = (ColorClass.GREEN, ColorClass.NONE, ColorClass.WHITE)
 
 
 def detect_landmarks(ctx: VisionContext) -> list[LandmarkPercept]:
@@ -73,16 +74,28 @@ def _beacon(
     cut_top, cut_bottom = v_top <= 0, v_bottom >= k.height
     if not cut_top and not cut_bottom and tan[0] - tan[1] > 1e-6:
         distance = (h / 2) / (tan[0] - tan[1])
-    elif not cut_bottom and tan[1] < -1e-6:
-        distance = (h / 2 - ctx.camera.height) / tan[1]
-    elif not cut_top:
-        distance = (h - ctx.camera.height) / tan[0] if abs(tan[0]) > 1e-6 else 0.0
+    elif (foot := _pole_foot(ctx, int(line), int(el[il[j]]))) is not None:
+        distance = math.hypot(*ctx.camera.back_project_point(u, foot, 0.0) or (0.0, 0.0))
     else:
-        return None
+        return None  # neither its height nor its foot is seen
     cut_side = common.min() == 0 or common.max() == len(ctx.lines.u) - 1
     bearing = math.atan2(rays[0, 1], rays[0, 0])
-    reliable = not (cut_top and cut_bottom) and not cut_side
+    reliable = not cut_side
     return LandmarkPercept(name, "beacon", abs(float(distance)), bearing, reliable)
+
+
+def _pole_foot(ctx: VisionContext, line: int, last: int) -> float | None:
+    """Image row where the grey pole below a beacon's colours meets the ground, if seen."""
+    below = ctx.classes[line, last + 1 :]
+    grey = np.nonzero(below[:3] == ColorClass.GREY)[0]  # a blended sample may come first
+    if not len(grey):
+        return None
+    start = int(grey[0])
+    ends = np.nonzero(below[start:] != ColorClass.GREY)[0]
+    if not len(ends):
+        return None  # the pole runs out of the image
+    foot = float(ctx.lines.v[line, last + 1 + start + ends[0]])
+    return foot if ctx.camera.back_project_point(0.0, foot, 0.0) is not None else None
 
 
 def _goal(ctx: VisionContext, blob: Blob, color: str) -> list[LandmarkPercept]:
@@ -139,17 +152,23 @@ def _outer_edge(ctx: VisionContext, cls: int, u: int, v: int, side: str) -> floa
     """Outer end, on image row v, of the run of class ``cls`` that contains column u."""
     reach = 3 * ctx.lines.step
     u0 = max(u - reach, 0)
-    row = ctx.row_classes(v, u0, u + reach + 1) == cls
+    classes = ctx.row_classes(v, u0, u + reach + 1)
+    row = classes == cls
     i = u - u0
     if i >= len(row) or not row[i]:
         return None
     if side == "left":
         gaps = np.nonzero(~row[: i + 1])[0]
-        start = gaps[-1] + 1 if len(gaps) else 0
-        return float(u0 + start) if start > 0 or u0 > 0 else 0.0
-    gaps = np.nonzero(~row[i:])[0]
-    end = i + gaps[0] if len(gaps) else len(row)
-    return float(u0 + end)
+        if not len(gaps):
+            return None
+        edge, outside = gaps[-1] + 1, classes[gaps[-1]]
+    else:
+        gaps = np.nonzero(~row[i:])[0]
+        if not len(gaps):
+            return None
+        edge, outside = i + gaps[0], classes[i + gaps[0]]
+    # beside a post is carpet (or sky): anything else is a robot hiding the goal's end
+    return float(u0 + edge) if outside in OPEN_CLASSES else None
 
 
 def _class_of(color: str) -> ColorClass:

@@ -137,7 +137,7 @@ class OptionChecker:
                 return None
             return m.Transition(name, self.c.span(t.target.pos))
         cond = self.typed(t.cond, m.BOOLEAN)
-        then = self.tree(t.then, False)
+        then = self.tree(t.then, common)  # no `stay` anywhere in a common decision
         else_ = None if t.else_ is None else self.tree(t.else_, common)
         if cond is None or then is None or (t.else_ is not None and else_ is None):
             return None

@@ -163,3 +163,14 @@ def test_files_that_parse_are_checked_beside_a_syntax_error(tmp_path: Path) -> N
     # the syntax error, and the type error in main; not "no basic behaviour `walk`"
     assert found == [("main.xabsl", "wrong type"), ("moves.xabsl", "unexpected `}`")]
     assert result.model is None and result.code is None
+
+
+def test_stay_inside_a_common_decision_is_an_error(tmp_path: Path) -> None:
+    main = """option main {
+  common decision { if (ball.seen) { if (led.on) stay; else goto b; } }
+  initial state a { decision { else stay; } action { } }
+  target state b { action { } }
+}
+"""
+    (d,) = with_main(tmp_path, main).errors
+    assert d.message == "`stay` is not possible in a common decision" and d.line == 2

@@ -7,12 +7,13 @@ import dataclasses
 import sys
 import time
 from collections.abc import Sequence
+from pathlib import Path
 
 from sim2d.config import ConfigError, MatchConfig, RulesConfig
-from sim2d.log import LogError, read_log
-from sim2d.match import Match
+from sim2d.log import LogError, LoggedMatch, read_log
+from sim2d.match import Match, rerun
 from sim2d.render import RenderError, render_log
-from sim2d.scripted import ChaseBall
+from sim2d.scripted import ChaseBall, scripted_from_settings
 
 
 def _match_parser() -> argparse.ArgumentParser:
@@ -38,6 +39,12 @@ def _match_parser() -> argparse.ArgumentParser:
 def _replay_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="python -m sim2d replay", description="Replay a match log.")
     p.add_argument("log", help="a match log written by python -m sim2d --log")
+    p.add_argument(
+        "--verify",
+        action="store_true",
+        help="play the match again from the log's seed and settings and compare the logs "
+        "(scripted controllers only)",
+    )
     p.add_argument("--video", metavar="PATH", help="write a video (.mp4 or .gif)")
     p.add_argument("--frames", metavar="DIR", help="write PNG frames into this folder")
     p.add_argument("--every", type=int, default=1, help="draw every n-th log frame (default 1)")
@@ -114,10 +121,35 @@ def _replay(ns: argparse.Namespace) -> int:
         f"{ns.log}: {len(logged.frames)} frames, {len(logged.events)} events, "
         f"score {end.get('score')}"
     )
+    status = 0
+    if ns.verify:
+        status = _verify(logged, Path(ns.log).read_text(encoding="utf-8"))
     if ns.video or ns.frames:
         count = render_log(logged, ns.video, ns.frames, ns.every, _scale(ns.scale))
         print(f"{count} frames drawn" + (f" into {ns.video}" if ns.video else ""))
-    return 0
+    return status
+
+
+def _verify(logged: LoggedMatch, text: str) -> int:
+    """Play the logged match again; 0 when the new log is identical, else 1."""
+    named = {k: v for k, v in logged.header.get("controllers", {}).items() if v is not None}
+    scripted = logged.header.get("scripted", {})
+    if set(named) != set(scripted):
+        others = sorted(set(named) - set(scripted))
+        raise LogError(f"cannot verify: robots {', '.join(others)} ran non-scripted controllers")
+    try:
+        controllers = scripted_from_settings(scripted)
+    except ValueError as exc:
+        raise LogError(f"cannot verify: {exc}") from None
+    again = rerun(logged, controllers).log.text()
+    if again == text:
+        print(f"verified: the match replays identically ({len(text.splitlines())} lines)")
+        return 0
+    old, new = text.splitlines(), again.splitlines()
+    pairs = enumerate(zip(old, new, strict=False))
+    line = next((i for i, (a, b) in pairs if a != b), min(len(old), len(new)))
+    print(f"the replayed match differs from line {line + 1} on")
+    return 1
 
 
 if __name__ == "__main__":

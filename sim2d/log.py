@@ -5,7 +5,9 @@ Records (``"type"`` tells which):
 
 - ``header`` (first line): ``format`` ("sim2d-match-log"), ``version``, ``seed``, ``config``
   (the whole :class:`~sim2d.config.MatchConfig` as nested mappings), ``robots`` (keys such as
-  "red1" in body order), ``controllers`` (class name per robot key).
+  "red1" in body order), ``controllers`` (class name per robot key), ``scripted`` (class and
+  settings of the controllers from :mod:`sim2d.scripted`, so ``replay --verify`` can rebuild
+  them).
 - ``frame``: ``tick``, ``time`` (s), ``state``, ``half``, ``score`` ([first team, second team]),
   ``ball`` ([x, y]), ``robots`` (per robot in header order: [x, y, theta, head pan,
   penalized 0/1]) and, when a controller drew something, ``overlays`` (robot key -> overlay).

@@ -35,6 +35,7 @@ from sim2d.log import FORMAT, VERSION, LoggedMatch, MatchLog, dumps
 from sim2d.physics import Physics
 from sim2d.radio import SENT, TOO_SOON, Radio
 from sim2d.robot import KICK_KINDS, Robot
+from sim2d.scripted import scripted_settings
 
 MAX_LOGGED_ERRORS = 10  # per robot; later errors are only counted
 
@@ -123,6 +124,7 @@ class Match:
                     k: type(c).__name__ if c is not None else None
                     for k, c in self.controllers.items()
                 },
+                "scripted": scripted_settings(self.controllers),
             }
         )
         self.game = Game(config, self.physics, self.robots, self._emit)

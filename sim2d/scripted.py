@@ -7,12 +7,16 @@ models.
 
 from __future__ import annotations
 
+import dataclasses
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
+from typing import Any
 
 from sim2d.controller import Command, Kick, Observation
 
 
+@dataclass
 class StandStill:
     """Does nothing at all."""
 
@@ -97,3 +101,31 @@ def _go_to(
     far = dist > 0.4
     turn = _wrap((math.atan2(dy, dx) if far else heading) - theta)
     return (speed * fx / dist, speed * fy / dist, _clamp(3.0 * turn, 2.0))
+
+
+SCRIPTS: dict[str, type] = {"ChaseBall": ChaseBall, "StandStill": StandStill}
+
+
+def scripted_settings(controllers: Mapping[str, object | None]) -> dict[str, Any]:
+    """Class name and settings of every scripted controller (written into the log header)."""
+    out: dict[str, Any] = {}
+    for key, controller in controllers.items():
+        if type(controller) in SCRIPTS.values():
+            out[key] = {"class": type(controller).__name__, **dataclasses.asdict(controller)}
+    return out
+
+
+def scripted_from_settings(settings: Mapping[str, Any]) -> dict[str, object]:
+    """Rebuild scripted controllers from :func:`scripted_settings` (registered names only)."""
+    out: dict[str, object] = {}
+    for key, entry in settings.items():
+        if not isinstance(entry, dict) or entry.get("class") not in SCRIPTS:
+            raise ValueError(f"scripted.{key}: not a known scripted controller")
+        cls = SCRIPTS[entry["class"]]
+        names = {f.name for f in dataclasses.fields(cls)}
+        params = {k: v for k, v in entry.items() if k != "class"}
+        for name, value in params.items():
+            if name not in names or not isinstance(value, int | float | str | bool):
+                raise ValueError(f"scripted.{key}.{name}: not a setting of {entry['class']}")
+        out[key] = cls(**params)
+    return out

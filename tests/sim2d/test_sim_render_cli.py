@@ -63,3 +63,44 @@ def test_command_line_reports_user_mistakes_without_traceback(tmp_path, capsys) 
     bad.write_text("not json\n")
     assert main(["replay", str(bad)]) == 2
     assert "bad.jsonl:1" in capsys.readouterr().err
+
+
+def test_replay_verify_plays_the_match_again(tmp_path, capsys) -> None:
+    log = tmp_path / "m.jsonl"
+    assert main(["--seed", "4", "--duration", "4", "--log", str(log)]) == 0
+    capsys.readouterr()
+    assert main(["replay", str(log), "--verify"]) == 0
+    assert "replays identically" in capsys.readouterr().out
+    lines = log.read_text().splitlines()
+    lines[5] = lines[5].replace('"tick":', '"tick": ', 1)  # same JSON, other bytes
+    log.write_text("\n".join(lines) + "\n")
+    assert main(["replay", str(log), "--verify"]) == 1
+    assert "differs from line 6" in capsys.readouterr().out
+
+
+def test_replay_verify_refuses_logs_of_other_controllers(sim, tmp_path, capsys) -> None:
+    class Custom:
+        def step(self, observation):
+            from sim2d.controller import Command
+
+            return Command()
+
+    log = tmp_path / "c.jsonl"
+    Match(sim.config(), seed=1, controllers={"red1": Custom()}).run(0.5).log.write(log)
+    assert main(["replay", str(log), "--verify"]) == 2
+    assert "non-scripted controllers" in capsys.readouterr().err
+
+
+def test_replay_verify_only_builds_registered_scripts(tmp_path, capsys) -> None:
+    import json
+
+    log = tmp_path / "m.jsonl"
+    assert main(["--seed", "4", "--duration", "1", "--log", str(log)]) == 0
+    lines = log.read_text().splitlines()
+    header = json.loads(lines[0])
+    header["scripted"]["red1"] = {"class": "__import__('os').system", "talk": True}
+    header["scripted"]["red2"]["kick"] = ["list"]
+    log.write_text("\n".join([json.dumps(header), *lines[1:]]) + "\n")
+    capsys.readouterr()
+    assert main(["replay", str(log), "--verify"]) == 2
+    assert "not a known scripted controller" in capsys.readouterr().err

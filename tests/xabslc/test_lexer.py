@@ -78,3 +78,9 @@ def test_lexical_errors_name_their_place(text: str, message: str, line: int) -> 
     with pytest.raises(LexError) as err:
         tokenize(text)
     assert err.value.message == message and err.value.line == line
+
+
+def test_three_stars_always_open_an_initial_comment() -> None:
+    assert kinds("/***/ x */ a") == [("HEADER", "/ x "), ("IDENT", "a")]
+    with pytest.raises(LexError):
+        tokenize("a /***/")

@@ -37,6 +37,7 @@ from world import (  # noqa: E402
     WorldModel,
     WorldModelConfig,
 )
+from world.localization.noise import KINDS, ErrorTable  # noqa: E402
 from world.messages import BallMessage  # noqa: E402
 from world.odometry import odometry_delta  # noqa: E402
 from world.synthetic import Walker  # noqa: E402
@@ -48,28 +49,14 @@ CAMERA_HEIGHT, TILT = 0.25, 0.25
 
 
 def noise_from_perception() -> SensorNoise:
-    """The world models' expected noise from perception's fitted error tables (worst bin)."""
+    """The world models' expected noise: perception's fitted error tables, kind by kind."""
     model = default_model()
-
-    def worst(kind: str, up_to: float) -> tuple[float, float]:
+    tables = []
+    for kind in KINDS:
         _, bias, sigma, bearing = model.tables(kind)
-        n = int(np.searchsorted(model.bins, up_to))
-        return float(np.max(np.abs(bias[:n]) + sigma[:n])), float(np.max(bearing[:n]))
-
-    mark_rel, mark_b = max(worst(k, 8.0) for k in ("goal", "post", "beacon"))
-    line_rel, line_b = worst("line_point", 3.0)
-    ball_rel, ball_b = worst("ball", 4.0)
-    return SensorNoise(
-        landmark_distance_abs=0.03,
-        landmark_distance_rel=mark_rel,
-        landmark_bearing=mark_b,
-        line_distance_abs=0.01,
-        line_distance_rel=line_rel,
-        line_bearing=line_b,
-        ball_distance_abs=0.02,
-        ball_distance_rel=ball_rel,
-        ball_bearing=ball_b,
-    )
+        table = ErrorTable(tuple(model.bins), tuple(bias), tuple(sigma), tuple(bearing))
+        tables.append((kind, table))
+    return SensorNoise(tables=tuple(tables))
 
 
 class Ball:
@@ -107,8 +94,7 @@ def frame(t: float, me: int, walkers: list[Walker], pan: float, ball) -> SensorF
 
 def _mirror(m: BallMessage) -> BallMessage:
     """The message of a robot whose localisation is mirrored through the centre spot."""
-    v = None if m.velocity is None else (-m.velocity[0], -m.velocity[1])
-    return replace(m, position=(-m.position[0], -m.position[1]), velocity=v)
+    return replace(m, position=(-m.position[0], -m.position[1]))
 
 
 def start_box(p: Pose2D, xy: float = 0.25, th: float = 0.25) -> PoseBox:

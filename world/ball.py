@@ -86,8 +86,8 @@ class BallModel:
 
     def measurement(self, percept: BallPercept) -> tuple[np.ndarray, np.ndarray]:
         """The percept as a body point with its covariance."""
-        d, b = percept.distance, percept.bearing
-        sd, sb = self.noise.ball_distance(d), d * self.noise.ball_bearing
+        d, b = self.noise.correct("ball", percept.distance), percept.bearing
+        sd, sb = self.noise.distance_sigma("ball", d), d * self.noise.bearing_sigma("ball", d)
         R = rotation(b)
         return np.array([d * math.cos(b), d * math.sin(b)]), R @ np.diag([sd * sd, sb * sb]) @ R.T
 

@@ -118,9 +118,9 @@ class PolarConstraint:
         reach: float = 0.0,
         reach_rel: float = 0.0,
     ) -> PolarConstraint:
-        """The same constraint keeping only the regions the box can reach (boxes only shrink
-        during propagation, so the others can never matter) and, given a ``centre`` pose,
-        within ``reach + reach_rel * distance`` of the point as seen from there."""
+        """Keep only the regions the box can reach (boxes only shrink during propagation, so
+        the others can never matter) and, given a ``centre`` pose, those within
+        ``reach + reach_rel * distance`` of the point as seen from there. Returns self."""
         x0, x1, y0, y1, t0, t1 = box
         a0, a1 = t0 + self.b0, t1 + self.b1
         c0, c1 = cos_range(a0, a1)
@@ -148,7 +148,8 @@ class PolarConstraint:
                     kept.append(region)
             elif a - d <= qx1 and a + d >= qx0 and b - d <= qy1 and b + d >= qy0:
                 kept.append(region)
-        return PolarConstraint(d0, d1, self.b0, self.b1, tuple(kept))
+        self.regions = tuple(kept)
+        return self
 
     def apply(self, box: Box) -> Box | None:
         x0, x1, y0, y1, t0, t1 = box
@@ -224,6 +225,7 @@ class FieldFeatures:
 
     lines: tuple[Region, ...]  # thickened straight lines and the centre circle ring
     crossings: dict[str, tuple[tuple[float, float], ...]]  # kind -> positions
+    landmarks: dict[str, tuple[float, float]]  # name -> position
 
 
 @lru_cache(maxsize=8)
@@ -236,7 +238,8 @@ def field_features(field: FieldGeometry, tolerance: float) -> FieldFeatures:
         )  # fmt: skip
     for (cx, cy), r in field.circles:
         regions.append(("ring", cx, cy, r - tolerance, r + tolerance))
-    return FieldFeatures(tuple(regions), _crossings(field))
+    marks = {m.name: m.position for m in field.landmarks}
+    return FieldFeatures(tuple(regions), _crossings(field), marks)
 
 
 def _crossings(field: FieldGeometry) -> dict[str, tuple[tuple[float, float], ...]]:
@@ -273,26 +276,27 @@ def landmark_constraints(
     mark: LandmarkPercept, position: tuple[float, float], radius: float, noise: SensorNoise
 ) -> list[Constraint]:
     k = noise.sigmas
-    b_half = k * noise.landmark_bearing
+    d = noise.correct(mark.kind, mark.distance)
+    b_half = k * noise.bearing_sigma(mark.kind, d)
     b0, b1 = mark.bearing - b_half, mark.bearing + b_half
     px, py = position
     out: list[Constraint] = [BearingConstraint(px, py, b0, b1)]
     if mark.distance_reliable:
-        d_half = k * noise.landmark_distance(mark.distance) + radius
-        d0, d1 = mark.distance - d_half, mark.distance + d_half
-        out.append(RingConstraint(px, py, d0, d1))
+        d_half = k * noise.distance_sigma(mark.kind, d) + radius
+        out.append(RingConstraint(px, py, d - d_half, d + d_half))
         region = ("box", px - radius, px + radius, py - radius, py + radius)
-        out.append(PolarConstraint(d0, d1, b0, b1, (region,)))
+        out.append(PolarConstraint(d - d_half, d + d_half, b0, b1, (region,)))
     return out
 
 
 def point_constraint(
-    x: float, y: float, regions: tuple[Region, ...], noise: SensorNoise
+    x: float, y: float, regions: tuple[Region, ...], noise: SensorNoise, kind: str = "line_point"
 ) -> PolarConstraint:
-    d, b = math.hypot(x, y), math.atan2(y, x)
+    d = noise.correct(kind, math.hypot(x, y))
+    b = math.atan2(y, x)
     k = noise.sigmas
-    d_half = k * noise.line_distance(d)
-    b_half = k * noise.line_bearing
+    d_half = k * noise.distance_sigma(kind, d)
+    b_half = k * noise.bearing_sigma(kind, d)
     return PolarConstraint(d - d_half, d + d_half, b - b_half, b + b_half, regions)
 
 
@@ -306,17 +310,16 @@ def build_constraints(
     features = field_features(field, noise.line_tolerance)
     out: list[list[Constraint]] = []
     for mark in percepts.landmarks:
-        landmark = field.landmark(mark.name)
         radius = field.post_radius if mark.kind == "post" else field.beacon_radius
         if mark.kind == "goal":
             radius = field.goal_width / 4  # the goal's centre is seen less precisely
-        out.append(landmark_constraints(mark, landmark.position, radius, noise))
+        out.append(landmark_constraints(mark, features.landmarks[mark.name], radius, noise))
     tol = 3.0 * noise.line_tolerance
     all_spots = sum(features.crossings.values(), ())
     for crossing in percepts.crossings:
         spots = features.crossings.get(crossing.kind) or all_spots
         regions = tuple(("box", sx - tol, sx + tol, sy - tol, sy + tol) for sx, sy in spots)
-        out.append([point_constraint(crossing.x, crossing.y, regions, noise)])
+        out.append([point_constraint(crossing.x, crossing.y, regions, noise, "crossing")])
     points = sorted(percepts.line_points, key=lambda p: math.atan2(p.y, p.x))
     for point in _spread(points, max_line_points):
         out.append([point_constraint(point.x, point.y, features.lines, noise)])

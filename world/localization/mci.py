@@ -36,6 +36,8 @@ class MciConfig:
     patience: int = 3  # inconsistent updates before the reset to the sensor box
     gate_xy: float = 0.15  # line points must fit a line this near their predicted place...
     gate_rel: float = 0.08  # ... plus this share of their distance
+    gate_box_xy: float = 0.5  # (only while the box's half-widths are below these)
+    gate_box_theta: float = 0.35
 
 
 @dataclass(frozen=True)
@@ -157,11 +159,15 @@ class ConstraintLocalizer:
     def _gate(self, groups: list[Group], belief: Box) -> list[Group]:
         """Keep only the field regions a seen point can match from the belief box and near its
         place predicted from the box centre; a point matching none is an outlier."""
-        cx, cy, ct = PoseBox.from_tuple(belief).centre
+        cfg = self.config
+        box = PoseBox.from_tuple(belief)
+        hx, hy, ht = box.half_widths
+        near = hx <= cfg.gate_box_xy and hy <= cfg.gate_box_xy and ht <= cfg.gate_box_theta
+        centre = box.centre if near else None  # a wide box's centre predicts nothing
         gated: list[Group] = []
         for group in groups:
             if len(group) == 1 and isinstance(group[0], PolarConstraint):
-                c = group[0].gate(belief, (cx, cy, ct), self.config.gate_xy, self.config.gate_rel)
+                c = group[0].gate(belief, centre, cfg.gate_xy, cfg.gate_rel)
                 if not c.regions:
                     self.rejected += 1
                     continue

@@ -1,9 +1,36 @@
-"""Expected sensor noise: how wide a constraint (or how flat a likelihood) a percept gives."""
+"""Expected sensor noise: how wide a constraint (or how flat a likelihood) a percept gives.
+
+Two forms: a linear model (sigma = abs + rel * distance, no bias), the default; or per-kind
+error tables by distance bin (relative bias and spread, bearing spread), as perception fits
+them for its camera modes. A percept's distance is first corrected by the expected bias.
+"""
 
 from __future__ import annotations
 
+import bisect
 import math
 from dataclasses import dataclass
+
+KINDS = ("goal", "post", "beacon", "line_point", "crossing", "ball")
+
+
+@dataclass(frozen=True)
+class ErrorTable:
+    """Errors of one percept kind by bin of distance (``edges`` has one more entry)."""
+
+    edges: tuple[float, ...]
+    bias: tuple[float, ...]  # relative distance error mean
+    sigma: tuple[float, ...]  # relative distance error spread
+    bearing: tuple[float, ...]  # radians
+
+    def __post_init__(self) -> None:
+        n = len(self.edges) - 1
+        if n < 1 or any(len(v) != n for v in (self.bias, self.sigma, self.bearing)):
+            raise ValueError(f"error table: {n} bins need as many bias, sigma, bearing values")
+
+    def row(self, distance: float) -> tuple[float, float, float]:
+        i = min(max(bisect.bisect_right(self.edges, distance) - 1, 0), len(self.bias) - 1)
+        return self.bias[i], self.sigma[i], self.bearing[i]
 
 
 @dataclass(frozen=True)
@@ -27,6 +54,42 @@ class SensorNoise:
     acoustic_distance: float = 0.15
     acoustic_bearing: float = math.radians(5.0)
     sigmas: float = 3.0
+    tables: tuple[tuple[str, ErrorTable], ...] = ()  # (kind, table): replaces the linear model
+    distance_floor: float = 0.01  # m: no table spread is trusted below these
+    bearing_floor: float = math.radians(0.5)
+
+    def _table(self, kind: str) -> ErrorTable | None:
+        for name, table in self.tables:
+            if name == kind:
+                return table
+        return None
+
+    def correct(self, kind: str, distance: float) -> float:
+        """The distance with the expected bias of its kind removed."""
+        table = self._table(kind)
+        if table is None:
+            return distance
+        return distance / (1.0 + table.row(distance)[0])
+
+    def distance_sigma(self, kind: str, distance: float) -> float:
+        table = self._table(kind)
+        if table is not None:
+            return max(self.distance_floor, table.row(distance)[1] * distance)
+        if kind in ("line_point", "crossing"):
+            return self.line_distance(distance)
+        if kind == "ball":
+            return self.ball_distance(distance)
+        return self.landmark_distance(distance)
+
+    def bearing_sigma(self, kind: str, distance: float) -> float:
+        table = self._table(kind)
+        if table is not None:
+            return max(self.bearing_floor, table.row(distance)[2])
+        if kind in ("line_point", "crossing"):
+            return self.line_bearing
+        if kind == "ball":
+            return self.ball_bearing
+        return self.landmark_bearing
 
     def landmark_distance(self, d: float) -> float:
         return self.landmark_distance_abs + self.landmark_distance_rel * d

@@ -104,18 +104,32 @@ class ParticleLocalizer:
         used = False
         for mark in percepts.landmarks:
             mx, my = self._marks[mark.name]
+            d = noise.correct(mark.kind, mark.distance)
             vx, vy = mx - p[:, 0], my - p[:, 1]
             bearing_err = _wrap(np.arctan2(vy, vx) - p[:, 2] - mark.bearing)
-            ll = -0.5 * (bearing_err / noise.landmark_bearing) ** 2
+            ll = -0.5 * (bearing_err / noise.bearing_sigma(mark.kind, d)) ** 2
             if mark.distance_reliable:
-                sd = noise.landmark_distance(mark.distance)
-                ll = ll - 0.5 * ((np.hypot(vx, vy) - mark.distance) / sd) ** 2
+                sd = noise.distance_sigma(mark.kind, d)
+                ll = ll - 0.5 * ((np.hypot(vx, vy) - d) / sd) ** 2
             total += np.maximum(ll, floor)
             used = True
         points = percepts.line_points
         if points:
             step = max(1, len(points) // cfg.max_line_points)
-            pts = np.array([(q.x, q.y) for q in points[::step]][: cfg.max_line_points])
+            raw = [(q.x, q.y) for q in points[::step]][: cfg.max_line_points]
+            dist = [math.hypot(x, y) for x, y in raw]
+            fixed = [noise.correct("line_point", r) / r for r in dist]
+            pts = np.array([(x * f, y * f) for (x, y), f in zip(raw, fixed, strict=True)])
+            sd = np.array(
+                [
+                    math.hypot(
+                        noise.distance_sigma("line_point", r),
+                        r * noise.bearing_sigma("line_point", r),
+                    )
+                    + noise.line_tolerance
+                    for r in dist
+                ]
+            )
             c, s = np.cos(p[:, 2])[:, None], np.sin(p[:, 2])[:, None]
             fx = p[:, 0:1] + c * pts[:, 0] - s * pts[:, 1]  # (N, P)
             fy = p[:, 1:2] + s * pts[:, 0] + c * pts[:, 1]
@@ -123,11 +137,10 @@ class ParticleLocalizer:
                             fx[..., None] - self._seg_hi[:, 0])  # fmt: skip
             gy = np.maximum(np.maximum(self._seg_lo[:, 1] - fy[..., None], 0.0),
                             fy[..., None] - self._seg_hi[:, 1])  # fmt: skip
-            dist = np.sqrt(gx * gx + gy * gy).min(axis=2)
+            near = np.sqrt(gx * gx + gy * gy).min(axis=2)
             for cx, cy, r in self._circles:
-                dist = np.minimum(dist, np.abs(np.hypot(fx - cx, fy - cy) - r))
-            sd = noise.line_distance(np.hypot(pts[:, 0], pts[:, 1])) + noise.line_tolerance
-            total += np.maximum(-0.5 * (dist / sd) ** 2, floor).sum(axis=1)
+                near = np.minimum(near, np.abs(np.hypot(fx - cx, fy - cy) - r))
+            total += np.maximum(-0.5 * (near / sd) ** 2, floor).sum(axis=1)
             used = True
         return total if used else None
 

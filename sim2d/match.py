@@ -315,6 +315,8 @@ class Match:
                     if velocity is not None:
                         physics.set_ball_velocity(*velocity)
                         physics.last_touch = robot.index
+                        speed = round(math.hypot(*velocity), 3)
+                        self._emit("kick", robot=robot.key, kick=command.kick.kind, speed=speed)
                 if command.sound:
                     x, y, _ = robot.xya
                     self.sounds.append(SoundEmission(robot.id, (x, y), now))

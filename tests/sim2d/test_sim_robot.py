@@ -67,6 +67,9 @@ def test_kick_only_when_the_ball_is_in_reach_in_front(sim) -> None:
     vx, vy = match.physics.ball.velocity
     assert vx > 1.5 and abs(vy) < 0.6  # forward, with some direction noise
     assert match.physics.last_touch == red3.index
+    kick = [e for e in match.events if e["kind"] == "kick"]
+    assert [(e["robot"], e["kick"]) for e in kick] == [("red3", "forward")]
+    assert kick[0]["speed"] == pytest.approx(math.hypot(vx, vy), abs=0.05)  # minus rolling
 
 
 def test_side_kick_goes_sideways(sim) -> None:

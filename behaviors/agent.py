@@ -33,7 +33,7 @@ from perception.percepts import Percepts
 from runtime import Engine, Host, MessageError
 from sim2d.config import MatchConfig
 from sim2d.controller import Command, Kick, Observation, Pose2D, SensorFrame
-from world import BallMessage, PoseBox, TeammateMessage, WorldModel, WorldState
+from world import BallMessage, PoseBox, TeammateMessage, WorldModel, WorldState, odometry_delta
 
 # kick-off places in the team frame (mm): the kicking-off team and the other one
 KICKOFF_SPOTS = {
@@ -43,25 +43,60 @@ KICKOFF_SPOTS = {
 LAYERS = ("perception", "world", "behaviour")
 
 
+@dataclass(frozen=True)
+class Situation:
+    """What motion needs between cognition cycles: pose, ball and obstacles (body frame)."""
+
+    time: float
+    odometry: Pose2D  # the accumulated odometry at ``time``
+    pose: tuple[float, float, float]  # field frame
+    ball: tuple[float, float] | None  # body frame
+    ball_velocity: tuple[float, float]  # body frame
+    seen_at: float  # when the own camera last saw the ball
+    obstacles: tuple[tuple[float, float], ...]
+
+    def moved(self, odometry: Pose2D, time: float) -> Situation:
+        """The situation after the motion the odometry measured since (the ball rolls on)."""
+        d = odometry_delta(self.odometry, odometry)
+        x, y, th = self.pose
+        c, s = math.cos(th), math.sin(th)
+        pose = (x + c * d.x - s * d.y, y + s * d.x + c * d.y, wrap(th + d.theta))
+        cd, sd = math.cos(d.theta), math.sin(d.theta)
+
+        def body(p: tuple[float, float]) -> tuple[float, float]:
+            px, py = p[0] - d.x, p[1] - d.y
+            return cd * px + sd * py, -sd * px + cd * py
+
+        ball = None
+        if self.ball is not None:
+            dt = time - self.time
+            vx, vy = self.ball_velocity
+            ball = body((self.ball[0] + vx * dt, self.ball[1] + vy * dt))
+        vx, vy = self.ball_velocity
+        velocity = (cd * vx + sd * vy, -sd * vx + cd * vy)
+        obstacles = tuple(body(o) for o in self.obstacles)
+        return Situation(time, odometry, pose, ball, velocity, self.seen_at, obstacles)
+
+
 class Camera(Protocol):
     def perceive(self, frame: SensorFrame) -> Percepts: ...
 
 
-def make_camera(mode: str, config: MatchConfig, seed: int) -> Camera:
-    """The camera model of a perception mode: ``geometric`` (fast) or ``image`` (pixels)."""
+def make_camera(mode: str, config: MatchConfig, seed: int, match_seed: int = 0) -> Camera:
+    """The camera model of a perception mode: ``geometric`` (fast) or ``image`` (pixels).
+
+    ``seed`` is the robot's own noise; the lighting is the match's (``match_seed``)."""
     if mode == "geometric":
         from perception.geometric import GeometricPerception
 
         return GeometricPerception(config.field, seed=seed, scan_step=16)
     if mode == "image":
-        try:
-            from perception.pipeline import ImagePerception  # type: ignore[import-not-found]
-        except ImportError:
-            raise ValueError(
-                "perception mode 'image': the image pipeline (perception.pipeline) is not "
-                "available in this checkout; use --perception geometric"
-            ) from None
-        return ImagePerception(config.field, seed=seed)
+        from perception.image import Lighting
+        from perception.pipeline import ImagePerception
+
+        return ImagePerception(
+            config.field, seed=seed, lighting=Lighting.for_match(match_seed), scan_step=8
+        )
     raise ValueError(f"perception mode {mode!r}: expected 'geometric' or 'image'")
 
 
@@ -70,7 +105,7 @@ class AgentOptions:
     perception: str = "geometric"
     acoustic: bool = True  # detect teammates' acoustic codes (and emit the own one)
     synchronization_ticks: int = 3  # engine ticks a capacity/synchronized state must be wanted
-    cognition_hz: float = 10.0  # perception, world models and behaviour; motion runs every tick
+    cognition_hz: float = 5.0  # perception, world models and behaviour; motion runs every tick
     message_interval: float = 0.1  # s between team messages (the radio allows 10 per second)
     message_max_age: float = 0.6  # s a teammate's message stays valid
     overlay: bool = False  # draw estimates in videos (costs log space)
@@ -89,6 +124,7 @@ class SoccerAgent:
         options: AgentOptions | None = None,
         seed: int = 0,
         camera: Camera | None = None,
+        match_seed: int = 0,
     ) -> None:
         self.config = config or MatchConfig()
         self.options = opts = options or AgentOptions()
@@ -103,7 +139,7 @@ class SoccerAgent:
         self._striker_index = roles.get(("field_player", "striker"))
         self._supporter_index = roles.get(("field_player", "supporter"))
         self._role_names = {s.index: s.state for s in self.engine.coop_states}
-        self.camera = camera or make_camera(opts.perception, self.config, seed)
+        self.camera = camera or make_camera(opts.perception, self.config, seed, match_seed)
         self.acoustic = None
         if opts.acoustic:
             from perception.acoustic import AcousticDetector
@@ -130,6 +166,9 @@ class SoccerAgent:
         self.profile = dict.fromkeys(LAYERS, 0.0)
         self.cycles = 0  # cognition cycles run
         self._executing: tuple[int, ...] = ()
+        self._situation: Situation | None = None
+        self._inbox: list[SoccerMessage] = []
+        self._kicked_at = -math.inf
         self._last: Command | None = None
         self._next_cycle = -math.inf
         self._coop: dict[int, tuple[bytes, Any]] = {}  # sender -> (coop bytes, decoded)
@@ -142,13 +181,16 @@ class SoccerAgent:
         if game.half != self.half or self.world is None:
             self._start_half(obs)
             self._next_cycle = -math.inf
+        # the radio delivers on any tick: keep what arrives until the next cognition cycle
+        self._inbox.extend(self.view.receive(obs.messages, obs.time))
         if obs.time < self._next_cycle - 1e-6 and self._last is not None:
-            last = self._last
-            return Command(last.walk, last.head_pan, last.head_tilt, overlay=last.overlay)
+            return self._between_cycles(obs)
         period = 1.0 / self.options.cognition_hz
         self._next_cycle = max(self._next_cycle + period, obs.time)
         self.cycles += 1
         self._last = command = self._think(obs)
+        if command.kick is not None:
+            self._kicked_at = obs.time
         return command
 
     def _think(self, obs: Observation) -> Command:
@@ -158,7 +200,7 @@ class SoccerAgent:
         if self.acoustic is not None:
             percepts.acoustic = self._listen(obs.sensors)
         t1 = clock()
-        fresh = self.view.receive(obs.messages, obs.time)
+        fresh, self._inbox = self._inbox, []
         balls = [
             BallMessage(m.sender, m.ball, m.ball_covariance)
             for m in fresh
@@ -331,48 +373,28 @@ class SoccerAgent:
         ball: tuple[float, float, float] | None,
         percepts: Percepts,
     ) -> Command:
-        req, frame = self.requests, self.frame
         pose = state.pose
         me = (pose.x, pose.y, pose.theta)
         own = state.ball
-        if own.valid and own.seen_age < 0.5:
+        fresh = own.valid and own.seen_age < 0.5
+        if fresh:
             ball_body: tuple[float, float] | None = own.position
         elif ball is not None:
             ball_body = to_body(me, ball[0], ball[1])
         else:
             ball_body = None
-        obstacles = [
+        obstacles = tuple(
             (r.distance * math.cos(r.bearing), r.distance * math.sin(r.bearing))
             for r in percepts.robots
             if r.distance < 0.6
-        ]
-        name, args = req.motion
-        command = Command()
-        self.kicked = False
-        if name == "walk_to":
-            tx, ty = frame.point_to_field(args[0], args[1])
-            heading = frame.angle_to_field(args[2])
-            command.walk = walk.go_to(to_body(me, tx, ty), wrap(heading - pose.theta), obstacles)
-        elif name == "approach_ball" and ball_body is not None:
-            ax, ay = frame.point_to_field(args[0], args[1])
-            command.walk = walk.approach_ball(ball_body, to_body(me, ax, ay), obstacles)
-        elif name == "kick" and ball_body is not None:
-            if own.valid and own.seen_age < 0.3 and ball_in_reach(ball_body):
-                kind = str(args[0]).removeprefix("kick_kind.")
-                command.kick = Kick(kind, float(args[1]))
-                self.kicked = True
-            else:
-                command.walk = creep_to_ball(ball_body)
-        elif name == "intercept_ball" and ball_body is not None:
-            command.walk = walk.intercept(ball_body, own.velocity, obstacles)
-        elif name == "turn":
-            command.walk = walk.limit(0.0, 0.0, math.radians(args[0]))
-        head, hargs = req.head
-        if head == "scan_head":
-            command.head_pan, command.head_tilt = scan(obs.time, hargs[0])
-        else:
-            command.head_pan, command.head_tilt = look_at(ball_body)
-        command.walk = tuple(float(v) for v in command.walk)  # type: ignore[assignment]
+        )
+        seen_at = obs.time - own.seen_age if own.valid else -math.inf
+        self._situation = situation = Situation(
+            obs.time, obs.odometry, me, ball_body, own.velocity if fresh else (0.0, 0.0),
+            seen_at, obstacles,
+        )  # fmt: skip
+        command = self._motion(obs, situation)
+        req = self.requests
         if req.sound and not self._sound_was and obs.time - self.last_sound > 1.5:
             command.sound = self.acoustic is not None
             self.last_sound = obs.time
@@ -385,12 +407,70 @@ class SoccerAgent:
             command.message = self._message(obs, state).encode()
             self.last_sent = obs.time
         if self.options.overlay:
-            command.overlay = {
-                "pose": [pose.x, pose.y, pose.theta],
-                "text": self.role or name,
-            }
+            command.overlay = {"pose": list(me), "text": self.role or req.motion[0]}
             if ball is not None:
                 command.overlay["ball"] = [ball[0], ball[1]]
+        return command
+
+    def _motion(self, obs: Observation, sit: Situation) -> Command:
+        """Walk, head and kick for the basic behaviours' requests in situation ``sit``."""
+        frame = self.frame
+        me, ball_body, obstacles = sit.pose, sit.ball, sit.obstacles
+        name, args = self.requests.motion
+        command = Command()
+        if name == "walk_to":
+            tx, ty = frame.point_to_field(args[0], args[1])
+            heading = frame.angle_to_field(args[2])
+            command.walk = walk.go_to(to_body(me, tx, ty), wrap(heading - me[2]), obstacles)
+        elif name == "approach_ball" and ball_body is not None:
+            ax, ay = frame.point_to_field(args[0], args[1])
+            command.walk = walk.approach_ball(ball_body, to_body(me, ax, ay), obstacles)
+        elif name == "kick" and ball_body is not None:
+            if obs.time - sit.seen_at < 0.4 and ball_in_reach(ball_body):
+                kind = str(args[0]).removeprefix("kick_kind.")
+                command.kick = Kick(kind, float(args[1]))
+            else:
+                command.walk = creep_to_ball(ball_body)
+        elif name == "intercept_ball" and ball_body is not None:
+            command.walk = walk.intercept(ball_body, sit.ball_velocity, obstacles)
+        elif name == "turn":
+            command.walk = walk.limit(0.0, 0.0, math.radians(args[0]))
+        command.walk = self._keep_inside(command.walk, me)
+        head, hargs = self.requests.head
+        if head == "scan_head":
+            command.head_pan, command.head_tilt = scan(obs.time, hargs[0])
+        else:
+            command.head_pan, command.head_tilt = look_at(ball_body)
+        self.kicked = command.kick is not None
+        return command
+
+    def _keep_inside(
+        self, request: tuple[float, float, float], me: tuple[float, float, float]
+    ) -> tuple[float, float, float]:
+        """Drop the part of a walk that would carry the robot over a field line."""
+        vx, vy, omega = (float(v) for v in request)
+        geo = self.config.field
+        x, y, th = me
+        c, s = math.cos(th), math.sin(th)
+        fx, fy = c * vx - s * vy, s * vx + c * vy  # field-frame velocity
+        margin = 0.05
+        if (x > geo.half_length - margin and fx > 0) or (x < -geo.half_length + margin and fx < 0):
+            fx = 0.0
+        if (y > geo.half_width - margin and fy > 0) or (y < -geo.half_width + margin and fy < 0):
+            fy = 0.0
+        return (c * fx + s * fy, -s * fx + c * fy, omega)
+
+    def _between_cycles(self, obs: Observation) -> Command:
+        """Motion runs every tick: the last situation moved on by odometry, the same requests."""
+        sit = self._situation
+        if sit is None or self._last is None:
+            return Command()
+        command = self._motion(obs, sit.moved(obs.odometry, obs.time))
+        if command.kick is not None and self._kicked_at > sit.time:
+            command.kick = None  # one kick per cognition cycle
+        if command.kick is not None:
+            self._kicked_at = obs.time
+        command.overlay = self._last.overlay
         return command
 
     def _message(self, obs: Observation, state: WorldState) -> SoccerMessage:

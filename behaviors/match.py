@@ -42,6 +42,7 @@ class MatchSpec:
     perception: str = "geometric"
     radio_loss: float = 0.0
     acoustic: bool = True
+    cognition_hz: float = 5.0  # perception, world models and behaviour (motion: every tick)
     video: str | None = None
     log: str | None = None
     video_every: int = 3  # draw every n-th log frame (the log holds 10 frames per second)
@@ -104,7 +105,13 @@ def build_agents(
         for number in range(1, config.robots_per_team + 1):
             agent_seed = seed * 1000 + 100 * t + number
             agents[f"{team}{number}"] = SoccerAgent(
-                behaviors[team].code, team, number, config, options, seed=agent_seed
+                behaviors[team].code,
+                team,
+                number,
+                config,
+                options,
+                seed=agent_seed,
+                match_seed=seed,
             )
     return agents
 
@@ -120,6 +127,7 @@ def run_match(
     options = AgentOptions(
         perception=spec.perception,
         acoustic=spec.acoustic,
+        cognition_hz=spec.cognition_hz,
         overlay=spec.video is not None or spec.log is not None,
     )
     agents = build_agents(config, {red: home, blue: away}, spec.seed, options)

@@ -179,10 +179,12 @@ class Game:
                 self._set_state(PLAYING, time)
 
     def _all_ready(self) -> bool:
+        """Every robot on the field stands (nearly) still on a legal kick-off spot."""
         for robot in self.robots:
             if robot.penalized:
                 continue
-            if robot.walk != (0.0, 0.0, 0.0) or not self.is_legal(robot):
+            vx, vy, w = robot.walk
+            if abs(vx) + abs(vy) > 0.02 or abs(w) > 0.1 or not self.is_legal(robot):
                 return False
         return True
 

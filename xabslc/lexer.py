@@ -59,29 +59,26 @@ TERMINAL_TEXT: dict[str, str] = {
 }
 
 # Keywords first, accepted only when the whole run of name characters and `-` is the keyword.
-# White space is eaten in front of every token; positions are offsets (see line_column).
+# One token per match, white space in front of it eaten; the text alone tells the token's kind.
 # Keywords are recognised afterwards, only when no `-` follows (the run quirk of 2.4).
-_MASTER = re.compile(
-    r"""[ \t\r\n]*(?:
-    (?P<name>@?[A-Za-z_][A-Za-z0-9_.]*)
-  | (?P<op><=|>=|==|!=|&&|\|\||[%!<>{}();+\-=,?:|])
-  | (?P<number>[0-9]+(?:\.[0-9]*)?)
-  | (?P<header>/\*\*\*.*?\*/)
-  | (?P<doc>/\*\*(?!\*).*?\*/)
-  | (?P<block>/\*(?!\*).*?\*/)
-  | (?P<open>/\*)
-  | (?P<line>//[^\r\n]*[\r\n])
-  | (?P<stray>\*/)
-  | (?P<star>[*/])
-  | (?P<string>"[^"]*")
-  | (?P<openstring>")
-  | (?P<range>\[[^\]]*\])
-  | (?P<openrange>\[)
-  | (?P<bad>.)
+_TOKEN = re.compile(
+    r"""[ \t\r\n]*(
+    @?[A-Za-z_][A-Za-z0-9_.]*
+  | <=|>=|==|!=|&&|\|\||[%!<>{}();+\-=,?:|]
+  | [0-9]+(?:\.[0-9]*)?
+  | /\*\*\*.*?\*/ | /\*\*(?!\*).*?\*/ | /\*(?!\*).*?\*/ | /\*
+  | //[^\r\n]*[\r\n]
+  | \*/ | [*/]
+  | "[^"]*" | "
+  | \[[^\]]*\] | \[
+  | .
   | $)""",
     re.VERBOSE | re.DOTALL,
 )
+_NAME_START = frozenset("_abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ")
+_DIGITS = frozenset("0123456789")
 _KEYWORD_TYPE = {word: word.upper() for word in KEYWORDS}
+_FIXED = {**_KEYWORD_TYPE, **PUNCTUATION}
 
 # A token: (terminal name, text, offset). Tuples keep the lexer fast.
 Tok = tuple[str, str, int]
@@ -101,55 +98,65 @@ class LexError(Exception):
         return f"{self.line}:{self.column}: {self.message}"
 
 
-_FAIL = {
-    "open": ("comment is never closed", "close it with `*/`"),
-    "stray": ("`*/` outside a comment", None),
-    "openstring": ("string is never closed", 'close it with `"`'),
-    "openrange": ("range is never closed", "close it with `]`"),
-}
-
-
 def tokenize(text: str) -> list[Tok]:
     """All tokens of ``text`` (comments dropped, doc and initial comments kept)."""
     tokens: list[Tok] = []
     append = tokens.append
-    for m in _MASTER.finditer(text):
-        kind = m.lastgroup
-        if kind == "name":
-            value = m.group(kind)
-            if value in _KEYWORD_TYPE and not text.startswith("-", m.end()):
-                append((_KEYWORD_TYPE[value], value, m.start(kind)))
-            else:
-                append(("IDENT", value, m.start(kind)))
-        elif kind == "op" or kind == "star":
-            value = m.group(kind)
-            append((PUNCTUATION[value], value, m.start(kind)))
-        elif kind == "number":
-            append(("NUMBER", m.group(kind), m.start(kind)))
-        elif kind is None or kind == "line" or kind == "block":
-            continue  # white space at the end, comments
-        else:
-            _other(kind, m.group(kind), m.start(kind), text, tokens)
+    find, starts = text.find, text.startswith
+    fixed = _FIXED.get
+    pos = 0
+    for value in _TOKEN.findall(text):
+        # the match is blanks then `value`, so `value` first occurs right after the blanks
+        pos = find(value, pos)
+        kind = fixed(value)
+        first = value[:1]
+        if kind is not None:
+            if first in _NAME_START and starts("-", pos + len(value)):
+                kind = "IDENT"  # `state_time-100`: the keyword run is not a keyword
+            append((kind, value, pos))
+        elif first in _NAME_START or (first == "@" and len(value) > 1):
+            append(("IDENT", value, pos))
+        elif first in _DIGITS:
+            append(("NUMBER", value, pos))
+        elif value:
+            _other(value, pos, text, tokens)
+        pos += len(value)
     return tokens
 
 
-def _other(kind: str, value: str, pos: int, text: str, tokens: list[Tok]) -> None:
-    if kind == "range":
-        tokens.append(("RANGE", value, pos))
-    elif kind == "doc":
-        tokens.append(("DOC", value[3:-2].strip(), pos))
-    elif kind == "string":
+def _other(value: str, pos: int, text: str, tokens: list[Tok]) -> None:
+    """Comments, strings, ranges and lexical errors."""
+    closed = len(value) >= 2
+    if value.startswith("/*"):
+        closed = len(value) >= 4 and value.endswith("*/")
+        if closed and value.startswith("/***"):
+            tokens.append(("HEADER", value[4:-2], pos))
+        elif closed and value.startswith("/**"):
+            tokens.append(("DOC", value[3:-2].strip(), pos))
+        elif closed:
+            return  # a block comment
+        else:
+            _fail(text, pos, tokens, "comment is never closed", "close it with `*/`")
+    elif value.startswith("//"):
+        return
+    elif value.startswith('"') and closed:
         tokens.append(("STRING", value[1:-1], pos))
-    elif kind == "header":
-        tokens.append(("HEADER", value[4:-2], pos))
-    elif kind == "bad":
-        hint = "a number needs a digit before the point (`0.5`)" if value == "." else None
-        line, column = line_column(text, pos)
-        raise LexError(f"illegal character `{_show(value)}`", line, column, hint, tokens)
+    elif value.startswith("[") and closed:
+        tokens.append(("RANGE", value, pos))
+    elif value == '"':
+        _fail(text, pos, tokens, "string is never closed", 'close it with `"`')
+    elif value == "[":
+        _fail(text, pos, tokens, "range is never closed", "close it with `]`")
+    elif value == "*/":
+        _fail(text, pos, tokens, "`*/` outside a comment", None)
     else:
-        message, hint = _FAIL[kind]
-        line, column = line_column(text, pos)
-        raise LexError(message, line, column, hint, tokens)
+        hint = "a number needs a digit before the point (`0.5`)" if value == "." else None
+        _fail(text, pos, tokens, f"illegal character `{_show(value)}`", hint)
+
+
+def _fail(text: str, pos: int, tokens: list[Tok], message: str, hint: str | None) -> None:
+    line, column = line_column(text, pos)
+    raise LexError(message, line, column, hint, tokens)
 
 
 def line_column(text: str, offset: int) -> tuple[int, int]:

@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from xabslc.lexer import LexError, LineTable, line_column, tokenize
 
@@ -84,3 +86,18 @@ def test_three_stars_always_open_an_initial_comment() -> None:
     assert kinds("/***/ x */ a") == [("HEADER", "/ x "), ("IDENT", "a")]
     with pytest.raises(LexError):
         tokenize("a /***/")
+
+
+@settings(max_examples=300, derandomize=True)
+@given(st.text(alphabet='ab_@.-09 \t\r\n/*"[]{}();=<>!&|?:,#%+', max_size=60))
+def test_tokens_point_at_their_text_in_order(text: str) -> None:
+    try:
+        tokens = tokenize(text)
+    except LexError as err:
+        assert err.line >= 1 and err.column >= 1
+        return
+    offsets = [t[2] for t in tokens]
+    assert offsets == sorted(set(offsets))
+    for kind, value, pos in tokens:
+        if kind not in ("DOC", "HEADER", "STRING"):
+            assert text[pos : pos + len(value)] == value

@@ -21,7 +21,7 @@ _EXPORTS = {
     "FieldGeometry": "sim2d.field",
     "Match": "sim2d.match",
     "MatchResult": "sim2d.match",
-    "CommandError": "sim2d.match",
+    "CommandError": "sim2d.commands",
     "MatchLog": "sim2d.log",
     "LoggedMatch": "sim2d.log",
     "LogError": "sim2d.log",

@@ -36,6 +36,8 @@ from sim2d.radio import SENT, TOO_SOON, Radio
 from sim2d.robot import Robot
 from sim2d.scripted import scripted_settings
 
+__all__ = ["Match", "MatchResult", "CommandError", "check_command", "rerun", "robot_key"]
+
 MAX_LOGGED_ERRORS = 10  # per robot; later errors are only counted
 
 
@@ -360,9 +362,6 @@ class Match:
 
 def _wrap(angle: float) -> float:
     return (angle + math.pi) % (2 * math.pi) - math.pi
-
-
-__all__ = ["Match", "MatchResult", "CommandError", "check_command", "rerun", "robot_key"]
 
 
 def rerun(logged: LoggedMatch, controllers: Mapping[str | RobotId, Controller]) -> MatchResult:

@@ -388,6 +388,18 @@ def _syntax_error(stuck: _Stuck, tokens: list[Tok], text: str) -> SyntaxError_:
         hint = f"`{value}` is a keyword and cannot be used as a name"
     elif "SEMI" in expected_kinds and before is not None and before_line < line:
         hint = f"missing `;` at the end of line {before_line}?"
+    elif kind == "IDENT" and before is not None and before[0] == "NUMBER" and value[0] in "eE":
+        hint = "numbers have no exponent: write the value in full (`1500`)"
+    elif kind == "INITIAL" and before is not None and before[0] == "TARGET":
+        hint = "write `initial target state`"
+    elif before is not None and before[0] == "ELSE" and expected_kinds <= {"IF", "LBRACE", "DOC"}:
+        hint = "a common decision has no final `else`: write `else if (...)` or end the chain"
+    elif expected_kinds == {"ELSE", "DOC"}:
+        hint = "every `if` in a state's decision needs an `else` (`else stay;`)"
+    elif expected_kinds == {"ACTION"}:
+        hint = "a state needs an action block, even an empty one: `action { }`"
+    elif expected_kinds == {"$END"}:
+        hint = "a file holds one option or one namespace; move what follows into a file of its own"
     elif kind == "QMARK":
         hint = "a `? :` inside a branch needs parentheses: `c ? 1 : (d ? 2 : 3)`"
     elif kind in ("LT", "LE", "GT", "GE", "EQ", "NE"):

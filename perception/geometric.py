@@ -64,9 +64,17 @@ class GeometricPerception:
         seen[marks] &= (box[marks, 0] >= 0) & (box[marks, 2] <= width)
         rows = np.nonzero(seen)[0]
         kinds, names = scene.kinds(), scene.names()
-        cross_xy, cross_rows = scene.crossing_table()
+        cross_xy, cross_rows = scene.crossing_table(occlude=False)
         scan_rows = scene.scan_rows(ROW_STEP)
-        lines = scene.line_points(self.columns, self.noise.line_min_width_px, rows=scan_rows)
+        lines = scene.line_points(self.columns, self.noise.line_min_width_px, False, scan_rows)
+        if scene.robot_xy.size and (len(cross_xy) or len(lines)):  # one occlusion test for both
+            n_c = len(cross_xy)
+            free = ~scene.occluded(np.concatenate([cross_xy, lines]), 0.0)
+            cross_xy, cross_rows, lines = (
+                cross_xy[free[:n_c]],
+                cross_rows[free[:n_c]],
+                lines[free[n_c:]],
+            )
         n_o, n_c = len(rows), len(cross_rows)
         xy = np.concatenate([t["xy"][rows], cross_xy, lines])
         codes = np.concatenate(

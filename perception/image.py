@@ -145,13 +145,17 @@ class Renderer:
                 body += _upright(x, y, lk.radius, 0.0, lk.height)
                 items.append(("body", len(body), colors[obj.name]))
                 body += _upright(x, y, lk.radius, lk.jersey_bottom, lk.jersey_top)
-        body_cam = cam.to_camera(np.array(body)) if body else np.zeros((0, 3))
-        front = body_cam[:, 2] > 2 * NEAR
+        # every polygon's corners in camera coordinates, four per polygon
+        polys = [cam.to_camera(np.array(body))] if body else []
+        polys += [w for w in cam_polys]
+        corners = np.concatenate(polys) if polys else np.zeros((0, 3))
+        n_body = len(body)
+        front = corners[:, 2] > 2 * NEAR
         k = cam.intrinsics
-        depth = np.where(front, body_cam[:, 2], 1.0)
-        pix = np.empty((len(body_cam), 2), dtype=np.int32)
-        pix[:, 0] = ((k.cx + k.fx * body_cam[:, 0] / depth) * SCALE).clip(-LIMIT, LIMIT)
-        pix[:, 1] = ((k.cy + k.fy * body_cam[:, 1] / depth) * SCALE).clip(-LIMIT, LIMIT)
+        depth = np.where(front, corners[:, 2], 1.0)
+        pix = np.empty((len(corners), 2), dtype=np.int32)
+        pix[:, 0] = ((k.cx + k.fx * corners[:, 0] / depth) * SCALE).clip(-LIMIT, LIMIT)
+        pix[:, 1] = ((k.cy + k.fy * corners[:, 1] / depth) * SCALE).clip(-LIMIT, LIMIT)
         for what, i, arg in items:
             if what == "ball":
                 ball = arg
@@ -159,10 +163,11 @@ class Renderer:
                 radius = max(1, round(ball.size * SCALE))  # type: ignore[attr-defined]
                 cv2.circle(image, centre, radius, colors["ball"], -1, line_type, SHIFT)
                 continue
-            if what == "body" and front[i : i + 4].all():
-                poly = pix[i : i + 4]
+            j = i if what == "body" else n_body + 4 * i
+            if front[j : j + 4].all():
+                poly = pix[j : j + 4]
             else:
-                poly = _to_pixels(cam, body_cam[i : i + 4] if what == "body" else cam_polys[i])
+                poly = _to_pixels(cam, corners[j : j + 4])
                 if poly is None:
                     continue
             cv2.fillConvexPoly(image, poly, arg, line_type, SHIFT)
@@ -251,28 +256,29 @@ def _clip_near(c: np.ndarray) -> np.ndarray:
 
 
 def _ground_quads(scene: Scene) -> list[np.ndarray]:
-    """Pixel polygons of the field lines as ground stripes of the line width."""
-    c = scene.field_to_camera(scene.features.line_quads)  # (M, 4, 3)
-    cam = scene.camera
-    k = cam.intrinsics
-    depth = c[..., 2]
-    near = depth > 2 * NEAR
-    front = near.all(axis=1)
-    polys = []
-    if front.any():
-        cf = c[front]
-        pix = np.empty((len(cf), 4, 2))
-        pix[..., 0] = (k.cx + k.fx * cf[..., 0] / cf[..., 2]) * SCALE
-        pix[..., 1] = (k.cy + k.fy * cf[..., 1] / cf[..., 2]) * SCALE
-        lo, hi = pix.min(axis=1), pix.max(axis=1)
-        inside = (hi[:, 0] >= 0) & (lo[:, 0] <= k.width * SCALE)
-        inside &= (hi[:, 1] >= 0) & (lo[:, 1] <= k.height * SCALE)
-        polys += list(pix[inside].clip(-LIMIT, LIMIT).astype(np.int32))
-    for i in np.nonzero(~front & near.any(axis=1))[0]:
-        poly = _to_pixels(cam, c[i])
-        if poly is not None:
-            polys.append(poly)
-    return polys
+    """Pixel polygons of the field lines as ground stripes of the line width; a stripe that
+    reaches behind the camera is cut a little in front of the lens first."""
+    feats = scene.features
+    ends = scene.field_to_camera(feats.stripe_ends)  # (M, 2, 3)
+    side = scene.field_dir_to_camera(feats.stripe_sides)  # (M, 3)
+    plane = 2 * NEAR + scene.field.line_width
+    za, zb = ends[:, 0, 2], ends[:, 1, 2]
+    keep = (za > plane) | (zb > plane)
+    a, b, side, za, zb = ends[keep, 0], ends[keep, 1], side[keep], za[keep], zb[keep]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = np.clip((plane - za) / (zb - za), 0.0, 1.0)[:, None]
+    cut = a + t * (b - a)
+    a = np.where((za < plane)[:, None], cut, a)
+    b = np.where((zb < plane)[:, None], cut, b)
+    quads = np.stack([a + side, b + side, b - side, a - side], axis=1)  # (M', 4, 3)
+    k = scene.camera.intrinsics
+    pix = np.empty((len(quads), 4, 2))
+    pix[..., 0] = (k.cx + k.fx * quads[..., 0] / quads[..., 2]) * SCALE
+    pix[..., 1] = (k.cy + k.fy * quads[..., 1] / quads[..., 2]) * SCALE
+    lo, hi = pix.min(axis=1), pix.max(axis=1)
+    inside = (hi[:, 0] >= 0) & (lo[:, 0] <= k.width * SCALE)
+    inside &= (hi[:, 1] >= 0) & (lo[:, 1] <= k.height * SCALE)
+    return list(pix[inside].clip(-LIMIT, LIMIT).astype(np.int32))
 
 
 def _sky_polygon(cam: Camera) -> np.ndarray | None:

@@ -13,7 +13,7 @@ from functools import lru_cache
 
 import numpy as np
 
-from perception.camera import NEAR, Camera
+from perception.camera import NEAR, Camera, CameraIntrinsics
 from sim2d.controller import Pose2D, SensorFrame
 from sim2d.field import FieldGeometry, Landmark
 
@@ -48,7 +48,8 @@ class FieldFeatures:
     goal_posts: tuple[tuple[int, int, int], ...]  # (goal, left post, right post) landmark rows
     landmark_half: np.ndarray  # (L,) half width of each landmark's coloured part
     landmark_mid: np.ndarray  # (L,) middle height of each landmark's coloured part
-    line_quads: np.ndarray  # (M, 4, 3) ground stripes of the lines' width, ends overlapping
+    stripe_ends: np.ndarray  # (M, 2, 3) line ends, each lengthened by half the line width
+    stripe_sides: np.ndarray  # (M, 3) half the line width across each line
 
 
 @lru_cache(maxsize=8)
@@ -85,20 +86,21 @@ def field_features(field: FieldGeometry) -> FieldFeatures:
         )
         for c in ("yellow", "skyblue")
     )
-    quads = _stripes(segments, field.line_width)
+    ends, sides = _stripes(segments, field.line_width)
     return FieldFeatures(
-        segments, crossings, tuple(kinds), marks, lm, stack, goals, half, (z0 + z1) / 2, quads
+        segments, crossings, tuple(kinds), marks, lm, stack, goals, half, (z0 + z1) / 2, ends, sides
     )
 
 
-def _stripes(segments: np.ndarray, width: float) -> np.ndarray:
+def _stripes(segments: np.ndarray, width: float) -> tuple[np.ndarray, np.ndarray]:
+    """Lines as stripes: lengthened ends (so corners close) and the half-width side vector."""
     along = segments[:, 1] - segments[:, 0]
     along /= np.linalg.norm(along, axis=1, keepdims=True)
-    normal = np.stack([-along[:, 1], along[:, 0]], axis=1) * (width / 2)
+    side = np.stack([-along[:, 1], along[:, 0], np.zeros(len(along))], axis=1) * (width / 2)
     a = segments[:, 0] - along * (width / 2)
     b = segments[:, 1] + along * (width / 2)
-    quads = np.stack([a + normal, b + normal, b - normal, a - normal], axis=1)
-    return np.concatenate([quads, np.zeros((*quads.shape[:2], 1))], axis=2)
+    ends = np.stack([a, b], axis=1)
+    return np.concatenate([ends, np.zeros((*ends.shape[:2], 1))], axis=2), side
 
 
 def _crossings(field: FieldGeometry) -> tuple[list[tuple[float, float]], list[str]]:
@@ -130,6 +132,16 @@ def _intersect(a, b, c, d, eps: float = 1e-9):  # type: ignore[no-untyped-def]
         return None
     point = (a[0] + t * r[0], a[1] + t * r[1])
     return point, min(t, 1 - t) < 1e-6, min(u, 1 - u) < 1e-6
+
+
+def _scan_planes(k: CameraIntrinsics, columns: np.ndarray, rows: np.ndarray | None) -> np.ndarray:
+    """Planes through the lens (normals in camera coordinates) of image columns and rows."""
+    cols = np.asarray(columns, dtype=float)
+    planes = [np.column_stack([np.full(len(cols), k.fx), np.zeros(len(cols)), k.cx - cols])]
+    if rows is not None and len(rows):
+        r = np.asarray(rows, dtype=float)
+        planes.append(np.column_stack([np.zeros(len(r)), np.full(len(r), k.fy), k.cy - r]))
+    return np.concatenate(planes)
 
 
 def _object_extents(
@@ -230,6 +242,7 @@ class Scene:
         self._dyn = len(feats.points)
         self.ball = body[self._dyn, :2]
         self.robot_xy = body[self._dyn + 2 : self._dyn + 2 + n_r, :2]
+        self._robot_perp = np.column_stack([self.robot_xy[:, 1], -self.robot_xy[:, 0]])
         self.landmark_xy = body[:n_l, :2]
         self.segments = body[self._segs, :2].reshape(-1, 2, 2)
         self._table: dict[str, np.ndarray] | None = None
@@ -238,6 +251,10 @@ class Scene:
         """Field-frame points (..., 3) to this camera's coordinates."""
         return points @ self._a.T + self._b
 
+    def field_dir_to_camera(self, vectors: np.ndarray) -> np.ndarray:
+        """Field-frame directions (..., 3) to this camera's coordinates (no offset)."""
+        return vectors @ self._a.T
+
     # -- occlusion --------------------------------------------------------------------------
 
     def occluded(self, xy: np.ndarray, z: float | np.ndarray = 0.0) -> np.ndarray:
@@ -245,16 +262,15 @@ class Scene:
         xy = np.atleast_2d(xy)
         if len(self.robot_xy) == 0:
             return np.zeros(len(xy), dtype=bool)
-        dist = np.maximum(np.hypot(xy[:, 0], xy[:, 1]), 1e-9)
-        unit = xy / dist[:, None]
-        q = self.robot_xy  # (R, 2)
-        along = unit @ q.T  # (N, R)
-        across = np.abs(unit[:, 0:1] * q[None, :, 1] - unit[:, 1:2] * q[None, :, 0])
-        rad = self.look.radius
-        front = np.maximum(along - rad, 0.0)
-        h = self.camera.height
-        ray_z = h + (np.reshape(z, (-1, 1)) - h) * front / dist[:, None]
-        hidden = (across < rad) & (along > 0) & (along < dist[:, None]) & (ray_z < self.look.height)
+        d = np.maximum(np.hypot(xy[:, 0], xy[:, 1]), 1e-9)[:, None]
+        along = xy @ self.robot_xy.T  # (N, R): distance along the ray times d
+        across = xy @ self._robot_perp.T  # distance beside the ray times d
+        rad, h, top = self.look.radius, self.camera.height, self.look.height
+        hidden = (np.abs(across) < rad * d) & (along > 0) & (along < d * d)
+        zz = np.asarray(z, dtype=float)
+        if zz.ndim or zz > top or h > top:  # a ray from above may pass over the robot
+            front = np.maximum(along / d - rad, 0.0)
+            hidden &= h + (np.reshape(zz, (-1, 1)) - h) * front / d < top
         return hidden.any(axis=1)
 
     # -- objects ----------------------------------------------------------------------------
@@ -383,7 +399,9 @@ class Scene:
 
     # -- crossings and lines ----------------------------------------------------------------
 
-    def crossing_table(self, margin: float = 4.0) -> tuple[np.ndarray, np.ndarray]:
+    def crossing_table(
+        self, margin: float = 4.0, occlude: bool = True
+    ) -> tuple[np.ndarray, np.ndarray]:
         """Body points (N, 2) of the visible line crossings and their rows in ``features``."""
         c = self._cam[self._cross]
         k = self.camera.intrinsics
@@ -393,7 +411,7 @@ class Scene:
         inside &= (v >= margin) & (v <= k.height - margin)
         idx = np.nonzero(inside)[0]
         xy = self._body[self._cross][idx, :2]
-        if len(idx) and self._n_r:
+        if occlude and len(idx) and self._n_r:
             keep = ~self.occluded(xy, 0.0)
             idx, xy = idx[keep], xy[keep]
         return xy, idx
@@ -423,34 +441,20 @@ class Scene:
         k = self.camera.intrinsics
         c = self._cam[self._segs]
         a, dc = c[0::2], c[1::2] - c[0::2]
-        body = self.segments
-        found = []
-        # the point A + s (B - A) seen in column u: (u - cx) / fx = x / z, linear in s;
-        # in row v: (v - cy) / fy = y / z
-        for axis, pos, centre, focal, other, o_centre, o_focal, o_size in (
-            (0, columns, k.cx, k.fx, 1, k.cy, k.fy, k.height),
-            (1, rows, k.cy, k.fy, 0, k.cx, k.fx, k.width),
-        ):
-            if pos is None or len(pos) == 0:
-                continue
-            q = (pos - centre) / focal
-            with np.errstate(divide="ignore", invalid="ignore"):
-                s = (np.outer(a[:, 2], q) - a[:, axis : axis + 1]) / (
-                    dc[:, axis : axis + 1] - np.outer(dc[:, 2], q)
-                )
-                depth = a[:, 2:3] + s * dc[:, 2:3]
-                w = (
-                    o_centre
-                    + o_focal * (a[:, other : other + 1] + s * dc[:, other : other + 1]) / depth
-                )
-            hit = (s >= 0) & (s <= 1) & (depth > NEAR) & (w >= 0) & (w < o_size)
-            si, ki = np.nonzero(hit)
-            found.append((body[si], s[si, ki]))
-        if not found:
-            return np.zeros((0, 2))
-        segs = np.concatenate([f[0] for f in found])
-        s = np.concatenate([f[1] for f in found])
-        ground = segs[:, 0] + s[:, None] * (segs[:, 1] - segs[:, 0])
+        # each scan line is a plane through the lens, n . p = 0; a segment A + s D meets it
+        # at s = -(n . A) / (n . D)
+        planes = _scan_planes(k, columns, rows)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            s = -(a @ planes.T) / (dc @ planes.T)  # (M, K)
+            p = a[:, None, :] + s[..., None] * dc[:, None, :]  # (M, K, 3)
+            depth = p[..., 2]
+            u = k.cx + k.fx * p[..., 0] / depth
+            v = k.cy + k.fy * p[..., 1] / depth
+        hit = (s >= 0) & (s <= 1) & (depth > NEAR) & (u >= 0) & (u < k.width)
+        hit &= (v >= 0) & (v < k.height)
+        si, ki = np.nonzero(hit)
+        segs = self.segments[si]
+        ground = segs[:, 0] + s[si, ki][:, None] * (segs[:, 1] - segs[:, 0])
         if min_width_px > 0 and len(ground):
             ground = ground[self._line_width_px(ground, segs) >= min_width_px]
         if occlude and self._n_r and len(ground):

@@ -19,6 +19,8 @@ from perception.detect.context import VisionContext
 from perception.percepts import LineCrossing, LinePoint
 from perception.scanlines import FALLING, RISING, ROW_STEP, intensity_segments
 
+FittedLine = tuple[np.ndarray, np.ndarray, float, float]  # point, direction, t range
+
 THRESHOLD = 10  # Y step that counts as a rise or fall
 MAX_GAP = 30  # flat samples allowed on top of a (near, thick) line
 MAX_CHROMA = 40  # |U - 128| + |V - 128| of a white line's middle
@@ -94,7 +96,7 @@ def to_line_points(xy: np.ndarray) -> list[LinePoint]:
 
 
 def detect_crossings(
-    uv: np.ndarray, camera: Camera, rng: np.random.Generator, max_lines: int = 4
+    uv: np.ndarray, camera: Camera, rng: np.random.Generator, max_lines: int = 3
 ) -> list[LineCrossing]:
     """Crossings of straight lines fitted to line points in the image (where their errors
     are about a pixel, unlike on the ground far away), back-projected onto the ground."""
@@ -113,14 +115,14 @@ def detect_crossings(
 
 def _fit_lines(
     points: np.ndarray, rng: np.random.Generator, max_lines: int, min_points: int = 6
-) -> list[tuple[np.ndarray, np.ndarray, float, float]]:
+) -> list[FittedLine]:
     """Straight image lines as (point, direction, t_min, t_max) by repeated RANSAC."""
     rest = points
     out = []
     for _ in range(max_lines):
         if len(rest) < min_points:
             break
-        pairs = rng.integers(len(rest), size=(32, 2))
+        pairs = rng.integers(len(rest), size=(24, 2))
         p, q = rest[pairs[:, 0]], rest[pairs[:, 1]]
         d = q - p
         norm = np.hypot(d[:, 0], d[:, 1])
@@ -161,7 +163,7 @@ def _sagitta(t: np.ndarray, off: np.ndarray) -> float:
     return abs(float(off[mid].mean() - off[~mid].mean()))
 
 
-def _crossing(a, b, margin: float = 5.0) -> tuple[float, float, str] | None:  # type: ignore[no-untyped-def]
+def _crossing(a: FittedLine, b: FittedLine, margin: float = 5.0) -> tuple[float, float, str] | None:
     (pa, da, a0, a1), (pb, db, b0, b1) = a, b
     cross = da[0] * db[1] - da[1] * db[0]
     if abs(cross) < math.sin(math.radians(20)):

@@ -37,7 +37,6 @@ from world import (  # noqa: E402
     WorldModel,
     WorldModelConfig,
 )
-from world.localization.noise import KINDS, ErrorTable  # noqa: E402
 from world.messages import BallMessage  # noqa: E402
 from world.odometry import odometry_delta  # noqa: E402
 from world.synthetic import Walker  # noqa: E402
@@ -50,13 +49,7 @@ CAMERA_HEIGHT, TILT = 0.25, 0.25
 
 def noise_from_perception() -> SensorNoise:
     """The world models' expected noise: perception's fitted error tables, kind by kind."""
-    model = default_model()
-    tables = []
-    for kind in KINDS:
-        _, bias, sigma, bearing = model.tables(kind)
-        table = ErrorTable(tuple(model.bins), tuple(bias), tuple(sigma), tuple(bearing))
-        tables.append((kind, table))
-    return SensorNoise(tables=tuple(tables))
+    return SensorNoise.from_error_model(default_model())
 
 
 class Ball:

@@ -38,19 +38,23 @@ def _ring_axis(
     """Hull of the coordinates in [lo, hi] that a ring (centre c, oc) allows, the other axis in
     [o_lo, o_hi]."""
     a, b = o_lo - oc, o_hi - oc
-    near = 0.0 if a <= 0.0 <= b else min(a * a, b * b)
-    far = max(a * a, b * b)
+    aa, bb = a * a, b * b
+    near = 0.0 if a <= 0.0 <= b else (aa if aa < bb else bb)
+    far = aa if aa > bb else bb
     outer_sq = r1 * r1 - near
     if outer_sq < 0.0:
         return None
     outer = math.sqrt(outer_sq)
-    inner = math.sqrt(max(0.0, r0 * r0 - far))
-    new_lo, new_hi = math.inf, -math.inf
-    for u, v in ((c - outer, c - inner), (c + inner, c + outer)):
-        u, v = max(u, lo), min(v, hi)
-        if u <= v:
-            new_lo, new_hi = min(new_lo, u), max(new_hi, v)
-    return (new_lo, new_hi) if new_lo <= new_hi else None
+    inner_sq = r0 * r0 - far
+    inner = math.sqrt(inner_sq) if inner_sq > 0.0 else 0.0
+    # the allowed set is [c - outer, c - inner] and [c + inner, c + outer]: clip, take the hull
+    u0, v0 = c - outer, c - inner
+    u1, v1 = c + inner, c + outer
+    left = u0 if u0 > lo else lo, v0 if v0 < hi else hi
+    right = u1 if u1 > lo else lo, v1 if v1 < hi else hi
+    if left[0] <= left[1]:
+        return (left[0], right[1]) if right[0] <= right[1] else left
+    return right if right[0] <= right[1] else None
 
 
 def clip_ring(
@@ -134,12 +138,14 @@ class PolarConstraint:
             d, a = 0.5 * (d0 + d1), centre[2] + 0.5 * (self.b0 + self.b1)
             px, py = centre[0] + d * math.cos(a), centre[1] + d * math.sin(a)
             r = reach + reach_rel * d + 0.5 * (d1 - d0)
-            qx0, qx1, qy0, qy1 = (
-                max(qx0, px - r),
-                min(qx1, px + r),
-                max(qy0, py - r),
-                min(qy1, py + r),
-            )
+            if px - r > qx0:
+                qx0 = px - r
+            if px + r < qx1:
+                qx1 = px + r
+            if py - r > qy0:
+                qy0 = py - r
+            if py + r < qy1:
+                qy1 = py + r
         kept = []
         for region in self.regions:
             kind, a, b, c, d = region
@@ -275,14 +281,12 @@ def _spread(items: list, limit: int) -> list:
 def landmark_constraints(
     mark: LandmarkPercept, position: tuple[float, float], radius: float, noise: SensorNoise
 ) -> list[Constraint]:
-    k = noise.sigmas
-    d = noise.correct(mark.kind, mark.distance)
-    b_half = k * noise.bearing_sigma(mark.kind, d)
+    d, d_half, b_half = noise.widths(mark.kind, mark.distance)
     b0, b1 = mark.bearing - b_half, mark.bearing + b_half
     px, py = position
     out: list[Constraint] = [BearingConstraint(px, py, b0, b1)]
     if mark.distance_reliable:
-        d_half = k * noise.distance_sigma(mark.kind, d) + radius
+        d_half += radius
         out.append(RingConstraint(px, py, d - d_half, d + d_half))
         region = ("box", px - radius, px + radius, py - radius, py + radius)
         out.append(PolarConstraint(d - d_half, d + d_half, b0, b1, (region,)))
@@ -292,11 +296,8 @@ def landmark_constraints(
 def point_constraint(
     x: float, y: float, regions: tuple[Region, ...], noise: SensorNoise, kind: str = "line_point"
 ) -> PolarConstraint:
-    d = noise.correct(kind, math.hypot(x, y))
+    d, d_half, b_half = noise.widths(kind, math.hypot(x, y))
     b = math.atan2(y, x)
-    k = noise.sigmas
-    d_half = k * noise.distance_sigma(kind, d)
-    b_half = k * noise.bearing_sigma(kind, d)
     return PolarConstraint(d - d_half, d + d_half, b - b_half, b + b_half, regions)
 
 
@@ -320,8 +321,7 @@ def build_constraints(
         spots = features.crossings.get(crossing.kind) or all_spots
         regions = tuple(("box", sx - tol, sx + tol, sy - tol, sy + tol) for sx, sy in spots)
         out.append([point_constraint(crossing.x, crossing.y, regions, noise, "crossing")])
-    points = sorted(percepts.line_points, key=lambda p: math.atan2(p.y, p.x))
-    for point in _spread(points, max_line_points):
+    for point in _spread(percepts.line_points, max_line_points):  # in scan order
         out.append([point_constraint(point.x, point.y, features.lines, noise)])
     return out
 

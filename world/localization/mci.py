@@ -72,7 +72,14 @@ def propagate(box: Box, groups: list[Group], iterations: int, eps: float) -> Box
             if got is None:
                 return None
             box = got
-        if max(abs(a - b) for a, b in zip(box, old, strict=True)) < eps:
+        if (
+            old[0] - box[0] < eps
+            and box[1] - old[1] < eps
+            and old[2] - box[2] < eps
+            and box[3] - old[3] < eps
+            and old[4] - box[4] < eps
+            and box[5] - old[5] < eps
+        ):  # boxes only shrink: nothing changed by more than eps
             break
     return box
 

@@ -58,11 +58,40 @@ class SensorNoise:
     distance_floor: float = 0.01  # m: no table spread is trusted below these
     bearing_floor: float = math.radians(0.5)
 
+    @classmethod
+    def from_error_model(cls, model: object, sigmas: float = 5.0) -> SensorNoise:
+        """From a fitted error model such as perception's: anything with ``bins`` (distance
+        edges) and ``tables(kind)`` giving per-bin (detection rate, bias, spread, bearing
+        spread). The fits are Gaussian, the errors' tails are heavier: hence 5 sigmas."""
+        bins = tuple(float(b) for b in model.bins)  # type: ignore[attr-defined]
+        tables = []
+        for kind in KINDS:
+            _, bias, sigma, bearing = model.tables(kind)  # type: ignore[attr-defined]
+            row = ErrorTable(bins, *(tuple(float(v) for v in a) for a in (bias, sigma, bearing)))
+            tables.append((kind, row))
+        return cls(sigmas=sigmas, tables=tuple(tables))
+
     def _table(self, kind: str) -> ErrorTable | None:
         for name, table in self.tables:
             if name == kind:
                 return table
         return None
+
+    def widths(self, kind: str, distance: float) -> tuple[float, float, float]:
+        """For a percept of ``kind`` seen at ``distance``: the bias-corrected distance and the
+        half-widths of its distance and bearing constraints (``sigmas`` standard deviations)."""
+        k = self.sigmas
+        table = self._table(kind)
+        if table is None:
+            return (
+                distance,
+                k * self.distance_sigma(kind, distance),
+                k * self.bearing_sigma(kind, distance),
+            )
+        bias, sigma, bearing = table.row(distance)
+        d = distance / (1.0 + bias)
+        floor_d, floor_b = self.distance_floor, self.bearing_floor
+        return d, k * max(floor_d, sigma * d), k * max(floor_b, bearing)
 
     def correct(self, kind: str, distance: float) -> float:
         """The distance with the expected bias of its kind removed."""

@@ -240,15 +240,25 @@ class Match:
                     info, penalized=True, penalty_seconds_remaining=robot.penalty_until - now
                 )
             truth = truths[i]
-            obs = Observation(
-                robot.id,
-                tick,
-                now,
-                robot.odometry,
-                head,
-                tuple(inbox[i]) if inbox is not None else (),
-                info,
-                SensorFrame(now, truth.pose, head, ball, truths, sounds),
+            sensors = _build(
+                SensorFrame,
+                time=now,
+                pose=truth.pose,
+                head=head,
+                ball=ball,
+                robots=truths,
+                sounds=sounds,
+            )
+            obs = _build(
+                Observation,
+                robot=robot.id,
+                tick=tick,
+                time=now,
+                odometry=robot.odometry,
+                head=head,
+                messages=tuple(inbox[i]) if inbox is not None else (),
+                game=info,
+                sensors=sensors,
             )
             try:
                 command = controller.step(obs)
@@ -268,7 +278,9 @@ class Match:
             entry = cache[i]
             if entry is None or entry[0] != xya or entry[1].penalized != robot.penalized:
                 x, y, a = xya
-                entry = (xya, RobotTruth(robot.id, Pose2D(x, y, _wrap(a)), robot.penalized))
+                pose = _build(Pose2D, x=x, y=y, theta=_wrap(a))
+                truth = _build(RobotTruth, id=robot.id, pose=pose, penalized=robot.penalized)
+                entry = (xya, truth)
                 cache[i] = entry
             out.append(entry[1])
         return tuple(out)
@@ -358,6 +370,17 @@ class Match:
             if clean:
                 line += ',"overlays":' + dumps(clean)
         self.log.lines.append(line + "}")
+
+
+def _build(cls: type, **fields: Any) -> Any:
+    """A frozen dataclass without running its ``__init__`` (three times cheaper, hot path).
+
+    Only for the plain data classes of :mod:`sim2d.controller`: no ``__post_init__``, no slots,
+    and every field given.
+    """
+    obj = object.__new__(cls)
+    obj.__dict__.update(fields)
+    return obj
 
 
 def _wrap(angle: float) -> float:

@@ -130,3 +130,16 @@ def test_observation_carries_game_info_and_truth_for_sensor_models(sim) -> None:
     assert obs.game.state == "PLAYING" and obs.game.half == 1
     assert len(obs.sensors.robots) == 8
     assert obs.sensors.pose.x == pytest.approx(match.config.field.half_length - 0.3)
+
+
+def test_observations_equal_normally_built_ones(sim) -> None:
+    import dataclasses
+
+    script = Script(Command())
+    match = Match(sim.config(), seed=1, controllers={"red2": script})
+    match.run(1.0)
+    obs = script.seen[-1]
+    rebuilt = dataclasses.replace(obs, sensors=dataclasses.replace(obs.sensors))
+    assert rebuilt == obs
+    assert set(vars(obs)) == {f.name for f in dataclasses.fields(obs)}
+    assert set(vars(obs.sensors)) == {f.name for f in dataclasses.fields(obs.sensors)}

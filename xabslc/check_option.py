@@ -30,6 +30,26 @@ def start(e: s.Exp) -> s.Pos:
     return e.pos
 
 
+def end(e: s.Exp) -> s.Pos:
+    """The offset just after an expression's last token (closing parentheses left out)."""
+    while True:
+        t = type(e)
+        if t is s.Binary:
+            e = e.right
+        elif t is s.Cond:
+            e = e.else_
+        elif t is s.Unary:
+            e = e.operand
+        elif t is s.Ref:
+            return e.pos + len(e.name.text)
+        elif t is s.Num:
+            return e.pos + len(e.text)
+        elif t is s.Bool:
+            return e.pos + (4 if e.value else 5)
+        else:
+            return e.pos + len(e.word)
+
+
 def _type_word(t: m.Type) -> str:
     return f"a value of enumeration `{t.enum}`" if t.kind is m.Kind.ENUM else f"a {t.kind.value}"
 
@@ -255,8 +275,9 @@ class OptionChecker:
                 )
             else:
                 message = f"wrong type: expected {_type_word(want)}, found {_type_word(got.type)}"
-            length = len(e.name.text) if isinstance(e, s.Ref) and e.args is None else 1
-            self.error(message, start(e), f"`{got.to_text()}` is {_type_word(got.type)}", length)
+            first = start(e)
+            hint = f"`{got.to_text()}` is {_type_word(got.type)}"
+            self.error(message, first, hint, max(1, end(e) - first))
             return None
         return got
 

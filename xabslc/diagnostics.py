@@ -104,6 +104,8 @@ class Reporter:
         length: int = 1,
     ) -> None:
         source = self.source_line(file, line)
+        if source is not None:  # a mark ends with its line
+            length = max(1, min(length, len(source) - column + 1))
         self.diagnostics.append(
             Diagnostic(severity, message, file, line, column, hint, source, length)
         )

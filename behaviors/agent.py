@@ -500,8 +500,9 @@ class SoccerAgent:
 
     @property
     def is_striker(self) -> bool:
+        """In the striker state; for a behaviour without one: going for the ball."""
         if self._striker_index is None:
-            return self.role == "striker"
+            return self.number != 1 and self.requests.motion[0] in ("approach_ball", "kick")
         return self._striker_index in self._executing
 
 

@@ -133,6 +133,7 @@ class OptionChecker:
             self.actions(st.actions),
             self.c.span(st.name.pos),
             leading_else,
+            decision_doc=st.decision.doc if st.decision else None,
         )
 
     def tree(self, t: s.Tree, common: bool) -> m.Decision | None:

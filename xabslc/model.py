@@ -384,7 +384,8 @@ class State:
     actions: list[Action]  # the state's own items (the option's common action comes first)
     span: Span | None = None
     leading_else: bool = False
-    doc: str | None = None
+    doc: str | None = None  # states take no doc comment in the language; for tools
+    decision_doc: str | None = None  # a doc comment right after `decision {` (before `else`)
 
 
 @dataclass

@@ -121,3 +121,26 @@ def _reference_float_text(x: float) -> str:
 @given(st.floats(allow_nan=False, allow_infinity=False))
 def test_float_text_follows_the_specification(x: float) -> None:
     assert float_text(x) == _reference_float_text(x)
+
+
+def test_doc_comments_reach_the_model(tmp_path: Path) -> None:
+    main = """/** the main option */
+option main {
+  /** a limit */
+  float @limit;
+  common decision { /** seen */ if (ball.seen) goto b; }
+  initial state a {
+    decision { /** go on */ else /** lit */ if (led.on && head.pan < @limit) goto b;
+               /** or stay */ else stay; }
+    action { }
+  }
+  target state b { action { } }
+}
+"""
+    result = with_main(tmp_path, main)
+    option = result.model.options["main"]
+    assert option.doc == "the main option" and option.parameters[0].doc == "a limit"
+    assert option.common_decision.doc == "seen"
+    a = option.state("a")
+    assert a.decision_doc == "go on"
+    assert (a.decision.doc, a.decision.else_doc) == ("lit", "or stay")

@@ -174,3 +174,14 @@ def test_stay_inside_a_common_decision_is_an_error(tmp_path: Path) -> None:
 """
     (d,) = with_main(tmp_path, main).errors
     assert d.message == "`stay` is not possible in a common decision" and d.line == 2
+
+
+def test_one_file_through_two_spellings_is_read_twice(tmp_path: Path) -> None:
+    """Files are identified by the joined path text, as in the original (LANGUAGE.md 3)."""
+    agents = (
+        'include "io.xabsl";\ninclude "moves.xabsl";\ninclude "main.xabsl";\n'
+        'include "sub/../io.xabsl";\nagent t("T", main);\n'
+    )
+    (tmp_path / "sub").mkdir()
+    result = build(tmp_path, agents_xabsl=agents)
+    assert any("defined more than once" in m for m in errors(result))

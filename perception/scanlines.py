@@ -16,7 +16,7 @@ import numpy as np
 from perception.camera import Camera
 
 RISING, FLAT, FALLING = 1, 0, -1
-ROW_STEP = 8  # image rows between the extra scans along rows (for lines running down)
+ROW_STEP = 6  # image rows between the extra scans along rows (for lines running down)
 
 
 @dataclass(frozen=True)

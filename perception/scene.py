@@ -59,10 +59,7 @@ def field_features(field: FieldGeometry) -> FieldFeatures:
     a = np.linspace(0.0, 2 * math.pi, CIRCLE_PIECES + 1)
     ring = np.stack([cx + r * np.cos(a), cy + r * np.sin(a)], axis=1)
     segs += [ring[i : i + 2] for i in range(CIRCLE_PIECES)]
-    points, kinds = _crossings(field)
-    # the centre circle crosses the halfway line: two X crossings
-    points += [(cx, cy + r), (cx, cy - r)]
-    kinds += ["X", "X"]
+    points, kinds = _crossings(field)  # of straight lines (the circle's are not detected)
     marks = field.landmarks
     lm = np.array([m.position for m in marks], dtype=float)
     half, z0, z1 = _object_extents(field, RobotLook(), [m.kind for m in marks])

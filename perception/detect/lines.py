@@ -24,6 +24,7 @@ FittedLine = tuple[np.ndarray, np.ndarray, float, float]  # point, direction, t 
 THRESHOLD = 10  # Y step that counts as a rise or fall
 MAX_GAP = 30  # flat samples allowed on top of a (near, thick) line
 MAX_CHROMA = 40  # |U - 128| + |V - 128| of a white line's middle
+MIN_ANGLE_DEG = 8.0  # image angle between two lines that may cross
 TOLERANCE_PX = 1.2  # RANSAC inlier distance from a line in the image
 MIN_LENGTH_PX = 16
 MAX_SAGITTA_PX = 0.6  # a straight line's middle may lie this far off its ends' line
@@ -96,7 +97,7 @@ def to_line_points(xy: np.ndarray) -> list[LinePoint]:
 
 
 def detect_crossings(
-    uv: np.ndarray, camera: Camera, rng: np.random.Generator, max_lines: int = 3
+    uv: np.ndarray, camera: Camera, rng: np.random.Generator, max_lines: int = 4
 ) -> list[LineCrossing]:
     """Crossings of straight lines fitted to line points in the image (where their errors
     are about a pixel, unlike on the ground far away), back-projected onto the ground."""
@@ -114,7 +115,7 @@ def detect_crossings(
 
 
 def _fit_lines(
-    points: np.ndarray, rng: np.random.Generator, max_lines: int, min_points: int = 6
+    points: np.ndarray, rng: np.random.Generator, max_lines: int, min_points: int = 5
 ) -> list[FittedLine]:
     """Straight image lines as (point, direction, t_min, t_max) by repeated RANSAC."""
     rest = points
@@ -166,7 +167,7 @@ def _sagitta(t: np.ndarray, off: np.ndarray) -> float:
 def _crossing(a: FittedLine, b: FittedLine, margin: float = 5.0) -> tuple[float, float, str] | None:
     (pa, da, a0, a1), (pb, db, b0, b1) = a, b
     cross = da[0] * db[1] - da[1] * db[0]
-    if abs(cross) < math.sin(math.radians(20)):
+    if abs(cross) < math.sin(math.radians(MIN_ANGLE_DEG)):
         return None
     w = pb - pa
     ta = (w[0] * db[1] - w[1] * db[0]) / cross

@@ -14,7 +14,6 @@ def test_field_crossings_have_the_right_kinds():
     assert kinds[(0.0, 2.0)] == "T"  # halfway line meets the side line
     assert kinds[(3.0, 1.0)] == "T"  # penalty area meets the goal line
     assert kinds[(2.35, 1.0)] == "L"  # penalty area corner
-    assert kinds[(0.0, 0.625)] == "X"  # centre circle on the halfway line
 
 
 def test_ball_ahead_is_seen_with_its_size(frame):

@@ -89,7 +89,13 @@ def _doc(model: object, folder: str) -> int:
     except ImportError as err:
         print(f"xabslc: error: documentation generator unavailable ({err})", file=sys.stderr)
         return 2
-    write_site(model, Path(folder))
+    try:
+        write_site(model, Path(folder))
+    except OSError as err:
+        print(
+            f"xabslc: error: cannot write the documentation into {folder}: {err}", file=sys.stderr
+        )
+        return 2
     return 0
 
 

@@ -92,6 +92,8 @@ class RulesConfig:
     leaving_margin: float = _num(0.15, 0.0, 2.0)  # robot centre this far beyond a line is out
     ball_out_distance: float = _num(1.0, 0.0, 10.0)  # replaced this far towards the kicker's goal
     ball_out_inset: float = _num(0.2, 0.0, 2.0)  # replacement point this far inside the lines
+    stuck_duration: float = _num(15.0, 1.0, 600.0)  # s a ball may stay put before it is moved
+    stuck_radius: float = _num(0.15, 0.01, 2.0)  # "put": not leaving a circle of this radius
     red_attacks_positive_x: bool = True  # the first team colour, in the first half; sides swap
     first_kickoff: str = "red"
     start_positions: str = "sideline"  # "sideline" (walk in during READY) or "kickoff"

@@ -10,7 +10,9 @@ throw-in line ``ball_out_inset`` inside the side line, ``ball_out_distance`` fro
 left towards the own goal of the team that touched it last; a robot whose centre is more than
 ``leaving_margin`` beyond a field line, or that walks into a touching opponent for
 ``pushing_duration``, is taken off the field for ``penalty_duration`` and then placed on the
-side line in its own half, on the side away from the ball.
+side line in its own half, on the side away from the ball. A ball that stays within
+``stuck_radius`` for ``stuck_duration`` (robots jammed around it) is put on the centre spot, or
+on the throw-in line of the other side when it is stuck near the centre.
 """
 
 from __future__ import annotations
@@ -82,6 +84,8 @@ class Game:
         # the referee looks at the robots (leaving the field, pushing) ten times a second
         self._referee_period = max(1, round(config.timing.cognition_hz / 10))
         self._ticks = 0
+        self._stuck_at = (0.0, 0.0)  # where the ball was when it last moved away
+        self._stuck_since = 0.0
         self._first_positive = self.teams[0] if self.rules.red_attacks_positive_x else self.teams[1]
 
     # -- queries ----------------------------------------------------------------------------
@@ -142,7 +146,9 @@ class Game:
     def _set_state(self, state: str, time: float) -> None:
         self.state, self.state_since = state, time
         self.emit("state", state=state, half=self.half)
-        if state == READY:
+        if state == PLAYING:
+            self._stuck_at, self._stuck_since = self.physics.ball_xy, time
+        elif state == READY:
             self.physics.set_ball(0.0, 0.0)
         elif state == SET:
             for robot in self.robots:
@@ -166,6 +172,7 @@ class Game:
             self._ticks += 1
             if self.state == PLAYING and self._ticks % self._referee_period == 0:
                 self._check_robots(time, dt * self._referee_period)
+                self._check_stuck(time)
             if self.half_played >= rules.half_duration - 1e-9:
                 self._end_half(time)
         elif state == INITIAL:
@@ -245,6 +252,26 @@ class Game:
             touched=team,
             replaced=[round(px, 3), round(py, 3)],
         )
+
+    def _check_stuck(self, time: float) -> None:
+        """A ball that has not left a small circle for ``stuck_duration`` is moved."""
+        rules = self.rules
+        bx, by = self.physics.ball_xy
+        ax, ay = self._stuck_at
+        if (bx - ax) ** 2 + (by - ay) ** 2 > rules.stuck_radius**2:
+            self._stuck_at, self._stuck_since = (bx, by), time
+            return
+        if time - self._stuck_since < rules.stuck_duration - 1e-9:
+            return
+        geo = self.config.field
+        if math.hypot(bx, by) > 0.6:
+            px, py = 0.0, 0.0
+        else:
+            py = -math.copysign(geo.half_width - rules.ball_out_inset, by or 1.0)
+            px = 0.0
+        self.physics.set_ball(px, py)
+        self._stuck_at, self._stuck_since = (px, py), time
+        self.emit("ball_stuck", at=[round(bx, 3), round(by, 3)], replaced=[px, round(py, 3)])
 
     # -- robots -----------------------------------------------------------------------------
 

@@ -158,3 +158,19 @@ def test_halves_swap_sides_and_kickoff_and_the_match_finishes(sim) -> None:
     assert match.game.state == "FINISHED"
     assert [e["half"] for e in result.events if e["kind"] == "half_end"] == [1, 2]
     assert result.log.lines[-1].startswith('{"type":"end"')
+
+
+def test_a_stuck_ball_is_moved_to_the_centre(sim) -> None:
+    match = Match(sim.config(stuck_duration=2.0), seed=1)
+    sim.to_playing(match)
+    match.physics.set_ball(1.5, 1.5)
+    start = match.time
+    sim.play_until(match, lambda m: bool(kinds(m, "ball_stuck")), 3.0)
+    event = kinds(match, "ball_stuck")[0]
+    assert event["at"] == [1.5, 1.5] and event["replaced"] == [0.0, 0.0]
+    assert match.time - start == pytest.approx(2.0, abs=0.15)
+    assert match.physics.ball_xy == (0.0, 0.0)
+    sim.play_until(match, lambda m: len(kinds(m, "ball_stuck")) == 2, 3.0)
+    assert kinds(match, "ball_stuck")[1]["replaced"][1] == pytest.approx(
+        -(match.config.field.half_width - match.config.rules.ball_out_inset)
+    )

@@ -7,7 +7,7 @@ included. ``lint_program`` reports warnings about things that are legal but prob
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 
 from . import model as m
@@ -221,7 +221,7 @@ def lint_program(program: m.Program, reporter: Reporter) -> None:
             warn(f"constant `{constant.name}` is never used", constant.span)
 
 
-def _states(option: m.Option, warn) -> None:  # noqa: ANN001 (the local warn of lint_program)
+def _states(option: m.Option, warn: Callable[..., None]) -> None:
     leads = {s.name: set(targets(option.decision_of(s))) for s in option.states}
     reached: set[str] = set()
     todo = [option.initial] if option.initial in leads else []

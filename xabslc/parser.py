@@ -8,6 +8,7 @@ parsing fast.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from functools import cache
 
@@ -42,32 +43,36 @@ def _text(token: Tok | None) -> str | None:
 _doc = _text
 
 
+# A common part: (common decision tree or None, common action items or None).
+_Common = tuple["s.Tree | None", "list[s.ActionItem] | None"]
+
+
 class _Build:
     """Rule callbacks: children are tokens, syntax objects or None for absent optionals."""
 
-    def file(self, c):
+    def file(self, c: list) -> list:
         return c  # [header, *includes, body]
 
-    def agents(self, c):
+    def agents(self, c: list) -> list[s.AgentDecl]:
         return c
 
-    def include(self, c):
+    def include(self, c: list) -> s.Include:
         return s.Include(c[1][1], _pos(c[1]))
 
-    def namespace(self, c):
+    def namespace(self, c: list) -> s.NamespaceDecl:
         return s.NamespaceDecl(_name(c[2]), c[4][1], c[7:-1], _doc(c[0]))
 
-    def const_decl(self, c):
+    def const_decl(self, c: list) -> s.ConstDecl:
         doc, _float, _const, name, _eq, minus, number, measure, _semi = c
         return s.ConstDecl(_name(name), number[1], minus is not None, _text(measure), _doc(doc))
 
-    def symbol_decl(self, c):
+    def symbol_decl(self, c: list) -> s.SymbolDecl:
         doc, (kind, type_, pos), name, range_, measure, params, _semi = c
         return s.SymbolDecl(
             _name(name), kind, type_, _text(range_), _text(measure), params, _doc(doc), pos
         )
 
-    def symbol_head(self, c):
+    def symbol_head(self, c: list) -> tuple[str, s.TypeRef, s.Pos]:
         first = c[0][0]
         if first == "FLOAT":
             return (c[1][0], s.TypeRef("float"), _pos(c[0]))
@@ -77,128 +82,128 @@ class _Build:
             return (c[2][0], s.TypeRef("enum", _name(c[1])), _pos(c[0]))
         return (c[0][0], s.TypeRef("float"), c[0][1])  # c[0] is (kind, pos) from `kind`
 
-    def kind(self, c):
+    def kind(self, c: list) -> tuple[str, s.Pos]:
         return (c[0][1], _pos(c[0]))
 
-    def sym_params(self, c):
+    def sym_params(self, c: list) -> list[s.ParamDecl]:
         return c[1:-1]
 
-    def enum_decl(self, c):
+    def enum_decl(self, c: list) -> s.EnumDecl:
         doc, _enum, name, internal = c[:4]
         values = [_name(t) for t in c[5:-2] if t[0] == "IDENT"]
         return s.EnumDecl(_name(name), internal is not None, values, _doc(doc))
 
-    def behavior_decl(self, c):
+    def behavior_decl(self, c: list) -> s.BehaviorDecl:
         return s.BehaviorDecl(_name(c[2]), c[4:-1], _doc(c[0]))
 
-    def param_decl(self, c):
+    def param_decl(self, c: list) -> s.ParamDecl:
         doc, type_, name, range_, measure, _semi = c
         return s.ParamDecl(
             _name(name), type_ or s.TypeRef("float"), _text(range_), _text(measure), _doc(doc)
         )
 
-    def param_type(self, c):
+    def param_type(self, c: list) -> s.TypeRef:
         if c[0][0] == "ENUM":
             return s.TypeRef("enum", _name(c[1]))
         return s.TypeRef("float" if c[0][0] == "FLOAT" else "bool")
 
-    def agent(self, c):
+    def agent(self, c: list) -> s.AgentDecl:
         return s.AgentDecl(_name(c[2]), c[4][1], _name(c[6]), _doc(c[0]))
 
-    def option(self, c):
+    def option(self, c: list) -> s.OptionDecl:
         doc, _opt, name, _lb = c[:4]
         params = [x for x in c[4:-1] if isinstance(x, s.ParamDecl)]
         states = [x for x in c[4:-1] if isinstance(x, s.StateDecl)]
         common = next((x for x in c[4:-1] if isinstance(x, tuple)), (None, None))
         return s.OptionDecl(_name(name), params, common[0], common[1], states, _doc(doc))
 
-    def common(self, c):
+    def common(self, c: list) -> _Common:
         return (c[3], c[7] if len(c) > 7 else None)
 
-    def common_action_only(self, c):
+    def common_action_only(self, c: list) -> _Common:
         return (None, c[2])
 
-    def state(self, c):
+    def state(self, c: list) -> s.StateDecl:
         initial, target, _state, name, coop, _lb, decision, _action, actions, _rb = c
         kind, number = coop if coop else (None, None)
         return s.StateDecl(
             _name(name), initial is not None, target is not None, kind, number, decision, actions
         )
 
-    def coop(self, c):
+    def coop(self, c: list) -> tuple[str, str | None]:
         return (c[0][1], _text(c[1]) if len(c) > 1 else None)
 
-    def decision(self, c):
+    def decision(self, c: list) -> s.Decision:
         return s.Decision(c[2], False, _pos(c[0]))
 
-    def decision_else(self, c):
+    def decision_else(self, c: list) -> s.Decision:
         return s.Decision(c[4], True, _pos(c[0]), _doc(c[2]))
 
-    def braced(self, c):
+    def braced(self, c: list) -> s.Tree:
         return c[1]
 
-    def if_(self, c):
+    def if_(self, c: list) -> s.IfTree:
         doc, if_, _lp, cond, _rp, then, else_doc, _else, else_ = c
         return s.IfTree(cond, then, else_, _pos(if_), _doc(doc), _doc(else_doc))
 
-    def cif(self, c):
+    def cif(self, c: list) -> s.IfTree:
         doc, if_, _lp, cond, _rp, then = c
         return s.IfTree(cond, then, None, _pos(if_), _doc(doc))
 
-    def transition(self, c):
+    def transition(self, c: list) -> s.Goto:
         if c[0][0] == "GOTO":
             return s.Goto(_name(c[1]), _pos(c[0]))
         return s.Goto(None, _pos(c[0]))
 
-    def action_body(self, c):
+    def action_body(self, c: list) -> list[s.ActionItem]:
         return c[1:-1]
 
-    def assignment(self, c):
+    def assignment(self, c: list) -> s.Assign:
         return s.Assign(_name(c[0]), c[2])
 
-    def call(self, c):
+    def call(self, c: list) -> s.CallItem:
         name, kind, _lp, args, _rp, _semi = c
         return s.CallItem(_name(name), kind, args or [])
 
-    def call_kind(self, c):
+    def call_kind(self, c: list) -> str:
         return c[0][1]
 
-    def arguments(self, c):
+    def arguments(self, c: list) -> list[s.Arg]:
         return c[::2]
 
-    def argument(self, c):
+    def argument(self, c: list) -> s.Arg:
         return s.Arg(_name(c[0]), c[2])
 
-    def conditional(self, c):
+    def conditional(self, c: list) -> s.Cond:
         return s.Cond(c[0], c[2], c[4], _pos(c[1]))
 
-    def logic(self, c):
+    def logic(self, c: list) -> s.Binary:
         return s.Binary(c[1][1], c[0], c[2], _pos(c[1]))
 
-    def binary(self, c):
+    def binary(self, c: list) -> s.Binary:
         return s.Binary(c[1][1], c[0], c[2], _pos(c[1]))
 
-    def unary(self, c):
+    def unary(self, c: list) -> s.Unary:
         return s.Unary(c[0][1], c[1], _pos(c[0]))
 
-    def number(self, c):
+    def number(self, c: list) -> s.Num:
         t = c[0]
         return s.Num(t[1], t[2])
 
-    def boolean(self, c):
+    def boolean(self, c: list) -> s.Bool:
         return s.Bool(c[0][0] == "TRUE", _pos(c[0]))
 
-    def name(self, c):
+    def name(self, c: list) -> s.Ref:
         t = c[0]
         return s.Ref(s.Name(t[1], t[2]), None, t[2])
 
-    def function(self, c):
+    def function(self, c: list) -> s.Ref:
         return s.Ref(_name(c[0]), c[2] or [], _pos(c[0]))
 
-    def primitive(self, c):
+    def primitive(self, c: list) -> s.Prim:
         return s.Prim(c[0][1], _pos(c[0]))
 
-    def paren(self, c):
+    def paren(self, c: list) -> s.Exp:
         return c[1]
 
 
@@ -212,7 +217,9 @@ class _Tables:
     after: dict[tuple[int, str, str], int]  # memo: (state below, rule, lookahead) -> state
 
 
-def _callback(build: _Build, method: str, shape: list | None, expand1: bool, helper: bool):
+def _callback(
+    build: _Build, method: str, shape: list | None, expand1: bool, helper: bool
+) -> Callable[[list], object]:
     """How one rule turns its children into a value (lark's tree-shaping rules).
 
     ``shape`` says where absent optionals get ``None`` and which children are repetition
@@ -223,14 +230,14 @@ def _callback(build: _Build, method: str, shape: list | None, expand1: bool, hel
     if expand1:
         inner = target
 
-        def target(c: list):  # noqa: ANN202
+        def target(c: list) -> object:
             return c[0] if len(c) == 1 else inner(c)
 
     if shape is None:
         return target
     positions, trailing = shape
 
-    def shaped(children: list):  # noqa: ANN202
+    def shaped(children: list) -> object:
         out: list = []
         for (nones, inline), child in zip(positions, children, strict=True):
             if nones:

@@ -12,6 +12,7 @@ import hashlib
 import json
 import os
 import sys
+from typing import Any
 
 GRAMMAR = os.path.join(os.path.dirname(__file__), "xabsl.lark")
 STORED = os.path.join(os.path.dirname(__file__), "xabsl_tables.json")
@@ -53,7 +54,7 @@ def build(text: str) -> dict:
     }
 
 
-def _rule(rule) -> list:  # noqa: ANN001 (a lark Rule)
+def _rule(rule: Any) -> list:  # a lark Rule
     """[origin, method, size, unit, shape]: shape is [[nones before, splice], ...] + trailing."""
     size = len(rule.expansion)
     unit = bool(size == 1 and rule.options.expand1 and not rule.alias)

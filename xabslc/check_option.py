@@ -265,7 +265,7 @@ class OptionChecker:
 
     def typed(self, e: s.Exp, want: m.Type) -> m.Expression | None:
         """Check ``e`` where a value of type ``want`` is needed."""
-        got = self.exp(e, want.enum if want.kind is m.Kind.ENUM else None)
+        got = self.exp(e, want.enum)  # None unless an enumeration is wanted
         if got is None:
             return None
         if got.type is not want and got.type != want:
@@ -376,7 +376,7 @@ class OptionChecker:
     def ref(self, e: s.Ref, enum: str | None) -> m.Expression | None:
         c = self.c
         name = e.name.text
-        if name.startswith("@"):
+        if name[0] == "@":
             p = self.params.get(name[1:]) or next(
                 (q for q in self.option.parameters if q.name == name[1:]), None
             )

@@ -23,7 +23,7 @@ from perception.pipeline import ImagePerception
 from perception.scanlines import ROW_STEP
 from perception.scene import Scene
 
-LINE_MIN_WIDTH_PX = 0.3
+LINE_MIN_WIDTH_PX = 0.08
 
 
 def fit(frames: int = 1500, seed: int = 0) -> NoiseModel:

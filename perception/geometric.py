@@ -12,9 +12,9 @@ from perception.percepts import (
     BallPercept,
     LandmarkPercept,
     LineCrossing,
-    LinePoint,
     Percepts,
     RobotPercept,
+    line_points,
 )
 from perception.scanlines import ROW_STEP
 from perception.scene import RobotLook, Scene
@@ -106,8 +106,7 @@ class GeometricPerception:
             if seen[j]
         ]
         keep = np.nonzero(seen[n_o + n_c :])[0] + n_o + n_c
-        xs, ys = px[keep].tolist(), py[keep].tolist()
-        out.line_points = [LinePoint(x, y) for x, y in zip(xs, ys, strict=True)]
+        out.line_points = line_points(px[keep].tolist(), py[keep].tolist())
         return out
 
     def _draw(self, xy: np.ndarray, codes: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -6,6 +6,7 @@ metres. Both camera modes (image and geometric) and the acoustic detector produc
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 
 
@@ -65,3 +66,20 @@ class Percepts:
     crossings: list[LineCrossing] = field(default_factory=list)
     robots: list[RobotPercept] = field(default_factory=list)
     acoustic: list[AcousticDetection] = field(default_factory=list)
+
+
+def line_points(xs: Iterable[float], ys: Iterable[float]) -> list[LinePoint]:
+    """Many ``LinePoint``s at once, equal to ``LinePoint(x, y)`` each.
+
+    A frame has a hundred or more; filling the instances' ``__dict__`` directly skips the
+    frozen dataclass ``__init__`` (its ``object.__setattr__`` calls cost about half the time).
+    """
+    new = object.__new__
+    out = []
+    for x, y in zip(xs, ys, strict=True):
+        p = new(LinePoint)
+        d = p.__dict__
+        d["x"] = x
+        d["y"] = y
+        out.append(p)
+    return out

@@ -55,7 +55,9 @@ def detect_ball(ctx: VisionContext) -> BallPercept | None:
 
 def ball_percept(ctx: VisionContext, cu: float, cv: float, radius: float) -> BallPercept | None:
     cam, r = ctx.camera, ctx.field.ball_radius
-    ray = cam.ray(np.array([[cu, cv]]))[0]
+    ray = cam.ray_point(cu, cv)
+    norm = math.sqrt(ray[0] ** 2 + ray[1] ** 2 + ray[2] ** 2)
+    ray = (ray[0] / norm, ray[1] / norm, ray[2] / norm)
     bearing = math.atan2(ray[1], ray[0])
     f = (cam.intrinsics.fx + cam.intrinsics.fy) / 2
     drop = cam.height - r

@@ -68,8 +68,8 @@ def _beacon(
     u = ctx.lines.u[line, 0] + 0.5
     v_top = float(ctx.lines.v[line, fu[iu[j]]])
     v_bottom = float(ctx.lines.v[line, el[il[j]]] + 1)
-    rays = ctx.camera.ray(np.array([[u, v_top], [u, v_bottom]]))
-    tan = rays[:, 2] / np.hypot(rays[:, 0], rays[:, 1])
+    rays = [ctx.camera.ray_point(u, v) for v in (v_top, v_bottom)]
+    tan = [r[2] / math.hypot(r[0], r[1]) for r in rays]
     h = ctx.field.beacon_height
     cut_top, cut_bottom = v_top <= 0, v_bottom >= k.height
     if not cut_top and not cut_bottom and tan[0] - tan[1] > 1e-6:
@@ -79,7 +79,7 @@ def _beacon(
     else:
         return None  # neither its height nor its foot is seen
     cut_side = common.min() == 0 or common.max() == len(ctx.lines.u) - 1
-    bearing = math.atan2(rays[0, 1], rays[0, 0])
+    bearing = math.atan2(rays[0][1], rays[0][0])
     reliable = not cut_side
     return LandmarkPercept(name, "beacon", abs(float(distance)), bearing, reliable)
 

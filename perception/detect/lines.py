@@ -16,7 +16,7 @@ import numpy as np
 from perception.camera import Camera
 from perception.colors import ColorClass
 from perception.detect.context import VisionContext
-from perception.percepts import LineCrossing, LinePoint
+from perception.percepts import LineCrossing, LinePoint, line_points
 from perception.scanlines import FALLING, RISING, ROW_STEP, intensity_segments
 
 FittedLine = tuple[np.ndarray, np.ndarray, float, float]  # point, direction, t range
@@ -93,7 +93,7 @@ def _stripes(ctx: VisionContext, yuv: np.ndarray) -> tuple[np.ndarray, np.ndarra
 
 
 def to_line_points(xy: np.ndarray) -> list[LinePoint]:
-    return [LinePoint(x, y) for x, y in xy.tolist()]
+    return line_points(xy[:, 0].tolist(), xy[:, 1].tolist())
 
 
 def detect_crossings(

@@ -49,3 +49,11 @@ def test_robots_are_seen_by_team(frame):
     geo = GeometricPerception(noise=exact_model())
     p = geo.perceive(frame(others=(("blue", 1, 1.0, 0.3), ("red", 3, 1.5, -0.4))))
     assert sorted(r.team for r in p.robots) == ["blue", "red"]
+
+
+def test_bulk_line_points_equal_constructed_ones():
+    from perception.percepts import LinePoint, line_points
+
+    pts = line_points([1.0, 2.0], [3.0, -4.0])
+    assert pts == [LinePoint(1.0, 3.0), LinePoint(2.0, -4.0)]
+    assert hash(pts[0]) == hash(LinePoint(1.0, 3.0))

@@ -9,7 +9,7 @@ parsing fast.
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import cache
 
 from . import syntax as s
@@ -19,13 +19,15 @@ from .tables import load as load_tables
 
 @dataclass
 class SyntaxError_(Exception):
-    """A syntax error at a token (fatal for its file)."""
+    """A syntax error at a token (fatal for its file); ``later`` holds further ones found by
+    re-reading the rest of the file from the next state or agent declaration on."""
 
     message: str
     line: int
     column: int
     hint: str | None = None
     length: int = 1
+    later: list[SyntaxError_] = field(default_factory=list)
 
 
 def _pos(token: Tok) -> s.Pos:
@@ -211,8 +213,8 @@ class _Build:
 class _Tables:
     actions: list[dict[str, object]]  # state -> terminal -> next state (int) or reduction
     gotos: list[dict[str, int]]  # state -> rule name -> next state
-    start: int
-    end: int
+    start: dict[str, int]  # start symbol -> state
+    end: dict[str, int]
     units: dict[tuple[int, int, str], int]  # memo of unit-reduction chains
     after: dict[tuple[int, str, str], int]  # memo: (state below, rule, lookahead) -> state
 
@@ -278,11 +280,12 @@ def _tables() -> _Tables:
     return _Tables(actions, gotos, data["start"], data["end"], {}, {})
 
 
-def _drive(tokens: list[Tok]) -> list:
+def _drive(tokens: list[Tok], start: str = "file") -> object:
     """Run the LALR(1) automaton; raises :class:`_Stuck` at the first token not accepted."""
     t = _tables()
-    actions, gotos, end, units, after = t.actions, t.gotos, t.end, t.units, t.after
-    state = t.start
+    actions, gotos, units, after = t.actions, t.gotos, t.units, t.after
+    end = t.end[start]
+    state = t.start[start]
     states = [state]
     values: list = []
     append, push = states.append, values.append
@@ -346,9 +349,49 @@ def parse_tokens(tokens: list[Tok], path: str, text: str) -> s.File:
     try:
         header, *includes, body = _drive(tokens)
     except _Stuck as stuck:
-        raise _syntax_error(stuck, tokens, text) from None
+        error = _syntax_error(stuck, tokens, text)
+        error.later = _resume(tokens, stuck.index, text)
+        raise error from None
     end = tokens[-1][2] if tokens else 0
     return s.File(path, _text(header), includes, body, end)
+
+
+# Where a declaration that can be parsed on its own begins: (its start symbol, first tokens).
+_RESUME = {"STATE": "state", "AGENT": "agent"}
+_PREFIX = {"state": ("INITIAL", "TARGET"), "agent": ("DOC",)}
+
+
+def _resume(tokens: list[Tok], after: int, text: str) -> list[SyntaxError_]:
+    """Syntax errors in the declarations after a first error, each read on its own.
+
+    The keywords `state` and `agent` begin nothing else, so they are safe places to start
+    again; a declaration runs up to the next such start (an option's closing `}` dropped).
+    """
+    starts: list[tuple[int, str]] = []
+    for i in range(after + 1, len(tokens)):
+        symbol = _RESUME.get(tokens[i][0])
+        if symbol is not None:
+            j = i
+            while j - 1 > after and tokens[j - 1][0] in _PREFIX[symbol]:
+                j -= 1
+            starts.append((j, symbol))
+    errors: list[SyntaxError_] = []
+    for n, (begin, symbol) in enumerate(starts):
+        stop = starts[n + 1][0] if n + 1 < len(starts) else len(tokens)
+        last = stop == len(tokens)
+        if symbol == "state" and last and tokens[-1][0] == "RBRACE" and stop - 1 > begin:
+            stop -= 1  # the option's own closing brace
+        try:
+            _drive(tokens[begin:stop], symbol)
+        except _Stuck as stuck:
+            # an unfinished part is reported at the token after it (or the end of the file)
+            at = begin + stuck.index
+            errors.append(
+                _syntax_error(
+                    _Stuck(len(tokens) if at == stop and last else at, stuck.state), tokens, text
+                )
+            )
+    return errors
 
 
 def parse_text(text: str, path: str) -> s.File:

@@ -79,7 +79,8 @@ def _parse(path: str, text: str, reporter: Reporter, files: list[s.File]) -> lis
     try:
         parsed = parse_tokens(tokens, path, text)
     except SyntaxError_ as err:
-        reporter.report("error", err.message, path, err.line, err.column, err.hint, err.length)
+        for e in [err, *err.later]:
+            reporter.report("error", e.message, path, e.line, e.column, e.hint, e.length)
         return leading_includes(tokens)
     files.append(parsed)
     return parsed.includes

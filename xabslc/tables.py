@@ -16,10 +16,13 @@ from typing import Any
 
 GRAMMAR = os.path.join(os.path.dirname(__file__), "xabsl.lark")
 STORED = os.path.join(os.path.dirname(__file__), "xabsl_tables.json")
+# Start symbols: whole files, and the parts a file with a syntax error is re-read in.
+STARTS = ("file", "state", "agent")
+_VERSION = "2"  # of the stored format, part of the tag
 
 
 def grammar_hash(text: str) -> str:
-    return hashlib.sha256(text.encode()).hexdigest()
+    return hashlib.sha256((_VERSION + " ".join(STARTS) + text).encode()).hexdigest()
 
 
 def build(text: str) -> dict:
@@ -27,7 +30,7 @@ def build(text: str) -> dict:
     from lark import Lark
     from lark.parsers.lalr_analysis import Shift
 
-    lark = Lark(text, start="file", parser="lalr", lexer="basic", maybe_placeholders=True)
+    lark = Lark(text, start=list(STARTS), parser="lalr", lexer="basic", maybe_placeholders=True)
     table = lark.parser.parser.parser.parse_table
     rules: list[list] = []
     index: dict[object, int] = {}
@@ -46,8 +49,8 @@ def build(text: str) -> dict:
                 actions.setdefault(state, {})[symbol] = [index[arg]]
     return {
         "grammar": grammar_hash(text),
-        "start": table.start_states["file"],
-        "end": table.end_states["file"],
+        "start": {name: table.start_states[name] for name in STARTS},
+        "end": {name: table.end_states[name] for name in STARTS},
         "rules": rules,
         "actions": {str(k): v for k, v in actions.items()},
         "gotos": {str(k): v for k, v in gotos.items()},

@@ -58,3 +58,33 @@ def test_parse_keeps_docs_and_structure() -> None:
     state = f.body.states[0]
     assert state.initial and state.target and (state.coop, state.coop_number) == ("capacity", "02")
     assert state.decision.tree.doc == "d"
+
+
+def test_later_states_are_reread_after_a_syntax_error() -> None:
+    text = """option o {
+  initial state a {
+    action { x = 1 y = 2; }
+  }
+  state b {
+    decision { if (p) goto a; }
+    action { }
+  }
+  state c capacity 2 {
+    action { z = 1; }
+  }
+  state d {
+    action { w = ; }
+  }
+}
+"""
+    with pytest.raises(SyntaxError_) as err:
+        parse_text(text, "f.xabsl")
+    found = [(e.line, e.message) for e in [err.value, *err.value.later]]
+    assert found == [(3, "unexpected `y`"), (6, "unexpected `}`"), (13, "unexpected `;`")]
+
+
+def test_later_agents_are_reread_after_a_syntax_error() -> None:
+    text = 'agent a("A" root);\nagent b("B", root);\n/** c */ agent c("C", );\n'
+    with pytest.raises(SyntaxError_) as err:
+        parse_text(text, "agents.xabsl")
+    assert [e.line for e in [err.value, *err.value.later]] == [1, 3]

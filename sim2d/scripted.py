@@ -57,10 +57,9 @@ class ChaseBall:
         command = Command(head_pan=pan, head_tilt=0.4, sound=sound, message=message)
         number = observation.robot.number
         if game.state == "READY":
-            gx, gy = (
-                -sign * (hl - 0.3 if number == 1 else 0.5 + 0.45 * number),
-                (number - 2.5) * 0.6,
-            )
+            depth = hl - 0.3 if number == 1 else min(hl - 0.5, 0.5 + 0.45 * number)
+            side = self.field_half_width - 0.3
+            gx, gy = -sign * depth, max(-side, min(side, (number - 2.5) * 0.6))
             command.walk = _go_to(me.x, me.y, me.theta, gx, gy, 0.0 if sign > 0 else math.pi)
             return command
         if game.state != "PLAYING" or game.penalized:

@@ -6,7 +6,14 @@ import dataclasses
 
 import pytest
 
-from sim2d.config import ConfigError, MatchConfig, RadioConfig, RobotConfig, TimingConfig
+from sim2d.config import (
+    ConfigError,
+    MatchConfig,
+    RadioConfig,
+    RobotConfig,
+    RulesConfig,
+    TimingConfig,
+)
 from sim2d.field import FieldGeometry
 
 
@@ -71,3 +78,36 @@ def test_unknown_setting_is_named_with_its_path() -> None:
     assert "loss" in str(info.value)  # the known names are listed
     with pytest.raises(ConfigError, match="^rules: expected a mapping"):
         MatchConfig.from_dict({"rules": 3})
+
+
+@pytest.mark.parametrize(
+    "cfg",
+    [
+        MatchConfig(robots_per_team=1),
+        MatchConfig(robots_per_team=6),
+        MatchConfig(field=FieldGeometry(length=7.4, width=5.4, goal_width=1.6)),
+        MatchConfig(timing=TimingConfig(cognition_hz=60.0, physics_substeps=1, log_rate_hz=60.0)),
+        MatchConfig(
+            field=FieldGeometry(team_colors=("green", "white"), yellow_goal_x_sign=-1),
+            rules=RulesConfig(first_kickoff="white"),
+        ),
+    ],
+    ids=["one-a-side", "six-a-side", "bigger-field", "60-hz", "other-colours"],
+)
+def test_other_configurations_play(cfg: MatchConfig) -> None:
+    from sim2d.match import Match
+    from sim2d.scripted import ChaseBall
+
+    hl, hw = cfg.field.half_length, cfg.field.half_width
+    controllers = {
+        f"{t}{n}": ChaseBall(hl, hw) for t in cfg.teams for n in range(1, cfg.robots_per_team + 1)
+    }
+    match = Match(cfg, seed=1, controllers=controllers)
+    result = match.run(25.0)
+    assert result.controller_errors == {}
+    assert kinds_of(result.events) >= {"INITIAL", "READY", "SET", "PLAYING"}
+    assert all(cfg.field.inside(r.xya[:2], 1.0) for r in match.robots if not r.penalized)
+
+
+def kinds_of(events: list[dict]) -> set[str]:
+    return {e["state"] for e in events if e["kind"] == "state"}

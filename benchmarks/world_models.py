@@ -28,6 +28,7 @@ from perception.noise import default_model  # noqa: E402
 from sim2d.controller import HeadState, Pose2D, RobotId, RobotTruth, SensorFrame  # noqa: E402
 from sim2d.field import FieldGeometry  # noqa: E402
 from world import (  # noqa: E402
+    ConstraintLocalizer,
     MciConfig,
     ParticleConfig,
     ParticleLocalizer,
@@ -117,11 +118,12 @@ def match(seconds: float, seed: int, noise: SensorNoise, robots: int = 4) -> dic
     mirrored = [[TeamBallModel(field_geometry=FIELD) for _ in range(robots)] for _ in range(robots)]
     ball = Ball(rng)
     odo = [w.odometry for w in walkers]
-    pending: list[list[BallMessage]] = [[] for _ in range(robots)]
+    pending: list[list[tuple[int, BallMessage]]] = [[] for _ in range(robots)]
     out = {k: [] for k in ("mci_pos", "mci_th", "in_box", "pf_pos", "pf_th", "team", "team_m",
                            "avg", "team_m2")}  # fmt: skip
     single: dict[int, list[float]] = {i: [] for i in range(robots)}
     mci_time = pf_time = 0.0
+    replay: list[tuple] = []  # robot #1's percepts and motions, to time the filters alone
     for k in range(int(seconds / DT)):
         t = k * DT
         truth_ball = ball.step(t)
@@ -133,7 +135,10 @@ def match(seconds: float, seed: int, noise: SensorNoise, robots: int = 4) -> dic
             percepts = cam.perceive(frame(t, i, walkers, pan, truth_ball))
             state = wm.update(percepts, w.odometry, dt=DT)
             t1 = time.perf_counter()
-            est = pf.update(percepts, odometry_delta(odo[i], w.odometry))
+            motion = odometry_delta(odo[i], w.odometry)
+            est = pf.update(percepts, motion)
+            if i == 0:
+                replay.append((percepts, motion))
             pf_time += time.perf_counter() - t1
             odo[i] = w.odometry
             mci_time += wm.last_localization_seconds
@@ -148,9 +153,9 @@ def match(seconds: float, seed: int, noise: SensorNoise, robots: int = 4) -> dic
                 seeing.append(i)
             seen_now = wm.percept_message()
             if seen_now is not None:  # a message carries the percepts since the last one
-                pending[i].append(seen_now)
-            if k % RADIO == i % RADIO:
-                messages += pending[i]
+                pending[i].append((k, seen_now))
+            if k % RADIO == i % RADIO:  # sent now: each percept as old as it is
+                messages += [replace(m, age=(k - tick) * DT) for tick, m in pending[i]]
                 pending[i] = []
         # every robot keeps its own team ball: its own percepts each tick plus the radio;
         # mirrored[j][i]: robot i's team ball while robot j's localisation is mirrored
@@ -182,11 +187,29 @@ def match(seconds: float, seed: int, noise: SensorNoise, robots: int = 4) -> dic
                 fx, fy = models[i].state.ball.field_position
                 single[i].append(math.hypot(fx - bx, fy - by))
     updates = len(walkers) * int(seconds / DT)
-    out["mci_ms"] = 1e3 * mci_time / updates
-    out["pf_ms"] = 1e3 * pf_time / updates
+    out["mci_ms_in_match"] = 1e3 * mci_time / updates
+    out["pf_ms_in_match"] = 1e3 * pf_time / updates
+    out["mci_ms"], out["pf_ms"] = time_filters(replay, starts[0], noise)
     out["single"] = {i: rmse(v) for i, v in single.items() if len(v) > 30}
     out["resets"] = sum(wm.localizer.resets for wm in models)
     return out
+
+
+def time_filters(replay: list[tuple], start: Pose2D, noise: SensorNoise) -> tuple[float, float]:
+    """ms per update of each localiser replaying one robot's run: the best of three replays,
+    since other processes share the machine."""
+    best = [math.inf, math.inf]
+    for _ in range(3):
+        loc = [
+            ConstraintLocalizer(FIELD, MciConfig(noise=noise), start_box(start)),
+            ParticleLocalizer(FIELD, ParticleConfig(noise=noise), start_box(start)),
+        ]
+        for j, localizer in enumerate(loc):
+            began = time.perf_counter()
+            for percepts, motion in replay:
+                localizer.update(percepts, motion)
+            best[j] = min(best[j], 1e3 * (time.perf_counter() - began) / len(replay))
+    return best[0], best[1]
 
 
 def kidnap(trials: int, seed: int, noise: SensorNoise) -> list[float]:
@@ -256,6 +279,8 @@ def main() -> None:
           f"   resets {r['resets']}")  # fmt: skip
     print(f"{'particles':<14}{fig['pf_pos_rmse_m']:>12.3f}{fig['pf_heading_rmse_deg']:>15.2f}"
           f"{fig['pf_ms_per_update']:>11.3f}")  # fmt: skip
+    print(f"  (ms/update: best of 3 replays of robot #1's run; inside the match "
+          f"MCI {r['mci_ms_in_match']:.3f}, particles {r['pf_ms_in_match']:.3f})")  # fmt: skip
     print(f"{'MCI / PF':<14}{fig['mci_pos_rmse_m'] / fig['pf_pos_rmse_m']:>12.2f}"
           f"{fig['mci_heading_rmse_deg'] / fig['pf_heading_rmse_deg']:>15.2f}"
           f"{fig['mci_ms_per_update'] / fig['pf_ms_per_update']:>11.2f}")  # fmt: skip

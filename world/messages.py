@@ -7,11 +7,12 @@ from dataclasses import dataclass
 
 @dataclass(frozen=True)
 class BallMessage:
-    """A teammate's ball estimate in field coordinates."""
+    """A teammate's ball estimate (or ball percept) in field coordinates."""
 
     sender: int
     position: tuple[float, float]
     covariance: tuple[float, float, float]  # xx, xy, yy
+    age: float = 0.0  # s between the observation and its use (radio rate, latency)
 
 
 @dataclass(frozen=True)

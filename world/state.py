@@ -45,6 +45,9 @@ class WorldModelConfig:
     teammates: TeammateConfig = field(default_factory=TeammateConfig)
     share_own_ball: bool = True  # the own ball estimate joins the team ball's measurements
     share_max_age: float = 0.5  # s: an own ball estimate older than this is not shared
+    # a pose box is conservative: one standard deviation of the pose error is about this share
+    # of its half-width (measured on the benchmark's runs: 0.2)
+    box_sigma: float = 0.25
 
 
 class WorldModel:
@@ -97,7 +100,7 @@ class WorldModel:
 
         self.ball.predict(motion, dt)
         hx, hy, ht = loc.box.half_widths
-        pose_sigma = (0.5 * math.hypot(hx, hy), 0.5 * ht)
+        pose_sigma = (self._position_sigma(loc.box), self.config.box_sigma * ht)
         self.seen_ball: BallMessage | None = None
         if percepts.ball is not None and self.ball.update(percepts.ball):
             self.seen_ball = self._percept_message(percepts.ball, loc.pose, pose_sigma)
@@ -142,10 +145,9 @@ class WorldModel:
         """The ball seen this tick as a field measurement for teammates (None when unseen)."""
         return self.seen_ball
 
-    @staticmethod
-    def _position_sigma(box: PoseBox) -> float:
+    def _position_sigma(self, box: PoseBox) -> float:
         hx, hy, _ = box.half_widths
-        return 0.5 * math.hypot(hx, hy)
+        return self.config.box_sigma * math.sqrt(0.5 * (hx * hx + hy * hy))
 
     def ball_message(self, ball: BallEstimate | None = None) -> BallMessage:
         """The own ball estimate as teammates should receive it."""
@@ -160,4 +162,11 @@ class WorldModel:
             raise ValueError("no pose estimate yet: call update() first")
         hx, hy, ht = self.state.pose_box.half_widths
         p = self.state.pose
-        return TeammateMessage(self.number, p.x, p.y, p.theta, 0.5 * math.hypot(hx, hy), 0.5 * ht)
+        return TeammateMessage(
+            self.number,
+            p.x,
+            p.y,
+            p.theta,
+            self._position_sigma(self.state.pose_box),
+            self.config.box_sigma * ht,
+        )

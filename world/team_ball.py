@@ -64,6 +64,18 @@ class BallFilter:
         self.P = F @ self.P @ F.T + Q
         self.missed += 1
 
+    def distance(self, z: np.ndarray, age: float) -> float:
+        """Between an observation ``age`` seconds old and where this filter had the ball."""
+        x = self.x
+        return math.hypot(x[0] - age * x[2] - z[0], x[1] - age * x[3] - z[1])
+
+    def aged(self, z: np.ndarray, R: np.ndarray, age: float) -> tuple[np.ndarray, np.ndarray]:
+        """An old observation moved forward by the filter's velocity, its covariance widened
+        by the velocity's uncertainty over that time."""
+        if age <= 0.0:
+            return z, R
+        return z + age * self.x[2:], R + age * age * self.P[2:, 2:]
+
     def measure(self, z: np.ndarray, R: np.ndarray) -> None:
         S = self.P[:2, :2] + R
         K = self.P[:, :2] @ np.linalg.inv(S)
@@ -108,18 +120,23 @@ class TeamBallModel:
             if not self.valid(m):
                 self.rejected += 1
                 continue
-            (zx, zy), (rxx, rxy, ryy) = m.position, m.covariance
-            z, R = np.array([zx, zy]), np.array([[rxx, rxy], [rxy, ryy]])
-            near = min(self.filters, key=lambda f: math.dist(f.position, (zx, zy)), default=None)
-            if near is not None and math.dist(near.position, (zx, zy)) <= cfg.gate_distance:
-                near.measure(z, R)
+            z, R = self._measurement(m)
+            near = min(self.filters, key=lambda f: f.distance(z, m.age), default=None)
+            if near is not None and near.distance(z, m.age) <= cfg.gate_distance:
+                near.measure(*near.aged(z, R, m.age))
             else:
                 self.filters.append(BallFilter(z, R, cfg.initial_speed_sigma))
         # "not updated by a measurement within max_missed iterations": erased
         self.filters = [f for f in self.filters if f.missed < cfg.max_missed]
         return self.best()
 
+    @staticmethod
+    def _measurement(m: BallMessage) -> tuple[np.ndarray, np.ndarray]:
+        (zx, zy), (rxx, rxy, ryy) = m.position, m.covariance
+        return np.array([zx, zy]), np.array([[rxx, rxy], [rxy, ryy]])
+
     def best(self) -> TeamBall | None:
+        """The filter with the smallest variance."""
         if not self.filters:
             return None
         f = min(self.filters, key=lambda f: f.variance)

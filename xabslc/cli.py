@@ -45,7 +45,20 @@ def _arguments() -> argparse.ArgumentParser:
     p.add_argument("--doc", metavar="DIR", help="write the HTML documentation into DIR")
     p.add_argument("--no-lint", action="store_true", help="skip the warnings beyond the original")
     p.add_argument("-q", "--quiet", action="store_true", help="do not print warnings")
+    p.add_argument("--version", action=_Version, nargs=0, help="print the version and exit")
     return p
+
+
+class _Version(argparse.Action):
+    def __call__(self, parser: argparse.ArgumentParser, *args: object) -> None:
+        from importlib.metadata import PackageNotFoundError, version
+
+        try:
+            number = version("xabsl-soccer")
+        except PackageNotFoundError:
+            number = "unknown"
+        print(f"xabslc {number} (XABSL 2 text language, cooperative dialect)")
+        parser.exit(0)
 
 
 def main(argv: list[str] | None = None) -> int:

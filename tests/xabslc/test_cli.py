@@ -87,3 +87,9 @@ def test_doc_option_without_generator_exits_2(tmp_path: Path, monkeypatch, capsy
     agents = write(tmp_path, files())
     assert main([str(agents), "--doc", str(tmp_path / "site")]) == 2
     assert "documentation generator unavailable" in capsys.readouterr().err
+
+
+def test_version(capsys) -> None:
+    with pytest.raises(SystemExit) as done:
+        main(["--version"])
+    assert done.value.code == 0 and capsys.readouterr().out.startswith("xabslc ")

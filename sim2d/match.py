@@ -9,6 +9,7 @@ match seed, so the same seed and controllers give the same log, byte for byte.
 
 from __future__ import annotations
 
+import logging
 import math
 import time as wallclock
 from collections.abc import Mapping
@@ -39,6 +40,7 @@ from sim2d.scripted import scripted_settings
 __all__ = ["Match", "MatchResult", "CommandError", "check_command", "rerun", "robot_key"]
 
 MAX_LOGGED_ERRORS = 10  # per robot; later errors are only counted
+LOG = logging.getLogger("sim2d")
 
 
 @dataclass
@@ -288,13 +290,13 @@ class Match:
     def _controller_error(self, key: str, exc: Exception) -> None:
         count = self.errors.get(key, 0) + 1
         self.errors[key] = count
-        if count <= MAX_LOGGED_ERRORS:
-            self._emit(
-                "controller_error",
-                robot=key,
-                error=f"{type(exc).__name__}: {exc}",
-                count=count,
+        error = f"{type(exc).__name__}: {exc}"
+        if count == 1:
+            LOG.warning(
+                "controller of %s failed at tick %d: %s (it stands still)", key, self.tick, error
             )
+        if count <= MAX_LOGGED_ERRORS:
+            self._emit("controller_error", robot=key, error=error, count=count)
 
     def _act(self, commands: list[Command | None], now: float) -> list[tuple[int, bytes]]:
         """Apply the commands; returns the outgoing radio messages (robot index, bytes)."""

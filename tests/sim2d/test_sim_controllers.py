@@ -26,9 +26,13 @@ class Garbage:
         return self.value
 
 
-def test_raising_controller_is_reported_and_its_robot_stands_still(sim) -> None:
+def test_raising_controller_is_reported_and_its_robot_stands_still(sim, caplog) -> None:
     match = Match(sim.config(), seed=1, controllers={"red2": Raising(), "blue2": ChaseBall()})
     result = match.run(3.0)
+    warned = [r.getMessage() for r in caplog.records if r.name == "sim2d"]
+    assert warned == [
+        "controller of red2 failed at tick 3: RuntimeError: lost my mind (it stands still)"
+    ]
     errors = [e for e in result.events if e["kind"] == "controller_error"]
     assert errors[0]["robot"] == "red2" and errors[0]["tick"] == 3
     assert "RuntimeError: lost my mind" in errors[0]["error"]

@@ -24,8 +24,9 @@ from pathlib import Path
 from typing import Any, TextIO
 
 from behaviors.agent import LAYERS, AgentOptions, SoccerAgent
-from behaviors.build import DEFAULT_BEHAVIOR, Behavior, load_behavior
+from behaviors.build import DEFAULT_BEHAVIOR, Behavior, BehaviorError, load_behavior
 from behaviors.stats import StatsRecorder, TeamStats
+from runtime import RuntimeEngineError
 from sim2d.config import MatchConfig, RadioConfig, RulesConfig
 from sim2d.match import Match
 
@@ -104,15 +105,19 @@ def build_agents(
     for t, team in enumerate(config.teams):
         for number in range(1, config.robots_per_team + 1):
             agent_seed = seed * 1000 + 100 * t + number
-            agents[f"{team}{number}"] = SoccerAgent(
-                behaviors[team].code,
-                team,
-                number,
-                config,
-                options,
-                seed=agent_seed,
-                match_seed=seed,
-            )
+            try:
+                agents[f"{team}{number}"] = SoccerAgent(
+                    behaviors[team].code,
+                    team,
+                    number,
+                    config,
+                    options,
+                    seed=agent_seed,
+                    match_seed=seed,
+                )
+            except RuntimeEngineError as exc:  # symbols the soccer platform does not offer
+                where = behaviors[team].agents_file
+                raise BehaviorError(f"{where}: cannot run on the soccer platform: {exc}") from None
     return agents
 
 

@@ -65,3 +65,23 @@ def test_missing_folder_is_a_clear_error(
 ) -> None:
     assert main(["match", "--home", str(tmp_path / "nothing")]) == 1
     assert "no behaviour here" in capsys.readouterr().err
+
+
+def test_symbols_the_platform_does_not_offer_stop_the_match(
+    tmp_path: Path, capsys: pytest.CaptureFixture
+) -> None:
+    team = tmp_path / "team"
+    shutil.copytree(DEFAULT_BEHAVIOR, team)
+    symbols = team / "symbols" / "soccer_symbols.xabsl"
+    text = symbols.read_text().replace(
+        "  bool input ball.seen;", "  bool input ball.seen;\n  float input ball.height;"
+    )
+    symbols.write_text(text)
+    goalie = team / "options" / "goalie.xabsl"
+    goalie.write_text(
+        goalie.read_text().replace("ball.seen && ball.x", "ball.height < 1 && ball.x")
+    )
+    code = main(["match", "--away", str(team), "--duration", "5"])
+    err = capsys.readouterr().err
+    assert code == 1
+    assert "ball.height" in err and "soccer platform" in err and "Traceback" not in err

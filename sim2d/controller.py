@@ -38,7 +38,7 @@ class HeadState:
 class RobotTruth:
     id: RobotId
     pose: Pose2D
-    penalized: bool = False
+    penalized: bool = False  # then off the field: its pose is a spot beside the border
 
 
 @dataclass(frozen=True)
@@ -110,7 +110,7 @@ class Command:
     kick: Kick | None = None
     sound: bool = False  # emit the own acoustic code
     message: bytes | None = None
-    overlay: dict = field(default_factory=dict)  # optional drawing hints for the renderer
+    overlay: dict = field(default_factory=dict)  # drawing hints, keys in sim2d.render
 
 
 class Controller(Protocol):

@@ -307,19 +307,18 @@ class Match:
         overlays: dict[str, dict] = {}
         outgoing: list[tuple[int, bytes]] = []
         for robot, command in zip(self.robots, commands, strict=True):
-            if robot.penalized:
-                continue
+            penalized = robot.penalized  # off the field: head, sound and radio still work
             if command is None:
                 robot.stop()
             else:
                 pan, tilt = command.head_pan, command.head_tilt
                 if pan != robot.pan or tilt != robot.tilt:
                     robot.move_head(pan, tilt, dt)
-                if not can_walk:
+                if not can_walk or penalized:
                     robot.stop()
                 elif command.walk != robot.last_request:
                     robot.request_walk(*command.walk)
-                if command.kick is not None and can_kick:
+                if command.kick is not None and can_kick and not penalized:
                     velocity = robot.try_kick(
                         command.kick, physics.ball_xy, self.config.field.ball_radius, now
                     )
@@ -335,7 +334,8 @@ class Match:
                     outgoing.append((robot.index, command.message))
                 if command.overlay:
                     overlays[robot.key] = command.overlay
-            robot.update_walk(dt, now)
+            if not penalized:
+                robot.update_walk(dt, now)
         self.overlays = overlays
         return outgoing
 

@@ -88,3 +88,22 @@ def test_oversized_message_is_reported_in_the_log() -> None:
     radio_events = [e for e in match.events if e["kind"] == "radio"]
     assert radio_events and radio_events[0]["robot"] == "blue2"
     assert radio_events[0]["status"] == TOO_LONG
+
+
+def test_a_penalized_robot_still_talks_but_does_not_walk(sim) -> None:
+    class Runner(Talker):
+        def step(self, observation: Observation) -> Command:
+            command = super().step(observation)
+            command.walk = (0.3, 0.0, 0.0)
+            return command
+
+    talkers = {"red2": Runner(), "red3": Talker()}
+    match = Match(sim.config(penalty_duration=5.0), seed=2, controllers=talkers)
+    sim.to_playing(match)
+    red2 = match.by_key["red2"]
+    match.game.penalize(red2, "test", match.time)
+    parked = red2.xya
+    talkers["red3"].inbox.clear()
+    match.run(1.0)
+    assert red2.xya == parked and red2.walk == (0.0, 0.0, 0.0)
+    assert (2, b"red2") in talkers["red3"].inbox

@@ -24,6 +24,7 @@ FittedLine = tuple[np.ndarray, np.ndarray, float, float]  # point, direction, t 
 THRESHOLD = 10  # Y step that counts as a rise or fall
 MAX_GAP = 30  # flat samples allowed on top of a (near, thick) line
 MAX_CHROMA = 40  # |U - 128| + |V - 128| of a white line's middle
+HYPOTHESES = 64  # RANSAC point pairs per image
 MIN_ANGLE_DEG = 8.0  # image angle between two lines that may cross
 TOLERANCE_PX = 1.2  # RANSAC inlier distance from a line in the image
 MIN_LENGTH_PX = 16
@@ -34,23 +35,31 @@ MAX_BEND = 0.004  # ... plus this fraction of its length (an arc bends more)
 def detect_line_points(ctx: VisionContext) -> tuple[np.ndarray, np.ndarray]:
     """Where scan lines cross field lines: image points (N, 2) and their ground points in
     the body frame (N, 2). Scan lines run down the image; lines that run down the image
-    too are found on extra scans along image rows below the horizon."""
-    line, centre = _stripes(ctx, ctx.samples)
-    keep = centre >= ctx.lines.horizon[line] + 1
-    line, centre = line[keep], centre[keep]
-    if ctx.lines.columns is None:  # rolled scan lines: interpolate the sample's pixel
+    too are found on extra scans along image rows below the horizon (one pass for both:
+    the rows are appended to the scan lines, padded with their last value)."""
+    lines, k = ctx.lines, ctx.camera.intrinsics
+    if lines.columns is None:  # rolled scan lines: interpolate the sample's pixel
+        line, centre = _stripes(ctx, ctx.samples)
+        keep = centre >= lines.horizon[line] + 1
+        line, centre = line[keep], centre[keep]
         s = np.floor(centre).astype(int)
-        u = ctx.lines.u[line, s] + 0.5
-        v = ctx.lines.v[line, s] + (centre - s)
+        uv = np.column_stack([lines.u[line, s] + 0.5, lines.v[line, s] + (centre - s)])
     else:
-        u, v = ctx.lines.u[line, 0] + 0.5, centre
-    uv = [np.column_stack([u, v])]
-    k = ctx.camera.intrinsics
-    if ctx.lines.columns is not None and ctx.lines.horizon[0] < k.height - ROW_STEP:
-        rows = np.arange(int(ctx.lines.horizon[0]) + ROW_STEP // 2, k.height, ROW_STEP)
-        r, c = _stripes(ctx, ctx.image[rows])
-        uv.append(np.column_stack([c, rows[r] + 0.5]))
-    uv = np.concatenate(uv)
+        top = int(lines.horizon[0])
+        rows = np.arange(top + ROW_STEP // 2, k.height, ROW_STEP)
+        n_cols, n = len(lines.columns), max(k.height, k.width)
+        both = np.empty((n_cols + len(rows), n, 3), dtype=np.uint8)
+        both[:n_cols, : k.height] = ctx.samples
+        both[:n_cols, k.height :] = ctx.samples[:, -1:]
+        both[n_cols:, : k.width] = ctx.image[rows]
+        both[n_cols:, k.width :] = ctx.image[rows, -1:]
+        line, centre = _stripes(ctx, both)
+        down = line < n_cols
+        keep = ~down | (centre >= top + 1)
+        line, centre, down = line[keep], centre[keep], down[keep]
+        u = np.where(down, lines.columns[np.minimum(line, n_cols - 1)] + 0.5, centre)
+        v = np.where(down, centre, rows[np.maximum(line - n_cols, 0)] + 0.5)
+        uv = np.column_stack([u, v])
     xy, valid = ctx.camera.back_project(uv, 0.0)
     return uv[valid], xy[valid]
 
@@ -117,41 +126,60 @@ def detect_crossings(
 def _fit_lines(
     points: np.ndarray, rng: np.random.Generator, max_lines: int, min_points: int = 5
 ) -> list[FittedLine]:
-    """Straight image lines as (point, direction, t_min, t_max) by repeated RANSAC."""
-    rest = points
-    out = []
-    for _ in range(max_lines):
-        if len(rest) < min_points:
-            break
-        pairs = rng.integers(len(rest), size=(24, 2))
-        p, q = rest[pairs[:, 0]], rest[pairs[:, 1]]
-        d = q - p
-        norm = np.hypot(d[:, 0], d[:, 1])
-        good = norm > 6.0
-        p, d, norm = p[good], d[good], norm[good]
-        if len(p) == 0:
-            break
-        n = np.stack([-d[:, 1], d[:, 0]], axis=1) / norm[:, None]
-        off = np.abs(n @ rest.T - (n * p).sum(axis=1)[:, None])  # (pairs, points)
-        inl = off < TOLERANCE_PX
-        best = int(np.argmax(inl.sum(axis=1)))
-        mask = inl[best]
-        if mask.sum() < min_points:
-            break
-        pts = rest[mask]
-        rest = rest[~mask]
-        centre = pts.mean(axis=0)
-        q = pts - centre
-        sxx, syy, sxy = float(q[:, 0] @ q[:, 0]), float(q[:, 1] @ q[:, 1]), float(q[:, 0] @ q[:, 1])
-        angle = 0.5 * math.atan2(2 * sxy, sxx - syy)  # principal axis of the points
-        direction = np.array([math.cos(angle), math.sin(angle)])
-        t = q @ direction
-        off = q @ np.array([-direction[1], direction[0]])
-        length = float(t.max() - t.min())
-        if length < MIN_LENGTH_PX or _sagitta(t, off) > MAX_SAGITTA_PX + length * MAX_BEND:
+    """Straight image lines as (point, direction, t_min, t_max): RANSAC hypotheses through
+    random point pairs, scored against all points and taken greedily (most inliers among
+    the points not yet explained first); fresh hypotheses from the unexplained points when
+    the first ones run out."""
+    n = len(points)
+    inliers = _hypotheses(points, np.arange(n), rng, HYPOTHESES)
+    free = np.ones(n, dtype=bool)
+    out: list[FittedLine] = []
+    redrawn = False
+    while len(out) < max_lines:
+        counts = (inliers & free).sum(axis=1) if len(inliers) else np.zeros(1, dtype=int)
+        best = int(np.argmax(counts))
+        if counts[best] < min_points:
+            if redrawn or free.sum() < min_points:
+                break
+            inliers = _hypotheses(points, np.nonzero(free)[0], rng, HYPOTHESES // 2)
+            redrawn = True
             continue
-        out.append((centre, direction, float(t.min()), float(t.max())))
+        mask = inliers[best] & free
+        free &= ~mask
+        inliers[best] = False
+        line = _line_through(points[mask])
+        if line is not None:
+            out.append(line)
     return out
+
+
+def _hypotheses(
+    points: np.ndarray, among: np.ndarray, rng: np.random.Generator, count: int
+) -> np.ndarray:
+    """Inlier masks (H, N) of lines through random pairs of the points ``among``."""
+    pairs = among[rng.integers(len(among), size=(count, 2))]
+    p, q = points[pairs[:, 0]], points[pairs[:, 1]]
+    d = q - p
+    norm = np.hypot(d[:, 0], d[:, 1])
+    good = norm > 6.0
+    p, d, norm = p[good], d[good], norm[good]
+    normal = np.column_stack([-d[:, 1], d[:, 0]]) / norm[:, None]
+    return np.abs(normal @ points.T - (normal * p).sum(axis=1)[:, None]) < TOLERANCE_PX
+
+
+def _line_through(pts: np.ndarray) -> FittedLine | None:
+    """The principal line of points, or None when it is short or bent (an arc)."""
+    centre = pts.mean(axis=0)
+    c = pts - centre
+    sxx, syy, sxy = float(c[:, 0] @ c[:, 0]), float(c[:, 1] @ c[:, 1]), float(c[:, 0] @ c[:, 1])
+    angle = 0.5 * math.atan2(2 * sxy, sxx - syy)
+    direction = np.array([math.cos(angle), math.sin(angle)])
+    t = c @ direction
+    off = c @ np.array([-direction[1], direction[0]])
+    length = float(t.max() - t.min())
+    if length < MIN_LENGTH_PX or _sagitta(t, off) > MAX_SAGITTA_PX + length * MAX_BEND:
+        return None
+    return centre, direction, float(t.min()), float(t.max())
 
 
 def _sagitta(t: np.ndarray, off: np.ndarray) -> float:

@@ -4,7 +4,8 @@
 
 Image mode: detection rates and errors by true distance, side by side with the geometric
 mode on the same frames (its fitted noise model should make the two agree); time of one
-frame (render plus vision) and of one geometric frame on one core. Acoustic: three robots
+frame (render plus vision) and of one geometric frame on one core (process CPU time, so
+that other work on a shared machine does not count). Acoustic: three robots
 emitting at once at -15 dB per-chip SNR (noise set from the wanted sender's received
 amplitude), 0.3 ms clock error, senders out to the field's diagonal. The last line is one
 JSON object with the figures the issue names.
@@ -52,11 +53,11 @@ def camera_figures(frames: int, seed: int) -> dict:
     for i, frame in enumerate(situations):
         if i % 100 == 0 and i:
             image = ImagePerception(seed=seed * 1000 + i)  # another match's lighting
-        t0 = time.perf_counter()
+        t0 = time.process_time()  # CPU time: the machine may be shared with other work
         p_img = image.perceive(frame)
-        t1 = time.perf_counter()
+        t1 = time.process_time()
         p_geo = geo.perceive(frame)
-        t2 = time.perf_counter()
+        t2 = time.process_time()
         t_image.append(t1 - t0)
         t_geo.append(t2 - t1)
         scene = Scene(frame)
@@ -172,7 +173,7 @@ def main(argv: list[str] | None = None) -> int:
     print_camera(fig)
     img_ms = float(np.median(fig["t_image"]) * 1e3)
     geo_ms = float(np.median(fig["t_geo"]) * 1e3)
-    print("Time per frame on one core (median over the frames above)")
+    print("CPU time per frame on one core (median over the frames above)")
     print(f"  {'mode':28s} {'ms':>8s} {'ratio':>8s}")
     print(f"  {'geometric (baseline)':28s} {geo_ms:8.3f} {1.0:8.2f}")
     print(f"  {'image: render + vision':28s} {img_ms:8.3f} {img_ms / geo_ms:8.2f}")

@@ -143,3 +143,30 @@ def test_observations_equal_normally_built_ones(sim) -> None:
     assert rebuilt == obs
     assert set(vars(obs)) == {f.name for f in dataclasses.fields(obs)}
     assert set(vars(obs.sensors)) == {f.name for f in dataclasses.fields(obs.sensors)}
+
+
+def test_kick_noise_has_the_configured_spread() -> None:
+    import statistics
+
+    from sim2d.config import MatchConfig
+    from sim2d.controller import RobotId
+    from sim2d.physics import Physics
+    from sim2d.robot import Robot
+
+    cfg = MatchConfig()
+    physics = Physics(cfg)
+    robot = Robot(RobotId("red", 2), physics, cfg.robot, seed=5)
+    physics.place_robot(robot.index, 0.0, 0.0, 0.0)
+    ball = (cfg.robot.length / 2 + 0.05, 0.0)
+    angles, speeds = [], []
+    for i in range(400):
+        vx, vy = robot.try_kick(Kick("forward"), ball, cfg.field.ball_radius, time=float(i))
+        angles.append(math.atan2(vy, vx))
+        speeds.append(math.hypot(vx, vy))
+    assert abs(statistics.mean(angles)) < 0.02
+    assert statistics.stdev(angles) == pytest.approx(cfg.robot.kick_direction_noise, rel=0.15)
+    assert statistics.mean(speeds) == pytest.approx(cfg.robot.forward_kick_speed, rel=0.03)
+    busy = robot.try_kick(Kick("forward"), ball, cfg.field.ball_radius, time=399.1)
+    assert busy is None  # still kicking
+    dribble = robot.try_kick(Kick("dribble"), ball, cfg.field.ball_radius, time=500.0)
+    assert math.hypot(*dribble) < cfg.robot.forward_kick_speed / 2

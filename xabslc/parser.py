@@ -359,14 +359,38 @@ def parse_tokens(tokens: list[Tok], path: str, text: str) -> s.File:
 # Where a declaration that can be parsed on its own begins: (its start symbol, first tokens).
 _RESUME = {"STATE": "state", "AGENT": "agent"}
 _PREFIX = {"state": ("INITIAL", "TARGET"), "agent": ("DOC",)}
+_NS_ITEM = frozenset("DOC FLOAT BOOL ENUM INPUT OUTPUT INTERNAL CONST BEHAVIOR".split())
+_NESTING = {"LBRACE": (1, 0), "RBRACE": (-1, 0), "LPAR": (0, 1), "RPAR": (0, -1)}
 
 
 def _resume(tokens: list[Tok], after: int, text: str) -> list[SyntaxError_]:
     """Syntax errors in the declarations after a first error, each read on its own.
 
-    The keywords `state` and `agent` begin nothing else, so they are safe places to start
-    again; a declaration runs up to the next such start (an option's closing `}` dropped).
+    A declaration runs up to the next one (a namespace's or option's closing `}` dropped).
     """
+    head = next((t[0] for t in tokens if t[0] not in ("HEADER", "INCLUDE", "STRING", "SEMI")), "")
+    if head == "NAMESPACE" or (head == "DOC" and any(t[0] == "NAMESPACE" for t in tokens[:9])):
+        starts = _namespace_items(tokens, after, text)
+    else:
+        starts = _keyword_starts(tokens, after)
+    errors: list[SyntaxError_] = []
+    for n, (begin, symbol) in enumerate(starts):
+        stop = starts[n + 1][0] if n + 1 < len(starts) else len(tokens)
+        last = stop == len(tokens)
+        if symbol != "agent" and last and tokens[-1][0] == "RBRACE" and stop - 1 > begin:
+            stop -= 1  # the enclosing option's or namespace's own closing brace
+        try:
+            _drive(tokens[begin:stop], symbol)
+        except _Stuck as stuck:
+            # an unfinished part is reported at the token after it (or the end of the file)
+            at = begin + stuck.index
+            at = len(tokens) if at == stop and last and symbol == "state" else at
+            errors.append(_syntax_error(_Stuck(at, stuck.state), tokens, text))
+    return errors
+
+
+def _keyword_starts(tokens: list[Tok], after: int) -> list[tuple[int, str]]:
+    """`state` and `agent` begin nothing else: safe places to start reading again."""
     starts: list[tuple[int, str]] = []
     for i in range(after + 1, len(tokens)):
         symbol = _RESUME.get(tokens[i][0])
@@ -375,23 +399,27 @@ def _resume(tokens: list[Tok], after: int, text: str) -> list[SyntaxError_]:
             while j - 1 > after and tokens[j - 1][0] in _PREFIX[symbol]:
                 j -= 1
             starts.append((j, symbol))
-    errors: list[SyntaxError_] = []
-    for n, (begin, symbol) in enumerate(starts):
-        stop = starts[n + 1][0] if n + 1 < len(starts) else len(tokens)
-        last = stop == len(tokens)
-        if symbol == "state" and last and tokens[-1][0] == "RBRACE" and stop - 1 > begin:
-            stop -= 1  # the option's own closing brace
-        try:
-            _drive(tokens[begin:stop], symbol)
-        except _Stuck as stuck:
-            # an unfinished part is reported at the token after it (or the end of the file)
-            at = begin + stuck.index
-            errors.append(
-                _syntax_error(
-                    _Stuck(len(tokens) if at == stop and last else at, stuck.state), tokens, text
-                )
-            )
-    return errors
+    return starts
+
+
+def _namespace_items(tokens: list[Tok], after: int, text: str) -> list[tuple[int, str]]:
+    """Namespace declarations after ``after``: first on their line, directly in the namespace."""
+    starts: list[tuple[int, str]] = []
+    braces = parens = 0
+    for i, (kind, _value, pos) in enumerate(tokens):
+        if (
+            i > after
+            and braces == 1
+            and parens == 0
+            and kind in _NS_ITEM
+            and text.rfind("\n", 0, pos) > tokens[i - 1][2]
+            and tokens[i - 1][0] != "DOC"
+        ):
+            starts.append((i, "ns_item"))
+        d_braces, d_parens = _NESTING.get(kind, (0, 0))
+        braces += d_braces
+        parens += d_parens
+    return starts if braces == 0 else []  # unbalanced braces: the nesting cannot be trusted
 
 
 def parse_text(text: str, path: str) -> s.File:

@@ -17,7 +17,7 @@ from typing import Any
 GRAMMAR = os.path.join(os.path.dirname(__file__), "xabsl.lark")
 STORED = os.path.join(os.path.dirname(__file__), "xabsl_tables.json")
 # Start symbols: whole files, and the parts a file with a syntax error is re-read in.
-STARTS = ("file", "state", "agent")
+STARTS = ("file", "state", "agent", "ns_item")
 _VERSION = "2"  # of the stored format, part of the tag
 
 

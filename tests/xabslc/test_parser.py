@@ -88,3 +88,22 @@ def test_later_agents_are_reread_after_a_syntax_error() -> None:
     with pytest.raises(SyntaxError_) as err:
         parse_text(text, "agents.xabsl")
     assert [e.line for e in [err.value, *err.value.later]] == [1, 3]
+
+
+def test_later_namespace_declarations_are_reread_after_a_syntax_error() -> None:
+    text = """namespace io("IO") {
+  float input a
+  float input b;
+  behavior walk {
+    float speed;
+    bool careful
+  }
+  /** documented */
+  const k = 3
+}
+"""
+    with pytest.raises(SyntaxError_) as err:
+        parse_text(text, "io.xabsl")
+    found = [(e.line, e.hint) for e in [err.value, *err.value.later]]
+    assert [line for line, _ in found] == [3, 7, 10]
+    assert all(hint.startswith("missing `;`") for _, hint in found)

@@ -30,6 +30,7 @@ from perception.percepts import AcousticDetection
 from sim2d.controller import RobotId, SensorFrame
 from sim2d.field import FieldGeometry
 
+FIELD_NOISE = 0.2  # default noise of the simulated channel (speaker amplitude 1 at 1 m)
 _HALF = 8  # correlation samples either side of a peak used for interpolation
 _GRID = np.linspace(-1.0, 1.0, 81)
 _SINC = np.sinc(_GRID[:, None] - np.arange(-_HALF, _HALF + 1)[None, :])  # (81, 17)
@@ -61,7 +62,9 @@ class AcousticDetector:
         self.sample_rate, self.speed, self.mic_spacing = sample_rate, speed, mic_spacing
         self.threshold = threshold
         self.max_range = max_range or self.field.diagonal + 2 * self.field.border
-        self.channel = channel or AcousticChannel(sample_rate, speed, mic_spacing, noise_std=0.0)
+        self.channel = channel or AcousticChannel(
+            sample_rate, speed, mic_spacing, noise_std=FIELD_NOISE
+        )
         colors = self.field.team_colors
         other = colors[1] if me.team == colors[0] else colors[0]
         # every code that may sound on the field: teammates first (they are the answer), then

@@ -20,7 +20,7 @@ from .tables import load as load_tables
 @dataclass
 class SyntaxError_(Exception):
     """A syntax error at a token (fatal for its file); ``later`` holds further ones found by
-    re-reading the rest of the file from the next state or agent declaration on."""
+    re-reading each later state, agent or namespace declaration on its own."""
 
     message: str
     line: int

@@ -184,7 +184,8 @@ def lint_program(program: m.Program, reporter: Reporter) -> None:
         has_capacity = any(s.coop and s.coop.kind == "capacity" for s in option.states)
         if not has_capacity:
             for q in common.conflicts:
-                warn("`conflict` in an option without capacity states is always false", q.span)
+                message = "`conflict` in an option without capacity states is always false"
+                warn(message, q.span, length=8)
         parameters = set(common.parameters)
         used |= common.names
         for state in option.states:
@@ -206,19 +207,28 @@ def lint_program(program: m.Program, reporter: Reporter) -> None:
                 called.add(a.callee)
         for p in option.parameters:
             if p.name not in parameters:
-                warn(f"parameter `@{p.short}` of option `{option.name}` is never read", p.span)
+                message = f"parameter `@{p.short}` of option `{option.name}` is never read"
+                warn(message, p.span, length=len(p.short) + 1)
         _states(option, warn)
     for option in program.options.values():
         if option.name not in called:
             warn(
-                f"option `{option.name}` is never used", option.span, "no agent or option calls it"
+                f"option `{option.name}` is never used",
+                option.span,
+                "no agent or option calls it",
+                len(option.name),
             )
     for symbol in program.symbols:
         if symbol.name not in used:
-            warn(f"{symbol.kind.value} symbol `{symbol.name}` is never used", symbol.span)
+            message = f"{symbol.kind.value} symbol `{symbol.name}` is never used"
+            warn(message, symbol.span, length=len(symbol.name))
     for constant in program.constants.values():
         if constant.name not in used:
-            warn(f"constant `{constant.name}` is never used", constant.span)
+            warn(
+                f"constant `{constant.name}` is never used",
+                constant.span,
+                length=len(constant.name),
+            )
 
 
 def _states(option: m.Option, warn: Callable[..., None]) -> None:

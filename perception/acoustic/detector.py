@@ -14,7 +14,6 @@ import math
 from collections.abc import Mapping, Sequence
 
 import numpy as np
-from numpy.lib.stride_tricks import sliding_window_view
 
 from perception.acoustic.channel import (
     MIC_SPACING,
@@ -119,33 +118,34 @@ class AcousticDetector:
         if n < LENGTH + 3:
             raise AcousticError(f"signal of {n} samples: shorter than one code ({LENGTH})")
         nfft = 1 << (n + LENGTH).bit_length()
-        spec = np.fft.rfft(signal.samples, nfft, axis=1)  # (2, F)
+        spec = np.fft.rfft(signal.samples.astype(np.float32), nfft, axis=1)  # (2, F)
         codes = self._all_spectra(nfft)  # (K, F)
         valid = n - LENGTH + 1
         windows = self._windows(signal, start_times, valid)
         reach = int(math.ceil(self.mic_spacing / self.speed * fs)) + 1
         phase = -2j * math.pi * np.arange(spec.shape[1]) / nfft
         found: dict[int, AcousticDetection] = {}
-        for _ in range(len(self._rows) + 1):
-            corr = np.fft.irfft(spec[None] * np.conj(codes)[:, None], nfft, axis=2)[..., :valid]
+        open_rows = [r for r, (lo, hi) in enumerate(windows) if hi - lo >= 3]
+        lags = np.arange(valid)
+        outside = np.array([(lags < lo) | (lags >= hi) for lo, hi in windows])  # (K, valid)
+        while open_rows:
+            # single precision halves the FFT work; the peaks need far less precision
+            prod = spec[None] * np.conj(codes[open_rows])[:, None]
+            corr = np.fft.irfft(prod, nfft, axis=2)[..., :valid]  # (K', 2, valid)
             # the correlation's spread away from peaks, after cancelling the louder codes
-            noise = 1.4826 * np.median(np.abs(corr), axis=2) + 1e-12  # (K, 2)
-            best = None
-            for row, (lo, hi) in enumerate(windows):
-                if row in found or hi - lo < 3:
-                    continue
-                peaks = _pair_peaks(corr[row], lo, hi, reach)
-                fine = [_refine(corr[row, m], int(peaks[m])) for m in (0, 1)]
-                score = (fine[0][1] / noise[row, 0] + fine[1][1] / noise[row, 1]) / math.sqrt(2)
-                if score >= self.threshold and (best is None or score > best[0]):
-                    best = (float(score), row, fine)
-            if best is None:
+            noise = 1.4826 * np.median(np.abs(corr), axis=2) + 1e-12  # (K', 2)
+            peaks = _pair_peaks(corr, outside[open_rows], reach)  # (K', 2)
+            pos, height = _refine(corr, peaks)  # (K', 2) each
+            score = (height / noise).sum(axis=1) / math.sqrt(2)
+            i = int(np.argmax(score))
+            if score[i] < self.threshold:
                 break
-            score, row, fine = best
-            found[row] = self._detection(row, fine, score, signal, start_times, pan)
+            row = open_rows.pop(i)
+            fine = [(float(pos[i, m]), float(height[i, m])) for m in (0, 1)]
+            found[row] = self._detection(row, fine, float(score[i]), signal, start_times, pan)
             for m in (0, 1):  # cancel this code's arrival at each microphone
-                k, height = fine[m]
-                spec[m] -= height / LENGTH * codes[row] * np.exp(phase * k)
+                k, h = fine[m]
+                spec[m] -= (h / LENGTH * codes[row] * np.exp(phase * k)).astype(spec.dtype)
         mine = {self._rows[i]: det for i, det in found.items() if self._rows[i] in self._codes}
         return [mine[n] for n in self.teammates if n in mine]
 
@@ -191,33 +191,42 @@ class AcousticDetector:
 
     def _all_spectra(self, nfft: int) -> np.ndarray:
         if nfft not in self._spectra:
-            self._spectra[nfft] = np.fft.rfft(self._table, nfft, axis=1)
+            self._spectra[nfft] = np.fft.rfft(self._table.astype(np.float32), nfft, axis=1)
         return self._spectra[nfft]
 
 
-def _pair_peaks(corr: np.ndarray, lo: int, hi: int, reach: int) -> tuple[int, int]:
-    """Peak lags of the two channels no more than ``reach`` apart with the largest sum."""
-    left = corr[0, lo:hi]
-    right = np.pad(corr[1], reach, constant_values=-np.inf)[lo : hi + 2 * reach]
-    near = sliding_window_view(right, 2 * reach + 1).max(axis=1)  # best right peak nearby
-    k0 = lo + int(np.argmax(left + near))
-    a = max(0, k0 - reach)
-    k1 = a + int(np.argmax(corr[1, a : k0 + reach + 1]))
-    return k0, k1
+def _pair_peaks(corr: np.ndarray, outside: np.ndarray, reach: int) -> np.ndarray:
+    """Per code (K, 2, lags): the peak lags of the two channels, at most ``reach`` apart,
+    with the largest sum, searching only lags not ``outside`` (K, lags) the window."""
+    left, right = corr[:, 0], corr[:, 1]
+    near = right.copy()  # the best right-channel value within reach of each lag
+    for d in range(1, reach + 1):
+        np.maximum(near[:, :-d], right[:, d:], out=near[:, :-d])
+        np.maximum(near[:, d:], right[:, :-d], out=near[:, d:])
+    k0 = np.argmax(np.where(outside, -np.inf, left + near), axis=1)
+    around = np.clip(k0[:, None] + np.arange(-reach, reach + 1), 0, corr.shape[2] - 1)
+    rows = np.arange(len(corr))[:, None]
+    k1 = around[np.arange(len(corr)), np.argmax(right[rows, around], axis=1)]
+    return np.stack([k0, k1], axis=1)
 
 
-def _refine(corr: np.ndarray, k: int) -> tuple[float, float]:
-    """Sub-sample peak position and height by sinc interpolation of the samples around k."""
-    idx = np.clip(np.arange(k - _HALF, k + _HALF + 1), 0, len(corr) - 1)
-    values = _SINC @ corr[idx]
-    j = int(np.argmax(values))
-    if 0 < j < len(values) - 1:
-        y0, y1, y2 = values[j - 1], values[j], values[j + 1]
-        den = y0 - 2 * y1 + y2
-        step = 0.5 * (y0 - y2) / den if den < 0 else 0.0
-    else:
-        step = 0.0
-    return k + _GRID[j] + step * (_GRID[1] - _GRID[0]), float(values[j])
+def _refine(corr: np.ndarray, peaks: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Sub-sample peak positions and heights (K, 2) by sinc interpolation of the samples
+    around the integer ``peaks`` (K, 2) of ``corr`` (K, 2, lags)."""
+    n = corr.shape[2]
+    idx = np.clip(peaks[..., None] + np.arange(-_HALF, _HALF + 1), 0, n - 1)  # (K, 2, 17)
+    k_i, m_i = np.indices(peaks.shape)
+    values = corr[k_i[..., None], m_i[..., None], idx] @ _SINC.T  # (K, 2, 81)
+    j = np.clip(np.argmax(values, axis=2), 1, len(_GRID) - 2)
+    take = np.take_along_axis
+    y0 = take(values, (j - 1)[..., None], 2)[..., 0]
+    y1 = take(values, j[..., None], 2)[..., 0]
+    y2 = take(values, (j + 1)[..., None], 2)[..., 0]
+    den = y0 - 2 * y1 + y2
+    with np.errstate(divide="ignore", invalid="ignore"):
+        step = np.where(den < 0, 0.5 * (y0 - y2) / den, 0.0)
+    step = np.clip(step, -1.0, 1.0)
+    return peaks + _GRID[j] + step * (_GRID[1] - _GRID[0]), y1
 
 
 def _wrap(a: float) -> float:

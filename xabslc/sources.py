@@ -26,8 +26,8 @@ def load(agents_path: str, reporter: Reporter) -> list[s.File]:
     """Parse the agents file and all included files, depth first in include order.
 
     Lexical and syntax errors are reported (the first per file, plus the first of each later
-    state, agent or namespace declaration) and the file is left out; the includes at its head are still
-    followed.
+    state, agent or namespace declaration) and the file is left out; the includes at its head
+    are still followed.
     """
     files: list[s.File] = []
     seen: set[str] = {agents_path}

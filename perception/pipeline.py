@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -43,11 +43,14 @@ class Vision:
         scan_step: int = 4,
         seed: int = 0,
         crossings: bool = True,
+        color_step: int | None = None,
     ) -> None:
         self.table = table or default_table()
         self.field = field or FieldGeometry()
         self.look = look or RobotLook()
         self.scan_step = scan_step
+        # colours are scanned twice as densely: a far ball is only a few pixels wide
+        self.color_step = max(1, scan_step // 2) if color_step is None else color_step
         self.rng = np.random.default_rng([seed, 3])
         self.crossings = crossings
 
@@ -58,13 +61,19 @@ class Vision:
                 f"image shape={image.shape} dtype={image.dtype}: expected "
                 f"({k.height}, {k.width}, 3) uint8 YUV for this camera"
             )
-        lines = scan_lines(camera, self.scan_step)
+        lines = scan_lines(camera, self.color_step)
         samples = lines.sample(image)
         classes = self.table.classify(samples)
+        if self.color_step == self.scan_step:
+            line_lines, line_samples = lines, samples
+        else:
+            line_lines = scan_lines(camera, self.scan_step)
+            line_samples = line_lines.sample(image)
         ctx = VisionContext(
             camera, image, lines, samples, classes, self.table, self.field, self.look
         )
-        uv, points = detect_line_points(ctx)
+        # field lines are found on the (sparser) line scan; they read no colour classes
+        uv, points = detect_line_points(replace(ctx, lines=line_lines, samples=line_samples))
         out = Percepts(time=time)
         out.ball = detect_ball(ctx)
         out.landmarks = detect_landmarks(ctx)

@@ -17,7 +17,7 @@ from perception.percepts import (
     line_points,
 )
 from perception.scanlines import ROW_STEP
-from perception.scene import RobotLook, Scene
+from perception.scene import LANDMARK_KINDS, RobotLook, Scene
 from sim2d.controller import SensorFrame
 from sim2d.field import FieldGeometry
 
@@ -54,52 +54,48 @@ class GeometricPerception:
         return self.from_scene(scene, frame.time)
 
     def from_scene(self, scene: Scene, time: float = 0.0) -> Percepts:
-        t = scene.table()
-        box, width, height = t["box"], scene.camera.intrinsics.width, scene.camera.intrinsics.height
-        seen = t["show"] & ~t["hidden"]
+        k = scene.camera.intrinsics
         # goals, posts and beacons need both sides in the image (the image mode finds their
         # edges); their distance is reliable when their foot is in the image
-        n_l = len(scene.features.landmarks)
-        marks = slice(1, 1 + n_l)
-        seen[marks] &= (box[marks, 0] >= 0) & (box[marks, 2] <= width)
-        rows = np.nonzero(seen)[0]
-        kinds, names = scene.kinds(), scene.names()
+        views = [
+            v
+            for v in scene.objects()
+            if not v.occluded
+            and (v.kind not in LANDMARK_KINDS or (v.box[0] >= 0 and v.box[2] <= k.width))
+        ]
         cross_xy, cross_rows = scene.crossing_table(occlude=False)
         scan_rows = scene.scan_rows(ROW_STEP)
         lines = scene.line_points(self.columns, self.noise.line_min_width_px, False, scan_rows)
-        if scene.robot_xy.size and (len(cross_xy) or len(lines)):  # one occlusion test for both
-            n_c = len(cross_xy)
+        n_c = len(cross_xy)
+        if scene.robot_xy.size and (n_c or len(lines)):  # one occlusion test for both
             free = ~scene.occluded(np.concatenate([cross_xy, lines]), 0.0)
             cross_xy, cross_rows, lines = (
                 cross_xy[free[:n_c]],
                 cross_rows[free[:n_c]],
                 lines[free[n_c:]],
             )
-        n_o, n_c = len(rows), len(cross_rows)
-        xy = np.concatenate([t["xy"][rows], cross_xy, lines])
-        codes = np.concatenate(
-            [
-                [_CODE[kinds[i]] for i in rows],
-                np.full(n_c, _CODE["crossing"]),
-                np.full(len(lines), _CODE["line_point"]),
-            ]
-        ).astype(int)
+            n_c = len(cross_xy)
+        n_o = len(views)
+        obj_xy = np.array([(v.x, v.y) for v in views]).reshape(-1, 2)
+        xy = np.concatenate([obj_xy, cross_xy, lines])
+        codes = np.empty(len(xy), dtype=int)
+        codes[:n_o] = [_CODE[v.kind] for v in views]
+        codes[n_o : n_o + n_c] = _CODE["crossing"]
+        codes[n_o + n_c :] = _CODE["line_point"]
         d, b, seen = self._draw(xy, codes)
-        foot_cut = box[:, 3] > height
         out = Percepts(time=time)
-        ck = scene.features.crossing_kinds
-        cut = t["cut"]
-        for j in np.nonzero(seen[:n_o])[0]:
-            i, kind = rows[j], kinds[rows[j]]
-            dj, bj = float(d[j]), float(b[j])
-            if kind == "ball":
-                out.ball = BallPercept(dj, bj, None if cut[i] else dj, dj)
-            elif kind == "robot":
-                out.robots.append(RobotPercept(names[i], dj, bj))
+        dl, bl, sl = d[:n_o].tolist(), b[:n_o].tolist(), seen[:n_o].tolist()
+        for v, dj, bj, sj in zip(views, dl, bl, sl, strict=True):
+            if not sj:
+                continue
+            if v.kind == "ball":
+                out.ball = BallPercept(dj, bj, None if v.cut else dj, dj)
+            elif v.kind == "robot":
+                out.robots.append(RobotPercept(v.name, dj, bj))
             else:
-                reliable = not bool(foot_cut[i])
-                out.landmarks.append(LandmarkPercept(names[i], kind, dj, bj, reliable))
+                out.landmarks.append(LandmarkPercept(v.name, v.kind, dj, bj, v.box[3] <= k.height))
         px, py = d * np.cos(b), d * np.sin(b)
+        ck = scene.features.crossing_kinds
         out.crossings = [
             LineCrossing(float(px[j]), float(py[j]), ck[cross_rows[j - n_o]])
             for j in range(n_o, n_o + n_c)

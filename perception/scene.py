@@ -189,9 +189,9 @@ class View:
 class Scene:
     """Every feature of the field as one robot's camera sees it.
 
-    All points are moved from the field frame into the camera frame with one affine map; the
-    object table (ball, landmarks, robots) holds image boxes, border cuts and occlusion flags
-    as arrays, which the geometric mode reads directly and ``objects()`` turns into views.
+    All points are moved from the field frame into the camera frame with one affine map;
+    ``objects()`` gives the ball, landmarks and robots with their image boxes, border cuts and
+    occlusion flags; lines and crossings come as arrays.
     """
 
     def __init__(
@@ -242,7 +242,8 @@ class Scene:
         self._robot_perp = np.column_stack([self.robot_xy[:, 1], -self.robot_xy[:, 0]])
         self.landmark_xy = body[:n_l, :2]
         self.segments = body[self._segs, :2].reshape(-1, 2, 2)
-        self._table: dict[str, np.ndarray] | None = None
+        self._robot_list = self.robot_xy.tolist()
+        self._objects: list[View] | None = None
 
     def field_to_camera(self, points: np.ndarray) -> np.ndarray:
         """Field-frame points (..., 3) to this camera's coordinates."""
@@ -279,107 +280,89 @@ class Scene:
     def names(self) -> list[str]:
         return ["ball"] + [m.name for m in self.features.landmarks] + self.robot_teams
 
-    def table(self) -> dict[str, np.ndarray]:
-        """Arrays over all objects (ball, landmarks, robots): ``xy`` body ground position,
-        ``box`` (u0, v0, u1, v1), ``ref`` image of the reference point (ball centre, foot of
-        landmarks, jersey bottom of robots), ``size`` half width px, ``depth``, ``show`` (in
-        front and reaching into the image), ``cut``, ``hidden`` (behind a nearer robot)."""
-        if self._table is None:
-            self._table = self._compute_table()
-        return self._table
-
-    def _compute_table(self) -> dict[str, np.ndarray]:
-        f, lk, d, n_l, n_r = self.field, self.look, self._dyn, self._n_l, self._n_r
-        cam = self._cam
-        bottom = np.concatenate([cam[d : d + 1], cam[:n_l], cam[d + 2 : d + 2 + n_r]])
-        top = np.concatenate([cam[d + 1 : d + 2], cam[n_l : 2 * n_l], cam[d + 2 + n_r :]])
-        body = self._body
-        xy = np.concatenate([body[d : d + 1, :2], body[:n_l, :2], body[d + 2 : d + 2 + n_r, :2]])
-        half = np.concatenate(
-            [
-                [f.ball_radius],
-                self.features.landmark_half,
-                np.full(n_r, lk.radius),
-            ]
-        )
-        k = self.camera.intrinsics
-        zb, zt = bottom[:, 2], top[:, 2]
-        front = (zb > NEAR) & (zt > NEAR)
-        zb, zt = np.where(front, zb, 1.0), np.where(front, zt, 1.0)
-        ub, vb = k.cx + k.fx * bottom[:, 0] / zb, k.cy + k.fy * bottom[:, 1] / zb
-        ut, vt = k.cx + k.fx * top[:, 0] / zt, k.cy + k.fy * top[:, 1] / zt
-        depth = np.minimum(zb, zt)
-        size = k.fx * half / depth
-        box = np.stack(
-            [
-                np.minimum(ub, ut) - size,
-                np.minimum(vb, vt),
-                np.maximum(ub, ut) + size,
-                np.maximum(vb, vt),
-            ],
-            axis=1,
-        )
-        ref = np.stack([ub, vb], axis=1)
-        # the ball's reference point is its centre, its box a circle's
-        centre = (bottom[0] + top[0]) / 2  # camera coordinates are linear: the centre
-        cz = max(centre[2], NEAR)
-        ref[0] = (k.cx + k.fx * centre[0] / cz, k.cy + k.fy * centre[1] / cz)
-        size[0] = k.fx * f.ball_radius / math.sqrt(max(cz * cz - f.ball_radius**2, NEAR * NEAR))
-        box[0] = (
-            ref[0, 0] - size[0],
-            ref[0, 1] - size[0],
-            ref[0, 0] + size[0],
-            ref[0, 1] + size[0],
-        )
-        for g, left, right in self.features.goal_posts:  # a goal spans its two posts
-            gi, li, ri = g + 1, left + 1, right + 1
-            box[gi, 0] = min(box[li, 0], box[ri, 0])
-            box[gi, 2] = max(box[li, 2], box[ri, 2])
-            front[gi] = front[li] & front[ri]
-            size[gi] = (box[gi, 2] - box[gi, 0]) / 2
-        show = front & (box[:, 2] >= 0) & (box[:, 0] <= k.width)
-        show &= (box[:, 3] >= 0) & (box[:, 1] <= k.height) & (size >= 0.5)
-        cut = (box[:, 0] < 0) | (box[:, 2] > k.width) | (box[:, 1] < 0) | (box[:, 3] > k.height)
-        hidden = np.zeros(len(xy), dtype=bool)
-        if n_r and show.any():
-            heights = np.concatenate(
-                [
-                    [f.ball_radius],
-                    self.features.landmark_mid,
-                    np.full(n_r, lk.jersey_bottom),
-                ]
-            )
-            idx = np.nonzero(show)[0]
-            hidden[idx] = self.occluded(xy[idx] * (1 - 1e-3), heights[idx])
-        return {
-            "xy": xy,
-            "box": box,
-            "ref": ref,
-            "size": size,
-            "depth": depth,
-            "show": show,
-            "cut": cut,
-            "hidden": hidden,
-        }
-
     def objects(self) -> list[View]:
-        """Objects reaching into the image, farthest first (the order a painter draws them),
-        occluded ones flagged."""
-        t = self.table()
+        """Ball, landmarks and robots in front of the camera reaching into the image,
+        farthest first (the order a painter draws them), occluded ones flagged."""
+        if self._objects is None:
+            self._objects = self._compute_objects()
+        return self._objects
+
+    def _compute_objects(self) -> list[View]:
+        """Plain Python over the few objects: cheaper here than many small array calls."""
+        f, lk, d, n_l, n_r = self.field, self.look, self._dyn, self._n_l, self._n_r
+        feats = self.features
+        rows = [d, *range(n_l), *range(d + 2, d + 2 + n_r)]
+        tops = [d + 1, *range(n_l, 2 * n_l), *range(d + 2 + n_r, d + 2 + 2 * n_r)]
+        bottom, top = self._cam[rows].tolist(), self._cam[tops].tolist()
+        xy = self._body[rows, :2].tolist()
         kinds, names = self.kinds(), self.names()
-        idx = np.nonzero(t["show"])[0]
-        idx = idx[np.argsort(-t["depth"][idx], kind="stable")]
+        half = [f.ball_radius, *feats.landmark_half.tolist(), *([lk.radius] * n_r)]
+        k = self.camera.intrinsics
+        fx, fy, cx, cy, width, height = k.fx, k.fy, k.cx, k.cy, k.width, k.height
+        boxes: list[tuple[float, float, float, float] | None] = []
+        refs, sizes, depths = [], [], []
+        for i in range(len(rows)):
+            (xb, yb, zb), (xt, yt, zt) = bottom[i], top[i]
+            if zb <= NEAR or zt <= NEAR:
+                boxes.append(None)
+                refs.append((0.0, 0.0))
+                sizes.append(0.0)
+                depths.append(0.0)
+                continue
+            ub, vb = cx + fx * xb / zb, cy + fy * yb / zb
+            ut, vt = cx + fx * xt / zt, cy + fy * yt / zt
+            depth = min(zb, zt)
+            if i == 0:  # the ball: its centre and a circle's box
+                x, y, z = (xb + xt) / 2, (yb + yt) / 2, (zb + zt) / 2
+                r = f.ball_radius
+                u, v = cx + fx * x / z, cy + fy * y / z
+                size = fx * r / math.sqrt(max(z * z - r * r, NEAR * NEAR))
+                boxes.append((u - size, v - size, u + size, v + size))
+                refs.append((u, v))
+            else:
+                size = fx * half[i] / depth
+                boxes.append((min(ub, ut) - size, min(vb, vt), max(ub, ut) + size, max(vb, vt)))
+                refs.append((ub, vb))
+            sizes.append(size)
+            depths.append(depth)
+        for g, left, right in feats.goal_posts:  # a goal spans its two posts
+            bl, br = boxes[left + 1], boxes[right + 1]
+            if boxes[g + 1] is None or bl is None or br is None:
+                boxes[g + 1] = None
+                continue
+            u0, u1 = min(bl[0], br[0]), max(bl[2], br[2])
+            boxes[g + 1] = (u0, boxes[g + 1][1], u1, boxes[g + 1][3])  # type: ignore[index]
+            sizes[g + 1] = (u1 - u0) / 2
+        mids = [f.ball_radius, *feats.landmark_mid.tolist(), *([lk.jersey_bottom] * n_r)]
         views = []
-        for i in idx:
-            box = tuple(float(x) for x in t["box"][i])
+        for i, box in enumerate(boxes):
+            if box is None or sizes[i] < 0.5:
+                continue
+            u0, v0, u1, v1 = box
+            if u1 < 0 or u0 > width or v1 < 0 or v0 > height:
+                continue
+            cut = u0 < 0 or u1 > width or v0 < 0 or v1 > height
+            x, y = xy[i]
+            hidden = bool(n_r) and self._hidden(x * (1 - 1e-3), y * (1 - 1e-3), mids[i])
             views.append(
-                View(
-                    kinds[i], names[i], float(t["xy"][i, 0]), float(t["xy"][i, 1]),
-                    float(t["ref"][i, 0]), float(t["ref"][i, 1]), bool(t["cut"][i]),
-                    float(t["size"][i]), box, bool(t["hidden"][i]),
-                )
-            )  # fmt: skip
-        return views
+                (depths[i], View(kinds[i], names[i], x, y, *refs[i], cut, sizes[i], box, hidden))
+            )
+        views.sort(key=lambda dv: -dv[0])
+        return [v for _, v in views]
+
+    def _hidden(self, x: float, y: float, z: float) -> bool:
+        """``occluded`` for one point, without arrays."""
+        dist = math.hypot(x, y)
+        if dist < 1e-9:
+            return False
+        rad, h, top = self.look.radius, self.camera.height, self.look.height
+        for qx, qy in self._robot_list:
+            along = (x * qx + y * qy) / dist
+            if along <= 0 or along >= dist or abs(x * qy - y * qx) / dist >= rad:
+                continue
+            if h + (z - h) * max(along - rad, 0.0) / dist < top:
+                return True
+        return False
 
     def visible(self, kind: str) -> list[View]:
         return [o for o in self.objects() if o.kind == kind and not o.occluded]

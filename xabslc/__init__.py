@@ -7,12 +7,15 @@
 from __future__ import annotations
 
 import os
+import sys
 from dataclasses import dataclass, field
 
 from .diagnostics import Diagnostic, Reporter
 from .model import Program
 
 __all__ = ["CompileResult", "Diagnostic", "compile_file", "write_atomically"]
+
+_RECURSION_LIMIT = 20_000
 
 
 @dataclass
@@ -52,11 +55,15 @@ def compile_file(
     # pausing the cyclic collector makes a run about 15% faster.
     paused = gc.isenabled()
     gc.disable()
+    # Long `a + b + ...` chains are checked by recursion (pure Python frames, cheap in 3.11).
+    limit = sys.getrecursionlimit()
+    sys.setrecursionlimit(max(limit, _RECURSION_LIMIT))
     try:
         return _compile(os.fspath(path), write, lint)
     except RecursionError:
         return _too_deep(os.fspath(path))
     finally:
+        sys.setrecursionlimit(limit)
         if paused:
             gc.enable()
 

@@ -50,6 +50,12 @@ def end(e: s.Exp) -> s.Pos:
             return e.pos + len(e.word)
 
 
+def _shown(e: m.Expression, limit: int = 60) -> str:
+    """An expression's text for a hint, shortened when long."""
+    text = e.to_text()
+    return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
 def _type_word(t: m.Type) -> str:
     return f"a value of enumeration `{t.enum}`" if t.kind is m.Kind.ENUM else f"a {t.kind.value}"
 
@@ -277,7 +283,7 @@ class OptionChecker:
             else:
                 message = f"wrong type: expected {_type_word(want)}, found {_type_word(got.type)}"
             first = start(e)
-            hint = f"`{got.to_text()}` is {_type_word(got.type)}"
+            hint = f"`{_shown(got)}` is {_type_word(got.type)}"
             self.error(message, first, hint, max(1, end(e) - first))
             return None
         return got

@@ -146,9 +146,20 @@ def test_namespace_mixing_kinds(tmp_path: Path) -> None:
     assert any("mixes symbols and basic behaviours" in m for m in errors(result))
 
 
-def test_very_long_expression_is_a_clean_error_or_compiles(tmp_path: Path) -> None:
-    long_sum = " + ".join(["counter"] * 5000)
-    result = with_main(tmp_path, state_program(f"head.pan = {long_sum};"))
+def test_long_chains_compile(tmp_path: Path) -> None:
+    long_sum = " + ".join(["counter"] * 3000)
+    chain = "\n".join(f"else if (counter > {i}) goto s;" for i in range(2000))
+    main = (
+        "option main {\n  common decision { if (ball.seen) goto s; }\n  initial state s {\n"
+        f"    decision {{ {chain} else stay; }}\n"
+        f"    action {{ head.pan = {long_sum}; }}\n  }}\n}}\n"
+    )
+    assert with_main(tmp_path, main).ok
+
+
+def test_absurdly_deep_expression_is_a_clean_error(tmp_path: Path) -> None:
+    deep = "- " * 30000 + "1"
+    result = with_main(tmp_path, state_program(f"head.pan = {deep};"))
     assert result.ok or "nested too deeply" in result.errors[0].message
 
 

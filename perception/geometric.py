@@ -17,7 +17,7 @@ from perception.percepts import (
     line_points,
 )
 from perception.scanlines import ROW_STEP
-from perception.scene import LANDMARK_KINDS, RobotLook, Scene
+from perception.scene import LANDMARK_KINDS, RobotLook, Scene, scan_planes
 from sim2d.controller import SensorFrame
 from sim2d.field import FieldGeometry
 
@@ -47,7 +47,8 @@ class GeometricPerception:
         self.rng = np.random.default_rng(seed)
         self.intrinsics = intrinsics or CameraIntrinsics()
         self.look = look or RobotLook()
-        self.columns = np.arange(scan_step / 2, self.intrinsics.width, scan_step, dtype=float)
+        self.columns = np.arange(scan_step // 2, self.intrinsics.width, scan_step) + 0.5
+        self._planes = scan_planes(self.intrinsics, self.columns, None)
 
     def perceive(self, frame: SensorFrame) -> Percepts:
         scene = Scene(frame, self.field, Camera.from_head(frame.head, self.intrinsics), self.look)
@@ -65,7 +66,9 @@ class GeometricPerception:
         ]
         cross_xy, cross_rows = scene.crossing_table(occlude=False)
         scan_rows = scene.scan_rows(ROW_STEP)
-        lines = scene.line_points(self.columns, self.noise.line_min_width_px, False, scan_rows)
+        lines = scene.line_points(
+            self.columns, self.noise.line_min_width_px, False, scan_rows, self._planes
+        )
         n_c = len(cross_xy)
         if scene.robot_xy.size and (n_c or len(lines)):  # one occlusion test for both
             free = ~scene.occluded(np.concatenate([cross_xy, lines]), 0.0)

@@ -131,7 +131,7 @@ def _intersect(a, b, c, d, eps: float = 1e-9):  # type: ignore[no-untyped-def]
     return point, min(t, 1 - t) < 1e-6, min(u, 1 - u) < 1e-6
 
 
-def _scan_planes(k: CameraIntrinsics, columns: np.ndarray, rows: np.ndarray | None) -> np.ndarray:
+def scan_planes(k: CameraIntrinsics, columns: np.ndarray, rows: np.ndarray | None) -> np.ndarray:
     """Planes through the lens (normals in camera coordinates) of image columns and rows."""
     cols = np.asarray(columns, dtype=float)
     planes = [np.column_stack([np.full(len(cols), k.fx), np.zeros(len(cols)), k.cx - cols])]
@@ -410,9 +410,10 @@ class Scene:
         min_width_px: float = 0.0,
         occlude: bool = True,
         rows: np.ndarray | None = None,
+        column_planes: np.ndarray | None = None,
     ) -> np.ndarray:
         """Ground points (N, 2) where the image columns ``columns`` (and image ``rows``)
-        cross a field line.
+        cross a field line (``column_planes``: the columns' planes, precomputed).
 
         Only crossings in front of the camera, inside the image, at least ``min_width_px``
         thick in the image (thin far lines vanish) and, with ``occlude``, not hidden by a
@@ -423,7 +424,9 @@ class Scene:
         a, dc = c[0::2], c[1::2] - c[0::2]
         # each scan line is a plane through the lens, n . p = 0; a segment A + s D meets it
         # at s = -(n . A) / (n . D)
-        planes = _scan_planes(k, columns, rows)
+        planes = scan_planes(k, columns, rows) if column_planes is None else column_planes
+        if column_planes is not None and rows is not None and len(rows):
+            planes = np.concatenate([planes, scan_planes(k, np.zeros(0), rows)])
         with np.errstate(divide="ignore", invalid="ignore"):
             s = -(a @ planes.T) / (dc @ planes.T)  # (M, K)
             p = a[:, None, :] + s[..., None] * dc[:, None, :]  # (M, K, 3)
@@ -436,27 +439,20 @@ class Scene:
         segs = self.segments[si]
         ground = segs[:, 0] + s[si, ki][:, None] * (segs[:, 1] - segs[:, 0])
         if min_width_px > 0 and len(ground):
-            ground = ground[self._line_width_px(ground, segs) >= min_width_px]
+            # a line of width w at ground distance d is fy h w / (h^2 + d^2) pixels thick
+            # (seen across; seen along it looks thicker, which the fitted rates absorb)
+            h = self.camera.height
+            limit = k.fy * h * self.field.line_width / min_width_px - h * h
+            ground = ground[ground[:, 0] ** 2 + ground[:, 1] ** 2 <= limit]
         if occlude and self._n_r and len(ground):
             ground = ground[~self.occluded(ground, 0.0)]
         return ground
 
     def scan_rows(self, step: int) -> np.ndarray:
         """The image rows the image mode scans along (below the horizon, without roll)."""
-        k = self.camera.intrinsics
-        hv = self.camera.horizon_v(k.cx) if self.camera.roll == 0 else None
-        if hv is None:
+        k, cam = self.camera.intrinsics, self.camera
+        if cam.roll != 0 or abs(cam.tilt) >= math.pi / 2 - 1e-6:
             return np.zeros(0)
+        hv = k.cy - k.fy * math.tan(cam.tilt)  # the horizon's row without roll
         start = max(int(math.ceil(hv)), 0)
         return np.arange(start + step // 2, k.height, step) + 0.5
-
-    def _line_width_px(self, ground: np.ndarray, segments: np.ndarray) -> np.ndarray:
-        """Vertical image thickness at ground points of lines of the field's line width."""
-        h = self.camera.height
-        d2 = ground[:, 0] ** 2 + ground[:, 1] ** 2
-        along = segments[:, 1] - segments[:, 0]
-        # |cos| of the angle between the viewing direction and the line's normal
-        cross = np.abs(ground[:, 0] * along[:, 1] - ground[:, 1] * along[:, 0])
-        cos = cross / np.sqrt(np.maximum(d2 * (along[:, 0] ** 2 + along[:, 1] ** 2), 1e-18))
-        fy = self.camera.intrinsics.fy
-        return fy * h * self.field.line_width / (np.maximum(cos, 0.05) * (h * h + d2))

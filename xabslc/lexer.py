@@ -58,7 +58,6 @@ TERMINAL_TEXT: dict[str, str] = {
     "$END": "the end of the file",
 }
 
-# Keywords first, accepted only when the whole run of name characters and `-` is the keyword.
 # One token per match, white space in front of it eaten; the text alone tells the token's kind.
 # Keywords are recognised afterwards, only when no `-` follows (the run quirk of 2.4).
 _TOKEN = re.compile(

@@ -196,8 +196,8 @@ def match(seconds: float, seed: int, noise: SensorNoise, robots: int = 4) -> dic
 
 
 def time_filters(replay: list[tuple], start: Pose2D, noise: SensorNoise) -> tuple[float, float]:
-    """ms per update of each localiser replaying one robot's run: the best of three replays,
-    since other processes share the machine."""
+    """CPU ms per update of each localiser replaying one robot's run: the best of three
+    replays, since other processes share the machine."""
     best = [math.inf, math.inf]
     for _ in range(3):
         loc = [
@@ -205,10 +205,10 @@ def time_filters(replay: list[tuple], start: Pose2D, noise: SensorNoise) -> tupl
             ParticleLocalizer(FIELD, ParticleConfig(noise=noise), start_box(start)),
         ]
         for j, localizer in enumerate(loc):
-            began = time.perf_counter()
+            began = time.process_time()
             for percepts, motion in replay:
                 localizer.update(percepts, motion)
-            best[j] = min(best[j], 1e3 * (time.perf_counter() - began) / len(replay))
+            best[j] = min(best[j], 1e3 * (time.process_time() - began) / len(replay))
     return best[0], best[1]
 
 
@@ -279,7 +279,7 @@ def main() -> None:
           f"   resets {r['resets']}")  # fmt: skip
     print(f"{'particles':<14}{fig['pf_pos_rmse_m']:>12.3f}{fig['pf_heading_rmse_deg']:>15.2f}"
           f"{fig['pf_ms_per_update']:>11.3f}")  # fmt: skip
-    print(f"  (ms/update: best of 3 replays of robot #1's run; inside the match "
+    print(f"  (ms/update: CPU time, best of 3 replays of robot #1's run; wall time in the match: "
           f"MCI {r['mci_ms_in_match']:.3f}, particles {r['pf_ms_in_match']:.3f})")  # fmt: skip
     print(f"{'MCI / PF':<14}{fig['mci_pos_rmse_m'] / fig['pf_pos_rmse_m']:>12.2f}"
           f"{fig['mci_heading_rmse_deg'] / fig['pf_heading_rmse_deg']:>15.2f}"

@@ -232,6 +232,8 @@ class FieldFeatures:
     lines: tuple[Region, ...]  # thickened straight lines and the centre circle ring
     crossings: dict[str, tuple[tuple[float, float], ...]]  # kind -> positions
     landmarks: dict[str, tuple[float, float]]  # name -> position
+    straight: tuple[tuple[bool, float, float, float], ...]  # (vertical?, coordinate, lo, hi)
+    circles: tuple[tuple[float, float, float], ...]  # (cx, cy, r)
 
 
 @lru_cache(maxsize=8)
@@ -245,7 +247,13 @@ def field_features(field: FieldGeometry, tolerance: float) -> FieldFeatures:
     for (cx, cy), r in field.circles:
         regions.append(("ring", cx, cy, r - tolerance, r + tolerance))
     marks = {m.name: m.position for m in field.landmarks}
-    return FieldFeatures(tuple(regions), _crossings(field), marks)
+    straight = tuple(
+        (True, ax, min(ay, by), max(ay, by)) if abs(ax - bx) < 1e-9
+        else (False, ay, min(ax, bx), max(ax, bx))
+        for (ax, ay), (bx, by) in field.lines
+    )  # fmt: skip
+    circles = tuple((c[0], c[1], r) for c, r in field.circles)
+    return FieldFeatures(tuple(regions), _crossings(field), marks, straight, circles)
 
 
 def _crossings(field: FieldGeometry) -> dict[str, tuple[tuple[float, float], ...]]:
@@ -299,6 +307,25 @@ def point_constraint(
     d, d_half, b_half = noise.widths(kind, math.hypot(x, y))
     b = math.atan2(y, x)
     return PolarConstraint(d - d_half, d + d_half, b - b_half, b + b_half, regions)
+
+
+def observations(
+    percepts: Percepts, field: FieldGeometry, noise: SensorNoise, max_line_points: int
+) -> list[tuple[str, float, float, float, float, float, float]]:
+    """The percepts as (kind, distance, bearing, sigma_d, sigma_b, x, y) for ``refine``."""
+    features = field_features(field, noise.line_tolerance)
+    k = noise.sigmas
+    out = []
+    for mark in percepts.landmarks:
+        d, d_half, b_half = noise.widths(mark.kind, mark.distance)
+        px, py = features.landmarks[mark.name]
+        kind = "mark" if mark.distance_reliable and mark.kind != "goal" else "bearing"
+        out.append((kind, d, mark.bearing, d_half / k, b_half / k, px, py))
+    for point in _spread(percepts.line_points, max_line_points):
+        d, d_half, b_half = noise.widths("line_point", math.hypot(point.x, point.y))
+        sd = d_half / k + noise.line_tolerance / 2
+        out.append(("line", d, math.atan2(point.y, point.x), sd, b_half / k, 0.0, 0.0))
+    return out
 
 
 def build_constraints(

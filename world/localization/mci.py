@@ -16,8 +16,15 @@ from sim2d.controller import Pose2D
 from sim2d.field import FieldGeometry
 from world.localization.angles import TAU, cos_range, sin_range
 from world.localization.box import Box, PoseBox, normalise, widen
-from world.localization.constraints import Constraint, PolarConstraint, build_constraints
+from world.localization.constraints import (
+    Constraint,
+    PolarConstraint,
+    build_constraints,
+    field_features,
+    observations,
+)
 from world.localization.noise import SensorNoise
+from world.localization.refine import refine
 
 
 @dataclass(frozen=True)
@@ -25,7 +32,7 @@ class MciConfig:
     noise: SensorNoise = field(default_factory=SensorNoise)
     max_iterations: int = 4  # the time bound T of Algorithm 1
     epsilon: float = 1e-3  # changes below this (m or rad) count as "nothing changed"
-    max_line_points: int = 6
+    max_line_points: int = 4
     odometry_trans_rel: float = 0.15  # worst-case odometry error per metre walked
     odometry_rot_rel: float = 0.15  # worst-case rotation error per radian turned
     odometry_rot_per_m: float = 0.10  # rad of heading error per metre walked
@@ -34,6 +41,10 @@ class MciConfig:
     widen_xy: float = 0.15  # first widening on inconsistency, doubled each further time
     widen_theta: float = math.radians(10.0)
     patience: int = 3  # inconsistent updates before the reset to the sensor box
+    refine_iterations: int = 2  # Gauss-Newton steps for the point estimate (0: box centre)
+    refine_line_points: int = 6
+    refine_prior_xy: float = 0.05  # m: weight of the previous estimate moved by odometry
+    refine_prior_theta: float = 0.03  # rad
     gate_xy: float = 0.15  # line points must fit a line this near their predicted place...
     gate_rel: float = 0.08  # ... plus this share of their distance
     gate_box_xy: float = 0.5  # (only while the box's half-widths are below these)
@@ -120,10 +131,12 @@ class ConstraintLocalizer:
         self.inconsistent = 0
         self.resets = 0
         self.rejected = 0  # constraints skipped as outliers
+        self.point: tuple[float, float, float] | None = None  # the refined pose in the box
 
     def reset(self, box: PoseBox | None = None) -> None:
         self.belief = box.as_tuple() if box else self.universe
         self.inconsistent = 0
+        self.point = None
 
     def update(
         self,
@@ -144,7 +157,36 @@ class ConstraintLocalizer:
         else:
             self.inconsistent = 0
         self.belief = normalise(result)
+        self._refine(percepts, odometry, was_reset)
         return self._estimate(consistent, was_reset)
+
+    def _refine(self, percepts: Percepts, odometry: Pose2D, was_reset: bool) -> None:
+        """The point estimate: the previous one moved by odometry (or the box centre when it
+        left the box) refined on this tick's percepts, kept inside the box."""
+        cfg = self.config
+        box = PoseBox.from_tuple(self.belief)
+        prior = box.centre
+        if self.point is not None and not was_reset:
+            x, y, t = self.point
+            c, s = math.cos(t), math.sin(t)
+            moved = (x + c * odometry.x - s * odometry.y, y + s * odometry.x + c * odometry.y)
+            moved_t = t + odometry.theta
+            if box.contains(moved[0], moved[1], moved_t):
+                prior = (moved[0], moved[1], moved_t)
+        if cfg.refine_iterations <= 0:
+            self.point = prior
+            return
+        features = field_features(self.field, cfg.noise.line_tolerance)
+        seen = observations(percepts, self.field, cfg.noise, cfg.refine_line_points)
+        self.point = refine(
+            prior,
+            (cfg.refine_prior_xy, cfg.refine_prior_theta),
+            self.belief,
+            seen,
+            features.straight,
+            features.circles,
+            cfg.refine_iterations,
+        )
 
     def _inconsistent(self, belief: Box, groups: list[Group]) -> tuple[Box, bool]:
         """Widen a belief that contradicts the percepts; reset it when that keeps failing."""
@@ -196,12 +238,12 @@ class ConstraintLocalizer:
         return (x0, x1, y0, y1, t0, t1)
 
     def estimate(self) -> MciEstimate:
-        """The current belief (as after a consistent update)."""
+        """The current belief (as after a consistent update): the box and the point in it."""
         return self._estimate(True, False)
 
     def _estimate(self, consistent: bool, was_reset: bool) -> MciEstimate:
         box = PoseBox.from_tuple(self.belief)
-        x, y, theta = box.centre
+        x, y, theta = self.point if self.point is not None else box.centre
         hx, hy, ht = box.half_widths
         u = self.universe
         area = (2 * hx * 2 * hy) / ((u[1] - u[0]) * (u[3] - u[2]))

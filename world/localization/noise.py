@@ -29,7 +29,9 @@ class ErrorTable:
             raise ValueError(f"error table: {n} bins need as many bias, sigma, bearing values")
 
     def row(self, distance: float) -> tuple[float, float, float]:
-        i = min(max(bisect.bisect_right(self.edges, distance) - 1, 0), len(self.bias) - 1)
+        i = bisect.bisect_right(self.edges, distance) - 1
+        last = len(self.bias) - 1
+        i = 0 if i < 0 else (last if i > last else i)
         return self.bias[i], self.sigma[i], self.bearing[i]
 
 
@@ -71,11 +73,11 @@ class SensorNoise:
             tables.append((kind, row))
         return cls(sigmas=sigmas, tables=tuple(tables))
 
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "_by_kind", dict(self.tables))
+
     def _table(self, kind: str) -> ErrorTable | None:
-        for name, table in self.tables:
-            if name == kind:
-                return table
-        return None
+        return self._by_kind.get(kind)  # type: ignore[attr-defined]
 
     def widths(self, kind: str, distance: float) -> tuple[float, float, float]:
         """For a percept of ``kind`` seen at ``distance``: the bias-corrected distance and the
@@ -90,8 +92,12 @@ class SensorNoise:
             )
         bias, sigma, bearing = table.row(distance)
         d = distance / (1.0 + bias)
-        floor_d, floor_b = self.distance_floor, self.bearing_floor
-        return d, k * max(floor_d, sigma * d), k * max(floor_b, bearing)
+        sd = sigma * d
+        if sd < self.distance_floor:
+            sd = self.distance_floor
+        if bearing < self.bearing_floor:
+            bearing = self.bearing_floor
+        return d, k * sd, k * bearing
 
     def correct(self, kind: str, distance: float) -> float:
         """The distance with the expected bias of its kind removed."""

@@ -29,6 +29,8 @@ class ParticleConfig:
     drift_theta: float = math.radians(0.5)
     outlier_weight: float = 0.05  # the floor of every percept's likelihood
     max_line_points: int = 6
+    cluster_radius: float = 0.5  # m around the best particle that the estimate averages
+    cluster_angle: float = 0.3  # rad around it
     alpha_slow: float = 0.01
     alpha_fast: float = 0.2
     seed: int = 0
@@ -81,9 +83,13 @@ class ParticleLocalizer:
     def update(self, percepts: Percepts, odometry: Pose2D) -> ParticleEstimate:
         self._move(odometry)
         log_w = self._log_likelihood(percepts)
-        if log_w is not None:
-            self._reweight(log_w)
-        return self.estimate()
+        if log_w is None:
+            return self.estimate()
+        self._reweight(log_w)
+        estimate = self.estimate()  # before resampling injects random particles
+        if 1.0 / float(np.sum(self.weights**2)) < self.config.count / 2:
+            self._resample()
+        return estimate
 
     def _move(self, odo: Pose2D) -> None:
         cfg, p, n = self.config, self.particles, self.config.count
@@ -145,15 +151,13 @@ class ParticleLocalizer:
         return total if used else None
 
     def _reweight(self, log_w: np.ndarray) -> None:
-        cfg, n = self.config, self.config.count
+        cfg = self.config
         peak = float(log_w.max())
         w = self.weights * np.exp(log_w - peak)
         mean_like = float(w.sum()) * math.exp(peak)
         self.w_slow += cfg.alpha_slow * (mean_like - self.w_slow)
         self.w_fast += cfg.alpha_fast * (mean_like - self.w_fast)
         self.weights = w / w.sum()
-        if 1.0 / float(np.sum(self.weights**2)) < n / 2:
-            self._resample()
 
     def _resample(self) -> None:
         n = self.config.count
@@ -167,7 +171,14 @@ class ParticleLocalizer:
         self.weights = np.full(n, 1.0 / n)
 
     def estimate(self) -> ParticleEstimate:
+        """The weighted mean of the particles near the best one (a mean over all of them would
+        be pulled by stray hypotheses)."""
         w, p = self.weights, self.particles
+        top = p[int(np.argmax(w))]
+        near = np.hypot(p[:, 0] - top[0], p[:, 1] - top[1]) <= self.config.cluster_radius
+        near &= np.abs(_wrap(p[:, 2] - top[2])) <= self.config.cluster_angle
+        w = np.where(near, w, 0.0)
+        w = w / w.sum()
         x, y = float(w @ p[:, 0]), float(w @ p[:, 1])
         c, s = float(w @ np.cos(p[:, 2])), float(w @ np.sin(p[:, 2]))
         theta = math.atan2(s, c)

@@ -21,6 +21,10 @@ MAGIC = b"XCT1"
 BITS = 6
 CELLS = 1 << BITS
 _HEADER = struct.Struct("<4s3BII")
+# each channel's part of a cell index, looked up (cheaper than shifting every pixel)
+_V_CELL = (np.arange(256, dtype=np.uint32) >> (8 - BITS)).astype(np.uint32)
+_U_CELL = _V_CELL << BITS
+_Y_CELL = _V_CELL << (2 * BITS)
 
 
 class ColorTableError(ValueError):
@@ -39,8 +43,9 @@ class ColorTable:
 
     def classify(self, yuv: np.ndarray) -> np.ndarray:
         """Colour classes (uint8) of an array of YUV pixels (..., 3) of uint8."""
-        q = (np.asarray(yuv) >> (8 - BITS)).astype(np.intp)
-        return self._flat.take((q[..., 0] << (2 * BITS)) | (q[..., 1] << BITS) | q[..., 2])
+        yuv = np.asarray(yuv)
+        cell = _Y_CELL.take(yuv[..., 0]) | _U_CELL.take(yuv[..., 1]) | _V_CELL.take(yuv[..., 2])
+        return self._flat.take(cell)
 
     # -- files ------------------------------------------------------------------------------
 

@@ -226,13 +226,15 @@ class Camera:
         A pixel is valid when its ray goes down to the plane (z below the camera) or up to it
         (z above); rays nearly parallel to the plane are invalid.
         """
-        d = self.ray(uv)
-        dz = z - self.height
+        uv = np.asarray(uv, dtype=float).reshape(-1, 2)
+        k = self.intrinsics
+        # the ray a * right + b * down + forward, not normalised (only ratios matter)
+        ab = (uv - (k.cx, k.cy)) / (k.fx, k.fy)
+        d = ab @ self.rotation[:2] + self.rotation[2]  # (N, 3)
         with np.errstate(divide="ignore", invalid="ignore"):
-            t = dz / d[:, 2]
-        valid = (np.abs(d[:, 2]) > 1e-6) & (t > 0)
-        t = np.where(valid, t, 0.0)
-        return d[:, :2] * t[:, None], valid
+            t = (z - self.height) / d[:, 2]
+        valid = (np.abs(d[:, 2]) > 1e-6 * np.abs(d).sum(axis=1)) & (t > 0)
+        return d[:, :2] * np.where(valid, t, 0.0)[:, None], valid
 
     def back_project_point(self, u: float, v: float, z: float = 0.0) -> tuple[float, float] | None:
         dx, dy, dz = self.ray_point(u, v)

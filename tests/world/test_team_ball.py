@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 import pytest
 
 from world.messages import BallMessage
@@ -72,3 +73,16 @@ def test_team_ball_is_the_filter_with_smallest_variance() -> None:
         )
     assert team is not None and team.hypotheses == 2
     assert team.position == pytest.approx((1.0, 0.97), abs=0.05)
+
+
+def test_an_old_measurement_is_moved_by_the_filters_velocity() -> None:
+    model = TeamBallModel()
+    model.update([msg(1.0, 0.0)], 1 / 30)
+    f = model.filters[0]
+    f.x[2] = 1.0  # the ball rolls along +x at 1 m/s
+    f.P[2, 2] = f.P[3, 3] = 1e-4
+    z, R = f.aged(np.array([1.0, 0.0]), np.eye(2) * 0.01, age=0.2)
+    assert z == pytest.approx((1.2, 0.0))
+    assert R[0, 0] > 0.01
+    assert f.distance(np.array([0.8, 0.0]), age=0.2) == pytest.approx(0.0)  # where it was
+    assert f.distance(np.array([1.0, 0.0]), age=0.2) == pytest.approx(0.2)

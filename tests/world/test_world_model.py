@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import pytest
 
 from perception.percepts import BallPercept, LandmarkPercept, LinePoint, Percepts
 from sim2d.controller import Pose2D
@@ -52,3 +53,19 @@ def test_world_state_tracks_pose_ball_and_team_ball() -> None:
     assert state.ball.valid and math.dist(state.ball.field_position, ball) < 0.3
     assert state.team_ball is not None and math.dist(state.team_ball.position, ball) < 0.3
     assert model.ball_message().sender == 2 and model.pose_message().sender == 2
+
+
+def test_percept_message_is_the_seen_ball_in_field_coordinates() -> None:
+    model = WorldModel(
+        1, start=PoseBox(0.95, 1.05, -0.05, 0.05, math.pi / 2 - 0.02, math.pi / 2 + 0.02)
+    )
+    percepts = Percepts(time=0.0, ball=BallPercept(1.0, 0.0))
+    model.update(percepts, Pose2D())
+    m = model.percept_message()
+    assert m is not None and m.sender == 1
+    assert m.position[0] == pytest.approx(1.0, abs=0.06) and m.position[1] == pytest.approx(
+        1.0, abs=0.06
+    )
+    assert m.covariance[0] > 0 and m.covariance[2] > 0
+    model.update(Percepts(time=0.1), Pose2D())
+    assert model.percept_message() is None

@@ -23,7 +23,7 @@ from perception.pipeline import ImagePerception
 from perception.scanlines import ROW_STEP
 from perception.scene import Scene
 
-LINE_MIN_WIDTH_PX = 0.08
+LINE_MIN_WIDTH_PX = 0.03
 
 
 def fit(frames: int = 1500, seed: int = 0) -> NoiseModel:
@@ -55,8 +55,9 @@ def fit(frames: int = 1500, seed: int = 0) -> NoiseModel:
         result = perception.last
         assert result is not None
         line_errs.append(line_point_errors(scene, result.line_points))
-        if columns is None:
-            columns = result.lines.u[:, 0] + 0.5
+        if columns is None:  # the columns the image mode looks for lines on
+            step = perception.vision.scan_step
+            columns = np.arange(step // 2, scene.camera.intrinsics.width, step) + 0.5
         cand = scene.line_points(columns, LINE_MIN_WIDTH_PX, rows=scene.scan_rows(ROW_STEP))
         candidates += np.bincount(
             np.searchsorted(edges, np.hypot(cand[:, 0], cand[:, 1])), minlength=n_bins

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import json
 from dataclasses import asdict, dataclass, field
+from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
@@ -98,12 +99,7 @@ def default_errors(n: int) -> KindErrors:
     return KindErrors([0.9] * n, [0.0] * n, [0.08] * n, [0.03] * n)
 
 
-_cached: NoiseModel | None = None
-
-
+@lru_cache(maxsize=1)
 def default_model() -> NoiseModel:
     """The fitted model shipped with the package (hand-set defaults if the file is missing)."""
-    global _cached
-    if _cached is None:
-        _cached = NoiseModel.load() if MODEL_FILE.exists() else NoiseModel()
-    return _cached
+    return NoiseModel.load() if MODEL_FILE.exists() else NoiseModel()

@@ -15,7 +15,7 @@ import numpy as np
 
 from perception.camera import NEAR, Camera, CameraIntrinsics
 from sim2d.controller import Pose2D, SensorFrame
-from sim2d.field import FieldGeometry, Landmark
+from sim2d.field import FieldGeometry, Landmark, Point
 
 CIRCLE_PIECES = 24
 LANDMARK_KINDS = ("goal", "post", "beacon")
@@ -116,7 +116,10 @@ def _crossings(field: FieldGeometry) -> tuple[list[tuple[float, float]], list[st
     return list(found), list(found.values())
 
 
-def _intersect(a, b, c, d, eps: float = 1e-9):  # type: ignore[no-untyped-def]
+def _intersect(
+    a: Point, b: Point, c: Point, d: Point, eps: float = 1e-9
+) -> tuple[Point, bool, bool] | None:
+    """Where segments ab and cd meet, and whether that is an end of each."""
     r = (b[0] - a[0], b[1] - a[1])
     s = (d[0] - c[0], d[1] - c[1])
     den = r[0] * s[1] - r[1] * s[0]

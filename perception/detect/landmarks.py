@@ -19,7 +19,8 @@ from perception.percepts import LandmarkPercept
 
 GOAL_COLORS = {ColorClass.YELLOW: "yellow", ColorClass.SKYBLUE: "skyblue"}
 MIN_GOAL_AREA = 6
-OPEN_CLASSES = (ColorClass.GREEN, ColorClass.NONE, ColorClass.WHITE)
+ROBOT_CLASSES = (ColorClass.GREY, ColorClass.RED, ColorClass.BLUE)
+EDGE_REACH = 12  # pixels searched either side of a scan line for a goal's end
 
 
 def detect_landmarks(ctx: VisionContext) -> list[LandmarkPercept]:
@@ -40,8 +41,11 @@ def detect_landmarks(ctx: VisionContext) -> list[LandmarkPercept]:
                     used |= {id(a), id(b)}
     for cls, color in GOAL_COLORS.items():
         rest = [b for b in found[cls] if id(b) not in used and b.area >= MIN_GOAL_AREA]
-        if rest:
-            out += _goal(ctx, rest[0], color)
+        if rest:  # parts of one goal split by robots in front of it count as one
+            whole = Blob(
+                np.concatenate([b.line for b in rest]), np.concatenate([b.sample for b in rest])
+            )
+            out += _goal(ctx, whole, color)
     return out
 
 
@@ -149,8 +153,9 @@ def _goal(ctx: VisionContext, blob: Blob, color: str) -> list[LandmarkPercept]:
 
 
 def _outer_edge(ctx: VisionContext, cls: int, u: int, v: int, side: str) -> float | None:
-    """Outer end, on image row v, of the run of class ``cls`` that contains column u."""
-    reach = 3 * ctx.lines.step
+    """Outer end, on image row v, of the run of class ``cls`` that contains column u, or
+    None when a robot stands right beside it (then the end is the robot's edge)."""
+    reach = EDGE_REACH
     u0 = max(u - reach, 0)
     classes = ctx.row_classes(v, u0, u + reach + 1)
     row = classes == cls
@@ -161,14 +166,18 @@ def _outer_edge(ctx: VisionContext, cls: int, u: int, v: int, side: str) -> floa
         gaps = np.nonzero(~row[: i + 1])[0]
         if not len(gaps):
             return None
-        edge, outside = gaps[-1] + 1, classes[gaps[-1]]
+        edge = int(gaps[-1]) + 1
+        outside = classes[max(edge - 4, 0) : edge]
     else:
         gaps = np.nonzero(~row[i:])[0]
         if not len(gaps):
             return None
-        edge, outside = i + gaps[0], classes[i + gaps[0]]
-    # beside a post is carpet (or sky): anything else is a robot hiding the goal's end
-    return float(u0 + edge) if outside in OPEN_CLASSES else None
+        edge = i + int(gaps[0])
+        outside = classes[edge : edge + 4]
+    # beside a post is carpet, a line or sky; a robot's colours mean it hides the goal's end
+    if np.isin(outside, ROBOT_CLASSES).any():
+        return None
+    return float(u0 + edge)
 
 
 def _class_of(color: str) -> ColorClass:

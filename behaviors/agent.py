@@ -28,7 +28,7 @@ from behaviors.motion import (
     look_at,
     scan,
 )
-from behaviors.team import TeamView, ball_distance
+from behaviors.team import TeamView, approach_cost, mate_cost
 from perception.percepts import Percepts
 from runtime import Engine, Host, MessageError
 from sim2d.config import MatchConfig
@@ -168,6 +168,8 @@ class SoccerAgent:
         self._executing: tuple[int, ...] = ()
         self._situation: Situation | None = None
         self._inbox: list[SoccerMessage] = []
+        self._last_ball: tuple[float, float] | None = None
+        self._cost = math.inf  # own approach cost to the ball (m), sets the priority
         self._kicked_at = -math.inf
         self._last: Command | None = None
         self._next_cycle = -math.inf
@@ -217,7 +219,7 @@ class SoccerAgent:
         ball = self._ball(state)
         self._set_inputs(obs, state, ball)
         self.inputs.apply(self.engine)
-        self.engine.priority = 0 if ball is None else max(0, int(10000 - 1000 * ball[2]))
+        self.engine.priority = 0 if ball is None else max(0, int(10000 - 1000 * self._cost))
         self.requests.clear()
         self.engine.execute(1000.0 * obs.time, self._coop_messages())
         command = self._command(obs, state, ball, percepts)
@@ -235,6 +237,7 @@ class SoccerAgent:
         x, y, theta = start_pose(self.config, obs.game.attack_sign, self.number)
         box = PoseBox(x - 0.2, x + 0.2, y - 0.2, y + 0.2, theta - 0.2, theta + 0.2)
         self.world = WorldModel(self.number, self.config.field, start=box)
+        self._last_ball = (0.0, 0.0)  # the ball waits on the centre spot for the kick-off
 
     def _listen(self, frame: SensorFrame) -> list:
         """Acoustic detections, computed once per new teammate emission."""
@@ -261,8 +264,11 @@ class SoccerAgent:
             bx, by = state.team_ball.position
         elif own.valid:
             bx, by = own.field_position
+        elif self._last_ball is not None:
+            bx, by = self._last_ball  # where it was last known: the search starts there
         else:
             return None
+        self._last_ball = (bx, by)
         return bx, by, math.hypot(bx - p.x, by - p.y)
 
     def _set_inputs(
@@ -304,10 +310,10 @@ class SoccerAgent:
         if ball is None:
             inp.ball_distance_rank = 0.0
         else:
-            mine = ball[2]
-            ball_xy = (ball[0], ball[1])
+            ball_xy, sign = (ball[0], ball[1]), self.frame.sign
+            mine = self._cost = approach_cost((pose.x, pose.y), ball_xy, sign)
             inp.ball_distance_rank = float(
-                sum(1 for m in players if ball_distance(m, ball_xy) < mine)
+                sum(1 for m in players if mate_cost(m, ball_xy, sign) < mine)
             )
         offer = next((m for m in players if m.pass_intent and m.pass_target == self.number), None)
         partner = offer

@@ -50,8 +50,18 @@ class TeamView:
         return [m for m in self.mates() if m.sender != 1 and not m.penalized]
 
 
-def ball_distance(mate: TeamMessage, ball: tuple[float, float]) -> float:
-    """A teammate's distance to the ball: its own estimate when it sees the ball."""
+DETOUR = 0.8  # m added to the way to the ball of a robot standing ahead of it
+
+
+def approach_cost(robot: tuple[float, float], ball: tuple[float, float], attack_sign: int) -> float:
+    """How far a robot has to walk to play the ball towards the opponent goal (m): the
+    distance, plus a detour when it stands on the opponent's side of the ball."""
+    d = math.hypot(ball[0] - robot[0], ball[1] - robot[1])
+    ahead = attack_sign * (robot[0] - ball[0]) > -0.1
+    return d + DETOUR if ahead else d
+
+
+def mate_cost(mate: TeamMessage, ball: tuple[float, float], attack_sign: int) -> float:
+    """A teammate's approach cost, from its own ball estimate when it sees the ball."""
     x, y, _ = mate.pose
-    bx, by = mate.ball if mate.ball_seen else ball
-    return math.hypot(bx - x, by - y)
+    return approach_cost((x, y), mate.ball if mate.ball_seen else ball, attack_sign)

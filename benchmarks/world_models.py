@@ -15,7 +15,7 @@ import math
 import statistics
 import sys
 import time
-from dataclasses import replace
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 # this folder holds scripts named like the packages (perception.py): import the packages
@@ -25,6 +25,7 @@ import numpy as np  # noqa: E402
 
 from perception.geometric import GeometricPerception  # noqa: E402
 from perception.noise import default_model  # noqa: E402
+from perception.percepts import Percepts  # noqa: E402
 from sim2d.controller import HeadState, Pose2D, RobotId, RobotTruth, SensorFrame  # noqa: E402
 from sim2d.field import FieldGeometry  # noqa: E402
 from world import (  # noqa: E402
@@ -103,46 +104,68 @@ def rmse(values: list[float]) -> float:
     return math.sqrt(sum(v * v for v in values) / len(values)) if values else math.nan
 
 
-def match(seconds: float, seed: int, noise: SensorNoise, robots: int = 4) -> dict:
+@dataclass
+class Recording:
+    """A seeded run: per tick the true ball, and per robot its percepts, accumulated odometry
+    and true pose. Perception runs once; the world models are evaluated on the recording."""
+
+    starts: list[Pose2D]
+    ticks: list[tuple[tuple[float, float], list[tuple[Percepts, Pose2D, Pose2D]]]]
+
+
+def record(seconds: float, seed: int, robots: int = 4) -> Recording:
     rng = np.random.default_rng(seed)
-    config = WorldModelConfig(mci=MciConfig(noise=noise))
     starts = [Pose2D(-2.0 + 1.3 * i, (-1) ** i * 0.8, 0.5 * i) for i in range(robots)]
     walkers = [Walker(np.random.default_rng(seed * 100 + i), p) for i, p in enumerate(starts)]
     cams = [GeometricPerception(FIELD, seed=seed * 100 + i) for i in range(robots)]
+    ball = Ball(rng)
+    ticks = []
+    for k in range(int(seconds / DT)):
+        t = k * DT
+        truth_ball = ball.step(t)
+        robots_now = []
+        for i, (w, cam) in enumerate(zip(walkers, cams, strict=True)):
+            w.step(DT)
+            pan = head_pan(t, w.pose, truth_ball, 0.7 * i)
+            percepts = cam.perceive(frame(t, i, walkers, pan, truth_ball))
+            robots_now.append((percepts, w.odometry, w.pose))
+        ticks.append((truth_ball, robots_now))
+    return Recording(starts, ticks)
+
+
+def match(rec: Recording, noise: SensorNoise) -> dict:
+    robots, starts = len(rec.starts), rec.starts
+    config = WorldModelConfig(mci=MciConfig(noise=noise))
     models = [WorldModel(i + 1, FIELD, config, start_box(p)) for i, p in enumerate(starts)]
     pfs = [
-        ParticleLocalizer(FIELD, ParticleConfig(noise=noise, seed=seed + i), start_box(p))
+        ParticleLocalizer(FIELD, ParticleConfig(noise=noise, seed=1 + i), start_box(p))
         for i, p in enumerate(starts)
     ]
     team = [TeamBallModel(field_geometry=FIELD) for _ in range(robots)]
     mirrored = [[TeamBallModel(field_geometry=FIELD) for _ in range(robots)] for _ in range(robots)]
-    ball = Ball(rng)
-    odo = [w.odometry for w in walkers]
+    odo = [Pose2D() for _ in range(robots)]
     pending: list[list[tuple[int, BallMessage]]] = [[] for _ in range(robots)]
     out = {k: [] for k in ("mci_pos", "mci_th", "in_box", "pf_pos", "pf_th", "team", "team_m",
                            "avg", "team_m2")}  # fmt: skip
     single: dict[int, list[float]] = {i: [] for i in range(robots)}
+    by_robot: dict[int, list[float]] = {i: [] for i in range(robots)}
     mci_time = pf_time = 0.0
     replay: list[tuple] = []  # robot #1's percepts and motions, to time the filters alone
-    for k in range(int(seconds / DT)):
+    for k, (truth_ball, robots_now) in enumerate(rec.ticks):
         t = k * DT
-        truth_ball = ball.step(t)
         messages: list[BallMessage] = []
         seeing: list[int] = []
-        for i, (w, cam, wm, pf) in enumerate(zip(walkers, cams, models, pfs, strict=True)):
-            w.step(DT)
-            pan = head_pan(t, w.pose, truth_ball, 0.7 * i)
-            percepts = cam.perceive(frame(t, i, walkers, pan, truth_ball))
-            state = wm.update(percepts, w.odometry, dt=DT)
+        for i, (wm, pf) in enumerate(zip(models, pfs, strict=True)):
+            percepts, odometry, p = robots_now[i]
+            state = wm.update(percepts, odometry, dt=DT)
             t1 = time.perf_counter()
-            motion = odometry_delta(odo[i], w.odometry)
+            motion = odometry_delta(odo[i], odometry) if k else Pose2D()
             est = pf.update(percepts, motion)
             if i == 0:
                 replay.append((percepts, motion))
             pf_time += time.perf_counter() - t1
-            odo[i] = w.odometry
+            odo[i] = odometry
             mci_time += wm.last_localization_seconds
-            p = w.pose
             if t > 2.0:
                 out["mci_pos"].append(math.hypot(state.pose.x - p.x, state.pose.y - p.y))
                 out["mci_th"].append(angle_error(state.pose.theta, p.theta))
@@ -167,6 +190,7 @@ def match(seconds: float, seed: int, noise: SensorNoise, robots: int = 4) -> dic
             tb = team[i].update(mine + heard, DT)
             if tb is not None:
                 errors.append(math.dist(tb.position, truth_ball))
+                by_robot[i].append(errors[-1])
             for j in range(robots):
                 if j == i:
                     continue
@@ -186,11 +210,12 @@ def match(seconds: float, seed: int, noise: SensorNoise, robots: int = 4) -> dic
             for i in seeing:
                 fx, fy = models[i].state.ball.field_position
                 single[i].append(math.hypot(fx - bx, fy - by))
-    updates = len(walkers) * int(seconds / DT)
+    updates = robots * len(rec.ticks)
     out["mci_ms_in_match"] = 1e3 * mci_time / updates
     out["pf_ms_in_match"] = 1e3 * pf_time / updates
     out["mci_ms"], out["pf_ms"] = time_filters(replay, starts[0], noise)
     out["single"] = {i: rmse(v) for i, v in single.items() if len(v) > 30}
+    out["team_by_robot"] = {i: rmse(v) for i, v in by_robot.items()}
     out["resets"] = sum(wm.localizer.resets for wm in models)
     return out
 
@@ -254,7 +279,7 @@ def main() -> None:
     args = parser.parse_args()
     noise = noise_from_perception()
     began = time.perf_counter()
-    r = match(args.seconds, args.seed, noise)
+    r = match(record(args.seconds, args.seed), noise)
     recovery = kidnap(args.kidnaps, args.seed, noise)
     best = min(r["single"].values())
     fig = {

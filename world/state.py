@@ -46,8 +46,8 @@ class WorldModelConfig:
     share_own_ball: bool = True  # the own ball estimate joins the team ball's measurements
     share_max_age: float = 0.5  # s: an own ball estimate older than this is not shared
     # a pose box is conservative: one standard deviation of the pose error is about this share
-    # of its half-width (measured on the benchmark's runs: 0.2)
-    box_sigma: float = 0.25
+    # of its half-width (measured on the benchmark's runs with the refined pose: 0.08)
+    box_sigma: float = 0.08
 
 
 class WorldModel:
@@ -102,7 +102,8 @@ class WorldModel:
         hx, hy, ht = loc.box.half_widths
         pose_sigma = (self._position_sigma(loc.box), self.config.box_sigma * ht)
         self.seen_ball: BallMessage | None = None
-        if percepts.ball is not None and self.ball.update(percepts.ball):
+        if percepts.ball is not None:  # teammates get it even if the own filter gates it
+            self.ball.update(percepts.ball)
             self.seen_ball = self._percept_message(percepts.ball, loc.pose, pose_sigma)
         ball = self.ball.estimate(loc.pose, pose_sigma)
 

@@ -8,6 +8,7 @@ uint32 payload length, uint32 CRC-32 of the payload, then the zlib-compressed ce
 from __future__ import annotations
 
 import struct
+import sys
 import zlib
 from collections.abc import Iterable
 from functools import lru_cache
@@ -148,3 +149,57 @@ def synthetic_samples(seed: int = 0, n: int = 4000) -> tuple[np.ndarray, np.ndar
 def default_table() -> ColorTable:
     """The table for the renderer's colours, built deterministically at first use."""
     return build([synthetic_samples()], fill_radius=4)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """``python -m perception.colortable build OUT [LABELLED.npz ...]`` builds a table from
+    labelled images (each .npz holds ``yuv`` (N, H, W, 3) or (H, W, 3) and ``labels`` of the
+    same height and width; without files: the renderer's own colours); ``show FILE`` prints
+    how many cells each class has."""
+    import argparse
+
+    parser = argparse.ArgumentParser(
+        prog="python -m perception.colortable", description=main.__doc__
+    )
+    sub = parser.add_subparsers(dest="command", required=True)
+    b = sub.add_parser("build", help="build a table from labelled images")
+    b.add_argument("out", type=Path)
+    b.add_argument("images", nargs="*", type=Path)
+    b.add_argument("--fill-radius", type=int, default=3)
+    s = sub.add_parser("show", help="cells per colour class of a table file")
+    s.add_argument("table", type=Path)
+    args = parser.parse_args(argv)
+    try:
+        if args.command == "show":
+            table = ColorTable.load(args.table)
+            counts = np.bincount(table.cells.ravel(), minlength=len(ColorClass))
+            for cls in ColorClass:
+                print(f"{cls.name.lower():8s} {counts[cls]:7d} cells")
+            return 0
+        samples = [_labelled(path) for path in args.images] or [synthetic_samples()]
+        build(samples, args.fill_radius).save(args.out)
+        print(f"colour table from {len(samples)} labelled set(s) written to {args.out}")
+        return 0
+    except (ColorTableError, ValueError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+
+
+def _labelled(path: Path) -> tuple[np.ndarray, np.ndarray]:
+    try:
+        with np.load(path) as data:
+            yuv, labels = data["yuv"], data["labels"]
+    except (OSError, KeyError, ValueError) as exc:
+        raise ValueError(
+            f"{path}: not a labelled image file with 'yuv' and 'labels' ({exc})"
+        ) from exc
+    if yuv.dtype != np.uint8 or yuv.shape[-1] != 3 or yuv.shape[:-1] != labels.shape:
+        raise ValueError(
+            f"{path}: yuv shape={yuv.shape} dtype={yuv.dtype} and labels shape={labels.shape}"
+            " do not match (expected uint8 (..., H, W, 3) and (..., H, W))"
+        )
+    return yuv, labels
+
+
+if __name__ == "__main__":
+    sys.exit(main())

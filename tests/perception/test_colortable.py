@@ -58,3 +58,24 @@ def test_build_from_labelled_images_fills_the_gaps_between_samples():
     assert table.classify(np.array([10, 250, 10], np.uint8)) == ColorClass.NONE
     with pytest.raises(ValueError, match="labels of 3 pixels"):
         build([(yuv, labels[:1, :3])])
+
+
+def test_tool_builds_from_labelled_files_and_reports_bad_ones(tmp_path, capsys):
+    from perception.colortable import main
+
+    rng = np.random.default_rng(1)
+    yuv = np.full((4, 10, 3), (100, 95, 86), np.uint8) + rng.integers(0, 3, (4, 10, 3)).astype(
+        np.uint8
+    )
+    labels = np.full((4, 10), ColorClass.GREEN, np.uint8)
+    np.savez(tmp_path / "set.npz", yuv=yuv, labels=labels)
+    out = tmp_path / "t.ct"
+    assert main(["build", str(out), str(tmp_path / "set.npz")]) == 0
+    assert ColorTable.load(out).classify(np.array([101, 96, 87], np.uint8)) == ColorClass.GREEN
+    assert main(["show", str(out)]) == 0
+    assert "green" in capsys.readouterr().out
+    np.savez(tmp_path / "bad.npz", yuv=yuv, labels=labels[:2])
+    assert main(["build", str(out), str(tmp_path / "bad.npz")]) == 2
+    assert "do not match" in capsys.readouterr().err
+    (tmp_path / "empty.ct").write_bytes(b"")
+    assert main(["show", str(tmp_path / "empty.ct")]) == 2

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 import time as clock
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 from perception.percepts import BallPercept, Percepts
@@ -77,14 +78,21 @@ class WorldModel:
         self,
         percepts: Percepts,
         odometry: Pose2D,
-        team_ball_messages: list[BallMessage] = (),  # type: ignore[assignment]
-        teammate_messages: list[TeammateMessage] = (),  # type: ignore[assignment]
+        team_ball_messages: Sequence[BallMessage] = (),
+        teammate_messages: Sequence[TeammateMessage] = (),
         dt: float = 1.0 / 30.0,
     ) -> WorldState:
         """``odometry`` is the accumulated odometry pose of the robot (as the simulator reports
-        it); messages are what teammates sent since the last tick."""
+        it); messages are what teammates sent since the last tick. Impossible odometry or ``dt``
+        count as rejected input and as no motion."""
         percepts, dropped = clean_percepts(percepts, self.field)
         self.rejected += dropped
+        if not all(math.isfinite(v) for v in (odometry.x, odometry.y, odometry.theta)):
+            self.rejected += 1
+            odometry = self._odometry or Pose2D()
+        if not (math.isfinite(dt) and 0.0 <= dt <= 1.0):
+            self.rejected += 1
+            dt = 0.0
         motion = Pose2D() if self._odometry is None else odometry_delta(self._odometry, odometry)
         self._odometry = odometry
         time = percepts.time if math.isfinite(percepts.time) else 0.0

@@ -69,3 +69,12 @@ def test_percept_message_is_the_seen_ball_in_field_coordinates() -> None:
     assert m.covariance[0] > 0 and m.covariance[2] > 0
     model.update(Percepts(time=0.1), Pose2D())
     assert model.percept_message() is None
+
+
+def test_nan_odometry_and_bad_dt_do_not_poison_the_pose() -> None:
+    model = WorldModel(1, start=PoseBox(-0.1, 0.1, -0.1, 0.1, -0.1, 0.1))
+    model.update(Percepts(time=0.0), Pose2D())
+    state = model.update(Percepts(time=0.1), Pose2D(math.nan, 0.0, 0.0), dt=-5.0)
+    assert state.rejected_percepts == 2
+    assert all(math.isfinite(v) for v in (state.pose.x, state.pose.y, state.pose.theta))
+    assert state.pose_box.contains(0.0, 0.0, 0.0)

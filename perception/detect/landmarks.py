@@ -19,12 +19,14 @@ from perception.percepts import LandmarkPercept
 
 GOAL_COLORS = {ColorClass.YELLOW: "yellow", ColorClass.SKYBLUE: "skyblue"}
 MIN_GOAL_AREA = 6
+MAX_BLOBS = 6  # blobs of one colour considered
 ROBOT_CLASSES = (ColorClass.GREY, ColorClass.RED, ColorClass.BLUE)
 EDGE_REACH = 12  # pixels searched either side of a scan line for a goal's end
 
 
 def detect_landmarks(ctx: VisionContext) -> list[LandmarkPercept]:
-    found = {c: [b for b in ctx.blobs_of(c) if b.area >= 2] for c in GOAL_COLORS}
+    # the few largest blobs of each colour: blended scraps at edges are not landmarks
+    found = {c: [b for b in ctx.blobs_of(c) if b.area >= 3][:MAX_BLOBS] for c in GOAL_COLORS}
     out: list[LandmarkPercept] = []
     used: set[int] = set()
     for upper_class, lower_class in (

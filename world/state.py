@@ -44,8 +44,7 @@ class WorldModelConfig:
     ball: BallConfig = field(default_factory=BallConfig)
     team_ball: TeamBallConfig = field(default_factory=TeamBallConfig)
     teammates: TeammateConfig = field(default_factory=TeammateConfig)
-    share_own_ball: bool = True  # the own ball estimate joins the team ball's measurements
-    share_max_age: float = 0.5  # s: an own ball estimate older than this is not shared
+    share_own_ball: bool = True  # the own ball percepts join the team ball's measurements
     # a pose box is conservative: one standard deviation of the pose error is about this share
     # of its half-width (measured on the benchmark's runs with the refined pose: 0.08)
     box_sigma: float = 0.08
@@ -116,8 +115,8 @@ class WorldModel:
         ball = self.ball.estimate(loc.pose, pose_sigma)
 
         shared = list(team_ball_messages)
-        if self.config.share_own_ball and ball.valid and ball.seen_age <= self.config.share_max_age:
-            shared.append(self.ball_message(ball))
+        if self.config.share_own_ball and self.seen_ball is not None:
+            shared.append(self.seen_ball)
         team = self.team_ball.update(shared, dt)
 
         self.state = WorldState(

@@ -172,7 +172,7 @@ def match(rec: Recording, noise: SensorNoise) -> dict:
                 out["in_box"].append(state.pose_box.contains(p.x, p.y, p.theta))
                 out["pf_pos"].append(math.hypot(est.pose.x - p.x, est.pose.y - p.y))
                 out["pf_th"].append(angle_error(est.pose.theta, p.theta))
-            if state.ball.valid and state.ball.seen_age <= 0.5:
+            if percepts.ball is not None:  # sees the ball in this tick
                 seeing.append(i)
             seen_now = wm.percept_message()
             if seen_now is not None:  # a message carries the percepts since the last one

@@ -13,6 +13,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from sim2d.controller import HeadState
+
 ERS7_WIDTH = 208
 ERS7_HEIGHT = 160
 ERS7_HFOV = math.radians(56.9)
@@ -91,13 +93,10 @@ class Camera:
         object.__setattr__(self, "_rows", tuple(tuple(float(x) for x in r) for r in rot))
 
     @classmethod
-    def from_head(cls, head: object, intrinsics: CameraIntrinsics | None = None) -> Camera:
-        """Build from a ``sim2d.controller.HeadState`` (pan, tilt, camera_height)."""
+    def from_head(cls, head: HeadState, intrinsics: CameraIntrinsics | None = None) -> Camera:
+        """The camera of a ``sim2d.controller.HeadState`` (pan, tilt, camera height)."""
         return cls(
-            height=head.camera_height,  # type: ignore[attr-defined]
-            pan=head.pan,  # type: ignore[attr-defined]
-            tilt=head.tilt,  # type: ignore[attr-defined]
-            intrinsics=intrinsics or ERS7,
+            height=head.camera_height, pan=head.pan, tilt=head.tilt, intrinsics=intrinsics or ERS7
         )
 
     @property

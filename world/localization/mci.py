@@ -63,15 +63,6 @@ class MciEstimate:
 Group = list[Constraint]  # the constraints of one percept
 
 
-def _apply_group(box: Box, group: Group) -> Box | None:
-    for constraint in group:
-        got = constraint.apply(box)
-        if got is None:
-            return None
-        box = got
-    return box
-
-
 def propagate(box: Box, groups: list[Group], iterations: int, eps: float) -> Box | None:
     """Algorithm 1: narrow each variable by each constraint in turn until nothing changes,
     the box is empty (None) or the iteration bound is reached."""

@@ -271,3 +271,10 @@ def test_transition_conditions_read_like_the_source(program) -> None:
     assert found["prepare"].self_loop and found["prepare"].label == "else"
     (done,) = edges(option, option.state("finished"))
     assert done.self_loop and done.condition == ""
+
+
+def test_doc_comment_before_a_leading_else_is_shown(program) -> None:
+    option = program.options["field_player"]
+    lines = decision_lines(option, option.state("striker"), Linker.of(program))
+    comments = [str(line.html) for line in lines if line.comment and not line.common]
+    assert comments == ["// two strikers after lost messages: the one farther away gives way"]

@@ -25,7 +25,7 @@ def decision_lines(option: Option, state: State, linker: Linker) -> list[Line]:
     if option.common_decision is None:
         writer.tree(own, 0, "", common=False)
     else:
-        writer.common_chain(option.common_decision, own)
+        writer.common_chain(option.common_decision, own, state.decision_doc)
     return writer.lines
 
 
@@ -71,7 +71,7 @@ class _Writer:
         text = self.linker.expression(node.condition.to_text(), self.option.name)
         self.emit(indent, Markup("{}if ({})").format(keyword, text), common)
 
-    def common_chain(self, node: If, own: Decision) -> None:
+    def common_chain(self, node: If, own: Decision, own_doc: str | None) -> None:
         keyword = ""
         chain: If | None = node
         while chain is not None:
@@ -80,6 +80,7 @@ class _Writer:
             self.comment(0, chain.else_doc, True)
             keyword = "else "
             chain = chain.else_ if isinstance(chain.else_, If) else None
+        self.comment(0, own_doc, False)  # the doc comment before the state's leading else
         self.tree(own, 0, "else ", common=False)
 
     def tree(self, node: Decision, indent: int, keyword: str, common: bool) -> None:

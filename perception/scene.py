@@ -17,7 +17,7 @@ from perception.camera import NEAR, Camera, CameraIntrinsics
 from sim2d.controller import Pose2D, SensorFrame
 from sim2d.field import FieldGeometry, Landmark, Point
 
-CIRCLE_PIECES = 24
+CIRCLE_PIECES = 64  # fine enough that pieces of the circle do not look like corners
 LANDMARK_KINDS = ("goal", "post", "beacon")
 
 

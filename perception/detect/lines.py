@@ -25,11 +25,14 @@ THRESHOLD = 10  # Y step that counts as a rise or fall
 MAX_GAP = 30  # flat samples allowed on top of a (near, thick) line
 MAX_CHROMA = 40  # |U - 128| + |V - 128| of a white line's middle
 HYPOTHESES = 64  # RANSAC point pairs per image
+THROUGH_PX = 5.0  # a line runs through a crossing when it goes on this far both ways
+END_GAP_PX = 20.0  # ... and ends there when it stops at most this far short of it
+MAX_SKEW_DEG = 25.0  # how far from square two lines may meet on the ground
 MIN_ANGLE_DEG = 8.0  # image angle between two lines that may cross
 TOLERANCE_PX = 1.2  # RANSAC inlier distance from a line in the image
 MIN_LENGTH_PX = 16
-MAX_SAGITTA_PX = 0.6  # a straight line's middle may lie this far off its ends' line
-MAX_BEND = 0.004  # ... plus this fraction of its length (an arc bends more)
+MAX_SAGITTA_PX = 0.4  # a straight line's middle may lie this far off its ends' line
+MAX_BEND = 0.002  # ... plus this fraction of its length (an arc bends more)
 
 
 def detect_line_points(ctx: VisionContext) -> tuple[np.ndarray, np.ndarray]:
@@ -118,9 +121,27 @@ def detect_crossings(
             if hit is None:
                 continue
             ground = camera.back_project_point(hit[0], hit[1], 0.0)
-            if ground is not None:
+            if ground is not None and _square_on_ground(camera, hit, lines[a], lines[b]):
                 out.append(LineCrossing(ground[0], ground[1], hit[2]))
     return out
+
+
+def _square_on_ground(
+    camera: Camera, at: tuple[float, float, str], a: FittedLine, b: FittedLine
+) -> bool:
+    """Straight field lines meet at right angles on the ground; pieces of the centre circle
+    (or chance pairs) do not."""
+    u, v = at[0], at[1]
+    base = camera.back_project_point(u, v, 0.0)
+    dirs = []
+    for _, d, _, _ in (a, b):
+        step = camera.back_project_point(u + 4 * d[0], v + 4 * d[1], 0.0)
+        if base is None or step is None:
+            return False
+        dirs.append((step[0] - base[0], step[1] - base[1]))
+    (ax, ay), (bx, by) = dirs
+    cos = abs(ax * bx + ay * by) / max(math.hypot(ax, ay) * math.hypot(bx, by), 1e-12)
+    return cos < math.cos(math.radians(90 - MAX_SKEW_DEG))
 
 
 def _fit_lines(
@@ -192,7 +213,10 @@ def _sagitta(t: np.ndarray, off: np.ndarray) -> float:
     return abs(float(off[mid].mean() - off[~mid].mean()))
 
 
-def _crossing(a: FittedLine, b: FittedLine, margin: float = 5.0) -> tuple[float, float, str] | None:
+def _crossing(a: FittedLine, b: FittedLine) -> tuple[float, float, str] | None:
+    """Where two fitted lines cross in the image and whether each runs through (X, T) or
+    ends there (T, L). Near a junction the stripes merge and give no points, so a line may
+    end up to ``END_GAP_PX`` short of the crossing."""
     (pa, da, a0, a1), (pb, db, b0, b1) = a, b
     cross = da[0] * db[1] - da[1] * db[0]
     if abs(cross) < math.sin(math.radians(MIN_ANGLE_DEG)):
@@ -202,9 +226,9 @@ def _crossing(a: FittedLine, b: FittedLine, margin: float = 5.0) -> tuple[float,
     tb = (w[0] * da[1] - w[1] * da[0]) / cross
     through = 0
     for t, t0, t1 in ((ta, a0, a1), (tb, b0, b1)):
-        if t0 + margin < t < t1 - margin:
+        if t0 + THROUGH_PX < t < t1 - THROUGH_PX:
             through += 1
-        elif not t0 - margin <= t <= t1 + margin:
+        elif not t0 - END_GAP_PX <= t <= t1 + END_GAP_PX:
             return None
     u, v = pa + ta * da
     return float(u), float(v), {2: "X", 1: "T", 0: "L"}[through]

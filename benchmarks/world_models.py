@@ -174,12 +174,7 @@ def match(rec: Recording, noise: SensorNoise) -> dict:
                 out["pf_th"].append(angle_error(est.pose.theta, p.theta))
             if percepts.ball is not None:  # sees the ball in this tick
                 seeing.append(i)
-            seen_now = wm.percept_message()
-            if seen_now is not None:  # a message carries the percepts since the last one
-                pending[i].append((k, seen_now))
-            if k % RADIO == i % RADIO:  # sent now: each percept as old as it is
-                messages += [replace(m, age=(k - tick) * DT) for tick, m in pending[i]]
-                pending[i] = []
+            messages += send(k, i, wm, pending)
         # every robot keeps its own team ball: its own percepts each tick plus the radio;
         # mirrored[j][i]: robot i's team ball while robot j's localisation is mirrored
         errors, errors_m = [], []
@@ -215,9 +210,66 @@ def match(rec: Recording, noise: SensorNoise) -> dict:
     out["pf_ms_in_match"] = 1e3 * pf_time / updates
     out["mci_ms"], out["pf_ms"] = time_filters(replay, starts[0], noise)
     out["single"] = {i: rmse(v) for i, v in single.items() if len(v) > 30}
+    out["single_errors"] = single
     out["team_by_robot"] = {i: rmse(v) for i, v in by_robot.items()}
     out["resets"] = sum(wm.localizer.resets for wm in models)
     return out
+
+
+def send(k: int, i: int, wm: WorldModel, pending: list[list[tuple[int, BallMessage]]]) -> list:
+    """Robot i's radio: a message every RADIO ticks carries its ball percepts since the last."""
+    seen_now = wm.percept_message()
+    if seen_now is not None:
+        pending[i].append((k, seen_now))
+    if k % RADIO != i % RADIO:
+        return []
+    sent = [replace(m, age=(k - tick) * DT) for tick, m in pending[i]]  # each as old as it is
+    pending[i] = []
+    return sent
+
+
+def mirror_belief(loc: ConstraintLocalizer) -> None:
+    """Carry the robot's belief to the mirror pose through the centre spot."""
+    x0, x1, y0, y1, t0, t1 = loc.belief
+    loc.belief = (-x1, -x0, -y1, -y0, t0 + math.pi, t1 + math.pi)
+    if loc.point is not None:
+        x, y, t = loc.point
+        loc.point = (-x, -y, t + math.pi)
+
+
+def mirrored_beliefs(rec: Recording, noise: SensorNoise, window: float = 8.0) -> list[float]:
+    """Team ball errors (ticks with >= 2 robots seeing) while each robot in turn has its
+    belief mirrored (robot j at 2 + window * j s): its teammates' team balls are evaluated
+    until the next robot's turn, while the mirrored robot's MCI must notice on its own."""
+    robots = len(rec.starts)
+    config = WorldModelConfig(mci=MciConfig(noise=noise))
+    models = [WorldModel(i + 1, FIELD, config, start_box(p)) for i, p in enumerate(rec.starts)]
+    team = [TeamBallModel(field_geometry=FIELD) for _ in range(robots)]
+    pending: list[list[tuple[int, BallMessage]]] = [[] for _ in range(robots)]
+    errors: list[float] = []
+    previous_turn = -1
+    for k, (truth_ball, robots_now) in enumerate(rec.ticks):
+        t = k * DT
+        turn = int((t - 2.0) // window) if t >= 2.0 else -1
+        if turn != previous_turn and 0 <= turn < robots:
+            mirror_belief(models[turn].localizer)
+        previous_turn = turn
+        messages: list[BallMessage] = []
+        seeing = []
+        for i, wm in enumerate(models):
+            percepts, odometry, _ = robots_now[i]
+            wm.update(percepts, odometry, dt=DT)
+            if percepts.ball is not None:
+                seeing.append(i)
+            messages += send(k, i, wm, pending)
+        for i in range(robots):
+            own = models[i].percept_message()
+            tb = team[i].update(
+                ([own] if own else []) + [m for m in messages if m.sender != i + 1], DT
+            )
+            if 0 <= turn < robots and i != turn and len(seeing) >= 2 and tb is not None:
+                errors.append(math.dist(tb.position, truth_ball))
+    return errors
 
 
 def time_filters(replay: list[tuple], start: Pose2D, noise: SensorNoise) -> tuple[float, float]:
@@ -274,14 +326,30 @@ def kidnap(trials: int, seed: int, noise: SensorNoise) -> list[float]:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seconds", type=float, default=40.0)
-    parser.add_argument("--seed", type=int, default=1)
+    parser.add_argument("--seeds", type=int, default=2, help="seeded runs, pooled")
     parser.add_argument("--kidnaps", type=int, default=5)
     args = parser.parse_args()
     noise = noise_from_perception()
     began = time.perf_counter()
-    r = match(record(args.seconds, args.seed), noise)
-    recovery = kidnap(args.kidnaps, args.seed, noise)
-    best = min(r["single"].values())
+    pooled: dict[str, list] = {}
+    singles, best_errors, carried, resets, ms = [], [], [], 0, []
+    for seed in range(1, args.seeds + 1):
+        rec = record(args.seconds, seed)
+        run = match(rec, noise)
+        for key in ("mci_pos", "mci_th", "in_box", "pf_pos", "pf_th", "team", "team_m", "avg"):
+            pooled.setdefault(key, []).extend(run[key])
+        singles.append(run["single"])
+        best_robot = min(run["single"], key=run["single"].get)  # the best robot of this run
+        best_errors += run["single_errors"][best_robot]
+        carried += mirrored_beliefs(rec, noise, window=args.seconds / 4.5)
+        resets += run["resets"]
+        ms.append((run["mci_ms"], run["pf_ms"], run["mci_ms_in_match"], run["pf_ms_in_match"]))
+    recovery = kidnap(args.kidnaps, 1, noise)
+    r = {**pooled, "resets": resets}
+    r["mci_ms"], r["pf_ms"], r["mci_ms_in_match"], r["pf_ms_in_match"] = (
+        statistics.mean(v) for v in zip(*ms, strict=True)
+    )
+    best = rmse(best_errors)
     fig = {
         "mci_pos_rmse_m": rmse(r["mci_pos"]),
         "mci_heading_rmse_deg": math.degrees(rmse(r["mci_th"])),
@@ -297,7 +365,7 @@ def main() -> None:
         "recovery_s": statistics.median(recovery),
     }
     print(f"percepts: perception.geometric (noise model frames={default_model().frames}), "
-          f"4 robots x {args.seconds:.0f} s at 30 Hz, seed {args.seed}")  # fmt: skip
+          f"{args.seeds} seeded runs of 4 robots x {args.seconds:.0f} s at 30 Hz")  # fmt: skip
     print(f"{'localisation':<14}{'pos RMSE m':>12}{'head RMSE deg':>15}{'ms/update':>11}")
     print(f"{'MCI':<14}{fig['mci_pos_rmse_m']:>12.3f}{fig['mci_heading_rmse_deg']:>15.2f}"
           f"{fig['mci_ms_per_update']:>11.3f}   truth in box {fig['mci_truth_in_box']:.1%}"
@@ -310,13 +378,17 @@ def main() -> None:
           f"{fig['mci_heading_rmse_deg'] / fig['pf_heading_rmse_deg']:>15.2f}"
           f"{fig['mci_ms_per_update'] / fig['pf_ms_per_update']:>11.2f}")  # fmt: skip
     print(f"team ball (every robot's own team ball; ticks with >= 2 robots seeing: "
-          f"{len(r['avg'])}; mirrored: each robot in turn, the others' team balls)")  # fmt: skip
-    singles = "  ".join(f"#{i + 1} {v:.3f}" for i, v in sorted(r["single"].items()))
-    print(f"  single robots RMSE m: {singles}")
+          f"{len(r['avg'])}; best single: the best robot of each run; mirrored: each robot's "
+          f"messages mirrored in turn for the whole run, the others' team balls)")  # fmt: skip
+    for n, run_singles in enumerate(singles, 1):
+        shown = "  ".join(f"#{i + 1} {v:.3f}" for i, v in sorted(run_singles.items()))
+        print(f"  run {n}, single robots RMSE m: {shown}")
     for name, key in (("team ball", "teamball_rmse_m"), ("best single", "best_single_rmse_m"),
                       ("plain average", "average_rmse_m"),
                       ("team ball, one mirrored", "teamball_rmse_mirrored_m")):  # fmt: skip
         print(f"  {name:<24}{fig[key]:>8.3f} m   ratio to best single {fig[key] / best:.2f}")
+    print(f"  {'team ball, belief flip':<24}{rmse(carried):>8.3f} m   (instead each robot's own "
+          "MCI belief mirrored once, in turn: its MCI must notice)")  # fmt: skip
     shown = ", ".join(f"{v:.2f}" for v in recovery)
     print(f"kidnap recovery s (error < 0.3 m for 1 s): {shown}; median {fig['recovery_s']:.2f}")
     print(f"benchmark took {time.perf_counter() - began:.1f} s")

@@ -133,6 +133,8 @@ def _goal(ctx: VisionContext, blob: Blob, color: str) -> list[LandmarkPercept]:
         edge = _outer_edge(ctx, cls, int(lv.u[line, 0]), int(bottom) - 2, side)
         if edge is None or edge <= 0.5 or edge >= k.width - 0.5:
             continue
+        if bottom < k.height - 1 and not _on_goal_line(ctx, edge, bottom, side):
+            continue  # a back corner of the goal seen from aside, not a post
         foot = ctx.camera.back_project_point(edge, bottom, 0.0)
         if foot is None:
             continue
@@ -180,6 +182,21 @@ def _outer_edge(ctx: VisionContext, cls: int, u: int, v: int, side: str) -> floa
     if np.isin(outside, ROBOT_CLASSES).any():
         return None
     return float(u0 + edge)
+
+
+def _on_goal_line(ctx: VisionContext, u: float, v: float, side: str) -> bool:
+    """Whether the goal line (white) runs out from a post's foot at (u, v) on its outer
+    side: posts stand on it, a goal's back corners do not."""
+    k = ctx.camera.intrinsics
+    u0, u1 = (int(u) - 7, int(u)) if side == "left" else (int(u), int(u) + 7)
+    patch = ctx.image[max(int(v) - 3, 0) : min(int(v) + 3, k.height), max(u0, 0) : max(u1, 0)]
+    patch = patch.reshape(-1, 3).astype(int)
+    if len(patch) == 0:
+        return False
+    # a thin far line is blended with the carpet: look for a bright grey pixel, not a class
+    grey = np.abs(patch[:, 1] - 128) + np.abs(patch[:, 2] - 128) <= 40
+    y = patch[:, 0]
+    return bool((grey & (y >= np.median(y) + 20)).any() or (grey & (y >= 180)).any())
 
 
 def _class_of(color: str) -> ColorClass:

@@ -29,7 +29,6 @@ class TeamBallConfig:
     initial_speed_sigma: float = 0.5  # m/s for a new filter
     field_margin: float = 0.5  # valid coordinates lie at most this far outside the lines
     max_variance: float = 25.0  # m^2: a message claiming less certainty is not valid
-    maneuver_gate: float = math.inf  # normalised innovation taken as a kick (inf: never)
 
 
 class BallFilter:
@@ -77,16 +76,10 @@ class BallFilter:
             return z, R
         return z + age * self.x[2:], R + age * age * self.P[2:, 2:]
 
-    def measure(self, z: np.ndarray, R: np.ndarray, maneuver_gate: float = math.inf) -> None:
-        """Fuse one position measurement. One that surprises (normalised innovation beyond
-        ``maneuver_gate``) means the ball was kicked: the covariance is first scaled up by the
-        surprise, so the filter catches up instead of lagging behind."""
+    def measure(self, z: np.ndarray, R: np.ndarray) -> None:
+        """Fuse one position measurement."""
         y = z - self.x[:2]
         S = self.P[:2, :2] + R
-        nis = float(y @ np.linalg.solve(S, y))
-        if nis > maneuver_gate:
-            self.P = self.P * (nis / maneuver_gate)
-            S = self.P[:2, :2] + R
         K = self.P[:, :2] @ np.linalg.inv(S)
         self.x = self.x + K @ y
         self.P = self.P - K @ self.P[:2, :]
@@ -132,7 +125,7 @@ class TeamBallModel:
             z, R = self._measurement(m)
             near = min(self.filters, key=lambda f: f.distance(z, m.age), default=None)
             if near is not None and near.distance(z, m.age) <= cfg.gate_distance:
-                near.measure(*near.aged(z, R, m.age), cfg.maneuver_gate)
+                near.measure(*near.aged(z, R, m.age))
             else:
                 self.filters.append(BallFilter(z, R, cfg.initial_speed_sigma))
         # "not updated by a measurement within max_missed iterations": erased

@@ -25,6 +25,7 @@ class BallConfig:
     odometry_noise: float = 0.05  # relative error of the odometry motion
     gate: float = 16.0  # Mahalanobis distance squared beyond which a percept is an outlier
     reset_after: int = 3  # consecutive gated percepts that restart the filter
+    max_inflation: float = 100.0  # a gated percept scales the covariance by up to this
     lost_after: float = 3.0  # seconds without a percept after which the ball is "lost"
     initial_speed_sigma: float = 1.0
     max_speed: float = 5.0
@@ -101,12 +102,15 @@ class BallModel:
         H[0, 0] = H[1, 1] = 1.0
         y = z - self.x[:2]
         S = self.P[:2, :2] + Rz
-        if float(y @ np.linalg.solve(S, y)) > self.config.gate:
+        nis = float(y @ np.linalg.solve(S, y))
+        if nis > self.config.gate:
             self.gated += 1
             if self.gated >= self.config.reset_after:
                 self._start(z, Rz)
                 return True
             self.rejected += 1
+            # a surprise: the ball may have been kicked, so trust the prediction less
+            self.P = self.P * min(4.0 * nis / self.config.gate, self.config.max_inflation)
             return False
         K = self.P @ H.T @ np.linalg.inv(S)
         self.x = self.x + K @ y

@@ -51,16 +51,24 @@ def test_rolling_ball_slows_down_by_friction() -> None:
     assert model.x[0] == pytest.approx(1.0 + (1 - math.exp(-1.0)))
 
 
-def test_outlier_is_gated_then_a_persistent_jump_resets() -> None:
+def test_outlier_is_gated_then_a_persistent_jump_is_followed() -> None:
     model = BallModel(BallConfig(reset_after=3))
     for _ in range(5):
         model.update(percept(1.0, 0.0))
+    assert not model.update(percept(-2.0, 2.0))  # one surprise: rejected, counted
+    assert model.x[0] == pytest.approx(1.0, abs=0.05) and model.rejected == 1
+    model.update(percept(-2.0, 2.0))  # the ball really moved (kicked): followed
+    model.update(percept(-2.0, 2.0))
+    assert model.x[:2] == pytest.approx((-2.0, 2.0), abs=0.3)
+
+
+def test_far_jump_that_stays_gated_restarts_the_filter() -> None:
+    model = BallModel(BallConfig(reset_after=2, max_inflation=1.0))
+    for _ in range(5):
+        model.update(percept(1.0, 0.0))
     assert not model.update(percept(-2.0, 2.0))
-    assert model.x[0] == pytest.approx(1.0, abs=0.05)
-    assert not model.update(percept(-2.0, 2.0))
-    assert model.update(percept(-2.0, 2.0))  # third in a row: the ball really moved
+    assert model.update(percept(-2.0, 2.0))  # second in a row: restart on the percept
     assert model.x[:2] == pytest.approx((-2.0, 2.0))
-    assert model.rejected == 2
 
 
 def test_ball_is_lost_after_a_while_unseen() -> None:

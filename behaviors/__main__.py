@@ -9,6 +9,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+import warnings
 from collections.abc import Sequence
 
 from behaviors.build import DEFAULT_BEHAVIOR, BehaviorError, load_behavior
@@ -76,6 +77,8 @@ def _spec(ns: argparse.Namespace, seed: int, **extra: object) -> MatchSpec:
 
 def main(argv: Sequence[str] | None = None) -> int:
     ns = parser().parse_args(argv)
+    # numpy's invalid-value warnings from perception's projections are not the user's business
+    warnings.filterwarnings("ignore", category=RuntimeWarning, module=r"perception\.")
     try:
         # compile both teams first: errors stop everything before kick-off
         load_behavior(ns.home)

@@ -425,6 +425,9 @@ class Scene:
         k = self.camera.intrinsics
         c = self._cam[self._segs]
         a, dc = c[0::2], c[1::2] - c[0::2]
+        body = self.segments
+        ahead = np.nonzero((a[:, 2] > NEAR) | (a[:, 2] + dc[:, 2] > NEAR))[0]
+        a, dc, body = a[ahead], dc[ahead], body[ahead]  # segments behind the camera: none
         # each scan line is a plane through the lens, n . p = 0; a segment A + s D meets it
         # at s = -(n . A) / (n . D)
         planes = scan_planes(k, columns, rows) if column_planes is None else column_planes
@@ -439,7 +442,7 @@ class Scene:
         hit = (s >= 0) & (s <= 1) & (depth > NEAR) & (u >= 0) & (u < k.width)
         hit &= (v >= 0) & (v < k.height)
         si, ki = np.nonzero(hit)
-        segs = self.segments[si]
+        segs = body[si]
         ground = segs[:, 0] + s[si, ki][:, None] * (segs[:, 1] - segs[:, 0])
         if min_width_px > 0 and len(ground):
             # a line of width w at ground distance d is fy h w / (h^2 + d^2) pixels thick

@@ -2,8 +2,8 @@
 
 Each cognition tick: perception (camera percepts and acoustic detections) -> world models (own
 ball, team ball from the teammates' messages, localisation, teammates) -> input symbols ->
-XABSL engine cycle (with the teammates' cooperative messages and a priority from the distance
-to the ball) -> the basic behaviours' requests become walk, head, kick and sound commands ->
+XABSL engine cycle (with the teammates' cooperative messages and a priority from the approach
+cost to the ball) -> the basic behaviours' requests become walk, head, kick and sound commands ->
 the outgoing team message.
 
 Only perception's sensor models read ``Observation.sensors`` (the ground truth they simulate
@@ -14,9 +14,8 @@ from __future__ import annotations
 
 import math
 import time as wallclock
-from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any, Protocol
+from typing import Any
 
 from behaviors import motion as walk
 from behaviors.bindings import SIM_GAME_STATE, Inputs, Requests, register
@@ -28,12 +27,14 @@ from behaviors.motion import (
     look_at,
     scan,
 )
+from behaviors.sensors import Camera, make_camera
+from behaviors.situation import Situation
 from behaviors.team import TeamView, approach_cost, mate_cost
 from perception.percepts import Percepts
 from runtime import Engine, Host, MessageError
 from sim2d.config import MatchConfig
 from sim2d.controller import Command, Kick, Observation, Pose2D, SensorFrame
-from world import BallMessage, PoseBox, TeammateMessage, WorldModel, WorldState, odometry_delta
+from world import BallMessage, PoseBox, TeammateMessage, WorldModel, WorldState
 
 # kick-off places in the team frame (mm): the kicking-off team and the other one
 KICKOFF_SPOTS = {
@@ -41,63 +42,6 @@ KICKOFF_SPOTS = {
     False: ((-2700.0, 0.0), (-925.0, 0.0), (-1400.0, 900.0), (-1400.0, -900.0)),
 }
 LAYERS = ("perception", "world", "behaviour")
-
-
-@dataclass(frozen=True)
-class Situation:
-    """What motion needs between cognition cycles: pose, ball and obstacles (body frame)."""
-
-    time: float
-    odometry: Pose2D  # the accumulated odometry at ``time``
-    pose: tuple[float, float, float]  # field frame
-    ball: tuple[float, float] | None  # body frame
-    ball_velocity: tuple[float, float]  # body frame
-    seen_at: float  # when the own camera last saw the ball
-    obstacles: tuple[tuple[float, float], ...]
-
-    def moved(self, odometry: Pose2D, time: float) -> Situation:
-        """The situation after the motion the odometry measured since (the ball rolls on)."""
-        d = odometry_delta(self.odometry, odometry)
-        x, y, th = self.pose
-        c, s = math.cos(th), math.sin(th)
-        pose = (x + c * d.x - s * d.y, y + s * d.x + c * d.y, wrap(th + d.theta))
-        cd, sd = math.cos(d.theta), math.sin(d.theta)
-
-        def body(p: tuple[float, float]) -> tuple[float, float]:
-            px, py = p[0] - d.x, p[1] - d.y
-            return cd * px + sd * py, -sd * px + cd * py
-
-        ball = None
-        if self.ball is not None:
-            dt = time - self.time
-            vx, vy = self.ball_velocity
-            ball = body((self.ball[0] + vx * dt, self.ball[1] + vy * dt))
-        vx, vy = self.ball_velocity
-        velocity = (cd * vx + sd * vy, -sd * vx + cd * vy)
-        obstacles = tuple(body(o) for o in self.obstacles)
-        return Situation(time, odometry, pose, ball, velocity, self.seen_at, obstacles)
-
-
-class Camera(Protocol):
-    def perceive(self, frame: SensorFrame) -> Percepts: ...
-
-
-def make_camera(mode: str, config: MatchConfig, seed: int, match_seed: int = 0) -> Camera:
-    """The camera model of a perception mode: ``geometric`` (fast) or ``image`` (pixels).
-
-    ``seed`` is the robot's own noise; the lighting is the match's (``match_seed``)."""
-    if mode == "geometric":
-        from perception.geometric import GeometricPerception
-
-        return GeometricPerception(config.field, seed=seed, scan_step=16)
-    if mode == "image":
-        from perception.image import Lighting
-        from perception.pipeline import ImagePerception
-
-        return ImagePerception(
-            config.field, seed=seed, lighting=Lighting.for_match(match_seed), scan_step=8
-        )
-    raise ValueError(f"perception mode {mode!r}: expected 'geometric' or 'image'")
 
 
 @dataclass(frozen=True)
@@ -520,6 +464,3 @@ def start_pose(config: MatchConfig, attack_sign: int, number: int) -> tuple[floa
         return -s * (0.5 + 0.6 * (number - 1)), -geo.half_width, math.pi / 2
     x, y = KICKOFF_SPOTS[False][min(number, 4) - 1]
     return s * x / 1000, s * y / 1000, 0.0 if s > 0 else math.pi
-
-
-AgentFactory = Callable[[str, int], SoccerAgent]

@@ -1,0 +1,31 @@
+"""The camera models of the two perception modes."""
+
+from __future__ import annotations
+
+from typing import Protocol
+
+from perception.percepts import Percepts
+from sim2d.config import MatchConfig
+from sim2d.controller import SensorFrame
+
+
+class Camera(Protocol):
+    def perceive(self, frame: SensorFrame) -> Percepts: ...
+
+
+def make_camera(mode: str, config: MatchConfig, seed: int, match_seed: int = 0) -> Camera:
+    """The camera model of a perception mode: ``geometric`` (fast) or ``image`` (pixels).
+
+    ``seed`` is the robot's own noise; the lighting is the match's (``match_seed``)."""
+    if mode == "geometric":
+        from perception.geometric import GeometricPerception
+
+        return GeometricPerception(config.field, seed=seed, scan_step=16)
+    if mode == "image":
+        from perception.image import Lighting
+        from perception.pipeline import ImagePerception
+
+        return ImagePerception(
+            config.field, seed=seed, lighting=Lighting.for_match(match_seed), scan_step=8
+        )
+    raise ValueError(f"perception mode {mode!r}: expected 'geometric' or 'image'")

@@ -1,0 +1,45 @@
+"""What motion knows between two cognition cycles, carried on by odometry."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from behaviors.frames import wrap
+from sim2d.controller import Pose2D
+from world import odometry_delta
+
+
+@dataclass(frozen=True)
+class Situation:
+    """What motion needs between cognition cycles: pose, ball and obstacles (body frame)."""
+
+    time: float
+    odometry: Pose2D  # the accumulated odometry at ``time``
+    pose: tuple[float, float, float]  # field frame
+    ball: tuple[float, float] | None  # body frame
+    ball_velocity: tuple[float, float]  # body frame
+    seen_at: float  # when the own camera last saw the ball
+    obstacles: tuple[tuple[float, float], ...]
+
+    def moved(self, odometry: Pose2D, time: float) -> Situation:
+        """The situation after the motion the odometry measured since (the ball rolls on)."""
+        d = odometry_delta(self.odometry, odometry)
+        x, y, th = self.pose
+        c, s = math.cos(th), math.sin(th)
+        pose = (x + c * d.x - s * d.y, y + s * d.x + c * d.y, wrap(th + d.theta))
+        cd, sd = math.cos(d.theta), math.sin(d.theta)
+
+        def body(p: tuple[float, float]) -> tuple[float, float]:
+            px, py = p[0] - d.x, p[1] - d.y
+            return cd * px + sd * py, -sd * px + cd * py
+
+        ball = None
+        if self.ball is not None:
+            dt = time - self.time
+            vx, vy = self.ball_velocity
+            ball = body((self.ball[0] + vx * dt, self.ball[1] + vy * dt))
+        vx, vy = self.ball_velocity
+        velocity = (cd * vx + sd * vy, -sd * vx + cd * vy)
+        obstacles = tuple(body(o) for o in self.obstacles)
+        return Situation(time, odometry, pose, ball, velocity, self.seen_at, obstacles)

@@ -32,7 +32,12 @@ import numpy as np  # noqa: E402
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from perception.acoustic import AcousticChannel, AcousticDetector, Microphones  # noqa: E402
-from perception.evaluate import compare, line_point_errors, random_frame  # noqa: E402
+from perception.evaluate import (  # noqa: E402
+    compare,
+    false_positives,
+    line_point_errors,
+    random_frame,
+)
 from perception.geometric import GeometricPerception  # noqa: E402
 from perception.pipeline import ImagePerception  # noqa: E402
 from perception.scene import Scene  # noqa: E402
@@ -49,6 +54,7 @@ def camera_figures(frames: int, seed: int) -> dict:
     situations = [random_frame(rng) for _ in range(frames)]
     stats = {"image": defaultdict(list), "geometric": defaultdict(list)}
     line_errs = {"image": [], "geometric": []}
+    spurious = {"image": defaultdict(int), "geometric": defaultdict(int)}
     t_image, t_geo = [], []
     for i, frame in enumerate(situations):
         if i % 100 == 0 and i:
@@ -64,11 +70,14 @@ def camera_figures(frames: int, seed: int) -> dict:
         for mode, p in (("image", p_img), ("geometric", p_geo)):
             for o in compare(scene, p):
                 stats[mode][o.kind].append(o)
+            for kind, count in false_positives(scene, p).items():
+                spurious[mode][kind] += count
             pts = np.array([(q.x, q.y) for q in p.line_points]).reshape(-1, 2)
             line_errs[mode].append(line_point_errors(scene, pts))
     return {
         "stats": stats,
         "lines": {m: np.concatenate(v) for m, v in line_errs.items()},
+        "spurious": {m: {k: v / frames for k, v in d.items()} for m, d in spurious.items()},
         "t_image": np.array(t_image),
         "t_geo": np.array(t_geo),
     }
@@ -112,6 +121,14 @@ def print_camera(fig: dict) -> None:
             )
         print(f"  {lo:3.1f}-{hi:3.1f} m  image {row[0][0]:6d} pts {row[0][1]:7.4f} |"
               f"  geometric {row[1][0]:6d} pts {row[1][1]:7.4f}")  # fmt: skip
+    print()
+    print("Spurious percepts per frame (nothing true behind them)")
+    for kind in ("ball", "landmark", "robot", "crossing"):
+        img, geo = (
+            fig["spurious"]["image"].get(kind, 0.0),
+            fig["spurious"]["geometric"].get(kind, 0.0),
+        )
+        print(f"  {kind:9s} image {img:6.3f} | geometric {geo:6.3f}")
     print()
 
 

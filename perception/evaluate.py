@@ -102,11 +102,28 @@ def compare(scene: Scene, percepts: Percepts) -> list[Outcome]:
 
 
 def false_positives(scene: Scene, percepts: Percepts) -> dict[str, int]:
-    """Percepts without anything true behind them (ball, landmarks by name)."""
+    """Percepts without anything true behind them: ball, landmarks (by name), robots (no
+    robot of that team within 0.15 rad) and crossings (none within the matching radius)."""
     names = {v.name for v in scene.landmark_views()}
+    robots = scene.robot_views()
+    crossings = scene.crossing_views()
     return {
         "ball": int(percepts.ball is not None and scene.ball_view() is None),
         "landmark": sum(1 for m in percepts.landmarks if m.name not in names),
+        "robot": sum(
+            1
+            for r in percepts.robots
+            if not any(
+                v.name == r.team and abs(_wrap(v.bearing - r.bearing)) < 0.15 for v in robots
+            )
+        ),
+        "crossing": sum(
+            1
+            for c in percepts.crossings
+            if not any(
+                math.dist((c.x, c.y), (v.x, v.y)) < 0.2 + 0.15 * v.distance for v in crossings
+            )
+        ),
     }
 
 

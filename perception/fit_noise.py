@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from perception.evaluate import compare, line_point_errors, random_frame
+from perception.evaluate import compare, false_positives, line_point_errors, random_frame
 from perception.noise import DEFAULT_BINS, KINDS, MODEL_FILE, KindErrors, NoiseModel
 from perception.pipeline import ImagePerception
 from perception.scanlines import ROW_STEP
@@ -38,6 +38,7 @@ def fit(frames: int = 1500, seed: int = 0) -> NoiseModel:
     hits: dict[str, np.ndarray] = defaultdict(lambda: np.zeros(n_bins))
     line_errs = []
     candidates = np.zeros(n_bins)
+    spurious: dict[str, int] = defaultdict(int)
     perception = ImagePerception(seed=seed)
     columns = None
     for i in range(frames):
@@ -52,6 +53,8 @@ def fit(frames: int = 1500, seed: int = 0) -> NoiseModel:
             if o.found:
                 hits[o.kind][b] += 1
                 found[o.kind][b].append((o.rel_error, o.bearing_error))
+        for kind, count in false_positives(scene, percepts).items():
+            spurious[kind] += count
         result = perception.last
         assert result is not None
         line_errs.append(line_point_errors(scene, result.line_points))
@@ -75,7 +78,8 @@ def fit(frames: int = 1500, seed: int = 0) -> NoiseModel:
             continue
         detect = hits[kind] / np.maximum(seen[kind], 1)
         kinds[kind] = _errors(found[kind], detect, seen[kind])
-    return NoiseModel(bins, kinds, LINE_MIN_WIDTH_PX, frames)
+    rates = {kind: round(count / frames, 5) for kind, count in spurious.items()}
+    return NoiseModel(bins, kinds, LINE_MIN_WIDTH_PX, frames, rates)
 
 
 def _errors(
@@ -134,6 +138,7 @@ def main(argv: list[str] | None = None) -> int:
     for kind in KINDS:
         e = model.kinds[kind]
         print(f"  {kind:10s} detect {e.detect}")
+    print(f"  spurious percepts per frame: {model.false_rates}")
     return 0
 
 

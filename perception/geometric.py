@@ -106,7 +106,18 @@ class GeometricPerception:
         ]
         keep = np.nonzero(seen[n_o + n_c :])[0] + n_o + n_c
         out.line_points = line_points(px[keep].tolist(), py[keep].tolist())
+        self._spurious_crossings(out)
         return out
+
+    def _spurious_crossings(self, out: Percepts) -> None:
+        """The image mode also reports crossings that are none (lines meeting by chance):
+        as many per frame as the fit measured, on line points seen."""
+        rate = self.noise.false_rates.get("crossing", 0.0)
+        if rate <= 0 or not out.line_points:
+            return
+        for _ in range(int(self.rng.poisson(rate))):
+            p = out.line_points[int(self.rng.integers(len(out.line_points)))]
+            out.crossings.append(LineCrossing(p.x, p.y, str(self.rng.choice(("L", "T", "X")))))
 
     def _draw(self, xy: np.ndarray, codes: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Noisy distances, bearings and a detected mask for body points of percept kinds."""

@@ -43,6 +43,7 @@ class NoiseModel:
     kinds: dict[str, KindErrors] = field(default_factory=dict)
     line_min_width_px: float = 0.6  # thinner lines are not found by the image mode
     frames: int = 0  # how many image-mode frames the fit used (0: hand-set defaults)
+    false_rates: dict[str, float] = field(default_factory=dict)  # spurious percepts per frame
 
     def __post_init__(self) -> None:
         n = len(self.bins) - 1
@@ -72,6 +73,7 @@ class NoiseModel:
             "bins": self.bins,
             "line_min_width_px": self.line_min_width_px,
             "frames": self.frames,
+            "false_rates": self.false_rates,
             "kinds": {k: asdict(v) for k, v in self.kinds.items()},
         }
         return json.dumps(data, indent=1)
@@ -90,6 +92,7 @@ class NoiseModel:
                 kinds=kinds,
                 line_min_width_px=float(data.get("line_min_width_px", 0.6)),
                 frames=int(data.get("frames", 0)),
+                false_rates={k: float(v) for k, v in data.get("false_rates", {}).items()},
             )
         except (OSError, ValueError, KeyError, TypeError) as exc:
             raise NoiseModelError(f"{path}: not a noise model ({exc})") from exc

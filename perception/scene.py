@@ -217,13 +217,11 @@ class Scene:
         ]
         self.robot_teams = [r.id.team for r in others]
         n_r = len(others)
-        dyn = np.empty((2 + 2 * n_r, 3))
-        dyn[0] = (frame.ball[0], frame.ball[1], 0.0)
-        dyn[1] = (frame.ball[0], frame.ball[1], 2 * f.ball_radius)
-        for i, r in enumerate(others):
-            dyn[2 + i] = (r.pose.x, r.pose.y, lk.jersey_bottom)
-            dyn[2 + n_r + i] = (r.pose.x, r.pose.y, lk.jersey_top)
-        pts = np.concatenate([feats.points, dyn])
+        bx, by = frame.ball
+        dyn = [(bx, by, 0.0), (bx, by, 2 * f.ball_radius)]
+        dyn += [(r.pose.x, r.pose.y, lk.jersey_bottom) for r in others]
+        dyn += [(r.pose.x, r.pose.y, lk.jersey_top) for r in others]
+        pts = np.concatenate([feats.points, np.array(dyn, dtype=float)])
         # field -> body: rotate by -theta about the robot; body -> camera: rotation, height
         c, s = math.cos(pose.theta), math.sin(pose.theta)
         rb = np.array([[c, s, 0.0], [-s, c, 0.0], [0.0, 0.0, 1.0]])

@@ -411,16 +411,22 @@ class SoccerAgent:
         return (c * fx + s * fy, -s * fx + c * fy, omega)
 
     def _between_cycles(self, obs: Observation) -> Command:
-        """Motion runs every tick: the last situation moved on by odometry, the same requests."""
-        sit = self._situation
-        if sit is None or self._last is None:
+        """Motion between cognition cycles (every other tick, 15 Hz): the last situation moved
+        on by odometry, the same requests; on the ticks between, the same walk and head."""
+        sit, last = self._situation, self._last
+        if sit is None or last is None:
             return Command()
+        if obs.tick % 2:
+            return Command(last.walk, last.head_pan, last.head_tilt, overlay=last.overlay)
+        began = wallclock.perf_counter()
         command = self._motion(obs, sit.moved(obs.odometry, obs.time))
         if command.kick is not None and self._kicked_at > sit.time:
             command.kick = None  # one kick per cognition cycle
         if command.kick is not None:
             self._kicked_at = obs.time
-        command.overlay = self._last.overlay
+        command.overlay = last.overlay
+        self._last = command
+        self.profile["behaviour"] += wallclock.perf_counter() - began
         return command
 
     def _message(self, obs: Observation, state: WorldState) -> SoccerMessage:

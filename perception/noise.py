@@ -2,7 +2,19 @@
 
 For each percept kind the model holds, per bin of true distance, the detection rate, the
 relative distance bias and spread, and the bearing spread (radians). The geometric mode draws
-errors from it so that its percepts err as the image mode's do.
+errors from it so that its percepts err as the image mode's do; world models may read it too.
+
+JSON layout (``noise_model.json``)::
+
+    {"bins": [0.0, 0.5, ...],             # distance bin edges, metres (n + 1 values)
+     "line_min_width_px": 0.03,            # thinner lines are not looked for
+     "frames": 2500,                       # image-mode frames of the fit
+     "false_rates": {"crossing": 0.13},    # spurious percepts per frame
+     "kinds": {"ball": {"detect": [...], "dist_bias": [...], "dist_sigma": [...],
+                        "bearing_sigma": [...]}, ...}}   # n values each
+
+Kinds: ball, goal, post, beacon, robot, crossing, line_point. A measured distance is
+``d * (1 + bias + sigma * N(0, 1))``; spreads are robust (1.4826 x median absolute deviation).
 """
 
 from __future__ import annotations

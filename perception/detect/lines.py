@@ -189,28 +189,35 @@ def _hypotheses(
 
 
 def _line_through(pts: np.ndarray) -> FittedLine | None:
-    """The principal line of points, or None when it is short or bent (an arc)."""
-    centre = pts.mean(axis=0)
-    c = pts - centre
-    sxx, syy, sxy = float(c[:, 0] @ c[:, 0]), float(c[:, 1] @ c[:, 1]), float(c[:, 0] @ c[:, 1])
+    """The principal line of points, or None when it is short or bent (an arc). Plain
+    Python: a few dozen points cost less so than in many small array calls."""
+    xy = pts.tolist()
+    n = len(xy)
+    mx = sum(p[0] for p in xy) / n
+    my = sum(p[1] for p in xy) / n
+    c = [(p[0] - mx, p[1] - my) for p in xy]
+    sxx = sum(x * x for x, _ in c)
+    syy = sum(y * y for _, y in c)
+    sxy = sum(x * y for x, y in c)
     angle = 0.5 * math.atan2(2 * sxy, sxx - syy)
-    direction = np.array([math.cos(angle), math.sin(angle)])
-    t = c @ direction
-    off = c @ np.array([-direction[1], direction[0]])
-    length = float(t.max() - t.min())
-    if length < MIN_LENGTH_PX or _sagitta(t, off) > MAX_SAGITTA_PX + length * MAX_BEND:
+    dx, dy = math.cos(angle), math.sin(angle)
+    t = [x * dx + y * dy for x, y in c]
+    off = [y * dx - x * dy for x, y in c]
+    t0, t1 = min(t), max(t)
+    length = t1 - t0
+    if length < MIN_LENGTH_PX or _sagitta(t, off, t0, length) > MAX_SAGITTA_PX + length * MAX_BEND:
         return None
-    return centre, direction, float(t.min()), float(t.max())
+    return np.array([mx, my]), np.array([dx, dy]), t0, t1
 
 
-def _sagitta(t: np.ndarray, off: np.ndarray) -> float:
+def _sagitta(t: list[float], off: list[float], t0: float, span: float) -> float:
     """How far the middle third of the points lies off the line through the outer thirds."""
-    t0, span = float(t.min()), float(t.max() - t.min())
     lo, hi = t0 + span / 3, t0 + 2 * span / 3
-    mid = (t >= lo) & (t <= hi)
-    if mid.all() or not mid.any():
+    mid = [o for ti, o in zip(t, off, strict=True) if lo <= ti <= hi]
+    rest = [o for ti, o in zip(t, off, strict=True) if not lo <= ti <= hi]
+    if not mid or not rest:
         return 0.0
-    return abs(float(off[mid].mean() - off[~mid].mean()))
+    return abs(sum(mid) / len(mid) - sum(rest) / len(rest))
 
 
 def _crossing(a: FittedLine, b: FittedLine) -> tuple[float, float, str] | None:

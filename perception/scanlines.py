@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -34,8 +35,9 @@ class ScanLines:
 
     def sample(self, image: np.ndarray) -> np.ndarray:
         """Image values along the scan lines: (L, S, ...) (invalid samples read pixel 0, 0)."""
-        if self.columns is not None:
-            return np.swapaxes(image[:, self.columns], 0, 1)
+        if self.columns is not None:  # evenly spaced columns: a view, no copy
+            c = self.columns
+            return np.swapaxes(image[:, c[0] :: self.step][:, : len(c)], 0, 1)
         return image[self.v, self.u]
 
 
@@ -43,16 +45,15 @@ def scan_lines(camera: Camera, step: int = 4) -> ScanLines:
     k = camera.intrinsics
     if step < 1:
         raise ValueError(f"scan line step={step}: must be at least one pixel")
-    line = camera.horizon()
-    level = line is not None and abs(line[0][1] - line[1][1]) < 1e-6 * k.width
-    if line is None or level:
-        cols = np.arange(step // 2, k.width, step)
-        rows = np.arange(k.height)
-        u = np.broadcast_to(cols[:, None], (len(cols), k.height))
-        v = np.broadcast_to(rows[None, :], (len(cols), k.height))
-        hv = 0.0 if line is None else line[0][1]
+    if camera.roll == 0:  # a level horizon: the scan lines are image columns
+        tilt = camera.tilt
+        hv = k.cy - k.fy * math.tan(tilt) if abs(tilt) < math.pi / 2 - 1e-9 else 0.0
         start = int(min(max(math.ceil(hv), 0), k.height))
-        return ScanLines(u, v, np.ones(u.shape, bool), np.full(len(cols), start), step, cols)
+        u, v, valid, cols = _column_grid(k.width, k.height, step)
+        return ScanLines(u, v, valid, np.full(len(cols), start), step, cols)
+    line = camera.horizon()
+    if line is None:
+        raise ValueError(f"camera roll={camera.roll}: no horizon to scan from")
     # a rolled horizon: lines along its normal, spaced along it, covering the whole image
     (u0, v0), (u1, v1) = line
     du, dv = u1 - u0, v1 - v0
@@ -75,6 +76,16 @@ def scan_lines(camera: Camera, step: int = 4) -> ScanLines:
     uu, vv, valid = uu[keep], vv[keep], valid[keep]
     horizon = np.full(len(uu), int(np.searchsorted(s, 0)))
     return ScanLines(np.where(valid, uu, 0), np.where(valid, vv, 0), valid, horizon, step)
+
+
+@lru_cache(maxsize=16)
+def _column_grid(
+    width: int, height: int, step: int
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    cols = np.arange(step // 2, width, step)
+    u = np.broadcast_to(cols[:, None], (len(cols), height))
+    v = np.broadcast_to(np.arange(height)[None, :], (len(cols), height))
+    return u, v, np.ones(u.shape, bool), cols
 
 
 @dataclass(frozen=True)

@@ -144,6 +144,12 @@ def scan_planes(k: CameraIntrinsics, columns: np.ndarray, rows: np.ndarray | Non
     return np.concatenate(planes)
 
 
+@lru_cache(maxsize=4)
+def _row_planes(k: CameraIntrinsics) -> np.ndarray:
+    """The plane of every pixel row's centre line, by row index."""
+    return scan_planes(k, np.zeros(0), np.arange(k.height) + 0.5)
+
+
 def _object_extents(
     f: FieldGeometry, lk: RobotLook, kinds: list[str]
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -430,7 +436,7 @@ class Scene:
         # at s = -(n . A) / (n . D)
         planes = scan_planes(k, columns, rows) if column_planes is None else column_planes
         if column_planes is not None and rows is not None and len(rows):
-            planes = np.concatenate([planes, scan_planes(k, np.zeros(0), rows)])
+            planes = np.concatenate([planes, _row_planes(k).take(rows.astype(int), axis=0)])
         with np.errstate(divide="ignore", invalid="ignore"):
             s = -(a @ planes.T) / (dc @ planes.T)  # (M, K)
             p = a[:, None, :] + s[..., None] * dc[:, None, :]  # (M, K, 3)

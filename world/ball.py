@@ -15,6 +15,7 @@ import numpy as np
 
 from perception.percepts import BallPercept
 from sim2d.controller import Pose2D
+from world.frames import PoseUncertainty, rotation, to_field
 from world.localization.noise import SensorNoise
 
 
@@ -41,11 +42,6 @@ class BallEstimate:
     field_velocity_covariance: tuple[float, float, float]
     seen_age: float  # seconds since the last accepted percept (inf: never)
     valid: bool  # False before the first percept and once the ball is lost
-
-
-def rotation(angle: float) -> np.ndarray:
-    c, s = math.cos(angle), math.sin(angle)
-    return np.array([[c, -s], [s, c]])
 
 
 class BallModel:
@@ -85,10 +81,14 @@ class BallModel:
         self.x = x
         self.P = J @ P @ J.T + np.diag([s_pos, s_pos, 0.0, 0.0])
 
-    def measurement(self, percept: BallPercept) -> tuple[np.ndarray, np.ndarray]:
-        """The percept as a body point with its covariance."""
+    def measurement(
+        self, percept: BallPercept, distance_scale: float = 1.0
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """The percept as a body point with its covariance (the distance spread times
+        ``distance_scale``)."""
         d, b = self.noise.correct("ball", percept.distance), percept.bearing
-        sd, sb = self.noise.distance_sigma("ball", d), d * self.noise.bearing_sigma("ball", d)
+        sd = distance_scale * self.noise.distance_sigma("ball", d)
+        sb = d * self.noise.bearing_sigma("ball", d)
         R = rotation(b)
         return np.array([d * math.cos(b), d * math.sin(b)]), R @ np.diag([sd * sd, sb * sb]) @ R.T
 
@@ -128,19 +128,15 @@ class BallModel:
         self.P[2, 2] = self.P[3, 3] = self.config.initial_speed_sigma**2
         self.initialised, self.gated, self.seen_age = True, 0, 0.0
 
-    def estimate(self, pose: Pose2D, pose_sigma: tuple[float, float] = (0.0, 0.0)) -> BallEstimate:
-        """The ball in both frames; ``pose_sigma`` (position m, heading rad) widens the field
-        covariance by the robot's own localisation uncertainty."""
+    def estimate(
+        self, pose: Pose2D, pose_sigma: PoseUncertainty | tuple[float, float] = (0.0, 0.0)
+    ) -> BallEstimate:
+        """The ball in both frames; ``pose_sigma`` (the robot's own localisation uncertainty,
+        or the older (position m, heading rad) pair) widens the field covariance."""
         R = rotation(pose.theta)
         body, vel = self.x[:2], self.x[2:]
-        fp = np.array([pose.x, pose.y]) + R @ body
+        fp, C = to_field(body, self.P[:2, :2], pose, PoseUncertainty.of(pose_sigma))
         fv = R @ vel
-        C = R @ self.P[:2, :2] @ R.T
-        dist = float(np.hypot(*body))
-        bearing = pose.theta + math.atan2(body[1], body[0])
-        tangent = np.array([-math.sin(bearing), math.cos(bearing)])
-        C = C + np.eye(2) * pose_sigma[0] ** 2
-        C = C + np.outer(tangent, tangent) * (dist * pose_sigma[1]) ** 2
         V = R @ self.P[2:, 2:] @ R.T
         valid = self.initialised and self.seen_age <= self.config.lost_after
         return BallEstimate(

@@ -11,6 +11,7 @@ from perception.percepts import BallPercept, Percepts
 from sim2d.controller import Pose2D
 from sim2d.field import FieldGeometry
 from world.ball import BallConfig, BallEstimate, BallModel
+from world.frames import PoseUncertainty, to_field
 from world.localization.box import PoseBox
 from world.localization.mci import ConstraintLocalizer, MciConfig
 from world.messages import BallMessage, TeammateMessage
@@ -48,6 +49,14 @@ class WorldModelConfig:
     # a pose box is conservative: one standard deviation of the pose error is about this share
     # of its half-width (measured on the benchmark's runs with the refined pose: 0.08)
     box_sigma: float = 0.08
+    # whatever its box says, a robot does not know its pose better than this (the MCI's
+    # refined pose errs by 1 to 3 cm in x and y and 0.4 deg on the benchmark's runs)
+    min_position_sigma: float = 0.02  # m, in x and in y
+    min_heading_sigma: float = math.radians(0.5)
+    # a ball percept's distance spread in the team messages, relative to the fitted table: the
+    # fit is Gaussian, beyond 3 m the measured radial error is 1.15-1.25 times it, and a camera's
+    # distance error persists from tick to tick, which the team ball's filters do not model
+    message_distance_scale: float = 1.5
 
 
 class WorldModel:
@@ -106,8 +115,7 @@ class WorldModel:
         self.last_localization_seconds = clock.perf_counter() - began
 
         self.ball.predict(motion, dt)
-        hx, hy, ht = loc.box.half_widths
-        pose_sigma = (self._position_sigma(loc.box), self.config.box_sigma * ht)
+        pose_sigma = self.pose_uncertainty(loc.box)
         self.seen_ball: BallMessage | None = None
         if percepts.ball is not None:  # teammates get it even if the own filter gates it
             self.ball.update(percepts.ball)
@@ -134,24 +142,29 @@ class WorldModel:
         return self.state
 
     def _percept_message(
-        self, percept: BallPercept, pose: Pose2D, pose_sigma: tuple[float, float]
+        self, percept: BallPercept, pose: Pose2D, pose_sigma: PoseUncertainty
     ) -> BallMessage:
         """This tick's ball percept as a field measurement: unlike the filtered estimate, its
-        error is independent from tick to tick, which the team ball's Kalman filters assume."""
-        z, R = self.ball.measurement(percept)
-        c, s = math.cos(pose.theta), math.sin(pose.theta)
-        fx, fy = pose.x + c * z[0] - s * z[1], pose.y + s * z[0] + c * z[1]
-        # rotate R into the field frame and add the own pose's uncertainty
-        rxx = c * c * R[0, 0] - 2 * c * s * R[0, 1] + s * s * R[1, 1]
-        ryy = s * s * R[0, 0] + 2 * c * s * R[0, 1] + c * c * R[1, 1]
-        rxy = c * s * (R[0, 0] - R[1, 1]) + (c * c - s * s) * R[0, 1]
-        d = math.hypot(z[0], z[1])
-        extra = pose_sigma[0] ** 2 + (d * pose_sigma[1]) ** 2
-        return BallMessage(self.number, (fx, fy), (rxx + extra, rxy, ryy + extra))
+        percept error is independent from tick to tick, which the team ball's filters assume."""
+        z, R = self.ball.measurement(percept, self.config.message_distance_scale)
+        (fx, fy), C = to_field(z, R, pose, pose_sigma)
+        cov = (float(C[0, 0]), float(C[0, 1]), float(C[1, 1]))
+        return BallMessage(self.number, (float(fx), float(fy)), cov)
 
     def percept_message(self) -> BallMessage | None:
         """The ball seen this tick as a field measurement for teammates (None when unseen)."""
         return self.seen_ball
+
+    def pose_uncertainty(self, box: PoseBox) -> PoseUncertainty:
+        """Standard deviations of the pose inside ``box``, floored by what localisation can
+        guarantee (``min_position_sigma``, ``min_heading_sigma``)."""
+        cfg = self.config
+        hx, hy, ht = box.half_widths
+        return PoseUncertainty(
+            max(cfg.min_position_sigma, cfg.box_sigma * hx),
+            max(cfg.min_position_sigma, cfg.box_sigma * hy),
+            max(cfg.min_heading_sigma, cfg.box_sigma * ht),
+        )
 
     def _position_sigma(self, box: PoseBox) -> float:
         hx, hy, _ = box.half_widths
@@ -168,13 +181,7 @@ class WorldModel:
         """The own pose as teammates should receive it."""
         if self.state is None:
             raise ValueError("no pose estimate yet: call update() first")
-        hx, hy, ht = self.state.pose_box.half_widths
+        sigma = self.pose_uncertainty(self.state.pose_box)
         p = self.state.pose
-        return TeammateMessage(
-            self.number,
-            p.x,
-            p.y,
-            p.theta,
-            self._position_sigma(self.state.pose_box),
-            self.config.box_sigma * ht,
-        )
+        position = math.sqrt(0.5 * (sigma.x**2 + sigma.y**2))
+        return TeammateMessage(self.number, p.x, p.y, p.theta, position, sigma.theta)

@@ -86,3 +86,69 @@ def test_an_old_measurement_is_moved_by_the_filters_velocity() -> None:
     assert R[0, 0] > 0.01
     assert f.distance(np.array([0.8, 0.0]), age=0.2) == pytest.approx(0.0)  # where it was
     assert f.distance(np.array([1.0, 0.0]), age=0.2) == pytest.approx(0.2)
+
+
+def test_a_filter_fed_by_several_robots_ends_with_a_smaller_variance() -> None:
+    one, three = TeamBallModel(), TeamBallModel()
+    for _ in range(30):
+        one.update([msg(1.0, 1.0, 0.01)], 1 / 30)
+        three.update([msg(1.0, 1.0, 0.01, sender=s) for s in (2, 3, 4)], 1 / 30)
+    assert three.filters[0].measurements == 3 * one.filters[0].measurements
+    assert three.filters[0].variance < 0.6 * one.filters[0].variance
+
+
+def mirrored_scenario(config: TeamBallConfig) -> list[float]:
+    """Robots 2 and 3 see the ball from afar (3 m, honest 6 cm); robot 4, mirrored through the
+    centre spot, sees it from 0.5 m (2 cm). For 2 s all three see it, then only robot 2 and
+    robot 4 do: the team ball's errors during that second part."""
+    rng = np.random.default_rng(5)
+    model, ball, errors = TeamBallModel(config), np.array([1.5, 1.0]), []
+    for k in range(120):
+        noisy = [
+            (s, ball + rng.normal(0.0, sd, 2), sd)
+            for s, sd in ((2, 0.06), (3, 0.06), (4, 0.02))
+            if s != 3 or k < 60
+        ]
+        team = model.update(
+            [
+                msg(-p[0], -p[1], sd * sd, s) if s == 4 else msg(*p, sd * sd, s)
+                for s, p, sd in noisy
+            ],
+            1 / 30,
+        )
+        assert team is not None
+        if k >= 60:
+            errors.append(math.dist(team.position, ball))
+    return errors
+
+
+def test_a_close_mirrored_robot_wins_one_against_one_on_variance_alone() -> None:
+    errors = mirrored_scenario(TeamBallConfig(distrust_variance=0.0))
+    assert max(errors) > 3.0  # the mirrored hypothesis is the team ball
+
+
+def test_a_sender_disagreeing_with_the_majority_is_distrusted() -> None:
+    config = TeamBallConfig()
+    errors = mirrored_scenario(config)
+    assert max(errors) < 0.1  # one correct robot against the mirrored one: the correct wins
+
+
+def test_trust_comes_back_once_a_sender_agrees_again() -> None:
+    model = TeamBallModel(TeamBallConfig(distrust_after=3, distrust_memory=10))
+    for _ in range(10):
+        model.update([msg(1.0, 1.0), msg(1.0, 1.0, sender=3), msg(-1.0, -1.0, sender=4)], 1 / 30)
+    assert model.distrusted(4) and not model.distrusted(2)
+    for _ in range(8):
+        model.update([msg(1.0, 1.0, sender=s) for s in (2, 3, 4)], 1 / 30)
+    assert not model.distrusted(4)
+
+
+def test_a_message_in_the_gate_but_far_by_its_covariance_does_not_agree() -> None:
+    model = TeamBallModel()
+    model.disagreements[4] = 5  # robot 4 is distrusted; it is mirrored, the ball near the centre
+    for _ in range(5):
+        model.update(
+            [msg(0.3, 0.0, 0.001), msg(0.3, 0.0, 0.001, 3), msg(-0.3, 0, 0.001, 4)], 1 / 30
+        )
+    assert len(model.filters) == 1  # its ball lies within the 1 m gate...
+    assert model.disagreements[4] == 5  # ...but 0.6 m away by 3 cm sigmas: no agreement

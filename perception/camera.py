@@ -226,14 +226,25 @@ class Camera:
         (z above); rays nearly parallel to the plane are invalid.
         """
         uv = np.asarray(uv, dtype=float).reshape(-1, 2)
-        k = self.intrinsics
-        # the ray a * right + b * down + forward, not normalised (only ratios matter)
-        ab = (uv - (k.cx, k.cy)) / (k.fx, k.fy)
-        d = ab @ self.rotation[:2] + self.rotation[2]  # (N, 3)
+        # the ray a * right + b * down + forward, not normalised (only ratios matter), as
+        # one affine map of the pixel: d = u * A[0] + v * A[1] + offset
+        a, offset = self._ray_map
+        d = uv @ a + offset  # (N, 3)
+        dz = d[:, 2]
         with np.errstate(divide="ignore", invalid="ignore"):
-            t = (z - self.height) / d[:, 2]
-        valid = (np.abs(d[:, 2]) > 1e-6 * np.abs(d).sum(axis=1)) & (t > 0)
+            t = (z - self.height) / dz
+        valid = (np.abs(dz) > 1e-6 * np.abs(d).sum(axis=1)) & (t > 0)
         return d[:, :2] * np.where(valid, t, 0.0)[:, None], valid
+
+    @property
+    def _ray_map(self) -> tuple[np.ndarray, np.ndarray]:
+        cached = self.__dict__.get("_ray_map_cache")
+        if cached is None:
+            k, r = self.intrinsics, self.rotation
+            a = np.stack([r[0] / k.fx, r[1] / k.fy])
+            cached = (a, r[2] - k.cx / k.fx * r[0] - k.cy / k.fy * r[1])
+            object.__setattr__(self, "_ray_map_cache", cached)
+        return cached
 
     def back_project_point(self, u: float, v: float, z: float = 0.0) -> tuple[float, float] | None:
         dx, dy, dz = self.ray_point(u, v)

@@ -10,6 +10,7 @@ L, T or X by whether each line ends there or runs on.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 
 import numpy as np
 
@@ -17,7 +18,7 @@ from perception.camera import Camera
 from perception.colors import ColorClass
 from perception.detect.context import VisionContext
 from perception.percepts import LineCrossing, LinePoint, line_points
-from perception.scanlines import FALLING, RISING, ROW_STEP, intensity_segments
+from perception.scanlines import FALLING, RISING, ROW_STEP, edge_runs
 
 FittedLine = tuple[np.ndarray, np.ndarray, float, float]  # point, direction, t range
 
@@ -40,9 +41,11 @@ def detect_line_points(ctx: VisionContext) -> tuple[np.ndarray, np.ndarray]:
     the body frame (N, 2). Scan lines run down the image; lines that run down the image
     too are found on extra scans along image rows below the horizon (one pass for both:
     the rows are appended to the scan lines, padded with their last value)."""
-    lines, k = ctx.lines, ctx.camera.intrinsics
+    lines, k, image = ctx.lines, ctx.camera.intrinsics, ctx.image
     if lines.columns is None:  # rolled scan lines: interpolate the sample's pixel
-        line, centre = _stripes(ctx, ctx.samples)
+        samples = ctx.samples
+        y = samples[..., 0].astype(np.int16)
+        line, centre = _stripes(ctx, y, lambda li, s: samples[li, s])
         keep = centre >= lines.horizon[line] + 1
         line, centre = line[keep], centre[keep]
         s = np.floor(centre).astype(int)
@@ -50,44 +53,49 @@ def detect_line_points(ctx: VisionContext) -> tuple[np.ndarray, np.ndarray]:
     else:
         top = int(lines.horizon[0])
         rows = np.arange(top + ROW_STEP // 2, k.height, ROW_STEP)
-        n_cols, n = len(lines.columns), max(k.height, k.width)
-        both = np.empty((n_cols + len(rows), n, 3), dtype=np.uint8)
-        both[:n_cols, : k.height] = ctx.samples
-        both[:n_cols, k.height :] = ctx.samples[:, -1:]
-        both[n_cols:, : k.width] = ctx.image[rows]
-        both[n_cols:, k.width :] = ctx.image[rows, -1:]
-        line, centre = _stripes(ctx, both)
+        cols = lines.columns
+        n_cols, n = len(cols), max(k.height, k.width)
+        y = np.empty((n_cols + len(rows), n), dtype=np.int16)
+        y[:n_cols, : k.height] = image[:, cols[0] :: lines.step, 0][:, :n_cols].T
+        y[:n_cols, k.height :] = y[:n_cols, k.height - 1 : k.height]
+        y[n_cols:, : k.width] = image[rows, :, 0]
+        y[n_cols:, k.width :] = y[n_cols:, k.width - 1 : k.width]
+
+        def pixels(li: np.ndarray, s: np.ndarray) -> np.ndarray:
+            down = li < n_cols
+            u = np.where(down, cols[np.minimum(li, n_cols - 1)], s)
+            v = np.where(down, s, rows[np.maximum(li - n_cols, 0)])
+            return image[v, u]
+
+        line, centre = _stripes(ctx, y, pixels)
         down = line < n_cols
         keep = ~down | (centre >= top + 1)
         line, centre, down = line[keep], centre[keep], down[keep]
-        u = np.where(down, lines.columns[np.minimum(line, n_cols - 1)] + 0.5, centre)
+        u = np.where(down, cols[np.minimum(line, n_cols - 1)] + 0.5, centre)
         v = np.where(down, centre, rows[np.maximum(line - n_cols, 0)] + 0.5)
         uv = np.column_stack([u, v])
     xy, valid = ctx.camera.back_project(uv, 0.0)
     return uv[valid], xy[valid]
 
 
-def _stripes(ctx: VisionContext, yuv: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Bright, grey stripes on green along the rows of ``yuv`` (L, S, 3): row index and
-    centre position (sample coordinates, continuous)."""
-    y = yuv[..., 0]
-    seg = intensity_segments(y, THRESHOLD)
-    n = len(seg)
-    if n < 2:
+def _stripes(
+    ctx: VisionContext, y: np.ndarray, pixels: Callable[[np.ndarray, np.ndarray], np.ndarray]
+) -> tuple[np.ndarray, np.ndarray]:
+    """Bright, grey stripes on green along the rows of the brightness ``y`` (L, S): row
+    index and centre position (sample coordinates, continuous). ``pixels(line, sample)``
+    gives the YUV values of samples."""
+    seg = edge_runs(y, THRESHOLD)
+    if len(seg) < 2:
         return np.zeros(0, dtype=int), np.zeros(0)
-    kind = seg.value
-    # rise, fall directly after; or rise, flat top, fall
-    i = np.arange(n - 1)
-    direct = (kind[i] == RISING) & (kind[i + 1] == FALLING) & (seg.line[i] == seg.line[i + 1])
-    j = np.arange(n - 2)
-    gap = (
-        (kind[j] == RISING)
-        & (kind[j + 2] == FALLING)
-        & (seg.line[j] == seg.line[j + 2])
-        & (seg.end[j + 1] - seg.start[j + 1] <= MAX_GAP)
-    )
-    rise = np.concatenate([i[direct], j[gap]])
-    fall = np.concatenate([i[direct] + 1, j[gap] + 2])
+    # a rise, then a fall on the same line with at most MAX_GAP flat steps between (a run
+    # between a rise and a fall is flat); direct pairs first, as the scan order of old
+    rise, fall = seg.value[:-1] == RISING, seg.value[1:] == FALLING
+    pair = rise & fall & (seg.line[:-1] == seg.line[1:])
+    gap = seg.start[1:] - seg.end[:-1]
+    i = np.flatnonzero(pair & (gap == 0))
+    j = np.flatnonzero(pair & (gap > 0) & (gap <= MAX_GAP))
+    rise = np.concatenate([i, j])
+    fall = rise + 1
     line = seg.line[rise]
     # edge positions in sample coordinates: step k lies between samples k and k + 1
     up = (seg.start[rise] + seg.end[rise] + 1) / 2
@@ -95,12 +103,12 @@ def _stripes(ctx: VisionContext, yuv: np.ndarray) -> tuple[np.ndarray, np.ndarra
     centre = (up + down) / 2
     before = np.maximum(seg.start[rise] - 1, 0)
     middle = np.minimum(np.floor(centre).astype(int), y.shape[1] - 1)
-    mid_yuv = yuv[line, middle].astype(int)
+    mid_yuv = pixels(line, middle).astype(int)
     grey = np.abs(mid_yuv[:, 1] - 128) + np.abs(mid_yuv[:, 2] - 128) <= MAX_CHROMA
     rise_height = mid_yuv[:, 0] - y[line, before].astype(int)
     ok = grey & (rise_height >= 2 * THRESHOLD)
     line, centre, before = line[ok], centre[ok], before[ok]
-    on_green = ctx.table.classify(yuv[line, before]) == ColorClass.GREEN
+    on_green = ctx.table.classify(pixels(line, before)) == ColorClass.GREEN
     return line[on_green], centre[on_green]
 
 

@@ -44,21 +44,16 @@ class CameraIntrinsics:
                     f"camera {name}={value!r} rad: a field of view must lie in (0, pi)"
                 )
 
-    @property
-    def fx(self) -> float:
-        return self.width / 2 / math.tan(self.hfov / 2)
+        # focal lengths and centre, computed once (read many times per frame)
+        object.__setattr__(self, "fx", self.width / 2 / math.tan(self.hfov / 2))
+        object.__setattr__(self, "fy", self.height / 2 / math.tan(self.vfov / 2))
+        object.__setattr__(self, "cx", self.width / 2)
+        object.__setattr__(self, "cy", self.height / 2)
 
-    @property
-    def fy(self) -> float:
-        return self.height / 2 / math.tan(self.vfov / 2)
-
-    @property
-    def cx(self) -> float:
-        return self.width / 2
-
-    @property
-    def cy(self) -> float:
-        return self.height / 2
+    fx: float = field(init=False, repr=False, compare=False)  # pixels
+    fy: float = field(init=False, repr=False, compare=False)
+    cx: float = field(init=False, repr=False, compare=False)
+    cy: float = field(init=False, repr=False, compare=False)
 
 
 ERS7 = CameraIntrinsics()
@@ -178,20 +173,20 @@ class Camera:
         The line is returned even when it lies outside the image; None when the camera looks
         straight down or up so that the horizon is at infinity.
         """
-        r = self.rotation
         # ground directions at infinity: d = (cos a, sin a, 0); in camera coordinates r @ d.
         # The horizon is the line through the vanishing points of two ground directions.
-        fwd = np.array([math.cos(self.pan), math.sin(self.pan), 0.0])
-        side = np.array([-math.sin(self.pan), math.cos(self.pan), 0.0])
+        # (plain floats: a handful of products cost less than array calls)
+        rows = self._rows  # type: ignore[attr-defined]
+        cp, sp = math.cos(self.pan), math.sin(self.pan)
+        cf = [row[0] * cp + row[1] * sp for row in rows]  # forward
+        cs = [row[1] * cp - row[0] * sp for row in rows]  # side (left)
         k = self.intrinsics
-        cf = r @ fwd
         if cf[2] <= 1e-9:
             return None
-        uf = (float(k.cx + k.fx * cf[0] / cf[2]), float(k.cy + k.fy * cf[1] / cf[2]))
+        uf = (k.cx + k.fx * cf[0] / cf[2], k.cy + k.fy * cf[1] / cf[2])
         # direction of the horizon in the image: image of the side direction at the same depth
-        cs = r @ side
-        du = float(k.fx * (cs[0] * cf[2] - cf[0] * cs[2]))
-        dv = float(k.fy * (cs[1] * cf[2] - cf[1] * cs[2]))
+        du = k.fx * (cs[0] * cf[2] - cf[0] * cs[2])
+        dv = k.fy * (cs[1] * cf[2] - cf[1] * cs[2])
         norm = math.hypot(du, dv)
         if norm < 1e-12:
             return None

@@ -41,12 +41,24 @@ class ColorTable:
             raise ColorTableError(f"colour table holds class {int(cells.max())}: unknown class")
         self.cells = np.ascontiguousarray(cells, dtype=np.uint8)
         self._flat = self.cells.reshape(-1)
+        self._packed: np.ndarray | None = None
 
     def classify(self, yuv: np.ndarray) -> np.ndarray:
         """Colour classes (uint8) of an array of YUV pixels (..., 3) of uint8."""
         yuv = np.asarray(yuv)
         cell = _Y_CELL.take(yuv[..., 0]) | _U_CELL.take(yuv[..., 1]) | _V_CELL.take(yuv[..., 2])
         return self._flat.take(cell)
+
+    def classify_packed(self, packed: np.ndarray) -> np.ndarray:
+        """Colour classes of pixels packed as uint32 ``Y | U << 8 | V << 16`` (a YUV0 image
+        viewed as uint32): one look-up per pixel in a table of every 24-bit colour (16 MB,
+        built at first use), about three times faster than ``classify``."""
+        if self._packed is None:
+            by_vuy = self.cells.transpose(2, 1, 0)  # index order of the packed value
+            for axis in range(3):
+                by_vuy = np.repeat(by_vuy, 1 << (8 - BITS), axis=axis)
+            self._packed = by_vuy.reshape(-1)
+        return self._packed.take(packed)
 
     # -- files ------------------------------------------------------------------------------
 

@@ -111,7 +111,7 @@ class Renderer:
         if sky is not None:
             cv2.fillConvexPoly(image, sky, colors["background"], line_type, SHIFT)
         lines = _ground_quads(scene)
-        if lines:
+        if len(lines):
             cv2.fillPoly(image, lines, colors["line"], line_type, SHIFT)
         objects = scene.objects()
         if not objects:
@@ -257,30 +257,47 @@ def _clip_near(c: np.ndarray) -> np.ndarray:
     return np.array(out) if out else np.zeros((0, 3))
 
 
-def _ground_quads(scene: Scene) -> list[np.ndarray]:
-    """Pixel polygons of the field lines as ground stripes of the line width; a stripe that
-    reaches behind the camera is cut a little in front of the lens first."""
+def _ground_quads(scene: Scene) -> np.ndarray:
+    """Pixel polygons (N, 4, 2) of the field lines as ground stripes of the line width; a
+    stripe that reaches behind the camera is cut a little in front of the lens first.
+
+    Stripes beside the image are kept (OpenCV clips them at little cost): the work is a
+    fixed dozen array calls, with the camera's intrinsics folded into the field-to-camera
+    map (homogeneous fixed-point pixels in one product).
+    """
     feats = scene.features
-    ends = scene.field_to_camera(feats.stripe_ends)  # (M, 2, 3)
-    side = scene.field_dir_to_camera(feats.stripe_sides)  # (M, 3)
-    plane = 2 * NEAR + scene.field.line_width
-    za, zb = ends[:, 0, 2], ends[:, 1, 2]
-    keep = (za > plane) | (zb > plane)
-    a, b, side, za, zb = ends[keep, 0], ends[keep, 1], side[keep], za[keep], zb[keep]
-    with np.errstate(divide="ignore", invalid="ignore"):
-        t = np.clip((plane - za) / (zb - za), 0.0, 1.0)[:, None]
-    cut = a + t * (b - a)
-    a = np.where((za < plane)[:, None], cut, a)
-    b = np.where((zb < plane)[:, None], cut, b)
-    quads = np.stack([a + side, b + side, b - side, a - side], axis=1)  # (M', 4, 3)
+    m, offset = scene.field_to_camera_map
     k = scene.camera.intrinsics
-    pix = np.empty((len(quads), 4, 2))
-    pix[..., 0] = (k.cx + k.fx * quads[..., 0] / quads[..., 2]) * SCALE
-    pix[..., 1] = (k.cy + k.fy * quads[..., 1] / quads[..., 2]) * SCALE
-    lo, hi = pix.min(axis=1), pix.max(axis=1)
-    inside = (hi[:, 0] >= 0) & (lo[:, 0] <= k.width * SCALE)
-    inside &= (hi[:, 1] >= 0) & (lo[:, 1] <= k.height * SCALE)
-    return list(pix[inside].clip(-LIMIT, LIMIT).astype(np.int32))
+    km = np.array(
+        [[k.fx * SCALE, 0.0, 0.0], [0.0, k.fy * SCALE, 0.0], [k.cx * SCALE, k.cy * SCALE, 1.0]]
+    )
+    plane = 2 * NEAR + scene.field.line_width
+    z = np.dot(feats.stripe_ends_flat, m[:, 2]) + offset[2]  # depth of a0, b0, a1, b1, ...
+    za, zb = z[0::2], z[1::2]
+    keep = np.maximum(za, zb) > plane
+    cam = np.dot(feats.stripe_corners, m) + offset
+    cut = np.minimum(za, zb) < plane
+    if cut.any():  # stripes of the (few) cut lines from their cut centres
+        cut = np.flatnonzero(keep & cut)
+        ends = (np.dot(feats.stripe_ends[cut].reshape(-1, 3), m) + offset).tolist()
+        sides = np.dot(feats.stripe_sides[cut], m).tolist()
+        quads = []
+        for i, (sx, sy, sz) in enumerate(sides):
+            a, b = ends[2 * i], ends[2 * i + 1]
+            t = min(max((plane - a[2]) / (b[2] - a[2]), 0.0), 1.0)  # one is in front
+            at = [p + t * (q - p) for p, q in zip(a, b, strict=True)]
+            a, b = (at if a[2] < plane else a), (at if b[2] < plane else b)
+            quads.append(
+                [
+                    (a[0] + sx, a[1] + sy, a[2] + sz),
+                    (b[0] + sx, b[1] + sy, b[2] + sz),
+                    (b[0] - sx, b[1] - sy, b[2] - sz),
+                    (a[0] - sx, a[1] - sy, a[2] - sz),
+                ]
+            )
+        cam.reshape(-1, 4, 3)[cut] = quads
+    h = np.dot(cam, km).reshape(-1, 4, 3)[keep]
+    return (h[..., :2] / h[..., 2:]).clip(-LIMIT, LIMIT).astype(np.int32)
 
 
 def _sky_polygon(cam: Camera) -> np.ndarray | None:

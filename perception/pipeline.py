@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
 
+import cv2
 import numpy as np
 
 from perception.camera import Camera, CameraIntrinsics
@@ -53,6 +54,7 @@ class Vision:
         self.color_step = max(1, scan_step // 2) if color_step is None else color_step
         self.rng = np.random.default_rng([seed, 3])
         self.crossings = crossings
+        self._buffer: np.ndarray | None = None
 
     def process(self, image: np.ndarray, camera: Camera, time: float = 0.0) -> VisionResult:
         k = camera.intrinsics
@@ -63,7 +65,12 @@ class Vision:
             )
         lines = scan_lines(camera, self.color_step)
         samples = lines.sample(image)
-        classes = self.table.classify(samples)
+        if lines.columns is not None:  # columns: classify them in the packed image
+            c = lines.columns
+            packed = self._packed(image)[:, c[0] :: lines.step][:, : len(c)]
+            classes = self.table.classify_packed(packed.T)
+        else:
+            classes = self.table.classify(samples)
         if self.color_step == self.scan_step:
             line_lines, line_samples = lines, samples
         else:
@@ -82,6 +89,16 @@ class Vision:
         if self.crossings and len(points) >= 12:
             out.crossings = detect_crossings(uv, camera, self.rng)
         return VisionResult(image, lines, classes, points, out)
+
+
+    def _packed(self, image: np.ndarray) -> np.ndarray:
+        """The image as uint32 pixels ``Y | U << 8 | V << 16`` (two OpenCV calls)."""
+        buf = self._buffer
+        if buf is None or buf.shape[:2] != image.shape[:2]:
+            buf = self._buffer = np.empty((*image.shape[:2], 4), dtype=np.uint8)
+        cv2.cvtColor(image, cv2.COLOR_RGB2RGBA, dst=buf)
+        cv2.bitwise_and(buf, (255, 255, 255, 0), dst=buf)
+        return buf.view(np.uint32)[..., 0]
 
 
 class ImagePerception:

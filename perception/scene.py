@@ -51,6 +51,13 @@ class FieldFeatures:
     stripe_ends: np.ndarray  # (M, 2, 3) line ends, each lengthened by half the line width
     stripe_sides: np.ndarray  # (M, 3) half the line width across each line
 
+    stripe_corners: np.ndarray  # (4M, 3) a + side, b + side, b - side, a - side per line
+
+    @property
+    def stripe_ends_flat(self) -> np.ndarray:
+        """``stripe_ends`` as (2M, 3): a0, b0, a1, b1, ..."""
+        return self.stripe_ends.reshape(-1, 3)
+
 
 @lru_cache(maxsize=8)
 def field_features(field: FieldGeometry) -> FieldFeatures:
@@ -84,8 +91,21 @@ def field_features(field: FieldGeometry) -> FieldFeatures:
         for c in ("yellow", "skyblue")
     )
     ends, sides = _stripes(segments, field.line_width)
+    a, b = ends[:, 0], ends[:, 1]
+    corners = np.stack([a + sides, b + sides, b - sides, a - sides], axis=1).reshape(-1, 3)
     return FieldFeatures(
-        segments, crossings, tuple(kinds), marks, lm, stack, goals, half, (z0 + z1) / 2, ends, sides
+        segments,
+        crossings,
+        tuple(kinds),
+        marks,
+        lm,
+        stack,
+        goals,
+        half,
+        (z0 + z1) / 2,
+        ends,
+        sides,
+        corners,
     )
 
 
@@ -255,6 +275,11 @@ class Scene:
     def field_to_camera(self, points: np.ndarray) -> np.ndarray:
         """Field-frame points (..., 3) to this camera's coordinates."""
         return points @ self._a.T + self._b
+
+    @property
+    def field_to_camera_map(self) -> tuple[np.ndarray, np.ndarray]:
+        """``(m, offset)``: field points p (N, 3) to camera coordinates ``p @ m + offset``."""
+        return self._a.T, self._b
 
     def field_dir_to_camera(self, vectors: np.ndarray) -> np.ndarray:
         """Field-frame directions (..., 3) to this camera's coordinates (no offset)."""

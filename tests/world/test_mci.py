@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-from perception.percepts import LandmarkPercept, Percepts
+from perception.percepts import LandmarkPercept, LineCrossing, Percepts
 from sim2d.controller import Pose2D
 from sim2d.field import FieldGeometry
 from world.localization import ConstraintLocalizer, MciConfig, PoseBox
@@ -88,3 +88,17 @@ def test_tracking_on_synthetic_run_keeps_truth_in_box() -> None:
         errors.append(math.hypot(est.pose.x - p.x, est.pose.y - p.y))
     assert inside / 300 > 0.7
     assert math.sqrt(np.mean(np.square(errors))) < 0.25
+
+
+def test_a_spurious_crossing_on_a_line_does_not_push_the_truth_out_of_the_box() -> None:
+    # from (-1, 0.4) facing +x the body point (1, 0) is (0, 0.4) on the halfway line, 0.225 m
+    # from the centre circle's crossing: lines meeting by chance, reported as an "X"
+    truth = Pose2D(-1.0, 0.4, 0.0)
+    start = PoseBox(-1.05, -0.95, 0.35, 0.45, -0.05, 0.05)
+    percepts = seen(truth, ["yellow_goal", "skyblue_goal"])
+    percepts.crossings.append(LineCrossing(1.0, 0.0, "X"))
+    safe = ConstraintLocalizer(FIELD, start=start).update(percepts, Pose2D())
+    assert safe.box.contains(truth.x, truth.y, truth.theta)
+    spots = ConstraintLocalizer(FIELD, MciConfig(crossing_spots=True), start=start)
+    trusting = spots.update(percepts, Pose2D())
+    assert not trusting.consistent or not trusting.box.contains(truth.x, truth.y, truth.theta)

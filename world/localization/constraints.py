@@ -333,8 +333,10 @@ def build_constraints(
     field: FieldGeometry,
     noise: SensorNoise,
     max_line_points: int = 6,
+    crossing_spots: bool = True,
 ) -> list[list[Constraint]]:
-    """The constraints of a (validated) percept set, one group per percept."""
+    """The constraints of a (validated) percept set, one group per percept. A crossing lies at
+    a crossing spot of its kind, or (``crossing_spots`` False) only on some field line."""
     features = field_features(field, noise.line_tolerance)
     out: list[list[Constraint]] = []
     for mark in percepts.landmarks:
@@ -345,8 +347,11 @@ def build_constraints(
     tol = 3.0 * noise.line_tolerance
     all_spots = sum(features.crossings.values(), ())
     for crossing in percepts.crossings:
-        spots = features.crossings.get(crossing.kind) or all_spots
-        regions = tuple(("box", sx - tol, sx + tol, sy - tol, sy + tol) for sx, sy in spots)
+        if crossing_spots:
+            spots = features.crossings.get(crossing.kind) or all_spots
+            regions = tuple(("box", sx - tol, sx + tol, sy - tol, sy + tol) for sx, sy in spots)
+        else:
+            regions = features.lines
         out.append([point_constraint(crossing.x, crossing.y, regions, noise, "crossing")])
     for point in _spread(percepts.line_points, max_line_points):  # in scan order
         out.append([point_constraint(point.x, point.y, features.lines, noise)])

@@ -33,6 +33,10 @@ class MciConfig:
     max_iterations: int = 4  # the time bound T of Algorithm 1
     epsilon: float = 1e-3  # changes below this (m or rad) count as "nothing changed"
     max_line_points: int = 4
+    # a crossing constrains the pose to a crossing spot (True) or only to a field line: the
+    # image mode reports lines meeting by chance as crossings (perception fits 0.13 a frame),
+    # and a hard constraint on a spot that is none puts the truth outside the box
+    crossing_spots: bool = False
     odometry_trans_rel: float = 0.15  # worst-case odometry error per metre walked
     odometry_rot_rel: float = 0.15  # worst-case rotation error per radian turned
     odometry_rot_per_m: float = 0.10  # rad of heading error per metre walked
@@ -138,7 +142,9 @@ class ConstraintLocalizer:
         """One cognition step; ``odometry`` is the body-frame motion since the last step."""
         cfg = self.config
         belief = self._clamp(move(self.belief, odometry.x, odometry.y, odometry.theta, cfg))
-        groups = build_constraints(percepts, self.field, cfg.noise, cfg.max_line_points)
+        groups = build_constraints(
+            percepts, self.field, cfg.noise, cfg.max_line_points, cfg.crossing_spots
+        )
         groups += extra or []
         groups = self._gate(groups, belief)
         result = propagate(belief, groups, cfg.max_iterations, cfg.epsilon)

@@ -50,8 +50,9 @@ class FieldFeatures:
     landmark_mid: np.ndarray  # (L,) middle height of each landmark's coloured part
     stripe_ends: np.ndarray  # (M, 2, 3) line ends, each lengthened by half the line width
     stripe_sides: np.ndarray  # (M, 3) half the line width across each line
-
     stripe_corners: np.ndarray  # (4M, 3) a + side, b + side, b - side, a - side per line
+    segment_mid: np.ndarray  # (M, 3) middle of each line segment (on the ground)
+    segment_reach: np.ndarray  # (M,) half its length: its bounding sphere's radius
 
     @property
     def stripe_ends_flat(self) -> np.ndarray:
@@ -106,6 +107,8 @@ def field_features(field: FieldGeometry) -> FieldFeatures:
         ends,
         sides,
         corners,
+        np.column_stack([segments.mean(axis=1), np.zeros(len(segments))]),
+        np.hypot(*(segments[:, 1] - segments[:, 0]).T) / 2 + 1e-6,
     )
 
 
@@ -162,6 +165,21 @@ def scan_planes(k: CameraIntrinsics, columns: np.ndarray, rows: np.ndarray | Non
         r = np.asarray(rows, dtype=float)
         planes.append(np.column_stack([np.zeros(len(r)), np.full(len(r), k.fy), k.cy - r]))
     return np.concatenate(planes)
+
+
+@lru_cache(maxsize=4)
+def _frustum(k: CameraIntrinsics) -> np.ndarray:
+    """Unit inward normals (3, 4) of the view frustum's sides in camera coordinates; the
+    near plane is left out (a sphere behind it is behind the camera, beside the view)."""
+    normals = np.array(
+        [
+            [k.fx, 0.0, k.cx],
+            [-k.fx, 0.0, k.width - k.cx],
+            [0.0, k.fy, k.cy],
+            [0.0, -k.fy, k.height - k.cy],
+        ]
+    )
+    return (normals / np.linalg.norm(normals, axis=1, keepdims=True)).T
 
 
 @lru_cache(maxsize=4)
@@ -455,8 +473,8 @@ class Scene:
         c = self._cam[self._segs]
         a, dc = c[0::2], c[1::2] - c[0::2]
         body = self.segments
-        ahead = np.nonzero((a[:, 2] > NEAR) | (a[:, 2] + dc[:, 2] > NEAR))[0]
-        a, dc, body = a[ahead], dc[ahead], body[ahead]  # segments behind the camera: none
+        seen = self.segments_in_view()
+        a, dc, body = a[seen], dc[seen], body[seen]  # segments out of view: none
         # each scan line is a plane through the lens, n . p = 0; a segment A + s D meets it
         # at s = -(n . A) / (n . D)
         planes = scan_planes(k, columns, rows) if column_planes is None else column_planes
@@ -482,6 +500,15 @@ class Scene:
         if occlude and self._n_r and len(ground):
             ground = ground[~self.occluded(ground, 0.0)]
         return ground
+
+    def segments_in_view(self) -> np.ndarray:
+        """Indices of the line segments whose bounding sphere reaches into the view frustum
+        (a conservative test in three array calls: most segments, the centre circle's
+        pieces above all, are far outside the image)."""
+        feats = self.features
+        mid = self.field_to_camera(feats.segment_mid)
+        inside = np.dot(mid, _frustum(self.camera.intrinsics)) > -feats.segment_reach[:, None]
+        return np.flatnonzero(inside.all(axis=1))
 
     def scan_rows(self, step: int) -> np.ndarray:
         """The image rows the image mode scans along (below the horizon, without roll)."""

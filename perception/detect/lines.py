@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from operator import mul
 
 import numpy as np
 
@@ -158,59 +159,70 @@ def _fit_lines(
     """Straight image lines as (point, direction, t_min, t_max): RANSAC hypotheses through
     random point pairs, scored against all points and taken greedily (most inliers among
     the points not yet explained first); fresh hypotheses from the unexplained points when
-    the first ones run out."""
+    the first ones run out. Inlier counts are one matrix product per line taken."""
     n = len(points)
-    inliers = _hypotheses(points, np.arange(n), rng, HYPOTHESES)
-    free = np.ones(n, dtype=bool)
+    homogeneous = np.ones((n, 3))
+    homogeneous[:, :2] = points
+    inliers = _hypotheses(points, homogeneous, np.arange(n), rng, HYPOTHESES)
+    free = np.ones(n)
     out: list[FittedLine] = []
     redrawn = False
     while len(out) < max_lines:
-        counts = (inliers & free).sum(axis=1) if len(inliers) else np.zeros(1, dtype=int)
+        counts = inliers @ free
         best = int(np.argmax(counts))
         if counts[best] < min_points:
-            if redrawn or free.sum() < min_points:
+            left = np.flatnonzero(free)
+            if redrawn or len(left) < min_points:
                 break
-            inliers = _hypotheses(points, np.nonzero(free)[0], rng, HYPOTHESES // 2)
+            inliers = _hypotheses(points, homogeneous, left, rng, HYPOTHESES // 2)
             redrawn = True
             continue
-        mask = inliers[best] & free
-        free &= ~mask
-        inliers[best] = False
-        line = _line_through(points[mask])
+        mask = inliers[best] * free
+        free -= mask
+        inliers[best] = 0.0
+        line = _line_through(points[mask > 0])
         if line is not None:
             out.append(line)
     return out
 
 
 def _hypotheses(
-    points: np.ndarray, among: np.ndarray, rng: np.random.Generator, count: int
+    points: np.ndarray,
+    homogeneous: np.ndarray,
+    among: np.ndarray,
+    rng: np.random.Generator,
+    count: int,
 ) -> np.ndarray:
-    """Inlier masks (H, N) of lines through random pairs of the points ``among``."""
+    """Inlier masks (H, N) as 0/1 of lines through random pairs of the points ``among``
+    (a pair closer than 6 pixels gives no line: its row is all 0)."""
     pairs = among[rng.integers(len(among), size=(count, 2))]
-    p, q = points[pairs[:, 0]], points[pairs[:, 1]]
-    d = q - p
+    ends = points.take(pairs, axis=0)  # (H, 2, 2)
+    p, d = ends[:, 0], ends[:, 1] - ends[:, 0]
     norm = np.hypot(d[:, 0], d[:, 1])
-    good = norm > 6.0
-    p, d, norm = p[good], d[good], norm[good]
-    normal = np.column_stack([-d[:, 1], d[:, 0]]) / norm[:, None]
-    return np.abs(normal @ points.T - (normal * p).sum(axis=1)[:, None]) < TOLERANCE_PX
+    inv = np.divide(1.0, norm, out=np.full(count, np.nan), where=norm > 6.0)
+    lines = np.empty((count, 3))  # a u + b v + c = 0 with (a, b) of unit length
+    lines[:, 0] = -d[:, 1] * inv
+    lines[:, 1] = d[:, 0] * inv
+    lines[:, 2] = -(lines[:, 0] * p[:, 0] + lines[:, 1] * p[:, 1])
+    return (np.abs(lines @ homogeneous.T) < TOLERANCE_PX).astype(float)  # NaN rows: 0
 
 
 def _line_through(pts: np.ndarray) -> FittedLine | None:
     """The principal line of points, or None when it is short or bent (an arc). Plain
     Python: a few dozen points cost less so than in many small array calls."""
-    xy = pts.tolist()
-    n = len(xy)
-    mx = sum(p[0] for p in xy) / n
-    my = sum(p[1] for p in xy) / n
-    c = [(p[0] - mx, p[1] - my) for p in xy]
-    sxx = sum(x * x for x, _ in c)
-    syy = sum(y * y for _, y in c)
-    sxy = sum(x * y for x, y in c)
+    xs, ys = pts.T.tolist()
+    n = len(xs)
+    mx = sum(xs) / n
+    my = sum(ys) / n
+    cx = [x - mx for x in xs]
+    cy = [y - my for y in ys]
+    sxx = sum(map(mul, cx, cx))
+    syy = sum(map(mul, cy, cy))
+    sxy = sum(map(mul, cx, cy))
     angle = 0.5 * math.atan2(2 * sxy, sxx - syy)
     dx, dy = math.cos(angle), math.sin(angle)
-    t = [x * dx + y * dy for x, y in c]
-    off = [y * dx - x * dy for x, y in c]
+    t = [x * dx + y * dy for x, y in zip(cx, cy, strict=True)]
+    off = [y * dx - x * dy for x, y in zip(cx, cy, strict=True)]
     t0, t1 = min(t), max(t)
     length = t1 - t0
     if length < MIN_LENGTH_PX or _sagitta(t, off, t0, length) > MAX_SAGITTA_PX + length * MAX_BEND:
@@ -221,8 +233,9 @@ def _line_through(pts: np.ndarray) -> FittedLine | None:
 def _sagitta(t: list[float], off: list[float], t0: float, span: float) -> float:
     """How far the middle third of the points lies off the line through the outer thirds."""
     lo, hi = t0 + span / 3, t0 + 2 * span / 3
-    mid = [o for ti, o in zip(t, off, strict=True) if lo <= ti <= hi]
-    rest = [o for ti, o in zip(t, off, strict=True) if not lo <= ti <= hi]
+    mid, rest = [], []
+    for ti, o in zip(t, off, strict=True):
+        (mid if lo <= ti <= hi else rest).append(o)
     if not mid or not rest:
         return 0.0
     return abs(sum(mid) / len(mid) - sum(rest) / len(rest))

@@ -48,7 +48,7 @@ LAYERS = ("perception", "world", "behaviour")
 class AgentOptions:
     perception: str = "geometric"
     acoustic: bool = True  # detect teammates' acoustic codes (and emit the own one)
-    synchronization_ticks: int = 3  # engine ticks a capacity/synchronized state must be wanted
+    synchronization_ticks: int = 2  # cycles a capacity/synchronized state must be wanted first
     cognition_hz: float = 5.0  # perception, world models and behaviour; motion runs every tick
     message_interval: float = 0.1  # s between team messages (the radio allows 10 per second)
     message_max_age: float = 0.6  # s a teammate's message stays valid

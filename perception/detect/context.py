@@ -52,6 +52,7 @@ class Blob:
 
     line: np.ndarray  # scan line index per sample
     sample: np.ndarray  # sample index per sample
+    ordered: bool = False  # samples already sorted by line, then sample
 
     @property
     def area(self) -> int:
@@ -59,13 +60,14 @@ class Blob:
 
     def per_line(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Scan lines of the blob with its first and last sample on each."""
-        order = np.lexsort((self.sample, self.line))
-        line, sample = self.line[order], self.sample[order]
-        first = np.ones(len(line), dtype=bool)
-        first[1:] = line[1:] != line[:-1]
-        starts = np.nonzero(first)[0]
-        ends = np.append(starts[1:], len(line)) - 1
-        return line[starts], sample[starts], sample[ends]
+        line, sample = self.line, self.sample
+        if not self.ordered:
+            order = np.lexsort((sample, line))
+            line, sample = line.take(order), sample.take(order)
+        change = np.flatnonzero(line[1:] != line[:-1])
+        starts = np.concatenate(([0], change + 1))
+        ends = np.concatenate((change, [len(line) - 1]))
+        return line.take(starts), sample.take(starts), sample.take(ends)
 
 
 OBJECT_CLASSES = (
@@ -80,22 +82,24 @@ OBJECT_CLASSES = (
 def blobs_by_class(classes: np.ndarray, wanted: tuple[int, ...]) -> dict[int, list[Blob]]:
     """Blobs of each wanted class: one connected-components pass over the samples of any
     wanted class, split by class (so touching parts of two colours stay apart)."""
-    lut = np.zeros(256, dtype=bool)
-    lut[list(wanted)] = True
-    mask = lut[classes]
+    lut = np.zeros(256, dtype=np.uint8)
+    lut[list(wanted)] = 1
+    classes = np.ascontiguousarray(classes)
+    mask = cv2.LUT(classes, lut)
     out: dict[int, list[Blob]] = {}
-    if not mask.any():
+    if not cv2.countNonZero(mask):
         return out
-    n, labels = cv2.connectedComponents(mask.view(np.uint8), connectivity=8)
-    line, sample = np.nonzero(labels)
-    key = labels[line, sample].astype(np.int64) * 256 + classes[line, sample]
+    n, labels = cv2.connectedComponents(mask, connectivity=8)
+    idx = np.flatnonzero(labels)  # row-major: by scan line, then sample
+    key = labels.ravel().take(idx).astype(np.int64) * 256 + classes.ravel().take(idx)
     order = np.argsort(key, kind="stable")
-    line, sample, key = line[order], sample[order], key[order]
-    cut = np.nonzero(np.diff(key))[0] + 1
-    starts = np.concatenate([[0], cut])
-    ends = np.concatenate([cut, [len(key)]])
-    for a, b in zip(starts.tolist(), ends.tolist(), strict=True):
-        out.setdefault(int(key[a] % 256), []).append(Blob(line[a:b], sample[a:b]))
+    idx, key = idx.take(order), key.take(order)
+    line, sample = np.divmod(idx, classes.shape[1])
+    cut = np.flatnonzero(key[1:] != key[:-1]) + 1
+    bounds = [0, *cut.tolist(), len(key)]
+    kinds = (key.take(bounds[:-1]) % 256).tolist()
+    for a, b, cls in zip(bounds[:-1], bounds[1:], kinds, strict=True):
+        out.setdefault(cls, []).append(Blob(line[a:b], sample[a:b], True))
     for found in out.values():
         found.sort(key=lambda blob: -blob.area)
     return out

@@ -261,26 +261,30 @@ def _ground_quads(scene: Scene) -> np.ndarray:
     """Pixel polygons (N, 4, 2) of the field lines as ground stripes of the line width; a
     stripe that reaches behind the camera is cut a little in front of the lens first.
 
-    Stripes beside the image are kept (OpenCV clips them at little cost): the work is a
-    fixed dozen array calls, with the camera's intrinsics folded into the field-to-camera
-    map (homogeneous fixed-point pixels in one product).
+    Stripes whose bounding sphere is outside the view are dropped first; then the work is
+    a dozen array calls, with the camera's intrinsics folded into the field-to-camera map
+    (homogeneous fixed-point pixels in one product).
     """
     feats = scene.features
+    seen = scene.segments_in_view(scene.field.line_width)
+    ends_seen = feats.stripe_ends.take(seen, axis=0)  # (S, 2, 3)
+    sides_seen = feats.stripe_sides.take(seen, axis=0)
+    corners = feats.stripe_corners.reshape(-1, 12).take(seen, axis=0).reshape(-1, 3)
     m, offset = scene.field_to_camera_map
     k = scene.camera.intrinsics
     km = np.array(
         [[k.fx * SCALE, 0.0, 0.0], [0.0, k.fy * SCALE, 0.0], [k.cx * SCALE, k.cy * SCALE, 1.0]]
     )
     plane = 2 * NEAR + scene.field.line_width
-    z = np.dot(feats.stripe_ends_flat, m[:, 2]) + offset[2]  # depth of a0, b0, a1, b1, ...
+    z = np.dot(ends_seen.reshape(-1, 3), m[:, 2]) + offset[2]  # depth of a0, b0, a1, b1, ...
     za, zb = z[0::2], z[1::2]
     keep = np.maximum(za, zb) > plane
-    cam = np.dot(feats.stripe_corners, m) + offset
+    cam = np.dot(corners, m) + offset
     cut = np.minimum(za, zb) < plane
     if cut.any():  # stripes of the (few) cut lines from their cut centres
         cut = np.flatnonzero(keep & cut)
-        ends = (np.dot(feats.stripe_ends[cut].reshape(-1, 3), m) + offset).tolist()
-        sides = np.dot(feats.stripe_sides[cut], m).tolist()
+        ends = (np.dot(ends_seen[cut].reshape(-1, 3), m) + offset).tolist()
+        sides = np.dot(sides_seen[cut], m).tolist()
         quads = []
         for i, (sx, sy, sz) in enumerate(sides):
             a, b = ends[2 * i], ends[2 * i + 1]

@@ -134,21 +134,23 @@ def edge_runs(y: np.ndarray, threshold: int) -> Segments:
     """The rising and falling runs of ``intensity_states(y, threshold)`` only, in scan order
     (``y`` (L, S) int16). Flat runs are left out: most steps of a camera image are flat, so
     working on the few others costs much less than run-length coding everything."""
-    d = y[:, 1:] - y[:, :-1]
-    n = d.shape[1]
-    flat = d.reshape(-1)
+    n_lines, n = y.shape
+    d = np.zeros((n_lines, n), dtype=np.int16)  # the extra last step is flat: a line break
+    np.subtract(y[:, 1:], y[:, :-1], out=d[:, :-1])
+    flat = d.ravel()
     idx = np.flatnonzero(np.abs(flat) > threshold)
-    value = np.sign(flat[idx]).astype(np.int8)
+    value = np.sign(flat.take(idx))
     if not len(idx):
         return Segments(idx, idx, idx, value)
-    # a run goes on where the next non-flat step follows directly, on the same scan line
-    # and with the same sign
-    new = np.ones(len(idx), dtype=bool)
-    new[1:] = (idx[1:] != idx[:-1] + 1) | (value[1:] != value[:-1]) | (idx[1:] % n == 0)
+    # a run goes on where the next non-flat step follows directly with the same sign
+    new = np.empty(len(idx), dtype=bool)
+    new[0] = True
+    new[1:] = (idx[1:] - idx[:-1] != 1) | (value[1:] != value[:-1])
     first = np.flatnonzero(new)
-    last = np.append(first[1:], len(idx)) - 1
-    start = idx[first]
-    return Segments(start // n, start % n, idx[last] % n + 1, value[first])
+    last = np.concatenate((first[1:] - 1, [len(idx) - 1]))
+    start = idx.take(first)
+    line, sample = np.divmod(start, n)
+    return Segments(line, sample, idx.take(last) - line * n + 1, value.take(first))
 
 
 def intensity_segments(y: np.ndarray, threshold: int = 12) -> Segments:

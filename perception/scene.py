@@ -501,13 +501,14 @@ class Scene:
             ground = ground[~self.occluded(ground, 0.0)]
         return ground
 
-    def segments_in_view(self) -> np.ndarray:
+    def segments_in_view(self, margin: float = 0.0) -> np.ndarray:
         """Indices of the line segments whose bounding sphere reaches into the view frustum
         (a conservative test in three array calls: most segments, the centre circle's
-        pieces above all, are far outside the image)."""
+        pieces above all, are far outside the image); ``margin`` widens the spheres."""
         feats = self.features
         mid = self.field_to_camera(feats.segment_mid)
-        inside = np.dot(mid, _frustum(self.camera.intrinsics)) > -feats.segment_reach[:, None]
+        reach = feats.segment_reach + margin
+        inside = np.dot(mid, _frustum(self.camera.intrinsics)) > -reach[:, None]
         return np.flatnonzero(inside.all(axis=1))
 
     def scan_rows(self, step: int) -> np.ndarray:

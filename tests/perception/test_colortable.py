@@ -79,3 +79,14 @@ def test_tool_builds_from_labelled_files_and_reports_bad_ones(tmp_path, capsys):
     assert "do not match" in capsys.readouterr().err
     (tmp_path / "empty.ct").write_bytes(b"")
     assert main(["show", str(tmp_path / "empty.ct")]) == 2
+
+
+def test_packed_pixels_classify_like_yuv_triples():
+    table = default_table()
+    rng = np.random.default_rng(2)
+    yuv = rng.integers(0, 256, size=(50, 40, 3), dtype=np.uint8)
+    packed = np.zeros((50, 40, 4), dtype=np.uint8)
+    packed[..., :3] = yuv
+    np.testing.assert_array_equal(
+        table.classify_packed(packed.view(np.uint32)[..., 0]), table.classify(yuv)
+    )

@@ -39,3 +39,18 @@ def test_runs_split_at_changes_and_line_ends():
 def test_intensity_states_against_the_threshold():
     y = np.array([[100, 100, 130, 160, 160, 120, 119]])
     assert intensity_states(y, 10).tolist() == [[FLAT, RISING, RISING, FLAT, FALLING, FLAT]]
+
+
+def test_edge_runs_are_the_non_flat_intensity_segments():
+    from perception.scanlines import edge_runs, intensity_segments
+
+    rng = np.random.default_rng(8)
+    y = rng.integers(90, 140, size=(9, 40)).astype(np.int16)
+    y[3, :] = 100  # a flat line
+    y[5, 10:14] = [200, 220, 240, 40]  # rise, rise, fall, fall across runs
+    full = intensity_segments(y, 10)
+    keep = full.value != FLAT
+    edges = edge_runs(y, 10)
+    for name in ("line", "start", "end", "value"):
+        assert getattr(edges, name).tolist() == getattr(full, name)[keep].tolist(), name
+    assert len(edge_runs(np.full((3, 8), 7, dtype=np.int16), 10)) == 0

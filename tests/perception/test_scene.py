@@ -72,3 +72,29 @@ def test_thin_far_lines_are_dropped(frame):
     near = scene.line_points(cols, min_width_px=1.0)
     assert 0 < len(near) < len(scene.line_points(cols))
     assert np.hypot(near[:, 0], near[:, 1]).max() < 2.5
+
+
+def test_segments_in_view_keep_every_segment_the_image_shows(frame):
+    from perception.scene import scan_planes, to_body
+
+    rng = np.random.default_rng(5)
+    for _ in range(20):
+        f = frame(
+            x=float(rng.uniform(-3, 3)),
+            y=float(rng.uniform(-2, 2)),
+            theta=float(rng.uniform(-3, 3)),
+            tilt=float(rng.uniform(-0.1, 0.5)),
+        )
+        scene = Scene(f)
+        k = scene.camera.intrinsics
+        seen = set(scene.segments_in_view().tolist())
+        # every segment with a sample point inside the image is kept
+        for i, (a, b) in enumerate(scene.features.segments):
+            for t in np.linspace(0, 1, 21):
+                x, y = to_body(scene.pose, a + t * (b - a))
+                uv = scene.camera.project_point((float(x), float(y), 0.0))
+                if uv is not None and 0 <= uv[0] <= k.width and 0 <= uv[1] <= k.height:
+                    assert i in seen
+        cols = np.arange(2, k.width, 4) + 0.5
+        pts = scene.line_points(cols, 0.0, False, scene.scan_rows(6), scan_planes(k, cols, None))
+        assert len(pts) == 0 or np.isfinite(pts).all()

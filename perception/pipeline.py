@@ -90,7 +90,6 @@ class Vision:
             out.crossings = detect_crossings(uv, camera, self.rng)
         return VisionResult(image, lines, classes, points, out)
 
-
     def _packed(self, image: np.ndarray) -> np.ndarray:
         """The image as uint32 pixels ``Y | U << 8 | V << 16`` (two OpenCV calls)."""
         buf = self._buffer

@@ -35,6 +35,7 @@ from world import (  # noqa: E402
     ParticleLocalizer,
     PoseBox,
     SensorNoise,
+    TeamBallConfig,
     TeamBallModel,
     WorldModel,
     WorldModelConfig,
@@ -143,10 +144,13 @@ def match(rec: Recording, noise: SensorNoise) -> dict:
     ]
     team = [TeamBallModel(field_geometry=FIELD) for _ in range(robots)]
     mirrored = [[TeamBallModel(field_geometry=FIELD) for _ in range(robots)] for _ in range(robots)]
+    # the baseline: the team description's rule alone (no sender is ever distrusted)
+    rule_only = TeamBallConfig(distrust_variance=0.0)
+    plain = [[TeamBallModel(rule_only, FIELD) for _ in range(robots)] for _ in range(robots)]
     odo = [Pose2D() for _ in range(robots)]
     pending: list[list[tuple[int, BallMessage]]] = [[] for _ in range(robots)]
     out = {k: [] for k in ("mci_pos", "mci_th", "in_box", "pf_pos", "pf_th", "team", "team_m",
-                           "avg", "team_m2")}  # fmt: skip
+                           "avg", "team_m1", "team_m2", "team_m_plain")}  # fmt: skip
     single: dict[int, list[float]] = {i: [] for i in range(robots)}
     by_robot: dict[int, list[float]] = {i: [] for i in range(robots)}
     mci_time = pf_time = 0.0
@@ -191,14 +195,23 @@ def match(rec: Recording, noise: SensorNoise) -> dict:
                     continue
                 flipped = [_mirror(m) if m.sender == j + 1 else m for m in heard]
                 tbm = mirrored[j][i].update(mine + flipped, DT)
-                if tbm is not None:
+                tbp = plain[j][i].update(mine + flipped, DT)
+                if tbm is not None and tbp is not None:
                     good = sum(1 for q in seeing if q != j)  # correctly localised, seeing
-                    errors_m.append((good, math.dist(tbm.position, truth_ball)))
+                    errors_m.append(
+                        (
+                            good,
+                            math.dist(tbm.position, truth_ball),
+                            math.dist(tbp.position, truth_ball),
+                        )
+                    )
         if len(seeing) >= 2 and t > 2.0 and errors:
             bx, by = truth_ball
             out["team"] += errors
-            out["team_m"] += [e for _, e in errors_m]
-            out["team_m2"] += [e for good, e in errors_m if good >= 2]
+            out["team_m"] += [e for _, e, _ in errors_m]
+            out["team_m1"] += [e for good, e, _ in errors_m if good == 1]
+            out["team_m2"] += [e for good, e, _ in errors_m if good >= 2]
+            out["team_m_plain"] += [e for _, _, e in errors_m]
             pts = [models[i].state.ball.field_position for i in seeing]
             ax, ay = sum(q[0] for q in pts) / len(pts), sum(q[1] for q in pts) / len(pts)
             out["avg"].append(math.hypot(ax - bx, ay - by))
@@ -336,7 +349,8 @@ def main() -> None:
     for seed in range(1, args.seeds + 1):
         rec = record(args.seconds, seed)
         run = match(rec, noise)
-        for key in ("mci_pos", "mci_th", "in_box", "pf_pos", "pf_th", "team", "team_m", "avg"):
+        for key in ("mci_pos", "mci_th", "in_box", "pf_pos", "pf_th", "team", "team_m", "avg",
+                    "team_m1", "team_m2", "team_m_plain"):  # fmt: skip
             pooled.setdefault(key, []).extend(run[key])
         singles.append(run["single"])
         best_robot = min(run["single"], key=run["single"].get)  # the best robot of this run
@@ -387,6 +401,11 @@ def main() -> None:
                       ("plain average", "average_rmse_m"),
                       ("team ball, one mirrored", "teamball_rmse_mirrored_m")):  # fmt: skip
         print(f"  {name:<24}{fig[key]:>8.3f} m   ratio to best single {fig[key] / best:.2f}")
+    for name, key in (("  1 correct seeing", "team_m1"), ("  2+ correct seeing", "team_m2")):
+        print(f"  {name:<24}{rmse(r[key]):>8.3f} m   ({len(r[key])} of the mirrored team balls)")
+    plain = rmse(r["team_m_plain"])
+    print(f"  {'  variance rule only':<24}{plain:>8.3f} m   (baseline: no sender distrusted; "
+          f"ratio mirrored / baseline {fig['teamball_rmse_mirrored_m'] / plain:.2f})")  # fmt: skip
     print(f"  {'team ball, belief flip':<24}{rmse(carried):>8.3f} m   (instead each robot's own "
           "MCI belief mirrored once, in turn: its MCI must notice)")  # fmt: skip
     shown = ", ".join(f"{v:.2f}" for v in recovery)

@@ -1,6 +1,7 @@
 """World models: what one robot believes (GermanTeam 2008 ball, team ball, localisation)."""
 
 from world.ball import BallConfig, BallEstimate, BallModel
+from world.frames import PoseUncertainty, to_field
 from world.localization import (
     ConstraintLocalizer,
     MciConfig,
@@ -26,6 +27,7 @@ __all__ = [
     "ParticleConfig",
     "ParticleLocalizer",
     "PoseBox",
+    "PoseUncertainty",
     "SensorNoise",
     "TeamBall",
     "TeamBallConfig",
@@ -39,4 +41,5 @@ __all__ = [
     "WorldState",
     "clean_percepts",
     "odometry_delta",
+    "to_field",
 ]

@@ -35,11 +35,11 @@ class TeamBallConfig:
     initial_speed_sigma: float = 0.5  # m/s for a new filter
     field_margin: float = 0.5  # valid coordinates lie at most this far outside the lines
     max_variance: float = 25.0  # m^2: a message claiming less certainty is not valid
-    corroboration: int = 2  # other senders of the team ball needed to judge a disagreeing one
+    corroboration: int = 2  # other senders of the majority filter needed to judge one sender
     distrust_after: int = 3  # net disagreements after which a sender's messages are widened
     distrust_memory: int = 30  # the net count saturates here (agreements count it down)
     distrust_variance: float = 1.0  # m^2 added in x and y to a distrusted sender (0: never)
-    agree_gate: float = 9.0  # squared Mahalanobis distance to the team ball that counts as agreeing
+    agree_gate: float = 9.0  # squared Mahalanobis distance to the majority filter: agreeing
     sender_window: int = 10  # iterations a sender counts as feeding a filter after its message
 
 
@@ -117,6 +117,7 @@ class TeamBall:
     covariance: tuple[float, float, float]
     hypotheses: int  # filters alive
     measurements: int  # measurements the chosen filter has fused
+    distrusted: tuple[int, ...] = ()  # senders whose messages are widened (see the module)
 
 
 class TeamBallModel:
@@ -208,4 +209,5 @@ class TeamBallModel:
             return None
         P = f.P
         cov = (float(P[0, 0]), float(P[0, 1]), float(P[1, 1]))
-        return TeamBall(f.position, cov, len(self.filters), f.measurements)
+        distrusted = tuple(sorted(s for s in self.disagreements if self.distrusted(s)))
+        return TeamBall(f.position, cov, len(self.filters), f.measurements, distrusted)

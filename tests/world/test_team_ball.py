@@ -131,6 +131,10 @@ def test_a_sender_disagreeing_with_the_majority_is_distrusted() -> None:
     config = TeamBallConfig()
     errors = mirrored_scenario(config)
     assert max(errors) < 0.1  # one correct robot against the mirrored one: the correct wins
+    model = TeamBallModel(config)
+    for _ in range(5):
+        team = model.update([msg(1.0, 1.0), msg(1.0, 1.0, sender=3), msg(-1, -1, sender=4)], 0.03)
+    assert team is not None and team.distrusted == (4,)
 
 
 def test_trust_comes_back_once_a_sender_agrees_again() -> None:

@@ -83,9 +83,9 @@ class Camera:
                 raise CameraError(f"camera {name}={value!r}: not a finite number of radians")
             if abs(value) > limit + 1e-9:
                 raise CameraError(f"camera {name}={value!r} rad: outside +-{limit:.4f} rad")
-        rot = _rotation(self.pan, self.tilt, self.roll)
-        object.__setattr__(self, "_rotation", rot)
-        object.__setattr__(self, "_rows", tuple(tuple(float(x) for x in r) for r in rot))
+        rows = _rotation_rows(self.pan, self.tilt, self.roll)
+        object.__setattr__(self, "_rows", rows)
+        object.__setattr__(self, "_rotation", np.array(rows))
 
     @classmethod
     def from_head(cls, head: HeadState, intrinsics: CameraIntrinsics | None = None) -> Camera:
@@ -252,7 +252,11 @@ class Camera:
         return (dx * t, dy * t)
 
 
-def _rotation(pan: float, tilt: float, roll: float) -> np.ndarray:
+Row = tuple[float, float, float]
+
+
+def _rotation_rows(pan: float, tilt: float, roll: float) -> tuple[Row, Row, Row]:
+    """The camera's right, down and forward axes in body coordinates (plain floats)."""
     cp, sp, ct, st = math.cos(pan), math.sin(pan), math.cos(tilt), math.sin(tilt)
     right = (sp, -cp, 0.0)
     down = (-st * cp, -st * sp, -ct)  # forward x right
@@ -263,7 +267,7 @@ def _rotation(pan: float, tilt: float, roll: float) -> np.ndarray:
             tuple(cr * r - sr * d for r, d in zip(right, down, strict=True)),
             tuple(sr * r + cr * d for r, d in zip(right, down, strict=True)),
         )
-    return np.array([right, down, forward])
+    return right, down, forward  # type: ignore[return-value]
 
 
 def clip_segment(

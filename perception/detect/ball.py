@@ -28,26 +28,27 @@ def detect_ball(ctx: VisionContext) -> BallPercept | None:
     blob = found[0]
     lines, first, last = blob.per_line()
     k = ctx.camera.intrinsics
-    u = ctx.lines.u[lines, first] + 0.5
-    top = ctx.lines.v[lines, first].astype(float)
-    bottom = ctx.lines.v[lines, last] + 1.0
-    pts = [(u[i], top[i]) for i in range(len(u)) if top[i] > 0]
-    pts += [(u[i], bottom[i]) for i in range(len(u)) if bottom[i] < k.height]
+    # plain Python over the blob's few scan lines (cheaper than small array calls)
+    u = (ctx.lines.u[lines, first] + 0.5).tolist()
+    top = ctx.lines.v[lines, first].astype(float).tolist()
+    bottom = (ctx.lines.v[lines, last] + 1.0).tolist()
+    pts = [(ui, ti) for ui, ti in zip(u, top, strict=True) if ti > 0]
+    pts += [(ui, bi) for ui, bi in zip(u, bottom, strict=True) if bi < k.height]
     # a full-resolution row through the middle for the left and right ends
-    mid = int((top.min() + bottom.max()) / 2)
+    mid = int((min(top) + max(bottom)) / 2)
     step = ctx.lines.step
-    u0, u1 = int(u.min() - step - 1), int(u.max() + step + 1)
-    row = ctx.row_classes(mid, u0, u1) == ColorClass.ORANGE
-    if row.any():
-        hit = np.nonzero(row)[0] + max(u0, 0)
-        if hit[0] > 0:
-            pts.append((float(hit[0]), mid + 0.5))
-        if hit[-1] < k.width - 1:
-            pts.append((hit[-1] + 1.0, mid + 0.5))
-    circle = _fit_circle(np.array(pts)) if len(pts) >= 3 else None
+    u0, u1 = int(min(u) - step - 1), int(max(u) + step + 1)
+    hit = np.flatnonzero(ctx.row_classes(mid, u0, u1) == ColorClass.ORANGE)
+    if len(hit):
+        first_hit, last_hit = int(hit[0]) + max(u0, 0), int(hit[-1]) + max(u0, 0)
+        if first_hit > 0:
+            pts.append((float(first_hit), mid + 0.5))
+        if last_hit < k.width - 1:
+            pts.append((last_hit + 1.0, mid + 0.5))
+    circle = _fit_circle(pts) if len(pts) >= 3 else None
     if circle is None:  # too little outline: a box around the blob
-        cu, cv = (u.min() + u.max()) / 2, (top.min() + bottom.max()) / 2
-        radius = max((bottom.max() - top.min()) / 2, step / 2)
+        cu, cv = (min(u) + max(u)) / 2, (min(top) + max(bottom)) / 2
+        radius = max((max(bottom) - min(top)) / 2, step / 2)
     else:
         cu, cv, radius = circle
     return ball_percept(ctx, cu, cv, radius)
@@ -79,16 +80,36 @@ def ball_percept(ctx: VisionContext, cu: float, cv: float, radius: float) -> Bal
     return BallPercept(distance, bearing, by_size, by_geometry)
 
 
-def _fit_circle(pts: np.ndarray) -> tuple[float, float, float] | None:
-    """Algebraic least-squares circle through outline points (u, v)."""
-    x, y = pts[:, 0], pts[:, 1]
-    a = np.column_stack([2 * x, 2 * y, np.ones(len(x))])
-    try:
-        sol = np.linalg.solve(a.T @ a, a.T @ (x * x + y * y))
-    except np.linalg.LinAlgError:
+def _fit_circle(pts: list[tuple[float, float]]) -> tuple[float, float, float] | None:
+    """Algebraic least-squares circle through outline points (u, v): the normal equations
+    of 2 u a + 2 v b + c = u^2 + v^2, solved by Cramer's rule in plain floats."""
+    n = float(len(pts))
+    sx = sy = sxx = syy = sxy = rx = ry = r1 = 0.0
+    for x, y in pts:
+        q = x * x + y * y
+        sx += x
+        sy += y
+        sxx += x * x
+        syy += y * y
+        sxy += x * y
+        rx += q * x
+        ry += q * y
+        r1 += q
+    # rows (2x, 2y, 1) . (a, b, c): A^T A and A^T r with the factors of two folded in
+    m = ((4 * sxx, 4 * sxy, 2 * sx), (4 * sxy, 4 * syy, 2 * sy), (2 * sx, 2 * sy, n))
+    r = (2 * rx, 2 * ry, r1)
+    det = _det3(m)
+    if abs(det) < 1e-12 * max(1.0, abs(m[0][0] * m[1][1] * m[2][2])):
         return None
-    cu, cv, c = sol
+    cu = _det3(tuple((r[i], m[i][1], m[i][2]) for i in range(3))) / det
+    cv = _det3(tuple((m[i][0], r[i], m[i][2]) for i in range(3))) / det
+    c = _det3(tuple((m[i][0], m[i][1], r[i]) for i in range(3))) / det
     r2 = c + cu * cu + cv * cv
-    if not np.isfinite(r2) or r2 <= 0:
+    if not math.isfinite(r2) or r2 <= 0:
         return None
-    return float(cu), float(cv), math.sqrt(r2)
+    return cu, cv, math.sqrt(r2)
+
+
+def _det3(m: tuple[tuple[float, float, float], ...]) -> float:
+    (a, b, c), (d, e, f), (g, h, i) = m
+    return a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g)

@@ -22,6 +22,17 @@ MIN_GOAL_AREA = 6
 MAX_BLOBS = 6  # blobs of one colour considered
 ROBOT_CLASSES = (ColorClass.GREY, ColorClass.RED, ColorClass.BLUE)
 EDGE_REACH = 12  # pixels searched either side of a scan line for a goal's end
+_ROBOT_LUT = np.zeros(256, dtype=bool)
+_ROBOT_LUT[list(ROBOT_CLASSES)] = True
+
+
+def _median(values: np.ndarray) -> float:
+    """``np.median`` of a small array, without its general machinery (several times faster)."""
+    ordered = np.sort(values, axis=None)
+    n = len(ordered)
+    if n % 2:
+        return float(ordered[n // 2])
+    return (float(ordered[n // 2 - 1]) + float(ordered[n // 2])) / 2
 
 
 def detect_landmarks(ctx: VisionContext) -> list[LandmarkPercept]:
@@ -62,7 +73,7 @@ def _beacon(
     # stacked: the lower blob starts right where the upper one ends on the shared lines
     v_end_upper = ctx.lines.v[common, eu[iu]]
     v_start_lower = ctx.lines.v[common, fl[il]]
-    if np.median(np.abs(v_start_lower - v_end_upper - 1)) > 3:
+    if _median(np.abs(v_start_lower - v_end_upper - 1)) > 3:
         return None
     name = "beacon_left" if upper_color == "yellow" else "beacon_right"
     mark = ctx.field.landmark(name)
@@ -107,7 +118,7 @@ def _pole_foot(ctx: VisionContext, line: int, last: int) -> float | None:
 def _goal(ctx: VisionContext, blob: Blob, color: str) -> list[LandmarkPercept]:
     lines, first, last = blob.per_line()
     runs = last - first + 1
-    full = runs >= 0.5 * np.median(runs)  # drop blended scraps at the goal's ends
+    full = runs >= 0.5 * _median(runs)  # drop blended scraps at the goal's ends
     lines, last = lines[full], last[full]
     k = ctx.camera.intrinsics
     lv = ctx.lines
@@ -179,7 +190,7 @@ def _outer_edge(ctx: VisionContext, cls: int, u: int, v: int, side: str) -> floa
         edge = i + int(gaps[0])
         outside = classes[edge : edge + 4]
     # beside a post is carpet, a line or sky; a robot's colours mean it hides the goal's end
-    if np.isin(outside, ROBOT_CLASSES).any():
+    if _ROBOT_LUT.take(outside).any():
         return None
     return float(u0 + edge)
 
@@ -196,7 +207,7 @@ def _on_goal_line(ctx: VisionContext, u: float, v: float, side: str) -> bool:
     # a thin far line is blended with the carpet: look for a bright grey pixel, not a class
     grey = np.abs(patch[:, 1] - 128) + np.abs(patch[:, 2] - 128) <= 40
     y = patch[:, 0]
-    return bool((grey & (y >= np.median(y) + 20)).any() or (grey & (y >= 180)).any())
+    return bool((grey & (y >= _median(y) + 20)).any() or (grey & (y >= 180)).any())
 
 
 def _class_of(color: str) -> ColorClass:

@@ -64,6 +64,18 @@ class Blob:
         if not self.ordered:
             order = np.lexsort((sample, line))
             line, sample = line.take(order), sample.take(order)
+        if len(line) <= 48:  # a small blob: plain Python beats the array calls
+            lines, firsts, lasts = [], [], []
+            previous = -1
+            for li, si in zip(line.tolist(), sample.tolist(), strict=True):
+                if li != previous:
+                    lines.append(li)
+                    firsts.append(si)
+                    lasts.append(si)
+                    previous = li
+                else:
+                    lasts[-1] = si
+            return np.array(lines), np.array(firsts), np.array(lasts)
         change = np.flatnonzero(line[1:] != line[:-1])
         starts = np.concatenate(([0], change + 1))
         ends = np.concatenate((change, [len(line) - 1]))

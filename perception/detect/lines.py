@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from functools import lru_cache
 from operator import mul
 
 import numpy as np
@@ -46,71 +47,93 @@ def detect_line_points(ctx: VisionContext) -> tuple[np.ndarray, np.ndarray]:
     if lines.columns is None:  # rolled scan lines: interpolate the sample's pixel
         samples = ctx.samples
         y = samples[..., 0].astype(np.int16)
-        line, centre = _stripes(ctx, y, lambda li, s: samples[li, s])
+        flat_samples = samples.reshape(-1, 3)
+        line, centre = _stripes(ctx, y, lambda i: flat_samples[i])
         keep = centre >= lines.horizon[line] + 1
         line, centre = line[keep], centre[keep]
         s = np.floor(centre).astype(int)
         uv = np.column_stack([lines.u[line, s] + 0.5, lines.v[line, s] + (centre - s)])
     else:
         top = int(lines.horizon[0])
-        rows = np.arange(top + ROW_STEP // 2, k.height, ROW_STEP)
         cols = lines.columns
-        n_cols, n = len(cols), max(k.height, k.width)
-        y = np.empty((n_cols + len(rows), n), dtype=np.int16)
+        n_cols = len(cols)
+        rows, index, base, along, start = _layout(
+            k.width, k.height, lines.step, cols[0], n_cols, top
+        )
+        y = np.empty(index.shape, dtype=np.int16)
         y[:n_cols, : k.height] = image[:, cols[0] :: lines.step, 0][:, :n_cols].T
         y[:n_cols, k.height :] = y[:n_cols, k.height - 1 : k.height]
         y[n_cols:, : k.width] = image[rows, :, 0]
         y[n_cols:, k.width :] = y[n_cols:, k.width - 1 : k.width]
-
-        def pixels(li: np.ndarray, s: np.ndarray) -> np.ndarray:
-            down = li < n_cols
-            u = np.where(down, cols[np.minimum(li, n_cols - 1)], s)
-            v = np.where(down, s, rows[np.maximum(li - n_cols, 0)])
-            return image[v, u]
-
-        line, centre = _stripes(ctx, y, pixels)
-        down = line < n_cols
-        keep = ~down | (centre >= top + 1)
-        line, centre, down = line[keep], centre[keep], down[keep]
-        u = np.where(down, cols[np.minimum(line, n_cols - 1)] + 0.5, centre)
-        v = np.where(down, centre, rows[np.maximum(line - n_cols, 0)] + 0.5)
-        uv = np.column_stack([u, v])
+        flat_image, flat_index = image.reshape(-1, 3), index.ravel()
+        line, centre = _stripes(ctx, y, lambda i: flat_image[flat_index.take(i)])
+        keep = centre >= start[line]
+        line, centre = line[keep], centre[keep]
+        uv = base[line] + centre[:, None] * along[line]
     xy, valid = ctx.camera.back_project(uv, 0.0)
     return uv[valid], xy[valid]
 
 
+@lru_cache(maxsize=256)
+def _layout(
+    width: int, height: int, step: int, first: int, n_cols: int, top: int
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Where the samples of the line scan lie, by the horizon's row ``top``: the extra rows
+    scanned, each sample's flat pixel index (L, S), and per scan line the image point of
+    sample 0 and the step from one sample to the next (L, 2) and its first sample below
+    the horizon (L,). Columns come first (padded to S samples), then rows."""
+    rows = np.arange(top + ROW_STEP // 2, height, ROW_STEP)
+    n = max(width, height)
+    s = np.arange(n)
+    cols = first + step * np.arange(n_cols)
+    index = np.concatenate(
+        [
+            np.minimum(s, height - 1)[None, :] * width + cols[:, None],
+            rows[:, None] * width + np.minimum(s, width - 1)[None, :],
+        ]
+    )
+    base = np.concatenate(
+        [
+            np.column_stack([cols + 0.5, np.zeros(n_cols)]),
+            np.column_stack([np.zeros(len(rows)), rows + 0.5]),
+        ]
+    )
+    along = np.concatenate([np.tile([0.0, 1.0], (n_cols, 1)), np.tile([1.0, 0.0], (len(rows), 1))])
+    start = np.concatenate([np.full(n_cols, top + 1.0), np.full(len(rows), -np.inf)])
+    return rows, index, base, along, start
+
+
 def _stripes(
-    ctx: VisionContext, y: np.ndarray, pixels: Callable[[np.ndarray, np.ndarray], np.ndarray]
+    ctx: VisionContext, y: np.ndarray, pixels: Callable[[np.ndarray], np.ndarray]
 ) -> tuple[np.ndarray, np.ndarray]:
     """Bright, grey stripes on green along the rows of the brightness ``y`` (L, S): row
-    index and centre position (sample coordinates, continuous). ``pixels(line, sample)``
-    gives the YUV values of samples."""
+    index and centre position (sample coordinates, continuous). ``pixels(index)`` gives
+    the YUV values of samples by flat index ``line * S + sample``."""
     seg = edge_runs(y, THRESHOLD)
     if len(seg) < 2:
         return np.zeros(0, dtype=int), np.zeros(0)
+    value, lines, first, end = seg.value, seg.line, seg.start, seg.end
     # a rise, then a fall on the same line with at most MAX_GAP flat steps between (a run
-    # between a rise and a fall is flat); direct pairs first, as the scan order of old
-    rise, fall = seg.value[:-1] == RISING, seg.value[1:] == FALLING
-    pair = rise & fall & (seg.line[:-1] == seg.line[1:])
-    gap = seg.start[1:] - seg.end[:-1]
-    i = np.flatnonzero(pair & (gap == 0))
-    j = np.flatnonzero(pair & (gap > 0) & (gap <= MAX_GAP))
-    rise = np.concatenate([i, j])
-    fall = rise + 1
-    line = seg.line[rise]
-    # edge positions in sample coordinates: step k lies between samples k and k + 1
-    up = (seg.start[rise] + seg.end[rise] + 1) / 2
-    down = (seg.start[fall] + seg.end[fall] + 1) / 2
-    centre = (up + down) / 2
-    before = np.maximum(seg.start[rise] - 1, 0)
-    middle = np.minimum(np.floor(centre).astype(int), y.shape[1] - 1)
-    mid_yuv = pixels(line, middle).astype(int)
-    grey = np.abs(mid_yuv[:, 1] - 128) + np.abs(mid_yuv[:, 2] - 128) <= MAX_CHROMA
-    rise_height = mid_yuv[:, 0] - y[line, before].astype(int)
-    ok = grey & (rise_height >= 2 * THRESHOLD)
-    line, centre, before = line[ok], centre[ok], before[ok]
-    on_green = ctx.table.classify(pixels(line, before)) == ColorClass.GREEN
-    return line[on_green], centre[on_green]
+    # between a rise and a fall is flat); direct pairs first, then the others
+    pair = (value[:-1] == RISING) & (value[1:] == FALLING) & (lines[:-1] == lines[1:])
+    gap = first[1:] - end[:-1]
+    rise = np.flatnonzero(pair & (gap <= MAX_GAP))
+    rise = rise.take(np.argsort(gap.take(rise) > 0, kind="stable"))
+    line = lines.take(rise)
+    # edge positions in sample coordinates: step k lies between samples k and k + 1; the
+    # centre is the mean of the rise's and the fall's middles
+    start = first.take(rise)
+    centre = (start + end.take(rise) + first.take(rise + 1) + end.take(rise + 1) + 2) / 4
+    n = y.shape[1]
+    before = line * n + np.maximum(start - 1, 0)
+    middle = line * n + np.minimum(centre.astype(int), n - 1)
+    yuv = pixels(np.concatenate([middle, before]))  # both in one gather
+    mid = yuv[: len(rise)].astype(int)
+    grey = np.abs(mid[:, 1] - 128) + np.abs(mid[:, 2] - 128) <= MAX_CHROMA
+    rise_height = mid[:, 0] - y.ravel().take(before)
+    on_green = ctx.table.classify(yuv[len(rise) :]) == ColorClass.GREEN
+    ok = grey & (rise_height >= 2 * THRESHOLD) & on_green
+    return line[ok], centre[ok]
 
 
 def to_line_points(xy: np.ndarray) -> list[LinePoint]:

@@ -15,7 +15,7 @@ from functools import lru_cache
 import cv2
 import numpy as np
 
-from perception.camera import NEAR, Camera
+from perception.camera import NEAR, Camera, CameraIntrinsics
 from perception.colors import PALETTE, SURFACE_CLASS
 from perception.scene import Scene
 from sim2d.field import FieldGeometry
@@ -128,7 +128,8 @@ class Renderer:
                 items.append(("ball", 0, obj))
             elif kind == "goal":
                 color = obj.name.split("_")[0]
-                for wall in scene.field_to_camera(walls[color]):
+                m, offset = scene.field_to_camera_map
+                for wall in (np.dot(walls[color].reshape(-1, 3), m) + offset).reshape(-1, 4, 3):
                     items.append(("cam", len(cam_polys), colors[color]))
                     cam_polys.append(wall)
             elif kind == "post":
@@ -147,17 +148,16 @@ class Renderer:
                 body += _upright(x, y, lk.radius, 0.0, lk.height)
                 items.append(("body", len(body), colors[obj.name]))
                 body += _upright(x, y, lk.radius, lk.jersey_bottom, lk.jersey_top)
-        # every polygon's corners in camera coordinates, four per polygon
-        polys = [cam.to_camera(np.array(body))] if body else []
-        polys += [w for w in cam_polys]
-        corners = np.concatenate(polys) if polys else np.zeros((0, 3))
+        # every polygon's corners in camera coordinates, four per polygon, and their
+        # fixed-point pixels (the intrinsics folded into one product)
+        polys = [np.dot(body, cam.rotation.T) - cam.rotation[:, 2] * cam.height] if body else []
+        corners = np.concatenate(polys + cam_polys) if polys or cam_polys else np.zeros((0, 3))
         n_body = len(body)
-        front = corners[:, 2] > 2 * NEAR
-        k = cam.intrinsics
-        depth = np.where(front, corners[:, 2], 1.0)
-        pix = np.empty((len(corners), 2), dtype=np.int32)
-        pix[:, 0] = ((k.cx + k.fx * corners[:, 0] / depth) * SCALE).clip(-LIMIT, LIMIT)
-        pix[:, 1] = ((k.cy + k.fy * corners[:, 1] / depth) * SCALE).clip(-LIMIT, LIMIT)
+        front = (corners[:, 2] > 2 * NEAR).reshape(-1, 4).all(axis=1).tolist()
+        h = np.dot(corners, _pixel_map(cam.intrinsics))
+        with np.errstate(divide="ignore", invalid="ignore"):
+            pix = (h[:, :2] / h[:, 2:]).clip(-LIMIT, LIMIT)
+        pix = np.nan_to_num(pix).astype(np.int32)  # corners behind the lens: clipped below
         for what, i, arg in items:
             if what == "ball":
                 ball = arg
@@ -166,7 +166,7 @@ class Renderer:
                 cv2.circle(image, centre, radius, colors["ball"], -1, line_type, SHIFT)
                 continue
             j = i if what == "body" else n_body + 4 * i
-            if front[j : j + 4].all():
+            if front[j // 4]:
                 poly = pix[j : j + 4]
             else:
                 poly = _to_pixels(cam, corners[j : j + 4])
@@ -202,6 +202,14 @@ class Renderer:
             plus[i, dv : dv + height, du : du + width],
             minus[i, dv : dv + height, du : du + width],
         )
+
+
+@lru_cache(maxsize=4)
+def _pixel_map(k: CameraIntrinsics) -> np.ndarray:
+    """Camera coordinates (right, down, depth) times this: homogeneous fixed-point pixels."""
+    return np.array(
+        [[k.fx * SCALE, 0.0, 0.0], [0.0, k.fy * SCALE, 0.0], [k.cx * SCALE, k.cy * SCALE, 1.0]]
+    )
 
 
 @lru_cache(maxsize=4)
@@ -272,9 +280,7 @@ def _ground_quads(scene: Scene) -> np.ndarray:
     corners = feats.stripe_corners.reshape(-1, 12).take(seen, axis=0).reshape(-1, 3)
     m, offset = scene.field_to_camera_map
     k = scene.camera.intrinsics
-    km = np.array(
-        [[k.fx * SCALE, 0.0, 0.0], [0.0, k.fy * SCALE, 0.0], [k.cx * SCALE, k.cy * SCALE, 1.0]]
-    )
+    km = _pixel_map(k)
     plane = 2 * NEAR + scene.field.line_width
     z = np.dot(ends_seen.reshape(-1, 3), m[:, 2]) + offset[2]  # depth of a0, b0, a1, b1, ...
     za, zb = z[0::2], z[1::2]

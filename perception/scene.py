@@ -488,9 +488,9 @@ class Scene:
             v = k.cy + k.fy * p[..., 1] / depth
         hit = (s >= 0) & (s <= 1) & (depth > NEAR) & (u >= 0) & (u < k.width)
         hit &= (v >= 0) & (v < k.height)
-        si, ki = np.nonzero(hit)
-        segs = body[si]
-        ground = segs[:, 0] + s[si, ki][:, None] * (segs[:, 1] - segs[:, 0])
+        idx = np.flatnonzero(hit)
+        segs = body.take(idx // hit.shape[1], axis=0)
+        ground = segs[:, 0] + s.take(idx)[:, None] * (segs[:, 1] - segs[:, 0])
         if min_width_px > 0 and len(ground):
             # a line of width w at ground distance d is fy h w / (h^2 + d^2) pixels thick
             # (seen across; seen along it looks thicker, which the fitted rates absorb)

@@ -107,6 +107,7 @@ class SoccerAgent:
         self.role = ""  # the capacity state executed in the last tick ("" when none)
         self.kicked = False  # a kick was commanded this tick
         self.foreign_messages = 0
+        self.lost_frames = 0  # camera frames the perception failed on (counted, not fatal)
         self.profile = dict.fromkeys(LAYERS, 0.0)
         self.cycles = 0  # cognition cycles run
         self._executing: tuple[int, ...] = ()
@@ -142,7 +143,11 @@ class SoccerAgent:
     def _think(self, obs: Observation) -> Command:
         clock = wallclock.perf_counter
         t0 = clock()
-        percepts = self.camera.perceive(obs.sensors)
+        try:
+            percepts = self.camera.perceive(obs.sensors)
+        except Exception:  # noqa: BLE001 - a frame the camera model cannot make is a lost frame
+            self.lost_frames += 1
+            percepts = Percepts(time=obs.time)
         if self.acoustic is not None:
             percepts.acoustic = self._listen(obs.sensors)
         t1 = clock()

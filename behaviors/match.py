@@ -69,6 +69,7 @@ class MatchReport:
     cpu: float  # s of this process
     profile: dict[str, float] = field(default_factory=dict)  # cpu/wall s per layer
     controller_errors: dict[str, int] = field(default_factory=dict)
+    lost_frames: int = 0  # camera frames perception failed on (all robots)
 
     @property
     def realtime(self) -> float:
@@ -91,6 +92,7 @@ class MatchReport:
             "realtime": self.realtime,
             "profile": self.profile,
             "controller_errors": self.controller_errors,
+            "lost_frames": self.lost_frames,
         }
 
 
@@ -169,6 +171,7 @@ def run_match(
         cpu=cpu,
         profile=profile,
         controller_errors=dict(result.controller_errors),
+        lost_frames=sum(a.lost_frames for a in agents.values()),
     )
 
 
@@ -280,6 +283,8 @@ def format_report(report: MatchReport) -> str:
     lines += ["", f"time by layer: {split}"]
     if report.controller_errors:
         lines.append(f"controller errors: {report.controller_errors}")
+    if report.lost_frames:
+        lines.append(f"camera frames lost to perception errors: {report.lost_frames}")
     return "\n".join(lines)
 
 

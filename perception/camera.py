@@ -31,6 +31,11 @@ class CameraIntrinsics:
     height: int = ERS7_HEIGHT
     hfov: float = ERS7_HFOV  # radians
     vfov: float = ERS7_VFOV
+    # focal lengths and image centre in pixels, computed once (read many times per frame)
+    fx: float = field(init=False, repr=False, compare=False)
+    fy: float = field(init=False, repr=False, compare=False)
+    cx: float = field(init=False, repr=False, compare=False)
+    cy: float = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         for name in ("width", "height"):
@@ -43,17 +48,10 @@ class CameraIntrinsics:
                 raise CameraError(
                     f"camera {name}={value!r} rad: a field of view must lie in (0, pi)"
                 )
-
-        # focal lengths and centre, computed once (read many times per frame)
         object.__setattr__(self, "fx", self.width / 2 / math.tan(self.hfov / 2))
         object.__setattr__(self, "fy", self.height / 2 / math.tan(self.vfov / 2))
         object.__setattr__(self, "cx", self.width / 2)
         object.__setattr__(self, "cy", self.height / 2)
-
-    fx: float = field(init=False, repr=False, compare=False)  # pixels
-    fy: float = field(init=False, repr=False, compare=False)
-    cx: float = field(init=False, repr=False, compare=False)
-    cy: float = field(init=False, repr=False, compare=False)
 
 
 ERS7 = CameraIntrinsics()

@@ -155,9 +155,8 @@ class Renderer:
         n_body = len(body)
         front = (corners[:, 2] > 2 * NEAR).reshape(-1, 4).all(axis=1).tolist()
         h = np.dot(corners, _pixel_map(cam.intrinsics))
-        with np.errstate(divide="ignore", invalid="ignore"):
-            pix = (h[:, :2] / h[:, 2:]).clip(-LIMIT, LIMIT)
-        pix = np.nan_to_num(pix).astype(np.int32)  # corners behind the lens: clipped below
+        # (corners behind the lens get a floored depth here; their polygons are clipped below)
+        pix = (h[:, :2] / np.maximum(h[:, 2:], 2 * NEAR)).clip(-LIMIT, LIMIT).astype(np.int32)
         for what, i, arg in items:
             if what == "ball":
                 ball = arg

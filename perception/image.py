@@ -285,9 +285,8 @@ def _ground_quads(scene: Scene) -> np.ndarray:
     za, zb = z[0::2], z[1::2]
     keep = np.maximum(za, zb) > plane
     cam = np.dot(corners, m) + offset
-    cut = np.minimum(za, zb) < plane
-    if cut.any():  # stripes of the (few) cut lines from their cut centres
-        cut = np.flatnonzero(keep & cut)
+    cut = np.flatnonzero(keep & (np.minimum(za, zb) < plane))
+    if len(cut):  # stripes of the (few) cut lines from their cut centres
         ends = (np.dot(ends_seen[cut].reshape(-1, 3), m) + offset).tolist()
         sides = np.dot(sides_seen[cut], m).tolist()
         quads = []

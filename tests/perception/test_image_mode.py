@@ -90,3 +90,12 @@ def test_debug_image_is_written(frame, tmp_path):
     perception.perceive(f)
     out = save_debug_image(tmp_path / "dbg" / "cam.png", perception.last, Camera.from_head(f.head))
     assert out.exists() and out.stat().st_size > 1000
+
+
+def test_lines_only_behind_the_lens_are_not_drawn(frame):
+    # a view where a field line lies next to the camera but wholly behind its near plane,
+    # and no line is cut by it
+    f = frame(x=-1.4507, y=-1.6612, theta=-2.4329, pan=0.8266, tilt=-0.0381, height=0.2569)
+    perception = ImagePerception(seed=1)
+    perception.perceive(f)
+    assert perception.last is not None and perception.last.image.shape == (160, 208, 3)

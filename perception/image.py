@@ -268,9 +268,10 @@ def _ground_quads(scene: Scene) -> np.ndarray:
     """Pixel polygons (N, 4, 2) of the field lines as ground stripes of the line width; a
     stripe that reaches behind the camera is cut a little in front of the lens first.
 
-    Stripes whose bounding sphere is outside the view are dropped first; then the work is
-    a dozen array calls, with the camera's intrinsics folded into the field-to-camera map
-    (homogeneous fixed-point pixels in one product).
+    Stripes whose bounding sphere is outside the view are dropped first, those whose image
+    misses the image at the end; the work is a dozen array calls, with the camera's
+    intrinsics folded into the field-to-camera map (homogeneous fixed-point pixels in one
+    product).
     """
     feats = scene.features
     seen = scene.segments_in_view(scene.field.line_width)
@@ -305,7 +306,11 @@ def _ground_quads(scene: Scene) -> np.ndarray:
             )
         cam.reshape(-1, 4, 3)[cut] = quads
     h = np.dot(cam, km).reshape(-1, 4, 3)[keep]
-    return (h[..., :2] / h[..., 2:]).clip(-LIMIT, LIMIT).astype(np.int32)
+    pix = h[..., :2] / h[..., 2:]
+    # stripes beside the image go (anti-aliasing would bleed those just outside into it)
+    lo, hi = pix.min(axis=1), pix.max(axis=1)
+    inside = (hi >= 0).all(axis=1) & (lo <= (k.width * SCALE, k.height * SCALE)).all(axis=1)
+    return pix[inside].clip(-LIMIT, LIMIT).astype(np.int32)
 
 
 def _sky_polygon(cam: Camera) -> np.ndarray | None:

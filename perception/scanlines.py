@@ -132,11 +132,11 @@ def intensity_states(y: np.ndarray, threshold: int) -> np.ndarray:
 
 def edge_runs(y: np.ndarray, threshold: int) -> Segments:
     """The rising and falling runs of ``intensity_states(y, threshold)`` only, in scan order
-    (``y`` (L, S) int16). Flat runs are left out: most steps of a camera image are flat, so
+    (``y`` (L, S) brightness). Flat runs are left out: most steps of a camera image are flat, so
     working on the few others costs much less than run-length coding everything."""
     n_lines, n = y.shape
     d = np.zeros((n_lines, n), dtype=np.int16)  # the extra last step is flat: a line break
-    np.subtract(y[:, 1:], y[:, :-1], out=d[:, :-1])
+    np.subtract(y[:, 1:], y[:, :-1], out=d[:, :-1], dtype=np.int16)  # also for uint8 input
     flat = d.ravel()
     idx = np.flatnonzero(np.abs(flat) > threshold)
     value = np.sign(flat.take(idx))

@@ -54,3 +54,5 @@ def test_edge_runs_are_the_non_flat_intensity_segments():
     for name in ("line", "start", "end", "value"):
         assert getattr(edges, name).tolist() == getattr(full, name)[keep].tolist(), name
     assert len(edge_runs(np.full((3, 8), 7, dtype=np.int16), 10)) == 0
+    as_bytes = edge_runs(y.astype(np.uint8), 10)  # no wrap-around of falling uint8 steps
+    assert as_bytes.value.tolist() == edges.value.tolist()

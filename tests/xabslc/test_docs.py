@@ -97,9 +97,11 @@ def test_edge_labels_are_short_and_tooltips_full(site: Path) -> None:
     label = re.search(r'label="([^"]*)"', rest).group(1)
     tooltip = re.search(r'tooltip="([^"]*)"', rest).group(1)
     assert label.endswith("...") and len(label) < len(tooltip)
-    assert "state_time > 1500" in tooltip and "conflict" in tooltip
+    # the numbers are the behaviour's to tune; the shape of the condition is what is shown
+    waited = re.search(r"state_time > \d+", tooltip)
+    assert waited and "conflict" in tooltip
     svg = (site / "graphs" / "option-field_player.svg").read_text()
-    assert "state_time &gt; 1500" in svg  # the tooltip survives rendering (xlink:title)
+    assert waited.group().replace(">", "&gt;") in svg  # the tooltip survives rendering
 
 
 def test_self_loops_on_request(program, tmp_path: Path, monkeypatch) -> None:
@@ -266,7 +268,7 @@ def test_transition_conditions_read_like_the_source(program) -> None:
 
     option = program.options["pass_play"]
     found = {e.target: e for e in edges(option, option.state("prepare"))}
-    assert found["execute_pass"].condition == "state_time <= 7000 && action_done"
+    assert re.fullmatch(r"state_time <= \d+ && action_done", found["execute_pass"].condition)
     assert found["execute_pass"].label == "action_done"
     assert found["prepare"].self_loop and found["prepare"].label == "else"
     (done,) = edges(option, option.state("finished"))

@@ -31,6 +31,8 @@ import json  # noqa: E402
 import time  # noqa: E402
 import warnings  # noqa: E402
 
+import cv2  # noqa: E402
+
 from behaviors.match import MatchSpec, run_match  # noqa: E402
 from sim2d.match import Match  # noqa: E402
 from sim2d.scripted import ChaseBall  # noqa: E402
@@ -54,6 +56,7 @@ def scripted_baseline(spec: MatchSpec) -> tuple[float, float]:
 
 def main() -> int:
     warnings.filterwarnings("ignore", category=RuntimeWarning)
+    cv2.setNumThreads(1)  # one core: OpenCV's drawing would otherwise use worker threads
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("--geometric", type=float, default=1200.0, help="playing s (full: 1200)")
     p.add_argument("--image", type=float, default=240.0, help="playing s in image mode")

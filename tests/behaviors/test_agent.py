@@ -124,3 +124,23 @@ def test_motion_walks_behind_the_ball_and_kicks_only_in_reach() -> None:
     assert go_to((0.0, 0.0), 0.0) == (0.0, 0.0, 0.0)
     vx, vy, _ = limit(1.0, 1.0, 0.0)
     assert vx == pytest.approx(vy) and vy <= 0.2 + 1e-9
+
+
+def test_image_mode_agent_sees_the_ball_in_rendered_pixels(code: str) -> None:
+    from behaviors.agent import AgentOptions
+
+    agent = SoccerAgent(code, "red", 2, CONFIG, AgentOptions(perception="image"), seed=3)
+    x, y, theta = start_pose(CONFIG, 1, 2)
+    pose = Pose2D(x, y, theta)
+    ball = (x + 0.05, y + 0.6)  # in front of the robot (it faces +y)
+    for k in range(3):
+        agent.step(observe(2, pose, ball, time=k / 5))
+    assert agent.state is not None and agent.state.ball.valid
+    assert agent.inputs.ball_distance == pytest.approx(600.0, abs=150.0)
+
+
+def test_unknown_perception_mode_is_named() -> None:
+    from behaviors.sensors import make_camera
+
+    with pytest.raises(ValueError, match="perception mode 'sonar'"):
+        make_camera("sonar", CONFIG, 0)

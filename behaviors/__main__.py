@@ -42,7 +42,10 @@ def _common(p: argparse.ArgumentParser) -> None:
 
 
 def parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="python -m behaviors", description=__doc__.split("\n")[0])
+    p = argparse.ArgumentParser(
+        prog="python -m behaviors",
+        description="Matches and tournaments between XABSL behaviour folders (4-a-side soccer).",
+    )
     sub = p.add_subparsers(dest="command", required=True)
     m = sub.add_parser("match", help="play one match and print the score and statistics")
     _common(m)

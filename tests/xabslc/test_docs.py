@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import html
 import re
 import sys
 from pathlib import Path
@@ -91,17 +92,28 @@ def test_transitions_drawn_once_without_self_loops_and_common_ones_dashed(site: 
     assert ("striker", "supporter", False) in pairs
 
 
-def test_edge_labels_are_short_and_tooltips_full(site: Path) -> None:
-    edges = dot_edges(site, "field_player")
-    (rest,) = [r for a, b, r in edges if (a, b) == ("striker", "supporter")]
+def test_edge_labels_are_short_and_tooltips_full(program, site: Path) -> None:
+    from xabslc.docs.graphs import shorten
+    from xabslc.docs.transitions import edges
+
+    # the behaviour's conditions change as it is tuned: take the longest one it has now
+    option = program.options["field_player"]
+    longest = max(
+        (e for s in option.states for e in edges(option, s) if not e.self_loop),
+        key=lambda e: len(e.condition),
+    )
+    assert len(longest.condition) > 60, "the soccer team has a long condition to shorten"
+    (rest,) = [
+        r
+        for a, b, r in dot_edges(site, "field_player")
+        if (a, b) == (longest.source, longest.target)
+    ]
     label = re.search(r'label="([^"]*)"', rest).group(1)
     tooltip = re.search(r'tooltip="([^"]*)"', rest).group(1)
-    assert label.endswith("...") and len(label) < len(tooltip)
-    # the numbers are the behaviour's to tune; the shape of the condition is what is shown
-    waited = re.search(r"state_time > \d+", tooltip)
-    assert waited and "conflict" in tooltip
+    assert label == shorten(longest.label).replace("\n", "\\n") and len(label) < len(tooltip)
+    assert tooltip == longest.condition
     svg = (site / "graphs" / "option-field_player.svg").read_text()
-    assert waited.group().replace(">", "&gt;") in svg  # the tooltip survives rendering
+    assert html.escape(longest.condition, quote=False) in svg  # the tooltip survives rendering
 
 
 def test_self_loops_on_request(program, tmp_path: Path, monkeypatch) -> None:
@@ -277,6 +289,9 @@ def test_transition_conditions_read_like_the_source(program) -> None:
 
 def test_doc_comment_before_a_leading_else_is_shown(program) -> None:
     option = program.options["field_player"]
-    lines = decision_lines(option, option.state("striker"), Linker.of(program))
+    striker = option.state("striker")
+    assert striker.decision_doc, "the soccer striker documents its first own branch"
+    lines = decision_lines(option, striker, Linker.of(program))
     comments = [str(line.html) for line in lines if line.comment and not line.common]
-    assert comments == ["// two strikers after lost messages: the one farther away gives way"]
+    expected = [f"// {text.strip()}" for text in striker.decision_doc.strip().splitlines()]
+    assert comments == [html.escape(c, quote=False) for c in expected]

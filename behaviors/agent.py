@@ -34,6 +34,7 @@ from perception.percepts import Percepts
 from runtime import Engine, Host, MessageError
 from sim2d.config import MatchConfig
 from sim2d.controller import Command, Kick, Observation, Pose2D, SensorFrame
+from sim2d.game import start_pose as sim2d_start_pose
 from world import BallMessage, PoseBox, TeammateMessage, WorldModel, WorldState
 
 # kick-off places in the team frame (mm): the kicking-off team and the other one
@@ -468,10 +469,5 @@ class SoccerAgent:
 
 
 def start_pose(config: MatchConfig, attack_sign: int, number: int) -> tuple[float, float, float]:
-    """Where the referee puts a robot at the start of a half (as ``sim2d.game`` does)."""
-    geo = config.field
-    s = attack_sign
-    if config.rules.start_positions == "sideline":
-        return -s * (0.5 + 0.6 * (number - 1)), -geo.half_width, math.pi / 2
-    x, y = KICKOFF_SPOTS[False][min(number, 4) - 1]
-    return s * x / 1000, s * y / 1000, 0.0 if s > 0 else math.pi
+    """Where the referee puts a robot at the start of a half: where its odometry starts."""
+    return sim2d_start_pose(config, attack_sign, number)

@@ -4,7 +4,7 @@ Percepts come from ``perception.geometric`` (the fast camera mode with its fitte
 on true poses of robots walking to random waypoints with noisy odometry; the world models'
 expected noise is read from the same noise model. Prints a table, then one JSON line.
 
-    .venv/bin/python benchmarks/world_models.py [--seconds 45] [--seed 1]
+    .venv/bin/python benchmarks/world_models.py [--seconds 40] [--seeds 2] [--kidnaps 5]
 """
 
 from __future__ import annotations

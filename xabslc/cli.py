@@ -62,6 +62,14 @@ class _Version(argparse.Action):
 
 
 def main(argv: list[str] | None = None) -> int:
+    try:
+        return _run(argv)
+    except BrokenPipeError:  # the reader went away (``xabslc ... | head``): not an error of ours
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 1
+
+
+def _run(argv: list[str] | None) -> int:
     args = _arguments().parse_args(argv)
     from . import compile_file
     from .diagnostics import render_all, to_json

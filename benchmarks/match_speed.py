@@ -35,7 +35,7 @@ import cv2  # noqa: E402
 
 from behaviors.match import MatchSpec, run_match  # noqa: E402
 from sim2d.match import Match  # noqa: E402
-from sim2d.scripted import ChaseBall  # noqa: E402
+from sim2d.scripted import chase_team  # noqa: E402
 
 LAYERS = ("physics", "perception", "world", "behaviour")
 
@@ -43,12 +43,7 @@ LAYERS = ("physics", "perception", "world", "behaviour")
 def scripted_baseline(spec: MatchSpec) -> tuple[float, float]:
     """Simulated seconds and CPU seconds of the same match with scripted controllers."""
     config = spec.config()
-    hl, hw = config.field.half_length, config.field.half_width
-    controllers = {
-        f"{team}{n}": ChaseBall(hl, hw)
-        for team in config.teams
-        for n in range(1, config.robots_per_team + 1)
-    }
+    controllers = chase_team(config)
     cpu = time.process_time()
     result = Match(config, spec.seed, controllers).run()
     return result.time, time.process_time() - cpu

@@ -24,7 +24,7 @@ import time
 from sim2d.config import MatchConfig, RulesConfig
 from sim2d.match import Match
 from sim2d.physics import Physics, cp
-from sim2d.scripted import ChaseBall
+from sim2d.scripted import chase_team
 
 SEED = 2008
 HALF = 600.0
@@ -62,13 +62,7 @@ def physics_only(seconds: float) -> tuple[float, float, float]:
 
 def full_match() -> tuple[Match, float, float]:
     cfg = config()
-    hl, hw = cfg.field.half_length, cfg.field.half_width
-    controllers = {
-        f"{team}{n}": ChaseBall(hl, hw, talk=True)
-        for team in cfg.teams
-        for n in range(1, cfg.robots_per_team + 1)
-    }
-    match = Match(cfg, SEED, controllers)
+    match = Match(cfg, SEED, chase_team(cfg, talk=True))
     start, cpu = time.perf_counter(), time.process_time()
     match.run()
     return match, time.perf_counter() - start, time.process_time() - cpu

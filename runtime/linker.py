@@ -76,13 +76,7 @@ def link_tables(graph: Graph, host: Host) -> Tables:
         if len(names) > 1:
             del tables.elements[element]  # ambiguous without context; resolved per enumeration
     for decl in graph.internals:
-        if decl.type.kind is Kind.ENUM and decl.type.enum not in enums:
-            tables.problem(
-                "enum",
-                decl.type.enum,
-                f"enumeration {decl.type.enum}: used by "
-                f"internal symbol {decl.name}, not registered",
-            )
+        if not _enum_known(tables, enums, decl.type, f"used by internal symbol {decl.name}"):
             continue
         initial = default_value(decl.type, enums)
         tables.slots[decl.name] = Slot(
@@ -92,13 +86,7 @@ def link_tables(graph: Graph, host: Host) -> Tables:
     for output in host.outputs.values():
         if output.name in tables.slots:
             continue
-        if output.type.kind is Kind.ENUM and output.type.enum not in enums:
-            tables.problem(
-                "enum",
-                output.type.enum,
-                f"enumeration {output.type.enum}: "
-                f"type of output symbol {output.name}, not registered",
-            )
+        if not _enum_known(tables, enums, output.type, f"type of output symbol {output.name}"):
             continue
         store = None if output.setter else tables.stored_values
         if store is not None:
@@ -107,13 +95,7 @@ def link_tables(graph: Graph, host: Host) -> Tables:
             output.name, output.type, False, len(tables.slots), store, output.initial
         )
     for symbol in host.inputs.values():
-        if symbol.type.kind is Kind.ENUM and symbol.type.enum not in enums:
-            tables.problem(
-                "enum",
-                symbol.type.enum,
-                f"enumeration {symbol.type.enum}: "
-                f"type of input symbol {symbol.name}, not registered",
-            )
+        if not _enum_known(tables, enums, symbol.type, f"type of input symbol {symbol.name}"):
             continue
         store = None if symbol.function else tables.input_values
         if store is not None:
@@ -129,3 +111,11 @@ def link_tables(graph: Graph, host: Host) -> Tables:
     for index, name in enumerate(host.behaviors):
         tables.behaviors[name] = index
     return tables
+
+
+def _enum_known(tables: Tables, enums: dict[str, Enumeration], type_: Type, user: str) -> bool:
+    """False (and the problem noted) when ``type_`` is an enumeration nobody registered."""
+    if type_.kind is Kind.ENUM and type_.enum not in enums:
+        tables.problem("enum", type_.enum, f"enumeration {type_.enum}: {user}, not registered")
+        return False
+    return True

@@ -14,7 +14,7 @@ from sim2d.config import ConfigError, MatchConfig, RulesConfig
 from sim2d.log import LogError, LoggedMatch, read_log
 from sim2d.match import Match, rerun
 from sim2d.render import RenderError, render_log
-from sim2d.scripted import ChaseBall, scripted_from_settings
+from sim2d.scripted import chase_team, scripted_from_settings
 
 
 def _match_parser() -> argparse.ArgumentParser:
@@ -73,12 +73,7 @@ def _play(ns: argparse.Namespace) -> int:
     if ns.every < 1:
         raise ConfigError("--every", f"{ns.every} must be at least 1")
     config = MatchConfig(rules=dataclasses.replace(RulesConfig(), **rules))
-    hl, hw = config.field.half_length, config.field.half_width
-    controllers = {
-        f"{team}{n}": ChaseBall(hl, hw)
-        for team in config.teams
-        for n in range(1, config.robots_per_team + 1)
-    }
+    controllers = chase_team(config)
     start = time.perf_counter()
     result = Match(config, ns.seed, controllers).run(ns.duration)
     wall = time.perf_counter() - start

@@ -135,14 +135,8 @@ class Physics:
     def place_robot(self, index: int, x: float, y: float, theta: float) -> None:
         """Put a robot at a pose, standing still, adding it to the space if it was removed."""
         rb = self.robots[index]
-        rb.body.position = (x, y)
-        rb.body.angle = theta
-        rb.body.velocity = (0.0, 0.0)
-        rb.body.angular_velocity = 0.0
-        rb.control.position = (x, y)
-        rb.control.angle = theta
-        rb.control.velocity = (0.0, 0.0)
-        rb.control.angular_velocity = 0.0
+        _hold(rb.body, x, y, theta)
+        _hold(rb.control, x, y, theta)
         if not rb.in_space:
             self.space.add(rb.body, rb.shape, rb.control, *rb.joints)
             rb.in_space = True
@@ -151,11 +145,7 @@ class Physics:
 
     def park_robot(self, index: int, x: float, y: float, theta: float) -> None:
         """Move a robot that is off the field (not in the space), e.g. to the bench."""
-        rb = self.robots[index]
-        rb.body.position = (x, y)
-        rb.body.angle = theta
-        rb.body.velocity = (0.0, 0.0)
-        rb.body.angular_velocity = 0.0
+        _hold(self.robots[index].body, x, y, theta)
         self.poses[index] = (x, y, theta)
 
     def remove_robot(self, index: int) -> None:
@@ -226,3 +216,11 @@ class Physics:
         )
         self.last_touch = shape.robot_index
         self.touch_count += 1
+
+
+def _hold(body: pymunk.Body, x: float, y: float, theta: float) -> None:
+    """Put a body at a pose, standing still."""
+    body.position = (x, y)
+    body.angle = theta
+    body.velocity = (0.0, 0.0)
+    body.angular_velocity = 0.0

@@ -11,9 +11,12 @@ import dataclasses
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from sim2d.controller import Command, Kick, Observation
+
+if TYPE_CHECKING:
+    from sim2d.config import MatchConfig
 
 
 @dataclass
@@ -83,6 +86,16 @@ class ChaseBall:
         else:
             command.walk = _go_to(me.x, me.y, me.theta, tx, ty, aim)
         return command
+
+
+def chase_team(config: MatchConfig, **options: Any) -> dict[str, ChaseBall]:
+    """A :class:`ChaseBall` for every robot of both teams (``options`` go to each of them)."""
+    hl, hw = config.field.half_length, config.field.half_width
+    return {
+        f"{team}{n}": ChaseBall(hl, hw, **options)
+        for team in config.teams
+        for n in range(1, config.robots_per_team + 1)
+    }
 
 
 def _go_to(

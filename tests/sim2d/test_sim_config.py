@@ -96,13 +96,9 @@ def test_unknown_setting_is_named_with_its_path() -> None:
 )
 def test_other_configurations_play(cfg: MatchConfig) -> None:
     from sim2d.match import Match
-    from sim2d.scripted import ChaseBall
+    from sim2d.scripted import chase_team
 
-    hl, hw = cfg.field.half_length, cfg.field.half_width
-    controllers = {
-        f"{t}{n}": ChaseBall(hl, hw) for t in cfg.teams for n in range(1, cfg.robots_per_team + 1)
-    }
-    match = Match(cfg, seed=1, controllers=controllers)
+    match = Match(cfg, seed=1, controllers=chase_team(cfg))
     result = match.run(25.0)
     assert result.controller_errors == {}
     assert kinds_of(result.events) >= {"INITIAL", "READY", "SET", "PLAYING"}

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 
 @dataclass(frozen=True)
@@ -29,8 +30,10 @@ class LandmarkPercept:
     distance_reliable: bool = True  # False when the object is cut by the image border
 
 
-@dataclass(frozen=True)
-class LinePoint:
+class LinePoint(NamedTuple):
+    """A point on a field line. A named tuple, not a dataclass: a frame has a hundred or
+    more, and a tuple is made several times faster."""
+
     x: float
     y: float
 
@@ -69,17 +72,5 @@ class Percepts:
 
 
 def line_points(xs: Iterable[float], ys: Iterable[float]) -> list[LinePoint]:
-    """Many ``LinePoint``s at once, equal to ``LinePoint(x, y)`` each.
-
-    A frame has a hundred or more; filling the instances' ``__dict__`` directly skips the
-    frozen dataclass ``__init__`` (its ``object.__setattr__`` calls cost about half the time).
-    """
-    new = object.__new__
-    out = []
-    for x, y in zip(xs, ys, strict=True):
-        p = new(LinePoint)
-        d = p.__dict__
-        d["x"] = x
-        d["y"] = y
-        out.append(p)
-    return out
+    """Many ``LinePoint``s at once, equal to ``LinePoint(x, y)`` each."""
+    return list(map(LinePoint._make, zip(xs, ys, strict=True)))

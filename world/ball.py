@@ -11,11 +11,10 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-import numpy as np
-
 from perception.percepts import BallPercept
 from sim2d.controller import Pose2D
-from world.frames import PoseUncertainty, rotation, to_field
+from world.frames import PoseUncertainty, field_point
+from world.kalman import Cov2, RollingBall, rotate
 from world.localization.noise import SensorNoise
 
 
@@ -48,84 +47,80 @@ class BallModel:
     def __init__(self, config: BallConfig | None = None, noise: SensorNoise | None = None) -> None:
         self.config = config or BallConfig()
         self.noise = noise or SensorNoise()
-        self.x = np.zeros(4)
-        self.P = np.eye(4) * 100.0
+        self.filter = RollingBall(0.0, 0.0, (100.0, 0.0, 100.0), 10.0)
         self.initialised = False
         self.seen_age = math.inf
         self.gated = 0  # consecutive gated percepts
         self.rejected = 0  # all gated percepts
+
+    @property
+    def x(self) -> list[float]:
+        """The state: body-frame position and velocity (x, y, vx, vy)."""
+        return self.filter.x
+
+    @property
+    def P(self) -> list[list[float]]:
+        """The state's covariance (4x4)."""
+        return self.filter.P
 
     def predict(self, odometry: Pose2D, dt: float) -> None:
         """Friction over ``dt``, then the robot's own body-frame motion ``odometry``."""
         self.seen_age += dt
         if not self.initialised:
             return
-        cfg = self.config
-        decay = math.exp(-cfg.friction * dt)
-        travel = (1.0 - decay) / cfg.friction if cfg.friction > 0 else dt
-        F = np.eye(4)
-        F[0, 2] = F[1, 3] = travel
-        F[2, 2] = F[3, 3] = decay
+        cfg, kf = self.config, self.filter
         q = cfg.accel_noise**2
-        Q = np.diag([0.25 * dt**4 * q, 0.25 * dt**4 * q, dt**2 * q, dt**2 * q])
-        x, P = F @ self.x, F @ self.P @ F.T + Q
-        R = rotation(-odometry.theta)
-        J = np.zeros((4, 4))
-        J[:2, :2] = J[2:, 2:] = R
-        x[:2] = R @ (x[:2] - (odometry.x, odometry.y))
-        x[2:] = R @ x[2:]
-        moved = math.hypot(odometry.x, odometry.y)
+        dt2 = dt * dt
+        kf.predict(dt, cfg.friction, 0.25 * dt2 * dt2 * q, dt2 * q)
+        kf.change_frame(odometry.x, odometry.y, odometry.theta)
         n = cfg.odometry_noise
-        dist = math.hypot(x[0], x[1])
+        moved = math.hypot(odometry.x, odometry.y)
+        dist = math.hypot(kf.x[0], kf.x[1])
         s_pos = (n * moved) ** 2 + (n * abs(odometry.theta) * dist) ** 2
-        self.x = x
-        self.P = J @ P @ J.T + np.diag([s_pos, s_pos, 0.0, 0.0])
+        P = kf.P
+        P[0][0] += s_pos
+        P[1][1] += s_pos
 
     def measurement(
         self, percept: BallPercept, distance_scale: float = 1.0
-    ) -> tuple[np.ndarray, np.ndarray]:
-        """The percept as a body point with its covariance (the distance spread times
+    ) -> tuple[float, float, Cov2]:
+        """The percept as a body point (x, y) with its covariance (the distance spread times
         ``distance_scale``)."""
-        d, b = self.noise.correct("ball", percept.distance), percept.bearing
-        sd = distance_scale * self.noise.distance_sigma("ball", d)
-        sb = d * self.noise.bearing_sigma("ball", d)
-        R = rotation(b)
-        return np.array([d * math.cos(b), d * math.sin(b)]), R @ np.diag([sd * sd, sb * sb]) @ R.T
+        noise = self.noise
+        d, b = noise.correct("ball", percept.distance), percept.bearing
+        sd = distance_scale * noise.distance_sigma("ball", d)
+        sb = d * noise.bearing_sigma("ball", d)
+        c, s = math.cos(b), math.sin(b)
+        return d * c, d * s, rotate((sd * sd, 0.0, sb * sb), c, s)
 
     def update(self, percept: BallPercept) -> bool:
         """Fuse one percept; False when it was gated out as an outlier."""
-        z, Rz = self.measurement(percept)
+        zx, zy, r = self.measurement(percept)
         if not self.initialised:
-            self._start(z, Rz)
+            self._start(zx, zy, r)
             return True
-        H = np.zeros((2, 4))
-        H[0, 0] = H[1, 1] = 1.0
-        y = z - self.x[:2]
-        S = self.P[:2, :2] + Rz
-        nis = float(y @ np.linalg.solve(S, y))
-        if nis > self.config.gate:
+        cfg, kf = self.config, self.filter
+        nis = kf.nis(zx, zy, r)
+        if nis > cfg.gate:
             self.gated += 1
-            if self.gated >= self.config.reset_after:
-                self._start(z, Rz)
+            if self.gated >= cfg.reset_after:
+                self._start(zx, zy, r)
                 return True
             self.rejected += 1
             # a surprise: the ball may have been kicked, so trust the prediction less
-            self.P = self.P * min(4.0 * nis / self.config.gate, self.config.max_inflation)
+            kf.scale(min(4.0 * nis / cfg.gate, cfg.max_inflation))
             return False
-        K = self.P @ H.T @ np.linalg.inv(S)
-        self.x = self.x + K @ y
-        self.P = (np.eye(4) - K @ H) @ self.P
-        speed = math.hypot(self.x[2], self.x[3])
-        if speed > self.config.max_speed:
-            self.x[2:] *= self.config.max_speed / speed
+        kf.correct(zx, zy, r)
+        x = kf.x
+        speed = math.hypot(x[2], x[3])
+        if speed > cfg.max_speed:
+            x[2] *= cfg.max_speed / speed
+            x[3] *= cfg.max_speed / speed
         self.gated, self.seen_age = 0, 0.0
         return True
 
-    def _start(self, z: np.ndarray, Rz: np.ndarray) -> None:
-        self.x = np.array([z[0], z[1], 0.0, 0.0])
-        self.P = np.zeros((4, 4))
-        self.P[:2, :2] = Rz
-        self.P[2, 2] = self.P[3, 3] = self.config.initial_speed_sigma**2
+    def _start(self, zx: float, zy: float, r: Cov2) -> None:
+        self.filter = RollingBall(zx, zy, r, self.config.initial_speed_sigma)
         self.initialised, self.gated, self.seen_age = True, 0, 0.0
 
     def estimate(
@@ -133,19 +128,19 @@ class BallModel:
     ) -> BallEstimate:
         """The ball in both frames; ``pose_sigma`` (the robot's own localisation uncertainty,
         or the older (position m, heading rad) pair) widens the field covariance."""
-        R = rotation(pose.theta)
-        body, vel = self.x[:2], self.x[2:]
-        fp, C = to_field(body, self.P[:2, :2], pose, PoseUncertainty.of(pose_sigma))
-        fv = R @ vel
-        V = R @ self.P[2:, 2:] @ R.T
+        (bx, by, vx, vy), P = self.filter.x, self.filter.P
+        c, s = math.cos(pose.theta), math.sin(pose.theta)
+        fx, fy, cov = field_point(
+            bx, by, (P[0][0], P[0][1], P[1][1]), pose, PoseUncertainty.of(pose_sigma)
+        )
         valid = self.initialised and self.seen_age <= self.config.lost_after
         return BallEstimate(
-            (float(body[0]), float(body[1])),
-            (float(vel[0]), float(vel[1])),
-            (float(fp[0]), float(fp[1])),
-            (float(fv[0]), float(fv[1])),
-            (float(C[0, 0]), float(C[0, 1]), float(C[1, 1])),
-            (float(V[0, 0]), float(V[0, 1]), float(V[1, 1])),
+            (bx, by),
+            (vx, vy),
+            (fx, fy),
+            (c * vx - s * vy, s * vx + c * vy),
+            cov,
+            rotate((P[2][2], P[2][3], P[3][3]), c, s),
             self.seen_age,
             valid,
         )

@@ -17,6 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from sim2d.controller import Pose2D
+from world.kalman import Cov2, rotate
 
 
 @dataclass(frozen=True)
@@ -42,19 +43,33 @@ class PoseUncertainty:
         return cls(position, position, heading)
 
 
-def rotation(angle: float) -> np.ndarray:
-    c, s = math.cos(angle), math.sin(angle)
-    return np.array([[c, -s], [s, c]])
+def field_point(
+    bx: float, by: float, covariance: Cov2, pose: Pose2D, sigma: PoseUncertainty
+) -> tuple[float, float, Cov2]:
+    """The body point (bx, by) with its covariance (xx, xy, yy) seen from ``pose``: the field
+    point and its field covariance (first-order propagation, see the module docstring)."""
+    c, s = math.cos(pose.theta), math.sin(pose.theta)
+    ox, oy = c * bx - s * by, s * bx + c * by  # the offset R b; the tangent is (-oy, ox)
+    xx, xy, yy = rotate(covariance, c, s)
+    st2 = sigma.theta * sigma.theta
+    return (
+        pose.x + ox,
+        pose.y + oy,
+        (
+            xx + sigma.x * sigma.x + st2 * oy * oy,
+            xy - st2 * ox * oy,
+            yy + sigma.y * sigma.y + st2 * ox * ox,
+        ),
+    )
 
 
 def to_field(
     body: np.ndarray, covariance: np.ndarray, pose: Pose2D, sigma: PoseUncertainty
 ) -> tuple[np.ndarray, np.ndarray]:
-    """The body point ``body`` (covariance ``covariance``) seen from ``pose`` as a field point
-    with its field covariance (first-order propagation, see the module docstring)."""
-    R = rotation(pose.theta)
-    offset = R @ np.asarray(body, dtype=float)
-    tangent = np.array([-offset[1], offset[0]])
-    C = R @ np.asarray(covariance, dtype=float) @ R.T
-    C = C + np.diag([sigma.x**2, sigma.y**2]) + sigma.theta**2 * np.outer(tangent, tangent)
-    return np.array([pose.x, pose.y]) + offset, C
+    """``field_point`` on arrays: the body point ``body`` (2) with its covariance (2x2) as a
+    field point (2) and its field covariance (2x2)."""
+    (bx, by), C = np.asarray(body, dtype=float), np.asarray(covariance, dtype=float)
+    fx, fy, (xx, xy, yy) = field_point(
+        float(bx), float(by), (float(C[0, 0]), float(C[0, 1]), float(C[1, 1])), pose, sigma
+    )
+    return np.array([fx, fy]), np.array([[xx, xy], [xy, yy]])

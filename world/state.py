@@ -11,7 +11,7 @@ from perception.percepts import BallPercept, Percepts
 from sim2d.controller import Pose2D
 from sim2d.field import FieldGeometry
 from world.ball import BallConfig, BallEstimate, BallModel
-from world.frames import PoseUncertainty, to_field
+from world.frames import PoseUncertainty, field_point
 from world.localization.box import PoseBox
 from world.localization.mci import ConstraintLocalizer, MciConfig
 from world.messages import BallMessage, TeammateMessage
@@ -146,10 +146,9 @@ class WorldModel:
     ) -> BallMessage:
         """This tick's ball percept as a field measurement: unlike the filtered estimate, its
         percept error is independent from tick to tick, which the team ball's filters assume."""
-        z, R = self.ball.measurement(percept, self.config.message_distance_scale)
-        (fx, fy), C = to_field(z, R, pose, pose_sigma)
-        cov = (float(C[0, 0]), float(C[0, 1]), float(C[1, 1]))
-        return BallMessage(self.number, (float(fx), float(fy)), cov)
+        bx, by, cov = self.ball.measurement(percept, self.config.message_distance_scale)
+        fx, fy, field_cov = field_point(bx, by, cov, pose, pose_sigma)
+        return BallMessage(self.number, (fx, fy), field_cov)
 
     def percept_message(self) -> BallMessage | None:
         """The ball seen this tick as a field measurement for teammates (None when unseen)."""

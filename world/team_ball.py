@@ -19,10 +19,11 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-import numpy as np
-
 from sim2d.field import FieldGeometry
+from world.kalman import Cov2, RollingBall
 from world.messages import BallMessage
+
+Point = tuple[float, float]
 
 
 @dataclass(frozen=True)
@@ -43,70 +44,62 @@ class TeamBallConfig:
     sender_window: int = 10  # iterations a sender counts as feeding a filter after its message
 
 
-class BallFilter:
+class BallFilter(RollingBall):
     """A Kalman filter of the ball's field position and velocity, started on one message."""
 
-    def __init__(self, z: np.ndarray, R: np.ndarray, speed_sigma: float) -> None:
-        self.x = np.array([z[0], z[1], 0.0, 0.0])
-        self.P = np.zeros((4, 4))
-        self.P[:2, :2] = R
-        self.P[2, 2] = self.P[3, 3] = speed_sigma**2
+    __slots__ = ("missed", "measurements", "senders")
+
+    def __init__(self, z: Point, r: Cov2, speed_sigma: float) -> None:
+        super().__init__(z[0], z[1], r, speed_sigma)
         self.missed = 0
         self.measurements = 1
         self.senders: dict[int, int] = {}  # sender -> iteration of its last measurement here
 
     @property
-    def position(self) -> tuple[float, float]:
-        return float(self.x[0]), float(self.x[1])
+    def position(self) -> Point:
+        return self.x[0], self.x[1]
 
     @property
     def variance(self) -> float:
-        return float(self.P[0, 0] + self.P[1, 1])
+        P = self.P
+        return P[0][0] + P[1][1]
 
     def time_update(
         self, dt: float, friction: float, accel_noise: float, position_noise: float = 0.0
     ) -> None:
-        decay = math.exp(-friction * dt)
-        F = np.eye(4)
-        F[0, 2] = F[1, 3] = (1.0 - decay) / friction if friction > 0 else dt
-        F[2, 2] = F[3, 3] = decay
-        q = accel_noise**2
-        walk = position_noise * dt
-        Q = np.diag([0.25 * dt**4 * q + walk, 0.25 * dt**4 * q + walk, dt * dt * q, dt * dt * q])
-        self.x = F @ self.x
-        self.P = F @ self.P @ F.T + Q
+        q, dt2 = accel_noise**2, dt * dt
+        self.predict(dt, friction, 0.25 * dt2 * dt2 * q + position_noise * dt, dt2 * q)
         self.missed += 1
 
-    def distance(self, z: np.ndarray, age: float) -> float:
+    def distance(self, z: Point, age: float) -> float:
         """Between an observation ``age`` seconds old and where this filter had the ball."""
         x = self.x
         return math.hypot(x[0] - age * x[2] - z[0], x[1] - age * x[3] - z[1])
 
-    def aged(self, z: np.ndarray, R: np.ndarray, age: float) -> tuple[np.ndarray, np.ndarray]:
+    def aged(self, z: Point, r: Cov2, age: float) -> tuple[Point, Cov2]:
         """An old observation moved forward by the filter's velocity, its covariance widened
         by the velocity's uncertainty over that time."""
         if age <= 0.0:
-            return z, R
-        return z + age * self.x[2:], R + age * age * self.P[2:, 2:]
+            return z, r
+        x, P, a2 = self.x, self.P, age * age
+        return (
+            (z[0] + age * x[2], z[1] + age * x[3]),
+            (r[0] + a2 * P[2][2], r[1] + a2 * P[2][3], r[2] + a2 * P[3][3]),
+        )
 
     def fed_by(self, now: int, window: int, besides: int | None = None) -> int:
         """Senders (other than ``besides``) that fed this filter in the last ``window``
         iterations."""
         return sum(1 for s, t in self.senders.items() if s != besides and now - t < window)
 
-    def mahalanobis(self, z: np.ndarray, R: np.ndarray, age: float) -> float:
+    def mahalanobis(self, z: Point, r: Cov2, age: float) -> float:
         """Squared Mahalanobis distance of an observation ``age`` seconds old to this filter."""
-        z, R = self.aged(z, R, age)
-        y = z - self.x[:2]
-        return float(y @ np.linalg.solve(self.P[:2, :2] + R, y))
+        (zx, zy), r = self.aged(z, r, age)
+        return self.nis(zx, zy, r)
 
-    def measure(self, z: np.ndarray, R: np.ndarray) -> None:
+    def measure(self, z: Point, r: Cov2) -> None:
         """Fuse one position measurement."""
-        y = z - self.x[:2]
-        S = self.P[:2, :2] + R
-        K = self.P[:, :2] @ np.linalg.inv(S)
-        self.x = self.x + K @ y
-        self.P = self.P - K @ self.P[:2, :]
+        self.correct(z[0], z[1], r)
         self.missed = 0
         self.measurements += 1
 
@@ -155,14 +148,19 @@ class TeamBallModel:
             if not self.valid(m):
                 self.rejected += 1
                 continue
-            z, R = self._measurement(m)
+            z, r = m.position, m.covariance
             if self.distrusted(m.sender):
-                R = R + np.eye(2) * cfg.distrust_variance
-            near = min(self.filters, key=lambda f: f.distance(z, m.age), default=None)
-            if near is not None and near.distance(z, m.age) <= cfg.gate_distance:
-                near.measure(*near.aged(z, R, m.age))
+                extra = cfg.distrust_variance
+                r = (r[0] + extra, r[1], r[2] + extra)
+            near, gap = None, math.inf
+            for f in self.filters:
+                d = f.distance(z, m.age)
+                if d < gap:
+                    near, gap = f, d
+            if near is not None and gap <= cfg.gate_distance:
+                near.measure(*near.aged(z, r, m.age))
             else:
-                near = BallFilter(z, R, cfg.initial_speed_sigma)
+                near = BallFilter(z, r, cfg.initial_speed_sigma)
                 self.filters.append(near)
             near.senders[m.sender] = self.iteration
             fed.append((m, near))
@@ -190,14 +188,9 @@ class TeamBallModel:
             count = self.disagreements.get(m.sender, 0)
             if f is not ref:
                 count += 1
-            elif ref.mahalanobis(*self._measurement(m), m.age) <= cfg.agree_gate:
+            elif ref.mahalanobis(m.position, m.covariance, m.age) <= cfg.agree_gate:
                 count -= 1
             self.disagreements[m.sender] = max(0, min(cfg.distrust_memory, count))
-
-    @staticmethod
-    def _measurement(m: BallMessage) -> tuple[np.ndarray, np.ndarray]:
-        (zx, zy), (rxx, rxy, ryy) = m.position, m.covariance
-        return np.array([zx, zy]), np.array([[rxx, rxy], [rxy, ryy]])
 
     def _best_filter(self) -> BallFilter | None:
         return min(self.filters, key=lambda f: f.variance, default=None)
@@ -208,6 +201,6 @@ class TeamBallModel:
         if f is None:
             return None
         P = f.P
-        cov = (float(P[0, 0]), float(P[0, 1]), float(P[1, 1]))
+        cov = (P[0][0], P[0][1], P[1][1])
         distrusted = tuple(sorted(s for s in self.disagreements if self.distrusted(s)))
         return TeamBall(f.position, cov, len(self.filters), f.measurements, distrusted)

@@ -27,11 +27,11 @@ def test_first_percept_starts_the_filter_and_estimates_both_frames() -> None:
 def test_repeated_percepts_reduce_the_variance() -> None:
     model = BallModel()
     model.update(percept(2.0, 0.0))
-    first = model.P[0, 0]
+    first = model.P[0][0]
     for _ in range(10):
         model.predict(Pose2D(), 1 / 30)
         model.update(percept(2.0, 0.0))
-    assert model.P[0, 0] < first / 3
+    assert model.P[0][0] < first / 3
 
 
 def test_odometry_moves_the_ball_in_the_body_frame() -> None:

@@ -80,12 +80,12 @@ def test_an_old_measurement_is_moved_by_the_filters_velocity() -> None:
     model.update([msg(1.0, 0.0)], 1 / 30)
     f = model.filters[0]
     f.x[2] = 1.0  # the ball rolls along +x at 1 m/s
-    f.P[2, 2] = f.P[3, 3] = 1e-4
-    z, R = f.aged(np.array([1.0, 0.0]), np.eye(2) * 0.01, age=0.2)
+    f.P[2][2] = f.P[3][3] = 1e-4
+    z, (rxx, _, _) = f.aged((1.0, 0.0), (0.01, 0.0, 0.01), age=0.2)
     assert z == pytest.approx((1.2, 0.0))
-    assert R[0, 0] > 0.01
-    assert f.distance(np.array([0.8, 0.0]), age=0.2) == pytest.approx(0.0)  # where it was
-    assert f.distance(np.array([1.0, 0.0]), age=0.2) == pytest.approx(0.2)
+    assert rxx > 0.01
+    assert f.distance((0.8, 0.0), age=0.2) == pytest.approx(0.0)  # where it was
+    assert f.distance((1.0, 0.0), age=0.2) == pytest.approx(0.2)
 
 
 def test_a_filter_fed_by_several_robots_ends_with_a_smaller_variance() -> None:

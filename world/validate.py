@@ -1,54 +1,98 @@
-"""Bad input stops here: percepts with NaN or impossible values are dropped and counted."""
+"""Bad input stops here: percepts with NaN or impossible values are dropped and counted.
+
+Every value checked has bounds, and a chained comparison such as ``0 < d <= reach`` is false
+for NaN and for infinities: the bounds are the finiteness check. Values that are no numbers
+make the comparison raise (``TypeError``, or ``ValueError`` for an array) and are dropped too.
+"""
 
 from __future__ import annotations
 
 import math
-from dataclasses import replace
+from dataclasses import dataclass, replace
+from functools import lru_cache
 
-from perception.percepts import Percepts
+from perception.percepts import LineCrossing, LinePoint, Percepts
 from sim2d.field import FieldGeometry
 
 CROSSING_KINDS = frozenset({"L", "T", "X", "unknown"})
+MAX_BEARING = math.pi + 1e-9
+
+
+@dataclass(frozen=True)
+class Limits:
+    """What is possible on one field, derived once per geometry."""
+
+    reach: float  # m: nothing seen is farther away
+    kinds: dict[str, str]  # landmark name -> kind
+    teams: tuple[str, ...]
+
+
+@lru_cache(maxsize=8)
+def limits(field: FieldGeometry) -> Limits:
+    reach = field.diagonal + 2 * field.border + 1.0
+    return Limits(reach, {m.name: m.kind for m in field.landmarks}, field.team_colors)
 
 
 def _finite(*values: float | None) -> bool:
     return all(v is None or (isinstance(v, int | float) and math.isfinite(v)) for v in values)
 
 
+def _polar_ok(distance: float | None, bearing: float, reach: float) -> bool:
+    try:
+        return -MAX_BEARING <= bearing <= MAX_BEARING and (
+            distance is None or 0.0 < distance <= reach
+        )
+    except (TypeError, ValueError):
+        return False
+
+
+def _point_ok(x: float, y: float, reach: float) -> bool:
+    try:
+        return 0.0 < math.hypot(x, y) <= reach
+    except (TypeError, ValueError):
+        return False
+
+
+def _points(points: list[LinePoint], reach: float) -> list[LinePoint]:
+    """The points at a possible distance; the list itself when all are (the usual case)."""
+    hypot = math.hypot
+    try:
+        kept = [p for p in points if 0.0 < hypot(p[0], p[1]) <= reach]
+    except (TypeError, ValueError):  # some coordinate is no number: check them one by one
+        kept = [p for p in points if _point_ok(p[0], p[1], reach)]
+    return points if len(kept) == len(points) else kept
+
+
+def _crossing_ok(c: LineCrossing, reach: float) -> bool:
+    return c.kind in CROSSING_KINDS and _point_ok(c.x, c.y, reach)
+
+
 def clean_percepts(percepts: Percepts, field: FieldGeometry) -> tuple[Percepts, int]:
-    """The percepts whose values are possible on this field, and how many were dropped."""
-    reach = field.diagonal + 2 * field.border + 1.0
-    names = {m.name: m.kind for m in field.landmarks}
-
-    def polar_ok(distance: float | None, bearing: float) -> bool:
-        if not _finite(distance, bearing) or abs(bearing) > math.pi + 1e-9:
-            return False
-        return distance is None or 0.0 < distance <= reach
-
-    def point_ok(x: float, y: float) -> bool:
-        return _finite(x, y) and 0.0 < math.hypot(x, y) <= reach
-
+    """The percepts whose values are possible on this field, and how many were dropped (the
+    same object when none was)."""
+    lim = limits(field)
+    reach, kinds = lim.reach, lim.kinds
     ball = percepts.ball
     ball_ok = ball is None or (
-        polar_ok(ball.distance, ball.bearing)
+        _polar_ok(ball.distance, ball.bearing, reach)
         and _finite(ball.distance_from_size, ball.distance_from_geometry)
     )
     landmarks = [
         m
         for m in percepts.landmarks
-        if names.get(m.name) == m.kind and polar_ok(m.distance, m.bearing)
+        if kinds.get(m.name) == m.kind and _polar_ok(m.distance, m.bearing, reach)
     ]
-    line_points = [p for p in percepts.line_points if point_ok(p.x, p.y)]
-    crossings = [c for c in percepts.crossings if c.kind in CROSSING_KINDS and point_ok(c.x, c.y)]
+    line_points = _points(percepts.line_points, reach)
+    crossings = [c for c in percepts.crossings if _crossing_ok(c, reach)]
     robots = [
         r
         for r in percepts.robots
-        if r.team in field.team_colors and polar_ok(r.distance, r.bearing)
+        if r.team in lim.teams and _polar_ok(r.distance, r.bearing, reach)
     ]
     acoustic = [
         a
         for a in percepts.acoustic
-        if isinstance(a.sender, int) and a.sender > 0 and polar_ok(a.distance, a.bearing)
+        if isinstance(a.sender, int) and a.sender > 0 and _polar_ok(a.distance, a.bearing, reach)
         and _finite(a.score)
     ]  # fmt: skip
     dropped = (
@@ -61,6 +105,8 @@ def clean_percepts(percepts: Percepts, field: FieldGeometry) -> tuple[Percepts, 
     )  # fmt: skip
     if not _finite(percepts.time):
         dropped += 1
+    if dropped == 0:
+        return percepts, 0
     cleaned = replace(
         percepts,
         ball=ball if ball_ok else None,

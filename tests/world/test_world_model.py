@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from perception.percepts import BallPercept, LandmarkPercept, LinePoint, Percepts
+from perception.percepts import BallPercept, LandmarkPercept, LineCrossing, LinePoint, Percepts
 from sim2d.controller import Pose2D
 from sim2d.field import FieldGeometry
 from world import PoseBox, WorldModel, clean_percepts
@@ -34,6 +34,21 @@ def test_nan_and_impossible_percepts_are_rejected_and_counted() -> None:
     state = model.update(bad, Pose2D())
     assert state.rejected_percepts == 5
     assert all(math.isfinite(v) for v in (state.pose.x, state.pose.y, state.pose.theta))
+
+
+def test_values_that_are_no_numbers_are_rejected_and_counted() -> None:
+    bad = Percepts(
+        time=0.0,
+        landmarks=[LandmarkPercept("beacon_left", "beacon", "far", 0.1)],  # type: ignore[arg-type]
+        line_points=[LinePoint("1", 0.0), LinePoint(None, 1.0), LinePoint(1.0, 0.5)],  # type: ignore[arg-type]
+        crossings=[LineCrossing(math.nan, 0.0, "L"), LineCrossing(1.0, 0.0, "Y")],
+    )
+    cleaned, dropped = clean_percepts(bad, FieldGeometry())
+    assert dropped == 5
+    assert cleaned.line_points == [LinePoint(1.0, 0.5)] and not cleaned.landmarks
+    assert not cleaned.crossings
+    good = Percepts(time=0.0, line_points=[LinePoint(1.0, 0.5)], crossings=[LineCrossing(1, 0)])
+    assert clean_percepts(good, FieldGeometry()) == (good, 0)
 
 
 def test_world_state_tracks_pose_ball_and_team_ball() -> None:

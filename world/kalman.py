@@ -60,8 +60,21 @@ class RollingBall:
         x, y, vx, vy = self.x
         x, y = x - dx, y - dy
         self.x = [c * x + s * y, c * y - s * x, c * vx + s * vy, c * vy - s * vx]
-        # J P J^T with J = diag(R, R), R the rotation by -dtheta; J (J P)^T as P is symmetric
-        self.P = _turn(list(zip(*_turn(self.P, c, s), strict=True)), c, s)
+        # J P J^T, J = diag(R, R) with R = [[c, s], [-s, c]] the rotation by -dtheta: the
+        # position and velocity blocks turn as covariances, the cross block B as R B R^T
+        (p00, p01, p02, p03), (_, p11, p12, p13), (_, _, p22, p23), (_, _, _, p33) = self.P
+        n00, n01, n11 = rotate((p00, p01, p11), c, -s)
+        n22, n23, n33 = rotate((p22, p23, p33), c, -s)
+        u0, u1 = c * p02 + s * p12, c * p03 + s * p13  # R B
+        v0, v1 = c * p12 - s * p02, c * p13 - s * p03
+        n02, n03 = c * u0 + s * u1, c * u1 - s * u0  # (R B) R^T
+        n12, n13 = c * v0 + s * v1, c * v1 - s * v0
+        self.P = [
+            [n00, n01, n02, n03],
+            [n01, n11, n12, n13],
+            [n02, n12, n22, n23],
+            [n03, n13, n23, n33],
+        ]
 
     def innovation(self, zx: float, zy: float, r: Cov2) -> tuple[float, float, Cov2]:
         """Measurement minus prediction and its covariance S = P_xy + R."""
@@ -74,32 +87,38 @@ class RollingBall:
         return (syy * ex * ex - 2.0 * sxy * ex * ey + sxx * ey * ey) / (sxx * syy - sxy * sxy)
 
     def correct(self, zx: float, zy: float, r: Cov2) -> None:
-        """Fuse one position measurement: x += K e, P -= K P_xy-rows, K = P[:, :2] S^-1."""
-        ex, ey, (sxx, sxy, syy) = self.innovation(zx, zy, r)
+        """Fuse one position measurement: x += K e and P -= K P[:2, :], K = P[:, :2] S^-1."""
+        x, y, vx, vy = self.x
+        (p00, p01, p02, p03), (_, p11, p12, p13), (_, _, p22, p23), (_, _, _, p33) = self.P
+        ex, ey = zx - x, zy - y
+        sxx, sxy, syy = p00 + r[0], p01 + r[1], p11 + r[2]
         det = sxx * syy - sxy * sxy
-        P = self.P
-        gain = [((p[0] * syy - p[1] * sxy) / det, (p[1] * sxx - p[0] * sxy) / det) for p in P]
-        self.x = [v + k0 * ex + k1 * ey for v, (k0, k1) in zip(self.x, gain, strict=True)]
-        top, second = P[0], P[1]
+        i00, i01, i11 = syy / det, -sxy / det, sxx / det  # S^-1
+        k00, k01 = p00 * i00 + p01 * i01, p00 * i01 + p01 * i11  # K, row by row
+        k10, k11 = p01 * i00 + p11 * i01, p01 * i01 + p11 * i11
+        k20, k21 = p02 * i00 + p12 * i01, p02 * i01 + p12 * i11
+        k30, k31 = p03 * i00 + p13 * i01, p03 * i01 + p13 * i11
+        self.x = [
+            x + k00 * ex + k01 * ey,
+            y + k10 * ex + k11 * ey,
+            vx + k20 * ex + k21 * ey,
+            vy + k30 * ex + k31 * ey,
+        ]
+        n00, n01 = p00 - (k00 * p00 + k01 * p01), p01 - (k00 * p01 + k01 * p11)
+        n02, n03 = p02 - (k00 * p02 + k01 * p12), p03 - (k00 * p03 + k01 * p13)
+        n11, n12 = p11 - (k10 * p01 + k11 * p11), p12 - (k10 * p02 + k11 * p12)
+        n13, n22 = p13 - (k10 * p03 + k11 * p13), p22 - (k20 * p02 + k21 * p12)
+        n23, n33 = p23 - (k20 * p03 + k21 * p13), p33 - (k30 * p03 + k31 * p13)
         self.P = [
-            [p - k0 * a - k1 * b for p, a, b in zip(row, top, second, strict=True)]
-            for row, (k0, k1) in zip(P, gain, strict=True)
+            [n00, n01, n02, n03],
+            [n01, n11, n12, n13],
+            [n02, n12, n22, n23],
+            [n03, n13, n23, n33],
         ]
 
     def scale(self, factor: float) -> None:
         """Multiply the covariance (less trust in the prediction)."""
         self.P = [[factor * p for p in row] for row in self.P]
-
-
-def _turn(rows: list, c: float, s: float) -> list[list[float]]:
-    """diag(R, R) times the 4-row matrix ``rows``, R = [[c, s], [-s, c]]."""
-    r0, r1, r2, r3 = rows
-    return [
-        [c * a + s * b for a, b in zip(r0, r1, strict=True)],
-        [c * b - s * a for a, b in zip(r0, r1, strict=True)],
-        [c * a + s * b for a, b in zip(r2, r3, strict=True)],
-        [c * b - s * a for a, b in zip(r2, r3, strict=True)],
-    ]
 
 
 def rotate(cov: Cov2, c: float, s: float) -> Cov2:

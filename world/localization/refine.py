@@ -20,21 +20,11 @@ Lines = tuple[tuple[bool, float, float, float], ...]
 Circles = tuple[tuple[float, float, float], ...]
 
 
-def _solve3(a: list[list[float]], g: list[float]) -> tuple[float, float, float] | None:
-    """Solve the symmetric 3x3 system a * d = g (Cramer's rule)."""
-    (a00, a01, a02), (_, a11, a12), (_, _, a22) = a
-    det = (
-        a00 * (a11 * a22 - a12 * a12)
-        - a01 * (a01 * a22 - a12 * a02)
-        + a02 * (a01 * a12 - a11 * a02)
-    )
-    if abs(det) < 1e-18:
-        return None
-    g0, g1, g2 = g
-    d0 = g0 * (a11 * a22 - a12 * a12) - a01 * (g1 * a22 - a12 * g2) + a02 * (g1 * a12 - a11 * g2)
-    d1 = a00 * (g1 * a22 - a12 * g2) - g0 * (a01 * a22 - a12 * a02) + a02 * (a01 * g2 - g1 * a02)
-    d2 = a00 * (a11 * g2 - g1 * a12) - a01 * (a01 * g2 - g1 * a02) + g0 * (a01 * a12 - a11 * a02)
-    return d0 / det, d1 / det, d2 / det
+# a term of the least squares, fixed in the first step: (code, distance, bearing, weight, p, q,
+# r) with code VERTICAL (a line point on x = p), HORIZONTAL (on y = p), CIRCLE (centre p, q,
+# radius r), MARK (a landmark at p, q; weight for the bearing, r for the distance) or BEARING
+VERTICAL, HORIZONTAL, CIRCLE, MARK, BEARING = range(5)
+Term = tuple[int, float, float, float, float, float, float]
 
 
 def refine(
@@ -54,52 +44,79 @@ def refine(
     sp, st = prior_sigma
     reach = max((o[1] for o in observations if o[0] == "line"), default=0.0) + gate + 0.5
     lines, circles = _near_box(box, reach, lines, circles)
+    terms = _terms(prior, observations, lines, circles, gate)
     wp, wt = 1.0 / (sp * sp), 1.0 / (st * st)
-    matched: dict[int, tuple] = {}  # observation -> its line, chosen in the first step
-    for step_no in range(iterations):
-        # normal equations with the prior
-        a = [[wp, 0.0, 0.0], [0.0, wp, 0.0], [0.0, 0.0, wt]]
-        a0, a1, a2 = a
-        g = [wp * (prior[0] - x), wp * (prior[1] - y), wt * wrap(prior[2] - t)]
-        for i, (kind, d, b, sd, sb, lx, ly) in enumerate(observations):
-            if kind == "line":
-                c, s = math.cos(t + b), math.sin(t + b)
-                qx, qy = x + d * c, y + d * s
-                if step_no == 0:
-                    var = sd * sd + (d * sb) ** 2
-                    line = _nearest_line(qx, qy, lines, circles)
-                    if (
-                        line is None
-                        or _residual(line, qx, qy, 0.0, 0.0)[0] ** 2
-                        > (gate + 3.0 * math.sqrt(var)) ** 2
-                    ):
-                        continue
-                    matched[i] = (line, 1.0 / var)
-                elif i not in matched:
+    cos, sin, atan2, sqrt = math.cos, math.sin, math.atan2, math.sqrt
+    for _ in range(iterations):
+        # normal equations a * step = g with the prior (upper triangle of the symmetric a)
+        a00 = a11 = wp
+        a22 = wt
+        a01 = a02 = a12 = 0.0
+        g0, g1, g2 = wp * (prior[0] - x), wp * (prior[1] - y), wt * wrap(prior[2] - t)
+        for code, d, b, w, p, q, r in terms:
+            if code <= CIRCLE:  # a line point: its signed distance from the line
+                ox, oy = d * cos(t + b), d * sin(t + b)
+                if code == VERTICAL:
+                    res = -(x + ox - p)
+                    wj2 = -w * oy
+                    a00 += w
+                    a02 += wj2
+                    a22 += wj2 * -oy
+                    g0 += w * res
+                    g2 += wj2 * res
                     continue
-                line, w = matched[i]
-                res, (j0, j1, j2) = _residual(line, qx, qy, d * c, d * s)
-                r = -res
-                a0[0] += w * j0 * j0
-                a0[1] += w * j0 * j1
-                a0[2] += w * j0 * j2
-                a1[1] += w * j1 * j1
-                a1[2] += w * j1 * j2
-                a2[2] += w * j2 * j2
-                g[0] += w * j0 * r
-                g[1] += w * j1 * r
-                g[2] += w * j2 * r
-            else:
-                dx, dy = lx - x, ly - y
+                if code == HORIZONTAL:
+                    res = -(y + oy - p)
+                    wj2 = w * ox
+                    a11 += w
+                    a12 += wj2
+                    a22 += wj2 * ox
+                    g1 += w * res
+                    g2 += wj2 * res
+                    continue
+                vx, vy = x + ox - p, y + oy - q
+                n = math.hypot(vx, vy) or 1e-9
+                j0, j1 = vx / n, vy / n
+                j2 = -j0 * oy + j1 * ox
+                res = -(n - r)
+            else:  # a landmark: its bearing, and for a mark its distance
+                dx, dy = p - x, q - y
                 r2 = dx * dx + dy * dy
-                r = math.sqrt(r2)
-                if r < 1e-6:
+                dist = sqrt(r2)
+                if dist < 1e-6:
                     continue
-                res_b = wrap(math.atan2(dy, dx) - t - b)
-                _accumulate(a, g, (dy / r2, -dx / r2, -1.0), -res_b, 1.0 / (sb * sb))
-                if kind == "mark":
-                    _accumulate(a, g, (-dx / r, -dy / r, 0.0), -(r - d), 1.0 / (sd * sd))
-        step = _solve3(a, g)
+                j0, j1 = dy / r2, -dx / r2  # j2 = -1
+                res = -wrap(atan2(dy, dx) - t - b)
+                a00 += w * j0 * j0
+                a01 += w * j0 * j1
+                a02 -= w * j0
+                a11 += w * j1 * j1
+                a12 -= w * j1
+                a22 += w
+                g0 += w * j0 * res
+                g1 += w * j1 * res
+                g2 -= w * res
+                if code == BEARING:
+                    continue
+                w = r  # the distance: j = (-dx, -dy, 0) / dist
+                j0, j1 = -dx / dist, -dy / dist
+                res = -(dist - d)
+                a00 += w * j0 * j0
+                a01 += w * j0 * j1
+                a11 += w * j1 * j1
+                g0 += w * j0 * res
+                g1 += w * j1 * res
+                continue
+            a00 += w * j0 * j0
+            a01 += w * j0 * j1
+            a02 += w * j0 * j2
+            a11 += w * j1 * j1
+            a12 += w * j1 * j2
+            a22 += w * j2 * j2
+            g0 += w * j0 * res
+            g1 += w * j1 * res
+            g2 += w * j2 * res
+        step = _solve3(a00, a01, a02, a11, a12, a22, g0, g1, g2)
         if step is None:
             break
         x, y, t = x + step[0], y + step[1], t + step[2]
@@ -113,20 +130,56 @@ def refine(
     return x, y, wrap(tt)
 
 
-def _accumulate(
-    a: list[list[float]], g: list[float], j: tuple[float, float, float], r: float, w: float
-) -> None:
-    """Add w * j^T j to a and w * j^T r to g (upper triangle of a is what _solve3 reads)."""
-    j0, j1, j2 = j
-    a[0][0] += w * j0 * j0
-    a[0][1] += w * j0 * j1
-    a[0][2] += w * j0 * j2
-    a[1][1] += w * j1 * j1
-    a[1][2] += w * j1 * j2
-    a[2][2] += w * j2 * j2
-    g[0] += w * j0 * r
-    g[1] += w * j1 * r
-    g[2] += w * j2 * r
+def _terms(
+    pose: tuple[float, float, float],
+    observations: list[Observation],
+    lines: Lines,
+    circles: Circles,
+    gate: float,
+) -> list[Term]:
+    """The observations as least-squares terms; each line point matched, seen from ``pose``,
+    to its nearest line, or left out when even that is farther than ``gate`` + 3 sigma."""
+    x, y, t = pose
+    terms: list[Term] = []
+    for kind, d, b, sd, sb, lx, ly in observations:
+        if kind != "line":
+            code = MARK if kind == "mark" else BEARING
+            terms.append((code, d, b, 1.0 / (sb * sb), lx, ly, 1.0 / (sd * sd)))
+            continue
+        qx, qy = x + d * math.cos(t + b), y + d * math.sin(t + b)
+        var = sd * sd + (d * sb) ** 2
+        term = _nearest_line(qx, qy, lines, circles)
+        if term is None or term[1] > gate + 3.0 * math.sqrt(var):
+            continue
+        code, _, p, q, r = term
+        terms.append((code, d, b, 1.0 / var, p, q, r))
+    return terms
+
+
+def _solve3(
+    a00: float,
+    a01: float,
+    a02: float,
+    a11: float,
+    a12: float,
+    a22: float,
+    g0: float,
+    g1: float,
+    g2: float,
+) -> tuple[float, float, float] | None:
+    """Solve the symmetric 3x3 system a * d = g (Cramer's rule)."""
+    m0 = a11 * a22 - a12 * a12
+    m1 = a01 * a22 - a12 * a02
+    m2 = a01 * a12 - a11 * a02
+    det = a00 * m0 - a01 * m1 + a02 * m2
+    if abs(det) < 1e-18:
+        return None
+    h1 = g1 * a22 - a12 * g2
+    h2 = g1 * a12 - a11 * g2
+    d0 = g0 * m0 - a01 * h1 + a02 * h2
+    d1 = a00 * h1 - g0 * m1 + a02 * (a01 * g2 - g1 * a02)
+    d2 = a00 * (a11 * g2 - g1 * a12) - a01 * (a01 * g2 - g1 * a02) + g0 * m2
+    return d0 / det, d1 / det, d2 / det
 
 
 def _near_box(box: Box, reach: float, lines: Lines, circles: Circles) -> tuple[Lines, Circles]:
@@ -148,33 +201,21 @@ def _near_box(box: Box, reach: float, lines: Lines, circles: Circles) -> tuple[L
     return near, round_
 
 
-def _nearest_line(qx: float, qy: float, lines: Lines, circles: Circles) -> tuple | None:
-    """The field line (straight ("v"/"h", coordinate) or ("c", cx, cy, r)) nearest the point."""
+def _nearest_line(
+    qx: float, qy: float, lines: Lines, circles: Circles
+) -> tuple[int, float, float, float, float] | None:
+    """The field line nearest the point (distances to the segments) as (code, the point's
+    distance from the line itself, p, q, r) in the terms' encoding; None without lines."""
     best, found = math.inf, None
     for vertical, c, lo, hi in lines:
         along, off = (qy, qx - c) if vertical else (qx, qy - c)
         gap = lo - along if along < lo else (along - hi if along > hi else 0.0)
-        dist = abs(off) + gap
-        if dist < best:
-            best, found = dist, ("v" if vertical else "h", c)
+        off = abs(off)
+        if off + gap < best:
+            best = off + gap
+            found = (VERTICAL if vertical else HORIZONTAL, off, c, 0.0, 0.0)
     for cx, cy, r in circles:
-        dist = abs(math.hypot(qx - cx, qy - cy) - r)
-        if dist < best:
-            best, found = dist, ("c", cx, cy, r)
+        off = abs(math.hypot(qx - cx, qy - cy) - r)
+        if off < best:
+            best, found = off, (CIRCLE, off, cx, cy, r)
     return found
-
-
-def _residual(
-    line: tuple, qx: float, qy: float, ox: float, oy: float
-) -> tuple[float, tuple[float, float, float]]:
-    """Signed distance of the seen point from ``line`` and its Jacobian (d/dx, d/dy,
-    d/dtheta); (ox, oy) is the point's offset from the robot in the field frame."""
-    if line[0] == "v":
-        return qx - line[1], (1.0, 0.0, -oy)
-    if line[0] == "h":
-        return qy - line[1], (0.0, 1.0, ox)
-    _, cx, cy, r = line
-    vx, vy = qx - cx, qy - cy
-    n = math.hypot(vx, vy) or 1e-9
-    ux, uy = vx / n, vy / n
-    return n - r, (ux, uy, -ux * oy + uy * ox)

@@ -21,7 +21,9 @@ from behaviors import motion as walk
 from behaviors.bindings import SIM_GAME_STATE, Inputs, Requests, register
 from behaviors.frames import TeamFrame, to_body, wrap
 from behaviors.message import TeamMessage as SoccerMessage
+from behaviors.kicks import KickModel
 from behaviors.motion import (
+    ball_close_in_front,
     ball_in_reach,
     creep_to_ball,
     look_at,
@@ -50,7 +52,7 @@ class AgentOptions:
     perception: str = "geometric"
     acoustic: bool = True  # detect teammates' acoustic codes (and emit the own one)
     synchronization_ticks: int = 2  # cycles a capacity/synchronized state must be wanted first
-    cognition_hz: float = 5.0  # perception, world models and behaviour; motion runs every tick
+    cognition_hz: float = 10.0  # perception, world models and behaviour; motion runs every tick
     message_interval: float = 0.1  # s between team messages (the radio allows 10 per second)
     message_max_age: float = 0.6  # s a teammate's message stays valid
     overlay: bool = False  # draw estimates in videos (costs log space)
@@ -84,6 +86,7 @@ class SoccerAgent:
         self._striker_index = roles.get(("field_player", "striker"))
         self._supporter_index = roles.get(("field_player", "supporter"))
         self._role_names = {s.index: s.state for s in self.engine.coop_states}
+        self.kicks = KickModel.of(self.config)
         self.camera = camera or make_camera(opts.perception, self.config, seed, match_seed)
         self.acoustic = None
         if opts.acoustic:
@@ -387,6 +390,15 @@ class SoccerAgent:
                 command.kick = Kick(kind, float(args[1]))
             else:
                 command.walk = creep_to_ball(ball_body)
+        elif name == "kick_to" and ball_body is not None:
+            aim = to_body(me, *frame.point_to_field(args[0], args[1]))
+            kick = self.kicks.kick_towards(ball_body, aim, float(args[2]))
+            if kick is not None and obs.time - sit.seen_at < 0.4 and ball_in_reach(ball_body):
+                command.kick = kick
+            elif kick is not None and ball_close_in_front(ball_body):
+                command.walk = creep_to_ball(ball_body)
+            else:
+                command.walk = walk.approach_ball(ball_body, aim, obstacles)
         elif name == "intercept_ball" and ball_body is not None:
             command.walk = walk.intercept(ball_body, sit.ball_velocity, obstacles)
         elif name == "turn":

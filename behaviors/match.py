@@ -43,7 +43,7 @@ class MatchSpec:
     perception: str = "geometric"
     radio_loss: float = 0.0
     acoustic: bool = True
-    cognition_hz: float = 5.0  # perception, world models and behaviour (motion: every tick)
+    cognition_hz: float = 10.0  # perception, world models and behaviour (motion: every tick)
     video: str | None = None
     log: str | None = None
     video_every: int = 3  # draw every n-th log frame (the log holds 10 frames per second)

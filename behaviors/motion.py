@@ -125,6 +125,11 @@ def ball_in_reach(ball: Point) -> bool:
     return KICK_X[0] < ball[0] < KICK_X[1] and abs(ball[1]) < KICK_Y
 
 
+def ball_close_in_front(ball: Point) -> bool:
+    """Near enough in front for small steps to bring the ball to the feet."""
+    return 0.1 < ball[0] < 0.45 and abs(ball[1]) < 0.2
+
+
 def creep_to_ball(ball: Point) -> Walk:
     """Small steps that bring the ball in front of the feet for a kick."""
     bx, by = ball

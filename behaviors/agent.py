@@ -20,8 +20,8 @@ from typing import Any
 from behaviors import motion as walk
 from behaviors.bindings import SIM_GAME_STATE, Inputs, Requests, register
 from behaviors.frames import TeamFrame, to_body, wrap
-from behaviors.message import TeamMessage as SoccerMessage
 from behaviors.kicks import KickModel
+from behaviors.message import TeamMessage as SoccerMessage
 from behaviors.motion import (
     ball_close_in_front,
     ball_in_reach,

@@ -172,9 +172,7 @@ def register(host: Host, inputs: Inputs, requests: Requests) -> None:
     host.behavior("walk_to", motion("walk_to"), params={"x": float, "y": float, "rotation": float})
     host.behavior("approach_ball", motion("approach_ball"), params={"aim.x": float, "aim.y": float})
     host.behavior("kick", motion("kick"), params={"kind": "kick_kind", "strength": float})
-    host.behavior(
-        "kick_to", motion("kick_to"), params={"x": float, "y": float, "speed": float}
-    )
+    host.behavior("kick_to", motion("kick_to"), params={"x": float, "y": float, "speed": float})
     host.behavior("intercept_ball", motion("intercept_ball"))
     host.behavior("turn", motion("turn"), params={"speed": float})
     host.behavior("stand", motion("stand"))

@@ -30,7 +30,9 @@ class KickModel:
     @classmethod
     def of(cls, config: MatchConfig) -> KickModel:
         robot = config.robot
-        return cls(robot.forward_kick_speed, robot.side_kick_speed, config.ball.rolling_deceleration)
+        return cls(
+            robot.forward_kick_speed, robot.side_kick_speed, config.ball.rolling_deceleration
+        )
 
     def kick_towards(
         self, ball: tuple[float, float], aim: tuple[float, float], speed_there: float

@@ -222,20 +222,26 @@ class Camera:
         # the ray a * right + b * down + forward, not normalised (only ratios matter), as
         # one affine map of the pixel: d = u * A[0] + v * A[1] + offset
         a, offset = self._ray_map
-        d = uv @ a + offset  # (N, 3)
+        d = np.dot(uv, a) + offset  # (N, 3)
         dz = d[:, 2]
-        with np.errstate(divide="ignore", invalid="ignore"):
-            t = (z - self.height) / dz
-        valid = (np.abs(dz) > 1e-6 * np.abs(d).sum(axis=1)) & (t > 0)
-        return d[:, :2] * np.where(valid, t, 0.0)[:, None], valid
+        drop = z - self.height
+        # t = drop / dz must be positive and dz not tiny: the sign of drop times dz above
+        # 1e-6 |d|_1 says both at once
+        toward = dz * math.copysign(1.0, drop) if drop else np.zeros(len(d))
+        valid = toward > 1e-6 * np.abs(d).sum(axis=1)
+        t = np.divide(drop, dz, out=np.zeros(len(d)), where=valid)
+        return d[:, :2] * t[:, None], valid
 
     @property
     def _ray_map(self) -> tuple[np.ndarray, np.ndarray]:
         cached = self.__dict__.get("_ray_map_cache")
         if cached is None:
-            k, r = self.intrinsics, self.rotation
-            a = np.stack([r[0] / k.fx, r[1] / k.fy])
-            cached = (a, r[2] - k.cx / k.fx * r[0] - k.cy / k.fy * r[1])
+            k = self.intrinsics
+            r, dn, f = self._rows  # type: ignore[attr-defined]
+            a = np.array([[x / k.fx for x in r], [x / k.fy for x in dn]])
+            cu, cv = k.cx / k.fx, k.cy / k.fy
+            offset = np.array([f[i] - cu * r[i] - cv * dn[i] for i in range(3)])
+            cached = (a, offset)
             object.__setattr__(self, "_ray_map_cache", cached)
         return cached
 

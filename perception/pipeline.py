@@ -65,10 +65,10 @@ class Vision:
             )
         lines = scan_lines(camera, self.color_step)
         samples = lines.sample(image)
+        packed = self._packed(image)
         if lines.columns is not None:  # columns: classify them in the packed image
             c = lines.columns
-            packed = self._packed(image)[:, c[0] :: lines.step][:, : len(c)]
-            classes = self.table.classify_packed(packed.T)
+            classes = self.table.classify_packed(packed[:, c[0] :: lines.step][:, : len(c)].T)
         else:
             classes = self.table.classify(samples)
         if self.color_step == self.scan_step:
@@ -77,7 +77,7 @@ class Vision:
             line_lines = scan_lines(camera, self.scan_step)
             line_samples = line_lines.sample(image)
         ctx = VisionContext(
-            camera, image, lines, samples, classes, self.table, self.field, self.look
+            camera, image, lines, samples, classes, self.table, self.field, self.look, packed
         )
         # field lines are found on the (sparser) line scan; they read no colour classes
         uv, points = detect_line_points(replace(ctx, lines=line_lines, samples=line_samples))

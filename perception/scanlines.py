@@ -9,7 +9,7 @@ threshold.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import lru_cache
 
 import numpy as np
@@ -86,6 +86,104 @@ def _column_grid(
     u = np.broadcast_to(cols[:, None], (len(cols), height))
     v = np.broadcast_to(np.arange(height)[None, :], (len(cols), height))
     return u, v, np.ones(u.shape, bool), cols
+
+
+@dataclass(frozen=True, eq=False)
+class FlatScan:
+    """Scan lines laid end to end in one flat array, so that one array pass covers them all
+    (a frame has some seventy lines: per-line array calls would cost more than the pixels).
+
+    Sample ``i`` reads image pixel ``pixel[i]`` (flat index ``v * width + u``) on scan line
+    ``line[i]``; ``start`` (L,) is each line's first sample and ``breaks`` the steps from one
+    line into the next (never an edge). ``before[i]`` is the sample before ``i`` on its line
+    (a line's first sample: itself), ``lowest`` (L,) the first position below the horizon.
+    For straight lines, the image point of a (continuous) position ``p`` on line ``l`` is
+    ``base[l] + p * along[l]``; rolled lines (``base`` None) interpolate their pixels.
+    ``row`` (L,) is the image row a line scans along, -1 for a column (straight lines only).
+    """
+
+    pixel: np.ndarray
+    y_index: np.ndarray  # (N,) index of each sample's Y byte in the flat YUV image
+    line: np.ndarray
+    start: np.ndarray
+    breaks: np.ndarray
+    before: np.ndarray
+    lowest: np.ndarray
+    base: np.ndarray | None = None
+    along: np.ndarray | None = None
+    row: np.ndarray | None = None
+
+
+def flat_scan(lines: ScanLines, width: int, height: int, row_step: int = ROW_STEP) -> FlatScan:
+    """The line scan: ``lines`` end to end, for image columns followed by image rows every
+    ``row_step`` below the horizon (lines that run down the image cross no column often)."""
+    if lines.columns is None:
+        pixel = (lines.v * width + lines.u).ravel()
+        n_lines, n = lines.u.shape
+        return _flat(pixel, [n] * n_lines, lines.horizon + 1.0)
+    c, top = lines.columns, int(lines.horizon[0])
+    first_row = top + row_step // 2
+    # one layout per phase of the rows (rows above the horizon are scanned but never count)
+    scan = _column_scan(width, height, lines.step, int(c[0]), len(c), first_row % row_step,
+                        row_step)  # fmt: skip
+    return replace(scan, lowest=_lowest(scan, top, first_row))
+
+
+@lru_cache(maxsize=64)
+def _column_scan(
+    width: int, height: int, step: int, first: int, n_cols: int, phase: int, row_step: int
+) -> FlatScan:
+    cols = first + step * np.arange(n_cols)
+    rows = np.arange(phase, height, row_step)
+    pixel = np.concatenate(
+        [
+            (np.arange(height)[None, :] * width + cols[:, None]).ravel(),
+            (rows[:, None] * width + np.arange(width)[None, :]).ravel(),
+        ]
+    )
+    row = np.concatenate([np.full(n_cols, -1), rows])
+    base = np.concatenate(
+        [
+            np.column_stack([cols + 0.5, np.zeros(n_cols)]),
+            np.column_stack([np.zeros(len(rows)), rows + 0.5]),
+        ]
+    )
+    along = np.concatenate([np.tile([0.0, 1.0], (n_cols, 1)), np.tile([1.0, 0.0], (len(rows), 1))])
+    lengths = [height] * n_cols + [width] * len(rows)
+    return _flat(pixel, lengths, np.zeros(len(lengths)), base, along, row)
+
+
+@lru_cache(maxsize=1024)
+def _lowest(scan: FlatScan, top: int, first_row: int) -> np.ndarray:
+    """First position below the horizon of each line of a column scan: columns from the
+    horizon's row ``top`` on, rows from ``first_row`` on wholly, rows above it not at all."""
+    row = scan.row
+    assert row is not None
+    lowest = np.where(row >= first_row, -np.inf, np.inf)
+    lowest[row < 0] = top + 1.0
+    return lowest + scan.start
+
+
+def _flat(
+    pixel: np.ndarray,
+    lengths: list[int],
+    lowest: np.ndarray,
+    base: np.ndarray | None = None,
+    along: np.ndarray | None = None,
+    row: np.ndarray | None = None,
+) -> FlatScan:
+    """A ``FlatScan`` from its samples' pixels and the lines' lengths; ``lowest``, ``base``
+    and ``along`` per line in positions along the line (made flat here)."""
+    start = np.concatenate([[0], np.cumsum(lengths)[:-1]]).astype(np.intp)
+    line = np.repeat(np.arange(len(lengths)), lengths)
+    before = np.arange(len(pixel)) - 1
+    before[start] = start
+    if base is not None and along is not None:
+        base = base - start[:, None] * along
+    return FlatScan(
+        pixel.astype(np.intp), 3 * pixel.astype(np.intp), line, start, start[1:] - 1,
+        before, lowest + start, base, along, row,
+    )  # fmt: skip
 
 
 @dataclass(frozen=True)

@@ -26,6 +26,7 @@ class VisionContext:
     table: ColorTable
     field: FieldGeometry
     look: RobotLook
+    packed: np.ndarray | None = None  # (H, W) uint32 ``Y | U << 8 | V << 16`` of the image
     _blobs: dict[int, list[Blob]] | None = None
 
     def blobs_of(self, cls: int) -> list[Blob]:

@@ -10,17 +10,16 @@ L, T or X by whether each line ends there or runs on.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
-from functools import lru_cache
 from operator import mul
 
+import cv2
 import numpy as np
 
 from perception.camera import Camera
 from perception.colors import ColorClass
 from perception.detect.context import VisionContext
 from perception.percepts import LineCrossing, LinePoint, line_points
-from perception.scanlines import FALLING, RISING, ROW_STEP, edge_runs
+from perception.scanlines import FlatScan, flat_scan
 
 FittedLine = tuple[np.ndarray, np.ndarray, float, float]  # point, direction, t range
 
@@ -42,97 +41,66 @@ def detect_line_points(ctx: VisionContext) -> tuple[np.ndarray, np.ndarray]:
     """Where scan lines cross field lines: image points (N, 2) and their ground points in
     the body frame (N, 2). Scan lines run down the image; lines that run down the image
     too are found on extra scans along image rows below the horizon (one pass for both:
-    the rows are appended to the scan lines, padded with their last value)."""
-    lines, k, image = ctx.lines, ctx.camera.intrinsics, ctx.image
-    if lines.columns is None:  # rolled scan lines: interpolate the sample's pixel
-        samples = ctx.samples
-        y = samples[..., 0].astype(np.int16)
-        flat_samples = samples.reshape(-1, 3)
-        line, centre = _stripes(ctx, y, lambda i: flat_samples[i])
-        keep = centre >= lines.horizon[line] + 1
-        line, centre = line[keep], centre[keep]
-        s = np.floor(centre).astype(int)
-        uv = np.column_stack([lines.u[line, s] + 0.5, lines.v[line, s] + (centre - s)])
-    else:
-        top = int(lines.horizon[0])
-        cols = lines.columns
-        n_cols = len(cols)
-        rows, index, base, along, start = _layout(
-            k.width, k.height, lines.step, cols[0], n_cols, top
-        )
-        y = np.empty(index.shape, dtype=np.int16)
-        y[:n_cols, : k.height] = image[:, cols[0] :: lines.step, 0][:, :n_cols].T
-        y[:n_cols, k.height :] = y[:n_cols, k.height - 1 : k.height]
-        y[n_cols:, : k.width] = image[rows, :, 0]
-        y[n_cols:, k.width :] = y[n_cols:, k.width - 1 : k.width]
-        flat_image, flat_index = image.reshape(-1, 3), index.ravel()
-        line, centre = _stripes(ctx, y, lambda i: flat_image[flat_index.take(i)])
-        keep = centre >= start[line]
-        line, centre = line[keep], centre[keep]
-        uv = base[line] + centre[:, None] * along[line]
+    ``scanlines.flat_scan`` lays all of them end to end)."""
+    k = ctx.camera.intrinsics
+    scan = flat_scan(ctx.lines, k.width, k.height)
+    line, centre = _stripes(ctx, scan)
+    if scan.base is not None and scan.along is not None:
+        uv = scan.base.take(line, axis=0) + centre[:, None] * scan.along.take(line, axis=0)
+    else:  # rolled scan lines: the pixel of the sample, moved on by the fraction
+        at = centre.astype(np.intp)
+        pixel = scan.pixel.take(at)
+        uv = np.column_stack([pixel % k.width + 0.5, pixel // k.width + (centre - at)])
     xy, valid = ctx.camera.back_project(uv, 0.0)
     return uv[valid], xy[valid]
 
 
-@lru_cache(maxsize=256)
-def _layout(
-    width: int, height: int, step: int, first: int, n_cols: int, top: int
-) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """Where the samples of the line scan lie, by the horizon's row ``top``: the extra rows
-    scanned, each sample's flat pixel index (L, S), and per scan line the image point of
-    sample 0 and the step from one sample to the next (L, 2) and its first sample below
-    the horizon (L,). Columns come first (padded to S samples), then rows."""
-    rows = np.arange(top + ROW_STEP // 2, height, ROW_STEP)
-    n = max(width, height)
-    s = np.arange(n)
-    cols = first + step * np.arange(n_cols)
-    index = np.concatenate(
-        [
-            np.minimum(s, height - 1)[None, :] * width + cols[:, None],
-            rows[:, None] * width + np.minimum(s, width - 1)[None, :],
-        ]
-    )
-    base = np.concatenate(
-        [
-            np.column_stack([cols + 0.5, np.zeros(n_cols)]),
-            np.column_stack([np.zeros(len(rows)), rows + 0.5]),
-        ]
-    )
-    along = np.concatenate([np.tile([0.0, 1.0], (n_cols, 1)), np.tile([1.0, 0.0], (len(rows), 1))])
-    start = np.concatenate([np.full(n_cols, top + 1.0), np.full(len(rows), -np.inf)])
-    return rows, index, base, along, start
+# how a step code difference (see ``_stripes``) at a run boundary pairs the runs: 0 a rise met
+# directly by a fall, 1 a rise and a fall with 1 .. MAX_GAP flat steps between, 2 no pair
+_PAIR_RANK = np.full(3 * (MAX_GAP + 1) + 1, 2, dtype=np.int8)
+_PAIR_RANK[5 : 3 * (MAX_GAP + 1) : 3] = 1
+_PAIR_RANK[2] = 0
+# whether a pixel's chroma is grey enough for a line, by ``U | V << 8``
+_U, _V = np.meshgrid(np.arange(256), np.arange(256))
+_GREY_UV = (np.abs(_U - 128) + np.abs(_V - 128) <= MAX_CHROMA).ravel()
+del _U, _V
 
 
-def _stripes(
-    ctx: VisionContext, y: np.ndarray, pixels: Callable[[np.ndarray], np.ndarray]
-) -> tuple[np.ndarray, np.ndarray]:
-    """Bright, grey stripes on green along the rows of the brightness ``y`` (L, S): row
-    index and centre position (sample coordinates, continuous). ``pixels(index)`` gives
-    the YUV values of samples by flat index ``line * S + sample``."""
-    seg = edge_runs(y, THRESHOLD)
-    if len(seg) < 2:
-        return np.zeros(0, dtype=int), np.zeros(0)
-    value, lines, first, end = seg.value, seg.line, seg.start, seg.end
-    # a rise, then a fall on the same line with at most MAX_GAP flat steps between (a run
-    # between a rise and a fall is flat); direct pairs first, then the others
-    pair = (value[:-1] == RISING) & (value[1:] == FALLING) & (lines[:-1] == lines[1:])
-    gap = first[1:] - end[:-1]
-    rise = np.flatnonzero(pair & (gap <= MAX_GAP))
-    rise = rise.take(np.argsort(gap.take(rise) > 0, kind="stable"))
-    line = lines.take(rise)
-    # edge positions in sample coordinates: step k lies between samples k and k + 1; the
-    # centre is the mean of the rise's and the fall's middles
-    start = first.take(rise)
-    centre = (start + end.take(rise) + first.take(rise + 1) + end.take(rise + 1) + 2) / 4
-    n = y.shape[1]
-    before = line * n + np.maximum(start - 1, 0)
-    middle = line * n + np.minimum(centre.astype(int), n - 1)
-    yuv = pixels(np.concatenate([middle, before]))  # both in one gather
-    mid = yuv[: len(rise)].astype(int)
-    grey = np.abs(mid[:, 1] - 128) + np.abs(mid[:, 2] - 128) <= MAX_CHROMA
-    rise_height = mid[:, 0] - y.ravel().take(before)
-    on_green = ctx.table.classify(yuv[len(rise) :]) == ColorClass.GREEN
-    ok = grey & (rise_height >= 2 * THRESHOLD) & on_green
+def _stripes(ctx: VisionContext, scan: FlatScan) -> tuple[np.ndarray, np.ndarray]:
+    """Bright, grey stripes on green along the scan: line index and centre (a continuous
+    position in ``scan``) of each, nearest pairs of edges first.
+
+    A stripe is a run of rising steps followed by a run of falling ones, at most MAX_GAP flat
+    steps apart. The non-flat steps are coded ``3 * position + rising``, so that the code
+    difference of two neighbours tells all: 3 within one run, ``3 d - 1`` from a rise to a
+    fall ``d`` steps on; every other difference is some other run boundary.
+    """
+    y = ctx.image.reshape(-1).take(scan.y_index)
+    up, down = y[1:], y[:-1]
+    step = cv2.absdiff(up, down).reshape(-1)
+    step[scan.breaks] = 0
+    idx = np.flatnonzero(step > THRESHOLD)
+    if len(idx) < 2:
+        return np.zeros(0, dtype=np.intp), np.zeros(0)
+    code = idx * 3 + (cv2.subtract(up, down).reshape(-1).take(idx) > 0)
+    diff = code[1:] - code[:-1]
+    cut = np.flatnonzero(diff != 3)  # element cut[j] ends a run, cut[j] + 1 starts one
+    rank = _PAIR_RANK.take(np.minimum(diff.take(cut), len(_PAIR_RANK) - 1))
+    pairs = np.argsort(rank, kind="stable")[: np.count_nonzero(rank < 2)]
+    # the rise's first and last and the fall's first and last step of each pair
+    ends = np.concatenate(([-1], cut, [len(idx) - 1]))
+    pos = idx.take(ends.take(pairs[:, None] + (0, 1, 1, 2)) + (1, 0, 1, 0))
+    centre = (pos.sum(axis=1) + 4) / 4  # the middle of the rise's and the fall's middles
+    line = scan.line.take(pos[:, 0])
+    n = len(pairs)
+    # the middle pixel must be bright and grey, the pixel before the rise green
+    pixels = ctx.packed.reshape(-1).take(
+        scan.pixel.take(np.concatenate([centre.astype(np.intp), scan.before.take(pos[:, 0])]))
+    )
+    middle, before = pixels[:n], pixels[n:]
+    ok = _GREY_UV.take(middle >> 8) & ((middle & 255) >= (before & 255) + 2 * THRESHOLD)
+    ok &= ctx.table.classify_packed(before) == ColorClass.GREEN
+    ok &= (scan.line.take(pos[:, 3]) == line) & (centre >= scan.lowest.take(line))
     return line[ok], centre[ok]
 
 

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from world.localization.angles import cos_range, restrict_cos, sin_range
+from world.localization.angles import cos_range, cos_sin_range, restrict_cos, sin_range
 from world.localization.constraints import (
     BearingConstraint,
     PolarConstraint,
@@ -21,6 +21,15 @@ def test_cos_range_finds_extremes_inside_the_interval() -> None:
     assert cos_range(3.0, 3.5)[0] == -1.0
     assert cos_range(0.0, 7.0) == (-1.0, 1.0)
     assert sin_range(0.2, 0.4) == pytest.approx((math.sin(0.2), math.sin(0.4)))
+
+
+def test_cos_sin_range_is_cos_range_and_sin_range_at_once() -> None:
+    rng = np.random.default_rng(2)
+    for _ in range(500):
+        lo = rng.uniform(-10.0, 10.0)
+        hi = lo + rng.choice([0.0, rng.uniform(0.0, 0.5), rng.uniform(0.0, 7.0)])
+        want = (*cos_range(lo, hi), *sin_range(lo, hi))
+        assert cos_sin_range(lo, hi) == pytest.approx(want, abs=1e-12)
 
 
 def test_restrict_cos_keeps_only_matching_angles() -> None:

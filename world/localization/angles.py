@@ -10,6 +10,7 @@ import math
 
 TAU = 2.0 * math.pi
 HALF_PI = 0.5 * math.pi
+THREE_HALF_PI = 1.5 * math.pi
 
 
 def wrap(angle: float) -> float:
@@ -28,6 +29,28 @@ def cos_range(lo: float, hi: float) -> tuple[float, float]:
     top = 1.0 if math.ceil(lo / TAU) * TAU <= hi else b
     bottom = -1.0 if math.pi + math.ceil((lo - math.pi) / TAU) * TAU <= hi else a
     return bottom, top
+
+
+def cos_sin_range(lo: float, hi: float) -> tuple[float, float, float, float]:
+    """``cos_range`` and ``sin_range`` of one interval at once: (cos min, cos max, sin min,
+    sin max)."""
+    width = hi - lo
+    if width >= TAU:
+        return -1.0, 1.0, -1.0, 1.0
+    ca, cb, sa, sb = math.cos(lo), math.cos(hi), math.sin(lo), math.sin(hi)
+    c0, c1 = (ca, cb) if ca < cb else (cb, ca)
+    s0, s1 = (sa, sb) if sa < sb else (sb, sa)
+    # an extreme lies inside when the next angle after lo where it is taken comes before hi
+    r = lo % TAU
+    if (TAU - r) % TAU <= width:
+        c1 = 1.0
+    if (math.pi - r) % TAU <= width:
+        c0 = -1.0
+    if (HALF_PI - r) % TAU <= width:
+        s1 = 1.0
+    if (THREE_HALF_PI - r) % TAU <= width:
+        s0 = -1.0
+    return c0, c1, s0, s1
 
 
 def sin_range(lo: float, hi: float) -> tuple[float, float]:

@@ -17,14 +17,7 @@ from functools import lru_cache
 
 from perception.percepts import LandmarkPercept, Percepts
 from sim2d.field import FieldGeometry
-from world.localization.angles import (
-    TAU,
-    cos_range,
-    intersect,
-    restrict_cos,
-    restrict_sin,
-    sin_range,
-)
+from world.localization.angles import TAU, cos_sin_range, intersect, restrict_cos, restrict_sin
 from world.localization.box import Box
 from world.localization.noise import SensorNoise
 
@@ -126,9 +119,7 @@ class PolarConstraint:
         the others can never matter) and, given a ``centre`` pose, those within
         ``reach + reach_rel * distance`` of the point as seen from there. Returns self."""
         x0, x1, y0, y1, t0, t1 = box
-        a0, a1 = t0 + self.b0, t1 + self.b1
-        c0, c1 = cos_range(a0, a1)
-        s0, s1 = sin_range(a0, a1)
+        c0, c1, s0, s1 = cos_sin_range(t0 + self.b0, t1 + self.b1)
         d0, d1 = self.d0, self.d1
         qx0 = x0 + (d0 * c0 if c0 >= 0.0 else d1 * c0)
         qx1 = x1 + (d1 * c1 if c1 >= 0.0 else d0 * c1)
@@ -161,8 +152,7 @@ class PolarConstraint:
         x0, x1, y0, y1, t0, t1 = box
         d0, d1 = self.d0, self.d1
         a0, a1 = t0 + self.b0, t1 + self.b1  # direction of the point in the field frame
-        c0, c1 = cos_range(a0, a1)
-        s0, s1 = sin_range(a0, a1)
+        c0, c1, s0, s1 = cos_sin_range(a0, a1)
         dx0, dx1 = (d0 * c0 if c0 >= 0.0 else d1 * c0), (d1 * c1 if c1 >= 0.0 else d0 * c1)
         dy0, dy1 = (d0 * s0 if s0 >= 0.0 else d1 * s0), (d1 * s1 if s1 >= 0.0 else d0 * s1)
         qx0, qx1, qy0, qy1 = x0 + dx0, x1 + dx1, y0 + dy0, y1 + dy1
@@ -201,19 +191,25 @@ class PolarConstraint:
             y1 = hy1 - dy0
         if x0 > x1 or y0 > y1:
             return None
-        # cos(a) = (qx - x) / d  and  sin(a) = (qy - y) / d  narrow the direction a
+        # cos(a) = (qx - x) / d  and  sin(a) = (qy - y) / d  narrow the direction a (nothing
+        # to narrow when all of [a0, a1] already fits, the usual case)
         n0, n1 = hx0 - x1, hx1 - x0
-        got = restrict_cos(a0, a1, n0 / (d1 if n0 >= 0.0 else d0), n1 / (d0 if n1 >= 0.0 else d1))
-        if got is None:
-            return None
+        k0, k1 = n0 / (d1 if n0 >= 0.0 else d0), n1 / (d0 if n1 >= 0.0 else d1)
+        narrowed = not (k0 <= c0 and c1 <= k1)
+        if narrowed:
+            got = restrict_cos(a0, a1, k0, k1)
+            if got is None:
+                return None
+            a0, a1 = got
         n0, n1 = hy0 - y1, hy1 - y0
-        got = restrict_sin(
-            got[0], got[1], n0 / (d1 if n0 >= 0.0 else d0), n1 / (d0 if n1 >= 0.0 else d1)
-        )
-        if got is None:
-            return None
+        k0, k1 = n0 / (d1 if n0 >= 0.0 else d0), n1 / (d0 if n1 >= 0.0 else d1)
+        if narrowed or not (k0 <= s0 and s1 <= k1):  # (s0, s1: the sines before narrowing)
+            got = restrict_sin(a0, a1, k0, k1)
+            if got is None:
+                return None
+            a0, a1 = got
         # the narrowed direction lies in [t0 + b0, t1 + b1]: same unwrapped frame as theta
-        g0, g1 = got[0] - self.b1, got[1] - self.b0
+        g0, g1 = a0 - self.b1, a1 - self.b0
         if t1 - t0 >= TAU:  # the whole circle: narrowed in a frame of its own
             return (x0, x1, y0, y1, g0, g1)
         t0, t1 = (g0 if g0 > t0 else t0), (g1 if g1 < t1 else t1)

@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 from perception.percepts import Percepts
 from sim2d.controller import Pose2D
 from sim2d.field import FieldGeometry
-from world.localization.angles import TAU, cos_range, sin_range
+from world.localization.angles import TAU, cos_sin_range
 from world.localization.box import Box, PoseBox, normalise, widen
 from world.localization.constraints import (
     Constraint,
@@ -96,8 +96,7 @@ def move(box: Box, dx: float, dy: float, dtheta: float, config: MciConfig) -> Bo
     dist = math.hypot(dx, dy)
     if dist > 0.0:
         phi = math.atan2(dy, dx)
-        c0, c1 = cos_range(t0 + phi, t1 + phi)
-        s0, s1 = sin_range(t0 + phi, t1 + phi)
+        c0, c1, s0, s1 = cos_sin_range(t0 + phi, t1 + phi)
         x0, x1, y0, y1 = x0 + dist * c0, x1 + dist * c1, y0 + dist * s0, y1 + dist * s1
     e_xy = config.odometry_trans_rel * dist + config.drift_xy
     e_t = (

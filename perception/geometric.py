@@ -3,34 +3,36 @@
 from __future__ import annotations
 
 import math
+from bisect import bisect_left
 
 import numpy as np
 
-from perception.camera import Camera, CameraIntrinsics
+from perception.camera import CameraIntrinsics
+from perception.fast_view import FastView
 from perception.noise import KINDS, NoiseModel, default_model
 from perception.percepts import (
     BallPercept,
     LandmarkPercept,
     LineCrossing,
+    LinePoint,
     Percepts,
     RobotPercept,
     line_points,
 )
 from perception.scanlines import ROW_STEP
-from perception.scene import LANDMARK_KINDS, RobotLook, Scene, scan_planes
+from perception.scene import RobotLook
 from sim2d.controller import SensorFrame
 from sim2d.field import FieldGeometry
-
-_CODE = {kind: i for i, kind in enumerate(KINDS)}
 
 
 class GeometricPerception:
     """``perceive(frame)`` gives the image mode's percept types without rendering pixels.
 
     Features are visible exactly when the image mode could see them (same camera, clipping
-    and occlusion, line points where the same scan lines cross lines thick enough to find);
-    misses and errors are drawn from ``noise`` (by default the model fitted from the image
-    mode, ``perception/noise_model.json``). ``seed`` makes runs repeat.
+    and occlusion, line points where the same scan lines cross lines thick enough to find;
+    ``perception.fast_view`` works that out); misses and errors are drawn from ``noise`` (by
+    default the model fitted from the image mode, ``perception/noise_model.json``). ``seed``
+    makes runs repeat.
     """
 
     def __init__(
@@ -48,66 +50,69 @@ class GeometricPerception:
         self.intrinsics = intrinsics or CameraIntrinsics()
         self.look = look or RobotLook()
         self.columns = np.arange(scan_step // 2, self.intrinsics.width, scan_step) + 0.5
-        self._planes = scan_planes(self.intrinsics, self.columns, None)
+        self.view = FastView(
+            self.field,
+            self.intrinsics,
+            self.look,
+            self.columns.tolist(),
+            ROW_STEP,
+            self.noise.line_min_width_px,
+        )
+        self._edges = list(self.noise.bins[1:-1])
+        self._rows = {kind: self.noise.matrix[i].tolist() for i, kind in enumerate(KINDS)}
+        self._line_rows = self.noise.matrix[KINDS.index("line_point")]
+        self._draws = _Draws(self.rng)
 
     def perceive(self, frame: SensorFrame) -> Percepts:
-        scene = Scene(frame, self.field, Camera.from_head(frame.head, self.intrinsics), self.look)
-        return self.from_scene(scene, frame.time)
-
-    def from_scene(self, scene: Scene, time: float = 0.0) -> Percepts:
-        k = scene.camera.intrinsics
-        # goals, posts and beacons need both sides in the image (the image mode finds their
-        # edges); their distance is reliable when their foot is in the image
-        views = [
-            v
-            for v in scene.objects()
-            if not v.occluded
-            and (v.kind not in LANDMARK_KINDS or (v.box[0] >= 0 and v.box[2] <= k.width))
-        ]
-        cross_xy, cross_rows = scene.crossing_table(occlude=False)
-        scan_rows = scene.scan_rows(ROW_STEP)
-        lines = scene.line_points(
-            self.columns, self.noise.line_min_width_px, False, scan_rows, self._planes
-        )
-        n_c = len(cross_xy)
-        if scene.robot_xy.size and (n_c or len(lines)):  # one occlusion test for both
-            free = ~scene.occluded(np.concatenate([cross_xy, lines]), 0.0)
-            cross_xy, cross_rows, lines = (
-                cross_xy[free[:n_c]],
-                cross_rows[free[:n_c]],
-                lines[free[n_c:]],
-            )
-            n_c = len(cross_xy)
-        n_o = len(views)
-        obj_xy = np.array([(v.x, v.y) for v in views]).reshape(-1, 2)
-        xy = np.concatenate([obj_xy, cross_xy, lines])
-        codes = np.empty(len(xy), dtype=int)
-        codes[:n_o] = [_CODE[v.kind] for v in views]
-        codes[n_o : n_o + n_c] = _CODE["crossing"]
-        codes[n_o + n_c :] = _CODE["line_point"]
-        d, b, seen = self._draw(xy, codes)
-        out = Percepts(time=time)
-        dl, bl, sl = d[:n_o].tolist(), b[:n_o].tolist(), seen[:n_o].tolist()
-        for v, dj, bj, sj in zip(views, dl, bl, sl, strict=True):
-            if not sj:
+        seen = self.view.view(frame)
+        out = Percepts(time=frame.time)
+        for o in seen.objects:
+            hit = self._draw(o.kind, o.x, o.y)
+            if hit is None:
                 continue
-            if v.kind == "ball":
-                out.ball = BallPercept(dj, bj, None if v.cut else dj, dj)
-            elif v.kind == "robot":
-                out.robots.append(RobotPercept(v.name, dj, bj))
+            d, b = hit
+            if o.kind == "ball":
+                out.ball = BallPercept(d, b, None if o.cut else d, d)
+            elif o.kind == "robot":
+                out.robots.append(RobotPercept(o.name, d, b))
             else:
-                out.landmarks.append(LandmarkPercept(v.name, v.kind, dj, bj, v.box[3] <= k.height))
-        px, py = d * np.cos(b), d * np.sin(b)
-        ck = scene.features.crossing_kinds
-        out.crossings = [
-            LineCrossing(float(px[j]), float(py[j]), ck[cross_rows[j - n_o]])
-            for j in range(n_o, n_o + n_c)
-            if seen[j]
-        ]
-        keep = np.nonzero(seen[n_o + n_c :])[0] + n_o + n_c
-        out.line_points = line_points(px[keep].tolist(), py[keep].tolist())
+                out.landmarks.append(LandmarkPercept(o.name, o.kind, d, b, o.foot_in_image))
+        for x, y, kind in seen.crossings:
+            hit = self._draw("crossing", x, y)
+            if hit is not None:
+                d, b = hit
+                out.crossings.append(LineCrossing(d * math.cos(b), d * math.sin(b), kind))
+        if seen.line_x:
+            out.line_points = self._line_points(seen.line_x, seen.line_y)
         self._spurious_crossings(out)
         return out
+
+    def _draw(self, kind: str, x: float, y: float) -> tuple[float, float] | None:
+        """A detected feature's noisy distance and bearing, or None when it is missed."""
+        dist = math.hypot(x, y)
+        detect, bias, sigma, bearing_sigma = self._rows[kind][bisect_left(self._edges, dist)]
+        u, z0, z1 = self._draws.take3()
+        if u >= detect:
+            return None
+        b = math.atan2(y, x) + bearing_sigma * z1
+        b = (b + math.pi) % (2 * math.pi) - math.pi
+        return max(dist * (1 + bias + sigma * z0), 0.0), b
+
+    def _line_points(self, xs: list[float], ys: list[float]) -> list[LinePoint]:
+        """Detected line points with their errors, all at once: a frame has about a hundred.
+
+        A distance error scales the point, a bearing error turns it about the camera's foot.
+        """
+        x, y = np.array(xs), np.array(ys)
+        n = len(xs)
+        row = self._line_rows[np.searchsorted(self._edges, np.hypot(x, y))]  # (n, 4)
+        u, z0, z1 = self._draws.arrays(n)
+        scale = np.maximum(1.0 + row[:, 1] + row[:, 2] * z0, 0.0)
+        turn = row[:, 3] * z1
+        c, s = np.cos(turn) * scale, np.sin(turn) * scale
+        keep = u < row[:, 0]
+        px, py = (x * c - y * s)[keep], (x * s + y * c)[keep]
+        return line_points(px.tolist(), py.tolist())
 
     def _spurious_crossings(self, out: Percepts) -> None:
         """The image mode also reports crossings that are none (lines meeting by chance):
@@ -119,14 +124,33 @@ class GeometricPerception:
             p = out.line_points[int(self.rng.integers(len(out.line_points)))]
             out.crossings.append(LineCrossing(p.x, p.y, str(self.rng.choice(("L", "T", "X")))))
 
-    def _draw(self, xy: np.ndarray, codes: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Noisy distances, bearings and a detected mask for body points of percept kinds."""
-        n = len(xy)
-        dist = np.hypot(xy[:, 0], xy[:, 1])
-        row = self.noise.matrix[codes, self.noise.bin_of(dist)]  # (N, 4)
-        r = self.rng.random(n)
-        z = self.rng.standard_normal((2, n))
-        d = np.maximum(dist * (1 + row[:, 1] + row[:, 2] * z[0]), 0.0)
-        b = np.arctan2(xy[:, 1], xy[:, 0]) + row[:, 3] * z[1]
-        b = (b + math.pi) % (2 * math.pi) - math.pi
-        return d, b, r < row[:, 0]
+
+class _Draws:
+    """Uniform and normal random numbers drawn in blocks: one generator call per block
+    instead of several per frame (each call costs more than the numbers)."""
+
+    def __init__(self, rng: np.random.Generator, block: int = 4096) -> None:
+        self.rng, self.block = rng, block
+        self._fill(block)
+
+    def _fill(self, n: int) -> None:
+        self._u = self.rng.random(n)
+        self._z = self.rng.standard_normal((2, n))
+        self._ul, self._z0l, self._z1l = self._u.tolist(), *self._z.tolist()
+        self._at = 0
+
+    def take3(self) -> tuple[float, float, float]:
+        """One uniform and two normal numbers."""
+        if self._at >= len(self._ul):
+            self._fill(self.block)
+        i = self._at
+        self._at = i + 1
+        return self._ul[i], self._z0l[i], self._z1l[i]
+
+    def arrays(self, n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``n`` uniform and twice ``n`` normal numbers as arrays."""
+        if self._at + n > len(self._ul):
+            self._fill(max(self.block, n))
+        i = self._at
+        self._at = i + n
+        return self._u[i : i + n], self._z[0, i : i + n], self._z[1, i : i + n]

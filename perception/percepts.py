@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable
 from dataclasses import dataclass, field
+from functools import partial
 from typing import NamedTuple
 
 
@@ -71,6 +72,10 @@ class Percepts:
     acoustic: list[AcousticDetection] = field(default_factory=list)
 
 
+_new_line_point = partial(tuple.__new__, LinePoint)
+
+
 def line_points(xs: Iterable[float], ys: Iterable[float]) -> list[LinePoint]:
-    """Many ``LinePoint``s at once, equal to ``LinePoint(x, y)`` each."""
-    return list(map(LinePoint._make, zip(xs, ys, strict=True)))
+    """Many ``LinePoint``s at once, equal to ``LinePoint(x, y)`` each (made without a Python
+    call per point)."""
+    return list(map(_new_line_point, zip(xs, ys, strict=True)))

@@ -1,0 +1,474 @@
+"""The geometric mode's look at one frame: what is in view and where, in plain floats.
+
+``Scene`` models a whole camera image for the renderer. The geometric mode needs less: which
+objects, crossings and line points the image mode could find, in the body frame. At this size
+array calls, not arithmetic, cost the time, so this computes the same visibility as ``Scene``
+with plain floats and no arrays: the few objects one by one, each field line clipped to the
+camera's view analytically (view frustum, near plane, and the distance beyond which a line is
+too thin to find), and the scan lines' crossings with the clipped part placed directly from the
+line's projective parameter. ``tests/perception/test_fast_view.py`` checks it against ``Scene``.
+"""
+
+from __future__ import annotations
+
+import math
+from bisect import bisect_left, bisect_right
+from dataclasses import dataclass
+from typing import NamedTuple
+
+import numpy as np
+
+from perception.camera import MAX_CAMERA_HEIGHT, NEAR, Camera, CameraIntrinsics, _rotation_rows
+from perception.scene import LANDMARK_KINDS, RobotLook, _object_extents, field_features
+from sim2d.controller import RobotTruth, SensorFrame
+from sim2d.field import FieldGeometry
+
+CROSSING_MARGIN = 4.0  # px: a crossing nearer the border than this is not recognised
+Vec = tuple[float, float, float]
+Vec6 = tuple[float, float, float, float, float, float]
+
+
+class Sighting(NamedTuple):
+    """A ball, landmark or robot the camera can see, not hidden behind a nearer robot."""
+
+    kind: str  # "ball", "goal", "post", "beacon", "robot"
+    name: str  # landmark name, team colour of a robot, or "ball"
+    x: float  # body frame, metres
+    y: float
+    cut: bool  # partly outside the image
+    foot_in_image: bool  # its lowest point is inside the image (distance from it is sound)
+
+
+@dataclass
+class FrameView:
+    """Everything the geometric mode turns into percepts, all in the body frame."""
+
+    objects: list[Sighting]
+    crossings: list[tuple[float, float, str]]  # x, y, kind ("L", "T", "X")
+    line_x: list[float]  # ground points where scan lines cross a field line
+    line_y: list[float]
+
+
+class _Segment(NamedTuple):
+    x0: float  # field frame
+    y0: float
+    dx: float
+    dy: float
+
+
+class FastView:
+    """``view(frame)``: the visible features of one camera frame (``Scene`` semantics).
+
+    ``columns`` are the scan columns' image u (pixel centres); scan rows start below the
+    horizon every ``row_step`` pixels, as the image mode scans. A line of the field counts
+    only where it is at least ``min_width_px`` thick in the image.
+    """
+
+    def __init__(
+        self,
+        field: FieldGeometry,
+        intrinsics: CameraIntrinsics,
+        look: RobotLook,
+        columns: list[float],
+        row_step: int,
+        min_width_px: float,
+    ) -> None:
+        self.field, self.k, self.look = field, intrinsics, look
+        self.columns = sorted(columns)
+        self.row_step = row_step
+        self.min_width_px = min_width_px
+        feats = field_features(field)
+        marks = feats.landmarks
+        half, z0, z1 = _object_extents(field, look, [m.kind for m in marks])
+        self._landmarks = [
+            (m.kind, m.name, x, y, zb, zt, hw, mid)
+            for m, (x, y), zb, zt, hw, mid in zip(
+                marks,
+                feats.landmark_xy.tolist(),
+                z0.tolist(),
+                z1.tolist(),
+                half.tolist(),
+                feats.landmark_mid.tolist(),
+                strict=True,
+            )
+        ]
+        self._goal_posts = feats.goal_posts
+        self._crossings = [
+            (float(x), float(y), kind)
+            for (x, y), kind in zip(feats.crossings.tolist(), feats.crossing_kinds, strict=True)
+        ]
+        # field lines, then the centre circle's pieces: (ex, ey, 1) starts, (dx, dy, 1) ways
+        self._segments = [_segment(a, b) for a, b in feats.segments.tolist()]
+        self._starts = np.array([(g.x0, g.y0, 1.0) for g in self._segments])
+        self._directions = np.array([(g.dx, g.dy, 1.0) for g in self._segments])
+
+    # -- one frame -----------------------------------------------------------------------------
+
+    def view(self, frame: SensorFrame) -> FrameView:
+        head, pose = frame.head, frame.pose
+        h, pan, tilt = head.camera_height, head.pan, head.tilt
+        if not (0.0 < h <= MAX_CAMERA_HEIGHT and abs(pan) <= math.pi and abs(tilt) <= math.pi / 2):
+            Camera.from_head(head, self.k)  # raises the camera's own error, naming the value
+        right, down, forward = _rotation_rows(pan, tilt, 0.0)
+        c, s = math.cos(pose.theta), math.sin(pose.theta)
+        # field point (X, Y, Z) to camera: axis . (c dX + s dY, -s dX + c dY, Z - h)
+        axes = [(a[0] * c - a[1] * s, a[0] * s + a[1] * c, a[2]) for a in (right, down, forward)]
+        me = (pose.x, pose.y)
+        others = [
+            r
+            for r in frame.robots
+            if not r.penalized and (r.pose.x - me[0]) ** 2 + (r.pose.y - me[1]) ** 2 > 1e-12
+        ]
+        everyone = [_body(r.pose.x - me[0], r.pose.y - me[1], c, s) for r in others]
+        frame_ = _Frame(me, c, s, h, axes, everyone, None)
+        objects = self._objects(frame_, frame, others)  # (its reference point may be outside)
+        # a point inside the image can only hide behind a robot reaching into the image
+        near = [q for q, r in zip(everyone, others, strict=True) if self._reaches_image(frame_, r)]
+        frame_ = frame_._replace(occluders=near, wedges=self._wedges(near, h))
+        crossings = self._visible_crossings(frame_)
+        xs, ys = self._line_points(frame_, tilt)
+        return FrameView(objects, crossings, xs, ys)
+
+    # -- objects -------------------------------------------------------------------------------
+
+    def _objects(self, fr: _Frame, frame: SensorFrame, others: list[RobotTruth]) -> list[Sighting]:
+        """Ball, landmarks and robots reaching into the image, farthest first (as ``Scene``)."""
+        f, lk, k = self.field, self.look, self.k
+        fx, fy, cx, cy, width, height = k.fx, k.fy, k.cx, k.cy, k.width, k.height
+        bx, by = frame.ball
+        rb = f.ball_radius
+        items = [("ball", "ball", bx, by, 0.0, 2 * rb, rb, rb)]
+        items += self._landmarks
+        items += [
+            ("robot", r.id.team, r.pose.x, r.pose.y, lk.jersey_bottom, lk.jersey_top, lk.radius,
+             lk.jersey_bottom)
+            for r in others
+        ]  # fmt: skip
+        (ax, ay, az), (dx_, dy_, dz), (gx, gy, gz) = fr.axes
+        px, py, h = fr.me[0], fr.me[1], fr.h
+        boxes: list[tuple[float, float, float, float] | None] = []
+        refs, sizes, depths = [], [], []
+        for i, (_, _, x, y, zb, zt, half, _) in enumerate(items):
+            ex, ey = x - px, y - py
+            r0, d0, f0 = ax * ex + ay * ey, dx_ * ex + dy_ * ey, gx * ex + gy * ey
+            hb, ht = zb - h, zt - h
+            zcb, zct = f0 + gz * hb, f0 + gz * ht
+            if zcb <= NEAR or zct <= NEAR:
+                boxes.append(None)
+                refs.append(None)
+                sizes.append(0.0)
+                depths.append(0.0)
+                continue
+            xcb, ycb, xct, yct = r0 + az * hb, d0 + dz * hb, r0 + az * ht, d0 + dz * ht
+            ub, vb = cx + fx * xcb / zcb, cy + fy * ycb / zcb
+            ut, vt = cx + fx * xct / zct, cy + fy * yct / zct
+            depth = min(zcb, zct)
+            if i == 0:  # the ball: its centre and a circle's box
+                zc = (zcb + zct) / 2
+                u = cx + fx * (xcb + xct) / 2 / zc
+                v = cy + fy * (ycb + yct) / 2 / zc
+                size = fx * rb / math.sqrt(max(zc * zc - rb * rb, NEAR * NEAR))
+                boxes.append((u - size, v - size, u + size, v + size))
+            else:
+                size = fx * half / depth
+                boxes.append((min(ub, ut) - size, min(vb, vt), max(ub, ut) + size, max(vb, vt)))
+            refs.append((ex, ey))
+            sizes.append(size)
+            depths.append(depth)
+        for g, left, right in self._goal_posts:  # a goal spans its two posts
+            bl, br, bg = boxes[left + 1], boxes[right + 1], boxes[g + 1]
+            if bg is None or bl is None or br is None:
+                boxes[g + 1] = None
+                continue
+            u0, u1 = min(bl[0], br[0]), max(bl[2], br[2])
+            boxes[g + 1] = (u0, bg[1], u1, bg[3])
+            sizes[g + 1] = (u1 - u0) / 2
+        seen = []
+        for i, box in enumerate(boxes):
+            if box is None or sizes[i] < 0.5:
+                continue
+            u0, v0, u1, v1 = box
+            if u1 < 0 or u0 > width or v1 < 0 or v0 > height:
+                continue
+            kind, name, _, _, _, _, _, mid = items[i]
+            if kind in LANDMARK_KINDS and (u0 < 0 or u1 > width):
+                continue  # the image mode needs both sides of a goal, post or beacon
+            x, y = _body(*refs[i], fr.c, fr.s)
+            if fr.occluders and self._hidden(fr, x * (1 - 1e-3), y * (1 - 1e-3), mid):
+                continue
+            cut = u0 < 0 or u1 > width or v0 < 0 or v1 > height
+            seen.append((depths[i], Sighting(kind, name, x, y, cut, v1 <= height)))
+        seen.sort(key=lambda dv: -dv[0])
+        return [v for _, v in seen]
+
+    def _reaches_image(self, fr: _Frame, robot: RobotTruth) -> bool:
+        """Whether a robot's cylinder at field (x, y) may cover some pixel (conservatively):
+        only such a robot can hide anything the image shows."""
+        k, lk = self.k, self.look
+        (ax, ay, az), (dx_, dy_, dz), (gx, gy, gz) = fr.axes
+        ex, ey = robot.pose.x - fr.me[0], robot.pose.y - fr.me[1]
+        r0, d0, f0 = ax * ex + ay * ey, dx_ * ex + dy_ * ey, gx * ex + gy * ey
+        us, vs = [], []
+        for z in (-fr.h, lk.height - fr.h):
+            depth = f0 + gz * z
+            if depth <= lk.radius + NEAR:
+                if depth < -lk.radius:
+                    return False  # wholly behind the camera
+                return True  # too near to bound: keep it
+            grow = 2 + 1.5 * max(k.fx, k.fy) * lk.radius / (depth - lk.radius)
+            u, v = k.cx + k.fx * (r0 + az * z) / depth, k.cy + k.fy * (d0 + dz * z) / depth
+            us += (u - grow, u + grow)
+            vs += (v - grow, v + grow)
+        return max(us) >= 0 and min(us) <= k.width and max(vs) >= 0 and min(vs) <= k.height
+
+    def _hidden(self, fr: _Frame, x: float, y: float, z: float) -> bool:
+        """Whether body point (x, y, z) hides behind a nearer robot's cylinder."""
+        dist = math.hypot(x, y)
+        if dist < 1e-9:
+            return False
+        rad, h, top = self.look.radius, fr.h, self.look.height
+        for qx, qy in fr.occluders:
+            along = (x * qx + y * qy) / dist
+            if along <= 0 or along >= dist or abs(x * qy - y * qx) / dist >= rad:
+                continue
+            if h + (z - h) * max(along - rad, 0.0) / dist < top:  # not passing over it
+                return True
+        return False
+
+    # -- crossings -----------------------------------------------------------------------------
+
+    def _visible_crossings(self, fr: _Frame) -> list[tuple[float, float, str]]:
+        k, m = self.k, CROSSING_MARGIN
+        (ax, ay, az), (dx_, dy_, dz), (gx, gy, gz) = fr.axes
+        px, py, h = fr.me[0], fr.me[1], fr.h
+        out = []
+        for x, y, kind in self._crossings:
+            ex, ey = x - px, y - py
+            z = gx * ex + gy * ey - gz * h
+            if z <= NEAR:
+                continue
+            u = k.cx + k.fx * (ax * ex + ay * ey - az * h) / z
+            if u < m or u > k.width - m:
+                continue
+            v = k.cy + k.fy * (dx_ * ex + dy_ * ey - dz * h) / z
+            if v < m or v > k.height - m:
+                continue
+            bx, by = _body(ex, ey, fr.c, fr.s)
+            if fr.occluders and self._hidden(fr, bx, by, 0.0):
+                continue
+            out.append((bx, by, kind))
+        return out
+
+    # -- line points ---------------------------------------------------------------------------
+
+    def _line_points(self, fr: _Frame, tilt: float) -> tuple[list[float], list[float]]:
+        k, h = self.k, fr.h
+        # a line of width w at ground distance d is fy h w / (h^2 + d^2) pixels thick
+        reach2 = math.inf
+        if self.min_width_px > 0:
+            reach2 = k.fy * h * self.field.line_width / self.min_width_px - h * h
+        xs: list[float] = []
+        ys: list[float] = []
+        if reach2 <= 0:
+            return xs, ys
+        rows_v0 = None
+        if abs(tilt) < math.pi / 2 - 1e-6:  # scan rows start below the horizon (no roll)
+            hv = k.cy - k.fy * math.tan(tilt)
+            rows_v0 = max(math.ceil(hv), 0) + self.row_step // 2 + 0.5
+        idx, t0, t1 = self._clip(fr)
+        segs = self._segments
+        for i, a, b in zip(idx, t0, t1, strict=True):
+            self._segment_points(fr, segs[i], a, b, reach2, rows_v0, xs, ys)
+        return xs, ys
+
+    def _clip(self, fr: _Frame) -> tuple[list[int], list[float], list[float]]:
+        """Every field line clipped to the view frustum and the near plane in one array pass
+        (Cyrus-Beck; many lines, the centre circle's pieces above all, lie outside).
+
+        Each bound is a0 + t a1 >= 0 along a line P0 + t D with t in [0, 1]: the image's four
+        sides, u >= 0 as fx X + cx Z >= 0 and so on, in camera coordinates of the field offset
+        (ex, ey, 1), and the near plane Z >= NEAR.
+        """
+        k, h = self.k, fr.h
+        fx, fy, cx, cy = k.fx, k.fy, k.cx, k.cy
+        wr, hb = k.width - cx, k.height - cy
+        (ax, ay, az), (dx, dy, dz), (gx, gy, gz) = fr.axes
+        cam = ((ax, ay, -az * h), (dx, dy, -dz * h), (gx, gy, -gz * h))  # X, Y, Z rows
+        bounds = [
+            [fx * x + cx * z for x, z in zip(cam[0], cam[2], strict=True)],
+            [wr * z - fx * x for x, z in zip(cam[0], cam[2], strict=True)],
+            [fy * y + cy * z for y, z in zip(cam[1], cam[2], strict=True)],
+            [hb * z - fy * y for y, z in zip(cam[1], cam[2], strict=True)],
+            [cam[2][0], cam[2][1], cam[2][2] - NEAR],
+        ]
+        # a0 = (x0 - px, y0 - py, 1) . bound; -a1 = -(dx, dy) . bound[:2] (the tiny constant
+        # turns an exact zero, a line parallel to a bound, into a consistent sign)
+        px, py = fr.me
+        m = np.array(
+            [[b[0], b[1], b[2] - px * b[0] - py * b[1]] for b in bounds]
+            + [[-b[0], -b[1], 1e-300] for b in bounds]
+        ).T
+        a0 = self._starts @ m[:, :5]
+        a1 = self._directions @ m[:, 5:]  # minus a1
+        with np.errstate(divide="ignore", over="ignore", invalid="ignore"):
+            q = a0 / a1  # the t where each bound is met
+        t0 = np.where(a1 < 0, q, 0.0).max(axis=1)  # entering (a1 > 0): t >= q
+        t1 = np.where(a1 > 0, q, 1.0).min(axis=1)  # leaving: t <= q
+        t0 = np.maximum(t0, 0.0)
+        t1 = np.minimum(t1, 1.0)
+        idx = np.flatnonzero(t0 < t1)
+        return idx.tolist(), t0[idx].tolist(), t1[idx].tolist()
+
+    def _segment_points(
+        self,
+        fr: _Frame,
+        g: _Segment,
+        t0: float,
+        t1: float,
+        reach2: float,
+        rows_v0: float | None,
+        xs: list[float],
+        ys: list[float],
+    ) -> None:
+        """Append the scan-line crossings of one field line's visible part [t0, t1]."""
+        k = self.k
+        fx, fy, cx, cy, height = k.fx, k.fy, k.cx, k.cy, k.height
+        (ax, ay, az), (dx_, dy_, dz), (gx, gy, gz) = fr.axes
+        ex, ey = g.x0 - fr.me[0], g.y0 - fr.me[1]
+        h = fr.h
+        # camera coordinates of the start and of the direction
+        X0, Y0, Z0 = (
+            ax * ex + ay * ey - az * h,
+            dx_ * ex + dy_ * ey - dz * h,
+            gx * ex + gy * ey - gz * h,
+        )
+        Xd, Yd, Zd = ax * g.dx + ay * g.dy, dx_ * g.dx + dy_ * g.dy, gx * g.dx + gy * g.dy
+        # the distance where the line gets too thin: |e + t d|^2 <= reach2
+        qa = g.dx * g.dx + g.dy * g.dy
+        qb = ex * g.dx + ey * g.dy
+        qc = ex * ex + ey * ey - reach2
+        disc = qb * qb - qa * qc
+        if disc <= 0:
+            return
+        root = math.sqrt(disc)
+        near, far = (-qb - root) / qa, (root - qb) / qa
+        t0 = near if near > t0 else t0
+        t1 = far if far < t1 else t1
+        if t0 >= t1:
+            return
+        bx0, by0 = _body(ex, ey, fr.c, fr.s)
+        bdx, bdy = _body(g.dx, g.dy, fr.c, fr.s)
+        za, zb = Z0 + t0 * Zd, Z0 + t1 * Zd
+        # columns: u = cx + fx X / Z along the line is monotonic in t
+        ua, ub = cx + fx * (X0 + t0 * Xd) / za, cx + fx * (X0 + t1 * Xd) / zb
+        cols, ts = self.columns, []
+        lo, hi = (ua, ub) if ua < ub else (ub, ua)
+        for i in range(bisect_left(cols, lo), bisect_right(cols, hi)):
+            a = cols[i] - cx
+            den = a * Zd - fx * Xd
+            if den != 0.0:
+                t = (fx * X0 - a * Z0) / den
+                if t0 <= t <= t1:
+                    ts.append(t)
+        if rows_v0 is not None:  # rows: v = cy + fy Y / Z, likewise
+            va, vb = cy + fy * (Y0 + t0 * Yd) / za, cy + fy * (Y0 + t1 * Yd) / zb
+            lo, hi = (va, vb) if va < vb else (vb, va)
+            lo, hi = (lo if lo > rows_v0 else rows_v0), (hi if hi < height else height)
+            step = self.row_step
+            v = rows_v0 + math.ceil((lo - rows_v0) / step) * step
+            while v <= hi:
+                b = v - cy
+                den = b * Zd - fy * Yd
+                if den != 0.0:
+                    t = (fy * Y0 - b * Z0) / den
+                    if t0 <= t <= t1:
+                        ts.append(t)
+                v += step
+        if fr.occluders and ts:
+            ts = self._unshadowed(fr, ts, bx0, by0, bdx, bdy)
+        xs.extend([bx0 + t * bdx for t in ts])
+        ys.extend([by0 + t * bdy for t in ts])
+
+    def _wedges(self, robots: list[tuple[float, float]], h: float) -> list[Vec6] | None:
+        """Each robot's position and the two tangents from the camera's foot to its cylinder
+        (None where the interval test does not hold: a camera above the robots' tops, whose
+        rays may pass over them, or a robot over the foot)."""
+        rad = self.look.radius
+        if h >= self.look.height:
+            return None
+        out = []
+        for qx, qy in robots:
+            dist = math.hypot(qx, qy)
+            if dist <= rad:
+                return None
+            sw = rad / dist
+            cw = math.sqrt(1.0 - sw * sw)
+            ux, uy = qx / dist, qy / dist
+            out.append(
+                (qx, qy, ux * cw + uy * sw, uy * cw - ux * sw, ux * cw - uy * sw, uy * cw + ux * sw)
+            )
+        return out
+
+    def _unshadowed(
+        self, fr: _Frame, ts: list[float], x0: float, y0: float, dx: float, dy: float
+    ) -> list[float]:
+        """The parameters t of points x0 + t dx (body frame, on the ground) no robot hides.
+
+        A robot at q hides the ground points p seen past it: those in the wedge of its
+        tangents from the camera's foot, |p x q| < r |p| with p . q > 0, and beyond it,
+        p . q < |p|^2. Along the line the wedge is an interval of t and the second condition
+        a quadratic, so each robot hides at most two intervals.
+        """
+        if fr.wedges is None:
+            return [t for t in ts if not self._hidden(fr, x0 + t * dx, y0 + t * dy, 0.0)]
+        shadows: list[tuple[float, float]] = []
+        for qx, qy, e1x, e1y, e2x, e2y in fr.wedges:
+            # inside both tangents: cross(e1, p) > 0 and cross(p, e2) > 0, linear in t
+            lo, hi = -math.inf, math.inf
+            for c0, c1 in ((e1x * y0 - e1y * x0, e1x * dy - e1y * dx),
+                           (e2y * x0 - e2x * y0, e2y * dx - e2x * dy)):  # fmt: skip
+                if c1 == 0.0:
+                    if c0 <= 0:
+                        lo, hi = 1.0, 0.0
+                elif c1 > 0:
+                    lo = max(lo, -c0 / c1)
+                else:
+                    hi = min(hi, -c0 / c1)
+            if lo >= hi:
+                continue
+            # beyond the robot: |p|^2 - p . q > 0, a quadratic A t^2 + B t + C
+            qa = dx * dx + dy * dy
+            qb = 2 * (x0 * dx + y0 * dy) - (dx * qx + dy * qy)
+            qc = x0 * x0 + y0 * y0 - (x0 * qx + y0 * qy)
+            disc = qb * qb - 4 * qa * qc
+            if disc <= 0:
+                shadows.append((lo, hi))
+                continue
+            root = math.sqrt(disc)
+            r1, r2 = (-qb - root) / (2 * qa), (-qb + root) / (2 * qa)
+            shadows += [(lo, min(hi, r1)), (max(lo, r2), hi)]
+        lo, hi = min(ts), max(ts)
+        for a, b in shadows:
+            if a < hi and b > lo:  # a shadow over some of the points
+                ts = [t for t in ts if not a < t < b]
+        return ts
+
+
+class _Frame(NamedTuple):
+    me: tuple[float, float]  # the robot's field position
+    c: float  # cos and sin of its heading
+    s: float
+    h: float  # camera height
+    axes: list[Vec]  # camera right, down, forward rows applied to field offsets
+    occluders: list[tuple[float, float]]  # other robots in the body frame
+    wedges: list[Vec6] | None  # their shadows' edges (None: test points one by one)
+
+
+def _body(ex: float, ey: float, c: float, s: float) -> tuple[float, float]:
+    """A field-frame offset turned into the body frame."""
+    return c * ex + s * ey, -s * ex + c * ey
+
+
+def _segment(a: tuple[float, float], b: tuple[float, float]) -> _Segment:
+    x0, y0, x1, y1 = float(a[0]), float(a[1]), float(b[0]), float(b[1])
+    return _Segment(x0, y0, x1 - x0, y1 - y0)

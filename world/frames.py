@@ -29,6 +29,8 @@ class PoseUncertainty:
     theta: float = 0.0
 
     def __post_init__(self) -> None:
+        if 0.0 <= self.x < math.inf and 0.0 <= self.y < math.inf and 0.0 <= self.theta < math.inf:
+            return  # (false for NaN too) the usual case, checked without a loop
         for name in ("x", "y", "theta"):
             value = getattr(self, name)
             if not (math.isfinite(value) and value >= 0.0):

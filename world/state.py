@@ -12,7 +12,7 @@ from sim2d.controller import Pose2D
 from sim2d.field import FieldGeometry
 from world.ball import BallConfig, BallEstimate, BallModel
 from world.frames import PoseUncertainty, field_point
-from world.localization.box import PoseBox
+from world.localization.box import Box, PoseBox, half_widths
 from world.localization.mci import ConstraintLocalizer, MciConfig
 from world.messages import BallMessage, TeammateMessage
 from world.odometry import odometry_delta
@@ -95,7 +95,7 @@ class WorldModel:
         count as rejected input and as no motion."""
         percepts, dropped = clean_percepts(percepts, self.field)
         self.rejected += dropped
-        if not all(math.isfinite(v) for v in (odometry.x, odometry.y, odometry.theta)):
+        if not math.isfinite(odometry.x + odometry.y + odometry.theta):  # finite only if each is
             self.rejected += 1
             odometry = self._odometry or Pose2D()
         if not (math.isfinite(dt) and 0.0 <= dt <= 1.0):
@@ -105,10 +105,12 @@ class WorldModel:
         self._odometry = odometry
         time = percepts.time if math.isfinite(percepts.time) else 0.0
 
-        previous = self.localizer.estimate()
-        self.teammates.receive(list(teammate_messages), time)
+        self.teammates.receive(teammate_messages, time)
         mates, agreeing = self.teammates.update(
-            previous.pose, self._position_sigma(previous.box), percepts.acoustic, time
+            self.localizer.pose(),
+            self._position_sigma(self.localizer.belief),
+            percepts.acoustic,
+            time,
         )
         began = clock.perf_counter()
         loc = self.localizer.update(percepts, motion, agreeing)
@@ -165,8 +167,8 @@ class WorldModel:
             max(cfg.min_heading_sigma, cfg.box_sigma * ht),
         )
 
-    def _position_sigma(self, box: PoseBox) -> float:
-        hx, hy, _ = box.half_widths
+    def _position_sigma(self, box: Box) -> float:
+        hx, hy, _ = half_widths(box)
         return self.config.box_sigma * math.sqrt(0.5 * (hx * hx + hy * hy))
 
     def ball_message(self, ball: BallEstimate | None = None) -> BallMessage:

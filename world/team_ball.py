@@ -119,6 +119,8 @@ class TeamBallModel:
     ) -> None:
         self.config = config or TeamBallConfig()
         self.field = field_geometry or FieldGeometry()
+        self._x_max = self.field.half_length + self.config.field_margin
+        self._y_max = self.field.half_width + self.config.field_margin
         self.filters: list[BallFilter] = []
         self.rejected = 0  # messages with invalid coordinates or covariance
         self.iteration = 0
@@ -129,13 +131,13 @@ class TeamBallModel:
         return cfg.distrust_variance > 0 and self.disagreements.get(sender, 0) >= cfg.distrust_after
 
     def valid(self, m: BallMessage) -> bool:
+        """Inside the field (with the margin), the covariance positive definite and not too
+        wide; the bounds reject NaN and infinities too."""
         (x, y), (cxx, cxy, cyy) = m.position, m.covariance
-        if not all(math.isfinite(v) for v in (x, y, cxx, cxy, cyy)):
+        cfg = self.config
+        if not (abs(x) <= self._x_max and abs(y) <= self._y_max):
             return False
-        if not self.field.inside((x, y), self.config.field_margin):
-            return False
-        det = cxx * cyy - cxy * cxy
-        return cxx > 0 and cyy > 0 and det > 0 and cxx + cyy <= self.config.max_variance
+        return cxx > 0 and cyy > 0 and cxx * cyy - cxy * cxy > 0 and cxx + cyy <= cfg.max_variance
 
     def update(self, messages: list[BallMessage], dt: float) -> TeamBall | None:
         """One iteration: time update, then every valid message as a measurement."""
@@ -174,6 +176,8 @@ class TeamBallModel:
         sender that fed another filter disagrees; one whose message is close to it by its own
         claimed covariance agrees (near the mirror point, e.g. at the centre spot, a message
         falls within the gate without agreeing)."""
+        if not fed:
+            return
         cfg, now = self.config, self.iteration
         ref = max(
             self.filters,

@@ -4,6 +4,7 @@ constrain the robot's own pose (a teammate heard at a bearing and distance is a 
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 from perception.percepts import AcousticDetection
@@ -42,7 +43,7 @@ class TeammateTracker:
         self.poses: dict[int, tuple[TeammateMessage, float]] = {}  # number -> (message, time)
         self.agreements = 0
 
-    def receive(self, messages: list[TeammateMessage], time: float) -> None:
+    def receive(self, messages: Sequence[TeammateMessage], time: float) -> None:
         for m in messages:
             if m.sender != self.own_number and all(
                 math.isfinite(v) for v in (m.x, m.y, m.theta, m.position_sigma, m.theta_sigma)

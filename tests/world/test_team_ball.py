@@ -37,9 +37,12 @@ def test_invalid_messages_are_rejected_and_counted() -> None:
         msg(50.0, 0.0),
         BallMessage(2, (0.0, 0.0), (-1.0, 0.0, 0.1)),
         BallMessage(2, (0.0, 0.0), (0.1, 0.5, 0.1)),  # not positive definite
+        BallMessage(2, (0.0, 0.0), (math.inf, 0.0, 0.1)),
+        BallMessage(2, (0.0, 0.0), (0.1, math.nan, 0.1)),
+        BallMessage(2, (0.0, math.inf), (0.1, 0.0, 0.1)),
     ]
     assert model.update(bad, 1 / 30) is None
-    assert model.rejected == 4 and not model.filters
+    assert model.rejected == 7 and not model.filters
 
 
 def test_a_filter_without_measurements_for_ten_iterations_is_dropped() -> None:

@@ -31,25 +31,34 @@ class PoseBox:
 
     @property
     def centre(self) -> tuple[float, float, float]:
-        return (
-            0.5 * (self.x0 + self.x1),
-            0.5 * (self.y0 + self.y1),
-            wrap(0.5 * (self.t0 + self.t1)),
-        )
+        return centre(self.as_tuple())
 
     @property
     def half_widths(self) -> tuple[float, float, float]:
-        return (0.5 * (self.x1 - self.x0), 0.5 * (self.y1 - self.y0), 0.5 * (self.t1 - self.t0))
+        return half_widths(self.as_tuple())
 
     def contains(self, x: float, y: float, theta: float, slack: float = 1e-9) -> bool:
-        if not (
-            self.x0 - slack <= x <= self.x1 + slack and self.y0 - slack <= y <= self.y1 + slack
-        ):
-            return False
-        if self.t1 - self.t0 >= TAU:
-            return True
-        shifted = self.t0 + (theta - self.t0) % TAU
-        return shifted <= self.t1 + slack or shifted >= self.t0 + TAU - slack
+        return contains(self.as_tuple(), x, y, theta, slack)
+
+
+def centre(box: Box) -> tuple[float, float, float]:
+    x0, x1, y0, y1, t0, t1 = box
+    return 0.5 * (x0 + x1), 0.5 * (y0 + y1), wrap(0.5 * (t0 + t1))
+
+
+def half_widths(box: Box) -> tuple[float, float, float]:
+    x0, x1, y0, y1, t0, t1 = box
+    return 0.5 * (x1 - x0), 0.5 * (y1 - y0), 0.5 * (t1 - t0)
+
+
+def contains(box: Box, x: float, y: float, theta: float, slack: float = 1e-9) -> bool:
+    x0, x1, y0, y1, t0, t1 = box
+    if not (x0 - slack <= x <= x1 + slack and y0 - slack <= y <= y1 + slack):
+        return False
+    if t1 - t0 >= TAU:
+        return True
+    shifted = t0 + (theta - t0) % TAU
+    return shifted <= t1 + slack or shifted >= t0 + TAU - slack
 
 
 def normalise(box: Box) -> Box:

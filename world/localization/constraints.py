@@ -306,10 +306,15 @@ def point_constraint(
 
 
 def observations(
-    percepts: Percepts, field: FieldGeometry, noise: SensorNoise, max_line_points: int
+    percepts: Percepts,
+    field: FieldGeometry,
+    noise: SensorNoise,
+    max_line_points: int,
+    features: FieldFeatures | None = None,
 ) -> list[tuple[str, float, float, float, float, float, float]]:
-    """The percepts as (kind, distance, bearing, sigma_d, sigma_b, x, y) for ``refine``."""
-    features = field_features(field, noise.line_tolerance)
+    """The percepts as (kind, distance, bearing, sigma_d, sigma_b, x, y) for ``refine``
+    (``features``: the field's, when the caller keeps them)."""
+    features = features or field_features(field, noise.line_tolerance)
     k = noise.sigmas
     out = []
     for mark in percepts.landmarks:
@@ -330,10 +335,12 @@ def build_constraints(
     noise: SensorNoise,
     max_line_points: int = 6,
     crossing_spots: bool = True,
+    features: FieldFeatures | None = None,
 ) -> list[list[Constraint]]:
     """The constraints of a (validated) percept set, one group per percept. A crossing lies at
-    a crossing spot of its kind, or (``crossing_spots`` False) only on some field line."""
-    features = field_features(field, noise.line_tolerance)
+    a crossing spot of its kind, or (``crossing_spots`` False) only on some field line
+    (``features``: the field's, when the caller keeps them)."""
+    features = features or field_features(field, noise.line_tolerance)
     out: list[list[Constraint]] = []
     for mark in percepts.landmarks:
         radius = field.post_radius if mark.kind == "post" else field.beacon_radius

@@ -15,7 +15,7 @@ from perception.percepts import Percepts
 from sim2d.controller import Pose2D
 from sim2d.field import FieldGeometry
 from world.localization.angles import TAU, cos_sin_range
-from world.localization.box import Box, PoseBox, normalise, widen
+from world.localization.box import Box, PoseBox, centre, contains, half_widths, normalise, widen
 from world.localization.constraints import (
     Constraint,
     PolarConstraint,
@@ -121,6 +121,7 @@ class ConstraintLocalizer:
         hl = self.field.half_length + self.field.border
         hw = self.field.half_width + self.field.border
         self.universe: Box = (-hl, hl, -hw, hw, -math.pi, math.pi)
+        self.features = field_features(self.field, self.config.noise.line_tolerance)
         self.belief: Box = start.as_tuple() if start else self.universe
         self.inconsistent = 0
         self.resets = 0
@@ -142,7 +143,7 @@ class ConstraintLocalizer:
         cfg = self.config
         belief = self._clamp(move(self.belief, odometry.x, odometry.y, odometry.theta, cfg))
         groups = build_constraints(
-            percepts, self.field, cfg.noise, cfg.max_line_points, cfg.crossing_spots
+            percepts, self.field, cfg.noise, cfg.max_line_points, cfg.crossing_spots, self.features
         )
         groups += extra or []
         groups = self._gate(groups, belief)
@@ -159,25 +160,24 @@ class ConstraintLocalizer:
     def _refine(self, percepts: Percepts, odometry: Pose2D, was_reset: bool) -> None:
         """The point estimate: the previous one moved by odometry (or the box centre when it
         left the box) refined on this tick's percepts, kept inside the box."""
-        cfg = self.config
-        box = PoseBox.from_tuple(self.belief)
-        prior = box.centre
+        cfg, box = self.config, self.belief
+        prior = centre(box)
         if self.point is not None and not was_reset:
             x, y, t = self.point
             c, s = math.cos(t), math.sin(t)
             moved = (x + c * odometry.x - s * odometry.y, y + s * odometry.x + c * odometry.y)
             moved_t = t + odometry.theta
-            if box.contains(moved[0], moved[1], moved_t):
+            if contains(box, moved[0], moved[1], moved_t):
                 prior = (moved[0], moved[1], moved_t)
         if cfg.refine_iterations <= 0:
             self.point = prior
             return
-        features = field_features(self.field, cfg.noise.line_tolerance)
-        seen = observations(percepts, self.field, cfg.noise, cfg.refine_line_points)
+        features = self.features
+        seen = observations(percepts, self.field, cfg.noise, cfg.refine_line_points, features)
         self.point = refine(
             prior,
             (cfg.refine_prior_xy, cfg.refine_prior_theta),
-            self.belief,
+            box,
             seen,
             features.straight,
             features.circles,
@@ -205,14 +205,13 @@ class ConstraintLocalizer:
         """Keep only the field regions a seen point can match from the belief box and near its
         place predicted from the box centre; a point matching none is an outlier."""
         cfg = self.config
-        box = PoseBox.from_tuple(belief)
-        hx, hy, ht = box.half_widths
+        hx, hy, ht = half_widths(belief)
         near = hx <= cfg.gate_box_xy and hy <= cfg.gate_box_xy and ht <= cfg.gate_box_theta
-        centre = box.centre if near else None  # a wide box's centre predicts nothing
+        middle = centre(belief) if near else None  # a wide box's centre predicts nothing
         gated: list[Group] = []
         for group in groups:
             if len(group) == 1 and isinstance(group[0], PolarConstraint):
-                c = group[0].gate(belief, centre, cfg.gate_xy, cfg.gate_rel)
+                c = group[0].gate(belief, middle, cfg.gate_xy, cfg.gate_rel)
                 if not c.regions:
                     self.rejected += 1
                     continue
@@ -237,10 +236,14 @@ class ConstraintLocalizer:
         """The current belief (as after a consistent update): the box and the point in it."""
         return self._estimate(True, False)
 
+    def pose(self) -> Pose2D:
+        """The current point estimate (the box centre before the first update)."""
+        return Pose2D(*(self.point if self.point is not None else centre(self.belief)))
+
     def _estimate(self, consistent: bool, was_reset: bool) -> MciEstimate:
         box = PoseBox.from_tuple(self.belief)
-        x, y, theta = self.point if self.point is not None else box.centre
-        hx, hy, ht = box.half_widths
+        x, y, theta = self.point if self.point is not None else centre(self.belief)
+        hx, hy, ht = half_widths(self.belief)
         u = self.universe
         area = (2 * hx * 2 * hy) / ((u[1] - u[0]) * (u[3] - u[2]))
         confidence = max(0.0, 1.0 - math.sqrt(area)) * max(0.0, 1.0 - ht / math.pi)

@@ -266,51 +266,54 @@ def _clip_near(c: np.ndarray) -> np.ndarray:
 
 def _ground_quads(scene: Scene) -> np.ndarray:
     """Pixel polygons (N, 4, 2) of the field lines as ground stripes of the line width; a
-    stripe that reaches behind the camera is cut a little in front of the lens first.
+    stripe that reaches behind the camera is cut a little in front of the lens first, one
+    wholly behind it is dropped.
 
-    Stripes whose bounding sphere is outside the view are dropped first, those whose image
-    misses the image at the end; the work is a dozen array calls, with the camera's
-    intrinsics folded into the field-to-camera map (homogeneous fixed-point pixels in one
-    product).
+    All stripes are projected at once (a few array calls on some 300 corners cost less than
+    picking the few in view first); those whose image misses the image go at the end.
     """
     feats = scene.features
-    seen = scene.segments_in_view(scene.field.line_width)
-    ends_seen = feats.stripe_ends.take(seen, axis=0)  # (S, 2, 3)
-    sides_seen = feats.stripe_sides.take(seen, axis=0)
-    corners = feats.stripe_corners.reshape(-1, 12).take(seen, axis=0).reshape(-1, 3)
     m, offset = scene.field_to_camera_map
     k = scene.camera.intrinsics
-    km = _pixel_map(k)
     plane = 2 * NEAR + scene.field.line_width
-    z = np.dot(ends_seen.reshape(-1, 3), m[:, 2]) + offset[2]  # depth of a0, b0, a1, b1, ...
+    z = np.dot(feats.stripe_ends_flat, m[:, 2]) + offset[2]  # depth of a0, b0, a1, b1, ...
     za, zb = z[0::2], z[1::2]
     keep = np.maximum(za, zb) > plane
-    cam = np.dot(corners, m) + offset
+    cam = np.dot(feats.stripe_corners, m) + offset
     cut = np.flatnonzero(keep & (np.minimum(za, zb) < plane))
     if len(cut):  # stripes of the (few) cut lines from their cut centres
-        ends = (np.dot(ends_seen[cut].reshape(-1, 3), m) + offset).tolist()
-        sides = np.dot(sides_seen[cut], m).tolist()
-        quads = []
-        for i, (sx, sy, sz) in enumerate(sides):
-            a, b = ends[2 * i], ends[2 * i + 1]
-            t = min(max((plane - a[2]) / (b[2] - a[2]), 0.0), 1.0)  # one is in front
-            at = [p + t * (q - p) for p, q in zip(a, b, strict=True)]
-            a, b = (at if a[2] < plane else a), (at if b[2] < plane else b)
-            quads.append(
-                [
-                    (a[0] + sx, a[1] + sy, a[2] + sz),
-                    (b[0] + sx, b[1] + sy, b[2] + sz),
-                    (b[0] - sx, b[1] - sy, b[2] - sz),
-                    (a[0] - sx, a[1] - sy, a[2] - sz),
-                ]
-            )
-        cam.reshape(-1, 4, 3)[cut] = quads
-    h = np.dot(cam, km).reshape(-1, 4, 3)[keep]
+        cam.reshape(-1, 4, 3)[cut] = _cut_stripes(feats.stripe_ends[cut], feats.stripe_sides[cut],
+                                                  m, offset, plane)  # fmt: skip
+    h = np.dot(cam, _pixel_map(k)).reshape(-1, 4, 3)[keep]
     pix = h[..., :2] / h[..., 2:]
     # stripes beside the image go (anti-aliasing would bleed those just outside into it)
     lo, hi = pix.min(axis=1), pix.max(axis=1)
-    inside = (hi >= 0).all(axis=1) & (lo <= (k.width * SCALE, k.height * SCALE)).all(axis=1)
+    inside = np.minimum(hi, (k.width * SCALE, k.height * SCALE) - lo).min(axis=1) >= 0
     return pix[inside].clip(-LIMIT, LIMIT).astype(np.int32)
+
+
+def _cut_stripes(
+    ends: np.ndarray, sides: np.ndarray, m: np.ndarray, offset: np.ndarray, plane: float
+) -> list[list[tuple[float, float, float]]]:
+    """Camera-frame corners of stripes (field ``ends`` (S, 2, 3), ``sides`` (S, 3)) with the
+    end behind ``plane`` moved onto it (plain floats: there are only a few)."""
+    cam_ends = (np.dot(ends.reshape(-1, 3), m) + offset).tolist()
+    cam_sides = np.dot(sides, m).tolist()
+    quads = []
+    for i, (sx, sy, sz) in enumerate(cam_sides):
+        a, b = cam_ends[2 * i], cam_ends[2 * i + 1]
+        t = min(max((plane - a[2]) / (b[2] - a[2]), 0.0), 1.0)  # one is in front
+        at = [p + t * (q - p) for p, q in zip(a, b, strict=True)]
+        a, b = (at if a[2] < plane else a), (at if b[2] < plane else b)
+        quads.append(
+            [
+                (a[0] + sx, a[1] + sy, a[2] + sz),
+                (b[0] + sx, b[1] + sy, b[2] + sz),
+                (b[0] - sx, b[1] - sy, b[2] - sz),
+                (a[0] - sx, a[1] - sy, a[2] - sz),
+            ]
+        )
+    return quads
 
 
 def _sky_polygon(cam: Camera) -> np.ndarray | None:

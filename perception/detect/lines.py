@@ -10,7 +10,6 @@ L, T or X by whether each line ends there or runs on.
 from __future__ import annotations
 
 import math
-from operator import mul
 
 import cv2
 import numpy as np
@@ -21,7 +20,8 @@ from perception.detect.context import VisionContext
 from perception.percepts import LineCrossing, LinePoint, line_points
 from perception.scanlines import FlatScan, flat_scan
 
-FittedLine = tuple[np.ndarray, np.ndarray, float, float]  # point, direction, t range
+# a fitted image line: point (u, v), unit direction (du, dv), range of t along it
+FittedLine = tuple[float, float, float, float, float, float]
 
 THRESHOLD = 10  # Y step that counts as a rise or fall
 MAX_GAP = 30  # flat samples allowed on top of a (near, thick) line
@@ -134,8 +134,9 @@ def _square_on_ground(
     u, v = at[0], at[1]
     base = camera.back_project_point(u, v, 0.0)
     dirs = []
-    for _, d, _, _ in (a, b):
-        step = camera.back_project_point(u + 4 * d[0], v + 4 * d[1], 0.0)
+    for line in (a, b):
+        du, dv = line[2], line[3]
+        step = camera.back_project_point(u + 4 * du, v + 4 * dv, 0.0)
         if base is None or step is None:
             return False
         dirs.append((step[0] - base[0], step[1] - base[1]))
@@ -147,23 +148,27 @@ def _square_on_ground(
 def _fit_lines(
     points: np.ndarray, rng: np.random.Generator, max_lines: int, min_points: int = 5
 ) -> list[FittedLine]:
-    """Straight image lines as (point, direction, t_min, t_max): RANSAC hypotheses through
-    random point pairs, scored against all points and taken greedily (most inliers among
-    the points not yet explained first); fresh hypotheses from the unexplained points when
-    the first ones run out. Inlier counts are one matrix product per line taken."""
+    """Straight image lines: RANSAC hypotheses through random point pairs, scored against
+    all points and taken greedily (most inliers among the points not yet explained first);
+    fresh hypotheses from the unexplained points when the first ones run out. Inlier counts
+    are one matrix product per line taken; the lines through the inliers are fitted only
+    when the count of lines taken so far matters (no line may come of a bent set)."""
     n = len(points)
     homogeneous = np.ones((n, 3))
     homogeneous[:, :2] = points
     inliers = _hypotheses(points, homogeneous, np.arange(n), rng, HYPOTHESES)
     free = np.ones(n)
     out: list[FittedLine] = []
+    taken: list[np.ndarray] = []  # inlier masks of lines taken but not fitted yet
     redrawn = False
     while len(out) < max_lines:
-        counts = inliers @ free
-        best = int(np.argmax(counts))
+        counts = inliers.dot(free)
+        best = int(counts.argmax())
         if counts[best] < min_points:
+            out += _lines_through(points, taken)
+            taken = []
             left = np.flatnonzero(free)
-            if redrawn or len(left) < min_points:
+            if len(out) >= max_lines or redrawn or len(left) < min_points:
                 break
             inliers = _hypotheses(points, homogeneous, left, rng, HYPOTHESES // 2)
             redrawn = True
@@ -171,9 +176,10 @@ def _fit_lines(
         mask = inliers[best] * free
         free -= mask
         inliers[best] = 0.0
-        line = _line_through(points[mask > 0])
-        if line is not None:
-            out.append(line)
+        taken.append(mask)
+        if len(out) + len(taken) == max_lines:
+            out += _lines_through(points, taken)
+            taken = []
     return out
 
 
@@ -195,59 +201,62 @@ def _hypotheses(
     lines[:, 0] = -d[:, 1] * inv
     lines[:, 1] = d[:, 0] * inv
     lines[:, 2] = -(lines[:, 0] * p[:, 0] + lines[:, 1] * p[:, 1])
-    return (np.abs(lines @ homogeneous.T) < TOLERANCE_PX).astype(float)  # NaN rows: 0
+    # -|distance| > -tolerance: 1 for inliers, 0 for the others and for NaN rows
+    near = np.negative(np.abs(np.dot(lines, homogeneous.T)))
+    return cv2.threshold(near, -TOLERANCE_PX, 1.0, cv2.THRESH_BINARY)[1]
+
+
+def _lines_through(points: np.ndarray, masks: list[np.ndarray]) -> list[FittedLine]:
+    """The lines through the points of each inlier mask that are long and straight."""
+    out = []
+    for mask in masks:
+        line = _line_through(points[mask > 0])
+        if line is not None:
+            out.append(line)
+    return out
 
 
 def _line_through(pts: np.ndarray) -> FittedLine | None:
-    """The principal line of points, or None when it is short or bent (an arc). Plain
-    Python: a few dozen points cost less so than in many small array calls."""
-    xs, ys = pts.T.tolist()
-    n = len(xs)
-    mx = sum(xs) / n
-    my = sum(ys) / n
-    cx = [x - mx for x in xs]
-    cy = [y - my for y in ys]
-    sxx = sum(map(mul, cx, cx))
-    syy = sum(map(mul, cy, cy))
-    sxy = sum(map(mul, cx, cy))
+    """The principal line of points, or None when it is short or bent (an arc)."""
+    n = len(pts)
+    mean = pts.sum(axis=0) / n
+    c = pts - mean
+    (sxx, sxy), (_, syy) = np.dot(c.T, c).tolist()
     angle = 0.5 * math.atan2(2 * sxy, sxx - syy)
     dx, dy = math.cos(angle), math.sin(angle)
-    t = [x * dx + y * dy for x, y in zip(cx, cy, strict=True)]
-    off = [y * dx - x * dy for x, y in zip(cx, cy, strict=True)]
-    t0, t1 = min(t), max(t)
+    t, off = np.dot(c, ((dx, -dy), (dy, dx))).T  # along the line and across it
+    t0, t1 = float(t.min()), float(t.max())
     length = t1 - t0
-    if length < MIN_LENGTH_PX or _sagitta(t, off, t0, length) > MAX_SAGITTA_PX + length * MAX_BEND:
+    if length < MIN_LENGTH_PX:
         return None
-    return np.array([mx, my]), np.array([dx, dy]), t0, t1
-
-
-def _sagitta(t: list[float], off: list[float], t0: float, span: float) -> float:
-    """How far the middle third of the points lies off the line through the outer thirds."""
-    lo, hi = t0 + span / 3, t0 + 2 * span / 3
-    mid, rest = [], []
-    for ti, o in zip(t, off, strict=True):
-        (mid if lo <= ti <= hi else rest).append(o)
-    if not mid or not rest:
-        return 0.0
-    return abs(sum(mid) / len(mid) - sum(rest) / len(rest))
+    # the sagitta: how far the middle third of the points lies off the line through the
+    # outer thirds
+    middle = (t >= t0 + length / 3) & (t <= t0 + 2 * length / 3)
+    m = int(np.count_nonzero(middle))
+    if 0 < m < n:
+        inner = float(off[middle].sum())
+        sagitta = abs(inner / m - (float(off.sum()) - inner) / (n - m))
+        if sagitta > MAX_SAGITTA_PX + length * MAX_BEND:
+            return None
+    mx, my = mean.tolist()
+    return mx, my, dx, dy, t0, t1
 
 
 def _crossing(a: FittedLine, b: FittedLine) -> tuple[float, float, str] | None:
     """Where two fitted lines cross in the image and whether each runs through (X, T) or
     ends there (T, L). Near a junction the stripes merge and give no points, so a line may
     end up to ``END_GAP_PX`` short of the crossing."""
-    (pa, da, a0, a1), (pb, db, b0, b1) = a, b
-    cross = da[0] * db[1] - da[1] * db[0]
+    (pax, pay, dax, day, a0, a1), (pbx, pby, dbx, dby, b0, b1) = a, b
+    cross = dax * dby - day * dbx
     if abs(cross) < math.sin(math.radians(MIN_ANGLE_DEG)):
         return None
-    w = pb - pa
-    ta = (w[0] * db[1] - w[1] * db[0]) / cross
-    tb = (w[0] * da[1] - w[1] * da[0]) / cross
+    wx, wy = pbx - pax, pby - pay
+    ta = (wx * dby - wy * dbx) / cross
+    tb = (wx * day - wy * dax) / cross
     through = 0
     for t, t0, t1 in ((ta, a0, a1), (tb, b0, b1)):
         if t0 + THROUGH_PX < t < t1 - THROUGH_PX:
             through += 1
         elif not t0 - END_GAP_PX <= t <= t1 + END_GAP_PX:
             return None
-    u, v = pa + ta * da
-    return float(u), float(v), {2: "X", 1: "T", 0: "L"}[through]
+    return pax + ta * dax, pay + ta * day, {2: "X", 1: "T", 0: "L"}[through]

@@ -99,8 +99,15 @@ class FastView:
         ]
         # field lines, then the centre circle's pieces: (ex, ey, 1) starts, (dx, dy, 1) ways
         self._segments = [_segment(a, b) for a, b in feats.segments.tolist()]
-        self._starts = np.array([(g.x0, g.y0, 1.0) for g in self._segments])
-        self._directions = np.array([(g.dx, g.dy, 1.0) for g in self._segments])
+        # per line the terms the bounds are linear in: x0, y0, dx, dy, 1, P0 . D, |P0|^2
+        self._terms = np.array(
+            [
+                (g.x0, g.y0, g.dx, g.dy, 1.0, g.x0 * g.dx + g.y0 * g.dy, g.x0**2 + g.y0**2)
+                for g in self._segments
+            ]
+        ).T
+        self._qa = np.array([g.dx * g.dx + g.dy * g.dy for g in self._segments])
+        self._buffer = np.empty((14, len(self._segments)))
 
     # -- one frame -----------------------------------------------------------------------------
 
@@ -275,19 +282,21 @@ class FastView:
         if abs(tilt) < math.pi / 2 - 1e-6:  # scan rows start below the horizon (no roll)
             hv = k.cy - k.fy * math.tan(tilt)
             rows_v0 = max(math.ceil(hv), 0) + self.row_step // 2 + 0.5
-        idx, t0, t1 = self._clip(fr)
         segs = self._segments
-        for i, a, b in zip(idx, t0, t1, strict=True):
-            self._segment_points(fr, segs[i], a, b, reach2, rows_v0, xs, ys)
+        for i, line in self._clip(fr, reach2):
+            self._segment_points(fr, segs[i], line, reach2, rows_v0, xs, ys)
         return xs, ys
 
-    def _clip(self, fr: _Frame) -> tuple[list[int], list[float], list[float]]:
-        """Every field line clipped to the view frustum and the near plane in one array pass
-        (Cyrus-Beck; many lines, the centre circle's pieces above all, lie outside).
+    def _clip(self, fr: _Frame, reach2: float) -> list[tuple[int, list[float]]]:
+        """Every field line clipped to the view in one array pass (many lines, the centre
+        circle's pieces above all, lie outside): the frustum, the near plane and the disk
+        beyond which lines are too thin to find.
 
-        Each bound is a0 + t a1 >= 0 along a line P0 + t D with t in [0, 1]: the image's four
-        sides, u >= 0 as fx X + cx Z >= 0 and so on, in camera coordinates of the field offset
-        (ex, ey, 1), and the near plane Z >= NEAR.
+        Each frustum bound is a0 + t a1 >= 0 along a line P0 + t D, t in [0, 1] (Cyrus-Beck):
+        the image's four sides, u >= 0 as fx X + cx Z >= 0 and so on, in camera coordinates
+        X, Y, Z, and the near plane Z - NEAR >= 0. The disk is |P0 - me + t D|^2 <= reach2.
+        Returns, for each line reaching into the view, its index and ``[t0, t1, a0 of the
+        five bounds, -a1 of the five bounds]``.
         """
         k, h = self.k, fr.h
         fx, fy, cx, cy = k.fx, k.fy, k.cx, k.cy
@@ -301,48 +310,51 @@ class FastView:
             [hb * z - fy * y for y, z in zip(cam[1], cam[2], strict=True)],
             [cam[2][0], cam[2][1], cam[2][2] - NEAR],
         ]
-        # a0 = (x0 - px, y0 - py, 1) . bound; -a1 = -(dx, dy) . bound[:2] (the tiny constant
-        # turns an exact zero, a line parallel to a bound, into a consistent sign)
+        # a0 = bound . (x0 - px, y0 - py, 1); -a1 = -bound[:2] . (dx, dy) (the tiny constant
+        # turns an exact zero, a line parallel to a bound, into a consistent sign); the disk's
+        # quadratic A t^2 + 2 B t + C: B = e . D and C = |e|^2 - reach2 with e = P0 - me,
+        # all linear in the terms of each line (``_terms``)
         px, py = fr.me
+        far = reach2 if reach2 < 1e12 else 1e12
         m = np.array(
-            [[b[0], b[1], b[2] - px * b[0] - py * b[1]] for b in bounds]
-            + [[-b[0], -b[1], 1e-300] for b in bounds]
-        ).T
-        a0 = self._starts @ m[:, :5]
-        a1 = self._directions @ m[:, 5:]  # minus a1
+            [[b[0], b[1], 0.0, 0.0, b[2] - px * b[0] - py * b[1], 0.0, 0.0] for b in bounds]
+            + [[0.0, 0.0, -b[0], -b[1], 1e-300, 0.0, 0.0] for b in bounds]
+            + [
+                [0.0, 0.0, -px, -py, 0.0, 1.0, 0.0],
+                [-2 * px, -2 * py, 0.0, 0.0, px * px + py * py - far, 0.0, 1.0],
+            ]
+        )
+        buf = self._buffer  # rows: t0, t1, a0 (5), -a1 (5), B, C
+        np.matmul(m, self._terms, out=buf[2:])
+        a0, a1, qb, qc = buf[2:7], buf[7:12], buf[12], buf[13]
         with np.errstate(divide="ignore", over="ignore", invalid="ignore"):
             q = a0 / a1  # the t where each bound is met
-        t0 = np.where(a1 < 0, q, 0.0).max(axis=1)  # entering (a1 > 0): t >= q
-        t1 = np.where(a1 > 0, q, 1.0).min(axis=1)  # leaving: t <= q
-        t0 = np.maximum(t0, 0.0)
-        t1 = np.minimum(t1, 1.0)
-        idx = np.flatnonzero(t0 < t1)
-        return idx.tolist(), t0[idx].tolist(), t1[idx].tolist()
+            root = np.sqrt(qb * qb - self._qa * qc)  # NaN: the line misses the disk
+        np.maximum.reduce(q, axis=0, where=a1 < 0, initial=0.0, out=buf[0])  # t >= q
+        np.minimum.reduce(q, axis=0, where=a1 > 0, initial=1.0, out=buf[1])  # t <= q
+        np.maximum(buf[0], (-qb - root) / self._qa, out=buf[0])
+        np.minimum(buf[1], (root - qb) / self._qa, out=buf[1])
+        idx = (buf[0] < buf[1]).nonzero()[0]
+        if not len(idx):
+            return []
+        rows = buf[:12].take(idx, axis=1).T.tolist()
+        return list(zip(idx.tolist(), rows, strict=True))
 
     def _segment_points(
         self,
         fr: _Frame,
         g: _Segment,
-        t0: float,
-        t1: float,
+        line: list[float],
         reach2: float,
         rows_v0: float | None,
         xs: list[float],
         ys: list[float],
     ) -> None:
-        """Append the scan-line crossings of one field line's visible part [t0, t1]."""
-        k = self.k
-        fx, fy, cx, cy, height = k.fx, k.fy, k.cx, k.cy, k.height
-        (ax, ay, az), (dx_, dy_, dz), (gx, gy, gz) = fr.axes
+        """Append the scan-line crossings of one field line's visible part (``_clip``)."""
+        t0, t1, L0, _, T0, _, Z0, L1, _, T1, _, Z1 = line
+        # along the line: fx X + cx Z = L0 + t L1, fy Y + cy Z = T0 + t T1, Z = Z0 + t Z1
+        L1, T1, Z0, Z1 = -L1, -T1, Z0 + NEAR, -Z1
         ex, ey = g.x0 - fr.me[0], g.y0 - fr.me[1]
-        h = fr.h
-        # camera coordinates of the start and of the direction
-        X0, Y0, Z0 = (
-            ax * ex + ay * ey - az * h,
-            dx_ * ex + dy_ * ey - dz * h,
-            gx * ex + gy * ey - gz * h,
-        )
-        Xd, Yd, Zd = ax * g.dx + ay * g.dy, dx_ * g.dx + dy_ * g.dy, gx * g.dx + gy * g.dy
         # the distance where the line gets too thin: |e + t d|^2 <= reach2
         qa = g.dx * g.dx + g.dy * g.dy
         qb = ex * g.dx + ey * g.dy
@@ -358,29 +370,30 @@ class FastView:
             return
         bx0, by0 = _body(ex, ey, fr.c, fr.s)
         bdx, bdy = _body(g.dx, g.dy, fr.c, fr.s)
-        za, zb = Z0 + t0 * Zd, Z0 + t1 * Zd
-        # columns: u = cx + fx X / Z along the line is monotonic in t
-        ua, ub = cx + fx * (X0 + t0 * Xd) / za, cx + fx * (X0 + t1 * Xd) / zb
+        za, zb = Z0 + t0 * Z1, Z0 + t1 * Z1
+        # columns: u = (fx X + cx Z) / Z = L / Z along the line is monotonic in t, and
+        # column u meets it where L0 + t L1 = u (Z0 + t Z1)
+        ua, ub = (L0 + t0 * L1) / za, (L0 + t1 * L1) / zb
         cols, ts = self.columns, []
         lo, hi = (ua, ub) if ua < ub else (ub, ua)
         for i in range(bisect_left(cols, lo), bisect_right(cols, hi)):
-            a = cols[i] - cx
-            den = a * Zd - fx * Xd
+            u = cols[i]
+            den = L1 - u * Z1
             if den != 0.0:
-                t = (fx * X0 - a * Z0) / den
+                t = (u * Z0 - L0) / den
                 if t0 <= t <= t1:
                     ts.append(t)
-        if rows_v0 is not None:  # rows: v = cy + fy Y / Z, likewise
-            va, vb = cy + fy * (Y0 + t0 * Yd) / za, cy + fy * (Y0 + t1 * Yd) / zb
+        if rows_v0 is not None:  # rows: v = (fy Y + cy Z) / Z = T / Z, likewise
+            va, vb = (T0 + t0 * T1) / za, (T0 + t1 * T1) / zb
             lo, hi = (va, vb) if va < vb else (vb, va)
+            height = self.k.height
             lo, hi = (lo if lo > rows_v0 else rows_v0), (hi if hi < height else height)
             step = self.row_step
             v = rows_v0 + math.ceil((lo - rows_v0) / step) * step
             while v <= hi:
-                b = v - cy
-                den = b * Zd - fy * Yd
+                den = T1 - v * Z1
                 if den != 0.0:
-                    t = (fy * Y0 - b * Z0) / den
+                    t = (v * Z0 - T0) / den
                     if t0 <= t <= t1:
                         ts.append(t)
                 v += step

@@ -75,6 +75,13 @@ class SensorNoise:
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "_by_kind", dict(self.tables))
+        # the linear model's (abs, rel, bearing) by kind: landmarks for any other kind
+        line = (self.line_distance_abs, self.line_distance_rel, self.line_bearing)
+        linear = {"line_point": line, "crossing": line}
+        linear["ball"] = (self.ball_distance_abs, self.ball_distance_rel, self.ball_bearing)
+        landmark = (self.landmark_distance_abs, self.landmark_distance_rel, self.landmark_bearing)
+        object.__setattr__(self, "_linear", linear)
+        object.__setattr__(self, "_landmark", landmark)
 
     def _table(self, kind: str) -> ErrorTable | None:
         return self._by_kind.get(kind)  # type: ignore[attr-defined]
@@ -83,13 +90,10 @@ class SensorNoise:
         """For a percept of ``kind`` seen at ``distance``: the bias-corrected distance and the
         half-widths of its distance and bearing constraints (``sigmas`` standard deviations)."""
         k = self.sigmas
-        table = self._table(kind)
+        table = self._by_kind.get(kind)  # type: ignore[attr-defined]
         if table is None:
-            return (
-                distance,
-                k * self.distance_sigma(kind, distance),
-                k * self.bearing_sigma(kind, distance),
-            )
+            a, rel, bearing = self._linear.get(kind, self._landmark)  # type: ignore[attr-defined]
+            return distance, k * (a + rel * distance), k * bearing
         bias, sigma, bearing = table.row(distance)
         d = distance / (1.0 + bias)
         sd = sigma * d
@@ -110,21 +114,14 @@ class SensorNoise:
         table = self._table(kind)
         if table is not None:
             return max(self.distance_floor, table.row(distance)[1] * distance)
-        if kind in ("line_point", "crossing"):
-            return self.line_distance(distance)
-        if kind == "ball":
-            return self.ball_distance(distance)
-        return self.landmark_distance(distance)
+        a, rel, _ = self._linear.get(kind, self._landmark)  # type: ignore[attr-defined]
+        return a + rel * distance
 
     def bearing_sigma(self, kind: str, distance: float) -> float:
         table = self._table(kind)
         if table is not None:
             return max(self.bearing_floor, table.row(distance)[2])
-        if kind in ("line_point", "crossing"):
-            return self.line_bearing
-        if kind == "ball":
-            return self.ball_bearing
-        return self.landmark_bearing
+        return self._linear.get(kind, self._landmark)[2]  # type: ignore[attr-defined]
 
     def landmark_distance(self, d: float) -> float:
         return self.landmark_distance_abs + self.landmark_distance_rel * d

@@ -18,6 +18,7 @@ from __future__ import annotations
 import zlib
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
+from functools import lru_cache
 
 from runtime.errors import MessageError
 
@@ -166,7 +167,13 @@ def decode_message(data: bytes, table: int | None = None, states: int | None = N
     """Read a message; check the fingerprint and the index range when given."""
     if not isinstance(data, bytes | bytearray | memoryview):
         raise MessageError(f"a team message is bytes, not {type(data).__name__}")
-    data = bytes(data)
+    return _decode(bytes(data), table, states)
+
+
+@lru_cache(maxsize=64)
+def _decode(data: bytes, table: int | None, states: int | None) -> TeamMessage:
+    """``decode_message`` for bytes; remembered, since every teammate reads the same message
+    (a message is immutable, and so is what it decodes to; errors are not cached)."""
     if len(data) < 5:
         raise MessageError(f"team message of {len(data)} bytes is truncated (needs at least 5)")
     if data[0] != VERSION:
@@ -182,12 +189,12 @@ def decode_message(data: bytes, table: int | None = None, states: int | None = N
     priority = (raw >> 1) ^ -(raw & 1)
     lists: list[tuple[int, ...]] = []
     for name in ("executing", "entering", "in_option"):
-        count = reader.varint(f"the count of {name}")
+        count = reader.varint(_WHAT[name, "count"])
         if count > len(data):
             raise MessageError(f"team message: count {count} of {name} exceeds the message")
         indices, previous = [], -1
         for _ in range(count):
-            previous += reader.varint(f"an index of {name}") + 1
+            previous += reader.varint(_WHAT[name, "index"]) + 1
             if states is not None and previous >= states:
                 raise MessageError(
                     f"team message: {name} names cooperative state {previous}, "
@@ -198,6 +205,13 @@ def decode_message(data: bytes, table: int | None = None, states: int | None = N
     if reader.pos != len(data):
         raise MessageError(f"team message has {len(data) - reader.pos} trailing byte(s)")
     return TeamMessage(lists[0], lists[1], lists[2], priority)
+
+
+_WHAT = {  # the parts of a message, for errors (built once, not per varint read)
+    (name, part): f"the count of {name}" if part == "count" else f"an index of {name}"
+    for name in ("executing", "entering", "in_option")
+    for part in ("count", "index")
+}
 
 
 def _varint(out: bytearray, value: int) -> None:

@@ -280,7 +280,13 @@ class Engine:
         if slot is None or slot.function:
             how = "not registered" if slot is None else "registered as a function"
             raise RegistrationError(f"input symbol {name} is {how}, not a variable")
-        self._inputs[slot.store] = self._internal(slot.type, value, f"input symbol {name}")
+        kind = type(value)
+        if (kind is float and slot.type.kind is Kind.DECIMAL) or (
+            kind is bool and slot.type.kind is Kind.BOOLEAN
+        ):
+            self._inputs[slot.store] = value  # the common case, without the checks below
+        else:
+            self._inputs[slot.store] = self._internal(slot.type, value, f"input symbol {name}")
 
     def input_value(self, name: str) -> Any:
         """The current value of an input symbol without parameters, in host form."""

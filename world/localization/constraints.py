@@ -23,6 +23,16 @@ from world.localization.noise import SensorNoise
 
 # A field region: ("box", x0, x1, y0, y1) or ("ring", cx, cy, r0, r1)
 Region = tuple[str, float, float, float, float]
+# A region with its bounding box in front: (x0, x1, y0, y1, region)
+Bounded = tuple[float, float, float, float, Region]
+
+
+def region_bounds(regions: tuple[Region, ...]) -> tuple[Bounded, ...]:
+    out = []
+    for region in regions:
+        kind, a, b, c, d = region
+        out.append((a, b, c, d, region) if kind == "box" else (a - d, a + d, b - d, b + d, region))
+    return tuple(out)
 
 
 def _ring_axis(
@@ -100,13 +110,21 @@ class BearingConstraint:
 class PolarConstraint:
     """A body point at distance [d0, d1] (d0 > 0) and bearing [b0, b1] lies in ``regions``."""
 
-    __slots__ = ("d0", "d1", "b0", "b1", "regions")
+    __slots__ = ("d0", "d1", "b0", "b1", "regions", "bounds")
 
     def __init__(
-        self, d0: float, d1: float, b0: float, b1: float, regions: tuple[Region, ...]
+        self,
+        d0: float,
+        d1: float,
+        b0: float,
+        b1: float,
+        regions: tuple[Region, ...],
+        bounds: tuple[Bounded, ...] | None = None,
     ) -> None:
+        """``bounds``: ``region_bounds(regions)`` when the caller has it at hand."""
         self.d0, self.d1, self.b0, self.b1 = max(d0, 1e-3), d1, b0, b1
         self.regions = regions
+        self.bounds = bounds
 
     def gate(
         self,
@@ -137,15 +155,15 @@ class PolarConstraint:
                 qy0 = py - r
             if py + r < qy1:
                 qy1 = py + r
-        kept = []
-        for region in self.regions:
-            kind, a, b, c, d = region
-            if kind == "box":
-                if a <= qx1 and b >= qx0 and c <= qy1 and d >= qy0:
-                    kept.append(region)
-            elif a - d <= qx1 and a + d >= qx0 and b - d <= qy1 and b + d >= qy0:
-                kept.append(region)
-        self.regions = tuple(kept)
+        bounds = self.bounds if self.bounds is not None else region_bounds(self.regions)
+        self.regions = tuple(
+            [
+                region
+                for u0, u1, v0, v1, region in bounds
+                if u0 <= qx1 and u1 >= qx0 and v0 <= qy1 and v1 >= qy0
+            ]
+        )
+        self.bounds = None
         return self
 
     def apply(self, box: Box) -> Box | None:
@@ -226,6 +244,7 @@ class FieldFeatures:
     """The field's features as regions, computed once per geometry."""
 
     lines: tuple[Region, ...]  # thickened straight lines and the centre circle ring
+    line_bounds: tuple[Bounded, ...]  # region_bounds(lines)
     crossings: dict[str, tuple[tuple[float, float], ...]]  # kind -> positions
     landmarks: dict[str, tuple[float, float]]  # name -> position
     straight: tuple[tuple[bool, float, float, float], ...]  # (vertical?, coordinate, lo, hi)
@@ -249,7 +268,8 @@ def field_features(field: FieldGeometry, tolerance: float) -> FieldFeatures:
         for (ax, ay), (bx, by) in field.lines
     )  # fmt: skip
     circles = tuple((c[0], c[1], r) for c, r in field.circles)
-    return FieldFeatures(tuple(regions), _crossings(field), marks, straight, circles)
+    lines = tuple(regions)
+    return FieldFeatures(lines, region_bounds(lines), _crossings(field), marks, straight, circles)
 
 
 def _crossings(field: FieldGeometry) -> dict[str, tuple[tuple[float, float], ...]]:
@@ -298,11 +318,16 @@ def landmark_constraints(
 
 
 def point_constraint(
-    x: float, y: float, regions: tuple[Region, ...], noise: SensorNoise, kind: str = "line_point"
+    x: float,
+    y: float,
+    regions: tuple[Region, ...],
+    noise: SensorNoise,
+    kind: str = "line_point",
+    bounds: tuple[Bounded, ...] | None = None,
 ) -> PolarConstraint:
     d, d_half, b_half = noise.widths(kind, math.hypot(x, y))
     b = math.atan2(y, x)
-    return PolarConstraint(d - d_half, d + d_half, b - b_half, b + b_half, regions)
+    return PolarConstraint(d - d_half, d + d_half, b - b_half, b + b_half, regions, bounds)
 
 
 def observations(
@@ -353,11 +378,13 @@ def build_constraints(
         if crossing_spots:
             spots = features.crossings.get(crossing.kind) or all_spots
             regions = tuple(("box", sx - tol, sx + tol, sy - tol, sy + tol) for sx, sy in spots)
+            bounds = None
         else:
-            regions = features.lines
-        out.append([point_constraint(crossing.x, crossing.y, regions, noise, "crossing")])
+            regions, bounds = features.lines, features.line_bounds
+        out.append([point_constraint(crossing.x, crossing.y, regions, noise, "crossing", bounds)])
+    lines, bounds = features.lines, features.line_bounds
     for point in _spread(percepts.line_points, max_line_points):  # in scan order
-        out.append([point_constraint(point.x, point.y, features.lines, noise)])
+        out.append([point_constraint(point.x, point.y, lines, noise, "line_point", bounds)])
     return out
 
 

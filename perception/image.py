@@ -337,4 +337,7 @@ def _sky_polygon(cam: Camera) -> np.ndarray | None:
         (u1 + (du + nu) * far, v1 + (dv + nv) * far),
         (u0 + (nu - du) * far, v0 + (nv - dv) * far),
     ]
-    return (np.array(pts) * SCALE).clip(-LIMIT, LIMIT).astype(np.int32)
+    # fixed point, clipped, truncated towards zero (as ``astype`` would)
+    return np.array(
+        [[int(min(max(c * SCALE, -LIMIT), LIMIT)) for c in p] for p in pts], dtype=np.int32
+    )

@@ -48,9 +48,7 @@ def scan_lines(camera: Camera, step: int = 4) -> ScanLines:
     if camera.roll == 0:  # a level horizon: the scan lines are image columns
         tilt = camera.tilt
         hv = k.cy - k.fy * math.tan(tilt) if abs(tilt) < math.pi / 2 - 1e-9 else 0.0
-        start = int(min(max(math.ceil(hv), 0), k.height))
-        u, v, valid, cols = _column_grid(k.width, k.height, step)
-        return ScanLines(u, v, valid, np.full(len(cols), start), step, cols)
+        return _columns(k.width, k.height, step, int(min(max(math.ceil(hv), 0), k.height)))
     line = camera.horizon()
     if line is None:
         raise ValueError(f"camera roll={camera.roll}: no horizon to scan from")
@@ -76,6 +74,14 @@ def scan_lines(camera: Camera, step: int = 4) -> ScanLines:
     uu, vv, valid = uu[keep], vv[keep], valid[keep]
     horizon = np.full(len(uu), int(np.searchsorted(s, 0)))
     return ScanLines(np.where(valid, uu, 0), np.where(valid, vv, 0), valid, horizon, step)
+
+
+@lru_cache(maxsize=1024)
+def _columns(width: int, height: int, step: int, start: int) -> ScanLines:
+    """Image columns every ``step`` pixels, below the horizon from row ``start`` on (one
+    object per horizon row: level cameras repeat them)."""
+    u, v, valid, cols = _column_grid(width, height, step)
+    return ScanLines(u, v, valid, np.full(len(cols), start), step, cols)
 
 
 @lru_cache(maxsize=16)

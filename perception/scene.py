@@ -53,6 +53,11 @@ class FieldFeatures:
     stripe_corners: np.ndarray  # (4M, 3) a + side, b + side, b - side, a - side per line
     segment_mid: np.ndarray  # (M, 3) middle of each line segment (on the ground)
     segment_reach: np.ndarray  # (M,) half its length: its bounding sphere's radius
+    # per landmark as plain values (read by plain Python every frame)
+    landmark_kinds: tuple[str, ...] = ()
+    landmark_names: tuple[str, ...] = ()
+    landmark_half_list: tuple[float, ...] = ()
+    landmark_mid_list: tuple[float, ...] = ()
 
     @property
     def stripe_ends_flat(self) -> np.ndarray:
@@ -109,6 +114,10 @@ def field_features(field: FieldGeometry) -> FieldFeatures:
         corners,
         np.column_stack([segments.mean(axis=1), np.zeros(len(segments))]),
         np.hypot(*(segments[:, 1] - segments[:, 0]).T) / 2 + 1e-6,
+        tuple(m.kind for m in marks),
+        tuple(names),
+        tuple(half.tolist()),
+        tuple(((z0 + z1) / 2).tolist()),
     )
 
 
@@ -202,6 +211,15 @@ def _object_extents(
     return tuple(np.array([table[k][j] for k in kinds]) for j in range(3))  # type: ignore
 
 
+@lru_cache(maxsize=64)
+def _object_rows(d: int, n_l: int, n_r: int) -> tuple[np.ndarray, np.ndarray]:
+    """Rows of the objects' reference points (ball, landmarks, robots) in a scene's point
+    stack, and those rows followed by the rows of the objects' tops."""
+    rows = [d, *range(n_l), *range(d + 2, d + 2 + n_r)]
+    tops = [d + 1, *range(n_l, 2 * n_l), *range(d + 2 + n_r, d + 2 + 2 * n_r)]
+    return np.array(rows), np.array(rows + tops)
+
+
 def to_body(pose: Pose2D, xy: np.ndarray) -> np.ndarray:
     """Field points (..., 2) to the body frame of a robot at ``pose``."""
     c, s = math.cos(pose.theta), math.sin(pose.theta)
@@ -284,11 +302,18 @@ class Scene:
         self._dyn = len(feats.points)
         self.ball = body[self._dyn, :2]
         self.robot_xy = body[self._dyn + 2 : self._dyn + 2 + n_r, :2]
-        self._robot_perp = np.column_stack([self.robot_xy[:, 1], -self.robot_xy[:, 0]])
         self.landmark_xy = body[:n_l, :2]
         self.segments = body[self._segs, :2].reshape(-1, 2, 2)
         self._robot_list = self.robot_xy.tolist()
         self._objects: list[View] | None = None
+
+    @property
+    def _robot_perp(self) -> np.ndarray:
+        """Each robot's body position turned a right angle clockwise (made when needed)."""
+        perp = self.__dict__.get("_perp")
+        if perp is None:
+            perp = self._perp = np.column_stack([self.robot_xy[:, 1], -self.robot_xy[:, 0]])
+        return perp
 
     def field_to_camera(self, points: np.ndarray) -> np.ndarray:
         """Field-frame points (..., 3) to this camera's coordinates."""
@@ -324,11 +349,10 @@ class Scene:
     # -- objects ----------------------------------------------------------------------------
 
     def kinds(self) -> list[str]:
-        marks = self.features.landmarks
-        return ["ball"] + [m.kind for m in marks] + ["robot"] * self._n_r
+        return ["ball", *self.features.landmark_kinds] + ["robot"] * self._n_r
 
     def names(self) -> list[str]:
-        return ["ball"] + [m.name for m in self.features.landmarks] + self.robot_teams
+        return ["ball", *self.features.landmark_names, *self.robot_teams]
 
     def objects(self) -> list[View]:
         """Ball, landmarks and robots in front of the camera reaching into the image,
@@ -341,12 +365,13 @@ class Scene:
         """Plain Python over the few objects: cheaper here than many small array calls."""
         f, lk, d, n_l, n_r = self.field, self.look, self._dyn, self._n_l, self._n_r
         feats = self.features
-        rows = [d, *range(n_l), *range(d + 2, d + 2 + n_r)]
-        tops = [d + 1, *range(n_l, 2 * n_l), *range(d + 2 + n_r, d + 2 + 2 * n_r)]
-        bottom, top = self._cam[rows].tolist(), self._cam[tops].tolist()
-        xy = self._body[rows, :2].tolist()
+        rows, both = _object_rows(d, n_l, n_r)
+        n = len(rows)
+        ends = self._cam.take(both, axis=0).tolist()
+        bottom, top = ends[:n], ends[n:]
+        xy = self._body.take(rows, axis=0).tolist()
         kinds, names = self.kinds(), self.names()
-        half = [f.ball_radius, *feats.landmark_half.tolist(), *([lk.radius] * n_r)]
+        half = [f.ball_radius, *feats.landmark_half_list, *([lk.radius] * n_r)]
         k = self.camera.intrinsics
         fx, fy, cx, cy, width, height = k.fx, k.fy, k.cx, k.cy, k.width, k.height
         boxes: list[tuple[float, float, float, float] | None] = []
@@ -383,7 +408,7 @@ class Scene:
             u0, u1 = min(bl[0], br[0]), max(bl[2], br[2])
             boxes[g + 1] = (u0, boxes[g + 1][1], u1, boxes[g + 1][3])  # type: ignore[index]
             sizes[g + 1] = (u1 - u0) / 2
-        mids = [f.ball_radius, *feats.landmark_mid.tolist(), *([lk.jersey_bottom] * n_r)]
+        mids = [f.ball_radius, *feats.landmark_mid_list, *([lk.jersey_bottom] * n_r)]
         views = []
         for i, box in enumerate(boxes):
             if box is None or sizes[i] < 0.5:
@@ -392,7 +417,7 @@ class Scene:
             if u1 < 0 or u0 > width or v1 < 0 or v0 > height:
                 continue
             cut = u0 < 0 or u1 > width or v0 < 0 or v1 > height
-            x, y = xy[i]
+            x, y = xy[i][0], xy[i][1]
             hidden = bool(n_r) and self._hidden(x * (1 - 1e-3), y * (1 - 1e-3), mids[i])
             views.append(
                 (depths[i], View(kinds[i], names[i], x, y, *refs[i], cut, sizes[i], box, hidden))

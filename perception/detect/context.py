@@ -44,6 +44,8 @@ class VisionContext:
         k = self.camera.intrinsics
         v = min(max(v, 0), k.height - 1)
         u0, u1 = max(u0, 0), min(u1, k.width)
+        if self.packed is not None:
+            return self.table.classify_packed(self.packed[v, u0:u1])
         return self.table.classify(self.image[v, u0:u1])
 
 

@@ -33,7 +33,7 @@ from behaviors.sensors import Camera, make_camera
 from behaviors.situation import Situation
 from behaviors.team import TeamView, approach_cost, mate_cost
 from perception.percepts import Percepts
-from runtime import Engine, Host, MessageError
+from runtime import Engine, Host, MessageError, encode_message
 from sim2d.config import MatchConfig
 from sim2d.controller import Command, Kick, Observation, Pose2D, SensorFrame
 from sim2d.game import start_pose as sim2d_start_pose
@@ -171,7 +171,6 @@ class SoccerAgent:
         t2 = clock()
         ball = self._ball(state)
         self._set_inputs(obs, state, ball)
-        self.inputs.apply(self.engine)
         self.engine.priority = 0 if ball is None else max(0, int(10000 - 1000 * self._cost))
         self.requests.clear()
         self.engine.execute(1000.0 * obs.time, self._coop_messages())
@@ -358,12 +357,13 @@ class SoccerAgent:
             command.sound = self.acoustic is not None
             self.last_sound = obs.time
         self._sound_was = req.sound
-        executing = self._executing = self.engine.message.executing
+        coop = self.engine.message  # built once a cycle: roles, statistics and the radio
+        executing = self._executing = coop.executing
         self.role = next((self._role_names[i] for i in executing), "")
         if self.number == 1:
             self.role = "goalie"
         if obs.time - self.last_sent >= self.options.message_interval - 1e-9:
-            command.message = self._message(obs, state).encode()
+            command.message = self._message(obs, state, coop).encode()
             self.last_sent = obs.time
         if self.options.overlay:
             command.overlay = {"pose": list(me), "text": self.role or req.motion[0]}
@@ -447,7 +447,7 @@ class SoccerAgent:
         self.profile["behaviour"] += wallclock.perf_counter() - began
         return command
 
-    def _message(self, obs: Observation, state: WorldState) -> SoccerMessage:
+    def _message(self, obs: Observation, state: WorldState, coop: Any) -> SoccerMessage:
         own = state.ball
         pose = state.pose
         hx, hy, _ = state.pose_box.half_widths
@@ -462,7 +462,7 @@ class SoccerAgent:
             pass_target=self.pass_target if self.requests.pass_intent else 0,
             penalized=obs.game.penalized,
             localization_trusted=0.5 * math.hypot(hx, hy) <= self.options.uncertain_sigma,
-            coop=self.engine.message_bytes(),
+            coop=encode_message(coop, self.engine.fingerprint),
         )
 
     # -- for statistics ---------------------------------------------------------------------

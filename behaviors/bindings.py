@@ -1,20 +1,21 @@
 """The soccer platform the XABSL behaviour runs on: symbols and basic behaviours for one robot.
 
-``register(host, robot)`` binds every symbol and basic behaviour declared in
-``behaviors/soccer/symbols/`` to a :class:`Robot` (what the agent knows this tick, in the
-team frame: mm and degrees, own goal at -x). Input symbols are engine variables that the agent
-sets before each engine cycle (:meth:`Inputs.apply`); basic behaviours only record what they
-ask of motion and head (:class:`Requests`), which the agent turns into a command after the
-cycle. Nothing here knows the simulator or the world models.
+``register(host, inputs, requests)`` binds every symbol and basic behaviour declared in
+``behaviors/soccer/symbols/``: input symbols read the fields of :class:`Inputs` (what the agent
+knows this tick, in the team frame: mm and degrees, own goal at -x) when the engine needs them;
+basic behaviours only record what they ask of motion and head (:class:`Requests`), which the
+agent turns into a command after the cycle. Nothing here knows the simulator or the world models.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from functools import partial
+from operator import attrgetter
 from typing import Any
 
-from runtime import Engine, Host
+from runtime import Host
 
 GAME_STATES = ("init", "ready", "set", "playing", "finished")
 KICK_KINDS = ("forward", "left", "right", "dribble")
@@ -29,7 +30,10 @@ SIM_GAME_STATE = {
 
 @dataclass
 class Inputs:
-    """The values of the input variables, set by the agent each tick (team frame)."""
+    """The values of the input symbols, set by the agent each tick (team frame).
+
+    The engine reads them itself while it runs (each symbol is registered as a function
+    returning its field), so nothing is copied into the engine before a cycle."""
 
     game_state: str = "init"
     penalized: bool = False
@@ -54,59 +58,31 @@ class Inputs:
     kickoff_x: float = 0.0
     kickoff_y: float = 0.0
 
-    def apply(self, engine: Engine) -> None:
-        """Hand every value to the engine."""
-        values = {
-            "game.state": f"game_state.{self.game_state}",
-            "robot.penalized": self.penalized,
-            "robot.is_goalie": self.is_goalie,
-            "robot.x": self.x,
-            "robot.y": self.y,
-            "robot.localization_uncertain": self.localization_uncertain,
-            "ball.seen": self.ball_seen,
-            "ball.distance": self.ball_distance,
-            "ball.angle": self.ball_angle,
-            "ball.time_since_seen": self.ball_time_since_seen,
-            "ball.x": self.ball_x,
-            "ball.y": self.ball_y,
-            "team_ball.valid": self.team_ball_valid,
-            "team.ball_distance_rank": self.ball_distance_rank,
-            "team.pass_offered": self.pass_offered,
-            "pass.partner.x": self.partner_x,
-            "pass.partner.y": self.partner_y,
-            "pass.partner.angle": self.partner_angle,
-            "pass.receiver_available": self.receiver_available,
-            "kickoff_position.x": self.kickoff_x,
-            "kickoff_position.y": self.kickoff_y,
-        }
-        set_input = engine.set_input
-        for name, value in values.items():
-            set_input(name, value)
 
-
-VARIABLES: dict[str, Any] = {
-    "game.state": "game_state",
-    "robot.penalized": bool,
-    "robot.is_goalie": bool,
-    "robot.x": float,
-    "robot.y": float,
-    "robot.localization_uncertain": bool,
-    "ball.seen": bool,
-    "ball.distance": float,
-    "ball.angle": float,
-    "ball.time_since_seen": float,
-    "ball.x": float,
-    "ball.y": float,
-    "team_ball.valid": bool,
-    "team.ball_distance_rank": float,
-    "team.pass_offered": bool,
-    "pass.partner.x": float,
-    "pass.partner.y": float,
-    "pass.partner.angle": float,
-    "pass.receiver_available": bool,
-    "kickoff_position.x": float,
-    "kickoff_position.y": float,
+# input symbol -> (type, field of Inputs)
+VARIABLES: dict[str, tuple[Any, str]] = {
+    "robot.penalized": (bool, "penalized"),
+    "robot.is_goalie": (bool, "is_goalie"),
+    "robot.x": (float, "x"),
+    "robot.y": (float, "y"),
+    "robot.localization_uncertain": (bool, "localization_uncertain"),
+    "ball.seen": (bool, "ball_seen"),
+    "ball.distance": (float, "ball_distance"),
+    "ball.angle": (float, "ball_angle"),
+    "ball.time_since_seen": (float, "ball_time_since_seen"),
+    "ball.x": (float, "ball_x"),
+    "ball.y": (float, "ball_y"),
+    "team_ball.valid": (bool, "team_ball_valid"),
+    "team.ball_distance_rank": (float, "ball_distance_rank"),
+    "team.pass_offered": (bool, "pass_offered"),
+    "pass.partner.x": (float, "partner_x"),
+    "pass.partner.y": (float, "partner_y"),
+    "pass.partner.angle": (float, "partner_angle"),
+    "pass.receiver_available": (bool, "receiver_available"),
+    "kickoff_position.x": (float, "kickoff_x"),
+    "kickoff_position.y": (float, "kickoff_y"),
 }
+GAME_STATE_ELEMENTS = {state: f"game_state.{state}" for state in GAME_STATES}
 
 
 @dataclass
@@ -129,8 +105,9 @@ def register(host: Host, inputs: Inputs, requests: Requests) -> None:
     """Register the soccer platform's enumerations, symbols and basic behaviours on ``host``."""
     host.enumeration("game_state", GAME_STATES)
     host.enumeration("kick_kind", KICK_KINDS)
-    for name, kind in VARIABLES.items():
-        host.input(name, kind)
+    for name, (kind, attr) in VARIABLES.items():
+        host.input(name, kind, partial(attrgetter(attr), inputs))  # C calls, no Python frame
+    host.input("game.state", "game_state", lambda: GAME_STATE_ELEMENTS[inputs.game_state])
 
     def angle_to(fx: float, fy: float, tx: float, ty: float) -> float:
         return math.degrees(math.atan2(ty - fy, tx - fx))

@@ -16,7 +16,6 @@ def _ready(agent: SoccerAgent, **values: object) -> None:
     inputs.ball_time_since_seen = 0.0
     for name, value in values.items():
         setattr(inputs, name, value)
-    inputs.apply(agent.engine)
 
 
 def test_both_robots_enter_execute_pass_together() -> None:

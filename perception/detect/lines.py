@@ -10,6 +10,7 @@ L, T or X by whether each line ends there or runs on.
 from __future__ import annotations
 
 import math
+from operator import mul
 
 import cv2
 import numpy as np
@@ -207,38 +208,48 @@ def _hypotheses(
 
 
 def _lines_through(points: np.ndarray, masks: list[np.ndarray]) -> list[FittedLine]:
-    """The lines through the points of each inlier mask that are long and straight."""
+    """The principal lines of the points of each inlier mask (0/1, N), without those that
+    are short or bent (an arc)."""
     out = []
     for mask in masks:
-        line = _line_through(points[mask > 0])
+        xs, ys = points[mask > 0].T.tolist()
+        line = _line_through(xs, ys)
         if line is not None:
             out.append(line)
     return out
 
 
-def _line_through(pts: np.ndarray) -> FittedLine | None:
-    """The principal line of points, or None when it is short or bent (an arc)."""
-    n = len(pts)
-    mean = pts.sum(axis=0) / n
-    c = pts - mean
-    (sxx, sxy), (_, syy) = np.dot(c.T, c).tolist()
+def _line_through(xs: list[float], ys: list[float]) -> FittedLine | None:
+    """The principal line of points, or None when it is short or bent: when the middle third
+    of the points lies off the line through the outer thirds (its sagitta). Plain Python: a
+    few dozen points cost less so than in many small array calls."""
+    n = len(xs)
+    mx = sum(xs) / n
+    my = sum(ys) / n
+    cx = [x - mx for x in xs]
+    cy = [y - my for y in ys]
+    sxx = sum(map(mul, cx, cx))
+    syy = sum(map(mul, cy, cy))
+    sxy = sum(map(mul, cx, cy))
     angle = 0.5 * math.atan2(2 * sxy, sxx - syy)
     dx, dy = math.cos(angle), math.sin(angle)
-    t, off = np.dot(c, ((dx, -dy), (dy, dx))).T  # along the line and across it
-    t0, t1 = float(t.min()), float(t.max())
+    t = [x * dx + y * dy for x, y in zip(cx, cy, strict=True)]
+    t0, t1 = min(t), max(t)
     length = t1 - t0
     if length < MIN_LENGTH_PX:
         return None
-    # the sagitta: how far the middle third of the points lies off the line through the
-    # outer thirds
-    middle = (t >= t0 + length / 3) & (t <= t0 + 2 * length / 3)
-    m = int(np.count_nonzero(middle))
-    if 0 < m < n:
-        inner = float(off[middle].sum())
-        sagitta = abs(inner / m - (float(off.sum()) - inner) / (n - m))
-        if sagitta > MAX_SAGITTA_PX + length * MAX_BEND:
-            return None
-    mx, my = mean.tolist()
+    lo, hi = t0 + length / 3, t0 + 2 * length / 3
+    inner = outer = 0.0
+    k = 0
+    for x, y, ti in zip(cx, cy, t, strict=True):
+        off = y * dx - x * dy
+        if lo <= ti <= hi:
+            inner += off
+            k += 1
+        else:
+            outer += off
+    if 0 < k < n and abs(inner / k - outer / (n - k)) > MAX_SAGITTA_PX + length * MAX_BEND:
+        return None
     return mx, my, dx, dy, t0, t1
 
 

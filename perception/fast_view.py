@@ -25,7 +25,7 @@ from sim2d.field import FieldGeometry
 
 CROSSING_MARGIN = 4.0  # px: a crossing nearer the border than this is not recognised
 Vec = tuple[float, float, float]
-Vec6 = tuple[float, float, float, float, float, float]
+Wedge = tuple[float, float, float, float, float, float, float, float]
 
 
 class Sighting(NamedTuple):
@@ -107,7 +107,7 @@ class FastView:
             ]
         ).T
         self._qa = np.array([g.dx * g.dx + g.dy * g.dy for g in self._segments])
-        self._buffer = np.empty((14, len(self._segments)))
+        self._buffer = np.empty((18, len(self._segments)))
 
     # -- one frame -----------------------------------------------------------------------------
 
@@ -127,11 +127,11 @@ class FastView:
             if not r.penalized and (r.pose.x - me[0]) ** 2 + (r.pose.y - me[1]) ** 2 > 1e-12
         ]
         everyone = [_body(r.pose.x - me[0], r.pose.y - me[1], c, s) for r in others]
-        frame_ = _Frame(me, c, s, h, axes, everyone, None)
+        frame_ = _Frame(me, c, s, h, pan, axes, everyone, None)
         objects = self._objects(frame_, frame, others)  # (its reference point may be outside)
         # a point inside the image can only hide behind a robot reaching into the image
         near = [q for q, r in zip(everyone, others, strict=True) if self._reaches_image(frame_, r)]
-        frame_ = frame_._replace(occluders=near, wedges=self._wedges(near, h))
+        frame_ = frame_._replace(occluders=near, wedges=self._wedges(near, h, pan))
         crossings = self._visible_crossings(frame_)
         xs, ys = self._line_points(frame_, tilt)
         return FrameView(objects, crossings, xs, ys)
@@ -282,12 +282,11 @@ class FastView:
         if abs(tilt) < math.pi / 2 - 1e-6:  # scan rows start below the horizon (no roll)
             hv = k.cy - k.fy * math.tan(tilt)
             rows_v0 = max(math.ceil(hv), 0) + self.row_step // 2 + 0.5
-        segs = self._segments
-        for i, line in self._clip(fr, reach2):
-            self._segment_points(fr, segs[i], line, reach2, rows_v0, xs, ys)
+        for line in self._clip(fr, reach2):
+            self._segment_points(fr, line, rows_v0, xs, ys)
         return xs, ys
 
-    def _clip(self, fr: _Frame, reach2: float) -> list[tuple[int, list[float]]]:
+    def _clip(self, fr: _Frame, reach2: float) -> list[list[float]]:
         """Every field line clipped to the view in one array pass (many lines, the centre
         circle's pieces above all, lie outside): the frustum, the near plane and the disk
         beyond which lines are too thin to find.
@@ -295,8 +294,8 @@ class FastView:
         Each frustum bound is a0 + t a1 >= 0 along a line P0 + t D, t in [0, 1] (Cyrus-Beck):
         the image's four sides, u >= 0 as fx X + cx Z >= 0 and so on, in camera coordinates
         X, Y, Z, and the near plane Z - NEAR >= 0. The disk is |P0 - me + t D|^2 <= reach2.
-        Returns, for each line reaching into the view, its index and ``[t0, t1, a0 of the
-        five bounds, -a1 of the five bounds]``.
+        Returns, for each line reaching into the view, ``[t0, t1, a0 of the five bounds, -a1
+        of the five bounds, x0, y0, dx, dy in the body frame]``.
         """
         k, h = self.k, fr.h
         fx, fy, cx, cy = k.fx, k.fy, k.cx, k.cy
@@ -316,17 +315,22 @@ class FastView:
         # all linear in the terms of each line (``_terms``)
         px, py = fr.me
         far = reach2 if reach2 < 1e12 else 1e12
+        c, s = fr.c, fr.s
         m = np.array(
             [[b[0], b[1], 0.0, 0.0, b[2] - px * b[0] - py * b[1], 0.0, 0.0] for b in bounds]
             + [[0.0, 0.0, -b[0], -b[1], 1e-300, 0.0, 0.0] for b in bounds]
             + [
-                [0.0, 0.0, -px, -py, 0.0, 1.0, 0.0],
+                [c, s, 0.0, 0.0, -c * px - s * py, 0.0, 0.0],  # start and way, body frame
+                [-s, c, 0.0, 0.0, s * px - c * py, 0.0, 0.0],
+                [0.0, 0.0, c, s, 0.0, 0.0, 0.0],
+                [0.0, 0.0, -s, c, 0.0, 0.0, 0.0],
+                [0.0, 0.0, -px, -py, 0.0, 1.0, 0.0],  # the disk's B and C
                 [-2 * px, -2 * py, 0.0, 0.0, px * px + py * py - far, 0.0, 1.0],
             ]
         )
-        buf = self._buffer  # rows: t0, t1, a0 (5), -a1 (5), B, C
+        buf = self._buffer  # rows: t0, t1, a0 (5), -a1 (5), body start and way (4), B, C
         np.matmul(m, self._terms, out=buf[2:])
-        a0, a1, qb, qc = buf[2:7], buf[7:12], buf[12], buf[13]
+        a0, a1, qb, qc = buf[2:7], buf[7:12], buf[16], buf[17]
         with np.errstate(divide="ignore", over="ignore", invalid="ignore"):
             q = a0 / a1  # the t where each bound is met
             root = np.sqrt(qb * qb - self._qa * qc)  # NaN: the line misses the disk
@@ -337,39 +341,20 @@ class FastView:
         idx = (buf[0] < buf[1]).nonzero()[0]
         if not len(idx):
             return []
-        rows = buf[:12].take(idx, axis=1).T.tolist()
-        return list(zip(idx.tolist(), rows, strict=True))
+        return buf[:16].take(idx, axis=1).T.tolist()
 
     def _segment_points(
         self,
         fr: _Frame,
-        g: _Segment,
         line: list[float],
-        reach2: float,
         rows_v0: float | None,
         xs: list[float],
         ys: list[float],
     ) -> None:
         """Append the scan-line crossings of one field line's visible part (``_clip``)."""
-        t0, t1, L0, _, T0, _, Z0, L1, _, T1, _, Z1 = line
+        t0, t1, L0, _, T0, _, Z0, L1, _, T1, _, Z1, bx0, by0, bdx, bdy = line
         # along the line: fx X + cx Z = L0 + t L1, fy Y + cy Z = T0 + t T1, Z = Z0 + t Z1
         L1, T1, Z0, Z1 = -L1, -T1, Z0 + NEAR, -Z1
-        ex, ey = g.x0 - fr.me[0], g.y0 - fr.me[1]
-        # the distance where the line gets too thin: |e + t d|^2 <= reach2
-        qa = g.dx * g.dx + g.dy * g.dy
-        qb = ex * g.dx + ey * g.dy
-        qc = ex * ex + ey * ey - reach2
-        disc = qb * qb - qa * qc
-        if disc <= 0:
-            return
-        root = math.sqrt(disc)
-        near, far = (-qb - root) / qa, (root - qb) / qa
-        t0 = near if near > t0 else t0
-        t1 = far if far < t1 else t1
-        if t0 >= t1:
-            return
-        bx0, by0 = _body(ex, ey, fr.c, fr.s)
-        bdx, bdy = _body(g.dx, g.dy, fr.c, fr.s)
         za, zb = Z0 + t0 * Z1, Z0 + t1 * Z1
         # columns: u = (fx X + cx Z) / Z = L / Z along the line is monotonic in t, and
         # column u meets it where L0 + t L1 = u (Z0 + t Z1)
@@ -398,14 +383,17 @@ class FastView:
                         ts.append(t)
                 v += step
         if fr.occluders and ts:
-            ts = self._unshadowed(fr, ts, bx0, by0, bdx, bdy)
+            ts = self._unshadowed(fr, ts, t0, t1, bx0, by0, bdx, bdy)
         xs.extend([bx0 + t * bdx for t in ts])
         ys.extend([by0 + t * bdy for t in ts])
 
-    def _wedges(self, robots: list[tuple[float, float]], h: float) -> list[Vec6] | None:
-        """Each robot's position and the two tangents from the camera's foot to its cylinder
-        (None where the interval test does not hold: a camera above the robots' tops, whose
-        rays may pass over them, or a robot over the foot)."""
+    def _wedges(
+        self, robots: list[tuple[float, float]], h: float, pan: float
+    ) -> list[Wedge] | None:
+        """Each robot's position, the two tangents from the camera's foot to its cylinder and
+        their bearings from the camera's axis, a little widened (None where the interval test
+        does not hold: a camera above the robots' tops, whose rays may pass over them, or a
+        robot over the foot)."""
         rad = self.look.radius
         if h >= self.look.height:
             return None
@@ -417,13 +405,22 @@ class FastView:
             sw = rad / dist
             cw = math.sqrt(1.0 - sw * sw)
             ux, uy = qx / dist, qy / dist
-            out.append(
-                (qx, qy, ux * cw + uy * sw, uy * cw - ux * sw, ux * cw - uy * sw, uy * cw + ux * sw)
-            )
+            bearing, half = _bearing(qx, qy, pan), math.asin(sw) + 1e-6
+            e1 = (ux * cw + uy * sw, uy * cw - ux * sw)
+            e2 = (ux * cw - uy * sw, uy * cw + ux * sw)
+            out.append((qx, qy, *e1, *e2, bearing - half, bearing + half))
         return out
 
     def _unshadowed(
-        self, fr: _Frame, ts: list[float], x0: float, y0: float, dx: float, dy: float
+        self,
+        fr: _Frame,
+        ts: list[float],
+        t0: float,
+        t1: float,
+        x0: float,
+        y0: float,
+        dx: float,
+        dy: float,
     ) -> list[float]:
         """The parameters t of points x0 + t dx (body frame, on the ground) no robot hides.
 
@@ -434,8 +431,14 @@ class FastView:
         """
         if fr.wedges is None:
             return [t for t in ts if not self._hidden(fr, x0 + t * dx, y0 + t * dy, 0.0)]
+        # only robots whose shadow's bearings meet the bearings of this part of the line
+        a0 = _bearing(x0 + t0 * dx, y0 + t0 * dy, fr.pan)
+        a1 = _bearing(x0 + t1 * dx, y0 + t1 * dy, fr.pan)
+        left, right = (a0, a1) if a0 < a1 else (a1, a0)
         shadows: list[tuple[float, float]] = []
-        for qx, qy, e1x, e1y, e2x, e2y in fr.wedges:
+        for qx, qy, e1x, e1y, e2x, e2y, b0, b1 in fr.wedges:
+            if b1 < left or b0 > right:
+                continue
             # inside both tangents: cross(e1, p) > 0 and cross(p, e2) > 0, linear in t
             lo, hi = -math.inf, math.inf
             for c0, c1 in ((e1x * y0 - e1y * x0, e1x * dy - e1y * dx),
@@ -472,9 +475,15 @@ class _Frame(NamedTuple):
     c: float  # cos and sin of its heading
     s: float
     h: float  # camera height
+    pan: float
     axes: list[Vec]  # camera right, down, forward rows applied to field offsets
     occluders: list[tuple[float, float]]  # other robots in the body frame
-    wedges: list[Vec6] | None  # their shadows' edges (None: test points one by one)
+    wedges: list[Wedge] | None  # their shadows (None: test points one by one)
+
+
+def _bearing(x: float, y: float, pan: float) -> float:
+    """Bearing of a body point from the camera's axis, in [-pi, pi)."""
+    return (math.atan2(y, x) - pan + math.pi) % (2 * math.pi) - math.pi
 
 
 def _body(ex: float, ey: float, c: float, s: float) -> tuple[float, float]:

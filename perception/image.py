@@ -265,12 +265,16 @@ def _clip_near(c: np.ndarray) -> np.ndarray:
 
 
 def _ground_quads(scene: Scene) -> np.ndarray:
-    """Pixel polygons (N, 4, 2) of the field lines as ground stripes of the line width; a
-    stripe that reaches behind the camera is cut a little in front of the lens first, one
-    wholly behind it is dropped.
+    """Pixel polygons (N, 4, 2) int32 of the field lines as ground stripes of the line width;
+    a stripe that reaches behind the camera is cut a little in front of the lens first, one
+    wholly behind it is dropped, and so is one whose image misses the image.
 
-    All stripes are projected at once (a few array calls on some 300 corners cost less than
-    picking the few in view first); those whose image misses the image go at the end.
+    Robust by construction: a stripe is kept only with both ends at least ``plane`` deep
+    (after the cut), and its corners lie at most half the line width from its ends, so every
+    corner is at least ``2 * NEAR + line_width / 2`` in front of the lens (no division by a
+    depth near 0); non-finite corners (a NaN pose) fail every comparison and are dropped;
+    pixels are clipped to OpenCV's fixed-point range. All stripes are projected at once: a
+    few array calls on some 300 corners cost less than picking the few in view first.
     """
     feats = scene.features
     m, offset = scene.field_to_camera_map
@@ -279,17 +283,20 @@ def _ground_quads(scene: Scene) -> np.ndarray:
     z = np.dot(feats.stripe_ends_flat, m[:, 2]) + offset[2]  # depth of a0, b0, a1, b1, ...
     za, zb = z[0::2], z[1::2]
     keep = np.maximum(za, zb) > plane
-    cam = np.dot(feats.stripe_corners, m) + offset
+    cam = np.dot(feats.stripe_corners, m) + offset  # a new C-ordered array: reshape is a view
     cut = np.flatnonzero(keep & (np.minimum(za, zb) < plane))
     if len(cut):  # stripes of the (few) cut lines from their cut centres
-        cam.reshape(-1, 4, 3)[cut] = _cut_stripes(feats.stripe_ends[cut], feats.stripe_sides[cut],
-                                                  m, offset, plane)  # fmt: skip
+        quads = _cut_stripes(feats.stripe_ends[cut], feats.stripe_sides[cut], m, offset, plane)
+        cam.reshape(-1, 4, 3)[cut] = np.reshape(quads, (len(cut), 4, 3))
     h = np.dot(cam, _pixel_map(k)).reshape(-1, 4, 3)[keep]
     pix = h[..., :2] / h[..., 2:]
-    # stripes beside the image go (anti-aliasing would bleed those just outside into it)
-    lo, hi = pix.min(axis=1), pix.max(axis=1)
-    inside = np.minimum(hi, (k.width * SCALE, k.height * SCALE) - lo).min(axis=1) >= 0
-    return pix[inside].clip(-LIMIT, LIMIT).astype(np.int32)
+    # stripes beside the image go (anti-aliasing would bleed those just outside into it):
+    # bounding boxes by pairwise extremes (cheaper than reductions over the corner axis)
+    c0, c1, c2, c3 = pix[:, 0], pix[:, 1], pix[:, 2], pix[:, 3]
+    hi = np.maximum(np.maximum(c0, c1), np.maximum(c2, c3))
+    lo = np.minimum(np.minimum(c0, c1), np.minimum(c2, c3))
+    inside = (hi >= 0) & (lo <= (k.width * SCALE, k.height * SCALE))
+    return pix[inside[:, 0] & inside[:, 1]].clip(-LIMIT, LIMIT).astype(np.int32)
 
 
 def _cut_stripes(

@@ -99,3 +99,95 @@ def test_lines_only_behind_the_lens_are_not_drawn(frame):
     perception = ImagePerception(seed=1)
     perception.perceive(f)
     assert perception.last is not None and perception.last.image.shape == (160, 208, 3)
+
+
+PLANE = 2 * 0.01 + 0.025  # the depth at which stripes are cut (2 * NEAR + line width)
+
+
+@pytest.mark.parametrize(
+    "pose,head",
+    [
+        ((3.0, 2.0, math.pi), (0.0, 0.0, 0.22)),  # on a field corner, along the side line
+        ((0.0, 0.0, math.pi / 2), (0.0, math.pi / 2, 0.22)),  # on the halfway line, down
+        ((0.0, 0.5, 0.0), (0.0, -math.pi / 2, 0.22)),  # straight up: no ground in view
+        ((0.0, -2.0, 0.0), (math.pi, math.pi / 2, 0.001)),  # lens on the side line
+        ((2.35 - PLANE, 1.0 - 0.0125, 0.0), (0.0, 0.0, 0.22)),  # a line end at the cut plane
+        ((-3.0 - 0.0125 - PLANE, 0.0, 0.0), (0.0, 0.0, 0.22)),  # a whole line at the plane
+        ((1.0, 1.0, 0.0), (0.0, 0.3, 3.0)),  # the highest camera
+    ],
+)
+def test_field_line_stripes_in_degenerate_views(frame, pose, head):
+    import warnings
+
+    from perception.image import LIMIT, _ground_quads
+
+    x, y, theta = pose
+    pan, tilt, height = head
+    scene = Scene(frame(x, y, theta, pan=pan, tilt=tilt, height=height, ball=(x + 1.0, y)))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # no division by zero, no invalid casts
+        quads = _ground_quads(scene)
+        image = Renderer(seed=1).render(scene)
+    assert quads.dtype == np.int32 and quads.shape[1:] == (4, 2)
+    assert np.abs(quads).max(initial=0) <= LIMIT
+    assert image.shape == (160, 208, 3)
+
+
+def test_field_line_stripes_for_any_camera_pose():
+    import warnings
+
+    from hypothesis import given, settings
+    from hypothesis import strategies as st
+
+    from perception.image import LIMIT, _ground_quads
+    from tests.perception.conftest import make_frame
+
+    @settings(max_examples=150, deadline=None)
+    @given(
+        st.floats(-3.5, 3.5),
+        st.floats(-2.5, 2.5),
+        st.floats(-math.pi, math.pi),
+        st.floats(-math.pi, math.pi),
+        st.floats(-math.pi / 2, math.pi / 2),
+        st.floats(0.001, 3.0),
+    )
+    def check(x, y, theta, pan, tilt, height):
+        f = make_frame(x, y, theta, pan=pan, tilt=tilt, height=height, ball=(x + 1.0, y))
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            quads = _ground_quads(Scene(f))
+        assert quads.dtype == np.int32 and quads.shape[1:] == (4, 2)
+        assert np.abs(quads).max(initial=0) <= LIMIT
+
+    check()
+
+
+def test_line_points_of_a_painted_stripe_lie_on_its_centre(frame):
+    # a level camera over plain carpet; a white stripe painted across the image below the
+    # horizon is found on every column scan, a stripe down the image on the row scans
+    from perception.colortable import default_table
+    from perception.image import Renderer as R
+
+    f = frame(tilt=0.3, ball=(-2.0, 0.0))
+    scene = Scene(f)
+    renderer = R(seed=1)
+    carpet, line = renderer.colors["carpet"], renderer.colors["line"]
+    image = np.empty((160, 208, 3), np.uint8)
+    image[:] = carpet
+    image[120:124] = line  # rows 120..123: centre 122.0
+    image[140:, 101:104] = line  # columns 101..103 below row 140: centre 102.5
+    vision = Vision(default_table())
+    result = vision.process(image, scene.camera)
+    assert len(result.line_points) > 40
+    uv = _image_points(result, scene.camera)
+    across = np.abs(uv[:, 1] - 122.0) < 1e-9
+    assert across.sum() == 52  # every column scan
+    down = uv[~across]  # the rest: on the row scans below row 140, on the stripe's centre
+    assert len(down) >= 2 and (down[:, 1] > 140).all()
+    np.testing.assert_allclose(down[:, 0], 102.5, atol=1e-9)
+
+
+def _image_points(result, camera: Camera) -> np.ndarray:
+    """The image points of a result's ground line points."""
+    pts = [camera.project_point((x, y, 0.0)) for x, y in result.line_points]
+    return np.round(np.array(pts), 6)

@@ -45,6 +45,8 @@ KICKOFF_SPOTS = {
     False: ((-2700.0, 0.0), (-925.0, 0.0), (-1400.0, 900.0), (-1400.0, -900.0)),
 }
 LAYERS = ("perception", "world", "behaviour")
+CONTEST_RADIUS = 0.5  # m: an opponent this close to the ball contests it
+OPEN_RADIUS = 0.8  # m: a robot with no opponent this close is open for a pass
 
 
 @dataclass(frozen=True)
@@ -108,6 +110,7 @@ class SoccerAgent:
         self._sound_was = False
         self._heard: set[tuple[int, float]] = set()
         self.pass_target = 0
+        self.open_for_pass = True  # no opponent seen close by (told to teammates)
         self.role = ""  # the capacity state executed in the last tick ("" when none)
         self.kicked = False  # a kick was commanded this tick
         self.foreign_messages = 0
@@ -171,6 +174,7 @@ class SoccerAgent:
         t2 = clock()
         ball = self._ball(state)
         self._set_inputs(obs, state, ball)
+        self._opponent_inputs(percepts)
         self.engine.priority = 0 if ball is None else max(0, int(10000 - 1000 * self._cost))
         self.requests.clear()
         self.engine.execute(1000.0 * obs.time, self._coop_messages())
@@ -255,6 +259,30 @@ class SoccerAgent:
         spots = KICKOFF_SPOTS[kicking_off]
         inp.kickoff_x, inp.kickoff_y = spots[min(self.number, len(spots)) - 1]
 
+    def _opponent_inputs(self, percepts: Percepts) -> None:
+        """Opponents the camera sees now: one near the ball, or one near this robot."""
+        inp = self.inputs
+        ball = self._ball_body()
+        near_ball = near_me = False
+        for r in percepts.robots:
+            if r.team == self.team:
+                continue
+            if r.distance < OPEN_RADIUS:
+                near_me = True
+            if ball is not None:
+                ox, oy = r.distance * math.cos(r.bearing), r.distance * math.sin(r.bearing)
+                near_ball = near_ball or math.hypot(ox - ball[0], oy - ball[1]) < CONTEST_RADIUS
+        inp.opponent_near_ball = near_ball
+        self.open_for_pass = not near_me
+
+    def _ball_body(self) -> tuple[float, float] | None:
+        """The ball in the body frame, as the input symbols give it (m)."""
+        inp = self.inputs
+        if inp.ball_distance >= 8000.0:
+            return None
+        d, a = 0.001 * inp.ball_distance, math.radians(inp.ball_angle)
+        return d * math.cos(a), d * math.sin(a)
+
     def _team_inputs(self, state: WorldState, ball: tuple[float, float, float] | None) -> None:
         inp, frame = self.inputs, self.frame
         pose = state.pose
@@ -295,7 +323,7 @@ class SoccerAgent:
             x, y, _ = m.pose
             tx, _ = self.frame.point_to_team(x, y)
             d = math.hypot(x - pose.x, y - pose.y)
-            if tx > mx + 300.0 and 0.7 < d < 2.5 and tx > best_x:
+            if m.open_for_pass and tx > mx + 300.0 and 0.7 < d < 2.5 and tx > best_x:
                 best, best_x = m, tx
         return best
 
@@ -461,6 +489,7 @@ class SoccerAgent:
             pass_intent=self.requests.pass_intent,
             pass_target=self.pass_target if self.requests.pass_intent else 0,
             penalized=obs.game.penalized,
+            open_for_pass=self.open_for_pass,
             localization_trusted=0.5 * math.hypot(hx, hy) <= self.options.uncertain_sigma,
             coop=encode_message(coop, self.engine.fingerprint),
         )

@@ -55,6 +55,7 @@ class Inputs:
     partner_y: float = 0.0
     partner_angle: float = 0.0
     receiver_available: bool = False
+    opponent_near_ball: bool = False
     kickoff_x: float = 0.0
     kickoff_y: float = 0.0
 
@@ -79,6 +80,7 @@ VARIABLES: dict[str, tuple[Any, str]] = {
     "pass.partner.y": (float, "partner_y"),
     "pass.partner.angle": (float, "partner_angle"),
     "pass.receiver_available": (bool, "receiver_available"),
+    "ball.opponent_near": (bool, "opponent_near_ball"),
     "kickoff_position.x": (float, "kickoff_x"),
     "kickoff_position.y": (float, "kickoff_y"),
 }

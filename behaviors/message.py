@@ -6,7 +6,7 @@ Layout (little endian), version 1:
 |---|---|---|
 | magic, version | 2 x uint8 | ``0x58`` ('X'), 1 |
 | sender | uint8 | robot number |
-| flags | uint8 | bit 0 ball seen, 1 pass intent, 2 penalised, 3 localisation trusted |
+| flags | uint8 | bit 0 ball seen, 1 pass intent, 2 penalised, 3 localisation trusted, 4 open for a pass (no opponent close) |
 | pose | 3 x float32 | x, y (m), theta (rad) in field coordinates |
 | ball | 2 x float32 | ball mean (m, field) |
 | ball covariance | 3 x float32 | xx, xy, yy (m^2) |
@@ -43,6 +43,7 @@ class TeamMessage:
     pass_target: int = 0
     penalized: bool = False
     localization_trusted: bool = True
+    open_for_pass: bool = True
     coop: bytes = b""
 
     def encode(self) -> bytes:
@@ -51,6 +52,7 @@ class TeamMessage:
             | self.pass_intent << 1
             | self.penalized << 2
             | self.localization_trusted << 3
+            | self.open_for_pass << 4
         )
         if len(self.coop) > 255:
             raise MessageError(f"coop: {len(self.coop)} bytes, at most 255 fit")
@@ -96,5 +98,6 @@ class TeamMessage:
             pass_target=target,
             penalized=bool(flags & 4),
             localization_trusted=bool(flags & 8),
+            open_for_pass=bool(flags & 16),
             coop=bytes(coop),
         )

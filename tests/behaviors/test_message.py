@@ -15,6 +15,7 @@ def sample(**changes) -> TeamMessage:
         ball_seen=True,
         pass_intent=True,
         pass_target=2,
+        open_for_pass=False,
         coop=b"\x01\x02\x03",
     )
     fields.update(changes)

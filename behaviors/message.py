@@ -6,8 +6,7 @@ Layout (little endian), version 1:
 |---|---|---|
 | magic, version | 2 x uint8 | ``0x58`` ('X'), 1 |
 | sender | uint8 | robot number |
-| flags | uint8 | bit 0 ball seen, 1 pass intent, 2 penalised, 3 localisation trusted, |
-| | | 4 open for a pass (no opponent seen close by) |
+| flags | uint8 | bits: 0 ball seen, 1 pass intent, 2 penalised, 3 pose trusted, 4 open for a pass |
 | pose | 3 x float32 | x, y (m), theta (rad) in field coordinates |
 | ball | 2 x float32 | ball mean (m, field) |
 | ball covariance | 3 x float32 | xx, xy, yy (m^2) |

@@ -287,7 +287,7 @@ def _ground_quads(scene: Scene) -> np.ndarray:
     cut = np.flatnonzero(keep & (np.minimum(za, zb) < plane))
     if len(cut):  # stripes of the (few) cut lines from their cut centres
         quads = _cut_stripes(feats.stripe_ends[cut], feats.stripe_sides[cut], m, offset, plane)
-        cam.reshape(-1, 4, 3)[cut] = np.reshape(quads, (len(cut), 4, 3))
+        cam.reshape(-1, 4, 3)[cut] = quads
     h = np.dot(cam, _pixel_map(k)).reshape(-1, 4, 3)[keep]
     pix = h[..., :2] / h[..., 2:]
     # stripes beside the image go (anti-aliasing would bleed those just outside into it):
@@ -301,26 +301,24 @@ def _ground_quads(scene: Scene) -> np.ndarray:
 
 def _cut_stripes(
     ends: np.ndarray, sides: np.ndarray, m: np.ndarray, offset: np.ndarray, plane: float
-) -> list[list[tuple[float, float, float]]]:
-    """Camera-frame corners of stripes (field ``ends`` (S, 2, 3), ``sides`` (S, 3)) with the
-    end behind ``plane`` moved onto it (plain floats: there are only a few)."""
+) -> np.ndarray:
+    """Camera-frame corners (S, 4, 3) of stripes (field ``ends`` (S, 2, 3), ``sides``
+    (S, 3)) with the end behind ``plane`` moved onto it (plain floats: there are only a
+    few, and one of each pair of ends lies in front of the plane)."""
     cam_ends = (np.dot(ends.reshape(-1, 3), m) + offset).tolist()
     cam_sides = np.dot(sides, m).tolist()
-    quads = []
+    flat: list[float] = []
     for i, (sx, sy, sz) in enumerate(cam_sides):
-        a, b = cam_ends[2 * i], cam_ends[2 * i + 1]
-        t = min(max((plane - a[2]) / (b[2] - a[2]), 0.0), 1.0)  # one is in front
-        at = [p + t * (q - p) for p, q in zip(a, b, strict=True)]
-        a, b = (at if a[2] < plane else a), (at if b[2] < plane else b)
-        quads.append(
-            [
-                (a[0] + sx, a[1] + sy, a[2] + sz),
-                (b[0] + sx, b[1] + sy, b[2] + sz),
-                (b[0] - sx, b[1] - sy, b[2] - sz),
-                (a[0] - sx, a[1] - sy, a[2] - sz),
-            ]
-        )
-    return quads
+        (ax, ay, az), (bx, by, bz) = cam_ends[2 * i], cam_ends[2 * i + 1]
+        t = min(max((plane - az) / (bz - az), 0.0), 1.0)
+        cx, cy, cz = ax + t * (bx - ax), ay + t * (by - ay), az + t * (bz - az)
+        if az < plane:
+            ax, ay, az = cx, cy, cz
+        elif bz < plane:
+            bx, by, bz = cx, cy, cz
+        flat += (ax + sx, ay + sy, az + sz, bx + sx, by + sy, bz + sz)
+        flat += (bx - sx, by - sy, bz - sz, ax - sx, ay - sy, az - sz)
+    return np.array(flat).reshape(-1, 4, 3)
 
 
 def _sky_polygon(cam: Camera) -> np.ndarray | None:

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 
 import cv2
 import numpy as np
@@ -71,16 +71,14 @@ class Vision:
             classes = self.table.classify_packed(packed[:, c[0] :: lines.step][:, : len(c)].T)
         else:
             classes = self.table.classify(samples)
-        if self.color_step == self.scan_step:
-            line_lines, line_samples = lines, samples
-        else:
-            line_lines = scan_lines(camera, self.scan_step)
-            line_samples = line_lines.sample(image)
+        line_lines = (
+            lines if self.color_step == self.scan_step else scan_lines(camera, self.scan_step)
+        )
         ctx = VisionContext(
             camera, image, lines, samples, classes, self.table, self.field, self.look, packed
         )
         # field lines are found on the (sparser) line scan; they read no colour classes
-        uv, points = detect_line_points(replace(ctx, lines=line_lines, samples=line_samples))
+        uv, points = detect_line_points(ctx, line_lines)
         out = Percepts(time=time)
         out.ball = detect_ball(ctx)
         out.landmarks = detect_landmarks(ctx)

@@ -132,7 +132,7 @@ def flat_scan(lines: ScanLines, width: int, height: int, row_step: int = ROW_STE
     # one layout per phase of the rows (rows above the horizon are scanned but never count)
     scan = _column_scan(width, height, lines.step, int(c[0]), len(c), first_row % row_step,
                         row_step)  # fmt: skip
-    return replace(scan, lowest=_lowest(scan, top, first_row))
+    return _below_horizon(scan, top, first_row)
 
 
 @lru_cache(maxsize=64)
@@ -160,14 +160,14 @@ def _column_scan(
 
 
 @lru_cache(maxsize=1024)
-def _lowest(scan: FlatScan, top: int, first_row: int) -> np.ndarray:
-    """First position below the horizon of each line of a column scan: columns from the
-    horizon's row ``top`` on, rows from ``first_row`` on wholly, rows above it not at all."""
+def _below_horizon(scan: FlatScan, top: int, first_row: int) -> FlatScan:
+    """A column scan with the first position below the horizon of each line: columns from
+    the horizon's row ``top`` on, rows from ``first_row`` on wholly, rows above it not at all."""
     row = scan.row
     assert row is not None
     lowest = np.where(row >= first_row, -np.inf, np.inf)
     lowest[row < 0] = top + 1.0
-    return lowest + scan.start
+    return replace(scan, lowest=lowest + scan.start)
 
 
 def _flat(

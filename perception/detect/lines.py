@@ -19,7 +19,7 @@ from perception.camera import Camera
 from perception.colors import ColorClass
 from perception.detect.context import VisionContext
 from perception.percepts import LineCrossing, LinePoint, line_points
-from perception.scanlines import FlatScan, flat_scan
+from perception.scanlines import FlatScan, ScanLines, flat_scan
 
 # a fitted image line: point (u, v), unit direction (du, dv), range of t along it
 FittedLine = tuple[float, float, float, float, float, float]
@@ -38,13 +38,16 @@ MAX_SAGITTA_PX = 0.4  # a straight line's middle may lie this far off its ends' 
 MAX_BEND = 0.002  # ... plus this fraction of its length (an arc bends more)
 
 
-def detect_line_points(ctx: VisionContext) -> tuple[np.ndarray, np.ndarray]:
+def detect_line_points(
+    ctx: VisionContext, lines: ScanLines | None = None
+) -> tuple[np.ndarray, np.ndarray]:
     """Where scan lines cross field lines: image points (N, 2) and their ground points in
     the body frame (N, 2). Scan lines run down the image; lines that run down the image
     too are found on extra scans along image rows below the horizon (one pass for both:
-    ``scanlines.flat_scan`` lays all of them end to end)."""
+    ``scanlines.flat_scan`` lays all of them end to end). ``lines``: the scan lines to
+    use, when not those of ``ctx``."""
     k = ctx.camera.intrinsics
-    scan = flat_scan(ctx.lines, k.width, k.height)
+    scan = flat_scan(ctx.lines if lines is None else lines, k.width, k.height)
     line, centre = _stripes(ctx, scan)
     if scan.base is not None and scan.along is not None:
         uv = scan.base.take(line, axis=0) + centre[:, None] * scan.along.take(line, axis=0)

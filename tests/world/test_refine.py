@@ -56,3 +56,12 @@ def test_landmark_bearings_and_distance_pull_the_estimate() -> None:
     ]
     got = refine((0.1, -0.1, 0.05), (1.0, 1.0), (-1, 1, -1, 1, -1, 1), marks, (), ())
     assert math.hypot(got[0] - truth[0], got[1] - truth[1]) < 0.02 and abs(got[2]) < 0.01
+
+
+def test_the_line_grid_changes_nothing_but_the_speed() -> None:
+    truth = (1.8, 0.7, 0.2)
+    box = (1.5, 2.1, 0.4, 1.0, 0.0, 0.4)
+    args = ((1.72, 0.78, 0.17), (0.5, 0.5), box, seen_line_points(truth))
+    plain = refine(*args, FEATURES.straight, FEATURES.circles)
+    fast = refine(*args, FEATURES.straight, FEATURES.circles, grid=FEATURES.line_grid)
+    assert fast == plain

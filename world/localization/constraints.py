@@ -19,6 +19,7 @@ from perception.percepts import LandmarkPercept, Percepts
 from sim2d.field import FieldGeometry
 from world.localization.angles import TAU, cos_sin_range, intersect, restrict_cos, restrict_sin
 from world.localization.box import Box
+from world.localization.nearest import Circles, LineGrid, Lines
 from world.localization.noise import SensorNoise
 
 # A field region: ("box", x0, x1, y0, y1) or ("ring", cx, cy, r0, r1)
@@ -247,8 +248,9 @@ class FieldFeatures:
     line_bounds: tuple[Bounded, ...]  # region_bounds(lines)
     crossings: dict[str, tuple[tuple[float, float], ...]]  # kind -> positions
     landmarks: dict[str, tuple[float, float]]  # name -> position
-    straight: tuple[tuple[bool, float, float, float], ...]  # (vertical?, coordinate, lo, hi)
-    circles: tuple[tuple[float, float, float], ...]  # (cx, cy, r)
+    straight: Lines  # (vertical?, coordinate, lo, hi)
+    circles: Circles  # (cx, cy, r)
+    line_grid: LineGrid  # the nearest of straight and circles, fast
 
 
 @lru_cache(maxsize=8)
@@ -269,7 +271,11 @@ def field_features(field: FieldGeometry, tolerance: float) -> FieldFeatures:
     )  # fmt: skip
     circles = tuple((c[0], c[1], r) for c, r in field.circles)
     lines = tuple(regions)
-    return FieldFeatures(lines, region_bounds(lines), _crossings(field), marks, straight, circles)
+    hl, hw = field.half_length + field.border + 1.5, field.half_width + field.border + 1.5
+    grid = LineGrid(straight, circles, (-hl, hl, -hw, hw))
+    return FieldFeatures(
+        lines, region_bounds(lines), _crossings(field), marks, straight, circles, grid
+    )
 
 
 def _crossings(field: FieldGeometry) -> dict[str, tuple[tuple[float, float], ...]]:

@@ -182,6 +182,7 @@ class ConstraintLocalizer:
             features.straight,
             features.circles,
             cfg.refine_iterations,
+            grid=features.line_grid,
         )
 
     def _inconsistent(self, belief: Box, groups: list[Group]) -> tuple[Box, bool]:

@@ -11,19 +11,17 @@ import math
 
 from world.localization.angles import wrap
 from world.localization.box import Box
+from world.localization.nearest import CIRCLE, HORIZONTAL, VERTICAL, Circles, LineGrid, Lines, scan
 
 # (kind, distance, bearing, sigma_d, sigma_b, x, y): kind "line" (a line point; x, y unused),
 # "mark" (a landmark at x, y with distance and bearing) or "bearing" (a landmark, bearing only)
 Observation = tuple[str, float, float, float, float, float, float]
-# straight lines as (vertical?, coordinate, lo, hi); circles as (cx, cy, r)
-Lines = tuple[tuple[bool, float, float, float], ...]
-Circles = tuple[tuple[float, float, float], ...]
 
 
 # a term of the least squares, fixed in the first step: (code, distance, bearing, weight, p, q,
 # r) with code VERTICAL (a line point on x = p), HORIZONTAL (on y = p), CIRCLE (centre p, q,
 # radius r), MARK (a landmark at p, q; weight for the bearing, r for the distance) or BEARING
-VERTICAL, HORIZONTAL, CIRCLE, MARK, BEARING = range(5)
+MARK, BEARING = 3, 4  # after nearest's line codes
 Term = tuple[int, float, float, float, float, float, float]
 
 
@@ -36,15 +34,14 @@ def refine(
     circles: Circles,
     iterations: int = 2,
     gate: float = 0.15,
+    grid: LineGrid | None = None,
 ) -> tuple[float, float, float]:
     """The pose that best explains ``observations`` near ``prior`` (weighted least squares),
     clamped into ``box``. A line point farther than ``gate`` (plus 3 sigma) from every line
-    is left out."""
+    is left out. ``grid``: the same lines' ``LineGrid``, which finds them faster."""
     x, y, t = prior
     sp, st = prior_sigma
-    reach = max((o[1] for o in observations if o[0] == "line"), default=0.0) + gate + 0.5
-    lines, circles = _near_box(box, reach, lines, circles)
-    terms = _terms(prior, observations, lines, circles, gate)
+    terms = _terms(prior, box, observations, lines, circles, gate, grid)
     wp, wt = 1.0 / (sp * sp), 1.0 / (st * st)
     cos, sin, atan2, sqrt = math.cos, math.sin, math.atan2, math.sqrt
     for _ in range(iterations):
@@ -132,14 +129,20 @@ def refine(
 
 def _terms(
     pose: tuple[float, float, float],
+    box: Box,
     observations: list[Observation],
     lines: Lines,
     circles: Circles,
     gate: float,
+    grid: LineGrid | None,
 ) -> list[Term]:
     """The observations as least-squares terms; each line point matched, seen from ``pose``,
-    to its nearest line, or left out when even that is farther than ``gate`` + 3 sigma."""
+    to its nearest line near the box, or left out when even that is farther than ``gate`` + 3
+    sigma."""
     x, y, t = pose
+    farthest = max((o[1] for o in observations if o[0] == "line"), default=0.0)
+    margin = gate + 0.5  # beyond the farthest point seen: the box's neighbourhood
+    near: tuple[Lines, Circles] | None = None
     terms: list[Term] = []
     for kind, d, b, sd, sb, lx, ly in observations:
         if kind != "line":
@@ -148,7 +151,12 @@ def _terms(
             continue
         qx, qy = x + d * math.cos(t + b), y + d * math.sin(t + b)
         var = sd * sd + (d * sb) ** 2
-        term = _nearest_line(qx, qy, lines, circles)
+        hit = grid.nearest(qx, qy) if grid is not None else None
+        if hit is None or hit[0] > margin - 1e-6:  # not for certain a line near the box
+            if near is None:
+                near = _near_box(box, farthest + margin, lines, circles)
+            hit = scan(qx, qy, *near)
+        term = hit[1]
         if term is None or term[1] > gate + 3.0 * math.sqrt(var):
             continue
         code, _, p, q, r = term
@@ -199,23 +207,3 @@ def _near_box(box: Box, reach: float, lines: Lines, circles: Circles) -> tuple[L
         and c[1] + c[2] >= y0
     )  # fmt: skip
     return near, round_
-
-
-def _nearest_line(
-    qx: float, qy: float, lines: Lines, circles: Circles
-) -> tuple[int, float, float, float, float] | None:
-    """The field line nearest the point (distances to the segments) as (code, the point's
-    distance from the line itself, p, q, r) in the terms' encoding; None without lines."""
-    best, found = math.inf, None
-    for vertical, c, lo, hi in lines:
-        along, off = (qy, qx - c) if vertical else (qx, qy - c)
-        gap = lo - along if along < lo else (along - hi if along > hi else 0.0)
-        off = abs(off)
-        if off + gap < best:
-            best = off + gap
-            found = (VERTICAL if vertical else HORIZONTAL, off, c, 0.0, 0.0)
-    for cx, cy, r in circles:
-        off = abs(math.hypot(qx - cx, qy - cy) - r)
-        if off < best:
-            best, found = off, (CIRCLE, off, cx, cy, r)
-    return found

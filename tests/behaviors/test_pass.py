@@ -53,3 +53,20 @@ def test_both_robots_enter_execute_pass_together() -> None:
     assert "passer" in first, "the pass was never carried out"
     # together: within the one cycle a message takes (each sees the other's previous cycle)
     assert abs(first["passer"] - first["receiver"]) <= 1
+
+
+def test_a_supporter_plays_the_loose_ball_that_comes_to_it() -> None:
+    supporter = SoccerAgent(load_behavior().code, "red", 3, MatchConfig(), seed=1)
+    supporter.engine.priority = 5000
+    motions = []
+    for cycle in range(10):
+        near = cycle >= 5  # the ball bounces off a duel to the supporter's feet
+        _ready(supporter, x=-1000.0, y=0.0, ball_distance=300.0 if near else 900.0,
+               ball_angle=0.0, ball_x=-700.0 if near else -100.0, ball_y=0.0,
+               ball_distance_rank=1.0)  # fmt: skip
+        supporter.requests.clear()
+        supporter.engine.execute(100.0 * cycle, [])
+        motions.append(supporter.requests.motion[0])
+    assert motions[4] == "walk_to" and motions[-1] == "kick_to"
+    roles = {s.index: s.state for s in supporter.engine.coop_states}
+    assert [roles[i] for i in supporter.engine.message.executing] == ["supporter"]

@@ -97,8 +97,10 @@ class FastView:
             (float(x), float(y), kind)
             for (x, y), kind in zip(feats.crossings.tolist(), feats.crossing_kinds, strict=True)
         ]
-        # field lines, then the centre circle's pieces: (ex, ey, 1) starts, (dx, dy, 1) ways
-        self._segments = [_segment(a, b) for a, b in feats.segments.tolist()]
+        # the straight lines (the centre circle is met analytically, ``_circle_points``)
+        self._segments = [_segment(a, b) for a, b in field.lines]
+        (ccx, ccy), radius = field.circles[0]
+        self._circle = (float(ccx), float(ccy), float(radius))
         # per line the terms the bounds are linear in: x0, y0, dx, dy, 1, P0 . D, |P0|^2
         self._terms = np.array(
             [
@@ -127,7 +129,7 @@ class FastView:
             if not r.penalized and (r.pose.x - me[0]) ** 2 + (r.pose.y - me[1]) ** 2 > 1e-12
         ]
         everyone = [_body(r.pose.x - me[0], r.pose.y - me[1], c, s) for r in others]
-        frame_ = _Frame(me, c, s, h, pan, axes, everyone, None)
+        frame_ = _Frame(me, c, s, h, pan, axes, (right, down, forward), everyone, None)
         objects = self._objects(frame_, frame, others)  # (its reference point may be outside)
         # a point inside the image can only hide behind a robot reaching into the image
         near = [q for q, r in zip(everyone, others, strict=True) if self._reaches_image(frame_, r)]
@@ -284,7 +286,111 @@ class FastView:
             rows_v0 = max(math.ceil(hv), 0) + self.row_step // 2 + 0.5
         for line in self._clip(fr, reach2):
             self._segment_points(fr, line, rows_v0, xs, ys)
+        self._circle_points(fr, reach2, rows_v0, xs, ys)
         return xs, ys
+
+    def _circle_points(
+        self,
+        fr: _Frame,
+        reach2: float,
+        rows_v0: float | None,
+        xs: list[float],
+        ys: list[float],
+    ) -> None:
+        """Append where scan lines cross the centre circle.
+
+        Each scan line is a plane through the lens; on the ground it is a straight line,
+        which meets the circle in at most two points. Only scan lines within the image of the
+        circle's bounding square are tried. (The image mode draws the circle as a polygon of
+        ``CIRCLE_PIECES`` sides, less than a millimetre inside the circle.)
+        """
+        k, h = self.k, fr.h
+        fx, fy, cx, cy, width, height = k.fx, k.fy, k.cx, k.cy, k.width, k.height
+        right, down, forward = fr.rows
+        ccx, ccy, r = self._circle
+        ox, oy = _body(ccx - fr.me[0], ccy - fr.me[1], fr.c, fr.s)  # its centre, body frame
+        dist = math.hypot(ox, oy)
+        if (dist - r) ** 2 > reach2 and dist > r:
+            return
+        # the image of the bounding square: its corners' pixels (all in front) bound it
+        umin, vmin, umax, vmax = 0.0, 0.0, float(width), float(height)
+        corners = [(ox + a * r, oy + b * r) for a, b in ((-1, -1), (-1, 1), (1, -1), (1, 1))]
+        zs = [forward[0] * x + forward[1] * y - forward[2] * h for x, y in corners]
+        if min(zs) > NEAR:
+            us = [
+                cx + fx * (right[0] * x + right[1] * y - right[2] * h) / z
+                for (x, y), z in zip(corners, zs, strict=True)
+            ]
+            vs = [
+                cy + fy * (down[0] * x + down[1] * y - down[2] * h) / z
+                for (x, y), z in zip(corners, zs, strict=True)
+            ]
+            umin, umax = max(min(us), 0.0), min(max(us), float(width))
+            vmin, vmax = max(min(vs), 0.0), min(max(vs), float(height))
+            if umin > umax or vmin > vmax:
+                return
+        elif max(zs) <= NEAR:
+            return
+        found: list[tuple[float, float]] = []
+        cols = self.columns
+        candidates = [
+            (cx - cols[i], 0) for i in range(bisect_left(cols, umin), bisect_right(cols, umax))
+        ]
+        if rows_v0 is not None:
+            step = self.row_step
+            v = rows_v0 + max(math.ceil((vmin - rows_v0) / step), 0) * step
+            while v <= vmax:
+                candidates.append((cy - v, 1))
+                v += step
+        # a column's plane is fx X + a Z = 0 with a = cx - u, a row's fy Y + a Z = 0 with
+        # a = cy - v; in the body frame its normal is n = A + a B (A = fx right or fy down,
+        # B = forward), on the ground the line n_x x + n_y y = n_z h. With the circle's
+        # centre o: its offset along n is (alpha + a beta) / |n|, |n|^2 = gamma + a (2 delta
+        # + a epsilon), so most scan lines are ruled out in a few products.
+        fwd_o = forward[0] * ox + forward[1] * oy - forward[2] * h
+        fwd_xy = forward[0] ** 2 + forward[1] ** 2
+        r2 = r * r
+        for side, (ax_, ay_, az_) in ((0, right), (1, down)):
+            f_ = fx if side == 0 else fy
+            A = (f_ * ax_, f_ * ay_, f_ * az_)
+            alpha = A[0] * ox + A[1] * oy - A[2] * h
+            gamma = A[0] * A[0] + A[1] * A[1]
+            delta = A[0] * forward[0] + A[1] * forward[1]
+            for a, which in candidates:
+                if which != side:
+                    continue
+                num = alpha + a * fwd_o
+                norm2 = gamma + a * (2 * delta + a * fwd_xy)
+                if norm2 < 1e-18 or num * num > r2 * norm2:
+                    continue  # parallel to the ground, or missing the circle
+                nx, ny = A[0] + a * forward[0], A[1] + a * forward[1]
+                off = num / norm2
+                t = math.sqrt((r2 - off * num) / norm2)
+                px, py = ox - off * nx, oy - off * ny  # the centre's foot on the line
+                for x, y in ((px - t * ny, py + t * nx), (px + t * ny, py - t * nx)):
+                    z = forward[0] * x + forward[1] * y - forward[2] * h
+                    if z <= NEAR or x * x + y * y > reach2:
+                        continue
+                    if side == 0:
+                        v = cy + fy * (down[0] * x + down[1] * y - down[2] * h) / z
+                        if 0 <= v < height:
+                            found.append((x, y))
+                    else:
+                        u = cx + fx * (right[0] * x + right[1] * y - right[2] * h) / z
+                        if 0 <= u < width:
+                            found.append((x, y))
+        for x, y in found:
+            if not (fr.occluders and self._shadowed(fr, x, y)):
+                xs.append(x)
+                ys.append(y)
+
+    def _shadowed(self, fr: _Frame, x: float, y: float) -> bool:
+        """``_hidden`` for a ground point, trying only robots whose shadow's bearings hold it."""
+        if fr.wedges is None:
+            return self._hidden(fr, x, y, 0.0)
+        bearing = _bearing(x, y, fr.pan)
+        near = [w[:2] for w in fr.wedges if w[6] <= bearing <= w[7]]
+        return bool(near) and self._hidden(fr._replace(occluders=near), x, y, 0.0)
 
     def _clip(self, fr: _Frame, reach2: float) -> list[list[float]]:
         """Every field line clipped to the view in one array pass (many lines, the centre
@@ -477,6 +583,7 @@ class _Frame(NamedTuple):
     h: float  # camera height
     pan: float
     axes: list[Vec]  # camera right, down, forward rows applied to field offsets
+    rows: tuple[Vec, Vec, Vec]  # camera right, down, forward axes in the body frame
     occluders: list[tuple[float, float]]  # other robots in the body frame
     wedges: list[Wedge] | None  # their shadows (None: test points one by one)
 

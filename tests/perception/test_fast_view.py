@@ -25,6 +25,14 @@ def fast_view(step: int = 4, look: RobotLook | None = None) -> tuple[FastView, n
     return view, columns
 
 
+def unmatched(a: np.ndarray, b: np.ndarray, tol: float = 0.003) -> int:
+    """How many points of a have no point of b within ``tol`` metres."""
+    if not len(a) or not len(b):
+        return len(a)
+    gap = np.hypot(a[:, None, 0] - b[None, :, 0], a[:, None, 1] - b[None, :, 1])
+    return int((gap.min(axis=1) > tol).sum())
+
+
 def expected(frame: SensorFrame, columns: np.ndarray, look: RobotLook | None = None):
     scene = Scene(frame, look=look)
     objects = [
@@ -35,7 +43,7 @@ def expected(frame: SensorFrame, columns: np.ndarray, look: RobotLook | None = N
     ]
     crossings = sorted((round(x, 9), round(y, 9)) for x, y in scene.crossing_table()[0].tolist())
     lines = scene.line_points(columns, MIN_WIDTH, True, scene.scan_rows(ROW_STEP))
-    return objects, crossings, sorted(map(tuple, np.round(lines, 7).tolist()))
+    return objects, crossings, lines
 
 
 def found(view: FastView, frame: SensorFrame):
@@ -44,21 +52,31 @@ def found(view: FastView, frame: SensorFrame):
         (o.kind, o.name, round(o.x, 9), round(o.y, 9), o.cut, o.foot_in_image) for o in v.objects
     ]
     crossings = sorted((round(x, 9), round(y, 9)) for x, y, _ in v.crossings)
-    lines = sorted(zip(np.round(v.line_x, 7).tolist(), np.round(v.line_y, 7).tolist(), strict=True))
-    return objects, crossings, lines
+    return objects, crossings, np.column_stack([v.line_x, v.line_y]).reshape(-1, 2)
+
+
+def assert_same_view(view: FastView, frame: SensorFrame, columns, look=None) -> tuple[int, int]:
+    """Objects and crossings exactly as the scene model has them; line points at the same
+    places (the scene's centre circle is a polygon, the fast view's a circle, less than a
+    millimetre apart, which near-tangent scan lines can move by more along the line).
+    Returns (points, points without a partner) for the caller to bound."""
+    objects, crossings, lines = found(view, frame)
+    want_objects, want_crossings, want_lines = expected(frame, columns, look)
+    assert objects == want_objects
+    assert crossings == want_crossings
+    return len(want_lines), unmatched(want_lines, lines) + unmatched(lines, want_lines)
 
 
 @pytest.mark.parametrize("step", [4, 16])
 def test_random_frames_match_the_scene_model(step):
     view, columns = fast_view(step)
     rng = np.random.default_rng(11)
-    points = 0
+    points = strays = 0
     for _ in range(300):
-        frame = random_frame(rng)
-        want = expected(frame, columns)
-        assert found(view, frame) == want
-        points += len(want[2])
+        n, odd = assert_same_view(view, random_frame(rng), columns)
+        points, strays = points + n, strays + odd
     assert points > 300 * (60 if step == 4 else 15)  # the frames do show lines
+    assert strays <= 0.01 * points
 
 
 def test_axis_aligned_view_with_lines_parallel_to_the_image_sides(frame):
@@ -67,7 +85,8 @@ def test_axis_aligned_view_with_lines_parallel_to_the_image_sides(frame):
     for x, y in ((-2.0, 0.0), (0.0, 0.0), (1.5, -1.0), (-2.7, 1.2)):
         for tilt in (0.0, 0.3):
             f = frame(x=x, y=y, theta=0.0, pan=0.0, tilt=tilt, ball=(x + 1.0, y))
-            assert found(view, f) == expected(f, columns)
+            n, strays = assert_same_view(view, f, columns)
+            assert strays <= max(2, 0.02 * n)
 
 
 def test_a_camera_above_the_robots_sees_over_them(frame):
@@ -76,7 +95,8 @@ def test_a_camera_above_the_robots_sees_over_them(frame):
     view, columns = fast_view(look=low)
     others = (("blue", 1, 0.8, 0.0), ("red", 3, 1.6, 0.3))
     f = frame(x=-1.0, tilt=0.2, height=0.25, others=others)
-    assert found(view, f) == expected(f, columns, low)
+    n, strays = assert_same_view(view, f, columns, low)
+    assert n > 20 and strays <= 2
 
 
 def test_robots_in_front_hide_lines_and_crossings(frame):
@@ -102,3 +122,14 @@ def test_impossible_camera_parameters_are_named(frame, head, field):
     bad = SensorFrame(f.time, f.pose, head, f.ball, f.robots, f.sounds)
     with pytest.raises(CameraError, match=field):
         view.view(bad)
+
+
+def test_centre_circle_points_lie_on_the_circle(frame):
+    view, _ = fast_view()
+    x0 = -1.4
+    v = view.view(frame(x=x0, y=0.0, theta=0.0, tilt=0.35, ball=(-2.5, 1.5)))
+    radius = FieldGeometry().circles[0][1]
+    on_circle = [
+        abs(math.hypot(x + x0, y) - radius) < 1e-9 for x, y in zip(v.line_x, v.line_y, strict=True)
+    ]
+    assert sum(on_circle) >= 10

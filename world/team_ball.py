@@ -186,8 +186,9 @@ class TeamBallModel:
         )
         if ref is None:
             return
+        recent = {s for s, t in ref.senders.items() if now - t < cfg.sender_window}
         for m, f in fed:
-            if ref.fed_by(now, cfg.sender_window, m.sender) < cfg.corroboration:
+            if len(recent) - (m.sender in recent) < cfg.corroboration:  # ref.fed_by(.., m.sender)
                 continue
             count = self.disagreements.get(m.sender, 0)
             if f is not ref:

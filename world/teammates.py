@@ -44,9 +44,9 @@ class TeammateTracker:
         self.agreements = 0
 
     def receive(self, messages: Sequence[TeammateMessage], time: float) -> None:
-        for m in messages:
-            if m.sender != self.own_number and all(
-                math.isfinite(v) for v in (m.x, m.y, m.theta, m.position_sigma, m.theta_sigma)
+        for m in messages:  # (a sum is finite only when each term is)
+            if m.sender != self.own_number and math.isfinite(
+                m.x + m.y + m.theta + m.position_sigma + m.theta_sigma
             ):
                 self.poses[m.sender] = (m, time)
 

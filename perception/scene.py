@@ -291,9 +291,10 @@ class Scene:
         body = pts @ rb.T + tb
         self._body = body
         # field -> camera in one affine map: rotation a, offset b
-        self._a = cam.rotation @ rb
-        self._b = cam.rotation @ (tb - (0.0, 0.0, cam.height))
-        self._cam = body @ cam.rotation.T - cam.rotation @ (0.0, 0.0, cam.height)
+        r, h = cam.rotation, cam.height
+        self._a = r @ rb
+        self._b = r @ (tb - (0.0, 0.0, h))
+        self._cam = body @ r.T - r[:, 2] * h  # r @ (0, 0, h)
         n_l = len(feats.landmarks)
         self._n_l, self._n_r = n_l, n_r
         p = len(feats.crossings)

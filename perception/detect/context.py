@@ -4,6 +4,7 @@ and blobs (runs of one colour on neighbouring scan lines that touch, merged)."""
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import cv2
 import numpy as np
@@ -94,13 +95,18 @@ OBJECT_CLASSES = (
 )
 
 
+@lru_cache(maxsize=8)
+def _class_lut(wanted: tuple[int, ...]) -> np.ndarray:
+    lut = np.zeros(256, dtype=np.uint8)
+    lut[list(wanted)] = 1
+    return lut
+
+
 def blobs_by_class(classes: np.ndarray, wanted: tuple[int, ...]) -> dict[int, list[Blob]]:
     """Blobs of each wanted class: one connected-components pass over the samples of any
     wanted class, split by class (so touching parts of two colours stay apart)."""
-    lut = np.zeros(256, dtype=np.uint8)
-    lut[list(wanted)] = 1
     classes = np.ascontiguousarray(classes)
-    mask = cv2.LUT(classes, lut)
+    mask = cv2.LUT(classes, _class_lut(tuple(wanted)))
     out: dict[int, list[Blob]] = {}
     if not cv2.countNonZero(mask):
         return out

@@ -178,8 +178,7 @@ def _fit_lines(
             redrawn = True
             continue
         mask = inliers[best] * free
-        free -= mask
-        inliers[best] = 0.0
+        free -= mask  # the taken line's count among the free points is 0 from now on
         taken.append(mask)
         if len(out) + len(taken) == max_lines:
             out += _lines_through(points, taken)

@@ -3,7 +3,7 @@
 ``Scene`` models a whole camera image for the renderer. The geometric mode needs less: which
 objects, crossings and line points the image mode could find, in the body frame. At this size
 array calls, not arithmetic, cost the time, so this computes the same visibility as ``Scene``
-with plain floats and no arrays: the few objects one by one, each field line clipped to the
+with plain floats and few array calls: the objects one by one, each field line clipped to the
 camera's view analytically (``perception.view_lines``), and robots' shadows cut out as
 intervals (``perception.shadows``). ``tests/perception/test_fast_view.py`` checks it against
 ``Scene``.

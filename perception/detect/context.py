@@ -3,7 +3,7 @@ and blobs (runs of one colour on neighbouring scan lines that touch, merged)."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import lru_cache
 
 import cv2
@@ -57,13 +57,22 @@ class Blob:
     line: np.ndarray  # scan line index per sample
     sample: np.ndarray  # sample index per sample
     ordered: bool = False  # samples already sorted by line, then sample
+    _runs: tuple[np.ndarray, np.ndarray, np.ndarray] | None = field(
+        default=None, repr=False, compare=False
+    )
 
     @property
     def area(self) -> int:
         return len(self.line)
 
     def per_line(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Scan lines of the blob with its first and last sample on each."""
+        """Scan lines of the blob with its first and last sample on each (computed once:
+        several detectors ask)."""
+        if self._runs is None:
+            self._runs = self._per_line()
+        return self._runs
+
+    def _per_line(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         line, sample = self.line, self.sample
         if not self.ordered:
             order = np.lexsort((sample, line))

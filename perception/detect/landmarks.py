@@ -22,8 +22,6 @@ MIN_GOAL_AREA = 6
 MAX_BLOBS = 6  # blobs of one colour considered
 ROBOT_CLASSES = (ColorClass.GREY, ColorClass.RED, ColorClass.BLUE)
 EDGE_REACH = 12  # pixels searched either side of a scan line for a goal's end
-_ROBOT_LUT = np.zeros(256, dtype=bool)
-_ROBOT_LUT[list(ROBOT_CLASSES)] = True
 
 
 def _median(values: np.ndarray) -> float:
@@ -67,7 +65,7 @@ def _beacon(
 ) -> LandmarkPercept | None:
     lu, fu, eu = upper.per_line()
     ll, fl, el = lower.per_line()
-    common, iu, il = np.intersect1d(lu, ll, return_indices=True)
+    common, iu, il = _shared(lu, ll)
     if len(common) == 0:
         return None
     # stacked: the lower blob starts right where the upper one ends on the shared lines
@@ -99,6 +97,20 @@ def _beacon(
     bearing = math.atan2(rays[0][1], rays[0][0])
     reliable = not cut_side
     return LandmarkPercept(name, "beacon", abs(float(distance)), bearing, reliable)
+
+
+def _shared(a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``np.intersect1d(a, b, return_indices=True)`` of two sorted arrays of distinct scan
+    lines (plain Python: blobs span a few dozen lines at most)."""
+    where = {x: j for j, x in enumerate(b.tolist())}
+    common, ia, ib = [], [], []
+    for i, x in enumerate(a.tolist()):
+        j = where.get(x)
+        if j is not None:
+            common.append(x)
+            ia.append(i)
+            ib.append(j)
+    return np.array(common, dtype=np.intp), np.array(ia, dtype=np.intp), np.array(ib, dtype=np.intp)
 
 
 def _pole_foot(ctx: VisionContext, line: int, last: int) -> float | None:
@@ -169,28 +181,31 @@ def _goal(ctx: VisionContext, blob: Blob, color: str) -> list[LandmarkPercept]:
 
 def _outer_edge(ctx: VisionContext, cls: int, u: int, v: int, side: str) -> float | None:
     """Outer end, on image row v, of the run of class ``cls`` that contains column u, or
-    None when a robot stands right beside it (then the end is the robot's edge)."""
+    None when a robot stands right beside it (then the end is the robot's edge). Plain
+    Python over the row's few dozen classes."""
     reach = EDGE_REACH
     u0 = max(u - reach, 0)
-    classes = ctx.row_classes(v, u0, u + reach + 1)
-    row = classes == cls
+    classes = ctx.row_classes(v, u0, u + reach + 1).tolist()
     i = u - u0
-    if i >= len(row) or not row[i]:
+    if i >= len(classes) or classes[i] != cls:
         return None
+    j = i
     if side == "left":
-        gaps = np.nonzero(~row[: i + 1])[0]
-        if not len(gaps):
+        while j >= 0 and classes[j] == cls:
+            j -= 1
+        if j < 0:
             return None
-        edge = int(gaps[-1]) + 1
+        edge = j + 1
         outside = classes[max(edge - 4, 0) : edge]
     else:
-        gaps = np.nonzero(~row[i:])[0]
-        if not len(gaps):
+        while j < len(classes) and classes[j] == cls:
+            j += 1
+        if j == len(classes):
             return None
-        edge = i + int(gaps[0])
+        edge = j
         outside = classes[edge : edge + 4]
     # beside a post is carpet, a line or sky; a robot's colours mean it hides the goal's end
-    if _ROBOT_LUT.take(outside).any():
+    if any(c in ROBOT_CLASSES for c in outside):
         return None
     return float(u0 + edge)
 
@@ -201,13 +216,15 @@ def _on_goal_line(ctx: VisionContext, u: float, v: float, side: str) -> bool:
     k = ctx.camera.intrinsics
     u0, u1 = (int(u) - 7, int(u)) if side == "left" else (int(u), int(u) + 7)
     patch = ctx.image[max(int(v) - 3, 0) : min(int(v) + 3, k.height), max(u0, 0) : max(u1, 0)]
-    patch = patch.reshape(-1, 3).astype(int)
-    if len(patch) == 0:
+    pixels = patch.reshape(-1, 3).tolist()
+    if not pixels:
         return False
     # a thin far line is blended with the carpet: look for a bright grey pixel, not a class
-    grey = np.abs(patch[:, 1] - 128) + np.abs(patch[:, 2] - 128) <= 40
-    y = patch[:, 0]
-    return bool((grey & (y >= _median(y) + 20)).any() or (grey & (y >= 180)).any())
+    ys = sorted(p[0] for p in pixels)
+    n = len(ys)
+    median = ys[n // 2] if n % 2 else (ys[n // 2 - 1] + ys[n // 2]) / 2
+    bright = min(median + 20, 180)
+    return any(y >= bright and abs(pu - 128) + abs(pv - 128) <= 40 for y, pu, pv in pixels)
 
 
 def _class_of(color: str) -> ColorClass:

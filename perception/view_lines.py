@@ -2,7 +2,7 @@
 
 The image mode finds a line point where a scan line (an image column, or a row below the
 horizon) crosses a field line thick enough to see. Here each straight field line is clipped to
-the camera's view analytically, all lines in one array pass, and its crossings with the scan
+the camera's view analytically, and its crossings with the scan
 lines are placed from the line's projective parameter; the centre circle is met by each scan
 line's ground line directly. Robots' shadows are cut out as intervals along each line.
 """
@@ -12,8 +12,6 @@ from __future__ import annotations
 import math
 from bisect import bisect_left, bisect_right
 from typing import NamedTuple
-
-import numpy as np
 
 from perception.camera import NEAR, CameraIntrinsics
 from perception.scene import RobotLook
@@ -53,15 +51,6 @@ class LineSight:
         self._segments = [_segment(a, b) for a, b in field.lines]
         (ccx, ccy), radius = field.circles[0]
         self._circle = (float(ccx), float(ccy), float(radius))
-        # per line the terms the bounds are linear in: x0, y0, dx, dy, 1, P0 . D, |P0|^2
-        self._terms = np.array(
-            [
-                (g.x0, g.y0, g.dx, g.dy, 1.0, g.x0 * g.dx + g.y0 * g.dy, g.x0**2 + g.y0**2)
-                for g in self._segments
-            ]
-        ).T
-        self._qa = np.array([g.dx * g.dx + g.dy * g.dy for g in self._segments])
-        self._buffer = np.empty((18, len(self._segments)))
 
     def points(self, fr: ViewFrame, tilt: float) -> tuple[list[float], list[float]]:
         k, h = self.k, fr.h
@@ -83,61 +72,62 @@ class LineSight:
         return xs, ys
 
     def _clip(self, fr: ViewFrame, reach2: float) -> list[list[float]]:
-        """Every field line clipped to the view in one array pass (many lines, the centre
-        circle's pieces above all, lie outside): the frustum, the near plane and the disk
-        beyond which lines are too thin to find.
+        """Every field line clipped to the view: the disk beyond which lines are too thin
+        to find, the view frustum and the near plane.
 
         Each frustum bound is a0 + t a1 >= 0 along a line P0 + t D, t in [0, 1] (Cyrus-Beck):
         the image's four sides, u >= 0 as fx X + cx Z >= 0 and so on, in camera coordinates
-        X, Y, Z, and the near plane Z - NEAR >= 0. The disk is |P0 - me + t D|^2 <= reach2.
-        Returns, for each line reaching into the view, ``[t0, t1, a0 of the five bounds, -a1
-        of the five bounds, x0, y0, dx, dy in the body frame]``.
+        X, Y, Z, and the near plane Z - NEAR >= 0. Returns, for each line reaching into the
+        view, ``[t0, t1, a0 of the bounds u >= 0, -, v >= 0, -, near, then -a1 of the same,
+        x0, y0, dx, dy in the body frame]``.
         """
         k, h = self.k, fr.h
         fx, fy, cx, cy = k.fx, k.fy, k.cx, k.cy
         wr, hb = k.width - cx, k.height - cy
         (ax, ay, az), (dx, dy, dz), (gx, gy, gz) = fr.axes
-        cam = ((ax, ay, -az * h), (dx, dy, -dz * h), (gx, gy, -gz * h))  # X, Y, Z rows
-        bounds = [
-            [fx * x + cx * z for x, z in zip(cam[0], cam[2], strict=True)],
-            [wr * z - fx * x for x, z in zip(cam[0], cam[2], strict=True)],
-            [fy * y + cy * z for y, z in zip(cam[1], cam[2], strict=True)],
-            [hb * z - fy * y for y, z in zip(cam[1], cam[2], strict=True)],
-            [cam[2][0], cam[2][1], cam[2][2] - NEAR],
-        ]
-        # a0 = bound . (x0 - px, y0 - py, 1); -a1 = -bound[:2] . (dx, dy) (the tiny constant
-        # turns an exact zero, a line parallel to a bound, into a consistent sign); the disk's
-        # quadratic A t^2 + 2 B t + C: B = e . D and C = |e|^2 - reach2 with e = P0 - me,
-        # all linear in the terms of each line (``_terms``)
-        px, py = fr.me
-        far = reach2 if reach2 < 1e12 else 1e12
-        c, s = fr.c, fr.s
-        m = np.array(
-            [[b[0], b[1], 0.0, 0.0, b[2] - px * b[0] - py * b[1], 0.0, 0.0] for b in bounds]
-            + [[0.0, 0.0, -b[0], -b[1], 1e-300, 0.0, 0.0] for b in bounds]
-            + [
-                [c, s, 0.0, 0.0, -c * px - s * py, 0.0, 0.0],  # start and way, body frame
-                [-s, c, 0.0, 0.0, s * px - c * py, 0.0, 0.0],
-                [0.0, 0.0, c, s, 0.0, 0.0, 0.0],
-                [0.0, 0.0, -s, c, 0.0, 0.0, 0.0],
-                [0.0, 0.0, -px, -py, 0.0, 1.0, 0.0],  # the disk's B and C
-                [-2 * px, -2 * py, 0.0, 0.0, px * px + py * py - far, 0.0, 1.0],
-            ]
+        X, Y, Z = (ax, ay, -az * h), (dx, dy, -dz * h), (gx, gy, -gz * h)  # of (ex, ey, 1)
+        bounds = (
+            tuple(fx * x + cx * z for x, z in zip(X, Z, strict=True)),
+            tuple(wr * z - fx * x for x, z in zip(X, Z, strict=True)),
+            tuple(fy * y + cy * z for y, z in zip(Y, Z, strict=True)),
+            tuple(hb * z - fy * y for y, z in zip(Y, Z, strict=True)),
+            (Z[0], Z[1], Z[2] - NEAR),
         )
-        buf = self._buffer  # rows: t0, t1, a0 (5), -a1 (5), body start and way (4), B, C
-        np.matmul(m, self._terms, out=buf[2:])
-        a0, a1, qb, qc = buf[2:7], buf[7:12], buf[16], buf[17]
-        with np.errstate(divide="ignore", over="ignore", invalid="ignore"):
-            q = a0 / a1  # the t where each bound is met
-            root = np.sqrt(qb * qb - self._qa * qc)  # NaN: the line misses the disk
-        np.maximum.reduce(q, axis=0, where=a1 < 0, initial=0.0, out=buf[0])  # t >= q
-        np.minimum.reduce(q, axis=0, where=a1 > 0, initial=1.0, out=buf[1])  # t <= q
-        np.maximum(buf[0], (-qb - root) / self._qa, out=buf[0])
-        np.minimum(buf[1], (root - qb) / self._qa, out=buf[1])
-        idx = (buf[0] < buf[1]).nonzero()[0]
-        if not len(idx):
-            return []
-        return buf[:16].take(idx, axis=1).T.tolist()
+        px, py = fr.me
+        c, s = fr.c, fr.s
+        out = []
+        for g in self._segments:
+            ex, ey = g.x0 - px, g.y0 - py
+            # the disk |e + t D|^2 <= reach2 first: it rules most lines out
+            qa, qb = g.dx * g.dx + g.dy * g.dy, ex * g.dx + ey * g.dy
+            disc = qb * qb - qa * (ex * ex + ey * ey - reach2)
+            if disc <= 0:
+                continue
+            root = math.sqrt(disc)
+            t0, t1 = (-qb - root) / qa, (root - qb) / qa
+            t0, t1 = (t0 if t0 > 0.0 else 0.0), (t1 if t1 < 1.0 else 1.0)
+            starts, ways = [], []
+            for b0, b1, b2 in bounds:
+                a0, a1 = b0 * ex + b1 * ey + b2, b0 * g.dx + b1 * g.dy
+                starts.append(a0)
+                ways.append(-a1)
+                if a1 > 0:
+                    t0 = max(t0, -a0 / a1)
+                elif a1 < 0:
+                    t1 = min(t1, -a0 / a1)
+                elif a0 < 0:  # parallel to the bound, outside it
+                    t1 = -1.0
+                if t0 >= t1:
+                    break
+            else:
+                body = [
+                    c * ex + s * ey,
+                    -s * ex + c * ey,
+                    c * g.dx + s * g.dy,
+                    -s * g.dx + c * g.dy,
+                ]
+                out.append([t0, t1, *starts, *ways, *body])
+        return out
 
     def _segment_points(
         self,

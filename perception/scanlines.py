@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
-from functools import lru_cache
+from functools import cached_property, lru_cache
 
 import numpy as np
 
@@ -32,6 +32,22 @@ class ScanLines:
     horizon: np.ndarray
     step: int
     columns: np.ndarray | None = None
+
+    def pixels(self, line: list[int], sample: list[int]) -> tuple[list[int], list[int]]:
+        """Pixel columns and rows of a few samples (plain ints: for the few samples a
+        detector reads, cheaper than array indexing)."""
+        if self.columns is not None:  # a column's samples are its rows
+            cols = self._column_list
+            return [cols[i] for i in line], list(sample)
+        u, v = self.u, self.v
+        return (
+            [int(u[i, j]) for i, j in zip(line, sample, strict=True)],
+            [int(v[i, j]) for i, j in zip(line, sample, strict=True)],
+        )
+
+    @cached_property
+    def _column_list(self) -> list[int]:
+        return [] if self.columns is None else self.columns.tolist()
 
     def sample(self, image: np.ndarray) -> np.ndarray:
         """Image values along the scan lines: (L, S, ...) (invalid samples read pixel 0, 0)."""

@@ -11,8 +11,6 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
-
 from perception.colors import ColorClass
 from perception.detect.context import VisionContext
 from perception.percepts import BallPercept
@@ -26,21 +24,23 @@ def detect_ball(ctx: VisionContext) -> BallPercept | None:
     if not found:
         return None
     blob = found[0]
-    lines, first, last = blob.per_line()
+    lines, first, last = (a.tolist() for a in blob.per_line())
     k = ctx.camera.intrinsics
     # plain Python over the blob's few scan lines (cheaper than small array calls)
-    u = (ctx.lines.u[lines, first] + 0.5).tolist()
-    top = ctx.lines.v[lines, first].astype(float).tolist()
-    bottom = (ctx.lines.v[lines, last] + 1.0).tolist()
+    columns, rows = ctx.lines.pixels(lines, first)
+    u = [c + 0.5 for c in columns]
+    top = [float(r) for r in rows]
+    bottom = [r + 1.0 for r in ctx.lines.pixels(lines, last)[1]]
     pts = [(ui, ti) for ui, ti in zip(u, top, strict=True) if ti > 0]
     pts += [(ui, bi) for ui, bi in zip(u, bottom, strict=True) if bi < k.height]
     # a full-resolution row through the middle for the left and right ends
     mid = int((min(top) + max(bottom)) / 2)
     step = ctx.lines.step
     u0, u1 = int(min(u) - step - 1), int(max(u) + step + 1)
-    hit = np.flatnonzero(ctx.row_classes(mid, u0, u1) == ColorClass.ORANGE)
-    if len(hit):
-        first_hit, last_hit = int(hit[0]) + max(u0, 0), int(hit[-1]) + max(u0, 0)
+    row = ctx.row_classes(mid, u0, u1).tolist()
+    if ColorClass.ORANGE in row:
+        first_hit = row.index(ColorClass.ORANGE) + max(u0, 0)
+        last_hit = len(row) - 1 - row[::-1].index(ColorClass.ORANGE) + max(u0, 0)
         if first_hit > 0:
             pts.append((float(first_hit), mid + 0.5))
         if last_hit < k.width - 1:

@@ -5,8 +5,6 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
-
 from perception.colors import TEAM_CLASS
 from perception.detect.context import VisionContext
 from perception.percepts import RobotPercept
@@ -19,12 +17,11 @@ def detect_robots(ctx: VisionContext) -> list[RobotPercept]:
     z = ctx.look.jersey_bottom
     for team, cls in TEAM_CLASS.items():
         for blob in (b for b in ctx.blobs_of(cls) if b.area >= MIN_AREA):
-            lines, _, last = blob.per_line()
-            u = ctx.lines.u[lines, 0] + 0.5
-            bottoms = ctx.lines.v[lines, last] + 1.0
+            lines, _, last = (a.tolist() for a in blob.per_line())
+            u = ctx.lines.pixels(lines, [0] * len(lines))[0]
             # the lowest part seen, at the middle of the blob's width
-            v = float(np.max(bottoms))
-            uc = float((u.min() + u.max()) / 2)
+            v = max(ctx.lines.pixels(lines, last)[1]) + 1.0
+            uc = ((min(u) + 0.5) + (max(u) + 0.5)) / 2
             foot = ctx.camera.back_project_point(uc, v, z)
             if foot is None:
                 continue

@@ -137,15 +137,16 @@ class FastView:
         refs, sizes, depths = [], [], []
         for i, (_, _, x, y, zb, zt, half, _) in enumerate(items):
             ex, ey = x - px, y - py
-            r0, d0, f0 = ax * ex + ay * ey, dx_ * ex + dy_ * ey, gx * ex + gy * ey
+            f0 = gx * ex + gy * ey
             hb, ht = zb - h, zt - h
             zcb, zct = f0 + gz * hb, f0 + gz * ht
-            if zcb <= NEAR or zct <= NEAR:
+            if zcb <= NEAR or zct <= NEAR:  # (partly) behind the camera: not drawn
                 boxes.append(None)
                 refs.append(None)
                 sizes.append(0.0)
                 depths.append(0.0)
                 continue
+            r0, d0 = ax * ex + ay * ey, dx_ * ex + dy_ * ey
             xcb, ycb, xct, yct = r0 + az * hb, d0 + dz * hb, r0 + az * ht, d0 + dz * ht
             ub, vb = cx + fx * xcb / zcb, cy + fy * ycb / zcb
             ut, vt = cx + fx * xct / zct, cy + fy * yct / zct

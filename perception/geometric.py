@@ -116,13 +116,23 @@ class GeometricPerception:
 
     def _spurious_crossings(self, out: Percepts) -> None:
         """The image mode also reports crossings that are none (lines meeting by chance):
-        as many per frame as the fit measured, on line points seen."""
+        as many per frame as the fit measured (Poisson), on line points seen."""
         rate = self.noise.false_rates.get("crossing", 0.0)
         if rate <= 0 or not out.line_points:
             return
-        for _ in range(int(self.rng.poisson(rate))):
-            p = out.line_points[int(self.rng.integers(len(out.line_points)))]
-            out.crossings.append(LineCrossing(p.x, p.y, str(self.rng.choice(("L", "T", "X")))))
+        # the Poisson count by inversion of one uniform number
+        u, _, _ = self._draws.take3()
+        count, p = 0, math.exp(-rate)
+        total = p
+        while u > total and count < 20:
+            count += 1
+            p *= rate / count
+            total += p
+        points = out.line_points
+        for _ in range(count):
+            at = points[min(int(self._draws.take3()[0] * len(points)), len(points) - 1)]
+            kind = ("L", "T", "X")[min(int(self._draws.take3()[0] * 3), 2)]
+            out.crossings.append(LineCrossing(at.x, at.y, kind))
 
 
 class _Draws:

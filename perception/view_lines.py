@@ -112,9 +112,11 @@ class LineSight:
                 starts.append(a0)
                 ways.append(-a1)
                 if a1 > 0:
-                    t0 = max(t0, -a0 / a1)
+                    q = -a0 / a1
+                    t0 = q if q > t0 else t0
                 elif a1 < 0:
-                    t1 = min(t1, -a0 / a1)
+                    q = -a0 / a1
+                    t1 = q if q < t1 else t1
                 elif a0 < 0:  # parallel to the bound, outside it
                     t1 = -1.0
                 if t0 >= t1:

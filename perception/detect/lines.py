@@ -18,7 +18,7 @@ import numpy as np
 from perception.camera import Camera
 from perception.colors import ColorClass
 from perception.detect.context import VisionContext
-from perception.percepts import LineCrossing, LinePoint
+from perception.percepts import LineCrossing, LinePoint, line_points
 from perception.scanlines import FlatScan, ScanLines, flat_scan
 
 # a fitted image line: point (u, v), unit direction (du, dv), range of t along it
@@ -109,7 +109,7 @@ def _stripes(ctx: VisionContext, scan: FlatScan) -> tuple[np.ndarray, np.ndarray
 
 
 def to_line_points(xy: np.ndarray) -> list[LinePoint]:
-    return list(map(LinePoint._make, xy.tolist()))
+    return line_points(xy[:, 0].tolist(), xy[:, 1].tolist())
 
 
 def detect_crossings(

@@ -120,14 +120,15 @@ def blobs_by_class(classes: np.ndarray, wanted: tuple[int, ...]) -> dict[int, li
     if not cv2.countNonZero(mask):
         return out
     n, labels = cv2.connectedComponents(mask, connectivity=8)
-    idx = np.flatnonzero(labels)  # row-major: by scan line, then sample
-    key = labels.ravel().take(idx).astype(np.int64) * 256 + classes.ravel().take(idx)
+    # row-major: by scan line, then sample (a 0/1 mask seen as bool: numpy's fast path)
+    idx = np.flatnonzero(mask.view(bool))
+    key = (labels.ravel().take(idx) << 8) | classes.ravel().take(idx)  # label, then class
     order = np.argsort(key, kind="stable")
     idx, key = idx.take(order), key.take(order)
     line, sample = np.divmod(idx, classes.shape[1])
     cut = np.flatnonzero(key[1:] != key[:-1]) + 1
     bounds = [0, *cut.tolist(), len(key)]
-    kinds = (key.take(bounds[:-1]) % 256).tolist()
+    kinds = (key.take(bounds[:-1]) & 255).tolist()
     for a, b, cls in zip(bounds[:-1], bounds[1:], kinds, strict=True):
         out.setdefault(cls, []).append(Blob(line[a:b], sample[a:b], True))
     for found in out.values():

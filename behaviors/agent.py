@@ -126,6 +126,7 @@ class SoccerAgent:
         self._last: Command | None = None
         self._next_cycle = -math.inf
         self._coop: dict[int, tuple[bytes, Any]] = {}  # sender -> (coop bytes, decoded)
+        self.pushing = walk.PushingGuard()
 
     # -- the loop ---------------------------------------------------------------------------
 
@@ -304,14 +305,20 @@ class SoccerAgent:
         self.pass_target = partner.sender if partner is not None and offer is None else 0
         if partner is None:
             inp.partner_x = inp.partner_y = inp.partner_angle = 0.0
+            inp.partner_kickable = False
             return
         px, py, _ = partner.pose
         inp.partner_x, inp.partner_y = frame.point_to_team(px, py)
         lx, ly = to_body((pose.x, pose.y, pose.theta), px, py)
         inp.partner_angle = math.degrees(math.atan2(ly, lx))
+        ball_body = self._ball_body()
+        inp.partner_kickable = ball_body is not None and (
+            self.kicks.kick_towards(ball_body, (lx, ly), 0.5) is not None
+        )
 
     def _best_receiver(self, players: list[SoccerMessage]) -> SoccerMessage | None:
-        """A supporter ahead of this robot and at a passing distance (the most advanced)."""
+        """An open supporter beside or ahead of this robot at a passing distance (the most
+        advanced one)."""
         if self.state is None:
             return None
         pose = self.state.pose
@@ -323,7 +330,7 @@ class SoccerAgent:
             x, y, _ = m.pose
             tx, _ = self.frame.point_to_team(x, y)
             d = math.hypot(x - pose.x, y - pose.y)
-            if m.open_for_pass and tx > mx + 300.0 and 0.7 < d < 2.5 and tx > best_x:
+            if m.open_for_pass and tx > mx - 300.0 and 0.5 < d < 2.5 and tx > best_x:
                 best, best_x = m, tx
         return best
 
@@ -369,15 +376,15 @@ class SoccerAgent:
             ball_body = to_body(me, ball[0], ball[1])
         else:
             ball_body = None
+        near = [r for r in percepts.robots if r.distance < 0.6]
         obstacles = tuple(
-            (r.distance * math.cos(r.bearing), r.distance * math.sin(r.bearing))
-            for r in percepts.robots
-            if r.distance < 0.6
+            (r.distance * math.cos(r.bearing), r.distance * math.sin(r.bearing)) for r in near
         )
+        opponents = tuple(o for o, r in zip(obstacles, near, strict=True) if r.team != self.team)
         seen_at = obs.time - own.seen_age if own.valid else -math.inf
         self._situation = situation = Situation(
             obs.time, obs.odometry, me, ball_body, own.velocity if fresh else (0.0, 0.0),
-            seen_at, obstacles,
+            seen_at, obstacles, opponents,
         )  # fmt: skip
         command = self._motion(obs, situation)
         req = self.requests
@@ -431,7 +438,7 @@ class SoccerAgent:
             command.walk = walk.intercept(ball_body, sit.ball_velocity, obstacles)
         elif name == "turn":
             command.walk = walk.limit(0.0, 0.0, math.radians(args[0]))
-        command.walk = self._keep_inside(command.walk, me)
+        command.walk = self._keep_inside(self.pushing.limit(command.walk, sit), me)
         head, hargs = self.requests.head
         if head == "scan_head":
             command.head_pan, command.head_tilt = scan(obs.time, hargs[0])

@@ -12,6 +12,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 from behaviors.frames import wrap
+from behaviors.situation import Situation
 
 Walk = tuple[float, float, float]
 Point = tuple[float, float]
@@ -168,3 +169,37 @@ def scan(time: float, speed_deg: float, lim: Limits = LIMITS) -> tuple[float, fl
     phase = (time % period) / period
     pan = -lim.pan + span * (2 * phase if phase < 0.5 else 2 - 2 * phase)
     return pan, 0.2
+
+
+@dataclass
+class PushingGuard:
+    """Keeps a robot from pushing an opponent long enough to be penalised for it.
+
+    The referee takes off a robot that walks into a touching opponent for some seconds; a
+    robot that has walked into one for ``patience`` s stops walking towards it for ``pause`` s
+    (it may still step sideways or turn), which breaks the referee's count."""
+
+    patience: float = 1.5  # s
+    pause: float = 0.6  # s
+    touch: float = 0.4  # m between the robots' centres
+    pushing_since: float | None = None
+    paused_until: float = -math.inf
+
+    def limit(self, request: Walk, sit: Situation) -> Walk:
+        vx, vy, omega = request
+        near = [o for o in sit.opponents if math.hypot(*o) < self.touch]
+        if sit.time < self.paused_until:
+            for ox, oy in near:
+                n = math.hypot(ox, oy) or 1.0
+                ux, uy = ox / n, oy / n
+                towards = vx * ux + vy * uy
+                if towards > 0:
+                    vx, vy = vx - towards * ux, vy - towards * uy
+            return (vx, vy, omega)
+        if not any(vx * ox + vy * oy > 0 for ox, oy in near):
+            self.pushing_since = None
+        elif self.pushing_since is None:
+            self.pushing_since = sit.time
+        elif sit.time - self.pushing_since > self.patience:
+            self.pushing_since, self.paused_until = None, sit.time + self.pause
+        return request

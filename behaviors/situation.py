@@ -21,6 +21,7 @@ class Situation:
     ball_velocity: tuple[float, float]  # body frame
     seen_at: float  # when the own camera last saw the ball
     obstacles: tuple[tuple[float, float], ...]
+    opponents: tuple[tuple[float, float], ...] = ()  # the obstacles that are opponents
 
     def moved(self, odometry: Pose2D, time: float) -> Situation:
         """The situation after the motion the odometry measured since (the ball rolls on)."""
@@ -42,4 +43,5 @@ class Situation:
         vx, vy = self.ball_velocity
         velocity = (cd * vx + sd * vy, -sd * vx + cd * vy)
         obstacles = tuple(body(o) for o in self.obstacles)
-        return Situation(time, odometry, pose, ball, velocity, self.seen_at, obstacles)
+        opponents = tuple(body(o) for o in self.opponents)
+        return Situation(time, odometry, pose, ball, velocity, self.seen_at, obstacles, opponents)

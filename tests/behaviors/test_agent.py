@@ -144,3 +144,22 @@ def test_unknown_perception_mode_is_named() -> None:
 
     with pytest.raises(ValueError, match="perception mode 'sonar'"):
         make_camera("sonar", CONFIG, 0)
+
+
+def test_a_robot_stops_pushing_an_opponent_before_the_referee_would_penalise_it() -> None:
+    from behaviors.motion import PushingGuard
+    from behaviors.situation import Situation
+
+    guard = PushingGuard()
+    opponent = ((0.3, 0.0),)  # touching, straight ahead
+    walks = []
+    for k in range(30):  # 3 s of walking into it, at 10 Hz
+        sit = Situation(
+            0.1 * k, Pose2D(), (0.0, 0.0, 0.0), None, (0.0, 0.0), 0.0, opponent, opponent
+        )
+        walks.append(guard.limit((0.3, 0.1, 0.5), sit))
+    assert walks[0] == (0.3, 0.1, 0.5)
+    paused = [w for w in walks if w[0] == 0.0]
+    assert 3 <= len(paused) <= 8  # a short pause breaks the count, sideways steps and turns stay
+    assert all(w[1:] == (0.1, 0.5) for w in paused)
+    assert walks.index(paused[0]) <= 20  # well before the 3 s that get a robot penalised

@@ -17,6 +17,7 @@ from perception.percepts import BallPercept
 
 CENTRE_PX_ERROR = 0.4  # expected error of the fitted centre, pixels
 RADIUS_PX_ERROR = 0.5
+_ORANGE = int(ColorClass.ORANGE)
 
 
 def detect_ball(ctx: VisionContext) -> BallPercept | None:
@@ -38,9 +39,9 @@ def detect_ball(ctx: VisionContext) -> BallPercept | None:
     step = ctx.lines.step
     u0, u1 = int(min(u) - step - 1), int(max(u) + step + 1)
     row = ctx.row_classes(mid, u0, u1).tolist()
-    if ColorClass.ORANGE in row:
-        first_hit = row.index(ColorClass.ORANGE) + max(u0, 0)
-        last_hit = len(row) - 1 - row[::-1].index(ColorClass.ORANGE) + max(u0, 0)
+    if _ORANGE in row:
+        first_hit = row.index(_ORANGE) + max(u0, 0)
+        last_hit = len(row) - 1 - row[::-1].index(_ORANGE) + max(u0, 0)
         if first_hit > 0:
             pts.append((float(first_hit), mid + 0.5))
         if last_hit < k.width - 1:

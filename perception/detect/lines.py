@@ -64,6 +64,7 @@ def detect_line_points(
 _PAIR_RANK = np.full(3 * (MAX_GAP + 1) + 1, 2, dtype=np.int8)
 _PAIR_RANK[5 : 3 * (MAX_GAP + 1) : 3] = 1
 _PAIR_RANK[2] = 0
+_GREEN = int(ColorClass.GREEN)  # a plain int: enum members are looked up slowly
 # whether a pixel's chroma is grey enough for a line, by ``U | V << 8``
 _U, _V = np.meshgrid(np.arange(256), np.arange(256))
 _GREY_UV = (np.abs(_U - 128) + np.abs(_V - 128) <= MAX_CHROMA).ravel()
@@ -89,7 +90,7 @@ def _stripes(ctx: VisionContext, scan: FlatScan) -> tuple[np.ndarray, np.ndarray
     code = idx * 3 + (cv2.subtract(up, down).reshape(-1).take(idx) > 0)
     diff = code[1:] - code[:-1]
     cut = np.flatnonzero(diff != 3)  # element cut[j] ends a run, cut[j] + 1 starts one
-    rank = _PAIR_RANK.take(np.minimum(diff.take(cut), len(_PAIR_RANK) - 1))
+    rank = _PAIR_RANK.take(diff.take(cut), mode="clip")  # beyond its end: no pair
     pairs = np.argsort(rank, kind="stable")[: np.count_nonzero(rank < 2)]
     # the rise's first and last and the fall's first and last step of each pair
     ends = np.concatenate(([-1], cut, [len(idx) - 1]))
@@ -103,7 +104,7 @@ def _stripes(ctx: VisionContext, scan: FlatScan) -> tuple[np.ndarray, np.ndarray
     )
     middle, before = pixels[:n], pixels[n:]
     ok = _GREY_UV.take(middle >> 8) & ((middle & 255) >= (before & 255) + 2 * THRESHOLD)
-    ok &= ctx.table.classify_packed(before) == ColorClass.GREEN
+    ok &= ctx.table.classify_packed(before) == _GREEN
     ok &= (scan.line.take(pos[:, 3]) == line) & (centre >= scan.lowest.take(line))
     return line[ok], centre[ok]
 

@@ -154,8 +154,8 @@ class Renderer:
         polys = [np.dot(body, cam.rotation.T) - cam.rotation[:, 2] * cam.height] if body else []
         corners = np.concatenate(polys + cam_polys) if polys or cam_polys else np.zeros((0, 3))
         n_body = len(body)
-        front = (corners[:, 2] > 2 * NEAR).reshape(-1, 4).all(axis=1).tolist()
         h = np.dot(corners, _pixel_map(cam.intrinsics))
+        depth = h[:, 2].tolist()  # the pixel map keeps the depth
         # (corners behind the lens get a floored depth here; their polygons are clipped below)
         pix = (h[:, :2] / np.maximum(h[:, 2:], 2 * NEAR)).clip(-LIMIT, LIMIT).astype(np.int32)
         for what, i, arg in items:
@@ -166,7 +166,7 @@ class Renderer:
                 cv2.circle(image, centre, radius, colors["ball"], -1, line_type, SHIFT)
                 continue
             j = i if what == "body" else n_body + 4 * i
-            if front[j // 4]:
+            if min(depth[j : j + 4]) > 2 * NEAR:
                 poly = pix[j : j + 4]
             else:
                 poly = _to_pixels(cam, corners[j : j + 4])

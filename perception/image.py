@@ -79,7 +79,6 @@ class Renderer:
         self._bank_size = bank
         self._noise: tuple[np.ndarray, np.ndarray] | None = None
         self._shape: tuple[int, int] = (0, 0)
-        self._windows: list[list[int]] = []  # (bank image, du, dv) of the coming frames
         self._templates: dict = {}
 
     def render(self, scene: Scene) -> np.ndarray:
@@ -184,9 +183,7 @@ class Renderer:
 
     def _noise_frame(self, height: int, width: int) -> tuple[np.ndarray, np.ndarray]:
         """A random window of a precomputed noise bank: fresh-looking noise at the cost of a
-        slice (drawing 100 000 normal numbers per frame would cost more than the vision).
-        The windows are drawn a few hundred frames at a time (one generator call a frame
-        would cost more than the slicing)."""
+        slice (drawing 100 000 normal numbers per frame would cost more than the vision)."""
         pad = 16
         if self._noise is None or self._shape != (height, width):
             sigma = np.array([self.sensor.noise_y, self.sensor.noise_uv, self.sensor.noise_uv])
@@ -197,9 +194,8 @@ class Renderer:
                 np.maximum(-noise, 0).astype(np.uint8),
             )
             self._shape = (height, width)
-        if not self._windows:
-            self._windows = self.rng.integers((self._bank_size, pad, pad), size=(256, 3)).tolist()
-        i, du, dv = self._windows.pop()
+        i = int(self.rng.integers(self._bank_size))
+        du, dv = self.rng.integers(pad, size=2).tolist()
         plus, minus = self._noise
         return (
             plus[i, dv : dv + height, du : du + width],

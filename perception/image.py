@@ -284,7 +284,7 @@ def _ground_quads(scene: Scene) -> np.ndarray:
     za, zb = z[0::2], z[1::2]
     keep = np.maximum(za, zb) > plane
     cam = np.dot(feats.stripe_corners, m) + offset  # a new C-ordered array: reshape is a view
-    cut = np.flatnonzero(keep & (np.minimum(za, zb) < plane))
+    cut = (keep & (np.minimum(za, zb) < plane)).nonzero()[0]
     if len(cut):  # stripes of the (few) cut lines from their cut centres
         quads = _cut_stripes(feats.stripe_ends[cut], feats.stripe_sides[cut], m, offset, plane)
         cam.reshape(-1, 4, 3)[cut] = quads

@@ -89,7 +89,7 @@ class Blob:
                 else:
                     lasts[-1] = si
             return np.array(lines), np.array(firsts), np.array(lasts)
-        change = np.flatnonzero(line[1:] != line[:-1])
+        change = (line[1:] != line[:-1]).nonzero()[0]
         starts = np.concatenate(([0], change + 1))
         ends = np.concatenate((change, [len(line) - 1]))
         return line.take(starts), sample.take(starts), sample.take(ends)
@@ -121,12 +121,12 @@ def blobs_by_class(classes: np.ndarray, wanted: tuple[int, ...]) -> dict[int, li
         return out
     n, labels = cv2.connectedComponents(mask, connectivity=8)
     # row-major: by scan line, then sample (a 0/1 mask seen as bool: numpy's fast path)
-    idx = np.flatnonzero(mask.view(bool))
+    idx = mask.view(bool).ravel().nonzero()[0]
     key = (labels.ravel().take(idx) << 8) | classes.ravel().take(idx)  # label, then class
-    order = np.argsort(key, kind="stable")
+    order = key.argsort(kind="stable")
     idx, key = idx.take(order), key.take(order)
     line, sample = np.divmod(idx, classes.shape[1])
-    cut = np.flatnonzero(key[1:] != key[:-1]) + 1
+    cut = (key[1:] != key[:-1]).nonzero()[0] + 1
     bounds = [0, *cut.tolist(), len(key)]
     kinds = (key.take(bounds[:-1]) & 255).tolist()
     for a, b, cls in zip(bounds[:-1], bounds[1:], kinds, strict=True):

@@ -84,14 +84,14 @@ def _stripes(ctx: VisionContext, scan: FlatScan) -> tuple[np.ndarray, np.ndarray
     up, down = y[1:], y[:-1]
     step = cv2.absdiff(up, down).reshape(-1)
     step[scan.breaks] = 0
-    idx = np.flatnonzero(step > THRESHOLD)
+    idx = (step > THRESHOLD).nonzero()[0]
     if len(idx) < 2:
         return np.zeros(0, dtype=np.intp), np.zeros(0)
     code = idx * 3 + (cv2.subtract(up, down).reshape(-1).take(idx) > 0)
     diff = code[1:] - code[:-1]
-    cut = np.flatnonzero(diff != 3)  # element cut[j] ends a run, cut[j] + 1 starts one
+    cut = (diff != 3).nonzero()[0]  # element cut[j] ends a run, cut[j] + 1 starts one
     rank = _PAIR_RANK.take(diff.take(cut), mode="clip")  # beyond its end: no pair
-    pairs = np.argsort(rank, kind="stable")[: np.count_nonzero(rank < 2)]
+    pairs = rank.argsort(kind="stable")[: np.count_nonzero(rank < 2)]
     # the rise's first and last and the fall's first and last step of each pair
     ends = np.concatenate(([-1], cut, [len(idx) - 1]))
     pos = idx.take(ends.take(pairs[:, None] + (0, 1, 1, 2)) + (1, 0, 1, 0))
@@ -159,10 +159,12 @@ def _fit_lines(
     are one matrix product per line taken; the lines through the inliers are fitted only
     when the count of lines taken so far matters (no line may come of a bent set)."""
     n = len(points)
-    homogeneous = np.ones((n, 3))
+    homogeneous = np.empty((n, 3))
     homogeneous[:, :2] = points
+    homogeneous[:, 2] = 1.0
     inliers = _hypotheses(points, homogeneous, np.arange(n), rng, HYPOTHESES)
-    free = np.ones(n)
+    free = np.empty(n)
+    free.fill(1.0)
     out: list[FittedLine] = []
     taken: list[np.ndarray] = []  # inlier masks of lines taken but not fitted yet
     redrawn = False
@@ -172,7 +174,7 @@ def _fit_lines(
         if counts[best] < min_points:
             out += _lines_through(points, taken)
             taken = []
-            left = np.flatnonzero(free)
+            left = free.nonzero()[0]
             if len(out) >= max_lines or redrawn or len(left) < min_points:
                 break
             inliers = _hypotheses(points, homogeneous, left, rng, HYPOTHESES // 2)
@@ -200,7 +202,9 @@ def _hypotheses(
     ends = points.take(pairs, axis=0)  # (H, 2, 2)
     p, d = ends[:, 0], ends[:, 1] - ends[:, 0]
     norm = np.hypot(d[:, 0], d[:, 1])
-    inv = np.divide(1.0, norm, out=np.full(count, np.nan), where=norm > 6.0)
+    inv = np.empty(count)
+    inv.fill(np.nan)
+    np.divide(1.0, norm, out=inv, where=norm > 6.0)
     lines = np.empty((count, 3))  # a u + b v + c = 0 with (a, b) of unit length
     lines[:, 0] = -d[:, 1] * inv
     lines[:, 1] = d[:, 0] * inv

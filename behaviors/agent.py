@@ -317,8 +317,7 @@ class SoccerAgent:
         )
 
     def _best_receiver(self, players: list[SoccerMessage]) -> SoccerMessage | None:
-        """An open supporter beside or ahead of this robot at a passing distance (the most
-        advanced one)."""
+        """An open supporter ahead of this robot at a passing distance (the most advanced)."""
         if self.state is None:
             return None
         pose = self.state.pose
@@ -330,7 +329,7 @@ class SoccerAgent:
             x, y, _ = m.pose
             tx, _ = self.frame.point_to_team(x, y)
             d = math.hypot(x - pose.x, y - pose.y)
-            if m.open_for_pass and tx > mx - 300.0 and 0.5 < d < 2.5 and tx > best_x:
+            if m.open_for_pass and tx > mx + 300.0 and 0.7 < d < 2.5 and tx > best_x:
                 best, best_x = m, tx
         return best
 

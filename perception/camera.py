@@ -222,7 +222,7 @@ class Camera:
         # the ray a * right + b * down + forward, not normalised (only ratios matter), as
         # one affine map of the pixel: d = u * A[0] + v * A[1] + offset
         a, offset = self._ray_map
-        d = np.dot(uv, a) + offset  # (N, 3)
+        d = uv.dot(a) + offset  # (N, 3)
         dz = d[:, 2]
         drop = z - self.height
         # t = drop / dz must be positive and dz not tiny: the sign of drop times dz above

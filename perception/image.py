@@ -129,7 +129,7 @@ class Renderer:
             elif kind == "goal":
                 color = obj.name.split("_")[0]
                 m, offset = scene.field_to_camera_map
-                for wall in (np.dot(walls[color].reshape(-1, 3), m) + offset).reshape(-1, 4, 3):
+                for wall in (walls[color].reshape(-1, 3).dot(m) + offset).reshape(-1, 4, 3):
                     items.append(("cam", len(cam_polys), colors[color]))
                     cam_polys.append(wall)
             elif kind == "post":
@@ -150,10 +150,11 @@ class Renderer:
                 body += _upright(x, y, lk.radius, lk.jersey_bottom, lk.jersey_top)
         # every polygon's corners in camera coordinates, four per polygon, and their
         # fixed-point pixels (the intrinsics folded into one product)
-        polys = [np.dot(body, cam.rotation.T) - cam.rotation[:, 2] * cam.height] if body else []
+        r = cam.rotation
+        polys = [np.array(body).dot(r.T) - r[:, 2] * cam.height] if body else []
         corners = np.concatenate(polys + cam_polys) if polys or cam_polys else np.zeros((0, 3))
         n_body = len(body)
-        h = np.dot(corners, _pixel_map(cam.intrinsics))
+        h = corners.dot(_pixel_map(cam.intrinsics))
         depth = h[:, 2].tolist()  # the pixel map keeps the depth
         # (corners behind the lens get a floored depth here; their polygons are clipped below)
         pix = (h[:, :2] / np.maximum(h[:, 2:], 2 * NEAR)).clip(-LIMIT, LIMIT).astype(np.int32)
@@ -280,15 +281,15 @@ def _ground_quads(scene: Scene) -> np.ndarray:
     m, offset = scene.field_to_camera_map
     k = scene.camera.intrinsics
     plane = 2 * NEAR + scene.field.line_width
-    z = np.dot(feats.stripe_ends_flat, m[:, 2]) + offset[2]  # depth of a0, b0, a1, b1, ...
+    z = feats.stripe_ends_flat.dot(m[:, 2]) + offset[2]  # depth of a0, b0, a1, b1, ...
     za, zb = z[0::2], z[1::2]
     keep = np.maximum(za, zb) > plane
-    cam = np.dot(feats.stripe_corners, m) + offset  # a new C-ordered array: reshape is a view
+    cam = feats.stripe_corners.dot(m) + offset  # a new C-ordered array: reshape is a view
     cut = (keep & (np.minimum(za, zb) < plane)).nonzero()[0]
     if len(cut):  # stripes of the (few) cut lines from their cut centres
         quads = _cut_stripes(feats.stripe_ends[cut], feats.stripe_sides[cut], m, offset, plane)
         cam.reshape(-1, 4, 3)[cut] = quads
-    h = np.dot(cam, _pixel_map(k)).reshape(-1, 4, 3)[keep]
+    h = cam.dot(_pixel_map(k)).reshape(-1, 4, 3)[keep]
     pix = h[..., :2] / h[..., 2:]
     # stripes beside the image go (anti-aliasing would bleed those just outside into it):
     # bounding boxes by pairwise extremes (cheaper than reductions over the corner axis)
@@ -305,8 +306,8 @@ def _cut_stripes(
     """Camera-frame corners (S, 4, 3) of stripes (field ``ends`` (S, 2, 3), ``sides``
     (S, 3)) with the end behind ``plane`` moved onto it (plain floats: there are only a
     few, and one of each pair of ends lies in front of the plane)."""
-    cam_ends = (np.dot(ends.reshape(-1, 3), m) + offset).tolist()
-    cam_sides = np.dot(sides, m).tolist()
+    cam_ends = (ends.reshape(-1, 3).dot(m) + offset).tolist()
+    cam_sides = sides.dot(m).tolist()
     flat: list[float] = []
     for i, (sx, sy, sz) in enumerate(cam_sides):
         (ax, ay, az), (bx, by, bz) = cam_ends[2 * i], cam_ends[2 * i + 1]

@@ -287,14 +287,14 @@ class Scene:
         # field -> body: rotate by -theta about the robot; body -> camera: rotation, height
         c, s = math.cos(pose.theta), math.sin(pose.theta)
         rb = np.array([[c, s, 0.0], [-s, c, 0.0], [0.0, 0.0, 1.0]])
-        tb = -rb @ np.array([pose.x, pose.y, 0.0])
-        body = pts @ rb.T + tb
+        tb = (-rb).dot(np.array([pose.x, pose.y, 0.0]))
+        body = pts.dot(rb.T) + tb
         self._body = body
         # field -> camera in one affine map: rotation a, offset b
         r, h = cam.rotation, cam.height
-        self._a = r @ rb
-        self._b = r @ (tb - (0.0, 0.0, h))
-        self._cam = body @ r.T - r[:, 2] * h  # r @ (0, 0, h)
+        self._a = r.dot(rb)
+        self._b = r.dot(tb - (0.0, 0.0, h))
+        self._cam = body.dot(r.T) - r[:, 2] * h  # r @ (0, 0, h)
         n_l = len(feats.landmarks)
         self._n_l, self._n_r = n_l, n_r
         p = len(feats.crossings)

@@ -210,7 +210,7 @@ def _hypotheses(
     lines[:, 1] = d[:, 0] * inv
     lines[:, 2] = -(lines[:, 0] * p[:, 0] + lines[:, 1] * p[:, 1])
     # -|distance| > -tolerance: 1 for inliers, 0 for the others and for NaN rows
-    near = np.negative(np.abs(np.dot(lines, homogeneous.T)))
+    near = np.negative(np.abs(lines.dot(homogeneous.T)))
     return cv2.threshold(near, -TOLERANCE_PX, 1.0, cv2.THRESH_BINARY)[1]
 
 

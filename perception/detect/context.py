@@ -27,7 +27,7 @@ class VisionContext:
     table: ColorTable
     field: FieldGeometry
     look: RobotLook
-    packed: np.ndarray | None = None  # (H, W) uint32 ``Y | U << 8 | V << 16`` of the image
+    packed: np.ndarray  # (H, W) uint32 ``Y | U << 8 | V << 16`` of the image
     _blobs: dict[int, list[Blob]] | None = None
 
     def blobs_of(self, cls: int) -> list[Blob]:
@@ -45,9 +45,7 @@ class VisionContext:
         k = self.camera.intrinsics
         v = min(max(v, 0), k.height - 1)
         u0, u1 = max(u0, 0), min(u1, k.width)
-        if self.packed is not None:
-            return self.table.classify_packed(self.packed[v, u0:u1])
-        return self.table.classify(self.image[v, u0:u1])
+        return self.table.classify_packed(self.packed[v, u0:u1])
 
 
 @dataclass

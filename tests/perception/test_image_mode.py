@@ -191,3 +191,15 @@ def _image_points(result, camera: Camera) -> np.ndarray:
     """The image points of a result's ground line points."""
     pts = [camera.project_point((x, y, 0.0)) for x, y in result.line_points]
     return np.round(np.array(pts), 6)
+
+
+def test_line_points_of_a_rolled_camera_lie_on_the_field_lines(frame):
+    # rolled scan lines are not image columns: the flat scan interpolates their pixels
+    f = frame(x=-0.4, tilt=0.3, ball=(-2.0, 1.0))
+    camera = Camera(f.head.camera_height, f.head.pan, f.head.tilt, roll=0.15)
+    scene = Scene(f, camera=camera)
+    result = Vision(seed=1).process(Renderer(seed=1).render(scene), camera)
+    xy = np.array([(p.x, p.y) for p in result.percepts.line_points])
+    assert len(xy) > 20
+    errors = line_point_errors(scene, xy)
+    assert np.median(np.abs(errors[:, 1])) < 0.03

@@ -76,14 +76,11 @@ class RollingBall:
             [n03, n13, n23, n33],
         ]
 
-    def innovation(self, zx: float, zy: float, r: Cov2) -> tuple[float, float, Cov2]:
-        """Measurement minus prediction and its covariance S = P_xy + R."""
-        x, P = self.x, self.P
-        return zx - x[0], zy - x[1], (P[0][0] + r[0], P[0][1] + r[1], P[1][1] + r[2])
-
     def nis(self, zx: float, zy: float, r: Cov2) -> float:
         """Squared Mahalanobis distance of a position measurement to the prediction."""
-        ex, ey, (sxx, sxy, syy) = self.innovation(zx, zy, r)
+        x, P = self.x, self.P
+        ex, ey = zx - x[0], zy - x[1]
+        sxx, sxy, syy = P[0][0] + r[0], P[0][1] + r[1], P[1][1] + r[2]  # S = P_xy + R
         return (syy * ex * ex - 2.0 * sxy * ex * ey + sxx * ey * ey) / (sxx * syy - sxy * sxy)
 
     def correct(self, zx: float, zy: float, r: Cov2) -> None:

@@ -32,7 +32,9 @@ class GeometricPerception:
     and occlusion, line points where the same scan lines cross lines thick enough to find;
     ``perception.fast_view`` works that out); misses and errors are drawn from ``noise`` (by
     default the model fitted from the image mode, ``perception/noise_model.json``). ``seed``
-    makes runs repeat.
+    makes runs repeat. ``scan_step`` and ``row_step`` space the scan columns and rows (the
+    image mode scans every 4th column and every 6th row); sparser scans give fewer line points
+    in less time.
     """
 
     def __init__(
@@ -43,6 +45,7 @@ class GeometricPerception:
         scan_step: int = 4,
         intrinsics: CameraIntrinsics | None = None,
         look: RobotLook | None = None,
+        row_step: int = ROW_STEP,
     ) -> None:
         self.field = field or FieldGeometry()
         self.noise = noise or default_model()
@@ -55,7 +58,7 @@ class GeometricPerception:
             self.intrinsics,
             self.look,
             self.columns.tolist(),
-            ROW_STEP,
+            row_step,
             self.noise.line_min_width_px,
         )
         self._edges = list(self.noise.bins[1:-1])

@@ -103,8 +103,9 @@ def approach_ball(ball: Point, aim: Point, obstacles: Sequence[Point] = ()) -> W
     along = -bx * ux - by * uy  # > 0: robot is past the ball (on the aim side)
     across = -bx * -uy + -by * ux
     dist = math.hypot(bx, by)
-    if along > -0.12 and dist < 0.8:
-        # on the wrong side: walk around the ball at a safe distance
+    if along > -0.12 and (dist < 0.8 or abs(across) < 0.4):
+        # on the wrong side: walk around the ball at a safe distance (near it, or when the
+        # straight way to the place behind it would push it towards the own side)
         side = 1.0 if across >= 0 else -1.0
         px = bx - 0.25 * ux + side * 0.35 * -uy
         py = by - 0.25 * uy + side * 0.35 * ux

@@ -6,8 +6,10 @@
 pass play) plays ``behaviors/soccer_chase`` (the same options with capacities and
 synchronisation removed: every field player chases the ball) in seeded matches; the colours
 alternate with the seed so that neither team profits from kicking off or from a side. Matches
-are short (``--duration`` s of playing time in two halves, default 2 x 60 s) to keep the run
-under ten minutes on two processes. The baseline of the multi-striker share is the chase
+are short (``--duration`` s of playing time in two halves, default 2 x 60 s; cognition at the
+agents' default 10 Hz) to keep the run near six minutes on two free cores (``--jobs``, about
+twelve on one). ``--first-seed`` picks the seed range (seeds first-seed .. first-seed +
+matches - 1). The baseline of the multi-striker share is the chase
 team's (the share of time two or more of its robots go for the ball at once).
 
 Target: the coordinated team wins on goal difference and holds the striker role with two or

@@ -4,12 +4,13 @@
 
 A match of the XABSL team against itself with every layer on (camera percepts, acoustic
 detection, world models with localisation and team ball, XABSL engines with team messages,
-motion, physics and rules), one process on one core (numpy single-threaded). The factor is
-simulated seconds per second of this process's CPU time (the machine may be shared, so wall
-time is printed too). The geometric match is a full one (2 x 10 minutes of playing time, plus
-READY and SET); the image-mode match is shorter by default (``--image`` s of playing time)
-to keep the run under ten minutes, which the table says. The baseline is the same match with
-the simulator's scripted controllers (physics and rules only) measured in the same run.
+motion, physics and rules; cognition at the agents' default 10 Hz), one process on one core
+(numpy single-threaded). The factor is simulated seconds per second of this process's CPU
+time (the machine may be shared, so wall time is printed too). The geometric match is a full
+one (2 x 10 minutes of playing time, plus READY and SET); the image-mode match is shorter by
+default (``--image`` s of playing time) to keep the run under ten minutes, which the table
+says. The baseline is the same match with the simulator's scripted controllers (physics and
+rules only) measured in the same run.
 
 Targets on one core: at least 10x real time in geometric mode, at least 2x in image mode.
 The last line is one JSON object with the keys ``realtime_geometric`` and ``realtime_image``.

@@ -16,10 +16,11 @@ from dataclasses import dataclass
 from typing import NamedTuple
 
 from perception.camera import MAX_CAMERA_HEIGHT, NEAR, Camera, CameraIntrinsics, _rotation_rows
+from perception.object_images import ObjectImage, in_view, is_cut, object_image, span_goals
 from perception.scene import LANDMARK_KINDS, RobotLook, _object_extents, field_features
 from perception.shadows import hidden, wedges
 from perception.view_frame import ViewFrame, to_body
-from perception.view_lines import LineSight
+from perception.view_lines import LineSight, ScanGrid
 from sim2d.controller import RobotTruth, SensorFrame
 from sim2d.field import FieldGeometry
 
@@ -50,21 +51,12 @@ class FrameView:
 class FastView:
     """``view(frame)``: the visible features of one camera frame (``Scene`` semantics).
 
-    The objects and crossings are computed here, the line points by ``LineSight``
-    (``columns``, ``row_step`` and ``min_width_px`` are its settings), occlusion by
-    ``perception.shadows``.
+    The objects and crossings are computed here, the line points on the scan lines of
+    ``grid`` by ``LineSight``, occlusion by ``perception.shadows``.
     """
 
-    def __init__(
-        self,
-        field: FieldGeometry,
-        intrinsics: CameraIntrinsics,
-        look: RobotLook,
-        columns: list[float],
-        row_step: int,
-        min_width_px: float,
-    ) -> None:
-        self.field, self.k, self.look = field, intrinsics, look
+    def __init__(self, field: FieldGeometry, k: CameraIntrinsics, look: RobotLook, grid: ScanGrid):
+        self.field, self.k, self.look = field, k, look
         feats = field_features(field)
         marks = feats.landmarks
         half, z0, z1 = _object_extents(field, look, [m.kind for m in marks])
@@ -85,7 +77,7 @@ class FastView:
             (float(x), float(y), kind)
             for (x, y), kind in zip(feats.crossings.tolist(), feats.crossing_kinds, strict=True)
         ]
-        self.lines = LineSight(field, intrinsics, look, columns, row_step, min_width_px)
+        self.lines = LineSight(field, k, look, grid)
 
     # -- one frame -----------------------------------------------------------------------------
 
@@ -121,7 +113,6 @@ class FastView:
     ) -> list[Sighting]:
         """Ball, landmarks and robots reaching into the image, farthest first (as ``Scene``)."""
         f, lk, k = self.field, self.look, self.k
-        fx, fy, cx, cy, width, height = k.fx, k.fy, k.cx, k.cy, k.width, k.height
         bx, by = frame.ball
         rb = f.ball_radius
         items = [("ball", "ball", bx, by, 0.0, 2 * rb, rb, rb)]
@@ -133,59 +124,32 @@ class FastView:
         ]  # fmt: skip
         (ax, ay, az), (dx_, dy_, dz), (gx, gy, gz) = fr.axes
         px, py, h = fr.me[0], fr.me[1], fr.h
-        boxes: list[tuple[float, float, float, float] | None] = []
-        refs, sizes, depths = [], [], []
+        images: list[ObjectImage | None] = []
         for i, (_, _, x, y, zb, zt, half, _) in enumerate(items):
             ex, ey = x - px, y - py
             f0 = gx * ex + gy * ey
             hb, ht = zb - h, zt - h
             zcb, zct = f0 + gz * hb, f0 + gz * ht
             if zcb <= NEAR or zct <= NEAR:  # (partly) behind the camera: not drawn
-                boxes.append(None)
-                refs.append(None)
-                sizes.append(0.0)
-                depths.append(0.0)
+                images.append(None)
                 continue
             r0, d0 = ax * ex + ay * ey, dx_ * ex + dy_ * ey
-            xcb, ycb, xct, yct = r0 + az * hb, d0 + dz * hb, r0 + az * ht, d0 + dz * ht
-            ub, vb = cx + fx * xcb / zcb, cy + fy * ycb / zcb
-            ut, vt = cx + fx * xct / zct, cy + fy * yct / zct
-            depth = min(zcb, zct)
-            if i == 0:  # the ball: its centre and a circle's box
-                zc = (zcb + zct) / 2
-                u = cx + fx * (xcb + xct) / 2 / zc
-                v = cy + fy * (ycb + yct) / 2 / zc
-                size = fx * rb / math.sqrt(max(zc * zc - rb * rb, NEAR * NEAR))
-                boxes.append((u - size, v - size, u + size, v + size))
-            else:
-                size = fx * half / depth
-                boxes.append((min(ub, ut) - size, min(vb, vt), max(ub, ut) + size, max(vb, vt)))
-            refs.append((ex, ey))
-            sizes.append(size)
-            depths.append(depth)
-        for g, left, right in self._goal_posts:  # a goal spans its two posts
-            bl, br, bg = boxes[left + 1], boxes[right + 1], boxes[g + 1]
-            if bg is None or bl is None or br is None:
-                boxes[g + 1] = None
-                continue
-            u0, u1 = min(bl[0], br[0]), max(bl[2], br[2])
-            boxes[g + 1] = (u0, bg[1], u1, bg[3])
-            sizes[g + 1] = (u1 - u0) / 2
+            bottom, top = (r0 + az * hb, d0 + dz * hb, zcb), (r0 + az * ht, d0 + dz * ht, zct)
+            images.append(object_image(bottom, top, half, k, ball=i == 0))
+        span_goals(images, self._goal_posts, 1)
         seen = []
-        for i, box in enumerate(boxes):
-            if box is None or sizes[i] < 0.5:
+        for (kind, name, x, y, _, _, _, mid), image in zip(items, images, strict=True):
+            if not in_view(image, k):
                 continue
-            u0, v0, u1, v1 = box
-            if u1 < 0 or u0 > width or v1 < 0 or v0 > height:
-                continue
-            kind, name, _, _, _, _, _, mid = items[i]
-            if kind in LANDMARK_KINDS and (u0 < 0 or u1 > width):
+            box = image.box
+            if kind in LANDMARK_KINDS and (box[0] < 0 or box[2] > k.width):
                 continue  # the image mode needs both sides of a goal, post or beacon
-            x, y = to_body(*refs[i], fr.c, fr.s)
-            if fr.occluders and hidden(fr, self.look, x * (1 - 1e-3), y * (1 - 1e-3), mid):
+            bx, by = to_body(x - px, y - py, fr.c, fr.s)
+            if fr.occluders and hidden(fr, lk, bx * (1 - 1e-3), by * (1 - 1e-3), mid):
                 continue
-            cut = u0 < 0 or u1 > width or v0 < 0 or v1 > height
-            seen.append((depths[i], Sighting(kind, name, x, y, cut, v1 <= height)))
+            seen.append(
+                (image.depth, Sighting(kind, name, bx, by, is_cut(box, k), box[3] <= k.height))
+            )
         seen.sort(key=lambda dv: -dv[0])
         return [v for _, v in seen]
 

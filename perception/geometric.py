@@ -21,6 +21,7 @@ from perception.percepts import (
 )
 from perception.scanlines import ROW_STEP
 from perception.scene import RobotLook
+from perception.view_lines import ScanGrid
 from sim2d.controller import SensorFrame
 from sim2d.field import FieldGeometry
 
@@ -53,14 +54,8 @@ class GeometricPerception:
         self.intrinsics = intrinsics or CameraIntrinsics()
         self.look = look or RobotLook()
         self.columns = np.arange(scan_step // 2, self.intrinsics.width, scan_step) + 0.5
-        self.view = FastView(
-            self.field,
-            self.intrinsics,
-            self.look,
-            self.columns.tolist(),
-            row_step,
-            self.noise.line_min_width_px,
-        )
+        grid = ScanGrid(tuple(self.columns.tolist()), row_step, self.noise.line_min_width_px)
+        self.view = FastView(self.field, self.intrinsics, self.look, grid)
         self._edges = list(self.noise.bins[1:-1])
         self._rows = {kind: self.noise.matrix[i].tolist() for i, kind in enumerate(KINDS)}
         self._line_rows = self.noise.matrix[KINDS.index("line_point")]

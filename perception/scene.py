@@ -14,6 +14,7 @@ from functools import lru_cache
 import numpy as np
 
 from perception.camera import NEAR, Camera, CameraIntrinsics
+from perception.object_images import in_view, is_cut, object_image, span_goals
 from sim2d.controller import Pose2D, SensorFrame
 from sim2d.field import FieldGeometry, Landmark, Point
 
@@ -374,55 +375,22 @@ class Scene:
         kinds, names = self.kinds(), self.names()
         half = [f.ball_radius, *feats.landmark_half_list, *([lk.radius] * n_r)]
         k = self.camera.intrinsics
-        fx, fy, cx, cy, width, height = k.fx, k.fy, k.cx, k.cy, k.width, k.height
-        boxes: list[tuple[float, float, float, float] | None] = []
-        refs, sizes, depths = [], [], []
-        for i in range(len(rows)):
-            (xb, yb, zb), (xt, yt, zt) = bottom[i], top[i]
-            if zb <= NEAR or zt <= NEAR:
-                boxes.append(None)
-                refs.append((0.0, 0.0))
-                sizes.append(0.0)
-                depths.append(0.0)
-                continue
-            ub, vb = cx + fx * xb / zb, cy + fy * yb / zb
-            ut, vt = cx + fx * xt / zt, cy + fy * yt / zt
-            depth = min(zb, zt)
-            if i == 0:  # the ball: its centre and a circle's box
-                x, y, z = (xb + xt) / 2, (yb + yt) / 2, (zb + zt) / 2
-                r = f.ball_radius
-                u, v = cx + fx * x / z, cy + fy * y / z
-                size = fx * r / math.sqrt(max(z * z - r * r, NEAR * NEAR))
-                boxes.append((u - size, v - size, u + size, v + size))
-                refs.append((u, v))
-            else:
-                size = fx * half[i] / depth
-                boxes.append((min(ub, ut) - size, min(vb, vt), max(ub, ut) + size, max(vb, vt)))
-                refs.append((ub, vb))
-            sizes.append(size)
-            depths.append(depth)
-        for g, left, right in feats.goal_posts:  # a goal spans its two posts
-            bl, br = boxes[left + 1], boxes[right + 1]
-            if boxes[g + 1] is None or bl is None or br is None:
-                boxes[g + 1] = None
-                continue
-            u0, u1 = min(bl[0], br[0]), max(bl[2], br[2])
-            boxes[g + 1] = (u0, boxes[g + 1][1], u1, boxes[g + 1][3])  # type: ignore[index]
-            sizes[g + 1] = (u1 - u0) / 2
+        images = [
+            object_image(bottom[i], top[i], half[i], k, ball=i == 0) for i in range(len(rows))
+        ]
+        span_goals(images, feats.goal_posts, 1)
         mids = [f.ball_radius, *feats.landmark_mid_list, *([lk.jersey_bottom] * n_r)]
         views = []
-        for i, box in enumerate(boxes):
-            if box is None or sizes[i] < 0.5:
+        for i, image in enumerate(images):
+            if not in_view(image, k):
                 continue
-            u0, v0, u1, v1 = box
-            if u1 < 0 or u0 > width or v1 < 0 or v0 > height:
-                continue
-            cut = u0 < 0 or u1 > width or v0 < 0 or v1 > height
             x, y = xy[i][0], xy[i][1]
             hidden = bool(n_r) and self._hidden(x * (1 - 1e-3), y * (1 - 1e-3), mids[i])
-            views.append(
-                (depths[i], View(kinds[i], names[i], x, y, *refs[i], cut, sizes[i], box, hidden))
+            cut = is_cut(image.box, k)
+            view = View(
+                kinds[i], names[i], x, y, image.u, image.v, cut, image.size, image.box, hidden
             )
+            views.append((image.depth, view))
         views.sort(key=lambda dv: -dv[0])
         return [v for _, v in views]
 

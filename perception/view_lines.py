@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 from bisect import bisect_left, bisect_right
+from dataclasses import dataclass
 from typing import NamedTuple
 
 from perception.camera import NEAR, CameraIntrinsics
@@ -27,27 +28,25 @@ class _Segment(NamedTuple):
     dy: float
 
 
+@dataclass(frozen=True)
+class ScanGrid:
+    """The image mode's scan lines: ``columns`` are the scan columns' image u (pixel
+    centres); rows start below the horizon every ``row_step`` pixels. A field line is found
+    only where it is at least ``min_width_px`` thick in the image."""
+
+    columns: tuple[float, ...]
+    row_step: int
+    min_width_px: float
+
+
 class LineSight:
-    """``points(frame, tilt)``: body-frame ground points where scan lines cross field lines.
+    """``points(frame, tilt)``: body-frame ground points where scan lines cross field lines."""
 
-    ``columns`` are the scan columns' image u (pixel centres); scan rows start below the
-    horizon every ``row_step`` pixels, as the image mode scans. A line counts only where it
-    is at least ``min_width_px`` thick in the image.
-    """
-
-    def __init__(
-        self,
-        field: FieldGeometry,
-        intrinsics: CameraIntrinsics,
-        look: RobotLook,
-        columns: list[float],
-        row_step: int,
-        min_width_px: float,
-    ) -> None:
-        self.field, self.k, self.look = field, intrinsics, look
-        self.columns = sorted(columns)
-        self.row_step = row_step
-        self.min_width_px = min_width_px
+    def __init__(self, field: FieldGeometry, k: CameraIntrinsics, look: RobotLook, grid: ScanGrid):
+        self.field, self.k, self.look = field, k, look
+        self.columns = sorted(grid.columns)
+        self.row_step = grid.row_step
+        self.min_width_px = grid.min_width_px
         self._segments = [_segment(a, b) for a, b in field.lines]
         (ccx, ccy), radius = field.circles[0]
         self._circle = (float(ccx), float(ccy), float(radius))

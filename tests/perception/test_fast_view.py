@@ -12,6 +12,7 @@ from perception.evaluate import random_frame
 from perception.fast_view import FastView
 from perception.scanlines import ROW_STEP
 from perception.scene import LANDMARK_KINDS, RobotLook, Scene
+from perception.view_lines import ScanGrid
 from sim2d.controller import HeadState, SensorFrame
 from sim2d.field import FieldGeometry
 
@@ -21,7 +22,8 @@ MIN_WIDTH = 0.03
 
 def fast_view(step: int = 4, look: RobotLook | None = None) -> tuple[FastView, np.ndarray]:
     columns = np.arange(step // 2, K.width, step) + 0.5
-    view = FastView(FieldGeometry(), K, look or RobotLook(), columns.tolist(), ROW_STEP, MIN_WIDTH)
+    grid = ScanGrid(tuple(columns.tolist()), ROW_STEP, MIN_WIDTH)
+    view = FastView(FieldGeometry(), K, look or RobotLook(), grid)
     return view, columns
 
 

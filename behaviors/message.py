@@ -18,7 +18,6 @@ Layout (little endian), version 1:
 
 from __future__ import annotations
 
-import math
 import struct
 from dataclasses import dataclass
 
@@ -71,6 +70,16 @@ class TeamMessage:
         return head + self.coop
 
     @classmethod
+    def received(cls, data: bytes) -> TeamMessage:
+        """``decode``, once for all the teammates that receive the same bytes in a tick."""
+        message = _RECEIVED.get(data)
+        if message is None:
+            if len(_RECEIVED) >= 64:
+                _RECEIVED.clear()
+            message = _RECEIVED[data] = cls.decode(data)
+        return message
+
+    @classmethod
     def decode(cls, data: bytes) -> TeamMessage:
         if len(data) < _HEAD.size:
             raise MessageError(f"length: {len(data)} bytes, a message has at least {_HEAD.size}")
@@ -81,7 +90,8 @@ class TeamMessage:
         if version != VERSION:
             raise MessageError(f"version: {version}, this build reads version {VERSION}")
         floats = values[4:12]
-        if not all(math.isfinite(v) for v in floats):
+        total = sum(floats)  # NaN or infinity in any of them makes the sum not finite
+        if total - total != 0.0:
             raise MessageError("pose/ball: not a finite number")
         age, target, coop_length = values[12:15]
         coop = data[_HEAD.size :]
@@ -101,3 +111,6 @@ class TeamMessage:
             open_for_pass=bool(flags & 16),
             coop=bytes(coop),
         )
+
+
+_RECEIVED: dict[bytes, TeamMessage] = {}  # the last messages decoded (they are immutable)

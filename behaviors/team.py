@@ -30,7 +30,7 @@ class TeamView:
         fresh: list[TeamMessage] = []
         for m in messages:
             try:
-                decoded = TeamMessage.decode(m.payload)
+                decoded = TeamMessage.received(m.payload)
             except MessageError:
                 self.bad_messages += 1
                 continue

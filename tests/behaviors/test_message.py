@@ -48,3 +48,11 @@ def test_malformed_bytes_name_the_field(mangle, field):
 def test_non_finite_numbers_are_rejected():
     with pytest.raises(MessageError, match="finite"):
         TeamMessage.decode(sample(pose=(float("nan"), 0.0, 0.0)).encode())
+
+
+def test_teammates_receiving_the_same_bytes_share_one_decoded_message():
+    data = sample().encode()
+    assert TeamMessage.received(data) is TeamMessage.received(bytes(data))
+    assert TeamMessage.received(data) == sample()
+    with pytest.raises(MessageError, match="magic"):
+        TeamMessage.received(b"\x00" + data[1:])

@@ -99,18 +99,15 @@ class GeometricPerception:
     def _line_points(self, xs: list[float], ys: list[float]) -> list[LinePoint]:
         """Detected line points with their errors, all at once: a frame has about a hundred.
 
-        A distance error scales the point, a bearing error turns it about the camera's foot.
+        A distance error scales the point, a bearing error turns it about the camera's foot:
+        with the point as the complex number x + iy, both are one product.
         """
-        x, y = np.array(xs), np.array(ys)
-        n = len(xs)
-        row = self._line_rows[np.searchsorted(self._edges, np.hypot(x, y))]  # (n, 4)
-        u, z0, z1 = self._draws.arrays(n)
+        p = np.array(xs) + 1j * np.array(ys)
+        row = self._line_rows[np.searchsorted(self._edges, np.abs(p))]  # (n, 4)
+        u, z0, z1 = self._draws.arrays(len(xs))
         scale = np.maximum(1.0 + row[:, 1] + row[:, 2] * z0, 0.0)
-        turn = row[:, 3] * z1
-        c, s = np.cos(turn) * scale, np.sin(turn) * scale
-        keep = u < row[:, 0]
-        px, py = (x * c - y * s)[keep], (x * s + y * c)[keep]
-        return line_points(px.tolist(), py.tolist())
+        p = (p * (scale * np.exp(1j * row[:, 3] * z1)))[u < row[:, 0]]
+        return line_points(p.real.tolist(), p.imag.tolist())
 
     def _spurious_crossings(self, out: Percepts) -> None:
         """The image mode also reports crossings that are none (lines meeting by chance):

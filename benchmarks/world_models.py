@@ -340,13 +340,15 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seconds", type=float, default=40.0)
     parser.add_argument("--seeds", type=int, default=2, help="seeded runs, pooled")
+    parser.add_argument("--first-seed", type=int, default=1, help="the seeds run from here")
     parser.add_argument("--kidnaps", type=int, default=5)
     args = parser.parse_args()
     noise = noise_from_perception()
     began = time.perf_counter()
     pooled: dict[str, list] = {}
     singles, best_errors, carried, resets, ms = [], [], [], 0, []
-    for seed in range(1, args.seeds + 1):
+    seeds = range(args.first_seed, args.first_seed + args.seeds)
+    for seed in seeds:
         rec = record(args.seconds, seed)
         run = match(rec, noise)
         for key in ("mci_pos", "mci_th", "in_box", "pf_pos", "pf_th", "team", "team_m", "avg",

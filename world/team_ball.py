@@ -7,6 +7,14 @@ measurement for ``max_missed`` iterations is dropped. The team ball is the filte
 smallest variance, so a teammate with a wrong self-localisation only feeds a hypothesis of its
 own.
 
+A ball rolls smoothly between kicks, so each filter is a steady filter with little process
+noise, which averages the senders' percept and pose errors over many iterations, beside a kick
+tracker with much process noise fed the same measurements. When the two disagree by more than
+``kick_gate`` (squared Mahalanobis distance by the tracker's covariance), the ball was kicked or
+bounced: the steady filter takes over the tracker's state. One filter with the tracker's process
+noise alone follows every kick but averages over a few iterations only; one with the steady
+noise alone lags behind a kick for a second.
+
 The smallest variance alone cannot tell one mislocalised robot from one correct robot when each
 is the only one seeing the ball: the closer one wins. So the model remembers who disagrees with
 the majority (the filter fed by the most senders, at least ``corroboration`` others): a sender
@@ -30,7 +38,9 @@ Point = tuple[float, float]
 class TeamBallConfig:
     gate_distance: float = 1.0  # m between a message's mean and a filter's mean
     max_missed: int = 10  # iterations without a measurement before a filter is dropped
-    accel_noise: float = 4.0  # m/s^2: process noise of the ball's velocity (kicks)
+    accel_noise: float = 6.0  # m/s^2: process noise of the kick tracker's velocity
+    steady_accel_noise: float = 0.25  # m/s^2 of the steady filter (0: the tracker alone)
+    kick_gate: float = 4.0  # squared Mahalanobis distance steady-to-tracker: a kick
     position_noise: float = 0.0  # m^2/s: random walk of the position on top
     friction: float = 0.8  # 1/s, as in the own ball model
     initial_speed_sigma: float = 0.5  # m/s for a new filter
@@ -45,12 +55,15 @@ class TeamBallConfig:
 
 
 class BallFilter(RollingBall):
-    """A Kalman filter of the ball's field position and velocity, started on one message."""
+    """A Kalman filter of the ball's field position and velocity, started on one message;
+    with ``steady``, its kick ``tracker`` beside it (see the module)."""
 
-    __slots__ = ("missed", "measurements", "senders")
+    __slots__ = ("missed", "measurements", "senders", "tracker", "kicks")
 
-    def __init__(self, z: Point, r: Cov2, speed_sigma: float) -> None:
+    def __init__(self, z: Point, r: Cov2, speed_sigma: float, steady: bool = False) -> None:
         super().__init__(z[0], z[1], r, speed_sigma)
+        self.tracker = RollingBall(z[0], z[1], r, speed_sigma) if steady else None
+        self.kicks = 0
         self.missed = 0
         self.measurements = 1
         self.senders: dict[int, int] = {}  # sender -> iteration of its last measurement here
@@ -65,9 +78,19 @@ class BallFilter(RollingBall):
         return P[0][0] + P[1][1]
 
     def time_update(
-        self, dt: float, friction: float, accel_noise: float, position_noise: float = 0.0
+        self,
+        dt: float,
+        friction: float,
+        accel_noise: float,
+        position_noise: float = 0.0,
+        steady_accel_noise: float = 0.0,
     ) -> None:
-        q, dt2 = accel_noise**2, dt * dt
+        dt2 = dt * dt
+        if self.tracker is not None:
+            q = accel_noise**2
+            self.tracker.predict(dt, friction, 0.25 * dt2 * dt2 * q + position_noise * dt, dt2 * q)
+            accel_noise = steady_accel_noise
+        q = accel_noise**2
         self.predict(dt, friction, 0.25 * dt2 * dt2 * q + position_noise * dt, dt2 * q)
         self.missed += 1
 
@@ -97,9 +120,19 @@ class BallFilter(RollingBall):
         (zx, zy), r = self.aged(z, r, age)
         return self.nis(zx, zy, r)
 
-    def measure(self, z: Point, r: Cov2) -> None:
+    def measure(self, z: Point, r: Cov2, kick_gate: float = 9.0) -> None:
         """Fuse one position measurement."""
         self.correct(z[0], z[1], r)
+        tracker = self.tracker
+        if tracker is not None:
+            tracker.correct(z[0], z[1], r)
+            x, t, P = self.x, tracker.x, tracker.P
+            ex, ey = x[0] - t[0], x[1] - t[1]
+            sxx, sxy, syy = P[0][0], P[0][1], P[1][1]
+            d2 = (syy * ex * ex - 2.0 * sxy * ex * ey + sxx * ey * ey) / (sxx * syy - sxy * sxy)
+            if d2 > kick_gate:  # kicked: restart the steady filter where the tracker is
+                self.x, self.P = list(t), [list(row) for row in P]
+                self.kicks += 1
         self.missed = 0
         self.measurements += 1
 
@@ -144,7 +177,9 @@ class TeamBallModel:
         cfg = self.config
         self.iteration += 1
         for f in self.filters:
-            f.time_update(dt, cfg.friction, cfg.accel_noise, cfg.position_noise)
+            f.time_update(
+                dt, cfg.friction, cfg.accel_noise, cfg.position_noise, cfg.steady_accel_noise
+            )
         fed: list[tuple[BallMessage, BallFilter]] = []
         for m in messages:
             if not self.valid(m):
@@ -160,9 +195,9 @@ class TeamBallModel:
                 if d < gap:
                     near, gap = f, d
             if near is not None and gap <= cfg.gate_distance:
-                near.measure(*near.aged(z, r, m.age))
+                near.measure(*near.aged(z, r, m.age), cfg.kick_gate)
             else:
-                near = BallFilter(z, r, cfg.initial_speed_sigma)
+                near = BallFilter(z, r, cfg.initial_speed_sigma, cfg.steady_accel_noise > 0)
                 self.filters.append(near)
             near.senders[m.sender] = self.iteration
             fed.append((m, near))

@@ -159,3 +159,44 @@ def test_a_message_in_the_gate_but_far_by_its_covariance_does_not_agree() -> Non
         )
     assert len(model.filters) == 1  # its ball lies within the 1 m gate...
     assert model.disagreements[4] == 5  # ...but 0.6 m away by 3 cm sigmas: no agreement
+
+
+def rolling_ball_errors(config: TeamBallConfig, kick_at: int = 60) -> tuple[list[float], int]:
+    """Three robots see a ball with 5 cm noise, at rest until ``kick_at``, then rolling at
+    1 m/s along x: the team ball's errors per iteration and the kicks its filter noticed."""
+    rng, dt = np.random.default_rng(3), 1 / 30
+    model, ball, speed, errors = TeamBallModel(config), np.array([0.0, 0.5]), 0.0, []
+    for k in range(120):
+        if k == kick_at:
+            speed = 1.0
+        ball = ball + (speed * dt, 0.0)
+        speed *= math.exp(-config.friction * dt)
+        seen = [msg(*(ball + rng.normal(0.0, 0.05, 2)), 0.0025, s) for s in (2, 3, 4)]
+        team = model.update(seen, dt)
+        assert team is not None
+        errors.append(math.dist(team.position, ball))
+    return errors, model.filters[0].kicks
+
+
+def rms(values: list[float]) -> float:
+    return math.sqrt(sum(v * v for v in values) / len(values))
+
+
+def test_the_steady_filter_averages_longer_than_the_tracker_alone() -> None:
+    steady, _ = rolling_ball_errors(TeamBallConfig(), kick_at=10**6)
+    alone, _ = rolling_ball_errors(TeamBallConfig(steady_accel_noise=0.0), kick_at=10**6)
+    assert rms(steady[30:]) < 0.75 * rms(alone[30:])
+
+
+def test_a_kick_hands_the_steady_filter_the_trackers_state() -> None:
+    errors, kicks = rolling_ball_errors(TeamBallConfig())
+    assert kicks >= 1
+    assert max(errors[75:]) < 0.06  # half a second after the kick it follows the ball
+    lagging, _ = rolling_ball_errors(TeamBallConfig(kick_gate=math.inf))  # never noticed
+    assert max(lagging[75:]) > 2.0 * max(errors[75:])
+
+
+def test_without_steady_noise_a_filter_has_no_tracker() -> None:
+    model = TeamBallModel(TeamBallConfig(steady_accel_noise=0.0))
+    model.update([msg(1.0, 0.0)], 1 / 30)
+    assert model.filters[0].tracker is None

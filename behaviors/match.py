@@ -202,12 +202,17 @@ def run_tournament(
     if executor is None:
         executor = InlineExecutor() if jobs <= 1 else ProcessPoolExecutor(max_workers=jobs)
     try:
-        futures = {executor.submit(run_match, spec): i for i, spec in enumerate(specs)}
         reports: list[MatchReport | None] = [None] * len(specs)
         bar = ProgressBar(len(specs), out)
-        for future in as_completed(futures):
-            reports[futures[future]] = future.result()
-            bar.advance()
+        if isinstance(executor, InlineExecutor):  # one after the other, the bar moving on
+            for i, spec in enumerate(specs):
+                reports[i] = executor.submit(run_match, spec).result()
+                bar.advance()
+        else:
+            futures = {executor.submit(run_match, spec): i for i, spec in enumerate(specs)}
+            for future in as_completed(futures):
+                reports[futures[future]] = future.result()
+                bar.advance()
         bar.close()
     finally:
         if own:

@@ -63,6 +63,13 @@ def test_tournament_on_a_thread_pool_keeps_the_order_and_shows_progress() -> Non
     assert "goal difference" in table
 
 
+def test_tournament_in_this_process_moves_the_bar_after_every_match() -> None:
+    out = StringIO()
+    reports = run_tournament([spec(seed=s, duration=1.0, acoustic=False) for s in (2, 6)], out=out)
+    assert [r.spec.seed for r in reports] == [2, 6]
+    assert "1/2 matches" in out.getvalue() and "2/2 matches" in out.getvalue()
+
+
 def test_inline_executor_hands_errors_back_through_the_future() -> None:
     future = InlineExecutor().submit(lambda: 1 / 0)
     with pytest.raises(ZeroDivisionError):

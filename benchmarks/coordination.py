@@ -56,8 +56,11 @@ def main() -> int:
     wall = time.perf_counter() - started
 
     print(f"\n{ns.matches} matches of {ns.duration:.0f} s playing time (2 halves), {wall:.0f} s")
-    print(f"{'seed':>5} {'coord':>6} {'score':>7} {'multi-striker':>14} {'chase baseline':>15}")
-    gd = wins = losses = 0
+    print(
+        f"{'seed':>5} {'coord':>6} {'score':>7} {'passes':>7} {'multi-striker':>14} "
+        f"{'chase baseline':>15}"
+    )
+    gd = wins = losses = passes = chase_passes = 0
     multi = chase_multi = playing = 0.0
     for spec, r in zip(specs, reports, strict=True):
         us = "red" if spec.home == coordinated else "blue"
@@ -65,11 +68,13 @@ def main() -> int:
         diff = r.score[us] - r.score[them]
         gd += diff
         wins, losses = wins + (diff > 0), losses + (diff < 0)
+        passes, chase_passes = passes + r.stats[us].passes, chase_passes + r.stats[them].passes
         multi += r.stats[us].multi_striker_share * ns.duration
         chase_multi += r.stats[them].multi_striker_share * ns.duration
         playing += ns.duration
         print(
             f"{spec.seed:>5} {us:>6} {r.score[us]:>3}:{r.score[them]:<3} "
+            f"{r.stats[us].passes:>3}/{r.stats[them].passes:<3} "
             f"{r.stats[us].multi_striker_share:>14.2%} {r.stats[them].multi_striker_share:>15.2%}"
         )
     share = multi / playing if playing else 0.0
@@ -78,7 +83,8 @@ def main() -> int:
     print(
         f"\ncoordinated team: {wins} wins, {draws} draws, {losses} losses, goal difference "
         f"{gd:+d}; two or more strikers {share:.2%} of the playing time "
-        f"(chase team {base:.1%}, ratio {share / base if base else 0.0:.3f})"
+        f"(chase team {base:.1%}, ratio {share / base if base else 0.0:.3f}); passes completed "
+        f"{passes / ns.matches:.1f} a match (chase team {chase_passes / ns.matches:.1f})"
     )
     targets = gd > 0 and share < 0.02
     print(

@@ -305,16 +305,11 @@ class SoccerAgent:
         self.pass_target = partner.sender if partner is not None and offer is None else 0
         if partner is None:
             inp.partner_x = inp.partner_y = inp.partner_angle = 0.0
-            inp.partner_kickable = False
             return
         px, py, _ = partner.pose
         inp.partner_x, inp.partner_y = frame.point_to_team(px, py)
         lx, ly = to_body((pose.x, pose.y, pose.theta), px, py)
         inp.partner_angle = math.degrees(math.atan2(ly, lx))
-        ball_body = self._ball_body()
-        inp.partner_kickable = ball_body is not None and (
-            self.kicks.kick_towards(ball_body, (lx, ly), 0.5) is not None
-        )
 
     def _best_receiver(self, players: list[SoccerMessage]) -> SoccerMessage | None:
         """An open supporter ahead of this robot at a passing distance (the most advanced)."""

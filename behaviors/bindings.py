@@ -54,7 +54,6 @@ class Inputs:
     partner_x: float = 0.0
     partner_y: float = 0.0
     partner_angle: float = 0.0
-    partner_kickable: bool = False
     receiver_available: bool = False
     opponent_near_ball: bool = False
     kickoff_x: float = 0.0
@@ -80,7 +79,6 @@ VARIABLES: dict[str, tuple[Any, str]] = {
     "pass.partner.x": (float, "partner_x"),
     "pass.partner.y": (float, "partner_y"),
     "pass.partner.angle": (float, "partner_angle"),
-    "pass.partner.kickable": (bool, "partner_kickable"),
     "pass.receiver_available": (bool, "receiver_available"),
     "ball.opponent_near": (bool, "opponent_near_ball"),
     "kickoff_position.x": (float, "kickoff_x"),

@@ -4,7 +4,8 @@ Percepts come from ``perception.geometric`` (the fast camera mode with its fitte
 on true poses of robots walking to random waypoints with noisy odometry; the world models'
 expected noise is read from the same noise model. Prints a table, then one JSON line.
 
-    .venv/bin/python benchmarks/world_models.py [--seconds 40] [--seeds 2] [--kidnaps 5]
+    .venv/bin/python benchmarks/world_models.py [--seconds 40] [--seeds 4] [--first-seed 1]
+        [--kidnaps 5]
 """
 
 from __future__ import annotations
@@ -134,7 +135,7 @@ def record(seconds: float, seed: int, robots: int = 4) -> Recording:
     return Recording(starts, ticks)
 
 
-def match(rec: Recording, noise: SensorNoise) -> dict:
+def match(rec: Recording, noise: SensorNoise, timed: bool = True) -> dict:
     robots, starts = len(rec.starts), rec.starts
     config = WorldModelConfig(mci=MciConfig(noise=noise))
     models = [WorldModel(i + 1, FIELD, config, start_box(p)) for i, p in enumerate(starts)]
@@ -221,7 +222,8 @@ def match(rec: Recording, noise: SensorNoise) -> dict:
     updates = robots * len(rec.ticks)
     out["mci_ms_in_match"] = 1e3 * mci_time / updates
     out["pf_ms_in_match"] = 1e3 * pf_time / updates
-    out["mci_ms"], out["pf_ms"] = time_filters(replay, starts[0], noise)
+    if timed:  # the replays cost a few seconds: once per benchmark is enough
+        out["mci_ms"], out["pf_ms"] = time_filters(replay, starts[0], noise)
     out["single"] = {i: rmse(v) for i, v in single.items() if len(v) > 30}
     out["single_errors"] = single
     out["team_by_robot"] = {i: rmse(v) for i, v in by_robot.items()}
@@ -339,18 +341,18 @@ def kidnap(trials: int, seed: int, noise: SensorNoise) -> list[float]:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seconds", type=float, default=40.0)
-    parser.add_argument("--seeds", type=int, default=2, help="seeded runs, pooled")
+    parser.add_argument("--seeds", type=int, default=4, help="seeded runs, pooled")
     parser.add_argument("--first-seed", type=int, default=1, help="the seeds run from here")
     parser.add_argument("--kidnaps", type=int, default=5)
     args = parser.parse_args()
     noise = noise_from_perception()
     began = time.perf_counter()
     pooled: dict[str, list] = {}
-    singles, best_errors, carried, resets, ms = [], [], [], 0, []
+    singles, best_errors, carried, resets, ms, timed = [], [], [], 0, [], []
     seeds = range(args.first_seed, args.first_seed + args.seeds)
     for seed in seeds:
         rec = record(args.seconds, seed)
-        run = match(rec, noise)
+        run = match(rec, noise, timed=not timed)
         for key in ("mci_pos", "mci_th", "in_box", "pf_pos", "pf_th", "team", "team_m", "avg",
                     "team_m1", "team_m2", "team_m_plain"):  # fmt: skip
             pooled.setdefault(key, []).extend(run[key])
@@ -359,11 +361,13 @@ def main() -> None:
         best_errors += run["single_errors"][best_robot]
         carried += mirrored_beliefs(rec, noise, window=args.seconds / 4.5)
         resets += run["resets"]
-        ms.append((run["mci_ms"], run["pf_ms"], run["mci_ms_in_match"], run["pf_ms_in_match"]))
+        if "mci_ms" in run:
+            timed.append((run["mci_ms"], run["pf_ms"]))
+        ms.append((run["mci_ms_in_match"], run["pf_ms_in_match"]))
     recovery = kidnap(args.kidnaps, 1, noise)
     r = {**pooled, "resets": resets}
-    r["mci_ms"], r["pf_ms"], r["mci_ms_in_match"], r["pf_ms_in_match"] = (
-        statistics.mean(v) for v in zip(*ms, strict=True)
+    (r["mci_ms"], r["pf_ms"]), (r["mci_ms_in_match"], r["pf_ms_in_match"]) = (
+        [statistics.mean(v) for v in zip(*rows, strict=True)] for rows in (timed, ms)
     )
     best = rmse(best_errors)
     fig = {
@@ -381,21 +385,23 @@ def main() -> None:
         "recovery_s": statistics.median(recovery),
     }
     print(f"percepts: perception.geometric (noise model frames={default_model().frames}), "
-          f"{args.seeds} seeded runs of 4 robots x {args.seconds:.0f} s at 30 Hz")  # fmt: skip
+          f"{args.seeds} seeded runs (seeds {seeds.start}-{seeds.stop - 1}, pooled) of 4 robots "
+          f"x {args.seconds:.0f} s at 30 Hz")  # fmt: skip
     print(f"{'localisation':<14}{'pos RMSE m':>12}{'head RMSE deg':>15}{'ms/update':>11}")
     print(f"{'MCI':<14}{fig['mci_pos_rmse_m']:>12.3f}{fig['mci_heading_rmse_deg']:>15.2f}"
           f"{fig['mci_ms_per_update']:>11.3f}   truth in box {fig['mci_truth_in_box']:.1%}"
           f"   resets {r['resets']}")  # fmt: skip
     print(f"{'particles':<14}{fig['pf_pos_rmse_m']:>12.3f}{fig['pf_heading_rmse_deg']:>15.2f}"
           f"{fig['pf_ms_per_update']:>11.3f}")  # fmt: skip
-    print(f"  (ms/update: CPU time, best of 3 replays of robot #1's run; wall time in the match: "
-          f"MCI {r['mci_ms_in_match']:.3f}, particles {r['pf_ms_in_match']:.3f})")  # fmt: skip
+    print(f"  (ms/update: CPU time, best of 3 replays of robot #1's first run; wall time in the "
+          f"match: MCI {r['mci_ms_in_match']:.3f}, PF {r['pf_ms_in_match']:.3f})")  # fmt: skip
     print(f"{'MCI / PF':<14}{fig['mci_pos_rmse_m'] / fig['pf_pos_rmse_m']:>12.2f}"
           f"{fig['mci_heading_rmse_deg'] / fig['pf_heading_rmse_deg']:>15.2f}"
           f"{fig['mci_ms_per_update'] / fig['pf_ms_per_update']:>11.2f}")  # fmt: skip
-    print(f"team ball (every robot's own team ball; ticks with >= 2 robots seeing: "
-          f"{len(r['avg'])}; best single: the best robot of each run; mirrored: each robot's "
-          f"messages mirrored in turn for the whole run, the others' team balls)")  # fmt: skip
+    print(f"team ball (every robot's own team ball; pooled over {args.seeds} seeds: "
+          f"{len(r['avg'])} ticks with >= 2 robots seeing, {len(r['team'])} team balls; best "
+          f"single: the best robot of each run; mirrored: each robot's messages mirrored in turn "
+          f"for the whole run, the others' team balls)")  # fmt: skip
     for n, run_singles in enumerate(singles, 1):
         shown = "  ".join(f"#{i + 1} {v:.3f}" for i, v in sorted(run_singles.items()))
         print(f"  run {n}, single robots RMSE m: {shown}")

@@ -74,7 +74,10 @@ class BallFilter(RollingBall):
 
     @property
     def variance(self) -> float:
-        P = self.P
+        """What the smallest-variance rule compares: the tracker's position variance when
+        there is one. The steady filter's shrinks with every message, even from one distrusted
+        sender, since it assumes no kicks; the tracker's stays at what a kick could do."""
+        P = (self.tracker or self).P
         return P[0][0] + P[1][1]
 
     def time_update(
@@ -95,16 +98,19 @@ class BallFilter(RollingBall):
         self.missed += 1
 
     def distance(self, z: Point, age: float) -> float:
-        """Between an observation ``age`` seconds old and where this filter had the ball."""
-        x = self.x
+        """Between an observation ``age`` seconds old and where this filter had the ball (by the
+        tracker's velocity when there is one: it knows about kicks)."""
+        x = (self.tracker or self).x
         return math.hypot(x[0] - age * x[2] - z[0], x[1] - age * x[3] - z[1])
 
     def aged(self, z: Point, r: Cov2, age: float) -> tuple[Point, Cov2]:
         """An old observation moved forward by the filter's velocity, its covariance widened
-        by the velocity's uncertainty over that time."""
+        by the velocity's uncertainty over that time: the tracker's when there is one, since
+        after a kick the steady filter's velocity lags until it takes the tracker's state."""
         if age <= 0.0:
             return z, r
-        x, P, a2 = self.x, self.P, age * age
+        src = self.tracker or self
+        x, P, a2 = src.x, src.P, age * age
         return (
             (z[0] + age * x[2], z[1] + age * x[3]),
             (r[0] + a2 * P[2][2], r[1] + a2 * P[2][3], r[2] + a2 * P[3][3]),

@@ -82,8 +82,9 @@ def test_an_old_measurement_is_moved_by_the_filters_velocity() -> None:
     model = TeamBallModel()
     model.update([msg(1.0, 0.0)], 1 / 30)
     f = model.filters[0]
-    f.x[2] = 1.0  # the ball rolls along +x at 1 m/s
-    f.P[2][2] = f.P[3][3] = 1e-4
+    assert f.tracker is not None  # the tracker's velocity counts: it knows about kicks
+    f.tracker.x[2] = 1.0  # the ball rolls along +x at 1 m/s
+    f.tracker.P[2][2] = f.tracker.P[3][3] = 1e-4
     z, (rxx, _, _) = f.aged((1.0, 0.0), (0.01, 0.0, 0.01), age=0.2)
     assert z == pytest.approx((1.2, 0.0))
     assert rxx > 0.01
@@ -200,3 +201,13 @@ def test_without_steady_noise_a_filter_has_no_tracker() -> None:
     model = TeamBallModel(TeamBallConfig(steady_accel_noise=0.0))
     model.update([msg(1.0, 0.0)], 1 / 30)
     assert model.filters[0].tracker is None
+
+
+def test_the_variance_rule_compares_the_trackers_variance() -> None:
+    model = TeamBallModel()
+    for _ in range(90):
+        model.update([msg(1.0, 1.0, 1.0, sender=4)], 1 / 30)  # a distrusted sender's widening
+    f = model.filters[0]
+    assert f.tracker is not None
+    steady = f.P[0][0] + f.P[1][1]
+    assert f.variance == f.tracker.P[0][0] + f.tracker.P[1][1] > 2.0 * steady

@@ -82,4 +82,20 @@ def test_the_sent_percept_is_less_certain_the_farther_the_ball() -> None:
         sent.append(m.covariance)
     (nxx, _, nyy), (fxx, _, fyy) = sent
     assert fxx > nxx and fyy > 4 * nyy  # across the view: heading uncertainty times distance
-    assert min(nxx, nyy) >= 0.02**2  # never below the pose floor
+    floor = WorldModelConfig().message_pose_scale * 0.02
+    assert min(nxx, nyy) >= floor**2  # never below the (scaled) pose floor
+
+
+def test_the_sent_pose_part_is_scaled_by_message_pose_scale() -> None:
+    start = PoseBox(-0.05, 0.05, -0.05, 0.05, -0.02, 0.02)
+    sent = []
+    for scale in (1.0, 0.5):
+        model = WorldModel(1, config=WorldModelConfig(message_pose_scale=scale), start=start)
+        model.update(Percepts(time=0.0, ball=BallPercept(2.0, 0.0)), Pose2D())
+        m = model.percept_message()
+        assert m is not None
+        sent.append(m.covariance)
+        sigma = model.pose_uncertainty(model.state.pose_box)
+    (wxx, _, _), (nxx, _, _) = sent
+    # along x (the ball lies ahead) the pose adds its x variance: a quarter of it at 0.5
+    assert wxx - nxx == pytest.approx(0.75 * sigma.x**2, rel=0.05)

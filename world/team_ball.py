@@ -216,7 +216,9 @@ class TeamBallModel:
         """Against the filter most senders feed, when enough other senders corroborate it: a
         sender that fed another filter disagrees; one whose message is close to it by its own
         claimed covariance agrees (near the mirror point, e.g. at the centre spot, a message
-        falls within the gate without agreeing)."""
+        falls within the gate without agreeing). With one other sender only, agreeing still
+        counts: otherwise two correct robots, once distrusted, would stay so while only they
+        see the ball, and the steady filter would hardly move on their widened messages."""
         if not fed:
             return
         cfg, now = self.config, self.iteration
@@ -229,7 +231,8 @@ class TeamBallModel:
             return
         recent = {s for s, t in ref.senders.items() if now - t < cfg.sender_window}
         for m, f in fed:
-            if len(recent) - (m.sender in recent) < cfg.corroboration:  # ref.fed_by(.., m.sender)
+            others = len(recent) - (m.sender in recent)  # ref.fed_by(.., besides=m.sender)
+            if others < 1 or (others < cfg.corroboration and f is not ref):
                 continue
             count = self.disagreements.get(m.sender, 0)
             if f is not ref:

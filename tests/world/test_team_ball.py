@@ -211,3 +211,16 @@ def test_the_variance_rule_compares_the_trackers_variance() -> None:
     assert f.tracker is not None
     steady = f.P[0][0] + f.P[1][1]
     assert f.variance == f.tracker.P[0][0] + f.tracker.P[1][1] > 2.0 * steady
+
+
+def test_two_agreeing_senders_win_back_their_trust_alone() -> None:
+    model = TeamBallModel(TeamBallConfig(distrust_after=3))
+    model.disagreements.update({2: 5, 3: 5})  # distrusted earlier, e.g. by a mirrored majority
+    for _ in range(10):
+        model.update([msg(1.0, 1.0, sender=2), msg(1.02, 0.98, sender=3)], 1 / 30)
+    assert not model.distrusted(2) and not model.distrusted(3)
+    lone = TeamBallModel(TeamBallConfig(distrust_after=3))
+    lone.disagreements[4] = 5
+    for _ in range(10):
+        lone.update([msg(-1.0, -1.0, sender=4)], 1 / 30)
+    assert lone.distrusted(4)  # one sender alone never judges itself

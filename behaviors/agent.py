@@ -45,6 +45,9 @@ KICKOFF_SPOTS = {
     False: ((-2700.0, 0.0), (-925.0, 0.0), (-1400.0, 900.0), (-1400.0, -900.0)),
 }
 LAYERS = ("perception", "world", "behaviour")
+# cooperative messages decoded for one behaviour (its fingerprint), shared by the teammates that
+# receive the same bytes: the runtime's messages are immutable
+_COOP_DECODED: dict[tuple[Any, bytes], Any] = {}
 CONTEST_RADIUS = 0.5  # m: an opponent this close to the ball contests it
 OPEN_RADIUS = 0.8  # m: a robot with no opponent this close is open for a pass
 
@@ -341,10 +344,17 @@ class SoccerAgent:
             return cached[1]
         decoded = None
         if mate.coop:
-            try:
-                decoded = self.engine.decode(mate.coop)
-            except MessageError:
-                self.foreign_messages += 1
+            key = (self.engine.fingerprint, mate.coop)
+            decoded = _COOP_DECODED.get(key)
+            if decoded is None:
+                try:
+                    decoded = self.engine.decode(mate.coop)
+                except MessageError:
+                    self.foreign_messages += 1
+                else:
+                    if len(_COOP_DECODED) >= 64:
+                        _COOP_DECODED.clear()
+                    _COOP_DECODED[key] = decoded
         self._coop[mate.sender] = (mate.coop, decoded)
         return decoded
 

@@ -46,12 +46,7 @@ class RollingBall:
         n11 = p11 + a * (2.0 * p13 + a * p33) + q_position
         n12, n13 = d * (p12 + a * p23), d * (p13 + a * p33)
         n22, n23, n33 = dd * p22 + q_velocity, dd * p23, dd * p33 + q_velocity
-        self.P = [
-            [n00, n01, n02, n03],
-            [n01, n11, n12, n13],
-            [n02, n12, n22, n23],
-            [n03, n13, n23, n33],
-        ]
+        self.P = _symmetric(n00, n01, n02, n03, n11, n12, n13, n22, n23, n33)
 
     def change_frame(self, dx: float, dy: float, dtheta: float) -> None:
         """The same ball in a frame moved by (dx, dy) and turned by ``dtheta`` (given in the old
@@ -69,12 +64,7 @@ class RollingBall:
         v0, v1 = c * p12 - s * p02, c * p13 - s * p03
         n02, n03 = c * u0 + s * u1, c * u1 - s * u0  # (R B) R^T
         n12, n13 = c * v0 + s * v1, c * v1 - s * v0
-        self.P = [
-            [n00, n01, n02, n03],
-            [n01, n11, n12, n13],
-            [n02, n12, n22, n23],
-            [n03, n13, n23, n33],
-        ]
+        self.P = _symmetric(n00, n01, n02, n03, n11, n12, n13, n22, n23, n33)
 
     def nis(self, zx: float, zy: float, r: Cov2) -> float:
         """Squared Mahalanobis distance of a position measurement to the prediction."""
@@ -106,12 +96,7 @@ class RollingBall:
         n11, n12 = p11 - (k10 * p01 + k11 * p11), p12 - (k10 * p02 + k11 * p12)
         n13, n22 = p13 - (k10 * p03 + k11 * p13), p22 - (k20 * p02 + k21 * p12)
         n23, n33 = p23 - (k20 * p03 + k21 * p13), p33 - (k30 * p03 + k31 * p13)
-        self.P = [
-            [n00, n01, n02, n03],
-            [n01, n11, n12, n13],
-            [n02, n12, n22, n23],
-            [n03, n13, n23, n33],
-        ]
+        self.P = _symmetric(n00, n01, n02, n03, n11, n12, n13, n22, n23, n33)
 
     def scale(self, factor: float) -> None:
         """Multiply the covariance (less trust in the prediction)."""
@@ -127,3 +112,14 @@ def rotate(cov: Cov2, c: float, s: float) -> Cov2:
         cs * (xx - yy) + (cc - ss) * xy,
         ss * xx + 2.0 * cs * xy + cc * yy,
     )
+
+
+def _symmetric(*upper: float) -> list[list[float]]:
+    """The 4 x 4 symmetric matrix of its upper triangle, row by row (10 values)."""
+    n00, n01, n02, n03, n11, n12, n13, n22, n23, n33 = upper
+    return [
+        [n00, n01, n02, n03],
+        [n01, n11, n12, n13],
+        [n02, n12, n22, n23],
+        [n03, n13, n23, n33],
+    ]

@@ -1,0 +1,26 @@
+"""Compiled loops for perception's hot paths.
+
+A camera frame is a few hundred small computations: as numpy or OpenCV calls each costs
+microseconds of call overhead, as plain Python each line costs a tenth of one. The frame
+budget (1 ms for render plus vision, a twentieth of that for the geometric mode) needs
+them compiled. ``kernel`` compiles a function of numbers and arrays with numba on first
+use and caches the machine code beside the source (``__pycache__``), so only the first
+run after a change pays the compile time.
+
+Kernels follow numpy's rules for floats (a division by zero gives inf or nan, not an
+exception): guard divisions where the Python code would.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import TypeVar
+
+from numba import njit
+
+F = TypeVar("F", bound=Callable)
+
+
+def kernel(fn: F) -> F:
+    """``fn`` compiled in nopython mode, cached on disk."""
+    return njit(cache=True, nogil=True, error_model="numpy")(fn)

@@ -12,6 +12,7 @@ import hashlib
 import json
 import os
 import sys
+from collections import deque
 from typing import Any
 
 GRAMMAR = os.path.join(os.path.dirname(__file__), "xabsl.lark")
@@ -47,14 +48,56 @@ def build(text: str) -> dict:
                     index[arg] = len(rules)
                     rules.append(_rule(arg))
                 actions.setdefault(state, {})[symbol] = [index[arg]]
+    start = {name: table.start_states[name] for name in STARTS}
+    end = {name: table.end_states[name] for name in STARTS}
+    state_no, rule_no = _canonical_numbers(start, actions, gotos)
     return {
         "grammar": grammar_hash(text),
-        "start": {name: table.start_states[name] for name in STARTS},
-        "end": {name: table.end_states[name] for name in STARTS},
-        "rules": rules,
-        "actions": {str(k): v for k, v in actions.items()},
-        "gotos": {str(k): v for k, v in gotos.items()},
+        "start": {name: state_no[s] for name, s in start.items()},
+        "end": {name: state_no[s] for name, s in end.items()},
+        "rules": [rules[old] for old in sorted(rule_no, key=rule_no.__getitem__)],
+        "actions": {
+            str(state_no[s]): {
+                sym: [rule_no[a[0]]] if isinstance(a, list) else state_no[a]
+                for sym, a in sorted(actions[s].items())
+            }
+            for s in sorted(actions, key=state_no.__getitem__)
+        },
+        "gotos": {
+            str(state_no[s]): {sym: state_no[g] for sym, g in sorted(gotos[s].items())}
+            for s in sorted(gotos, key=state_no.__getitem__)
+        },
     }
+
+
+def _canonical_numbers(
+    start: dict[str, int], actions: dict[int, dict], gotos: dict[int, dict[str, int]]
+) -> tuple[dict[int, int], dict[int, int]]:
+    """New numbers for lark's states and rules that do not depend on the run.
+
+    lark numbers states in the iteration order of sets, which Python's string hashing varies
+    from run to run; numbering them breadth first from the start states, symbols in sorted
+    order, makes the stored file the same for the same grammar. Rules are numbered in order of
+    first use in that walk.
+    """
+    state_no: dict[int, int] = {}
+    queue = deque(start[name] for name in STARTS)
+    while queue:
+        state = queue.popleft()
+        if state in state_no:
+            continue
+        state_no[state] = len(state_no)
+        row = actions.get(state, {})
+        queue.extend(row[sym] for sym in sorted(row) if not isinstance(row[sym], list))
+        queue.extend(gotos.get(state, {})[sym] for sym in sorted(gotos.get(state, {})))
+    for state in sorted({*actions, *gotos}):  # unreachable ones (none in a sound grammar)
+        state_no.setdefault(state, len(state_no))
+    rule_no: dict[int, int] = {}
+    for state in sorted(actions, key=state_no.__getitem__):
+        for _, action in sorted(actions[state].items()):
+            if isinstance(action, list):
+                rule_no.setdefault(action[0], len(rule_no))
+    return state_no, rule_no
 
 
 def _rule(rule: Any) -> list:  # a lark Rule
@@ -99,8 +142,10 @@ def load() -> dict:
 
 def main() -> int:
     tables = build(_read(GRAMMAR))
-    with open(STORED, "w", encoding="utf-8") as f:
+    partial = STORED + ".partial"  # written whole, then put in place: never a half file
+    with open(partial, "w", encoding="utf-8") as f:
         f.write(json.dumps(tables, separators=(",", ":")) + "\n")
+    os.replace(partial, STORED)
     print(f"wrote {STORED} ({len(tables['rules'])} rules, {len(tables['actions'])} states)")
     return 0
 

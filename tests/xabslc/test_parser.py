@@ -3,6 +3,10 @@
 from __future__ import annotations
 
 import json
+import os
+import subprocess
+import sys
+from pathlib import Path
 
 import pytest
 
@@ -15,8 +19,28 @@ def test_stored_tables_match_the_grammar() -> None:
     assert stored["grammar"] == tables.grammar_hash(tables._read(tables.GRAMMAR)), (
         "run `python -m xabslc.tables` after editing xabsl.lark"
     )
-    fresh = tables.build(tables._read(tables.GRAMMAR))  # state numbers vary between builds
-    assert len(fresh["rules"]) == len(stored["rules"])
+    assert tables.build(tables._read(tables.GRAMMAR)) == stored
+
+
+def test_table_numbering_does_not_depend_on_the_hash_seed() -> None:
+    """Regenerating the stored tables gives the same file in every run (a clean diff)."""
+    code = (
+        "import json; from xabslc import tables; "
+        "print(json.dumps(tables.build(tables._read(tables.GRAMMAR))))"
+    )
+    root = Path(tables.__file__).resolve().parent.parent
+    outs = {
+        subprocess.run(
+            [sys.executable, "-c", code],
+            env={**os.environ, "PYTHONHASHSEED": seed},
+            cwd=root,
+            capture_output=True,
+            text=True,
+            check=True,
+        ).stdout
+        for seed in ("1", "2")
+    }
+    assert len(outs) == 1
 
 
 @pytest.mark.parametrize(

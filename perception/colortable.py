@@ -17,15 +17,39 @@ from pathlib import Path
 import numpy as np
 
 from perception.colors import PALETTE, SURFACE_CLASS, ColorClass
+from perception.jit import kernel
 
 MAGIC = b"XCT1"
 BITS = 6
 CELLS = 1 << BITS
 _HEADER = struct.Struct("<4s3BII")
-# each channel's part of a cell index, looked up (cheaper than shifting every pixel)
-_V_CELL = (np.arange(256, dtype=np.uint32) >> (8 - BITS)).astype(np.uint32)
-_U_CELL = _V_CELL << BITS
-_Y_CELL = _V_CELL << (2 * BITS)
+_DROP = 8 - BITS  # bits dropped per channel
+
+
+@kernel
+def cell_class(cells: np.ndarray, image: np.ndarray, pixel: int) -> int:
+    """The class of flat pixel ``pixel`` of a flat YUV image (``cells`` flat): for kernels."""
+    p = 3 * pixel
+    y, u, v = (
+        np.intp(image[p]) >> _DROP,
+        np.intp(image[p + 1]) >> _DROP,
+        np.intp(image[p + 2]) >> _DROP,
+    )
+    return cells[(y << (2 * BITS)) | (u << BITS) | v]
+
+
+@kernel
+def classes_at(cells: np.ndarray, image: np.ndarray, pixels: np.ndarray) -> np.ndarray:
+    """Classes (C, R) of the pixels of a flat YUV image whose flat indices are ``pixels``
+    (R, C): transposed, because scan lines are given sample-major (row r holds sample r of
+    every line), and reading the image a row at a time is twice as fast as a column at a
+    time."""
+    rows, cols = pixels.shape
+    out = np.empty((cols, rows), np.uint8)
+    for r in range(rows):
+        for c in range(cols):
+            out[c, r] = cell_class(cells, image, pixels[r, c])
+    return out
 
 
 class ColorTableError(ValueError):
@@ -40,25 +64,14 @@ class ColorTable:
         if cells.max(initial=0) > max(ColorClass):
             raise ColorTableError(f"colour table holds class {int(cells.max())}: unknown class")
         self.cells = np.ascontiguousarray(cells, dtype=np.uint8)
-        self._flat = self.cells.reshape(-1)
-        self._packed: np.ndarray | None = None
+        self.flat = self.cells.reshape(-1)  # what kernels read (``cell_class``)
 
     def classify(self, yuv: np.ndarray) -> np.ndarray:
         """Colour classes (uint8) of an array of YUV pixels (..., 3) of uint8."""
-        yuv = np.asarray(yuv)
-        cell = _Y_CELL.take(yuv[..., 0]) | _U_CELL.take(yuv[..., 1]) | _V_CELL.take(yuv[..., 2])
-        return self._flat.take(cell)
-
-    def classify_packed(self, packed: np.ndarray) -> np.ndarray:
-        """Colour classes of pixels packed as uint32 ``Y | U << 8 | V << 16`` (a YUV0 image
-        viewed as uint32): one look-up per pixel in a table of every 24-bit colour (16 MB,
-        built at first use), about three times faster than ``classify``."""
-        if self._packed is None:
-            by_vuy = self.cells.transpose(2, 1, 0)  # index order of the packed value
-            for axis in range(3):
-                by_vuy = np.repeat(by_vuy, 1 << (8 - BITS), axis=axis)
-            self._packed = by_vuy.reshape(-1)
-        return self._packed.take(packed)
+        yuv = np.asarray(yuv, dtype=np.uint8)
+        n = yuv.size // 3
+        flat = np.ascontiguousarray(yuv).reshape(-1)
+        return classes_at(self.flat, flat, np.arange(n).reshape(n, 1))[0].reshape(yuv.shape[:-1])
 
     # -- files ------------------------------------------------------------------------------
 

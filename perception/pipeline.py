@@ -4,11 +4,10 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-import cv2
 import numpy as np
 
 from perception.camera import Camera, CameraIntrinsics
-from perception.colortable import ColorTable, default_table
+from perception.colortable import ColorTable, classes_at, default_table
 from perception.detect.ball import detect_ball
 from perception.detect.context import VisionContext
 from perception.detect.landmarks import detect_landmarks
@@ -54,7 +53,6 @@ class Vision:
         self.color_step = max(1, scan_step // 2) if color_step is None else color_step
         self.rng = np.random.default_rng([seed, 3])
         self.crossings = crossings
-        self._buffer: np.ndarray | None = None
 
     def process(self, image: np.ndarray, camera: Camera, time: float = 0.0) -> VisionResult:
         k = camera.intrinsics
@@ -63,20 +61,13 @@ class Vision:
                 f"image shape={image.shape} dtype={image.dtype}: expected "
                 f"({k.height}, {k.width}, 3) uint8 YUV for this camera"
             )
+        image = np.ascontiguousarray(image)
         lines = scan_lines(camera, self.color_step)
-        samples = lines.sample(image)
-        packed = self._packed(image)
-        if lines.columns is not None:  # columns: classify them in the packed image
-            c = lines.columns
-            classes = self.table.classify_packed(packed[:, c[0] :: lines.step][:, : len(c)].T)
-        else:
-            classes = self.table.classify(samples)
+        classes = classes_at(self.table.flat, image.reshape(-1), lines.pixel)
         line_lines = (
             lines if self.color_step == self.scan_step else scan_lines(camera, self.scan_step)
         )
-        ctx = VisionContext(
-            camera, image, lines, samples, classes, self.table, self.field, self.look, packed
-        )
+        ctx = VisionContext(camera, image, lines, classes, self.table, self.field, self.look)
         # field lines are found on the (sparser) line scan; they read no colour classes
         uv, points = detect_line_points(ctx, line_lines)
         out = Percepts(time=time)
@@ -87,15 +78,6 @@ class Vision:
         if self.crossings and len(points) >= 12:
             out.crossings = detect_crossings(uv, camera, self.rng)
         return VisionResult(image, lines, classes, points, out)
-
-    def _packed(self, image: np.ndarray) -> np.ndarray:
-        """The image as uint32 pixels ``Y | U << 8 | V << 16`` (two OpenCV calls)."""
-        buf = self._buffer
-        if buf is None or buf.shape[:2] != image.shape[:2]:
-            buf = self._buffer = np.empty((*image.shape[:2], 4), dtype=np.uint8)
-        cv2.cvtColor(image, cv2.COLOR_RGB2RGBA, dst=buf)
-        cv2.bitwise_and(buf, (255, 255, 255, 0), dst=buf)
-        return buf.view(np.uint32)[..., 0]
 
 
 class ImagePerception:

@@ -23,14 +23,17 @@ ROW_STEP = 6  # image rows between the extra scans along rows (for lines running
 @dataclass(frozen=True)
 class ScanLines:
     """Sample pixels of all scan lines: ``u``, ``v`` (L, S) ints, ``valid`` inside the image,
-    ``horizon`` (L,) the first sample below the horizon. ``columns`` is set when the lines
-    are image columns (no roll), which makes sampling a slice."""
+    ``horizon`` (L,) the first sample below the horizon. ``pixel`` (S, L) holds the flat
+    image index ``v * width + u`` of each sample, sample-major (the order kernels read the
+    image in; invalid samples read pixel 0). ``columns`` is set when the lines are image
+    columns (no roll)."""
 
     u: np.ndarray
     v: np.ndarray
     valid: np.ndarray
     horizon: np.ndarray
     step: int
+    pixel: np.ndarray
     columns: np.ndarray | None = None
 
     def pixels(self, line: list[int], sample: list[int]) -> tuple[list[int], list[int]]:
@@ -89,50 +92,48 @@ def scan_lines(camera: Camera, step: int = 4) -> ScanLines:
     keep = valid.any(axis=1)
     uu, vv, valid = uu[keep], vv[keep], valid[keep]
     horizon = np.full(len(uu), int(np.searchsorted(s, 0)))
-    return ScanLines(np.where(valid, uu, 0), np.where(valid, vv, 0), valid, horizon, step)
+    uu, vv = np.where(valid, uu, 0), np.where(valid, vv, 0)
+    pixel = np.ascontiguousarray((vv * k.width + uu).T)
+    return ScanLines(uu, vv, valid, horizon, step, pixel)
 
 
 @lru_cache(maxsize=1024)
 def _columns(width: int, height: int, step: int, start: int) -> ScanLines:
     """Image columns every ``step`` pixels, below the horizon from row ``start`` on (one
     object per horizon row: level cameras repeat them)."""
-    u, v, valid, cols = _column_grid(width, height, step)
-    return ScanLines(u, v, valid, np.full(len(cols), start), step, cols)
+    u, v, valid, pixel, cols = _column_grid(width, height, step)
+    return ScanLines(u, v, valid, np.full(len(cols), start), step, pixel, cols)
 
 
 @lru_cache(maxsize=16)
 def _column_grid(
     width: int, height: int, step: int
-) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     cols = np.arange(step // 2, width, step)
     u = np.broadcast_to(cols[:, None], (len(cols), height))
     v = np.broadcast_to(np.arange(height)[None, :], (len(cols), height))
-    return u, v, np.ones(u.shape, bool), cols
+    pixel = np.arange(height)[:, None] * width + cols[None, :]
+    return u, v, np.ones(u.shape, bool), pixel, cols
 
 
 @dataclass(frozen=True, eq=False)
 class FlatScan:
-    """Scan lines laid end to end in one flat array, so that one array pass covers them all
-    (a frame has some seventy lines: per-line array calls would cost more than the pixels).
+    """Scan lines laid end to end in one flat array, so that one pass covers them all.
 
     Sample ``i`` reads image pixel ``pixel[i]`` (flat index ``v * width + u``) on scan line
-    ``line[i]``; ``start`` (L,) is each line's first sample and ``breaks`` the steps from one
-    line into the next (never an edge). ``before[i]`` is the sample before ``i`` on its line
-    (a line's first sample: itself), ``lowest`` (L,) the first position below the horizon.
-    For straight lines, the image point of a (continuous) position ``p`` on line ``l`` is
-    ``base[l] + p * along[l]``; rolled lines (``base`` None) interpolate their pixels.
-    ``row`` (L,) is the image row a line scans along, -1 for a column (straight lines only).
+    ``line[i]``; ``start`` (L,) is each line's first sample, ``lowest`` (L,) its first position
+    below the horizon. For straight lines, the image point of a (continuous) position ``p`` on
+    line ``l`` is ``base[l] + p * along[l]``; rolled lines (``base`` empty) interpolate their
+    pixels. ``row`` (L,) is the image row a line scans along, -1 for a column (straight lines
+    only).
     """
 
     pixel: np.ndarray
-    y_index: np.ndarray  # (N,) index of each sample's Y byte in the flat YUV image
     line: np.ndarray
     start: np.ndarray
-    breaks: np.ndarray
-    before: np.ndarray
     lowest: np.ndarray
-    base: np.ndarray | None = None
-    along: np.ndarray | None = None
+    base: np.ndarray
+    along: np.ndarray
     row: np.ndarray | None = None
 
 
@@ -198,14 +199,11 @@ def _flat(
     and ``along`` per line in positions along the line (made flat here)."""
     start = np.concatenate([[0], np.cumsum(lengths)[:-1]]).astype(np.intp)
     line = np.repeat(np.arange(len(lengths)), lengths)
-    before = np.arange(len(pixel)) - 1
-    before[start] = start
-    if base is not None and along is not None:
+    if base is None or along is None:
+        base = along = np.zeros((0, 2))
+    else:
         base = base - start[:, None] * along
-    return FlatScan(
-        pixel.astype(np.intp), 3 * pixel.astype(np.intp), line, start, start[1:] - 1,
-        before, lowest + start, base, along, row,
-    )  # fmt: skip
+    return FlatScan(pixel.astype(np.intp), line, start, lowest + start, base, along, row)
 
 
 @dataclass(frozen=True)

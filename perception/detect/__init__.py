@@ -1,5 +1,5 @@
 """Percepts from scan-line segments: ball, goals and posts, beacons, field lines, robots."""
 
-from perception.detect.context import Blob, VisionContext, blobs
+from perception.detect.context import Blob, VisionContext, blobs_by_class
 
-__all__ = ["Blob", "VisionContext", "blobs"]
+__all__ = ["Blob", "VisionContext", "blobs_by_class"]

@@ -25,7 +25,7 @@ def detect_ball(ctx: VisionContext) -> BallPercept | None:
     if not found:
         return None
     blob = found[0]
-    lines, first, last = (a.tolist() for a in blob.per_line())
+    lines, first, last = blob.lines, blob.first, blob.last
     k = ctx.camera.intrinsics
     # plain Python over the blob's few scan lines (cheaper than small array calls)
     columns, rows = ctx.lines.pixels(lines, first)
@@ -38,7 +38,7 @@ def detect_ball(ctx: VisionContext) -> BallPercept | None:
     mid = int((min(top) + max(bottom)) / 2)
     step = ctx.lines.step
     u0, u1 = int(min(u) - step - 1), int(max(u) + step + 1)
-    row = ctx.row_classes(mid, u0, u1).tolist()
+    row = ctx.row_classes(mid, u0, u1)
     if _ORANGE in row:
         first_hit = row.index(_ORANGE) + max(u0, 0)
         last_hit = len(row) - 1 - row[::-1].index(_ORANGE) + max(u0, 0)

@@ -1,17 +1,16 @@
-"""What every detector reads: the camera, the scan lines with their samples and classes,
-and blobs (runs of one colour on neighbouring scan lines that touch, merged)."""
+"""What every detector reads: the camera, the scan lines with their classes, and blobs
+(runs of one colour on neighbouring scan lines that touch, merged)."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-from functools import lru_cache
+from dataclasses import dataclass
 
-import cv2
 import numpy as np
 
 from perception.camera import Camera
 from perception.colors import ColorClass
 from perception.colortable import ColorTable
+from perception.detect.components import blob_table
 from perception.scanlines import ScanLines
 from perception.scene import RobotLook
 from sim2d.field import FieldGeometry
@@ -22,12 +21,10 @@ class VisionContext:
     camera: Camera
     image: np.ndarray  # (H, W, 3) YUV
     lines: ScanLines
-    samples: np.ndarray  # (L, S, 3) YUV along the scan lines
     classes: np.ndarray  # (L, S) colour classes along the scan lines
     table: ColorTable
     field: FieldGeometry
     look: RobotLook
-    packed: np.ndarray  # (H, W) uint32 ``Y | U << 8 | V << 16`` of the image
     _blobs: dict[int, list[Blob]] | None = None
 
     def blobs_of(self, cls: int) -> list[Blob]:
@@ -36,61 +33,42 @@ class VisionContext:
             self._blobs = blobs_by_class(self.classes, OBJECT_CLASSES)
         return self._blobs.get(int(cls), [])
 
-    def pixel(self, line: np.ndarray, sample: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Image coordinates (pixel centres) of scan line samples."""
-        return self.lines.u[line, sample] + 0.5, self.lines.v[line, sample] + 0.5
-
-    def row_classes(self, v: int, u0: int, u1: int) -> np.ndarray:
+    def row_classes(self, v: int, u0: int, u1: int) -> list[int]:
         """Colour classes of image row ``v`` from column u0 to u1 (clipped to the image)."""
         k = self.camera.intrinsics
         v = min(max(v, 0), k.height - 1)
         u0, u1 = max(u0, 0), min(u1, k.width)
-        return self.table.classify_packed(self.packed[v, u0:u1])
+        return self.table.classify(self.image[v, u0:u1]).tolist()
 
 
-@dataclass
+@dataclass(frozen=True)
 class Blob:
-    """Samples of one colour connected across neighbouring scan lines."""
+    """Samples of one colour connected across neighbouring scan lines: how many, and on each
+    scan line it covers (ascending) its first and last sample."""
 
-    line: np.ndarray  # scan line index per sample
-    sample: np.ndarray  # sample index per sample
-    ordered: bool = False  # samples already sorted by line, then sample
-    _runs: tuple[np.ndarray, np.ndarray, np.ndarray] | None = field(
-        default=None, repr=False, compare=False
-    )
+    area: int
+    lines: list[int]
+    first: list[int]
+    last: list[int]
 
-    @property
-    def area(self) -> int:
-        return len(self.line)
-
-    def per_line(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Scan lines of the blob with its first and last sample on each (computed once:
-        several detectors ask)."""
-        if self._runs is None:
-            self._runs = self._per_line()
-        return self._runs
-
-    def _per_line(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        line, sample = self.line, self.sample
-        if not self.ordered:
-            order = np.lexsort((sample, line))
-            line, sample = line.take(order), sample.take(order)
-        if len(line) <= 48:  # a small blob: plain Python beats the array calls
-            lines, firsts, lasts = [], [], []
-            previous = -1
-            for li, si in zip(line.tolist(), sample.tolist(), strict=True):
-                if li != previous:
-                    lines.append(li)
-                    firsts.append(si)
-                    lasts.append(si)
-                    previous = li
-                else:
-                    lasts[-1] = si
-            return np.array(lines), np.array(firsts), np.array(lasts)
-        change = (line[1:] != line[:-1]).nonzero()[0]
-        starts = np.concatenate(([0], change + 1))
-        ends = np.concatenate((change, [len(line) - 1]))
-        return line.take(starts), sample.take(starts), sample.take(ends)
+    @staticmethod
+    def union(blobs: list[Blob]) -> Blob:
+        """One blob of the samples of several (on a shared line: from the first one's first
+        sample to the last one's last)."""
+        if len(blobs) == 1:
+            return blobs[0]
+        ends: dict[int, tuple[int, int]] = {}
+        for b in blobs:
+            for line, first, last in zip(b.lines, b.first, b.last, strict=True):
+                lo, hi = ends.get(line, (first, last))
+                ends[line] = (min(lo, first), max(hi, last))
+        lines = sorted(ends)
+        return Blob(
+            sum(b.area for b in blobs),
+            lines,
+            [ends[line][0] for line in lines],
+            [ends[line][1] for line in lines],
+        )
 
 
 OBJECT_CLASSES = (
@@ -102,52 +80,25 @@ OBJECT_CLASSES = (
 )
 
 
-@lru_cache(maxsize=8)
-def _class_lut(wanted: tuple[int, ...]) -> np.ndarray:
-    lut = np.zeros(256, dtype=np.uint8)
-    lut[list(wanted)] = 1
-    return lut
+def _wanted(classes: tuple[int, ...]) -> np.ndarray:
+    mask = np.zeros(256, dtype=np.bool_)
+    mask[list(classes)] = True
+    return mask
+
+
+_OBJECT_MASK = _wanted(OBJECT_CLASSES)
 
 
 def blobs_by_class(classes: np.ndarray, wanted: tuple[int, ...]) -> dict[int, list[Blob]]:
-    """Blobs of each wanted class: one connected-components pass over the samples of any
-    wanted class, split by class (so touching parts of two colours stay apart)."""
-    classes = np.ascontiguousarray(classes)
-    mask = cv2.LUT(classes, _class_lut(tuple(wanted)))
+    """Blobs of each wanted class, largest first: samples of any wanted class connected
+    across neighbouring scan lines, split by class (so touching parts of two colours stay
+    apart). One kernel call (``components.blob_table``)."""
+    mask = _OBJECT_MASK if wanted == OBJECT_CLASSES else _wanted(wanted)
+    kinds, areas, bounds, *extents = blob_table(classes, mask)
+    line, first, last = (a.tolist() for a in extents)
     out: dict[int, list[Blob]] = {}
-    if not cv2.countNonZero(mask):
-        return out
-    n, labels = cv2.connectedComponents(mask, connectivity=8)
-    # row-major: by scan line, then sample (a 0/1 mask seen as bool: numpy's fast path)
-    idx = mask.view(bool).ravel().nonzero()[0]
-    key = (labels.ravel().take(idx) << 8) | classes.ravel().take(idx)  # label, then class
-    order = key.argsort(kind="stable")
-    idx, key = idx.take(order), key.take(order)
-    line, sample = np.divmod(idx, classes.shape[1])
-    cut = (key[1:] != key[:-1]).nonzero()[0] + 1
-    bounds = [0, *cut.tolist(), len(key)]
-    kinds = (key.take(bounds[:-1]) & 255).tolist()
-    for a, b, cls in zip(bounds[:-1], bounds[1:], kinds, strict=True):
-        out.setdefault(cls, []).append(Blob(line[a:b], sample[a:b], True))
-    for found in out.values():
-        found.sort(key=lambda blob: -blob.area)
-    return out
-
-
-def blobs(mask: np.ndarray, min_area: int = 1) -> list[Blob]:
-    """Connected parts of a (L, S) mask, largest first."""
-    if not mask.any():
-        return []
-    n, labels, stats, _ = cv2.connectedComponentsWithStats(mask.view(np.uint8), connectivity=8)
-    line, sample = np.nonzero(labels)
-    lab = labels[line, sample]
-    order = np.argsort(lab, kind="stable")
-    line, sample, lab = line[order], sample[order], lab[order]
-    bounds = np.searchsorted(lab, np.arange(1, n + 1))
-    out = [
-        Blob(line[bounds[i - 1] : bounds[i]], sample[bounds[i - 1] : bounds[i]])
-        for i in range(1, n)
-        if stats[i, cv2.CC_STAT_AREA] >= min_area
-    ]
-    out.sort(key=lambda b: -b.area)
+    ends = bounds.tolist()
+    for b, (cls, area) in enumerate(zip(kinds.tolist(), areas.tolist(), strict=True)):
+        a, z = ends[b], ends[b + 1]
+        out.setdefault(cls, []).append(Blob(area, line[a:z], first[a:z], last[a:z]))
     return out

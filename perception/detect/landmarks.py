@@ -24,9 +24,8 @@ ROBOT_CLASSES = (ColorClass.GREY, ColorClass.RED, ColorClass.BLUE)
 EDGE_REACH = 12  # pixels searched either side of a scan line for a goal's end
 
 
-def _median(values: np.ndarray) -> float:
-    """``np.median`` of a small array, without its general machinery (several times faster)."""
-    ordered = np.sort(values, axis=None)
+def _median(values: list[int]) -> float:
+    ordered = sorted(values)
     n = len(ordered)
     if n % 2:
         return float(ordered[n // 2])
@@ -53,25 +52,21 @@ def detect_landmarks(ctx: VisionContext) -> list[LandmarkPercept]:
     for cls, color in GOAL_COLORS.items():
         rest = [b for b in found[cls] if id(b) not in used and b.area >= MIN_GOAL_AREA]
         if rest:  # parts of one goal split by robots in front of it count as one
-            whole = Blob(
-                np.concatenate([b.line for b in rest]), np.concatenate([b.sample for b in rest])
-            )
-            out += _goal(ctx, whole, color)
+            out += _goal(ctx, Blob.union(rest), color)
     return out
 
 
 def _beacon(
     ctx: VisionContext, upper: Blob, lower: Blob, upper_color: str
 ) -> LandmarkPercept | None:
-    lu, fu, eu = upper.per_line()
-    ll, fl, el = lower.per_line()
-    common, iu, il = _shared(lu, ll)
-    if len(common) == 0:
+    common, iu, il = _shared(upper.lines, lower.lines)
+    if not common:
         return None
     # stacked: the lower blob starts right where the upper one ends on the shared lines
-    v_end_upper = ctx.lines.v[common, eu[iu]]
-    v_start_lower = ctx.lines.v[common, fl[il]]
-    if _median(np.abs(v_start_lower - v_end_upper - 1)) > 3:
+    rows = ctx.lines.pixels
+    v_end_upper = rows(common, [upper.last[i] for i in iu])[1]
+    v_start_lower = rows(common, [lower.first[i] for i in il])[1]
+    if _median([abs(b - a - 1) for a, b in zip(v_end_upper, v_start_lower, strict=True)]) > 3:
         return None
     name = "beacon_left" if upper_color == "yellow" else "beacon_right"
     mark = ctx.field.landmark(name)
@@ -79,38 +74,37 @@ def _beacon(
         name = "beacon_right" if name == "beacon_left" else "beacon_left"
     k = ctx.camera.intrinsics
     j = len(common) // 2
-    line = common[j]
-    u = ctx.lines.u[line, 0] + 0.5
-    v_top = float(ctx.lines.v[line, fu[iu[j]]])
-    v_bottom = float(ctx.lines.v[line, el[il[j]]] + 1)
+    line, top, bottom = common[j], upper.first[iu[j]], lower.last[il[j]]
+    (u,), (v_top, v_bottom) = rows([line], [0])[0], rows([line, line], [top, bottom])[1]
+    u, v_top, v_bottom = u + 0.5, float(v_top), v_bottom + 1.0
     rays = [ctx.camera.ray_point(u, v) for v in (v_top, v_bottom)]
     tan = [r[2] / math.hypot(r[0], r[1]) for r in rays]
     h = ctx.field.beacon_height
     cut_top, cut_bottom = v_top <= 0, v_bottom >= k.height
     if not cut_top and not cut_bottom and tan[0] - tan[1] > 1e-6:
         distance = (h / 2) / (tan[0] - tan[1])
-    elif (foot := _pole_foot(ctx, int(line), int(el[il[j]]))) is not None:
+    elif (foot := _pole_foot(ctx, line, bottom)) is not None:
         distance = math.hypot(*ctx.camera.back_project_point(u, foot, 0.0) or (0.0, 0.0))
     else:
         return None  # neither its height nor its foot is seen
-    cut_side = common.min() == 0 or common.max() == len(ctx.lines.u) - 1
+    cut_side = common[0] == 0 or common[-1] == len(ctx.lines.u) - 1
     bearing = math.atan2(rays[0][1], rays[0][0])
     reliable = not cut_side
     return LandmarkPercept(name, "beacon", abs(float(distance)), bearing, reliable)
 
 
-def _shared(a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """``np.intersect1d(a, b, return_indices=True)`` of two sorted arrays of distinct scan
-    lines (plain Python: blobs span a few dozen lines at most)."""
-    where = {x: j for j, x in enumerate(b.tolist())}
+def _shared(a: list[int], b: list[int]) -> tuple[list[int], list[int], list[int]]:
+    """The scan lines in both of two ascending lists of distinct lines, and their indices in
+    each (``np.intersect1d(a, b, return_indices=True)``)."""
+    where = {x: j for j, x in enumerate(b)}
     common, ia, ib = [], [], []
-    for i, x in enumerate(a.tolist()):
+    for i, x in enumerate(a):
         j = where.get(x)
         if j is not None:
             common.append(x)
             ia.append(i)
             ib.append(j)
-    return np.array(common, dtype=np.intp), np.array(ia, dtype=np.intp), np.array(ib, dtype=np.intp)
+    return common, ia, ib
 
 
 def _pole_foot(ctx: VisionContext, line: int, last: int) -> float | None:
@@ -128,32 +122,28 @@ def _pole_foot(ctx: VisionContext, line: int, last: int) -> float | None:
 
 
 def _goal(ctx: VisionContext, blob: Blob, color: str) -> list[LandmarkPercept]:
-    lines, first, last = blob.per_line()
-    runs = last - first + 1
-    full = runs >= 0.5 * _median(runs)  # drop blended scraps at the goal's ends
-    lines, last = lines[full], last[full]
+    runs = [b - a + 1 for a, b in zip(blob.first, blob.last, strict=True)]
+    least = 0.5 * _median(runs)  # drop blended scraps at the goal's ends
+    full = [i for i, r in enumerate(runs) if r >= least]
+    lines = [blob.lines[i] for i in full]
     k = ctx.camera.intrinsics
     lv = ctx.lines
-    bottoms = lv.v[lines, last] + 1.0
+    bottoms = [v + 1.0 for v in lv.pixels(lines, [blob.last[i] for i in full])[1]]
+    columns = lv.pixels(lines, [0] * len(lines))[0]
     out = []
     feet = {}
     n_lines, half = len(lv.u), max(1, (len(lines) + 1) // 2)
     cls = _class_of(color)
     for side in ("left", "right"):
         # a post stands in front of the goal's side wall: its foot is the lowest bottom
-        # on its half of the goal
-        part = slice(0, half) if side == "left" else slice(len(lines) - half, len(lines))
-        sub_lines, sub_bottoms = lines[part], bottoms[part]
-        j = (
-            int(np.argmax(sub_bottoms))
-            if side == "left"
-            else len(sub_bottoms) - 1 - int(np.argmax(sub_bottoms[::-1]))
-        )
-        line, bottom = int(sub_lines[j]), float(sub_bottoms[j])
+        # on its half of the goal (the outermost one of equal bottoms)
+        part = range(half) if side == "left" else range(len(lines) - 1, len(lines) - half - 1, -1)
+        j = max(part, key=bottoms.__getitem__)
+        bottom = bottoms[j]
         outer = lines[0] if side == "left" else lines[-1]
         if (side == "left" and outer == 0) or (side == "right" and outer == n_lines - 1):
             continue  # the goal runs out of the image on this side
-        edge = _outer_edge(ctx, cls, int(lv.u[line, 0]), int(bottom) - 2, side)
+        edge = _outer_edge(ctx, cls, columns[j], int(bottom) - 2, side)
         if edge is None or edge <= 0.5 or edge >= k.width - 0.5:
             continue
         if bottom < k.height - 1 and not _on_goal_line(ctx, edge, bottom, side):
@@ -185,7 +175,7 @@ def _outer_edge(ctx: VisionContext, cls: int, u: int, v: int, side: str) -> floa
     Python over the row's few dozen classes."""
     reach = EDGE_REACH
     u0 = max(u - reach, 0)
-    classes = ctx.row_classes(v, u0, u + reach + 1).tolist()
+    classes = ctx.row_classes(v, u0, u + reach + 1)
     i = u - u0
     if i >= len(classes) or classes[i] != cls:
         return None

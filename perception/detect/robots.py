@@ -17,10 +17,10 @@ def detect_robots(ctx: VisionContext) -> list[RobotPercept]:
     z = ctx.look.jersey_bottom
     for team, cls in TEAM_CLASS.items():
         for blob in (b for b in ctx.blobs_of(cls) if b.area >= MIN_AREA):
-            lines, _, last = (a.tolist() for a in blob.per_line())
+            lines = blob.lines
             u = ctx.lines.pixels(lines, [0] * len(lines))[0]
             # the lowest part seen, at the middle of the blob's width
-            v = max(ctx.lines.pixels(lines, last)[1]) + 1.0
+            v = max(ctx.lines.pixels(lines, blob.last)[1]) + 1.0
             uc = ((min(u) + 0.5) + (max(u) + 0.5)) / 2
             foot = ctx.camera.back_project_point(uc, v, z)
             if foot is None:

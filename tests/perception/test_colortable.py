@@ -81,12 +81,17 @@ def test_tool_builds_from_labelled_files_and_reports_bad_ones(tmp_path, capsys):
     assert main(["show", str(tmp_path / "empty.ct")]) == 2
 
 
-def test_packed_pixels_classify_like_yuv_triples():
+def test_pixels_classify_by_their_cell():
     table = default_table()
     rng = np.random.default_rng(2)
     yuv = rng.integers(0, 256, size=(50, 40, 3), dtype=np.uint8)
-    packed = np.zeros((50, 40, 4), dtype=np.uint8)
-    packed[..., :3] = yuv
+    q = yuv >> 2
+    np.testing.assert_array_equal(table.classify(yuv), table.cells[q[..., 0], q[..., 1], q[..., 2]])
+    assert table.classify(yuv[3, 4]) == table.classify(yuv)[3, 4]  # one pixel: a 0-d array
+    # scan lines given sample-major: (R, C) flat pixel indices give classes (C, R)
+    from perception.colortable import classes_at
+
+    pixels = np.arange(50 * 40).reshape(40, 50)  # 40 samples of 50 lines
     np.testing.assert_array_equal(
-        table.classify_packed(packed.view(np.uint32)[..., 0]), table.classify(yuv)
+        classes_at(table.flat, yuv.reshape(-1), pixels), table.classify(yuv).reshape(-1)[pixels].T
     )

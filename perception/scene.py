@@ -14,6 +14,7 @@ from functools import lru_cache
 import numpy as np
 
 from perception.camera import NEAR, Camera, CameraIntrinsics
+from perception.jit import kernel
 from perception.object_images import in_view, is_cut, object_image, span_goals
 from sim2d.controller import Pose2D, SensorFrame
 from sim2d.field import FieldGeometry, Landmark, Point
@@ -228,6 +229,41 @@ def to_body(pose: Pose2D, xy: np.ndarray) -> np.ndarray:
     return d @ np.array([[c, -s], [s, c]])
 
 
+@kernel
+def _scene_points(
+    points: np.ndarray,
+    dynamic: np.ndarray,
+    x: float,
+    y: float,
+    theta: float,
+    rot: np.ndarray,
+    height: float,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Field points (``points`` then ``dynamic``, each (N, 3)) in the body frame of a robot
+    at (x, y, theta) and in the coordinates of its camera (axes ``rot`` as rows, at
+    ``height``); and the field-to-camera map (a, b): camera point = a @ field point + b."""
+    c, s = math.cos(theta), math.sin(theta)
+    rb = np.array(((c, s, 0.0), (-s, c, 0.0), (0.0, 0.0, 1.0)))  # field -> body rotation
+    tx, ty = -c * x - s * y, s * x - c * y  # field -> body offset
+    a, b = np.zeros((3, 3)), np.zeros(3)
+    for i in range(3):
+        b[i] = rot[i, 0] * tx + rot[i, 1] * ty - rot[i, 2] * height
+        for j in range(3):
+            for q in range(3):
+                a[i, j] += rot[i, q] * rb[q, j]
+    n_s = len(points)
+    n = n_s + len(dynamic)
+    body, cam = np.empty((n, 3)), np.empty((n, 3))
+    for i in range(n):
+        p = points[i] if i < n_s else dynamic[i - n_s]
+        bx, by, bz = c * p[0] + s * p[1] + tx, -s * p[0] + c * p[1] + ty, p[2]
+        body[i, 0], body[i, 1], body[i, 2] = bx, by, bz
+        for j in range(3):
+            r = rot[j]
+            cam[i, j] = r[0] * bx + r[1] * by + r[2] * bz - r[2] * height
+    return body, cam, a, b
+
+
 @dataclass(frozen=True)
 class View:
     """An object as the camera sees it; ``x, y`` are body-frame ground coordinates."""
@@ -284,18 +320,11 @@ class Scene:
         dyn = [(bx, by, 0.0), (bx, by, 2 * f.ball_radius)]
         dyn += [(r.pose.x, r.pose.y, lk.jersey_bottom) for r in others]
         dyn += [(r.pose.x, r.pose.y, lk.jersey_top) for r in others]
-        pts = np.concatenate([feats.points, np.array(dyn, dtype=float)])
-        # field -> body: rotate by -theta about the robot; body -> camera: rotation, height
-        c, s = math.cos(pose.theta), math.sin(pose.theta)
-        rb = np.array([[c, s, 0.0], [-s, c, 0.0], [0.0, 0.0, 1.0]])
-        tb = (-rb).dot(np.array([pose.x, pose.y, 0.0]))
-        body = pts.dot(rb.T) + tb
+        body, self._cam, self._a, self._b = _scene_points(
+            feats.points, np.array(dyn, dtype=float), pose.x, pose.y, pose.theta,
+            cam.rotation, cam.height,
+        )  # fmt: skip
         self._body = body
-        # field -> camera in one affine map: rotation a, offset b
-        r, h = cam.rotation, cam.height
-        self._a = r.dot(rb)
-        self._b = r.dot(tb - (0.0, 0.0, h))
-        self._cam = body.dot(r.T) - r[:, 2] * h  # r @ (0, 0, h)
         n_l = len(feats.landmarks)
         self._n_l, self._n_r = n_l, n_r
         p = len(feats.crossings)

@@ -25,6 +25,7 @@ from perception.render_kernels import (
     SHIFT,
     blur_and_noise,
     object_polygons,
+    sky_quad,
     stripe_quads,
 )
 from perception.scene import Scene
@@ -274,14 +275,4 @@ def _sky_polygon(cam: Camera) -> np.ndarray | None:
     # the sky is where viewing rays point up
     if cam.ray_point((u0 + u1) / 2 + nu * 10, (v0 + v1) / 2 + nv * 10)[2] < 0:
         nu, nv = -nu, -nv
-    far = 4 * (k.width + k.height)
-    pts = [
-        (u0 - du * far, v0 - dv * far),
-        (u1 + du * far, v1 + dv * far),
-        (u1 + (du + nu) * far, v1 + (dv + nv) * far),
-        (u0 + (nu - du) * far, v0 + (nv - dv) * far),
-    ]
-    # fixed point, clipped, truncated towards zero (as ``astype`` would)
-    return np.array(
-        [[int(min(max(c * SCALE, -LIMIT), LIMIT)) for c in p] for p in pts], dtype=np.int32
-    )
+    return sky_quad(u0, v0, u1, v1, du, dv, nu, nv, 4 * (k.width + k.height))

@@ -219,6 +219,31 @@ def _clip_near(poly: np.ndarray) -> np.ndarray:
 
 
 @kernel
+def sky_quad(
+    u0: float,
+    v0: float,
+    u1: float,
+    v1: float,
+    du: float,
+    dv: float,
+    nu: float,
+    nv: float,
+    far: float,
+) -> np.ndarray:
+    """Fixed-point pixels (4, 2) int32 of the quad over the horizon through (u0, v0) and
+    (u1, v1) (unit direction ``du, dv``), reaching ``far`` pixels along it and towards the
+    sky (unit normal ``nu, nv``)."""
+    out = np.empty((4, 2), np.int32)
+    out[0, 0], out[0, 1] = _fixed((u0 - du * far) * SCALE), _fixed((v0 - dv * far) * SCALE)
+    out[1, 0], out[1, 1] = _fixed((u1 + du * far) * SCALE), _fixed((v1 + dv * far) * SCALE)
+    out[2, 0] = _fixed((u1 + (du + nu) * far) * SCALE)
+    out[2, 1] = _fixed((v1 + (dv + nv) * far) * SCALE)
+    out[3, 0] = _fixed((u0 + (nu - du) * far) * SCALE)
+    out[3, 1] = _fixed((v0 + (nv - dv) * far) * SCALE)
+    return out
+
+
+@kernel
 def blur_and_noise(
     painted: np.ndarray, noise: np.ndarray, dv: int, du: int, blur: bool
 ) -> np.ndarray:

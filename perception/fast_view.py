@@ -1,12 +1,12 @@
-"""The geometric mode's look at one frame: what is in view and where, in plain floats.
+"""The geometric mode's look at one frame: what is in view and where, in the body frame.
 
 ``Scene`` models a whole camera image for the renderer. The geometric mode needs less: which
-objects, crossings and line points the image mode could find, in the body frame. At this size
-array calls, not arithmetic, cost the time, so this computes the same visibility as ``Scene``
-with plain floats and few array calls: the objects one by one, each field line clipped to the
-camera's view analytically (``perception.view_lines``), and robots' shadows cut out as
-intervals (``perception.shadows``). ``tests/perception/test_fast_view.py`` checks it against
-``Scene``.
+objects, crossings and line points the image mode could find. This computes the same
+visibility as ``Scene`` in one compiled kernel a frame (``look``): the objects one by one
+(``perception.view_objects``), each field line clipped to the camera's view analytically
+(``perception.view_lines``), and robots' shadows cut out as intervals
+(``perception.shadows``). The field's tables become arrays once, in ``FastView``.
+``tests/perception/test_fast_view.py`` checks it against ``Scene``.
 """
 
 from __future__ import annotations
@@ -15,16 +15,25 @@ import math
 from dataclasses import dataclass
 from typing import NamedTuple
 
-from perception.camera import MAX_CAMERA_HEIGHT, NEAR, Camera, CameraIntrinsics, _rotation_rows
-from perception.object_images import ObjectImage, in_view, is_cut, object_image, span_goals
+import numpy as np
+
+from perception.camera import MAX_CAMERA_HEIGHT, Camera, CameraIntrinsics
+from perception.jit import kernel
+from perception.kernel_cache import forget_stale
 from perception.scene import LANDMARK_KINDS, RobotLook, _object_extents, field_features
-from perception.shadows import hidden, wedges
-from perception.view_frame import ViewFrame, to_body
-from perception.view_lines import LineSight, ScanGrid
-from sim2d.controller import RobotTruth, SensorFrame
+from perception.shadows import shadows
+from perception.view_frame import Lens, view_frame
+from perception.view_lines import ScanGrid, line_points, scan
+from perception.view_objects import ROW, reaches_image, visible_crossings, visible_objects
+from sim2d.controller import SensorFrame
 from sim2d.field import FieldGeometry
 
-CROSSING_MARGIN = 4.0  # px: a crossing nearer the border than this is not recognised
+# the modules whose kernels ``look`` compiles in
+KERNELS = ("object_images", "view_frame", "shadows", "view_lines", "view_objects", "fast_view")
+forget_stale("fast_view", KERNELS)
+
+# how robots and the ball look, as ``look`` reads them
+RADIUS, HEIGHT, JERSEY_BOTTOM, JERSEY_TOP, BALL_RADIUS = range(5)
 
 
 class Sighting(NamedTuple):
@@ -48,151 +57,139 @@ class FrameView:
     line_y: list[float]
 
 
+class Seen(NamedTuple):
+    """``FastView.look``'s result: the first rows of its output arrays hold what is seen."""
+
+    objects: int  # rows of ``FastView.objects``: object row, body x, y, cut, foot in image
+    crossings: int  # rows of ``FastView.crossings``: body x, y, crossing row
+    points: int  # columns of ``FastView.points``: body x, y of line points
+
+
 class FastView:
     """``view(frame)``: the visible features of one camera frame (``Scene`` semantics).
 
-    The objects and crossings are computed here, the line points on the scan lines of
-    ``grid`` by ``LineSight``, occlusion by ``perception.shadows``.
+    ``look(frame)`` is the same without Python objects: it fills ``objects``, ``crossings``
+    and ``points`` and returns their counts. An object row is 0 for the ball, ``1 + i`` for
+    landmark i of ``landmarks`` and ``first_robot + j`` for robot j of ``frame.robots``.
     """
 
     def __init__(self, field: FieldGeometry, k: CameraIntrinsics, look: RobotLook, grid: ScanGrid):
         self.field, self.k, self.look = field, k, look
         feats = field_features(field)
         marks = feats.landmarks
+        self.landmarks = [(m.kind, m.name) for m in marks]
+        self.first_robot = 1 + len(marks)
         half, z0, z1 = _object_extents(field, look, [m.kind for m in marks])
-        self._landmarks = [
-            (m.kind, m.name, x, y, zb, zt, hw, mid)
-            for m, (x, y), zb, zt, hw, mid in zip(
-                marks,
-                feats.landmark_xy.tolist(),
-                z0.tolist(),
-                z1.tolist(),
-                half.tolist(),
-                feats.landmark_mid.tolist(),
-                strict=True,
-            )
-        ]
-        self._goal_posts = feats.goal_posts
-        self._crossings = [
-            (float(x), float(y), kind)
-            for (x, y), kind in zip(feats.crossings.tolist(), feats.crossing_kinds, strict=True)
-        ]
-        self.lines = LineSight(field, k, look, grid)
+        self._landmarks = np.column_stack(
+            [feats.landmark_xy, z0, z1, half, feats.landmark_mid,
+             [m.kind in LANDMARK_KINDS for m in marks]]
+        )  # fmt: skip
+        self._goal_posts = 1 + np.array(feats.goal_posts, dtype=np.int64).reshape(-1, 3)
+        self._crossings = np.asarray(feats.crossings, dtype=float).reshape(-1, 2)
+        self.crossing_kinds = feats.crossing_kinds
+        self._segments = np.array([(*a, b[0] - a[0], b[1] - a[1]) for a, b in field.lines])
+        (ccx, ccy), radius = field.circles[0]
+        self._circle = np.array([ccx, ccy, radius], dtype=float)
+        self._lens = np.array([k.fx, k.fy, k.cx, k.cy, k.width, k.height], dtype=float)
+        self._shapes = np.array(
+            [look.radius, look.height, look.jersey_bottom, look.jersey_top, field.ball_radius]
+        )
+        self._columns = np.sort(np.asarray(grid.columns, dtype=float))
+        self._scan = np.array([grid.row_step, grid.min_width_px, field.line_width], dtype=float)
+        per_line = len(self._columns) + k.height // max(grid.row_step, 1) + 2
+        self.points = np.empty((2, (len(self._segments) + 2) * per_line))
+        self.crossings = np.empty((len(self._crossings), 3))
+        self.objects = np.empty((0, 5))
+        self._robots = np.empty((0, 3))
 
-    # -- one frame -----------------------------------------------------------------------------
-
-    def view(self, frame: SensorFrame) -> FrameView:
+    def look_at(self, frame: SensorFrame) -> Seen:
+        """Fill ``objects``, ``crossings`` and ``points`` with what ``frame`` shows."""
         head, pose = frame.head, frame.pose
         h, pan, tilt = head.camera_height, head.pan, head.tilt
         if not (0.0 < h <= MAX_CAMERA_HEIGHT and abs(pan) <= math.pi and abs(tilt) <= math.pi / 2):
             Camera.from_head(head, self.k)  # raises the camera's own error, naming the value
-        right, down, forward = _rotation_rows(pan, tilt, 0.0)
-        c, s = math.cos(pose.theta), math.sin(pose.theta)
-        # field point (X, Y, Z) to camera: axis . (c dX + s dY, -s dX + c dY, Z - h)
-        axes = [(a[0] * c - a[1] * s, a[0] * s + a[1] * c, a[2]) for a in (right, down, forward)]
-        me = (pose.x, pose.y)
-        others = [
-            r
-            for r in frame.robots
-            if not r.penalized and (r.pose.x - me[0]) ** 2 + (r.pose.y - me[1]) ** 2 > 1e-12
+        robots = np.array(
+            [(r.pose.x, r.pose.y, r.penalized) for r in frame.robots], dtype=float
+        ).reshape(-1, 3)
+        if len(self.objects) < self.first_robot + len(robots):
+            self.objects = np.empty((self.first_robot + len(robots), 5))
+        bx, by = frame.ball
+        return Seen(
+            *look(
+                pose.x, pose.y, pose.theta, h, pan, tilt, bx, by, robots, self._lens,
+                self._shapes, self._landmarks, self._goal_posts, self._crossings,
+                self._segments, self._circle, self._columns, self._scan, self.objects,
+                self.crossings, self.points,
+            )
+        )  # fmt: skip
+
+    def view(self, frame: SensorFrame) -> FrameView:
+        seen = self.look_at(frame)
+        objects = []
+        for row, x, y, cut, foot in self.objects[: seen.objects].tolist():
+            row = int(row)
+            if row == 0:
+                kind, name = "ball", "ball"
+            elif row < self.first_robot:
+                kind, name = self.landmarks[row - 1]
+            else:
+                kind, name = "robot", frame.robots[row - self.first_robot].id.team
+            objects.append(Sighting(kind, name, x, y, bool(cut), bool(foot)))
+        crossings = [
+            (x, y, self.crossing_kinds[int(i)])
+            for x, y, i in self.crossings[: seen.crossings].tolist()
         ]
-        everyone = [to_body(r.pose.x - me[0], r.pose.y - me[1], c, s) for r in others]
-        frame_ = ViewFrame(me, c, s, h, pan, axes, (right, down, forward), everyone, None)
-        objects = self._objects(frame_, frame, others)  # (its reference point may be outside)
-        # a point inside the image can only hide behind a robot reaching into the image
-        near = [q for q, r in zip(everyone, others, strict=True) if self._reaches_image(frame_, r)]
-        frame_ = frame_._replace(occluders=near, wedges=wedges(near, h, pan, self.look))
-        crossings = self._visible_crossings(frame_)
-        xs, ys = self.lines.points(frame_, tilt)
+        xs, ys = self.points[:, : seen.points].tolist()
         return FrameView(objects, crossings, xs, ys)
 
-    # -- objects -------------------------------------------------------------------------------
 
-    def _objects(
-        self, fr: ViewFrame, frame: SensorFrame, others: list[RobotTruth]
-    ) -> list[Sighting]:
-        """Ball, landmarks and robots reaching into the image, farthest first (as ``Scene``)."""
-        f, lk, k = self.field, self.look, self.k
-        bx, by = frame.ball
-        rb = f.ball_radius
-        items = [("ball", "ball", bx, by, 0.0, 2 * rb, rb, rb)]
-        items += self._landmarks
-        items += [
-            ("robot", r.id.team, r.pose.x, r.pose.y, lk.jersey_bottom, lk.jersey_top, lk.radius,
-             lk.jersey_bottom)
-            for r in others
-        ]  # fmt: skip
-        (ax, ay, az), (dx_, dy_, dz), (gx, gy, gz) = fr.axes
-        px, py, h = fr.me[0], fr.me[1], fr.h
-        images: list[ObjectImage | None] = []
-        for i, (_, _, x, y, zb, zt, half, _) in enumerate(items):
-            ex, ey = x - px, y - py
-            f0 = gx * ex + gy * ey
-            hb, ht = zb - h, zt - h
-            zcb, zct = f0 + gz * hb, f0 + gz * ht
-            if zcb <= NEAR or zct <= NEAR:  # (partly) behind the camera: not drawn
-                images.append(None)
-                continue
-            r0, d0 = ax * ex + ay * ey, dx_ * ex + dy_ * ey
-            bottom, top = (r0 + az * hb, d0 + dz * hb, zcb), (r0 + az * ht, d0 + dz * ht, zct)
-            images.append(object_image(bottom, top, half, k, ball=i == 0))
-        span_goals(images, self._goal_posts, 1)
-        seen = []
-        for (kind, name, x, y, _, _, _, mid), image in zip(items, images, strict=True):
-            if not in_view(image, k):
-                continue
-            box = image.box
-            if kind in LANDMARK_KINDS and (box[0] < 0 or box[2] > k.width):
-                continue  # the image mode needs both sides of a goal, post or beacon
-            bx, by = to_body(x - px, y - py, fr.c, fr.s)
-            if fr.occluders and hidden(fr, lk, bx * (1 - 1e-3), by * (1 - 1e-3), mid):
-                continue
-            seen.append(
-                (image.depth, Sighting(kind, name, bx, by, is_cut(box, k), box[3] <= k.height))
-            )
-        seen.sort(key=lambda dv: -dv[0])
-        return [v for _, v in seen]
-
-    def _reaches_image(self, fr: ViewFrame, robot: RobotTruth) -> bool:
-        """Whether a robot's cylinder at field (x, y) may cover some pixel (conservatively):
-        only such a robot can hide anything the image shows."""
-        k, lk = self.k, self.look
-        (ax, ay, az), (dx_, dy_, dz), (gx, gy, gz) = fr.axes
-        ex, ey = robot.pose.x - fr.me[0], robot.pose.y - fr.me[1]
-        r0, d0, f0 = ax * ex + ay * ey, dx_ * ex + dy_ * ey, gx * ex + gy * ey
-        us, vs = [], []
-        for z in (-fr.h, lk.height - fr.h):
-            depth = f0 + gz * z
-            if depth <= lk.radius + NEAR:
-                if depth < -lk.radius:
-                    return False  # wholly behind the camera
-                return True  # too near to bound: keep it
-            grow = 2 + 1.5 * max(k.fx, k.fy) * lk.radius / (depth - lk.radius)
-            u, v = k.cx + k.fx * (r0 + az * z) / depth, k.cy + k.fy * (d0 + dz * z) / depth
-            us += (u - grow, u + grow)
-            vs += (v - grow, v + grow)
-        return max(us) >= 0 and min(us) <= k.width and max(vs) >= 0 and min(vs) <= k.height
-
-    # -- crossings -----------------------------------------------------------------------------
-
-    def _visible_crossings(self, fr: ViewFrame) -> list[tuple[float, float, str]]:
-        k, m = self.k, CROSSING_MARGIN
-        (ax, ay, az), (dx_, dy_, dz), (gx, gy, gz) = fr.axes
-        px, py, h = fr.me[0], fr.me[1], fr.h
-        out = []
-        for x, y, kind in self._crossings:
-            ex, ey = x - px, y - py
-            z = gx * ex + gy * ey - gz * h
-            if z <= NEAR:
-                continue
-            u = k.cx + k.fx * (ax * ex + ay * ey - az * h) / z
-            if u < m or u > k.width - m:
-                continue
-            v = k.cy + k.fy * (dx_ * ex + dy_ * ey - dz * h) / z
-            if v < m or v > k.height - m:
-                continue
-            bx, by = to_body(ex, ey, fr.c, fr.s)
-            if fr.occluders and hidden(fr, self.look, bx, by, 0.0):
-                continue
-            out.append((bx, by, kind))
-        return out
+@kernel
+def look(
+    px: float, py: float, theta: float, h: float, pan: float, tilt: float, bx: float,
+    by: float, robots: np.ndarray, lens: np.ndarray, shapes: np.ndarray,
+    landmarks: np.ndarray, goal_posts: np.ndarray, crossings: np.ndarray,
+    segments: np.ndarray, circle: np.ndarray, columns: np.ndarray, scan_lines: np.ndarray,
+    objects_out: np.ndarray, crossings_out: np.ndarray, points_out: np.ndarray,
+) -> tuple[int, int, int]:  # fmt: skip
+    """One frame's view (see ``FastView``): the robot at (px, py, theta), its camera at
+    height h panned and tilted, the ball at (bx, by), ``robots`` rows field x, y, penalized
+    (the robot itself among them). Returns the counts of objects, crossings and points."""
+    fr = view_frame(px, py, theta, h, pan, tilt)
+    k = Lens(lens[0], lens[1], lens[2], lens[3], lens[4], lens[5])
+    radius, top = shapes[RADIUS], shapes[HEIGHT]
+    # the other robots on the field: the object rows after the landmarks
+    first = 1 + len(landmarks)
+    items = np.empty((first + len(robots), 7))
+    items[0] = (bx, by, 0.0, 2 * shapes[BALL_RADIUS], shapes[BALL_RADIUS],
+                shapes[BALL_RADIUS], 0.0)  # fmt: skip
+    items[1:first] = landmarks
+    which = np.empty(len(robots), dtype=np.int64)
+    everyone = np.empty((len(robots), 2))
+    near = np.empty((len(robots), 2))
+    n_others = n_near = 0
+    for j in range(len(robots)):
+        ex, ey = robots[j, 0] - px, robots[j, 1] - py
+        if robots[j, 2] or ex * ex + ey * ey <= 1e-12:
+            continue
+        jersey = shapes[JERSEY_BOTTOM]
+        items[first + n_others] = (robots[j, 0], robots[j, 1], jersey, shapes[JERSEY_TOP],
+                                   radius, jersey, 0.0)  # fmt: skip
+        which[n_others] = j
+        everyone[n_others] = (fr.c * ex + fr.s * ey, -fr.s * ex + fr.c * ey)
+        if reaches_image(fr, k, robots[j, 0], robots[j, 1], radius, top):
+            near[n_near] = everyone[n_others]
+            n_near += 1
+        n_others += 1
+    # any robot may hide an object (whose reference point may be outside the image); a
+    # point inside the image only a robot reaching into the image
+    sh = shadows(everyone[:n_others], h, pan, radius, top)
+    n_obj = visible_objects(fr, k, sh, items[: first + n_others], goal_posts, objects_out)
+    for i in range(n_obj):
+        row = int(objects_out[i, ROW])
+        if row >= first:
+            objects_out[i, ROW] = first + which[row - first]
+    sh = shadows(near[:n_near], h, pan, radius, top)
+    n_cross = visible_crossings(fr, k, sh, crossings, crossings_out)
+    sc = scan(fr, k, columns, scan_lines[0], scan_lines[1], scan_lines[2])
+    n_pts = line_points(fr, k, sc, sh, segments, circle, points_out)
+    return n_obj, n_cross, n_pts

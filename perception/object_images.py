@@ -2,7 +2,10 @@
 
 An object is known by the camera coordinates of its lowest and highest coloured points on its
 axis and its half width; the ball is a sphere seen as a circle. Shared by ``Scene`` (which the
-renderer draws) and the geometric mode's ``FastView``, so both see the same boxes.
+renderer draws) and the geometric mode's ``FastView``, so both see the same boxes: the
+arithmetic is written once, as kernels of plain numbers (``image_box``, ``box_in_view``,
+``box_is_cut``, ``goal_span``) that compiled code calls directly and the Python functions
+below call uncompiled (``.py_func``: for a few objects a frame, cheaper than a kernel call).
 """
 
 from __future__ import annotations
@@ -11,6 +14,7 @@ import math
 from typing import NamedTuple
 
 from perception.camera import NEAR, CameraIntrinsics
+from perception.jit import kernel
 
 Vec = tuple[float, float, float]
 Box = tuple[float, float, float, float]  # u0, v0, u1, v1
@@ -24,6 +28,60 @@ class ObjectImage(NamedTuple):
     depth: float  # the nearer of the two points' depths
 
 
+@kernel
+def image_box(
+    xb: float,
+    yb: float,
+    zb: float,
+    xt: float,
+    yt: float,
+    zt: float,
+    half: float,
+    fx: float,
+    fy: float,
+    cx: float,
+    cy: float,
+    ball: bool,
+) -> tuple[float, float, float, float, float, float, float, float]:
+    """``(u0, v0, u1, v1, u, v, size, depth)`` of an object whose lowest and highest points
+    are (xb, yb, zb) and (xt, yt, zt) in camera coordinates, both in front of the lens."""
+    depth = zb if zb < zt else zt
+    if ball:  # a sphere: its centre and the box of its circle
+        x, y, z = (xb + xt) / 2, (yb + yt) / 2, (zb + zt) / 2
+        u, v = cx + fx * x / z, cy + fy * y / z
+        size = fx * half / math.sqrt(max(z * z - half * half, NEAR * NEAR))
+        return u - size, v - size, u + size, v + size, u, v, size, depth
+    ub, vb = cx + fx * xb / zb, cy + fy * yb / zb
+    ut, vt = cx + fx * xt / zt, cy + fy * yt / zt
+    size = fx * half / depth
+    return min(ub, ut) - size, min(vb, vt), max(ub, ut) + size, max(vb, vt), ub, vb, size, depth
+
+
+@kernel
+def goal_span(a_u0: float, a_u1: float, b_u0: float, b_u1: float) -> tuple[float, float, float]:
+    """A goal's sides and half width from its two posts' box sides."""
+    u0, u1 = min(a_u0, b_u0), max(a_u1, b_u1)
+    return u0, u1, (u1 - u0) / 2
+
+
+@kernel
+def box_in_view(
+    u0: float, v0: float, u1: float, v1: float, size: float, width: float, height: float
+) -> bool:
+    """Large enough to be seen (half a pixel) and reaching into the image."""
+    return not (size < 0.5 or u1 < 0 or u0 > width or v1 < 0 or v0 > height)
+
+
+@kernel
+def box_is_cut(u0: float, v0: float, u1: float, v1: float, width: float, height: float) -> bool:
+    """Partly outside the image."""
+    return u0 < 0 or u1 > width or v0 < 0 or v1 > height
+
+
+_image_box, _goal_span = image_box.py_func, goal_span.py_func
+_box_in_view, _box_is_cut = box_in_view.py_func, box_is_cut.py_func
+
+
 def object_image(
     bottom: Vec, top: Vec, half: float, k: CameraIntrinsics, ball: bool = False
 ) -> ObjectImage | None:
@@ -31,18 +89,10 @@ def object_image(
     (xb, yb, zb), (xt, yt, zt) = bottom, top
     if zb <= NEAR or zt <= NEAR:
         return None
-    fx, fy, cx, cy = k.fx, k.fy, k.cx, k.cy
-    depth = zb if zb < zt else zt
-    if ball:  # a sphere: its centre and the box of its circle
-        x, y, z = (xb + xt) / 2, (yb + yt) / 2, (zb + zt) / 2
-        u, v = cx + fx * x / z, cy + fy * y / z
-        size = fx * half / math.sqrt(max(z * z - half * half, NEAR * NEAR))
-        return ObjectImage((u - size, v - size, u + size, v + size), u, v, size, depth)
-    ub, vb = cx + fx * xb / zb, cy + fy * yb / zb
-    ut, vt = cx + fx * xt / zt, cy + fy * yt / zt
-    size = fx * half / depth
-    box = (min(ub, ut) - size, min(vb, vt), max(ub, ut) + size, max(vb, vt))
-    return ObjectImage(box, ub, vb, size, depth)
+    u0, v0, u1, v1, u, v, size, depth = _image_box(
+        xb, yb, zb, xt, yt, zt, half, k.fx, k.fy, k.cx, k.cy, ball
+    )
+    return ObjectImage((u0, v0, u1, v1), u, v, size, depth)
 
 
 def span_goals(
@@ -55,19 +105,16 @@ def span_goals(
         if goal is None or a is None or b is None:
             images[first + g] = None
             continue
-        u0, u1 = min(a.box[0], b.box[0]), max(a.box[2], b.box[2])
+        u0, u1, size = _goal_span(a.box[0], a.box[2], b.box[0], b.box[2])
         box = (u0, goal.box[1], u1, goal.box[3])
-        images[first + g] = goal._replace(box=box, size=(u1 - u0) / 2)
+        images[first + g] = goal._replace(box=box, size=size)
 
 
 def in_view(image: ObjectImage | None, k: CameraIntrinsics) -> bool:
     """Large enough to be seen (half a pixel) and reaching into the image."""
-    if image is None or image.size < 0.5:
-        return False
-    u0, v0, u1, v1 = image.box
-    return not (u1 < 0 or u0 > k.width or v1 < 0 or v0 > k.height)
+    return image is not None and _box_in_view(*image.box, image.size, k.width, k.height)
 
 
 def is_cut(box: Box, k: CameraIntrinsics) -> bool:
     """Partly outside the image."""
-    return box[0] < 0 or box[2] > k.width or box[1] < 0 or box[3] > k.height
+    return _box_is_cut(*box, k.width, k.height)

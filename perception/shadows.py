@@ -8,88 +8,130 @@ ground, the wedge of the robot's tangents from the camera's foot beyond the robo
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
-from perception.scene import RobotLook
-from perception.view_frame import ViewFrame, Wedge, bearing
+import numpy as np
+
+from perception.jit import kernel
+from perception.view_frame import bearing
 
 
-def hidden(fr: ViewFrame, look: RobotLook, x: float, y: float, z: float) -> bool:
+class Shadows(NamedTuple):
+    """The robots that may hide points from the camera, in the body frame."""
+
+    occluders: np.ndarray  # (n, 2) their positions
+    # (n, 8) per robot: its position, the directions of its two tangents from the camera's
+    # foot, their bearings from the camera's axis (a little widened)
+    wedges: np.ndarray
+    by_wedge: bool  # the wedge test holds (see ``shadows``)
+    h: float  # camera height
+    pan: float
+    radius: float  # of the robots' cylinders
+    top: float  # their height
+
+
+@kernel
+def shadows(occluders: np.ndarray, h: float, pan: float, radius: float, top: float) -> Shadows:
+    """The shadows of robots at ``occluders``. The wedge test does not hold for a camera
+    above the robots' tops, whose rays may pass over them, or with a robot over the foot:
+    then points are tested against every robot."""
+    n = len(occluders)
+    wedges = np.empty((n, 8))
+    by_wedge = h < top
+    for i in range(n if by_wedge else 0):
+        qx, qy = occluders[i, 0], occluders[i, 1]
+        dist = math.hypot(qx, qy)
+        if dist <= radius:
+            by_wedge = False
+            break
+        sw = radius / dist
+        cw = math.sqrt(1.0 - sw * sw)
+        ux, uy = qx / dist, qy / dist
+        axis, half = bearing(qx, qy, pan), math.asin(sw) + 1e-6
+        wedges[i] = (qx, qy, ux * cw + uy * sw, uy * cw - ux * sw,
+                     ux * cw - uy * sw, uy * cw + ux * sw, axis - half, axis + half)  # fmt: skip
+    return Shadows(occluders, wedges, by_wedge, h, pan, radius, top)
+
+
+@kernel
+def hides(
+    qx: float, qy: float, x: float, y: float, z: float, dist: float, h: float, radius: float,
+    top: float,
+) -> bool:  # fmt: skip
+    """Whether the robot at (qx, qy) hides body point (x, y, z), ``dist`` from the camera's
+    foot at height h (plain numbers: a kernel called this often does not take a tuple)."""
+    along = (x * qx + y * qy) / dist
+    if along <= 0 or along >= dist or abs(x * qy - y * qx) / dist >= radius:
+        return False
+    return h + (z - h) * max(along - radius, 0.0) / dist < top  # not passing over
+
+
+@kernel
+def hidden(sh: Shadows, x: float, y: float, z: float) -> bool:
     """Whether body point (x, y, z) hides behind a nearer robot's cylinder."""
     dist = math.hypot(x, y)
     if dist < 1e-9:
         return False
-    rad, h, top = look.radius, fr.h, look.height
-    for qx, qy in fr.occluders:
-        along = (x * qx + y * qy) / dist
-        if along <= 0 or along >= dist or abs(x * qy - y * qx) / dist >= rad:
-            continue
-        if h + (z - h) * max(along - rad, 0.0) / dist < top:  # not passing over it
+    q = sh.occluders
+    for i in range(len(q)):
+        if hides(q[i, 0], q[i, 1], x, y, z, dist, sh.h, sh.radius, sh.top):
             return True
     return False
 
 
-def wedges(
-    robots: list[tuple[float, float]], h: float, pan: float, look: RobotLook
-) -> list[Wedge] | None:
-    """Each robot's position, the two tangents from the camera's foot to its cylinder and
-    their bearings from the camera's axis, a little widened (None where the interval test
-    does not hold: a camera above the robots' tops, whose rays may pass over them, or a
-    robot over the foot)."""
-    rad = look.radius
-    if h >= look.height:
-        return None
-    out = []
-    for qx, qy in robots:
-        dist = math.hypot(qx, qy)
-        if dist <= rad:
-            return None
-        sw = rad / dist
-        cw = math.sqrt(1.0 - sw * sw)
-        ux, uy = qx / dist, qy / dist
-        axis, half = bearing(qx, qy, pan), math.asin(sw) + 1e-6
-        e1 = (ux * cw + uy * sw, uy * cw - ux * sw)
-        e2 = (ux * cw - uy * sw, uy * cw + ux * sw)
-        out.append((qx, qy, *e1, *e2, axis - half, axis + half))
-    return out
-
-
-def shadowed(fr: ViewFrame, look: RobotLook, x: float, y: float) -> bool:
+@kernel
+def shadowed(sh: Shadows, x: float, y: float) -> bool:
     """``hidden`` for a ground point, trying only robots whose shadow's bearings hold it."""
-    if fr.wedges is None:
-        return hidden(fr, look, x, y, 0.0)
-    at = bearing(x, y, fr.pan)
-    near = [w[:2] for w in fr.wedges if w[6] <= at <= w[7]]
-    return bool(near) and hidden(fr._replace(occluders=near), look, x, y, 0.0)
+    if not sh.by_wedge:
+        return hidden(sh, x, y, 0.0)
+    dist = math.hypot(x, y)
+    if dist < 1e-9:
+        return False
+    at = bearing(x, y, sh.pan)
+    w = sh.wedges
+    for i in range(len(w)):
+        if w[i, 6] <= at <= w[i, 7]:
+            if hides(w[i, 0], w[i, 1], x, y, 0.0, dist, sh.h, sh.radius, sh.top):
+                return True
+    return False
 
 
+@kernel
 def unshadowed(
-    fr: ViewFrame,
-    look: RobotLook,
-    ts: list[float],
+    sh: Shadows,
+    ts: np.ndarray,
+    n: int,
     t0: float,
     t1: float,
     x0: float,
     y0: float,
     dx: float,
     dy: float,
-) -> list[float]:
-    """The parameters t of points x0 + t dx (body frame, on the ground) no robot hides.
+) -> int:
+    """Keep in ``ts[:n]`` (in order) the parameters t of points x0 + t dx (body frame, on the
+    ground, t0 <= t <= t1) no robot hides; returns how many.
 
     A robot at q hides the ground points p seen past it: those in the wedge of its
     tangents from the camera's foot, |p x q| < r |p| with p . q > 0, and beyond it,
     p . q < |p|^2. Along the line the wedge is an interval of t and the second condition
     a quadratic, so each robot hides at most two intervals.
     """
-    if fr.wedges is None:
-        return [t for t in ts if not hidden(fr, look, x0 + t * dx, y0 + t * dy, 0.0)]
+    if not sh.by_wedge:
+        kept = 0
+        for i in range(n):
+            if not hidden(sh, x0 + ts[i] * dx, y0 + ts[i] * dy, 0.0):
+                ts[kept] = ts[i]
+                kept += 1
+        return kept
     # only robots whose shadow's bearings meet the bearings of this part of the line
-    a0 = bearing(x0 + t0 * dx, y0 + t0 * dy, fr.pan)
-    a1 = bearing(x0 + t1 * dx, y0 + t1 * dy, fr.pan)
+    a0 = bearing(x0 + t0 * dx, y0 + t0 * dy, sh.pan)
+    a1 = bearing(x0 + t1 * dx, y0 + t1 * dy, sh.pan)
     left, right = (a0, a1) if a0 < a1 else (a1, a0)
-    shadows: list[tuple[float, float]] = []
-    for qx, qy, e1x, e1y, e2x, e2y, b0, b1 in fr.wedges:
-        if b1 < left or b0 > right:
+    w = sh.wedges
+    for i in range(len(w)):
+        if w[i, 7] < left or w[i, 6] > right:
             continue
+        qx, qy, e1x, e1y, e2x, e2y = w[i, 0], w[i, 1], w[i, 2], w[i, 3], w[i, 4], w[i, 5]
         # inside both tangents: cross(e1, p) > 0 and cross(p, e2) > 0, linear in t
         lo, hi = -math.inf, math.inf
         for c0, c1 in ((e1x * y0 - e1y * x0, e1x * dy - e1y * dx),
@@ -109,13 +151,21 @@ def unshadowed(
         qc = x0 * x0 + y0 * y0 - (x0 * qx + y0 * qy)
         disc = qb * qb - 4 * qa * qc
         if disc <= 0:
-            shadows.append((lo, hi))
+            n = _cut(ts, n, lo, hi)
             continue
         root = math.sqrt(disc)
         r1, r2 = (-qb - root) / (2 * qa), (-qb + root) / (2 * qa)
-        shadows += [(lo, min(hi, r1)), (max(lo, r2), hi)]
-    lo, hi = min(ts), max(ts)
-    for a, b in shadows:
-        if a < hi and b > lo:  # a shadow over some of the points
-            ts = [t for t in ts if not a < t < b]
-    return ts
+        n = _cut(ts, n, lo, min(hi, r1))
+        n = _cut(ts, n, max(lo, r2), hi)
+    return n
+
+
+@kernel
+def _cut(ts: np.ndarray, n: int, a: float, b: float) -> int:
+    """Drop from ``ts[:n]`` the values strictly between a and b, in place; returns the count."""
+    kept = 0
+    for i in range(n):
+        if not a < ts[i] < b:
+            ts[kept] = ts[i]
+            kept += 1
+    return kept

@@ -36,6 +36,8 @@ class CameraIntrinsics:
     fy: float = field(init=False, repr=False, compare=False)
     cx: float = field(init=False, repr=False, compare=False)
     cy: float = field(init=False, repr=False, compare=False)
+    # fx, fy, cx, cy, width, height: the intrinsics as compiled kernels take them
+    vector: np.ndarray = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         for name in ("width", "height"):
@@ -52,6 +54,9 @@ class CameraIntrinsics:
         object.__setattr__(self, "fy", self.height / 2 / math.tan(self.vfov / 2))
         object.__setattr__(self, "cx", self.width / 2)
         object.__setattr__(self, "cy", self.height / 2)
+        vector = np.array([self.fx, self.fy, self.cx, self.cy, self.width, self.height], float)
+        vector.flags.writeable = False
+        object.__setattr__(self, "vector", vector)
 
 
 ERS7 = CameraIntrinsics()

@@ -17,7 +17,7 @@ from functools import lru_cache
 import cv2
 import numpy as np
 
-from perception.camera import NEAR, Camera, CameraIntrinsics
+from perception.camera import NEAR, Camera
 from perception.colors import PALETTE, SURFACE_CLASS
 from perception.render_kernels import (
     LIMIT,
@@ -165,7 +165,7 @@ class Renderer:
             offset,
             cam.rotation,
             cam.height,
-            _intrinsics_vector(cam.intrinsics),
+            cam.intrinsics.vector,
         )
         starts, counts = start.tolist(), count.tolist()
         for j, color in items:
@@ -219,12 +219,6 @@ WALL_ORDER = ("yellow", "skyblue")
 
 
 @lru_cache(maxsize=4)
-def _intrinsics_vector(k: CameraIntrinsics) -> np.ndarray:
-    """``fx, fy, cx, cy, width, height`` for the kernels."""
-    return np.array([k.fx, k.fy, k.cx, k.cy, k.width, k.height], dtype=float)
-
-
-@lru_cache(maxsize=4)
 def _goal_walls(f: FieldGeometry) -> np.ndarray:
     """Field-frame quads (6, 4, 3) of the goals in ``WALL_ORDER``: back wall, then the two
     side walls (the mouth open)."""
@@ -256,7 +250,7 @@ def _ground_quads(scene: Scene) -> np.ndarray:
         feats.stripe_corners,
         m,
         offset,
-        _intrinsics_vector(scene.camera.intrinsics),
+        scene.camera.intrinsics.vector,
         2 * NEAR + scene.field.line_width,
     )
 

@@ -118,19 +118,22 @@ def _column_grid(
 
 @dataclass(frozen=True, eq=False)
 class FlatScan:
-    """Scan lines laid end to end in one flat array, so that one pass covers them all.
+    """Scan lines laid end to end, so that one pass covers them all.
 
-    Sample ``i`` reads image pixel ``pixel[i]`` (flat index ``v * width + u``) on scan line
-    ``line[i]``; ``start`` (L,) is each line's first sample, ``lowest`` (L,) its first position
-    below the horizon. For straight lines, the image point of a (continuous) position ``p`` on
-    line ``l`` is ``base[l] + p * along[l]``; rolled lines (``base`` empty) interpolate their
-    pixels. ``row`` (L,) is the image row a line scans along, -1 for a column (straight lines
-    only).
+    Line ``l`` holds samples ``start[l]`` .. ``start[l + 1] - 1`` (``start`` (L + 1,)); sample
+    ``i`` reads image pixel ``pixel[i]`` (flat index ``v * width + u``). Straight lines (image
+    columns and rows) also give it as ``first[l] + (i - start[l]) * stride[l]``, which kernels
+    read faster than an index array (``first`` and ``stride`` are empty for rolled lines).
+    ``lowest`` (L,) is each line's first position below the horizon. For straight lines, the
+    image point of a (continuous) position ``p`` on line ``l`` is ``base[l] + p * along[l]``;
+    rolled lines (``base`` empty) interpolate their pixels. ``row`` (L,) is the image row a
+    line scans along, -1 for a column (straight lines only).
     """
 
     pixel: np.ndarray
-    line: np.ndarray
     start: np.ndarray
+    first: np.ndarray
+    stride: np.ndarray
     lowest: np.ndarray
     base: np.ndarray
     along: np.ndarray
@@ -173,7 +176,9 @@ def _column_scan(
     )
     along = np.concatenate([np.tile([0.0, 1.0], (n_cols, 1)), np.tile([1.0, 0.0], (len(rows), 1))])
     lengths = [height] * n_cols + [width] * len(rows)
-    return _flat(pixel, lengths, np.zeros(len(lengths)), base, along, row)
+    line_first = np.concatenate([cols, rows * width])
+    stride = np.concatenate([np.full(n_cols, width), np.ones(len(rows), np.intp)])
+    return _flat(pixel, lengths, np.zeros(len(lengths)), base, along, row, line_first, stride)
 
 
 @lru_cache(maxsize=1024)
@@ -184,7 +189,7 @@ def _below_horizon(scan: FlatScan, top: int, first_row: int) -> FlatScan:
     assert row is not None
     lowest = np.where(row >= first_row, -np.inf, np.inf)
     lowest[row < 0] = top + 1.0
-    return replace(scan, lowest=lowest + scan.start)
+    return replace(scan, lowest=lowest + scan.start[:-1])
 
 
 def _flat(
@@ -194,16 +199,22 @@ def _flat(
     base: np.ndarray | None = None,
     along: np.ndarray | None = None,
     row: np.ndarray | None = None,
+    first: np.ndarray | None = None,
+    stride: np.ndarray | None = None,
 ) -> FlatScan:
     """A ``FlatScan`` from its samples' pixels and the lines' lengths; ``lowest``, ``base``
     and ``along`` per line in positions along the line (made flat here)."""
-    start = np.concatenate([[0], np.cumsum(lengths)[:-1]]).astype(np.intp)
-    line = np.repeat(np.arange(len(lengths)), lengths)
+    start = np.concatenate([[0], np.cumsum(lengths)]).astype(np.intp)
     if base is None or along is None:
         base = along = np.zeros((0, 2))
     else:
-        base = base - start[:, None] * along
-    return FlatScan(pixel.astype(np.intp), line, start, lowest + start, base, along, row)
+        base = base - start[:-1, None] * along
+    none = np.zeros(0, np.intp)
+    return FlatScan(
+        pixel.astype(np.intp), start, none if first is None else first.astype(np.intp),
+        none if stride is None else stride.astype(np.intp), lowest + start[:-1], base, along,
+        row,
+    )  # fmt: skip
 
 
 @dataclass(frozen=True)

@@ -11,8 +11,12 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from perception.colors import ColorClass
+from perception.colortable import cell_class
 from perception.detect.context import VisionContext
+from perception.jit import kernel
 from perception.percepts import BallPercept
 
 CENTRE_PX_ERROR = 0.4  # expected error of the fitted centre, pixels
@@ -25,34 +29,65 @@ def detect_ball(ctx: VisionContext) -> BallPercept | None:
     if not found:
         return None
     blob = found[0]
-    lines, first, last = blob.lines, blob.first, blob.last
-    k = ctx.camera.intrinsics
-    # plain Python over the blob's few scan lines (cheaper than small array calls)
-    columns, rows = ctx.lines.pixels(lines, first)
-    u = [c + 0.5 for c in columns]
-    top = [float(r) for r in rows]
-    bottom = [r + 1.0 for r in ctx.lines.pixels(lines, last)[1]]
-    pts = [(ui, ti) for ui, ti in zip(u, top, strict=True) if ti > 0]
-    pts += [(ui, bi) for ui, bi in zip(u, bottom, strict=True) if bi < k.height]
-    # a full-resolution row through the middle for the left and right ends
-    mid = int((min(top) + max(bottom)) / 2)
-    step = ctx.lines.step
-    u0, u1 = int(min(u) - step - 1), int(max(u) + step + 1)
-    row = ctx.row_classes(mid, u0, u1)
-    if _ORANGE in row:
-        first_hit = row.index(_ORANGE) + max(u0, 0)
-        last_hit = len(row) - 1 - row[::-1].index(_ORANGE) + max(u0, 0)
-        if first_hit > 0:
-            pts.append((float(first_hit), mid + 0.5))
-        if last_hit < k.width - 1:
-            pts.append((last_hit + 1.0, mid + 0.5))
-    circle = _fit_circle(pts) if len(pts) >= 3 else None
-    if circle is None:  # too little outline: a box around the blob
-        cu, cv = (min(u) + max(u)) / 2, (min(top) + max(bottom)) / 2
-        radius = max((max(bottom) - min(top)) / 2, step / 2)
-    else:
-        cu, cv, radius = circle
+    columns, rows = ctx.lines.pixels(blob.lines, blob.first)
+    bottoms = ctx.lines.pixels(blob.lines, blob.last)[1]
+    cu, cv, radius = _ball_circle(
+        ctx.table.flat, ctx.image.reshape(-1), ctx.image.shape[1], ctx.image.shape[0],
+        np.array(columns, np.float64), np.array(rows, np.float64),
+        np.array(bottoms, np.float64), ctx.lines.step,
+    )  # fmt: skip
     return ball_percept(ctx, cu, cv, radius)
+
+
+@kernel
+def _ball_circle(
+    cells: np.ndarray,
+    image: np.ndarray,
+    width: int,
+    height: int,
+    columns: np.ndarray,
+    rows: np.ndarray,
+    bottom_rows: np.ndarray,
+    step: int,
+) -> tuple[float, float, float]:
+    """The ball's image circle (centre u, v and radius) from the blob's first and last
+    sample on each of its scan lines (``columns``, ``rows`` and ``bottom_rows``)."""
+    n = columns.size
+    pu = np.empty(2 * n + 2)
+    pv = np.empty(2 * n + 2)
+    k = 0
+    for i in range(n):  # the tops, then the bottoms, that are not on the image border
+        if rows[i] > 0:
+            pu[k], pv[k] = columns[i] + 0.5, rows[i]
+            k += 1
+    for i in range(n):
+        if bottom_rows[i] + 1.0 < height:
+            pu[k], pv[k] = columns[i] + 0.5, bottom_rows[i] + 1.0
+            k += 1
+    u_min, u_max = columns.min() + 0.5, columns.max() + 0.5
+    v_min, v_max = rows.min(), bottom_rows.max() + 1.0
+    # a full-resolution row through the middle for the left and right ends
+    mid = int((v_min + v_max) / 2)
+    u0, u1 = max(int(u_min - step - 1), 0), min(int(u_max + step + 1), width)
+    row = min(max(mid, 0), height - 1) * width
+    first_hit = last_hit = -1
+    for u in range(u0, u1):
+        if cell_class(cells, image, row + u) == _ORANGE:
+            last_hit = u
+            if first_hit < 0:
+                first_hit = u
+    if first_hit > 0:
+        pu[k], pv[k] = float(first_hit), mid + 0.5
+        k += 1
+    if 0 <= last_hit < width - 1:
+        pu[k], pv[k] = last_hit + 1.0, mid + 0.5
+        k += 1
+    if k >= 3:
+        ok, cu, cv, radius = _fit_circle(pu[:k], pv[:k])
+        if ok:
+            return cu, cv, radius
+    # too little outline: a box around the blob
+    return (u_min + u_max) / 2, (v_min + v_max) / 2, max((v_max - v_min) / 2, step / 2)
 
 
 def ball_percept(ctx: VisionContext, cu: float, cv: float, radius: float) -> BallPercept | None:
@@ -81,12 +116,14 @@ def ball_percept(ctx: VisionContext, cu: float, cv: float, radius: float) -> Bal
     return BallPercept(distance, bearing, by_size, by_geometry)
 
 
-def _fit_circle(pts: list[tuple[float, float]]) -> tuple[float, float, float] | None:
+@kernel
+def _fit_circle(us: np.ndarray, vs: np.ndarray) -> tuple[bool, float, float, float]:
     """Algebraic least-squares circle through outline points (u, v): the normal equations
-    of 2 u a + 2 v b + c = u^2 + v^2, solved by Cramer's rule in plain floats."""
-    n = float(len(pts))
+    of 2 u a + 2 v b + c = u^2 + v^2, solved by Cramer's rule; whether there is one."""
+    n = float(us.size)
     sx = sy = sxx = syy = sxy = rx = ry = r1 = 0.0
-    for x, y in pts:
+    for i in range(us.size):
+        x, y = us[i], vs[i]
         q = x * x + y * y
         sx += x
         sy += y
@@ -97,20 +134,26 @@ def _fit_circle(pts: list[tuple[float, float]]) -> tuple[float, float, float] | 
         ry += q * y
         r1 += q
     # rows (2x, 2y, 1) . (a, b, c): A^T A and A^T r with the factors of two folded in
-    m = ((4 * sxx, 4 * sxy, 2 * sx), (4 * sxy, 4 * syy, 2 * sy), (2 * sx, 2 * sy, n))
-    r = (2 * rx, 2 * ry, r1)
+    m = np.array([[4 * sxx, 4 * sxy, 2 * sx], [4 * sxy, 4 * syy, 2 * sy], [2 * sx, 2 * sy, n]])
+    r = np.array([2 * rx, 2 * ry, r1])
     det = _det3(m)
-    if abs(det) < 1e-12 * max(1.0, abs(m[0][0] * m[1][1] * m[2][2])):
-        return None
-    cu = _det3(tuple((r[i], m[i][1], m[i][2]) for i in range(3))) / det
-    cv = _det3(tuple((m[i][0], r[i], m[i][2]) for i in range(3))) / det
-    c = _det3(tuple((m[i][0], m[i][1], r[i]) for i in range(3))) / det
+    if abs(det) < 1e-12 * max(1.0, abs(m[0, 0] * m[1, 1] * m[2, 2])):
+        return False, 0.0, 0.0, 0.0
+    solved = np.empty(3)
+    for j in range(3):  # Cramer: column j replaced by r
+        mj = m.copy()
+        mj[:, j] = r
+        solved[j] = _det3(mj) / det
+    cu, cv, c = solved[0], solved[1], solved[2]
     r2 = c + cu * cu + cv * cv
-    if not math.isfinite(r2) or r2 <= 0:
-        return None
-    return cu, cv, math.sqrt(r2)
+    if not np.isfinite(r2) or r2 <= 0:
+        return False, 0.0, 0.0, 0.0
+    return True, cu, cv, math.sqrt(r2)
 
 
-def _det3(m: tuple[tuple[float, float, float], ...]) -> float:
-    (a, b, c), (d, e, f), (g, h, i) = m
+@kernel
+def _det3(m: np.ndarray) -> float:
+    a, b, c = m[0, 0], m[0, 1], m[0, 2]
+    d, e, f = m[1, 0], m[1, 1], m[1, 2]
+    g, h, i = m[2, 0], m[2, 1], m[2, 2]
     return a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g)

@@ -26,34 +26,37 @@ def take_lines(
 ) -> tuple[np.ndarray, bool]:
     """Lines (K, 6) rows ``u, v, du, dv, t0, t1`` (a point, unit direction and range of t
     along it) from the hypotheses through ``pairs`` (H, 2) of ``points`` (N, 2): the one with
-    most inliers among the ``free`` points is taken, its inliers leave ``free`` (updated in
-    place), and so on while one has ``min_points``. Taken sets are fitted (and dropped when
-    short or bent) once ``budget`` are taken; taking goes on while fewer than ``budget`` lines
-    came of it. Also whether the hypotheses ran out."""
-    inliers = _inliers(points, pairs)
-    hypotheses, n = inliers.shape
+    most inliers among the ``free`` points is taken (the first of equals), its inliers leave
+    ``free`` (updated in place), and so on while one has ``min_points``. Taken sets are fitted
+    (and dropped when short or bent) once ``budget`` are taken; taking goes on while fewer
+    than ``budget`` lines came of it. Also whether the hypotheses ran out."""
+    near = _inliers(points, pairs)  # (N, H)
+    n, hypotheses = near.shape
+    count = np.zeros(hypotheses, np.intp)  # inliers among the free points
+    for i in range(n):
+        if free[i]:
+            for h in range(hypotheses):
+                count[h] += near[i, h]
     lines = np.empty((budget, 6))
     found = 0
     taken = np.zeros((budget, n), np.bool_)
     n_taken = 0
     while found < budget:
-        best, most = 0, -1
-        for h in range(hypotheses):
-            count = 0
-            for i in range(n):
-                count += inliers[h, i] and free[i]
-            if count > most:
-                best, most = h, count
-        exhausted = most < min_points
+        best = np.argmax(count)
+        exhausted = count[best] < min_points
         if not exhausted:
             for i in range(n):
-                taken[n_taken, i] = inliers[best, i] and free[i]
-                free[i] = free[i] and not inliers[best, i]
+                if free[i] and near[i, best]:
+                    taken[n_taken, i] = True
+                    free[i] = False
+                    for h in range(hypotheses):
+                        count[h] -= near[i, h]
             n_taken += 1
         if exhausted or found + n_taken == budget:
             for t in range(n_taken):
                 if _principal_line(points, taken[t], lines[found]):
                     found += 1
+                taken[t] = False
             n_taken = 0
         if exhausted:
             return lines[:found], True
@@ -62,10 +65,10 @@ def take_lines(
 
 @kernel
 def _inliers(points: np.ndarray, pairs: np.ndarray) -> np.ndarray:
-    """(H, N): the points within ``TOLERANCE_PX`` of the line through each pair (none for a
+    """(N, H): the points within ``TOLERANCE_PX`` of the line through each pair (none for a
     pair closer than ``MIN_PAIR_PX``)."""
     hypotheses, n = pairs.shape[0], points.shape[0]
-    near = np.zeros((hypotheses, n), np.bool_)
+    near = np.zeros((n, hypotheses), np.bool_)
     for h in range(hypotheses):
         pu, pv = points[pairs[h, 0], 0], points[pairs[h, 0], 1]
         du, dv = points[pairs[h, 1], 0] - pu, points[pairs[h, 1], 1] - pv
@@ -76,7 +79,7 @@ def _inliers(points: np.ndarray, pairs: np.ndarray) -> np.ndarray:
         a, b = -dv * inv, du * inv  # a u + b v + c = 0, (a, b) of unit length
         c = -(a * pu + b * pv)
         for i in range(n):
-            near[h, i] = abs(a * points[i, 0] + b * points[i, 1] + c) < TOLERANCE_PX
+            near[i, h] = abs(a * points[i, 0] + b * points[i, 1] + c) < TOLERANCE_PX
     return near
 
 

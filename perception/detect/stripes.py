@@ -28,9 +28,9 @@ def stripe_points(
 ) -> tuple[np.ndarray, np.ndarray]:
     """Image points (N, 2) of the stripes along ``scan`` and their ground points (N, 2, body
     frame), those whose ray meets the ground only. One kernel call."""
-    return _line_points(
-        table.flat, image.reshape(-1), scan.pixel, scan.line, scan.lowest, scan.base,
-        scan.along, image.shape[1], ray_map(camera), camera.height,
+    return _stripe_points(
+        table.flat, image.reshape(-1), scan.pixel, scan.start, scan.first, scan.stride,
+        scan.lowest, scan.base, scan.along, image.shape[1], ray_map(camera), camera.height,
     )  # fmt: skip
 
 
@@ -44,11 +44,13 @@ def ray_map(camera: Camera) -> np.ndarray:
 
 
 @kernel
-def _line_points(
+def _stripe_points(
     cells: np.ndarray,
     image: np.ndarray,
     pixel: np.ndarray,
-    line: np.ndarray,
+    start: np.ndarray,
+    first: np.ndarray,
+    stride: np.ndarray,
     lowest: np.ndarray,
     base: np.ndarray,
     along: np.ndarray,
@@ -56,8 +58,8 @@ def _line_points(
     ray: np.ndarray,
     height: float,
 ) -> tuple[np.ndarray, np.ndarray]:
-    first, last, rising = _edge_runs(image, pixel, line)
-    on, centre = _stripes(cells, image, pixel, line, lowest, first, last, rising)
+    runs = _edge_runs(image, pixel, start, first, stride)
+    on, centre = _stripes(cells, image, pixel, start, first, stride, lowest, *runs)
     n = on.size
     uv = np.empty((n, 2))
     for k in range(n):
@@ -75,30 +77,67 @@ def _line_points(
 
 
 @kernel
-def _edge_runs(
-    image: np.ndarray, pixel: np.ndarray, line: np.ndarray
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Runs of rising or falling brightness steps along the scan (step ``i`` goes from sample
-    ``i`` to ``i + 1``; steps from one line into the next are flat): each run's first and
-    last step and whether it rises."""
-    n = pixel.size
-    first = np.empty(n, np.intp)
-    last = np.empty(n, np.intp)
-    rising = np.empty(n, np.bool_)
-    runs = 0
-    for i in range(n - 1):
-        if line[i + 1] != line[i]:
-            continue
-        d = np.intp(image[3 * pixel[i + 1]]) - np.intp(image[3 * pixel[i]])
-        if -THRESHOLD <= d <= THRESHOLD:
-            continue
-        up = d > 0
-        if runs and last[runs - 1] == i - 1 and rising[runs - 1] == up:
-            last[runs - 1] = i
+def _pixel(
+    pixel: np.ndarray, start: np.ndarray, first: np.ndarray, stride: np.ndarray, li: int, i: int
+) -> int:
+    """The flat image index of sample ``i`` (on line ``li``) of a ``FlatScan``."""
+    if stride.size:
+        return first[li] + (i - start[li]) * stride[li]
+    return pixel[i]
+
+
+@kernel
+def _brightness(
+    image: np.ndarray, pixel: np.ndarray, start: np.ndarray, first: np.ndarray, stride: np.ndarray
+) -> np.ndarray:
+    """Y of every sample of the scan."""
+    y = np.empty(start[-1], np.int16)
+    for li in range(start.size - 1):
+        if stride.size:
+            p, step = 3 * first[li], 3 * stride[li]
+            for i in range(start[li], start[li + 1]):
+                y[i] = image[p]
+                p += step
         else:
-            first[runs], last[runs], rising[runs] = i, i, up
+            for i in range(start[li], start[li + 1]):
+                y[i] = image[3 * pixel[i]]
+    return y
+
+
+@kernel
+def _edge_runs(
+    image: np.ndarray, pixel: np.ndarray, start: np.ndarray, first: np.ndarray, stride: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Runs of rising or falling brightness steps along each line of the scan (step ``i``
+    goes from sample ``i`` to ``i + 1``; steps from one line into the next do not count):
+    each run's line, first and last step and whether it rises. The steps that are not flat
+    are listed first, without branches (whether a step is flat is noise to a branch
+    predictor)."""
+    y = _brightness(image, pixel, start, first, stride)
+    steps = np.empty(y.size, np.intp)
+    k = 0
+    for i in range(y.size - 1):
+        steps[k] = i
+        k += abs(y[i + 1] - y[i]) > THRESHOLD
+    line = np.empty(k, np.intp)
+    run_first = np.empty(k, np.intp)
+    run_last = np.empty(k, np.intp)
+    rising = np.empty(k, np.bool_)
+    runs = 0
+    li = 0
+    for j in range(k):
+        i = steps[j]
+        while start[li + 1] <= i:
+            li += 1
+        if i == start[li + 1] - 1:
+            continue  # from one line into the next
+        up = y[i + 1] > y[i]
+        if runs and run_last[runs - 1] == i - 1 and rising[runs - 1] == up:
+            run_last[runs - 1] = i
+        else:
+            line[runs], run_first[runs], run_last[runs], rising[runs] = li, i, i, up
             runs += 1
-    return first[:runs], last[:runs], rising[:runs]
+    return line[:runs], run_first[:runs], run_last[:runs], rising[:runs]
 
 
 @kernel
@@ -106,35 +145,34 @@ def _stripes(
     cells: np.ndarray,
     image: np.ndarray,
     pixel: np.ndarray,
-    line: np.ndarray,
-    lowest: np.ndarray,
+    start: np.ndarray,
     first: np.ndarray,
-    last: np.ndarray,
+    stride: np.ndarray,
+    lowest: np.ndarray,
+    line: np.ndarray,
+    run_first: np.ndarray,
+    run_last: np.ndarray,
     rising: np.ndarray,
 ) -> tuple[np.ndarray, np.ndarray]:
     """Stripes from a rising run and the falling run after it: scan line and centre (a
     continuous position in the scan) of each, the directly met pairs first."""
-    on = np.empty(first.size, np.intp)
-    centre = np.empty(first.size)
+    on = np.empty(line.size, np.intp)
+    centre = np.empty(line.size)
     n = 0
     for direct in (True, False):
-        for j in range(first.size - 1):
-            gap = first[j + 1] - last[j]  # flat steps between them plus one
+        for j in range(line.size - 1):
+            gap = run_first[j + 1] - run_last[j]  # flat steps between them plus one
             if not rising[j] or rising[j + 1] or (gap == 1) != direct or gap > MAX_GAP + 1:
                 continue
-            p0, p3 = first[j], last[j + 1]
-            c = (p0 + last[j] + first[j + 1] + p3 + 4) / 4
-            li = line[p0]
-            if line[p3] != li or c < lowest[li]:
+            li, p0 = line[j], run_first[j]
+            c = (p0 + run_last[j] + run_first[j + 1] + run_last[j + 1] + 4) / 4
+            if line[j + 1] != li or c < lowest[li]:
                 continue
-            before = p0 - 1 if p0 and line[p0 - 1] == li else p0
-            mid, out = 3 * pixel[int(c)], 3 * pixel[before]
-            grey = (
-                abs(np.intp(image[mid + 1]) - 128) + abs(np.intp(image[mid + 2]) - 128)
-                <= MAX_CHROMA
-            )
-            bright = np.intp(image[mid]) >= np.intp(image[out]) + 2 * THRESHOLD
-            if grey and bright and cell_class(cells, image, pixel[before]) == _GREEN:
+            mid = 3 * _pixel(pixel, start, first, stride, li, int(c))
+            before = _pixel(pixel, start, first, stride, li, max(p0 - 1, start[li]))
+            grey = abs(np.intp(image[mid + 1]) - 128) + abs(np.intp(image[mid + 2]) - 128)
+            bright = np.intp(image[mid]) >= np.intp(image[3 * before]) + 2 * THRESHOLD
+            if grey <= MAX_CHROMA and bright and cell_class(cells, image, before) == _GREEN:
                 on[n], centre[n] = li, c
                 n += 1
     return on[:n], centre[:n]

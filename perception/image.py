@@ -28,7 +28,7 @@ from perception.render_kernels import (
     sky_quad,
     stripe_quads,
 )
-from perception.scene import Scene
+from perception.scene import RobotLook, Scene
 from sim2d.field import FieldGeometry
 
 __all__ = ["LIMIT", "Lighting", "Renderer", "SensorModel"]
@@ -128,35 +128,21 @@ class Renderer:
             return
         # every object as polygons in drawing order, by their index in the kernel's list
         # (the six goal walls, then upright cylinders), or the ball's circle (-1)
-        f, lk = scene.field, scene.look
-        walls = _goal_walls(f)
+        walls = _goal_walls(scene.field)
+        parts = _object_parts(scene.field, scene.look)
         uprights: list[float] = []
         items: list[tuple[int, object]] = []
         ball = None
         for obj in objects:
-            kind, x, y = obj.kind, obj.x, obj.y
-            if kind == "ball":
+            if obj.kind == "ball":
                 ball = obj
                 items.append((-1, colors["ball"]))
-            elif kind == "goal":
-                color = obj.name.split("_")[0]
-                g = 3 * WALL_ORDER.index(color)
-                items += [(g + w, colors[color]) for w in range(3)]
-            elif kind == "post":
-                items.append((len(walls) + len(uprights) // 5, colors[obj.name.split("_")[0]]))
-                uprights += (x, y, f.post_radius, 0.0, f.goal_height)
-            elif kind == "beacon":
-                mark = f.landmark(obj.name)
-                h, r = f.beacon_height, f.beacon_radius
-                for z0, z1, color in ((0.0, h / 2, "pole"), (h / 2, 0.75 * h, mark.second_color),
-                                      (0.75 * h, h, mark.color)):  # fmt: skip
-                    items.append((len(walls) + len(uprights) // 5, colors[color]))
-                    uprights += (x, y, r, z0, z1)
-            elif kind == "robot":
-                items.append((len(walls) + len(uprights) // 5, colors["robot"]))
-                uprights += (x, y, lk.radius, 0.0, lk.height)
-                items.append((len(walls) + len(uprights) // 5, colors[obj.name]))
-                uprights += (x, y, lk.radius, lk.jersey_bottom, lk.jersey_top)
+                continue
+            for wall, half, z0, z1, color in parts[obj.name if obj.kind != "robot" else "robot"]:
+                if wall < 0:
+                    wall = len(walls) + len(uprights) // 5
+                    uprights += (obj.x, obj.y, half, z0, z1)
+                items.append((wall, colors[color or obj.name]))
         m, offset = scene.field_to_camera_map
         pts, start, count = object_polygons(
             walls,
@@ -230,6 +216,37 @@ def _goal_walls(f: FieldGeometry) -> np.ndarray:
         walls = [((bx, -w), (bx, w)), ((gx, -w), (bx, -w)), ((gx, w), (bx, w))]
         quads += [[(*a, 0.0), (*b, 0.0), (*b, h), (*a, h)] for a, b in walls]
     return np.array(quads, dtype=float)
+
+
+Part = tuple[int, float, float, float, str | None]
+
+
+@lru_cache(maxsize=4)
+def _object_parts(f: FieldGeometry, lk: RobotLook) -> dict[str, tuple[Part, ...]]:
+    """How each landmark (by name) and a robot (``"robot"``) are painted: goal walls by
+    their index in ``_goal_walls``, or (index -1) upright cylinders of a half width from
+    height z0 to z1 at the object's place; each in its colour (None: the robot's team)."""
+    parts: dict[str, tuple[Part, ...]] = {
+        "robot": (
+            (-1, lk.radius, 0.0, lk.height, "robot"),
+            (-1, lk.radius, lk.jersey_bottom, lk.jersey_top, None),
+        )
+    }
+    h, r = f.beacon_height, f.beacon_radius
+    for mark in f.landmarks:
+        color = mark.name.split("_")[0]
+        if mark.kind == "goal":
+            g = 3 * WALL_ORDER.index(color)
+            parts[mark.name] = tuple((g + w, 0.0, 0.0, 0.0, color) for w in range(3))
+        elif mark.kind == "post":
+            parts[mark.name] = ((-1, f.post_radius, 0.0, f.goal_height, color),)
+        else:  # a beacon: pole, lower colour, upper colour
+            parts[mark.name] = (
+                (-1, r, 0.0, h / 2, "pole"),
+                (-1, r, h / 2, 0.75 * h, mark.second_color),
+                (-1, r, 0.75 * h, h, mark.color),
+            )
+    return parts
 
 
 def _ground_quads(scene: Scene) -> np.ndarray:

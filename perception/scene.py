@@ -14,8 +14,7 @@ from functools import lru_cache
 import numpy as np
 
 from perception.camera import NEAR, Camera, CameraIntrinsics
-from perception.jit import kernel
-from perception.object_images import in_view, is_cut, object_image, span_goals
+from perception.scene_kernels import object_table, scene_points
 from sim2d.controller import Pose2D, SensorFrame
 from sim2d.field import FieldGeometry, Landmark, Point
 
@@ -213,13 +212,18 @@ def _object_extents(
     return tuple(np.array([table[k][j] for k in kinds]) for j in range(3))  # type: ignore
 
 
-@lru_cache(maxsize=64)
-def _object_rows(d: int, n_l: int, n_r: int) -> tuple[np.ndarray, np.ndarray]:
-    """Rows of the objects' reference points (ball, landmarks, robots) in a scene's point
-    stack, and those rows followed by the rows of the objects' tops."""
-    rows = [d, *range(n_l), *range(d + 2, d + 2 + n_r)]
-    tops = [d + 1, *range(n_l, 2 * n_l), *range(d + 2 + n_r, d + 2 + 2 * n_r)]
-    return np.array(rows), np.array(rows + tops)
+@lru_cache(maxsize=8)
+def _object_constants(
+    f: FieldGeometry, lk: RobotLook
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """``object_table``'s constants: the ball's and each landmark's half width and occlusion
+    height, the goals' (goal, left post, right post) landmark rows, and the robots' radius,
+    height and jersey bottom."""
+    feats = field_features(f)
+    half = np.array([f.ball_radius, *feats.landmark_half_list])
+    mid = np.array([f.ball_radius, *feats.landmark_mid_list])
+    look = np.array([lk.radius, lk.height, lk.jersey_bottom])
+    return half, mid, np.array(feats.goal_posts, dtype=np.int64).reshape(-1, 3), look
 
 
 def to_body(pose: Pose2D, xy: np.ndarray) -> np.ndarray:
@@ -227,41 +231,6 @@ def to_body(pose: Pose2D, xy: np.ndarray) -> np.ndarray:
     c, s = math.cos(pose.theta), math.sin(pose.theta)
     d = np.asarray(xy, dtype=float) - (pose.x, pose.y)
     return d @ np.array([[c, -s], [s, c]])
-
-
-@kernel
-def _scene_points(
-    points: np.ndarray,
-    dynamic: np.ndarray,
-    x: float,
-    y: float,
-    theta: float,
-    rot: np.ndarray,
-    height: float,
-) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """Field points (``points`` then ``dynamic``, each (N, 3)) in the body frame of a robot
-    at (x, y, theta) and in the coordinates of its camera (axes ``rot`` as rows, at
-    ``height``); and the field-to-camera map (a, b): camera point = a @ field point + b."""
-    c, s = math.cos(theta), math.sin(theta)
-    rb = np.array(((c, s, 0.0), (-s, c, 0.0), (0.0, 0.0, 1.0)))  # field -> body rotation
-    tx, ty = -c * x - s * y, s * x - c * y  # field -> body offset
-    a, b = np.zeros((3, 3)), np.zeros(3)
-    for i in range(3):
-        b[i] = rot[i, 0] * tx + rot[i, 1] * ty - rot[i, 2] * height
-        for j in range(3):
-            for q in range(3):
-                a[i, j] += rot[i, q] * rb[q, j]
-    n_s = len(points)
-    n = n_s + len(dynamic)
-    body, cam = np.empty((n, 3)), np.empty((n, 3))
-    for i in range(n):
-        p = points[i] if i < n_s else dynamic[i - n_s]
-        bx, by, bz = c * p[0] + s * p[1] + tx, -s * p[0] + c * p[1] + ty, p[2]
-        body[i, 0], body[i, 1], body[i, 2] = bx, by, bz
-        for j in range(3):
-            r = rot[j]
-            cam[i, j] = r[0] * bx + r[1] * by + r[2] * bz - r[2] * height
-    return body, cam, a, b
 
 
 @dataclass(frozen=True)
@@ -320,7 +289,7 @@ class Scene:
         dyn = [(bx, by, 0.0), (bx, by, 2 * f.ball_radius)]
         dyn += [(r.pose.x, r.pose.y, lk.jersey_bottom) for r in others]
         dyn += [(r.pose.x, r.pose.y, lk.jersey_top) for r in others]
-        body, self._cam, self._a, self._b = _scene_points(
+        body, self._cam, self._a, self._b = scene_points(
             feats.points, np.array(dyn, dtype=float), pose.x, pose.y, pose.theta,
             cam.rotation, cam.height,
         )  # fmt: skip
@@ -335,7 +304,6 @@ class Scene:
         self.robot_xy = body[self._dyn + 2 : self._dyn + 2 + n_r, :2]
         self.landmark_xy = body[:n_l, :2]
         self.segments = body[self._segs, :2].reshape(-1, 2, 2)
-        self._robot_list = self.robot_xy.tolist()
         self._objects: list[View] | None = None
 
     @property
@@ -393,49 +361,18 @@ class Scene:
         return self._objects
 
     def _compute_objects(self) -> list[View]:
-        """Plain Python over the few objects: cheaper here than many small array calls."""
-        f, lk, d, n_l, n_r = self.field, self.look, self._dyn, self._n_l, self._n_r
-        feats = self.features
-        rows, both = _object_rows(d, n_l, n_r)
-        n = len(rows)
-        ends = self._cam.take(both, axis=0).tolist()
-        bottom, top = ends[:n], ends[n:]
-        xy = self._body.take(rows, axis=0).tolist()
+        half, mid, goal_posts, look = _object_constants(self.field, self.look)
+        table = object_table(
+            self._body, self._cam, self._dyn, self._n_r, half, mid, goal_posts,
+            self.camera.intrinsics.vector, look, self.camera.height,
+        )  # fmt: skip
         kinds, names = self.kinds(), self.names()
-        half = [f.ball_radius, *feats.landmark_half_list, *([lk.radius] * n_r)]
-        k = self.camera.intrinsics
-        images = [
-            object_image(bottom[i], top[i], half[i], k, ball=i == 0) for i in range(len(rows))
-        ]
-        span_goals(images, feats.goal_posts, 1)
-        mids = [f.ball_radius, *feats.landmark_mid_list, *([lk.jersey_bottom] * n_r)]
         views = []
-        for i, image in enumerate(images):
-            if not in_view(image, k):
-                continue
-            x, y = xy[i][0], xy[i][1]
-            hidden = bool(n_r) and self._hidden(x * (1 - 1e-3), y * (1 - 1e-3), mids[i])
-            cut = is_cut(image.box, k)
-            view = View(
-                kinds[i], names[i], x, y, image.u, image.v, cut, image.size, image.box, hidden
-            )
-            views.append((image.depth, view))
-        views.sort(key=lambda dv: -dv[0])
-        return [v for _, v in views]
-
-    def _hidden(self, x: float, y: float, z: float) -> bool:
-        """``occluded`` for one point, without arrays."""
-        dist = math.hypot(x, y)
-        if dist < 1e-9:
-            return False
-        rad, h, top = self.look.radius, self.camera.height, self.look.height
-        for qx, qy in self._robot_list:
-            along = (x * qx + y * qy) / dist
-            if along <= 0 or along >= dist or abs(x * qy - y * qx) / dist >= rad:
-                continue
-            if h + (z - h) * max(along - rad, 0.0) / dist < top:
-                return True
-        return False
+        for i, x, y, u0, v0, u1, v1, u, v, size, cut, hidden in table.tolist():
+            j = int(i)
+            box = (u0, v0, u1, v1)
+            views.append(View(kinds[j], names[j], x, y, u, v, cut == 1.0, size, box, hidden == 1.0))
+        return views
 
     def visible(self, kind: str) -> list[View]:
         return [o for o in self.objects() if o.kind == kind and not o.occluded]

@@ -1,0 +1,148 @@
+"""Compiled loops of ``Scene``: field points into the robot's body and camera frames, and
+the table of the objects the image shows (boxes from ``object_images``, border cuts,
+occlusion by nearer robots), farthest first."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from perception.camera import NEAR
+from perception.jit import kernel
+from perception.kernel_cache import forget_stale
+from perception.object_images import box_in_view, box_is_cut, goal_span, image_box
+
+forget_stale("scene", ("object_images", "scene_kernels"))  # ``object_table`` compiles them in
+
+# columns of ``object_table``'s rows
+INDEX, BODY_X, BODY_Y, U0, V0, U1, V1, U, V, SIZE, CUT, HIDDEN = range(12)
+
+
+@kernel
+def scene_points(
+    points: np.ndarray,
+    dynamic: np.ndarray,
+    x: float,
+    y: float,
+    theta: float,
+    rot: np.ndarray,
+    height: float,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Field points (``points`` then ``dynamic``, each (N, 3)) in the body frame of a robot
+    at (x, y, theta) and in the coordinates of its camera (axes ``rot`` as rows, at
+    ``height``); and the field-to-camera map (a, b): camera point = a @ field point + b."""
+    c, s = math.cos(theta), math.sin(theta)
+    rb = np.array(((c, s, 0.0), (-s, c, 0.0), (0.0, 0.0, 1.0)))  # field -> body rotation
+    tx, ty = -c * x - s * y, s * x - c * y  # field -> body offset
+    a, b = np.zeros((3, 3)), np.zeros(3)
+    for i in range(3):
+        b[i] = rot[i, 0] * tx + rot[i, 1] * ty - rot[i, 2] * height
+        for j in range(3):
+            for q in range(3):
+                a[i, j] += rot[i, q] * rb[q, j]
+    n_s = len(points)
+    n = n_s + len(dynamic)
+    body, cam = np.empty((n, 3)), np.empty((n, 3))
+    for i in range(n):
+        p = points[i] if i < n_s else dynamic[i - n_s]
+        bx, by, bz = c * p[0] + s * p[1] + tx, -s * p[0] + c * p[1] + ty, p[2]
+        body[i, 0], body[i, 1], body[i, 2] = bx, by, bz
+        for j in range(3):
+            r = rot[j]
+            cam[i, j] = r[0] * bx + r[1] * by + r[2] * bz - r[2] * height
+    return body, cam, a, b
+
+
+@kernel
+def object_table(
+    body: np.ndarray,
+    cam: np.ndarray,
+    first_dynamic: int,
+    n_robots: int,
+    half: np.ndarray,
+    mid: np.ndarray,
+    goal_posts: np.ndarray,
+    k: np.ndarray,
+    look: np.ndarray,
+    camera_height: float,
+) -> np.ndarray:
+    """The objects reaching into the image, farthest first: rows of ``INDEX`` (0 the ball,
+    then the landmarks, then the robots), body x, y, box, reference pixel, apparent half
+    width, cut by the border, hidden behind a nearer robot (1.0 for true).
+
+    ``body`` and ``cam`` are a scene's points (landmark feet, landmark tops, ..., then from
+    ``first_dynamic`` the ball's foot and top, the robots' jersey bottoms and tops);
+    ``half`` and ``mid`` are the ball's and each landmark's half width and the height its
+    occlusion is tested at; ``goal_posts`` rows are (goal, left post, right post) landmark
+    rows; ``k`` holds ``fx, fy, cx, cy, width, height``; ``look`` the robots' radius,
+    height and jersey bottom (their occlusion height).
+    """
+    n_l = len(half) - 1
+    n = n_l + 1 + n_robots
+    d = first_dynamic
+    boxes = np.full((n, 8), np.nan)  # u0, v0, u1, v1, u, v, size, depth; nan: not imaged
+    rows = np.empty(n, np.int64)  # each object's foot in ``body`` and ``cam``
+    for i in range(n):
+        if i == 0:
+            low, high = d, d + 1
+        elif i <= n_l:
+            low, high = i - 1, n_l + i - 1
+        else:
+            low = d + 1 + i - n_l
+            high = low + n_robots
+        rows[i] = low
+        zb, zt = cam[low, 2], cam[high, 2]
+        if zb <= NEAR or zt <= NEAR:
+            continue
+        w = half[i] if i <= n_l else look[0]
+        boxes[i] = image_box(cam[low, 0], cam[low, 1], zb, cam[high, 0], cam[high, 1], zt,
+                             w, k[0], k[1], k[2], k[3], i == 0)  # fmt: skip
+    for g, left, right in goal_posts + 1:  # a goal spans its two posts
+        if np.isnan(boxes[left, 0]) or np.isnan(boxes[right, 0]):
+            boxes[g] = np.nan
+        elif not np.isnan(boxes[g, 0]):
+            boxes[g, 0], boxes[g, 2], boxes[g, 6] = goal_span(
+                boxes[left, 0], boxes[left, 2], boxes[right, 0], boxes[right, 2]
+            )
+    robots = body[d + 2 : d + 2 + n_robots]
+    out = np.empty((n, 12))
+    depth = np.empty(n)
+    m = 0
+    for i in range(n):
+        box = boxes[i]
+        u0, v0, u1, v1, size = box[0], box[1], box[2], box[3], box[6]
+        if np.isnan(u0) or not box_in_view(u0, v0, u1, v1, size, k[4], k[5]):
+            continue
+        x, y = body[rows[i], 0], body[rows[i], 1]
+        z = mid[i] if i <= n_l else look[2]
+        row = out[m]
+        row[INDEX], row[BODY_X], row[BODY_Y] = i, x, y
+        row[U0], row[V0], row[U1], row[V1] = u0, v0, u1, v1
+        row[U], row[V], row[SIZE] = box[4], box[5], size
+        row[CUT] = box_is_cut(u0, v0, u1, v1, k[4], k[5])
+        row[HIDDEN] = hidden(robots, x * (1 - 1e-3), y * (1 - 1e-3), z, look, camera_height)
+        depth[m] = box[7]
+        m += 1
+    order = np.argsort(-depth[:m], kind="mergesort")  # stable: ties keep the table's order
+    return out[:m][order]
+
+
+@kernel
+def hidden(
+    robots: np.ndarray, x: float, y: float, z: float, look: np.ndarray, camera_height: float
+) -> bool:
+    """Whether the body point (x, y, z) hides behind one of ``robots`` (body x, y rows),
+    cylinders of ``look``'s radius and height, seen from ``camera_height``."""
+    dist = math.hypot(x, y)
+    if dist < 1e-9:
+        return False
+    rad, top, h = look[0], look[1], camera_height
+    for j in range(len(robots)):
+        qx, qy = robots[j, 0], robots[j, 1]
+        along = (x * qx + y * qy) / dist
+        if along <= 0 or along >= dist or abs(x * qy - y * qx) / dist >= rad:
+            continue
+        if h + (z - h) * max(along - rad, 0.0) / dist < top:
+            return True
+    return False

@@ -25,7 +25,7 @@ from perception.shadows import shadows
 from perception.view_frame import Lens, view_frame
 from perception.view_lines import ScanGrid, line_points, scan
 from perception.view_objects import ROW, reaches_image, visible_crossings, visible_objects
-from sim2d.controller import SensorFrame
+from sim2d.controller import RobotTruth, SensorFrame
 from sim2d.field import FieldGeometry
 
 # the modules whose kernels ``look`` compiles in
@@ -55,6 +55,21 @@ class FrameView:
     crossings: list[tuple[float, float, str]]  # x, y, kind ("L", "T", "X")
     line_x: list[float]  # ground points where scan lines cross a field line
     line_y: list[float]
+
+
+_last_robots: list = [None, None]  # the latest robots tuple and its table
+
+
+def robot_table(robots: tuple[RobotTruth, ...]) -> np.ndarray:
+    """Rows field x, y, penalized of ``SensorFrame.robots``. The frames of one tick share
+    their robots' tuple (immutable): its table is made once for all the robots' cameras."""
+    if robots is not _last_robots[0]:
+        flat: list[float] = []
+        for r in robots:
+            pose = r.pose
+            flat += (pose.x, pose.y, 1.0 if r.penalized else 0.0)
+        _last_robots[:] = robots, np.array(flat).reshape(-1, 3)
+    return _last_robots[1]
 
 
 class Seen(NamedTuple):
@@ -94,34 +109,35 @@ class FastView:
         self._shapes = np.array(
             [look.radius, look.height, look.jersey_bottom, look.jersey_top, field.ball_radius]
         )
-        self._columns = np.sort(np.asarray(grid.columns, dtype=float))
-        self._scan = np.array([grid.row_step, grid.min_width_px, field.line_width], dtype=float)
-        per_line = len(self._columns) + k.height // max(grid.row_step, 1) + 2
+        columns = np.sort(np.asarray(grid.columns, dtype=float))
+        scan_lines = np.array([grid.row_step, grid.min_width_px, field.line_width], dtype=float)
+        per_line = len(columns) + k.height // max(grid.row_step, 1) + 2
         self.points = np.empty((2, (len(self._segments) + 2) * per_line))
         self.crossings = np.empty((len(self._crossings), 3))
-        self.objects = np.empty((0, 5))
-        self._robots = np.empty((0, 3))
+        self.objects = np.empty((self.first_robot + 16, 5))
+        # ``look``'s arguments after the frame's, in order
+        self.tables = (
+            self._lens, self._shapes, self._landmarks, self._goal_posts, self._crossings,
+            self._segments, self._circle, columns, scan_lines,
+        )  # fmt: skip
 
-    def look_at(self, frame: SensorFrame) -> Seen:
-        """Fill ``objects``, ``crossings`` and ``points`` with what ``frame`` shows."""
+    def frame_args(self, frame: SensorFrame) -> tuple:
+        """``look``'s arguments of one frame: the robot's pose, its camera, the ball, the
+        robots (the object rows grow to hold them all)."""
         head, pose = frame.head, frame.pose
         h, pan, tilt = head.camera_height, head.pan, head.tilt
         if not (0.0 < h <= MAX_CAMERA_HEIGHT and abs(pan) <= math.pi and abs(tilt) <= math.pi / 2):
             Camera.from_head(head, self.k)  # raises the camera's own error, naming the value
-        robots = np.array(
-            [(r.pose.x, r.pose.y, r.penalized) for r in frame.robots], dtype=float
-        ).reshape(-1, 3)
+        robots = robot_table(frame.robots)
         if len(self.objects) < self.first_robot + len(robots):
             self.objects = np.empty((self.first_robot + len(robots), 5))
         bx, by = frame.ball
-        return Seen(
-            *look(
-                pose.x, pose.y, pose.theta, h, pan, tilt, bx, by, robots, self._lens,
-                self._shapes, self._landmarks, self._goal_posts, self._crossings,
-                self._segments, self._circle, self._columns, self._scan, self.objects,
-                self.crossings, self.points,
-            )
-        )  # fmt: skip
+        return pose.x, pose.y, pose.theta, h, pan, tilt, bx, by, robots
+
+    def look_at(self, frame: SensorFrame) -> Seen:
+        """Fill ``objects``, ``crossings`` and ``points`` with what ``frame`` shows."""
+        outputs = self.objects, self.crossings, self.points
+        return Seen(*look(*self.frame_args(frame), *self.tables, *outputs))
 
     def view(self, frame: SensorFrame) -> FrameView:
         seen = self.look_at(frame)

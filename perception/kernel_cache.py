@@ -14,13 +14,14 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent
 
 
-def forget_stale(group: str, modules: tuple[str, ...]) -> None:
-    """Delete the cached kernels of ``modules`` (names of files in this package) unless their
-    sources are those they were compiled from; call at import, before any kernel runs."""
+def forget_stale(group: str, modules: tuple[str, ...], folder: Path = HERE) -> None:
+    """Delete the cached kernels of ``modules`` (names of files in ``folder``, by default
+    this package) unless their sources are those they were compiled from; call at import,
+    before any kernel runs."""
     digest = hashlib.sha256()
     for name in modules:
-        digest.update((HERE / f"{name}.py").read_bytes())
-    cache = HERE / "__pycache__"
+        digest.update((folder / f"{name}.py").read_bytes())
+    cache = folder / "__pycache__"
     stamp = cache / f"{group}.kernels-sha256"
     try:
         if stamp.read_text() == digest.hexdigest():

@@ -81,17 +81,19 @@ def hidden(sh: Shadows, x: float, y: float, z: float) -> bool:
 
 @kernel
 def shadowed(sh: Shadows, x: float, y: float) -> bool:
-    """``hidden`` for a ground point, trying only robots whose shadow's bearings hold it."""
+    """``hidden`` for a ground point, by the robots whose shadow's bearings hold it."""
     if not sh.by_wedge:
         return hidden(sh, x, y, 0.0)
     dist = math.hypot(x, y)
     if dist < 1e-9:
         return False
-    at = bearing(x, y, sh.pan)
     w = sh.wedges
+    at = math.nan  # the point's bearing, computed only for a robot that would hide it
     for i in range(len(w)):
-        if w[i, 6] <= at <= w[i, 7]:
-            if hides(w[i, 0], w[i, 1], x, y, 0.0, dist, sh.h, sh.radius, sh.top):
+        if hides(w[i, 0], w[i, 1], x, y, 0.0, dist, sh.h, sh.radius, sh.top):
+            if math.isnan(at):
+                at = bearing(x, y, sh.pan)
+            if w[i, 6] <= at <= w[i, 7]:
                 return True
     return False
 

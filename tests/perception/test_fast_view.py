@@ -135,3 +135,14 @@ def test_centre_circle_points_lie_on_the_circle(frame):
         abs(math.hypot(x + x0, y) - radius) < 1e-9 for x, y in zip(v.line_x, v.line_y, strict=True)
     ]
     assert sum(on_circle) >= 10
+
+
+def test_frames_of_one_tick_share_one_robot_table(frame):
+    from perception.fast_view import robot_table
+
+    f = frame(others=(("blue", 1, 1.0, 0.3),))
+    table = robot_table(f.robots)
+    assert table.tolist() == [[0.0, 0.0, 0.0], [1.0, 0.3, 0.0]]
+    assert robot_table(f.robots) is table
+    g = frame(others=(("blue", 1, 1.5, 0.3),))
+    assert robot_table(g.robots).tolist() == [[0.0, 0.0, 0.0], [1.5, 0.3, 0.0]]

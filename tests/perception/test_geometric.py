@@ -2,8 +2,9 @@ import math
 
 import numpy as np
 
+from perception.evaluate import random_frame
 from perception.geometric import GeometricPerception
-from perception.noise import NoiseModel, default_errors
+from perception.noise import KindErrors, NoiseModel, default_errors
 from perception.percepts import Percepts
 
 
@@ -57,3 +58,69 @@ def test_bulk_line_points_equal_constructed_ones():
     pts = line_points([1.0, 2.0], [3.0, -4.0])
     assert pts == [LinePoint(1.0, 3.0), LinePoint(2.0, -4.0)]
     assert hash(pts[0]) == hash(LinePoint(1.0, 3.0))
+
+
+def model_with(kind: str, detect: float, bias: float, sigma: float, bearing: float) -> NoiseModel:
+    """The exact model but for ``kind``, whose errors are the same in every distance bin."""
+    model = exact_model()
+    n = len(model.bins) - 1
+    model.kinds[kind] = KindErrors([detect] * n, [bias] * n, [sigma] * n, [bearing] * n)
+    return NoiseModel(kinds=model.kinds, line_min_width_px=0.6, false_rates=model.false_rates)
+
+
+def truth_and_noisy(model: NoiseModel, frames: int, seed: int = 5):
+    """Per frame the exact view (same grid) and the noisy percepts of the same frame."""
+    rng = np.random.default_rng(seed)
+    geo = GeometricPerception(noise=model, seed=seed)
+    exact = GeometricPerception(noise=model, seed=seed).view  # the same scan grid
+    for _ in range(frames):
+        frame = random_frame(rng)
+        yield exact.view(frame), geo.perceive(frame)
+
+
+def test_line_points_are_kept_and_scaled_as_the_model_says():
+    """With no bearing error a kept point stays on its ray: its range error is the model's."""
+    model = model_with("line_point", detect=0.7, bias=0.02, sigma=0.05, bearing=0.0)
+    true_points = kept = 0
+    errors = []
+    for view, p in truth_and_noisy(model, 150):
+        true_points += len(view.line_x)
+        kept += len(p.line_points)
+        rays = {
+            round(math.atan2(y, x), 9): math.hypot(x, y)
+            for x, y in zip(view.line_x, view.line_y, strict=True)
+        }
+        for q in p.line_points:
+            errors.append(math.hypot(q.x, q.y) / rays[round(math.atan2(q.y, q.x), 9)] - 1)
+    assert true_points > 4000
+    assert abs(kept / true_points - 0.7) < 0.02
+    assert abs(np.mean(errors) - 0.02) < 0.003
+    assert abs(np.std(errors) - 0.05) < 0.003
+
+
+def test_ball_misses_and_bearing_errors_follow_the_model():
+    model = model_with("ball", detect=0.8, bias=0.0, sigma=0.0, bearing=0.05)
+    visible = found = 0
+    bearing_errors = []
+    for view, p in truth_and_noisy(model, 600):
+        balls = [o for o in view.objects if o.kind == "ball"]
+        visible += len(balls)
+        if p.ball is not None:
+            found += 1
+            (ball,) = balls
+            assert math.isclose(p.ball.distance, math.hypot(ball.x, ball.y), rel_tol=1e-9)
+            error = p.ball.bearing - math.atan2(ball.y, ball.x)
+            bearing_errors.append((error + math.pi) % (2 * math.pi) - math.pi)
+    assert visible > 300
+    assert abs(found / visible - 0.8) < 0.05
+    assert abs(np.std(bearing_errors) - 0.05) < 0.006
+    assert abs(np.mean(bearing_errors)) < 0.006
+
+
+def test_spurious_crossings_come_at_the_models_rate():
+    model = model_with("crossing", detect=0.0, bias=0.0, sigma=0.0, bearing=0.0)
+    model.false_rates = {"crossing": 0.5}
+    counts = [len(p.crossings) for view, p in truth_and_noisy(model, 600) if p.line_points]
+    assert len(counts) > 400
+    assert abs(np.mean(counts) - 0.5) < 0.08
+    assert abs(np.var(counts) - 0.5) < 0.12  # Poisson: variance as the mean

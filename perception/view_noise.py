@@ -1,0 +1,165 @@
+"""The geometric mode's errors: the fitted noise model applied to a fast view, in one kernel.
+
+Each seen feature is kept with the detection rate of its kind and true distance bin, its
+distance scaled by ``1 + bias + sigma N(0, 1)`` and its bearing turned by ``bearing_sigma
+N(0, 1)`` (``perception.noise``); spurious crossings come at the model's rate (Poisson) on
+line points kept. Random numbers come from a small generator whose state is an array of the
+perceiving object (xoshiro256**): kernels cannot take numpy's generators cheaply, and numba's
+own generator is one for the whole process, not one per seeded camera.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from perception.jit import kernel
+
+# noise model kinds (rows of ``NoiseModel.matrix``) as ``KINDS`` orders them
+BALL, ROBOT, CROSSING, LINE_POINT = 0, 4, 5, 6
+DETECT, BIAS, SIGMA, BEARING_SIGMA = range(4)
+MAX_SPURIOUS = 20  # spurious crossings in one frame at the most
+SPURIOUS_KINDS = ("L", "T", "X")
+
+
+def random_state(seed: int) -> np.ndarray:
+    """A generator state for ``seed`` (four words, never all zero)."""
+    state = np.random.default_rng(seed).integers(1, 2**63, size=4, dtype=np.uint64)
+    return state
+
+
+@kernel
+def _rotl(x: np.uint64, k: int) -> np.uint64:
+    return (x << np.uint64(k)) | (x >> np.uint64(64 - k))
+
+
+@kernel
+def uniform(state: np.ndarray) -> float:
+    """A number in [0, 1), advancing ``state`` (xoshiro256**: Blackman and Vigna)."""
+    s0, s1, s2, s3 = state[0], state[1], state[2], state[3]
+    word = _rotl(s1 * np.uint64(5), 7) * np.uint64(9)
+    t = s1 << np.uint64(17)
+    s2 ^= s0
+    s3 ^= s1
+    s1 ^= s2
+    s0 ^= s3
+    s2 ^= t
+    state[0], state[1], state[2], state[3] = s0, s1, s2, _rotl(s3, 45)
+    return (word >> np.uint64(11)) * (1.0 / 9007199254740992.0)  # 53 bits
+
+
+@kernel
+def normal_pair(state: np.ndarray) -> tuple[float, float]:
+    """Two independent N(0, 1) numbers (Marsaglia's polar method: no sines)."""
+    while True:
+        a, b = 2.0 * uniform(state) - 1.0, 2.0 * uniform(state) - 1.0
+        r2 = a * a + b * b
+        if 0.0 < r2 < 1.0:
+            scale = math.sqrt(-2.0 * math.log(r2) / r2)
+            return a * scale, b * scale
+
+
+@kernel
+def distance_bin(edges: np.ndarray, dist: float) -> int:
+    """The noise model's bin of a distance (``bisect_left`` of the inner edges)."""
+    b = 0
+    while b < len(edges) and edges[b] < dist:
+        b += 1
+    return b
+
+
+@kernel
+def measured(
+    x: float, y: float, kind: int, matrix: np.ndarray, edges: np.ndarray, state: np.ndarray
+) -> tuple[bool, float, float]:
+    """Whether a feature of ``kind`` at body (x, y) is detected, and its noisy distance and
+    bearing (in [-pi, pi))."""
+    dist = math.hypot(x, y)
+    row = matrix[kind, distance_bin(edges, dist)]
+    if uniform(state) >= row[DETECT]:
+        return False, 0.0, 0.0
+    z0, z1 = normal_pair(state)
+    b = math.atan2(y, x) + row[BEARING_SIGMA] * z1
+    b = (b + math.pi) % (2 * math.pi) - math.pi
+    return True, max(dist * (1 + row[BIAS] + row[SIGMA] * z0), 0.0), b
+
+
+@kernel
+def add_noise(
+    n_obj: int, objects: np.ndarray, object_kinds: np.ndarray, n_cross: int,
+    crossings: np.ndarray, n_pts: int, points: np.ndarray, matrix: np.ndarray,
+    edges: np.ndarray, crossing_rate: float, spurious_code: int, state: np.ndarray,
+    objects_out: np.ndarray, crossings_out: np.ndarray, points_out: np.ndarray,
+) -> tuple[int, int, int]:  # fmt: skip
+    """The percepts of a fast view's arrays (``FastView.look_at``) with the model's errors.
+
+    ``object_kinds`` gives the noise kind of each object row (rows past its end are robots).
+    Writes objects as row, distance, bearing, cut, foot in image; crossings as body x, y and
+    their row among the field's crossings, or ``spurious_code + i`` for a spurious one of
+    ``SPURIOUS_KINDS[i]``; line points as x, y columns. Returns the three counts.
+    """
+    m_obj = 0
+    for i in range(n_obj):
+        row = int(objects[i, 0])
+        kind = object_kinds[row] if row < len(object_kinds) else ROBOT
+        seen, d, b = measured(objects[i, 1], objects[i, 2], kind, matrix, edges, state)
+        if seen:
+            objects_out[m_obj] = (objects[i, 0], d, b, objects[i, 3], objects[i, 4])
+            m_obj += 1
+    m_cross = 0
+    for i in range(n_cross):
+        seen, d, b = measured(crossings[i, 0], crossings[i, 1], CROSSING, matrix, edges, state)
+        if seen:
+            crossings_out[m_cross] = (d * math.cos(b), d * math.sin(b), crossings[i, 2])
+            m_cross += 1
+    m_pts = _line_points(n_pts, points, matrix[LINE_POINT], edges, state, points_out)
+    if crossing_rate > 0 and m_pts:
+        m_cross = _spurious(
+            crossing_rate, spurious_code, m_pts, points_out, state, crossings_out, m_cross
+        )
+    return m_obj, m_cross, m_pts
+
+
+@kernel
+def _line_points(
+    n: int, points: np.ndarray, rows: np.ndarray, edges: np.ndarray, state: np.ndarray,
+    out: np.ndarray,
+) -> int:  # fmt: skip
+    """The detected line points with their errors: a distance error scales the point, a
+    bearing error turns it about the camera's foot."""
+    m = 0
+    for i in range(n):
+        x, y = points[0, i], points[1, i]
+        b = distance_bin(edges, math.hypot(x, y))
+        if uniform(state) >= rows[b, DETECT]:
+            continue
+        z0, z1 = normal_pair(state)
+        scale = max(1.0 + rows[b, BIAS] + rows[b, SIGMA] * z0, 0.0)
+        turn = rows[b, BEARING_SIGMA] * z1
+        c, s = scale * math.cos(turn), scale * math.sin(turn)
+        out[0, m], out[1, m] = c * x - s * y, s * x + c * y
+        m += 1
+    return m
+
+
+@kernel
+def _spurious(
+    rate: float, code: int, n_pts: int, points: np.ndarray, state: np.ndarray, out: np.ndarray,
+    m: int,
+) -> int:  # fmt: skip
+    """Append to the crossings ``out[:m]`` those the image mode reports where lines meet by
+    chance: a Poisson number of them (at most ``MAX_SPURIOUS``), on line points kept."""
+    u = uniform(state)
+    count, p = 0, math.exp(-rate)
+    total = p
+    while u > total and count < MAX_SPURIOUS:
+        count += 1
+        p *= rate / count
+        total += p
+    for _ in range(count):
+        at = min(int(uniform(state) * n_pts), n_pts - 1)
+        kind = min(int(uniform(state) * 3), 2)
+        out[m] = (points[0, at], points[1, at], float(code + kind))
+        m += 1
+    return m

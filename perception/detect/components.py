@@ -15,13 +15,13 @@ from perception.jit import kernel
 
 
 @kernel
-def blob_table(
-    classes: np.ndarray, wanted: np.ndarray
-) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+def blob_table(classes: np.ndarray, wanted: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Blobs of the classes with ``wanted[class]`` in ``classes`` (L, S), ordered by class,
-    then largest first, then component number: class and area of each, and its extent on
-    each scan line it covers: blob ``b`` covers ``line[k]`` from sample ``first[k]`` to
-    ``last[k]`` (inclusive) for ``bounds[b] <= k < bounds[b + 1]``, lines ascending."""
+    then largest first, then component number: rows ``class, area, end`` (B, 3), and rows
+    ``line, first, last`` (R, 3) of each blob's extent on the scan lines it covers (lines
+    ascending, first and last sample inclusive): blob ``b`` has rows ``end[b - 1]`` (0 for
+    the first) to ``end[b] - 1``. Two arrays: each array a kernel returns costs a
+    microsecond."""
     run_line, run_start, run_end = _runs(classes, wanted)
     component = _components(run_line, run_start, run_end, classes.shape[1])
     slot = np.full(256, -1, np.intp)  # the wanted classes numbered 0, 1, ...
@@ -74,20 +74,18 @@ def blob_table(
         grouped[fill[b]] = k
         fill[b] += 1
     # each blob's first and last sample per scan line
-    bounds = np.zeros(n_blobs + 1, np.intp)
-    line = np.empty(total, np.intp)
-    first = np.empty(total, np.intp)
-    last = np.empty(total, np.intp)
+    blobs = np.empty((n_blobs, 3), np.intp)
+    extents = np.empty((total, 3), np.intp)
     n = 0
     for b in range(n_blobs):
         for i in range(offset[b], offset[b + 1]):
             k = grouped[i]
-            if i == offset[b] or sample_line[k] != line[n - 1]:
-                line[n], first[n] = sample_line[k], sample[k]
+            if i == offset[b] or sample_line[k] != extents[n - 1, 0]:
+                extents[n, 0], extents[n, 1] = sample_line[k], sample[k]
                 n += 1
-            last[n - 1] = sample[k]
-        bounds[b + 1] = n
-    return (blob_class[order], area[order], bounds, line[:n], first[:n], last[:n])
+            extents[n - 1, 2] = sample[k]
+        blobs[b, 0], blobs[b, 1], blobs[b, 2] = blob_class[order[b]], area[order[b]], n
+    return blobs, extents[:n]
 
 
 @kernel

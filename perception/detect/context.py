@@ -33,13 +33,6 @@ class VisionContext:
             self._blobs = blobs_by_class(self.classes, OBJECT_CLASSES)
         return self._blobs.get(int(cls), [])
 
-    def row_classes(self, v: int, u0: int, u1: int) -> list[int]:
-        """Colour classes of image row ``v`` from column u0 to u1 (clipped to the image)."""
-        k = self.camera.intrinsics
-        v = min(max(v, 0), k.height - 1)
-        u0, u1 = max(u0, 0), min(u1, k.width)
-        return self.table.classify(self.image[v, u0:u1]).tolist()
-
 
 @dataclass(frozen=True)
 class Blob:
@@ -94,11 +87,11 @@ def blobs_by_class(classes: np.ndarray, wanted: tuple[int, ...]) -> dict[int, li
     across neighbouring scan lines, split by class (so touching parts of two colours stay
     apart). One kernel call (``components.blob_table``)."""
     mask = _OBJECT_MASK if wanted == OBJECT_CLASSES else _wanted(wanted)
-    kinds, areas, bounds, *extents = blob_table(classes, mask)
-    line, first, last = (a.tolist() for a in extents)
+    blobs, extents = blob_table(classes, mask)
+    line, first, last = extents.T.tolist()
     out: dict[int, list[Blob]] = {}
-    ends = bounds.tolist()
-    for b, (cls, area) in enumerate(zip(kinds.tolist(), areas.tolist(), strict=True)):
-        a, z = ends[b], ends[b + 1]
+    a = 0
+    for cls, area, z in blobs.tolist():
         out.setdefault(cls, []).append(Blob(area, line[a:z], first[a:z], last[a:z]))
+        a = z
     return out

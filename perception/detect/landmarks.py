@@ -14,13 +14,15 @@ import math
 import numpy as np
 
 from perception.colors import ColorClass
+from perception.colortable import cell_class
 from perception.detect.context import Blob, VisionContext
+from perception.jit import kernel
 from perception.percepts import LandmarkPercept
 
 GOAL_COLORS = {ColorClass.YELLOW: "yellow", ColorClass.SKYBLUE: "skyblue"}
 MIN_GOAL_AREA = 6
 MAX_BLOBS = 6  # blobs of one colour considered
-ROBOT_CLASSES = (ColorClass.GREY, ColorClass.RED, ColorClass.BLUE)
+_GREY, _RED, _BLUE = int(ColorClass.GREY), int(ColorClass.RED), int(ColorClass.BLUE)  # robots
 EDGE_REACH = 12  # pixels searched either side of a scan line for a goal's end
 
 
@@ -133,7 +135,9 @@ def _goal(ctx: VisionContext, blob: Blob, color: str) -> list[LandmarkPercept]:
     out = []
     feet = {}
     n_lines, half = len(lv.u), max(1, (len(lines) + 1) // 2)
-    cls = _class_of(color)
+    cls = int(_class_of(color))
+    cells, image = ctx.table.flat, ctx.image.reshape(-1)
+    w, h = k.width, k.height
     for side in ("left", "right"):
         # a post stands in front of the goal's side wall: its foot is the lowest bottom
         # on its half of the goal (the outermost one of equal bottoms)
@@ -143,10 +147,11 @@ def _goal(ctx: VisionContext, blob: Blob, color: str) -> list[LandmarkPercept]:
         outer = lines[0] if side == "left" else lines[-1]
         if (side == "left" and outer == 0) or (side == "right" and outer == n_lines - 1):
             continue  # the goal runs out of the image on this side
-        edge = _outer_edge(ctx, cls, columns[j], int(bottom) - 2, side)
-        if edge is None or edge <= 0.5 or edge >= k.width - 0.5:
+        left = side == "left"
+        edge = _outer_edge(cells, image, w, h, cls, columns[j], int(bottom) - 2, left)
+        if edge <= 0.5 or edge >= w - 0.5:
             continue
-        if bottom < k.height - 1 and not _on_goal_line(ctx, edge, bottom, side):
+        if bottom < h - 1 and not _on_goal_line(image, w, h, edge, bottom, left):
             continue  # a back corner of the goal seen from aside, not a post
         foot = ctx.camera.back_project_point(edge, bottom, 0.0)
         if foot is None:
@@ -155,7 +160,7 @@ def _goal(ctx: VisionContext, blob: Blob, color: str) -> list[LandmarkPercept]:
         # the post's centre is one post radius inside its outer edge
         inward = -1.0 if side == "left" else 1.0
         bearing = math.atan2(foot[1], foot[0]) + inward * ctx.field.post_radius / max(d, 0.1)
-        reliable = bottom < k.height
+        reliable = bottom < h
         out.append(LandmarkPercept(f"{color}_goal_{side}_post", "post", d, bearing, reliable))
         feet[side] = (d * math.cos(bearing), d * math.sin(bearing), reliable)
     if len(feet) == 2:
@@ -169,52 +174,70 @@ def _goal(ctx: VisionContext, blob: Blob, color: str) -> list[LandmarkPercept]:
     return out
 
 
-def _outer_edge(ctx: VisionContext, cls: int, u: int, v: int, side: str) -> float | None:
-    """Outer end, on image row v, of the run of class ``cls`` that contains column u, or
-    None when a robot stands right beside it (then the end is the robot's edge). Plain
-    Python over the row's few dozen classes."""
-    reach = EDGE_REACH
-    u0 = max(u - reach, 0)
-    classes = ctx.row_classes(v, u0, u + reach + 1)
-    i = u - u0
-    if i >= len(classes) or classes[i] != cls:
-        return None
-    j = i
-    if side == "left":
-        while j >= 0 and classes[j] == cls:
+@kernel
+def _outer_edge(
+    cells: np.ndarray, image: np.ndarray, width: int, height: int, cls: int, u: int, v: int,
+    left: bool,
+) -> float:  # fmt: skip
+    """Outer end, on image row v, of the run of class ``cls`` that contains column u (its
+    left end when ``left``), looked for within ``EDGE_REACH`` pixels; negative when there
+    is none there or a robot stands right beside it (then the end is the robot's edge)."""
+    u0, u1 = max(u - EDGE_REACH, 0), min(u + EDGE_REACH + 1, width)
+    row = min(max(v, 0), height - 1) * width
+    if u >= u1 or cell_class(cells, image, row + u) != cls:
+        return -1.0
+    j = u
+    if left:
+        while j >= u0 and cell_class(cells, image, row + j) == cls:
             j -= 1
-        if j < 0:
-            return None
+        if j < u0:
+            return -1.0
         edge = j + 1
-        outside = classes[max(edge - 4, 0) : edge]
+        outside = range(max(edge - 4, u0), edge)
     else:
-        while j < len(classes) and classes[j] == cls:
+        while j < u1 and cell_class(cells, image, row + j) == cls:
             j += 1
-        if j == len(classes):
-            return None
+        if j == u1:
+            return -1.0
         edge = j
-        outside = classes[edge : edge + 4]
+        outside = range(edge, min(edge + 4, u1))
     # beside a post is carpet, a line or sky; a robot's colours mean it hides the goal's end
-    if any(c in ROBOT_CLASSES for c in outside):
-        return None
-    return float(u0 + edge)
+    for i in outside:
+        c = cell_class(cells, image, row + i)
+        if c == _GREY or c == _RED or c == _BLUE:
+            return -1.0
+    return float(edge)
 
 
-def _on_goal_line(ctx: VisionContext, u: float, v: float, side: str) -> bool:
+@kernel
+def _on_goal_line(
+    image: np.ndarray, width: int, height: int, u: float, v: float, left: bool
+) -> bool:
     """Whether the goal line (white) runs out from a post's foot at (u, v) on its outer
-    side: posts stand on it, a goal's back corners do not."""
-    k = ctx.camera.intrinsics
-    u0, u1 = (int(u) - 7, int(u)) if side == "left" else (int(u), int(u) + 7)
-    patch = ctx.image[max(int(v) - 3, 0) : min(int(v) + 3, k.height), max(u0, 0) : max(u1, 0)]
-    pixels = patch.reshape(-1, 3).tolist()
-    if not pixels:
+    side: posts stand on it, a goal's back corners do not. A thin far line is blended with
+    the carpet: a bright grey pixel is looked for, not a class."""
+    u0, u1 = (int(u) - 7, int(u)) if left else (int(u), int(u) + 7)
+    r0, r1 = max(int(v) - 3, 0), min(int(v) + 3, height)
+    c0, c1 = max(u0, 0), min(max(u1, 0), width)
+    if r0 >= r1 or c0 >= c1:
         return False
-    # a thin far line is blended with the carpet: look for a bright grey pixel, not a class
-    ys = sorted(p[0] for p in pixels)
-    n = len(ys)
-    median = ys[n // 2] if n % 2 else (ys[n // 2 - 1] + ys[n // 2]) / 2
+    ys = np.empty((r1 - r0) * (c1 - c0), np.intp)
+    k = 0
+    for r in range(r0, r1):
+        for c in range(c0, c1):
+            ys[k] = image[3 * (r * width + c)]
+            k += 1
+    ys.sort()
+    n = ys.size
+    median = float(ys[n // 2]) if n % 2 else (ys[n // 2 - 1] + ys[n // 2]) / 2
     bright = min(median + 20, 180)
-    return any(y >= bright and abs(pu - 128) + abs(pv - 128) <= 40 for y, pu, pv in pixels)
+    for r in range(r0, r1):
+        for c in range(c0, c1):
+            p = 3 * (r * width + c)
+            grey = abs(np.intp(image[p + 1]) - 128) + abs(np.intp(image[p + 2]) - 128) <= 40
+            if image[p] >= bright and grey:
+                return True
+    return False
 
 
 def _class_of(color: str) -> ColorClass:

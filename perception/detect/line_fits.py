@@ -1,8 +1,9 @@
 """Straight lines through field line points in the image, compiled: RANSAC hypotheses
 through point pairs, taken greedily, and principal lines through each one's inliers.
 
-The point pairs come from the caller (drawn from its random generator), so that a kernel
-never draws random numbers: the same pairs give the same lines.
+The point pairs are drawn from the caller's numpy generator (``draw_pairs``: the numbers of
+``rng.integers``, without its call overhead), so that the same generator gives the same
+lines.
 """
 
 from __future__ import annotations
@@ -18,6 +19,52 @@ MIN_PAIR_PX = 6.0  # a pair closer than this gives no hypothesis
 MIN_LENGTH_PX = 16
 MAX_SAGITTA_PX = 0.4  # a straight line's middle may lie this far off its ends' line
 MAX_BEND = 0.002  # ... plus this fraction of its length (an arc bends more)
+_LOW = np.uint64(0xFFFFFFFF)
+_HALF = np.uint64(32)
+
+
+def draw_pairs(rng: np.random.Generator, n: int, count: int) -> np.ndarray:
+    """``rng.integers(n, size=(count, 2))``: the same numbers, the generator left in the same
+    state, at a fifth of the cost. numpy draws a bounded integer by Lemire's method from the
+    next 32-bit half of the generator's raw 64-bit outputs (low half first, a spare high half
+    kept for the next draw); here the raw outputs are fetched in one call and the method runs
+    in a kernel. A spare half already kept (``has_uint32``) or a bound outside 2 .. 2**32
+    leaves the draw to numpy."""
+    bits = rng.bit_generator
+    if not 2 <= n <= 1 << 32 or bits.state["has_uint32"]:
+        return rng.integers(n, size=(count, 2))
+    raw = bits.random_raw(count)  # two halves per pair: enough unless a draw is rejected
+    out, used = _bounded(raw, n, 2 * count)
+    while used < 0:  # rejected draws (about one in 2**32 / n) took more halves
+        raw = np.concatenate((raw, bits.random_raw(1)))
+        out, used = _bounded(raw, n, 2 * count)
+    if used % 2:  # the last raw output's high half is numpy's spare for the next draw
+        state = bits.state
+        state["has_uint32"], state["uinteger"] = 1, int(raw[-1] >> _HALF)
+        bits.state = state
+    return out.reshape(count, 2)
+
+
+@kernel
+def _bounded(raw: np.ndarray, n: int, count: int) -> tuple[np.ndarray, int]:
+    """``count`` integers in 0 .. n - 1 from the 32-bit halves of ``raw`` (numpy's
+    ``buffered_bounded_lemire_uint32``), and how many halves they took (-1: too few)."""
+    bound = np.uint64(n)
+    threshold = (np.uint64(1 << 32) - bound) % bound  # leftovers below it are rejected
+    out = np.empty(count, np.int64)
+    half = 0
+    for i in range(count):
+        while True:
+            if half >= 2 * raw.size:
+                return out, -1
+            word = raw[half // 2]
+            value = word & _LOW if half % 2 == 0 else word >> _HALF
+            half += 1
+            m = value * bound
+            if m & _LOW >= threshold:
+                break
+        out[i] = np.int64(m >> _HALF)
+    return out, half
 
 
 @kernel

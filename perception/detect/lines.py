@@ -14,7 +14,7 @@ import numpy as np
 
 from perception.camera import Camera
 from perception.detect.context import VisionContext
-from perception.detect.line_fits import take_lines
+from perception.detect.line_fits import draw_pairs, take_lines
 from perception.detect.stripes import stripe_points
 from perception.percepts import LineCrossing, LinePoint, line_points
 from perception.scanlines import ScanLines, flat_scan
@@ -89,12 +89,12 @@ def _fit_lines(points: np.ndarray, rng: np.random.Generator, max_lines: int) -> 
     all points and taken greedily (most inliers among the points not yet explained first);
     fresh hypotheses from the unexplained points once when the first ones run out."""
     free = np.ones(len(points), dtype=np.bool_)
-    pairs = rng.integers(len(points), size=(HYPOTHESES, 2))
+    pairs = draw_pairs(rng, len(points), HYPOTHESES)
     lines, exhausted = take_lines(points, pairs, free, max_lines, MIN_POINTS)
     if exhausted and len(lines) < max_lines:
         left = free.nonzero()[0]
         if len(left) >= MIN_POINTS:
-            pairs = left[rng.integers(len(left), size=(HYPOTHESES // 2, 2))]
+            pairs = left[draw_pairs(rng, len(left), HYPOTHESES // 2)]
             more, _ = take_lines(points, pairs, free, max_lines - len(lines), MIN_POINTS)
             lines = np.concatenate((lines, more))
     return [tuple(line) for line in lines.tolist()]

@@ -34,13 +34,14 @@ def stripe_points(
     )  # fmt: skip
 
 
-def ray_map(camera: Camera) -> np.ndarray:
-    """(3, 3): the (unnormalised) viewing ray of pixel (u, v) in the body frame is
-    ``u * m[0] + v * m[1] + m[2]`` (an affine map: taken from three of the camera's rays)."""
-    m = np.array([camera.ray_point(1.0, 0.0), camera.ray_point(0.0, 1.0),
-                  camera.ray_point(0.0, 0.0)])  # fmt: skip
-    m[:2] -= m[2]
-    return m
+def ray_map(camera: Camera) -> tuple[float, ...]:
+    """``(a, b, c)`` of three (x, y, z), flat: the (unnormalised) viewing ray of pixel
+    (u, v) in the body frame is ``u * a + v * b + c`` (an affine map, taken from three of
+    the camera's rays; a tuple, which a kernel takes faster than a small array)."""
+    ox, oy, oz = camera.ray_point(0.0, 0.0)
+    ux, uy, uz = camera.ray_point(1.0, 0.0)
+    vx, vy, vz = camera.ray_point(0.0, 1.0)
+    return (ux - ox, uy - oy, uz - oz, vx - ox, vy - oy, vz - oz, ox, oy, oz)
 
 
 @kernel
@@ -55,7 +56,7 @@ def _stripe_points(
     base: np.ndarray,
     along: np.ndarray,
     width: int,
-    ray: np.ndarray,
+    ray: tuple[float, ...],
     height: float,
 ) -> tuple[np.ndarray, np.ndarray]:
     runs = _edge_runs(image, pixel, start, first, stride)
@@ -179,18 +180,20 @@ def _stripes(
 
 
 @kernel
-def ground_points(uv: np.ndarray, ray: np.ndarray, height: float) -> tuple[np.ndarray, np.ndarray]:
+def ground_points(
+    uv: np.ndarray, ray: tuple[float, ...], height: float
+) -> tuple[np.ndarray, np.ndarray]:
     """Where the rays of pixels (N, 2) meet the ground (N, 2), for a camera ``height`` above
     it with ray map ``ray`` (see ``ray_map``), and whether they do (rays nearly parallel to
-    the ground do not)."""
+    the ground do not: ``Camera.back_project``'s rule)."""
     n = uv.shape[0]
     xy = np.zeros((n, 2))
     valid = np.zeros(n, np.bool_)
     for k in range(n):
         u, v = uv[k, 0], uv[k, 1]
-        dx = u * ray[0, 0] + v * ray[1, 0] + ray[2, 0]
-        dy = u * ray[0, 1] + v * ray[1, 1] + ray[2, 1]
-        dz = u * ray[0, 2] + v * ray[1, 2] + ray[2, 2]
+        dx = u * ray[0] + v * ray[3] + ray[6]
+        dy = u * ray[1] + v * ray[4] + ray[7]
+        dz = u * ray[2] + v * ray[5] + ray[8]
         if -dz > 1e-6 * (abs(dx) + abs(dy) + abs(dz)):
             t = -height / dz
             xy[k, 0], xy[k, 1] = dx * t, dy * t

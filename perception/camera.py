@@ -76,16 +76,13 @@ class Camera:
 
     def __post_init__(self) -> None:
         h = self.height
-        if not (isinstance(h, float | int) and math.isfinite(h) and 0.0 < h <= MAX_CAMERA_HEIGHT):
+        if not (isinstance(h, REAL) and math.isfinite(h) and 0.0 < h <= MAX_CAMERA_HEIGHT):
             raise CameraError(
                 f"camera_height={h!r} m: must be above the ground and at most {MAX_CAMERA_HEIGHT}"
             )
-        for name, limit in (("pan", math.pi), ("tilt", math.pi / 2), ("roll", math.pi / 2)):
-            value = getattr(self, name)
-            if not (isinstance(value, float | int) and math.isfinite(value)):
-                raise CameraError(f"camera {name}={value!r}: not a finite number of radians")
-            if abs(value) > limit + 1e-9:
-                raise CameraError(f"camera {name}={value!r} rad: outside +-{limit:.4f} rad")
+        _check_angle("pan", self.pan, math.pi)
+        _check_angle("tilt", self.tilt, math.pi / 2)
+        _check_angle("roll", self.roll, math.pi / 2)
         rows = _rotation_rows(self.pan, self.tilt, self.roll)
         object.__setattr__(self, "_rows", rows)
         object.__setattr__(self, "_rotation", np.array(rows))
@@ -262,6 +259,14 @@ class Camera:
 
 
 Row = tuple[float, float, float]
+REAL = (float, int)
+
+
+def _check_angle(name: str, value: float, limit: float) -> None:
+    if not (isinstance(value, REAL) and math.isfinite(value)):
+        raise CameraError(f"camera {name}={value!r}: not a finite number of radians")
+    if abs(value) > limit + 1e-9:
+        raise CameraError(f"camera {name}={value!r} rad: outside +-{limit:.4f} rad")
 
 
 def _rotation_rows(pan: float, tilt: float, roll: float) -> tuple[Row, Row, Row]:

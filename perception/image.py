@@ -93,17 +93,22 @@ class Renderer:
         self._shape: tuple[int, int] = (0, 0)
         self._picks: list[int] = []
         self._templates: dict = {}
+        self._buffers: dict[str, np.ndarray] = {}
 
     def render(self, scene: Scene) -> np.ndarray:
         k = scene.camera.intrinsics
-        image = np.empty((k.height, k.width, 3), dtype=np.uint8)
-        self._paint(scene, image, self.colors, cv2.LINE_AA)
+        shape = (k.height, k.width, 3)
+        painted = self._buffer("canvas", shape, np.uint8)
+        self._paint(scene, painted, self.colors, cv2.LINE_AA)
         sigma = self.sensor.blur_sigma
         fast = sigma > 0 and abs(sigma - 0.8) < 1e-9  # OpenCV's fixed-point 3 x 3 kernel
         if sigma > 0 and not fast:
-            image = cv2.GaussianBlur(image, (3, 3), sigma)
+            painted = cv2.GaussianBlur(painted, (3, 3), sigma)
         noise, dv, du = self._noise_window(k.height, k.width)
-        return blur_and_noise(image, noise, dv, du, fast)
+        image = np.empty(shape, dtype=np.uint8)
+        rows = self._buffer("rows", (k.height, k.width * 3), np.int16)
+        blur_and_noise(painted, noise, dv, du, fast, rows, image)
+        return image
 
     def labels(self, scene: Scene) -> np.ndarray:
         k = scene.camera.intrinsics
@@ -117,10 +122,11 @@ class Renderer:
     def _paint(self, scene: Scene, image: np.ndarray, colors: dict, line_type: int) -> None:
         cam = scene.camera
         np.copyto(image, self._template(image.shape, colors["carpet"]))
-        sky = _sky_polygon(cam)
+        sky = _sky_polygon(cam, self._buffer("sky", (4, 2), np.int32))
         if sky is not None:
             cv2.fillConvexPoly(image, sky, colors["background"], line_type, SHIFT)
-        lines = _ground_quads(scene)
+        quads = self._buffer("quads", (len(scene.features.stripe_sides), 4, 2), np.int32)
+        lines = _ground_quads(scene, quads)
         if len(lines):
             cv2.fillPoly(image, lines, colors["line"], line_type, SHIFT)
         objects = scene.objects()
@@ -144,24 +150,28 @@ class Renderer:
                     uprights += (obj.x, obj.y, half, z0, z1)
                 items.append((wall, colors[color or obj.name]))
         m, offset = scene.field_to_camera_map
-        pts, start, count = object_polygons(
-            walls,
-            np.array(uprights).reshape(-1, 5),
-            m,
-            offset,
-            cam.rotation,
-            cam.height,
-            cam.intrinsics.vector,
-        )
-        starts, counts = start.tolist(), count.tolist()
+        n = len(walls) + len(uprights) // 5
+        pts, spans = self._buffer("pts", (5 * n, 2), np.int32), self._buffer("spans", (n, 2))
+        upright = np.array(uprights).reshape(-1, 5)
+        k = cam.intrinsics.vector
+        object_polygons(walls, upright, m, offset, cam.rotation, cam.height, k, pts, spans)
+        where = spans.tolist()
         for j, color in items:
             if j < 0:
                 centre = (round(ball.u * SCALE), round(ball.v * SCALE))  # type: ignore[union-attr]
                 radius = max(1, round(ball.size * SCALE))  # type: ignore[union-attr]
                 cv2.circle(image, centre, radius, color, -1, line_type, SHIFT)
-            elif counts[j]:
-                poly = pts[starts[j] : starts[j] + counts[j]]
-                cv2.fillConvexPoly(image, poly, color, line_type, SHIFT)
+            elif where[j][1]:
+                at, count = where[j]
+                cv2.fillConvexPoly(image, pts[at : at + count], color, line_type, SHIFT)
+
+    def _buffer(self, name: str, shape: tuple[int, ...], dtype: type = np.int64) -> np.ndarray:
+        """A scratch array of ``shape`` kept between frames (no fresh memory pages per
+        frame): the first rows of one at least that long."""
+        buf = self._buffers.get(name)
+        if buf is None or buf.shape[1:] != shape[1:] or len(buf) < shape[0]:
+            buf = self._buffers[name] = np.empty(shape, dtype)
+        return buf[: shape[0]]
 
     def _template(self, shape: tuple[int, ...], color: object) -> np.ndarray:
         key = (shape, color)
@@ -249,8 +259,9 @@ def _object_parts(f: FieldGeometry, lk: RobotLook) -> dict[str, tuple[Part, ...]
     return parts
 
 
-def _ground_quads(scene: Scene) -> np.ndarray:
+def _ground_quads(scene: Scene, out: np.ndarray | None = None) -> np.ndarray:
     """Pixel polygons (N, 4, 2) int32 of the field lines as ground stripes of the line width
+    (the first N of ``out`` (M, 4, 2), M the number of stripes, when given)
     (``render_kernels.stripe_quads``: stripes behind the camera cut or dropped, those beside
     the image dropped).
 
@@ -261,19 +272,17 @@ def _ground_quads(scene: Scene) -> np.ndarray:
     """
     feats = scene.features
     m, offset = scene.field_to_camera_map
-    return stripe_quads(
-        feats.stripe_ends_flat,
-        feats.stripe_sides,
-        feats.stripe_corners,
-        m,
-        offset,
-        scene.camera.intrinsics.vector,
-        2 * NEAR + scene.field.line_width,
+    if out is None:
+        out = np.empty((len(feats.stripe_sides), 4, 2), np.int32)
+    k, plane = scene.camera.intrinsics.vector, 2 * NEAR + scene.field.line_width
+    n = stripe_quads(
+        feats.stripe_ends_flat, feats.stripe_sides, feats.stripe_corners, m, offset, k, plane, out
     )
+    return out[:n]
 
 
-def _sky_polygon(cam: Camera) -> np.ndarray | None:
-    """Everything above the horizon as one polygon in fixed-point pixels."""
+def _sky_polygon(cam: Camera, out: np.ndarray) -> np.ndarray | None:
+    """Everything above the horizon as one polygon in fixed-point pixels (into ``out``)."""
     line = cam.horizon()
     if line is None:
         return None
@@ -286,4 +295,5 @@ def _sky_polygon(cam: Camera) -> np.ndarray | None:
     # the sky is where viewing rays point up
     if cam.ray_point((u0 + u1) / 2 + nu * 10, (v0 + v1) / 2 + nv * 10)[2] < 0:
         nu, nv = -nu, -nv
-    return sky_quad(u0, v0, u1, v1, du, dv, nu, nv, 4 * (k.width + k.height))
+    sky_quad(u0, v0, u1, v1, du, dv, nu, nv, 4 * (k.width + k.height), out)
+    return out

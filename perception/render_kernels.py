@@ -38,8 +38,10 @@ def stripe_quads(
     offset: np.ndarray,
     k: np.ndarray,
     plane: float,
-) -> np.ndarray:
-    """Fixed-point pixel quads (N, 4, 2) int32 of the field-line stripes in view.
+    out: np.ndarray,
+) -> int:
+    """Fixed-point pixel quads of the field-line stripes in view into ``out`` (M, 4, 2)
+    int32; how many.
 
     ``ends`` (2M, 3), ``sides`` (M, 3) and ``corners`` (4M, 3) are ``FieldFeatures``'
     stripes; field points p go to camera coordinates ``p @ m + offset``; ``k`` holds
@@ -52,7 +54,6 @@ def stripe_quads(
     fxs, fys, cxs, cys = k[0] * SCALE, k[1] * SCALE, k[2] * SCALE, k[3] * SCALE
     right, bottom = k[4] * SCALE, k[5] * SCALE
     n = len(sides)
-    out = np.empty((n, 4, 2), np.int32)
     cam = np.empty((4, 3))
     pix = np.empty((4, 2))
     count = 0
@@ -82,7 +83,7 @@ def stripe_quads(
                 out[count, j, 0] = _fixed(pix[j, 0])
                 out[count, j, 1] = _fixed(pix[j, 1])
             count += 1
-    return out[:count]
+    return count
 
 
 @kernel
@@ -126,20 +127,20 @@ def object_polygons(
     rows: np.ndarray,
     height: float,
     k: np.ndarray,
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    pts: np.ndarray,
+    spans: np.ndarray,
+) -> None:
     """Fixed-point pixel polygons of goal walls and upright cylinders, in that order.
 
     ``walls`` (W, 4, 3) are quads in the field frame (field points p go to camera
     coordinates ``p @ m + offset``); ``uprights`` (U, 5) are cylinders ``x, y, half width,
     z0, z1`` in the body frame, each drawn as the vertical rectangle facing the camera
     (``rows``: the camera's right, down and forward axes in body coordinates, ``height``:
-    its height); ``k`` holds ``fx, fy, cx, cy``. Returns the corners (P, 2) int32 and each
-    polygon's first corner and corner count (0 for one wholly behind the lens).
+    its height); ``k`` holds ``fx, fy, cx, cy``. Writes the corners into ``pts`` (at least
+    5 per polygon: a quad clipped at a plane keeps at most 5) int32 and each polygon's
+    first corner and corner count into ``spans`` (count 0: wholly behind the lens).
     """
     n_w, n = len(walls), len(walls) + len(uprights)
-    pts = np.empty((n * 5, 2), np.int32)  # a quad clipped at a plane keeps at most 5 corners
-    start = np.empty(n, np.int64)
-    count = np.empty(n, np.int64)
     quad = np.empty((4, 3))
     body = np.empty((4, 3))
     at = 0
@@ -165,10 +166,9 @@ def object_polygons(
                 for c in range(3):
                     r = rows[c]
                     quad[j, c] = p[0] * r[0] + p[1] * r[1] + p[2] * r[2] - r[2] * height
-        start[i] = at
-        count[i] = _polygon_pixels(quad, k, pts[at:])
-        at += count[i]
-    return pts[:at], start, count
+        count = _polygon_pixels(quad, k, pts[at:])
+        spans[i, 0], spans[i, 1] = at, count
+        at += count
 
 
 @kernel
@@ -229,25 +229,31 @@ def sky_quad(
     nu: float,
     nv: float,
     far: float,
-) -> np.ndarray:
-    """Fixed-point pixels (4, 2) int32 of the quad over the horizon through (u0, v0) and
-    (u1, v1) (unit direction ``du, dv``), reaching ``far`` pixels along it and towards the
-    sky (unit normal ``nu, nv``)."""
-    out = np.empty((4, 2), np.int32)
+    out: np.ndarray,
+) -> None:
+    """Fixed-point pixels into ``out`` (4, 2) int32 of the quad over the horizon through
+    (u0, v0) and (u1, v1) (unit direction ``du, dv``), reaching ``far`` pixels along it
+    and towards the sky (unit normal ``nu, nv``)."""
     out[0, 0], out[0, 1] = _fixed((u0 - du * far) * SCALE), _fixed((v0 - dv * far) * SCALE)
     out[1, 0], out[1, 1] = _fixed((u1 + du * far) * SCALE), _fixed((v1 + dv * far) * SCALE)
     out[2, 0] = _fixed((u1 + (du + nu) * far) * SCALE)
     out[2, 1] = _fixed((v1 + (dv + nv) * far) * SCALE)
     out[3, 0] = _fixed((u0 + (nu - du) * far) * SCALE)
     out[3, 1] = _fixed((v0 + (nv - dv) * far) * SCALE)
-    return out
 
 
 @kernel
 def blur_and_noise(
-    painted: np.ndarray, noise: np.ndarray, dv: int, du: int, blur: bool
-) -> np.ndarray:
-    """The camera's optics and sensor over a painted (H, W, C) uint8 image: a new image.
+    painted: np.ndarray,
+    noise: np.ndarray,
+    dv: int,
+    du: int,
+    blur: bool,
+    rows: np.ndarray,
+    image: np.ndarray,
+) -> None:
+    """The camera's optics and sensor over a painted (H, W, C) uint8 image, into ``image``
+    (the same shape; ``rows``: (H, W * C) int16 scratch).
 
     With ``blur``, OpenCV's 3 x 3 Gaussian (the fixed-point kernel it uses for sigma 0.8:
     weights 1 2 1 across and down, sums of 16 rounded half up, borders reflected without
@@ -258,11 +264,9 @@ def blur_and_noise(
     h, w, ch = painted.shape
     wc = w * ch
     src = painted.reshape(h, wc)
-    image = np.empty((h, w, ch), np.uint8)
     out = image.reshape(h, wc)
     two, eight, four = np.int16(2), np.int16(8), np.int16(4)
     zero, full = np.int16(0), np.int16(255)
-    rows = np.empty((h, wc), np.int16)
     for y in range(h):  # across: the edge pixel's neighbour stands in for the one beyond
         line, across = src[y], rows[y]
         if not blur:
@@ -292,4 +296,3 @@ def blur_and_noise(
                 v = np.int16(here[x] + grain[x])
                 v = v if v > zero else zero
                 dst[x] = v if v < full else full
-    return image

@@ -10,6 +10,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from functools import lru_cache
+from typing import NamedTuple
 
 import numpy as np
 
@@ -233,9 +234,9 @@ def to_body(pose: Pose2D, xy: np.ndarray) -> np.ndarray:
     return d @ np.array([[c, -s], [s, c]])
 
 
-@dataclass(frozen=True)
-class View:
-    """An object as the camera sees it; ``x, y`` are body-frame ground coordinates."""
+class View(NamedTuple):
+    """An object as the camera sees it; ``x, y`` are body-frame ground coordinates (a named
+    tuple: a scene makes several a frame)."""
 
     kind: str  # "ball", "goal", "post", "beacon", "robot", "crossing"
     name: str  # landmark name, team colour of a robot, or crossing kind
@@ -286,25 +287,45 @@ class Scene:
         self.robot_teams = [r.id.team for r in others]
         n_r = len(others)
         bx, by = frame.ball
-        dyn = [(bx, by, 0.0), (bx, by, 2 * f.ball_radius)]
-        dyn += [(r.pose.x, r.pose.y, lk.jersey_bottom) for r in others]
-        dyn += [(r.pose.x, r.pose.y, lk.jersey_top) for r in others]
-        body, self._cam, self._a, self._b = scene_points(
-            feats.points, np.array(dyn, dtype=float), pose.x, pose.y, pose.theta,
-            cam.rotation, cam.height,
+        dyn = [bx, by, 0.0, bx, by, 2 * f.ball_radius]
+        for z in (lk.jersey_bottom, lk.jersey_top):
+            for r in others:
+                dyn += (r.pose.x, r.pose.y, z)
+        # one array for body points, camera points and the field-to-camera map (a, b)
+        n = len(feats.points) + len(dyn) // 3
+        out = np.empty((2 * n + 4, 3))
+        scene_points(
+            feats.points, np.array(dyn).reshape(-1, 3), pose.x, pose.y, pose.theta,
+            cam.rotation, cam.height, out,
         )  # fmt: skip
-        self._body = body
+        self._body, self._cam, self._a, self._b = out[:n], out[n : 2 * n], out[2 * n : -1], out[-1]
         n_l = len(feats.landmarks)
         self._n_l, self._n_r = n_l, n_r
         p = len(feats.crossings)
         self._cross = slice(2 * n_l, 2 * n_l + p)
         self._segs = slice(2 * n_l + p, len(feats.points))
         self._dyn = len(feats.points)
-        self.ball = body[self._dyn, :2]
-        self.robot_xy = body[self._dyn + 2 : self._dyn + 2 + n_r, :2]
-        self.landmark_xy = body[:n_l, :2]
-        self.segments = body[self._segs, :2].reshape(-1, 2, 2)
         self._objects: list[View] | None = None
+
+    @property
+    def ball(self) -> np.ndarray:
+        """The ball's body x, y."""
+        return self._body[self._dyn, :2]
+
+    @property
+    def robot_xy(self) -> np.ndarray:
+        """The other robots' body x, y (N, 2), in ``robot_teams`` order."""
+        return self._body[self._dyn + 2 : self._dyn + 2 + self._n_r, :2]
+
+    @property
+    def landmark_xy(self) -> np.ndarray:
+        """Body x, y of ``features.landmarks`` (L, 2)."""
+        return self._body[: self._n_l, :2]
+
+    @property
+    def segments(self) -> np.ndarray:
+        """The field lines' centre segments in the body frame (M, 2, 2)."""
+        return self._body[self._segs, :2].reshape(-1, 2, 2)
 
     @property
     def _robot_perp(self) -> np.ndarray:
@@ -362,13 +383,14 @@ class Scene:
 
     def _compute_objects(self) -> list[View]:
         half, mid, goal_posts, look = _object_constants(self.field, self.look)
-        table = object_table(
+        table = np.empty((len(half) + self._n_r, 12))
+        m = object_table(
             self._body, self._cam, self._dyn, self._n_r, half, mid, goal_posts,
-            self.camera.intrinsics.vector, look, self.camera.height,
+            self.camera.intrinsics.vector, look, self.camera.height, table,
         )  # fmt: skip
         kinds, names = self.kinds(), self.names()
         views = []
-        for i, x, y, u0, v0, u1, v1, u, v, size, cut, hidden in table.tolist():
+        for i, x, y, u0, v0, u1, v1, u, v, size, cut, hidden in table[:m].tolist():
             j = int(i)
             box = (u0, v0, u1, v1)
             views.append(View(kinds[j], names[j], x, y, u, v, cut == 1.0, size, box, hidden == 1.0))

@@ -28,22 +28,18 @@ def scene_points(
     theta: float,
     rot: np.ndarray,
     height: float,
-) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """Field points (``points`` then ``dynamic``, each (N, 3)) in the body frame of a robot
-    at (x, y, theta) and in the coordinates of its camera (axes ``rot`` as rows, at
-    ``height``); and the field-to-camera map (a, b): camera point = a @ field point + b."""
+    out: np.ndarray,
+) -> None:
+    """Field points (``points`` then ``dynamic``, N in all) in the body frame of a robot at
+    (x, y, theta), then in the coordinates of its camera (axes ``rot`` as rows, at
+    ``height``), then the field-to-camera map (a, b: camera point = a @ field point + b),
+    as the rows of ``out`` (2 N + 4, 3)."""
     c, s = math.cos(theta), math.sin(theta)
     rb = np.array(((c, s, 0.0), (-s, c, 0.0), (0.0, 0.0, 1.0)))  # field -> body rotation
     tx, ty = -c * x - s * y, s * x - c * y  # field -> body offset
-    a, b = np.zeros((3, 3)), np.zeros(3)
-    for i in range(3):
-        b[i] = rot[i, 0] * tx + rot[i, 1] * ty - rot[i, 2] * height
-        for j in range(3):
-            for q in range(3):
-                a[i, j] += rot[i, q] * rb[q, j]
     n_s = len(points)
     n = n_s + len(dynamic)
-    body, cam = np.empty((n, 3)), np.empty((n, 3))
+    body, cam, a, b = out[:n], out[n : 2 * n], out[2 * n : 2 * n + 3], out[2 * n + 3]
     for i in range(n):
         p = points[i] if i < n_s else dynamic[i - n_s]
         bx, by, bz = c * p[0] + s * p[1] + tx, -s * p[0] + c * p[1] + ty, p[2]
@@ -51,7 +47,10 @@ def scene_points(
         for j in range(3):
             r = rot[j]
             cam[i, j] = r[0] * bx + r[1] * by + r[2] * bz - r[2] * height
-    return body, cam, a, b
+    for i in range(3):
+        b[i] = rot[i, 0] * tx + rot[i, 1] * ty - rot[i, 2] * height
+        for j in range(3):
+            a[i, j] = rot[i, 0] * rb[0, j] + rot[i, 1] * rb[1, j] + rot[i, 2] * rb[2, j]
 
 
 @kernel
@@ -66,8 +65,10 @@ def object_table(
     k: np.ndarray,
     look: np.ndarray,
     camera_height: float,
-) -> np.ndarray:
-    """The objects reaching into the image, farthest first: rows of ``INDEX`` (0 the ball,
+    out: np.ndarray,
+) -> int:
+    """The objects reaching into the image, farthest first, into ``out`` (at least one row
+    per object); how many. Rows of ``INDEX`` (0 the ball,
     then the landmarks, then the robots), body x, y, box, reference pixel, apparent half
     width, cut by the border, hidden behind a nearer robot (1.0 for true).
 
@@ -106,7 +107,6 @@ def object_table(
                 boxes[left, 0], boxes[left, 2], boxes[right, 0], boxes[right, 2]
             )
     robots = body[d + 2 : d + 2 + n_robots]
-    out = np.empty((n, 12))
     depth = np.empty(n)
     m = 0
     for i in range(n):
@@ -125,7 +125,8 @@ def object_table(
         depth[m] = box[7]
         m += 1
     order = np.argsort(-depth[:m], kind="mergesort")  # stable: ties keep the table's order
-    return out[:m][order]
+    out[:m] = out[:m][order]
+    return m
 
 
 @kernel

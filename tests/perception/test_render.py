@@ -28,7 +28,9 @@ def test_blur_and_noise_match_opencv_blur_and_saturating_add():
                 want = cv2.GaussianBlur(image, (3, 3), 0) if blur else image.copy()
                 cv2.add(want, plus[window], dst=want)
                 cv2.subtract(want, minus[window], dst=want)
-                got = blur_and_noise(image, noise.reshape(56, -1), dv, du, blur)
+                got = np.empty_like(image)
+                scratch = np.empty((40, 52 * 3), np.int16)
+                blur_and_noise(image, noise.reshape(56, -1), dv, du, blur, scratch, got)
                 np.testing.assert_array_equal(got, want)
 
 
@@ -49,6 +51,14 @@ def test_render_is_the_painting_blurred_then_noisy(frame):
     np.testing.assert_array_equal(again.render(scene), second)
 
 
+def _polygons(walls, uprights, m, offset, cam: Camera) -> tuple[np.ndarray, np.ndarray]:
+    n = len(walls) + len(uprights)
+    pts, spans = np.zeros((5 * n, 2), np.int32), np.zeros((n, 2), np.int64)
+    k = cam.intrinsics.vector
+    object_polygons(walls, uprights, m, offset, cam.rotation, cam.height, k, pts, spans)
+    return pts, spans
+
+
 def _upright_camera() -> Camera:
     return Camera(0.2, tilt=0.0)  # looking along body x: depth = x
 
@@ -58,11 +68,9 @@ def test_upright_polygons_in_front_project_their_corners():
     k = cam.intrinsics
     uprights = np.array([[2.0, 0.0, 0.1, 0.0, 0.3]])
     m, offset = np.eye(3), np.zeros(3)
-    pts, start, count = object_polygons(
-        np.zeros((0, 4, 3)), uprights, m, offset, cam.rotation, cam.height, k.vector
-    )
-    assert count.tolist() == [4] and start.tolist() == [0]
-    u, v = pts[:, 0] / SCALE, pts[:, 1] / SCALE
+    pts, spans = _polygons(np.zeros((0, 4, 3)), uprights, m, offset, cam)
+    assert spans.tolist() == [[0, 4]]
+    u, v = pts[:4, 0] / SCALE, pts[:4, 1] / SCALE
     # a rectangle 0.2 m wide and 0.3 m high 2 m ahead, centred on the image's column
     assert u.max() - u.min() == pytest.approx(k.fx * 0.2 / 2.0, abs=0.2)
     assert v.max() - v.min() == pytest.approx(k.fy * 0.3 / 2.0, abs=0.2)
@@ -80,15 +88,14 @@ def test_polygons_reaching_behind_the_lens_are_clipped_and_wholly_behind_dropped
     # field = body here; camera coordinates (right, down, depth) = rows @ (p - lens)
     rows = cam.rotation
     m, offset = rows.T, -rows @ np.array([0.0, 0.0, cam.height])
-    pts, start, count = object_polygons(
-        walls, np.zeros((0, 5)), m, offset, rows, cam.height, cam.intrinsics.vector
-    )
-    assert count[1] == 0
-    assert 3 <= count[0] <= 5
-    assert np.abs(pts).max() <= LIMIT
+    pts, spans = _polygons(walls, np.zeros((0, 5)), m, offset, cam)
+    (start, count), (_, behind) = spans.tolist()
+    assert behind == 0
+    assert start == 0 and 3 <= count <= 5
+    assert np.abs(pts[:count]).max() <= LIMIT
     # the clipped side runs at depth 2 * NEAR: its pixels lie where that depth projects
     near_u = cam.intrinsics.cx + cam.intrinsics.fx * 0.3 / (2 * NEAR)
-    assert np.abs(pts[: count[0], 0] / SCALE - near_u).min() < 1.0
+    assert np.abs(pts[:count, 0] / SCALE - near_u).min() < 1.0
 
 
 def test_a_robot_touching_the_lens_is_painted_over_the_image_bottom(frame):

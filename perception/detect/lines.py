@@ -15,12 +15,10 @@ import numpy as np
 from perception.camera import Camera
 from perception.detect.context import VisionContext
 from perception.detect.line_fits import draw_pairs, take_lines
-from perception.detect.stripes import stripe_points
+from perception.detect.stripes import ground_point, ray_map, stripe_points
+from perception.jit import kernel
 from perception.percepts import LineCrossing, LinePoint, line_points
 from perception.scanlines import ScanLines, flat_scan
-
-# a fitted image line: point (u, v), unit direction (du, dv), range of t along it
-FittedLine = tuple[float, float, float, float, float, float]
 
 HYPOTHESES = 64  # RANSAC point pairs per image
 THROUGH_PX = 5.0  # a line runs through a crossing when it goes on this far both ways
@@ -52,42 +50,20 @@ def detect_crossings(
 ) -> list[LineCrossing]:
     """Crossings of straight lines fitted to line points in the image (where their errors
     are about a pixel, unlike on the ground far away), back-projected onto the ground."""
-    lines = _fit_lines(uv, rng, max_lines)
-    out = []
-    for a in range(len(lines)):
-        for b in range(a + 1, len(lines)):
-            hit = _crossing(lines[a], lines[b])
-            if hit is None:
-                continue
-            ground = camera.back_project_point(hit[0], hit[1], 0.0)
-            if ground is not None and _square_on_ground(camera, hit, lines[a], lines[b]):
-                out.append(LineCrossing(ground[0], ground[1], hit[2]))
-    return out
+    rows = _crossings(_fit_lines(uv, rng, max_lines), ray_map(camera), camera.height)
+    return [LineCrossing(x, y, _KINDS[int(kind)]) for x, y, kind in rows.tolist()]
 
 
-def _square_on_ground(
-    camera: Camera, at: tuple[float, float, str], a: FittedLine, b: FittedLine
-) -> bool:
-    """Straight field lines meet at right angles on the ground; pieces of the centre circle
-    (or chance pairs) do not."""
-    u, v = at[0], at[1]
-    base = camera.back_project_point(u, v, 0.0)
-    dirs = []
-    for line in (a, b):
-        du, dv = line[2], line[3]
-        step = camera.back_project_point(u + 4 * du, v + 4 * dv, 0.0)
-        if base is None or step is None:
-            return False
-        dirs.append((step[0] - base[0], step[1] - base[1]))
-    (ax, ay), (bx, by) = dirs
-    cos = abs(ax * bx + ay * by) / max(math.hypot(ax, ay) * math.hypot(bx, by), 1e-12)
-    return cos < math.cos(math.radians(90 - MAX_SKEW_DEG))
+_KINDS = ("L", "T", "X")  # by how many of the two lines run through
+_MIN_SIN = math.sin(math.radians(MIN_ANGLE_DEG))
+_MAX_COS = math.cos(math.radians(90 - MAX_SKEW_DEG))
 
 
-def _fit_lines(points: np.ndarray, rng: np.random.Generator, max_lines: int) -> list[FittedLine]:
-    """Straight image lines: RANSAC hypotheses through random point pairs, scored against
-    all points and taken greedily (most inliers among the points not yet explained first);
-    fresh hypotheses from the unexplained points once when the first ones run out."""
+def _fit_lines(points: np.ndarray, rng: np.random.Generator, max_lines: int) -> np.ndarray:
+    """Straight image lines (K, 6) as ``line_fits.take_lines`` gives them: RANSAC hypotheses
+    through random point pairs, scored against all points and taken greedily (most inliers
+    among the points not yet explained first); fresh hypotheses from the unexplained points
+    once when the first ones run out."""
     free = np.ones(len(points), dtype=np.bool_)
     pairs = draw_pairs(rng, len(points), HYPOTHESES)
     lines, exhausted = take_lines(points, pairs, free, max_lines, MIN_POINTS)
@@ -97,24 +73,60 @@ def _fit_lines(points: np.ndarray, rng: np.random.Generator, max_lines: int) -> 
             pairs = left[draw_pairs(rng, len(left), HYPOTHESES // 2)]
             more, _ = take_lines(points, pairs, free, max_lines - len(lines), MIN_POINTS)
             lines = np.concatenate((lines, more))
-    return [tuple(line) for line in lines.tolist()]
+    return lines
 
 
-def _crossing(a: FittedLine, b: FittedLine) -> tuple[float, float, str] | None:
-    """Where two fitted lines cross in the image and whether each runs through (X, T) or
-    ends there (T, L). Near a junction the stripes merge and give no points, so a line may
-    end up to ``END_GAP_PX`` short of the crossing."""
-    (pax, pay, dax, day, a0, a1), (pbx, pby, dbx, dby, b0, b1) = a, b
-    cross = dax * dby - day * dbx
-    if abs(cross) < math.sin(math.radians(MIN_ANGLE_DEG)):
-        return None
-    wx, wy = pbx - pax, pby - pay
-    ta = (wx * dby - wy * dbx) / cross
-    tb = (wx * day - wy * dax) / cross
+@kernel
+def _crossings(lines: np.ndarray, ray: tuple[float, ...], height: float) -> np.ndarray:
+    """(M, 3) rows ``x, y, kind`` (an index of ``_KINDS``) of the crossings of pairs of
+    ``lines`` that meet square on the ground, for a camera with ray map ``ray`` (see
+    ``stripes.ray_map``) ``height`` above it."""
+    k = lines.shape[0]
+    out = np.empty((k * (k - 1) // 2, 3))
+    n = 0
+    for a in range(k):
+        for b in range(a + 1, k):
+            hit, u, v, through = _crossing(lines[a], lines[b])
+            if not hit:
+                continue
+            on_ground, x, y = ground_point(ray, height, u, v)
+            if on_ground and _square_on_ground(ray, height, u, v, lines[a], lines[b]):
+                out[n, 0], out[n, 1], out[n, 2] = x, y, through
+                n += 1
+    return out[:n]
+
+
+@kernel
+def _crossing(a: np.ndarray, b: np.ndarray) -> tuple[bool, float, float, int]:
+    """Whether two fitted lines cross in the image, where, and how many of them run through
+    it (X 2, T 1, L 0: the others end there). Near a junction the stripes merge and give no
+    points, so a line may end up to ``END_GAP_PX`` short of the crossing."""
+    cross = a[2] * b[3] - a[3] * b[2]
+    if abs(cross) < _MIN_SIN:
+        return False, 0.0, 0.0, 0
+    wx, wy = b[0] - a[0], b[1] - a[1]
+    ta = (wx * b[3] - wy * b[2]) / cross
+    tb = (wx * a[3] - wy * a[2]) / cross
     through = 0
-    for t, t0, t1 in ((ta, a0, a1), (tb, b0, b1)):
+    for t, t0, t1 in ((ta, a[4], a[5]), (tb, b[4], b[5])):
         if t0 + THROUGH_PX < t < t1 - THROUGH_PX:
             through += 1
         elif not t0 - END_GAP_PX <= t <= t1 + END_GAP_PX:
-            return None
-    return pax + ta * dax, pay + ta * day, {2: "X", 1: "T", 0: "L"}[through]
+            return False, 0.0, 0.0, 0
+    return True, a[0] + ta * a[2], a[1] + ta * a[3], through
+
+
+@kernel
+def _square_on_ground(
+    ray: tuple[float, ...], height: float, u: float, v: float, a: np.ndarray, b: np.ndarray
+) -> bool:
+    """Straight field lines meet at right angles on the ground; pieces of the centre circle
+    (or chance pairs) do not."""
+    on_ground, x, y = ground_point(ray, height, u, v)
+    ok_a, xa, ya = ground_point(ray, height, u + 4 * a[2], v + 4 * a[3])
+    ok_b, xb, yb = ground_point(ray, height, u + 4 * b[2], v + 4 * b[3])
+    if not (on_ground and ok_a and ok_b):
+        return False
+    ax, ay, bx, by = xa - x, ya - y, xb - x, yb - y
+    cos = abs(ax * bx + ay * by) / max(math.hypot(ax, ay) * math.hypot(bx, by), 1e-12)
+    return cos < _MAX_COS

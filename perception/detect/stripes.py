@@ -183,19 +183,25 @@ def _stripes(
 def ground_points(
     uv: np.ndarray, ray: tuple[float, ...], height: float
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Where the rays of pixels (N, 2) meet the ground (N, 2), for a camera ``height`` above
-    it with ray map ``ray`` (see ``ray_map``), and whether they do (rays nearly parallel to
-    the ground do not: ``Camera.back_project``'s rule)."""
+    """Where the rays of pixels (N, 2) meet the ground (N, 2), and whether they do (see
+    ``ground_point``)."""
     n = uv.shape[0]
     xy = np.zeros((n, 2))
     valid = np.zeros(n, np.bool_)
     for k in range(n):
-        u, v = uv[k, 0], uv[k, 1]
-        dx = u * ray[0] + v * ray[3] + ray[6]
-        dy = u * ray[1] + v * ray[4] + ray[7]
-        dz = u * ray[2] + v * ray[5] + ray[8]
-        if -dz > 1e-6 * (abs(dx) + abs(dy) + abs(dz)):
-            t = -height / dz
-            xy[k, 0], xy[k, 1] = dx * t, dy * t
-            valid[k] = True
+        valid[k], xy[k, 0], xy[k, 1] = ground_point(ray, height, uv[k, 0], uv[k, 1])
     return xy, valid
+
+
+@kernel
+def ground_point(ray: tuple[float, ...], height: float, u: float, v: float) -> tuple:
+    """Whether the ray of pixel (u, v) meets the ground, for a camera ``height`` above it
+    with ray map ``ray`` (see ``ray_map``), and where (x, y; 0, 0 when not): rays nearly
+    parallel to the ground do not (``Camera.back_project``'s rule)."""
+    dx = u * ray[0] + v * ray[3] + ray[6]
+    dy = u * ray[1] + v * ray[4] + ray[7]
+    dz = u * ray[2] + v * ray[5] + ray[8]
+    if -dz > 1e-6 * (abs(dx) + abs(dy) + abs(dz)):
+        t = -height / dz
+        return True, dx * t, dy * t
+    return False, 0.0, 0.0

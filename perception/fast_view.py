@@ -32,8 +32,11 @@ from sim2d.field import FieldGeometry
 KERNELS = ("object_images", "view_frame", "shadows", "view_lines", "view_objects", "fast_view")
 forget_stale("fast_view", KERNELS)
 
-# how robots and the ball look, as ``look`` reads them
-RADIUS, HEIGHT, JERSEY_BOTTOM, JERSEY_TOP, BALL_RADIUS = range(5)
+# ``look``'s numbers: the camera, how robots and the ball look, the centre circle, the scan
+FX, FY, CX, CY, WIDTH, HEIGHT = range(6)
+RADIUS, ROBOT_TOP, JERSEY_BOTTOM, JERSEY_TOP, BALL_RADIUS = range(6, 11)
+CIRCLE_X, CIRCLE_Y, CIRCLE_R = range(11, 14)
+ROW_STEP, MIN_WIDTH_PX, LINE_WIDTH = range(14, 17)
 
 
 class Sighting(NamedTuple):
@@ -61,14 +64,15 @@ _last_robots: list = [None, None]  # the latest robots tuple and its table
 
 
 def robot_table(robots: tuple[RobotTruth, ...]) -> np.ndarray:
-    """Rows field x, y, penalized of ``SensorFrame.robots``. The frames of one tick share
-    their robots' tuple (immutable): its table is made once for all the robots' cameras."""
+    """Field x, y, penalized of each of ``SensorFrame.robots``, one after another. The frames
+    of one tick share their robots' tuple (immutable): its table is made once for all the
+    robots' cameras."""
     if robots is not _last_robots[0]:
         flat: list[float] = []
         for r in robots:
             pose = r.pose
             flat += (pose.x, pose.y, 1.0 if r.penalized else 0.0)
-        _last_robots[:] = robots, np.array(flat).reshape(-1, 3)
+        _last_robots[:] = robots, np.array(flat)
     return _last_robots[1]
 
 
@@ -104,21 +108,21 @@ class FastView:
         self.crossing_kinds = feats.crossing_kinds
         self._segments = np.array([(*a, b[0] - a[0], b[1] - a[1]) for a, b in field.lines])
         (ccx, ccy), radius = field.circles[0]
-        self._circle = np.array([ccx, ccy, radius], dtype=float)
-        self._lens = np.array([k.fx, k.fy, k.cx, k.cy, k.width, k.height], dtype=float)
-        self._shapes = np.array(
-            [look.radius, look.height, look.jersey_bottom, look.jersey_top, field.ball_radius]
-        )
+        numbers = (
+            k.fx, k.fy, k.cx, k.cy, k.width, k.height,
+            look.radius, look.height, look.jersey_bottom, look.jersey_top, field.ball_radius,
+            ccx, ccy, radius,
+            grid.row_step, grid.min_width_px, field.line_width,
+        )  # fmt: skip
         columns = np.sort(np.asarray(grid.columns, dtype=float))
-        scan_lines = np.array([grid.row_step, grid.min_width_px, field.line_width], dtype=float)
         per_line = len(columns) + k.height // max(grid.row_step, 1) + 2
         self.points = np.empty((2, (len(self._segments) + 2) * per_line))
         self.crossings = np.empty((len(self._crossings), 3))
         self.objects = np.empty((self.first_robot + 16, 5))
         # ``look``'s arguments after the frame's, in order
         self.tables = (
-            self._lens, self._shapes, self._landmarks, self._goal_posts, self._crossings,
-            self._segments, self._circle, columns, scan_lines,
+            np.array(numbers, dtype=float), self._landmarks, self._goal_posts, self._crossings,
+            self._segments, columns,
         )  # fmt: skip
 
     def frame_args(self, frame: SensorFrame) -> tuple:
@@ -129,8 +133,8 @@ class FastView:
         if not (0.0 < h <= MAX_CAMERA_HEIGHT and abs(pan) <= math.pi and abs(tilt) <= math.pi / 2):
             Camera.from_head(head, self.k)  # raises the camera's own error, naming the value
         robots = robot_table(frame.robots)
-        if len(self.objects) < self.first_robot + len(robots):
-            self.objects = np.empty((self.first_robot + len(robots), 5))
+        if len(self.objects) < self.first_robot + len(robots) // 3:
+            self.objects = np.empty((self.first_robot + len(robots) // 3, 5))
         bx, by = frame.ball
         return pose.x, pose.y, pose.theta, h, pan, tilt, bx, by, robots
 
@@ -162,37 +166,37 @@ class FastView:
 @kernel
 def look(
     px: float, py: float, theta: float, h: float, pan: float, tilt: float, bx: float,
-    by: float, robots: np.ndarray, lens: np.ndarray, shapes: np.ndarray,
-    landmarks: np.ndarray, goal_posts: np.ndarray, crossings: np.ndarray,
-    segments: np.ndarray, circle: np.ndarray, columns: np.ndarray, scan_lines: np.ndarray,
+    by: float, robots: np.ndarray, numbers: np.ndarray, landmarks: np.ndarray,
+    goal_posts: np.ndarray, crossings: np.ndarray, segments: np.ndarray, columns: np.ndarray,
     objects_out: np.ndarray, crossings_out: np.ndarray, points_out: np.ndarray,
 ) -> tuple[int, int, int]:  # fmt: skip
     """One frame's view (see ``FastView``): the robot at (px, py, theta), its camera at
-    height h panned and tilted, the ball at (bx, by), ``robots`` rows field x, y, penalized
-    (the robot itself among them). Returns the counts of objects, crossings and points."""
+    height h panned and tilted, the ball at (bx, by), ``robots`` field x, y, penalized of
+    each robot (``robot_table``: the robot itself among them); ``numbers`` as ``FX`` and
+    the other indices above say. Returns the counts of objects, crossings and points."""
     fr = view_frame(px, py, theta, h, pan, tilt)
-    k = Lens(lens[0], lens[1], lens[2], lens[3], lens[4], lens[5])
-    radius, top = shapes[RADIUS], shapes[HEIGHT]
+    p = numbers
+    k = Lens(p[FX], p[FY], p[CX], p[CY], p[WIDTH], p[HEIGHT])
+    radius, top, rb = p[RADIUS], p[ROBOT_TOP], p[BALL_RADIUS]
     # the other robots on the field: the object rows after the landmarks
-    first = 1 + len(landmarks)
-    items = np.empty((first + len(robots), 7))
-    items[0] = (bx, by, 0.0, 2 * shapes[BALL_RADIUS], shapes[BALL_RADIUS],
-                shapes[BALL_RADIUS], 0.0)  # fmt: skip
+    first, n_robots = 1 + len(landmarks), len(robots) // 3
+    items = np.empty((first + n_robots, 7))
+    items[0] = (bx, by, 0.0, 2 * rb, rb, rb, 0.0)
     items[1:first] = landmarks
-    which = np.empty(len(robots), dtype=np.int64)
-    everyone = np.empty((len(robots), 2))
-    near = np.empty((len(robots), 2))
+    which = np.empty(n_robots, dtype=np.int64)
+    everyone = np.empty((n_robots, 2))
+    near = np.empty((n_robots, 2))
     n_others = n_near = 0
-    for j in range(len(robots)):
-        ex, ey = robots[j, 0] - px, robots[j, 1] - py
-        if robots[j, 2] or ex * ex + ey * ey <= 1e-12:
+    jersey = p[JERSEY_BOTTOM]
+    for j in range(n_robots):
+        x, y, penalized = robots[3 * j], robots[3 * j + 1], robots[3 * j + 2]
+        ex, ey = x - px, y - py
+        if penalized or ex * ex + ey * ey <= 1e-12:
             continue
-        jersey = shapes[JERSEY_BOTTOM]
-        items[first + n_others] = (robots[j, 0], robots[j, 1], jersey, shapes[JERSEY_TOP],
-                                   radius, jersey, 0.0)  # fmt: skip
+        items[first + n_others] = (x, y, jersey, p[JERSEY_TOP], radius, jersey, 0.0)
         which[n_others] = j
         everyone[n_others] = (fr.c * ex + fr.s * ey, -fr.s * ex + fr.c * ey)
-        if reaches_image(fr, k, robots[j, 0], robots[j, 1], radius, top):
+        if reaches_image(fr, k, x, y, radius, top):
             near[n_near] = everyone[n_others]
             n_near += 1
         n_others += 1
@@ -206,6 +210,6 @@ def look(
             objects_out[i, ROW] = first + which[row - first]
     sh = shadows(near[:n_near], h, pan, radius, top)
     n_cross = visible_crossings(fr, k, sh, crossings, crossings_out)
-    sc = scan(fr, k, columns, scan_lines[0], scan_lines[1], scan_lines[2])
-    n_pts = line_points(fr, k, sc, sh, segments, circle, points_out)
+    sc = scan(fr, k, columns, p[ROW_STEP], p[MIN_WIDTH_PX], p[LINE_WIDTH])
+    n_pts = line_points(fr, k, sc, sh, segments, p[CIRCLE_X : CIRCLE_R + 1], points_out)
     return n_obj, n_cross, n_pts

@@ -53,6 +53,8 @@ class GeometricPerception:
         self.noise = noise or default_model()
         self.intrinsics = intrinsics or CameraIntrinsics()
         self.look = look or RobotLook()
+        if isinstance(scan_step, bool) or not isinstance(scan_step, int) or scan_step < 1:
+            raise ValueError(f"scan_step={scan_step!r}: need a whole number of pixels >= 1")
         self.columns = np.arange(scan_step // 2, self.intrinsics.width, scan_step) + 0.5
         grid = ScanGrid(tuple(self.columns.tolist()), row_step, self.noise.line_min_width_px)
         self.view = view = FastView(self.field, self.intrinsics, self.look, grid)
@@ -79,8 +81,8 @@ class GeometricPerception:
         if len(self._objects) < len(view.objects):
             self._objects = np.empty_like(view.objects)
         n_obj, n_cross, n_pts = _percepts(
-            *args, *view.tables, view.objects, view.crossings, view.points, *self._noise,
-            self._objects, self._crossings, self._points,
+            *self._noise, self._objects, self._crossings, self._points,
+            *args, *view.tables, view.objects, view.crossings, view.points,
         )  # fmt: skip
         out = Percepts(time=frame.time)
         first_robot = view.first_robot
@@ -105,22 +107,14 @@ class GeometricPerception:
 
 @kernel
 def _percepts(
-    px: float, py: float, theta: float, h: float, pan: float, tilt: float, bx: float,
-    by: float, robots: np.ndarray, lens: np.ndarray, shapes: np.ndarray,
-    landmarks: np.ndarray, goal_posts: np.ndarray, crossings: np.ndarray,
-    segments: np.ndarray, circle: np.ndarray, columns: np.ndarray, scan_lines: np.ndarray,
-    seen_objects: np.ndarray, seen_crossings: np.ndarray, seen_points: np.ndarray,
     object_kinds: np.ndarray, matrix: np.ndarray, edges: np.ndarray, crossing_rate: float,
     spurious_code: int, state: np.ndarray, objects_out: np.ndarray,
-    crossings_out: np.ndarray, points_out: np.ndarray,
+    crossings_out: np.ndarray, points_out: np.ndarray, *view: object,
 ) -> tuple[int, int, int]:  # fmt: skip
-    """``fast_view.look`` then ``view_noise.add_noise``: one kernel call a frame."""
-    n_obj, n_cross, n_pts = look(
-        px, py, theta, h, pan, tilt, bx, by, robots, lens, shapes, landmarks, goal_posts,
-        crossings, segments, circle, columns, scan_lines, seen_objects, seen_crossings,
-        seen_points,
-    )  # fmt: skip
+    """``fast_view.look(*view)``, then ``view_noise.add_noise`` on what it saw (the last
+    three of ``view``): one kernel call a frame."""
+    n_obj, n_cross, n_pts = look(*view)
     return add_noise(
-        n_obj, seen_objects, object_kinds, n_cross, seen_crossings, n_pts, seen_points, matrix,
-        edges, crossing_rate, spurious_code, state, objects_out, crossings_out, points_out,
+        n_obj, view[-3], object_kinds, n_cross, view[-2], n_pts, view[-1], matrix, edges,
+        crossing_rate, spurious_code, state, objects_out, crossings_out, points_out,
     )  # fmt: skip

@@ -31,6 +31,16 @@ class ScanGrid:
     row_step: int
     min_width_px: float
 
+    def __post_init__(self) -> None:
+        if (
+            isinstance(self.row_step, bool)
+            or not isinstance(self.row_step, int)
+            or self.row_step < 1
+        ):
+            raise ValueError(f"scan row_step={self.row_step!r}: need a whole number of pixels >= 1")
+        if not self.min_width_px >= 0:
+            raise ValueError(f"scan min_width_px={self.min_width_px!r}: need a width >= 0")
+
 
 class Scan(NamedTuple):
     """One frame's scan lines and how far lines are thick enough to find."""
@@ -154,13 +164,10 @@ def _segment_points(
     lo, hi = (ua, ub) if ua < ub else (ub, ua)
     m = 0
     for i in range(np.searchsorted(cols, lo), np.searchsorted(cols, hi, side="right")):
-        u = cols[i]
-        den = L1 - u * Z1
-        if den != 0.0:
-            t = (u * Z0 - L0) / den
-            if t0 <= t <= t1:
-                ts[m] = t
-                m += 1
+        t = _meets(cols[i], L0, L1, Z0, Z1, t0, t1)
+        if not math.isnan(t):
+            ts[m] = t
+            m += 1
     rows_v0, step = sc.rows_v0, sc.row_step
     if not math.isnan(rows_v0):  # rows: v = (fy Y + cy Z) / Z = T / Z, likewise
         va, vb = (T0 + t0 * T1) / za, (T0 + t1 * T1) / zb
@@ -168,12 +175,10 @@ def _segment_points(
         lo, hi = (lo if lo > rows_v0 else rows_v0), (hi if hi < k.height else k.height)
         v = rows_v0 + math.ceil((lo - rows_v0) / step) * step
         while v <= hi:
-            den = T1 - v * Z1
-            if den != 0.0:
-                t = (v * Z0 - T0) / den
-                if t0 <= t <= t1:
-                    ts[m] = t
-                    m += 1
+            t = _meets(v, T0, T1, Z0, Z1, t0, t1)
+            if not math.isnan(t):
+                ts[m] = t
+                m += 1
             v += step
     if len(sh.occluders) and m:
         m = unshadowed(sh, ts, m, t0, t1, bx0, by0, bdx, bdy)
@@ -181,6 +186,18 @@ def _segment_points(
         out[0, n + i] = bx0 + ts[i] * bdx
         out[1, n + i] = by0 + ts[i] * bdy
     return n + m
+
+
+@kernel
+def _meets(a: float, p0: float, p1: float, z0: float, z1: float, t0: float, t1: float) -> float:
+    """The t in [t0, t1] where the scan line of image coordinate a meets the line,
+    p0 + t p1 = a (z0 + t z1), or nan."""
+    den = p1 - a * z1
+    if den != 0.0:
+        t = (a * z0 - p0) / den
+        if t0 <= t <= t1:
+            return t
+    return math.nan
 
 
 @kernel

@@ -127,11 +127,13 @@ def _line_points(
     out: np.ndarray,
 ) -> int:  # fmt: skip
     """The detected line points with their errors: a distance error scales the point, a
-    bearing error turns it about the camera's foot."""
+    bearing error turns it about the camera's foot. (Bins by squared distance: a hundred
+    square roots less.)"""
+    squared_edges = edges * edges
     m = 0
     for i in range(n):
         x, y = points[0, i], points[1, i]
-        b = distance_bin(edges, math.hypot(x, y))
+        b = distance_bin(squared_edges, x * x + y * y)
         if uniform(state) >= rows[b, DETECT]:
             continue
         z0, z1 = normal_pair(state)

@@ -142,7 +142,7 @@ def test_frames_of_one_tick_share_one_robot_table(frame):
 
     f = frame(others=(("blue", 1, 1.0, 0.3),))
     table = robot_table(f.robots)
-    assert table.tolist() == [[0.0, 0.0, 0.0], [1.0, 0.3, 0.0]]
+    assert table.tolist() == [0.0, 0.0, 0.0, 1.0, 0.3, 0.0]
     assert robot_table(f.robots) is table
     g = frame(others=(("blue", 1, 1.5, 0.3),))
-    assert robot_table(g.robots).tolist() == [[0.0, 0.0, 0.0], [1.5, 0.3, 0.0]]
+    assert robot_table(g.robots).tolist() == [0.0, 0.0, 0.0, 1.5, 0.3, 0.0]

@@ -1,6 +1,7 @@
 import math
 
 import numpy as np
+import pytest
 
 from perception.evaluate import random_frame
 from perception.geometric import GeometricPerception
@@ -124,3 +125,11 @@ def test_spurious_crossings_come_at_the_models_rate():
     assert len(counts) > 400
     assert abs(np.mean(counts) - 0.5) < 0.08
     assert abs(np.var(counts) - 0.5) < 0.12  # Poisson: variance as the mean
+
+
+@pytest.mark.parametrize(
+    "kwargs, field", [({"scan_step": 0}, "scan_step"), ({"row_step": 0}, "row_step")]
+)
+def test_impossible_scan_spacing_is_named(kwargs, field):
+    with pytest.raises(ValueError, match=field):
+        GeometricPerception(**kwargs)

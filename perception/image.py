@@ -94,6 +94,7 @@ class Renderer:
         self._picks: list[int] = []
         self._templates: dict = {}
         self._buffers: dict[str, np.ndarray] = {}
+        self._shapes: tuple | None = None
 
     def render(self, scene: Scene) -> np.ndarray:
         k = scene.camera.intrinsics
@@ -134,8 +135,7 @@ class Renderer:
             return
         # every object as polygons in drawing order, by their index in the kernel's list
         # (the six goal walls, then upright cylinders), or the ball's circle (-1)
-        walls = _goal_walls(scene.field)
-        parts = _object_parts(scene.field, scene.look)
+        walls, parts = self._object_shapes(scene.field, scene.look)
         uprights: list[float] = []
         items: list[tuple[int, object]] = []
         ball = None
@@ -164,6 +164,16 @@ class Renderer:
             elif where[j][1]:
                 at, count = where[j]
                 cv2.fillConvexPoly(image, pts[at : at + count], color, line_type, SHIFT)
+
+    def _object_shapes(
+        self, f: FieldGeometry, lk: RobotLook
+    ) -> tuple[np.ndarray, dict[str, tuple[Part, ...]]]:
+        """``_goal_walls`` and ``_object_parts`` of the field and look last painted (an
+        identity check: hashing a ``FieldGeometry`` for the caches costs microseconds)."""
+        last = self._shapes
+        if last is None or last[0] is not f or last[1] is not lk:
+            last = self._shapes = (f, lk, _goal_walls(f), _object_parts(f, lk))
+        return last[2], last[3]
 
     def _buffer(self, name: str, shape: tuple[int, ...], dtype: type = np.int64) -> np.ndarray:
         """A scratch array of ``shape`` kept between frames (no fresh memory pages per

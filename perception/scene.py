@@ -8,7 +8,7 @@ the visible ones straight into percepts.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import lru_cache
 from typing import NamedTuple
 
@@ -60,6 +60,11 @@ class FieldFeatures:
     landmark_names: tuple[str, ...] = ()
     landmark_half_list: tuple[float, ...] = ()
     landmark_mid_list: tuple[float, ...] = ()
+    # for ``object_table``: the ball's (radius) then each landmark's half width and
+    # occlusion height (middle of its coloured part), and ``goal_posts`` as an array
+    object_half: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    object_mid: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    goal_post_rows: np.ndarray = field(default_factory=lambda: np.zeros((0, 3), np.int64))
 
     @property
     def stripe_ends_flat(self) -> np.ndarray:
@@ -120,6 +125,9 @@ def field_features(field: FieldGeometry) -> FieldFeatures:
         tuple(names),
         tuple(half.tolist()),
         tuple(((z0 + z1) / 2).tolist()),
+        np.concatenate([[field.ball_radius], half]),
+        np.concatenate([[field.ball_radius], (z0 + z1) / 2]),
+        np.array(goals, dtype=np.int64).reshape(-1, 3),
     )
 
 
@@ -211,20 +219,6 @@ def _object_extents(
         "robot": (lk.radius, lk.jersey_bottom, lk.jersey_top),
     }
     return tuple(np.array([table[k][j] for k in kinds]) for j in range(3))  # type: ignore
-
-
-@lru_cache(maxsize=8)
-def _object_constants(
-    f: FieldGeometry, lk: RobotLook
-) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """``object_table``'s constants: the ball's and each landmark's half width and occlusion
-    height, the goals' (goal, left post, right post) landmark rows, and the robots' radius,
-    height and jersey bottom."""
-    feats = field_features(f)
-    half = np.array([f.ball_radius, *feats.landmark_half_list])
-    mid = np.array([f.ball_radius, *feats.landmark_mid_list])
-    look = np.array([lk.radius, lk.height, lk.jersey_bottom])
-    return half, mid, np.array(feats.goal_posts, dtype=np.int64).reshape(-1, 3), look
 
 
 def to_body(pose: Pose2D, xy: np.ndarray) -> np.ndarray:
@@ -382,11 +376,12 @@ class Scene:
         return self._objects
 
     def _compute_objects(self) -> list[View]:
-        half, mid, goal_posts, look = _object_constants(self.field, self.look)
-        table = np.empty((len(half) + self._n_r, 12))
+        feats, lk = self.features, self.look
+        table = np.empty((len(feats.object_half) + self._n_r, 12))
         m = object_table(
-            self._body, self._cam, self._dyn, self._n_r, half, mid, goal_posts,
-            self.camera.intrinsics.vector, look, self.camera.height, table,
+            self._body, self._cam, self._dyn, self._n_r, feats.object_half, feats.object_mid,
+            feats.goal_post_rows, self.camera.intrinsics.vector,
+            lk.radius, lk.height, lk.jersey_bottom, self.camera.height, table,
         )  # fmt: skip
         kinds, names = self.kinds(), self.names()
         views = []

@@ -63,7 +63,9 @@ def object_table(
     mid: np.ndarray,
     goal_posts: np.ndarray,
     k: np.ndarray,
-    look: np.ndarray,
+    robot_radius: float,
+    robot_height: float,
+    robot_mid: float,
     camera_height: float,
     out: np.ndarray,
 ) -> int:
@@ -76,8 +78,8 @@ def object_table(
     ``first_dynamic`` the ball's foot and top, the robots' jersey bottoms and tops);
     ``half`` and ``mid`` are the ball's and each landmark's half width and the height its
     occlusion is tested at; ``goal_posts`` rows are (goal, left post, right post) landmark
-    rows; ``k`` holds ``fx, fy, cx, cy, width, height``; ``look`` the robots' radius,
-    height and jersey bottom (their occlusion height).
+    rows; ``k`` holds ``fx, fy, cx, cy, width, height``; robots are cylinders of
+    ``robot_radius`` and ``robot_height`` tested for occlusion at ``robot_mid``.
     """
     n_l = len(half) - 1
     n = n_l + 1 + n_robots
@@ -96,7 +98,7 @@ def object_table(
         zb, zt = cam[low, 2], cam[high, 2]
         if zb <= NEAR or zt <= NEAR:
             continue
-        w = half[i] if i <= n_l else look[0]
+        w = half[i] if i <= n_l else robot_radius
         boxes[i] = image_box(cam[low, 0], cam[low, 1], zb, cam[high, 0], cam[high, 1], zt,
                              w, k[0], k[1], k[2], k[3], i == 0)  # fmt: skip
     for g, left, right in goal_posts + 1:  # a goal spans its two posts
@@ -115,13 +117,15 @@ def object_table(
         if np.isnan(u0) or not box_in_view(u0, v0, u1, v1, size, k[4], k[5]):
             continue
         x, y = body[rows[i], 0], body[rows[i], 1]
-        z = mid[i] if i <= n_l else look[2]
+        z = mid[i] if i <= n_l else robot_mid
         row = out[m]
         row[INDEX], row[BODY_X], row[BODY_Y] = i, x, y
         row[U0], row[V0], row[U1], row[V1] = u0, v0, u1, v1
         row[U], row[V], row[SIZE] = box[4], box[5], size
         row[CUT] = box_is_cut(u0, v0, u1, v1, k[4], k[5])
-        row[HIDDEN] = hidden(robots, x * (1 - 1e-3), y * (1 - 1e-3), z, look, camera_height)
+        row[HIDDEN] = hidden(
+            robots, x * (1 - 1e-3), y * (1 - 1e-3), z, robot_radius, robot_height, camera_height
+        )
         depth[m] = box[7]
         m += 1
     order = np.argsort(-depth[:m], kind="mergesort")  # stable: ties keep the table's order
@@ -131,14 +135,13 @@ def object_table(
 
 @kernel
 def hidden(
-    robots: np.ndarray, x: float, y: float, z: float, look: np.ndarray, camera_height: float
+    robots: np.ndarray, x: float, y: float, z: float, rad: float, top: float, h: float
 ) -> bool:
     """Whether the body point (x, y, z) hides behind one of ``robots`` (body x, y rows),
-    cylinders of ``look``'s radius and height, seen from ``camera_height``."""
+    cylinders of radius ``rad`` and height ``top``, seen from a camera at height ``h``."""
     dist = math.hypot(x, y)
     if dist < 1e-9:
         return False
-    rad, top, h = look[0], look[1], camera_height
     for j in range(len(robots)):
         qx, qy = robots[j, 0], robots[j, 1]
         along = (x * qx + y * qy) / dist

@@ -62,12 +62,15 @@ class Vision:
                 f"({k.height}, {k.width}, 3) uint8 YUV for this camera"
             )
         image = np.ascontiguousarray(image)
+        pixels = image.reshape(-1)
         lines = scan_lines(camera, self.color_step)
-        classes = classes_at(self.table.flat, image.reshape(-1), lines.pixel)
+        classes = classes_at(self.table.flat, pixels, lines.pixel)
+        ctx = VisionContext(
+            camera, image, pixels, lines, classes, self.table, self.field, self.look
+        )
         line_lines = (
             lines if self.color_step == self.scan_step else scan_lines(camera, self.scan_step)
         )
-        ctx = VisionContext(camera, image, lines, classes, self.table, self.field, self.look)
         # field lines are found on the (sparser) line scan; they read no colour classes
         uv, points = detect_line_points(ctx, line_lines)
         out = Percepts(time=time)

@@ -32,7 +32,7 @@ def detect_ball(ctx: VisionContext) -> BallPercept | None:
     columns, rows = ctx.lines.pixels(blob.lines, blob.first)
     bottoms = ctx.lines.pixels(blob.lines, blob.last)[1]
     cu, cv, radius = _ball_circle(
-        ctx.table.flat, ctx.image.reshape(-1), ctx.image.shape[1], ctx.image.shape[0],
+        ctx.table.flat, ctx.pixels, ctx.image.shape[1], ctx.image.shape[0],
         np.array(columns, np.float64), np.array(rows, np.float64),
         np.array(bottoms, np.float64), ctx.lines.step,
     )  # fmt: skip

@@ -20,6 +20,7 @@ from sim2d.field import FieldGeometry
 class VisionContext:
     camera: Camera
     image: np.ndarray  # (H, W, 3) YUV
+    pixels: np.ndarray  # the image flat (H * W * 3,), as kernels read it
     lines: ScanLines
     classes: np.ndarray  # (L, S) colour classes along the scan lines
     table: ColorTable
@@ -34,10 +35,11 @@ class VisionContext:
         return self._blobs.get(int(cls), [])
 
 
-@dataclass(frozen=True)
+@dataclass(slots=True)
 class Blob:
     """Samples of one colour connected across neighbouring scan lines: how many, and on each
-    scan line it covers (ascending) its first and last sample."""
+    scan line it covers (ascending) its first and last sample. (Not frozen: a frame makes
+    several, and a frozen dataclass is made three times slower.)"""
 
     area: int
     lines: list[int]

@@ -136,14 +136,18 @@ def _goal(ctx: VisionContext, blob: Blob, color: str) -> list[LandmarkPercept]:
     feet = {}
     n_lines, half = len(lv.u), max(1, (len(lines) + 1) // 2)
     cls = int(_class_of(color))
-    cells, image = ctx.table.flat, ctx.image.reshape(-1)
+    cells, image = ctx.table.flat, ctx.pixels
     w, h = k.width, k.height
     for side in ("left", "right"):
         # a post stands in front of the goal's side wall: its foot is the lowest bottom
         # on its half of the goal (the outermost one of equal bottoms)
-        part = range(half) if side == "left" else range(len(lines) - 1, len(lines) - half - 1, -1)
-        j = max(part, key=bottoms.__getitem__)
-        bottom = bottoms[j]
+        if side == "left":
+            bottom = max(bottoms[:half])
+            j = bottoms.index(bottom)
+        else:
+            part = bottoms[len(lines) - half :]
+            bottom = max(part)
+            j = len(lines) - 1 - part[::-1].index(bottom)
         outer = lines[0] if side == "left" else lines[-1]
         if (side == "left" and outer == 0) or (side == "right" and outer == n_lines - 1):
             continue  # the goal runs out of the image on this side

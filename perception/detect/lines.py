@@ -38,7 +38,7 @@ def detect_line_points(
     use, when not those of ``ctx``."""
     k = ctx.camera.intrinsics
     scan = flat_scan(ctx.lines if lines is None else lines, k.width, k.height)
-    return stripe_points(ctx.image, ctx.camera, ctx.table, scan)
+    return stripe_points(ctx.pixels, k.width, ctx.camera, ctx.table, scan)
 
 
 def to_line_points(xy: np.ndarray) -> list[LinePoint]:

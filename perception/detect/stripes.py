@@ -24,13 +24,14 @@ _GREEN = int(ColorClass.GREEN)
 
 
 def stripe_points(
-    image: np.ndarray, camera: Camera, table: ColorTable, scan: FlatScan
+    image: np.ndarray, width: int, camera: Camera, table: ColorTable, scan: FlatScan
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Image points (N, 2) of the stripes along ``scan`` and their ground points (N, 2, body
-    frame), those whose ray meets the ground only. One kernel call."""
+    """Image points (N, 2) of the stripes along ``scan`` in a flat YUV ``image`` ``width``
+    pixels wide, and their ground points (N, 2, body frame), those whose ray meets the ground
+    only. One kernel call."""
     return _stripe_points(
-        table.flat, image.reshape(-1), scan.pixel, scan.start, scan.first, scan.stride,
-        scan.lowest, scan.base, scan.along, image.shape[1], ray_map(camera), camera.height,
+        table.flat, image, scan.pixel, scan.start, scan.first, scan.stride, scan.lowest,
+        scan.base, scan.along, width, ray_map(camera), camera.height,
     )  # fmt: skip
 
 

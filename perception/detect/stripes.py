@@ -60,8 +60,8 @@ def _stripe_points(
     ray: tuple[float, ...],
     height: float,
 ) -> tuple[np.ndarray, np.ndarray]:
-    runs = _edge_runs(image, pixel, start, first, stride)
-    on, centre = _stripes(cells, image, pixel, start, first, stride, lowest, *runs)
+    scan = (pixel, start, first, stride)
+    on, centre = _stripes(cells, image, scan, lowest, _edge_runs(image, scan))
     n = on.size
     uv = np.empty((n, 2))
     for k in range(n):
@@ -79,20 +79,19 @@ def _stripe_points(
 
 
 @kernel
-def _pixel(
-    pixel: np.ndarray, start: np.ndarray, first: np.ndarray, stride: np.ndarray, li: int, i: int
-) -> int:
-    """The flat image index of sample ``i`` (on line ``li``) of a ``FlatScan``."""
+def _pixel(scan: tuple, li: int, i: int) -> int:
+    """The flat image index of sample ``i`` (on line ``li``) of a scan ``(pixel, start,
+    first, stride)`` (the arrays of a ``FlatScan``)."""
+    pixel, start, first, stride = scan
     if stride.size:
         return first[li] + (i - start[li]) * stride[li]
     return pixel[i]
 
 
 @kernel
-def _brightness(
-    image: np.ndarray, pixel: np.ndarray, start: np.ndarray, first: np.ndarray, stride: np.ndarray
-) -> np.ndarray:
-    """Y of every sample of the scan."""
+def _brightness(image: np.ndarray, scan: tuple) -> np.ndarray:
+    """Y of every sample of the scan (see ``_pixel``)."""
+    pixel, start, first, stride = scan
     y = np.empty(start[-1], np.int16)
     for li in range(start.size - 1):
         if stride.size:
@@ -107,15 +106,14 @@ def _brightness(
 
 
 @kernel
-def _edge_runs(
-    image: np.ndarray, pixel: np.ndarray, start: np.ndarray, first: np.ndarray, stride: np.ndarray
-) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+def _edge_runs(image: np.ndarray, scan: tuple) -> tuple[np.ndarray, ...]:
     """Runs of rising or falling brightness steps along each line of the scan (step ``i``
     goes from sample ``i`` to ``i + 1``; steps from one line into the next do not count):
     each run's line, first and last step and whether it rises. The steps that are not flat
     are listed first, without branches (whether a step is flat is noise to a branch
     predictor)."""
-    y = _brightness(image, pixel, start, first, stride)
+    y = _brightness(image, scan)
+    start = scan[1]
     steps = np.empty(y.size, np.intp)
     k = 0
     for i in range(y.size - 1):
@@ -144,20 +142,13 @@ def _edge_runs(
 
 @kernel
 def _stripes(
-    cells: np.ndarray,
-    image: np.ndarray,
-    pixel: np.ndarray,
-    start: np.ndarray,
-    first: np.ndarray,
-    stride: np.ndarray,
-    lowest: np.ndarray,
-    line: np.ndarray,
-    run_first: np.ndarray,
-    run_last: np.ndarray,
-    rising: np.ndarray,
+    cells: np.ndarray, image: np.ndarray, scan: tuple, lowest: np.ndarray, runs: tuple
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Stripes from a rising run and the falling run after it: scan line and centre (a
-    continuous position in the scan) of each, the directly met pairs first."""
+    """Stripes from a rising run and the falling run after it (``runs`` of ``_edge_runs``):
+    scan line and centre (a continuous position in the scan) of each, the directly met
+    pairs first."""
+    line, run_first, run_last, rising = runs
+    start = scan[1]
     on = np.empty(line.size, np.intp)
     centre = np.empty(line.size)
     n = 0
@@ -170,8 +161,8 @@ def _stripes(
             c = (p0 + run_last[j] + run_first[j + 1] + run_last[j + 1] + 4) / 4
             if line[j + 1] != li or c < lowest[li]:
                 continue
-            mid = 3 * _pixel(pixel, start, first, stride, li, int(c))
-            before = _pixel(pixel, start, first, stride, li, max(p0 - 1, start[li]))
+            mid = 3 * _pixel(scan, li, int(c))
+            before = _pixel(scan, li, max(p0 - 1, start[li]))
             grey = abs(np.intp(image[mid + 1]) - 128) + abs(np.intp(image[mid + 2]) - 128)
             bright = np.intp(image[mid]) >= np.intp(image[3 * before]) + 2 * THRESHOLD
             if grey <= MAX_CHROMA and bright and cell_class(cells, image, before) == _GREEN:

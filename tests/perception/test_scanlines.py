@@ -56,3 +56,23 @@ def test_edge_runs_are_the_non_flat_intensity_segments():
     assert len(edge_runs(np.full((3, 8), 7, dtype=np.int16), 10)) == 0
     as_bytes = edge_runs(y.astype(np.uint8), 10)  # no wrap-around of falling uint8 steps
     assert as_bytes.value.tolist() == edges.value.tolist()
+
+
+def test_flat_scan_gives_each_sample_by_stride_and_by_index():
+    from perception.scanlines import flat_scan
+
+    cam = Camera(0.2, tilt=0.2)
+    scan = flat_scan(scan_lines(cam, step=4), 208, 160)
+    lines = len(scan.start) - 1
+    assert lines == 52 + len(scan.row[scan.row >= 0])  # the columns, then the rows
+    line = np.repeat(np.arange(lines), np.diff(scan.start))
+    by_stride = (
+        scan.first[line] + (np.arange(scan.start[-1]) - scan.start[line]) * scan.stride[line]
+    )
+    np.testing.assert_array_equal(by_stride, scan.pixel)
+    # a position on a line maps to its image point; rows above the horizon never count
+    assert scan.base[0].tolist() == [2.5, 0.0] and scan.along[0].tolist() == [0.0, 1.0]
+    above = scan.row[52:] < math.ceil(cam.horizon_v(0))
+    assert np.isinf(scan.lowest[52:][above]).all()
+    rolled = flat_scan(scan_lines(Camera(0.2, tilt=0.2, roll=0.2), step=4), 208, 160)
+    assert rolled.first.size == 0 and rolled.base.size == 0  # rolled lines: by index only

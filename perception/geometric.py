@@ -84,25 +84,24 @@ class GeometricPerception:
             *self._noise, self._objects, self._crossings, self._points,
             *args, *view.tables, view.objects, view.crossings, view.points,
         )  # fmt: skip
-        out = Percepts(time=frame.time)
+        ball, landmarks, robots = None, [], []
         first_robot = view.first_robot
         for row, d, b, cut, foot in self._objects[:n_obj].tolist():
             if row == 0:
-                out.ball = BallPercept(d, b, None if cut else d, d)
+                ball = BallPercept(d, b, None if cut else d, d)
             elif row < first_robot:
                 kind, name = view.landmarks[int(row) - 1]
-                out.landmarks.append(LandmarkPercept(name, kind, d, b, foot > 0))
+                landmarks.append(LandmarkPercept(name, kind, d, b, foot > 0))
             else:
                 team = frame.robots[int(row) - first_robot].id.team
-                out.robots.append(RobotPercept(team, d, b))
-        if n_cross:
-            kinds = self._crossing_kinds
-            out.crossings = [
-                LineCrossing(x, y, kinds[int(i)]) for x, y, i in self._crossings[:n_cross].tolist()
-            ]
-        if n_pts:
-            out.line_points = line_points(*self._points[:, :n_pts].tolist())
-        return out
+                robots.append(RobotPercept(team, d, b))
+        kinds = self._crossing_kinds
+        crossings = [
+            LineCrossing(x, y, kinds[int(i)]) for x, y, i in self._crossings[:n_cross].tolist()
+        ]
+        points = line_points(*self._points[:, :n_pts].tolist()) if n_pts else []
+        # every field given: no default factories to call
+        return Percepts(frame.time, ball, landmarks, points, crossings, robots, [])
 
 
 @kernel

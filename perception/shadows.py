@@ -69,7 +69,7 @@ def hides(
 @kernel
 def hidden(sh: Shadows, x: float, y: float, z: float) -> bool:
     """Whether body point (x, y, z) hides behind a nearer robot's cylinder."""
-    dist = math.hypot(x, y)
+    dist = math.sqrt(x * x + y * y)  # (hypot costs three times as much)
     if dist < 1e-9:
         return False
     q = sh.occluders
@@ -84,7 +84,7 @@ def shadowed(sh: Shadows, x: float, y: float) -> bool:
     """``hidden`` for a ground point, by the robots whose shadow's bearings hold it."""
     if not sh.by_wedge:
         return hidden(sh, x, y, 0.0)
-    dist = math.hypot(x, y)
+    dist = math.sqrt(x * x + y * y)  # (hypot costs three times as much)
     if dist < 1e-9:
         return False
     w = sh.wedges

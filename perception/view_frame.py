@@ -40,12 +40,12 @@ def view_frame(px: float, py: float, theta: float, h: float, pan: float, tilt: f
     A field point (X, Y, Z) has camera coordinate ``axes[i] . (X - px, Y - py, Z - h)``.
     """
     cp, sp, ct, st = math.cos(pan), math.sin(pan), math.cos(tilt), math.sin(tilt)
-    rows = np.array(
-        [
-            [sp, -cp, 0.0],  # right
-            [-st * cp, -st * sp, -ct],  # down: forward x right
-            [ct * cp, ct * sp, -st],  # forward
-        ]
+    rows = np.array(  # of tuples: a nested list would be built element by element
+        (
+            (sp, -cp, 0.0),  # right
+            (-st * cp, -st * sp, -ct),  # down: forward x right
+            (ct * cp, ct * sp, -st),  # forward
+        )
     )
     c, s = math.cos(theta), math.sin(theta)
     axes = np.empty((3, 3))

@@ -133,3 +133,11 @@ def test_spurious_crossings_come_at_the_models_rate():
 def test_impossible_scan_spacing_is_named(kwargs, field):
     with pytest.raises(ValueError, match=field):
         GeometricPerception(**kwargs)
+
+
+def test_small_turns_agree_with_the_library():
+    from perception.view_noise import turn
+
+    for angle in np.linspace(-0.5, 0.5, 2001):
+        c, s = turn(float(angle))
+        assert abs(c - math.cos(angle)) < 1e-14 and abs(s - math.sin(angle)) < 1e-14

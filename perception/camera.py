@@ -171,8 +171,16 @@ class Camera:
         """Two image points on the horizon (the image of the ground's far edge), left then right.
 
         The line is returned even when it lies outside the image; None when the camera looks
-        straight down or up so that the horizon is at infinity.
+        straight down or up so that the horizon is at infinity. Computed once per camera (the
+        renderer and the vision both ask).
         """
+        line = self.__dict__.get("_horizon", self)
+        if line is self:
+            line = self._horizon_line()
+            object.__setattr__(self, "_horizon", line)
+        return line  # type: ignore[return-value]
+
+    def _horizon_line(self) -> tuple[tuple[float, float], tuple[float, float]] | None:
         # ground directions at infinity: d = (cos a, sin a, 0); in camera coordinates r @ d.
         # The horizon is the line through the vanishing points of two ground directions.
         # (plain floats: a handful of products cost less than array calls)

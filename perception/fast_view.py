@@ -60,20 +60,22 @@ class FrameView:
     line_y: list[float]
 
 
-_last_robots: list = [None, None]  # the latest robots tuple and its table
+_last_robots: list[tuple] = [((), np.empty(0))]  # the latest robots tuple with its table
 
 
 def robot_table(robots: tuple[RobotTruth, ...]) -> np.ndarray:
     """Field x, y, penalized of each of ``SensorFrame.robots``, one after another. The frames
     of one tick share their robots' tuple (immutable): its table is made once for all the
     robots' cameras."""
-    if robots is not _last_robots[0]:
+    last, table = _last_robots[0]  # one read: another thread may replace the pair
+    if robots is not last:
         flat: list[float] = []
         for r in robots:
             pose = r.pose
             flat += (pose.x, pose.y, 1.0 if r.penalized else 0.0)
-        _last_robots[:] = robots, np.array(flat)
-    return _last_robots[1]
+        table = np.array(flat)
+        _last_robots[0] = robots, table
+    return table
 
 
 class Seen(NamedTuple):

@@ -120,3 +120,17 @@ def test_the_sky_lies_above_the_horizon_also_rolled(frame, roll):
             assert labels[int(v) - 4, u] not in (ColorClass.GREEN, ColorClass.WHITE)
             assert labels[int(v) + 4, u] != ColorClass.NONE  # no sky below the horizon
     assert math.isfinite(slope)
+
+
+def test_non_finite_positions_drop_out_without_warnings(frame):
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # no invalid casts or divisions
+        lost = Scene(frame(float("nan"), 0.0, 0.0, others=(("blue", 1, 1.0, 0.0),)))
+        assert lost.objects() == []
+        labels = Renderer(seed=1).labels(lost)
+        assert set(np.unique(labels)) <= {ColorClass.NONE, ColorClass.GREEN}
+        odd = Scene(frame(ball=(float("nan"), 0.0), others=(("blue", 1, float("inf"), 0.0),)))
+        assert {o.kind for o in odd.objects()} == {"goal", "post"}
+        assert Renderer(seed=1).render(odd).shape == (160, 208, 3)

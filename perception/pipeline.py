@@ -13,6 +13,7 @@ from perception.detect.context import VisionContext
 from perception.detect.landmarks import detect_landmarks
 from perception.detect.lines import detect_crossings, detect_line_points, to_line_points
 from perception.detect.robots import detect_robots
+from perception.detect.stripes import ray_map
 from perception.image import Lighting, Renderer, SensorModel
 from perception.percepts import Percepts
 from perception.scanlines import ScanLines, scan_lines
@@ -65,8 +66,9 @@ class Vision:
         pixels = image.reshape(-1)
         lines = scan_lines(camera, self.color_step)
         classes = classes_at(self.table.flat, pixels, lines.pixel)
+        ray = ray_map(camera)
         ctx = VisionContext(
-            camera, image, pixels, lines, classes, self.table, self.field, self.look
+            camera, image, pixels, lines, classes, self.table, self.field, self.look, ray
         )
         line_lines = (
             lines if self.color_step == self.scan_step else scan_lines(camera, self.scan_step)
@@ -79,7 +81,7 @@ class Vision:
         out.robots = detect_robots(ctx)
         out.line_points = to_line_points(points)
         if self.crossings and len(points) >= 12:
-            out.crossings = detect_crossings(uv, camera, self.rng)
+            out.crossings = detect_crossings(uv, camera, self.rng, ray=ray)
         return VisionResult(image, lines, classes, points, out)
 
 

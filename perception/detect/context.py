@@ -26,6 +26,7 @@ class VisionContext:
     table: ColorTable
     field: FieldGeometry
     look: RobotLook
+    ray: tuple[float, ...]  # the camera's ray map (``stripes.ray_map``)
     _blobs: dict[int, list[Blob]] | None = None
 
     def blobs_of(self, cls: int) -> list[Blob]:

@@ -38,7 +38,7 @@ def detect_line_points(
     use, when not those of ``ctx``."""
     k = ctx.camera.intrinsics
     scan = flat_scan(ctx.lines if lines is None else lines, k.width, k.height)
-    return stripe_points(ctx.pixels, k.width, ctx.camera, ctx.table, scan)
+    return stripe_points(ctx.pixels, k.width, ctx.ray, ctx.camera.height, ctx.table, scan)
 
 
 def to_line_points(xy: np.ndarray) -> list[LinePoint]:
@@ -46,11 +46,17 @@ def to_line_points(xy: np.ndarray) -> list[LinePoint]:
 
 
 def detect_crossings(
-    uv: np.ndarray, camera: Camera, rng: np.random.Generator, max_lines: int = 4
+    uv: np.ndarray,
+    camera: Camera,
+    rng: np.random.Generator,
+    max_lines: int = 4,
+    ray: tuple[float, ...] | None = None,
 ) -> list[LineCrossing]:
     """Crossings of straight lines fitted to line points in the image (where their errors
-    are about a pixel, unlike on the ground far away), back-projected onto the ground."""
-    rows = _crossings(_fit_lines(uv, rng, max_lines), ray_map(camera), camera.height)
+    are about a pixel, unlike on the ground far away), back-projected onto the ground.
+    ``ray``: the camera's ray map, when already made (``stripes.ray_map``)."""
+    ray = ray_map(camera) if ray is None else ray
+    rows = _crossings(_fit_lines(uv, rng, max_lines), ray, camera.height)
     return [LineCrossing(x, y, _KINDS[int(kind)]) for x, y, kind in rows.tolist()]
 
 

@@ -24,14 +24,16 @@ _GREEN = int(ColorClass.GREEN)
 
 
 def stripe_points(
-    image: np.ndarray, width: int, camera: Camera, table: ColorTable, scan: FlatScan
-) -> tuple[np.ndarray, np.ndarray]:
+    image: np.ndarray, width: int, ray: tuple[float, ...], height: float, table: ColorTable,
+    scan: FlatScan,
+) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
     """Image points (N, 2) of the stripes along ``scan`` in a flat YUV ``image`` ``width``
-    pixels wide, and their ground points (N, 2, body frame), those whose ray meets the ground
-    only. One kernel call."""
+    pixels wide, and their ground points (N, 2, body frame) for a camera ``height`` above
+    the ground with ray map ``ray``, those whose ray meets the ground only. One kernel
+    call."""
     return _stripe_points(
         table.flat, image, scan.pixel, scan.start, scan.first, scan.stride, scan.lowest,
-        scan.base, scan.along, width, ray_map(camera), camera.height,
+        scan.base, scan.along, width, ray, height,
     )  # fmt: skip
 
 

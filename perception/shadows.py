@@ -129,6 +129,7 @@ def unshadowed(
     a0 = bearing(x0 + t0 * dx, y0 + t0 * dy, sh.pan)
     a1 = bearing(x0 + t1 * dx, y0 + t1 * dy, sh.pan)
     left, right = (a0, a1) if a0 < a1 else (a1, a0)
+    first, last = ts[:n].min(), ts[:n].max()
     w = sh.wedges
     for i in range(len(w)):
         if w[i, 7] < left or w[i, 6] > right:
@@ -153,18 +154,21 @@ def unshadowed(
         qc = x0 * x0 + y0 * y0 - (x0 * qx + y0 * qy)
         disc = qb * qb - 4 * qa * qc
         if disc <= 0:
-            n = _cut(ts, n, lo, hi)
+            n = _cut(ts, n, lo, hi, first, last)
             continue
         root = math.sqrt(disc)
         r1, r2 = (-qb - root) / (2 * qa), (-qb + root) / (2 * qa)
-        n = _cut(ts, n, lo, min(hi, r1))
-        n = _cut(ts, n, max(lo, r2), hi)
+        n = _cut(ts, n, lo, min(hi, r1), first, last)
+        n = _cut(ts, n, max(lo, r2), hi, first, last)
     return n
 
 
 @kernel
-def _cut(ts: np.ndarray, n: int, a: float, b: float) -> int:
-    """Drop from ``ts[:n]`` the values strictly between a and b, in place; returns the count."""
+def _cut(ts: np.ndarray, n: int, a: float, b: float, first: float, last: float) -> int:
+    """Drop from ``ts[:n]`` (all within [first, last]) the values strictly between a and b,
+    in place; returns the count."""
+    if a >= b or a >= last or b <= first:
+        return n  # none between
     kept = 0
     for i in range(n):
         if not a < ts[i] < b:

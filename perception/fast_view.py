@@ -79,7 +79,7 @@ def robot_table(robots: tuple[RobotTruth, ...]) -> np.ndarray:
 
 
 class Seen(NamedTuple):
-    """``FastView.look``'s result: the first rows of its output arrays hold what is seen."""
+    """``FastView.look_at``'s result: how many of its output rows hold what is seen."""
 
     objects: int  # rows of ``FastView.objects``: object row, body x, y, cut, foot in image
     crossings: int  # rows of ``FastView.crossings``: body x, y, crossing row
@@ -89,9 +89,11 @@ class Seen(NamedTuple):
 class FastView:
     """``view(frame)``: the visible features of one camera frame (``Scene`` semantics).
 
-    ``look(frame)`` is the same without Python objects: it fills ``objects``, ``crossings``
-    and ``points`` and returns their counts. An object row is 0 for the ball, ``1 + i`` for
-    landmark i of ``landmarks`` and ``first_robot + j`` for robot j of ``frame.robots``.
+    ``look_at(frame)`` is the same without Python objects: it fills ``objects``,
+    ``crossings`` and ``points`` and returns their counts (``Seen``); ``frame_args`` and
+    ``tables`` are the kernel ``look``'s arguments, for callers that compile it into their
+    own kernel. An object row is 0 for the ball, ``1 + i`` for landmark i of ``landmarks``
+    and ``first_robot + j`` for robot j of ``frame.robots``.
     """
 
     def __init__(self, field: FieldGeometry, k: CameraIntrinsics, look: RobotLook, grid: ScanGrid):
@@ -117,7 +119,8 @@ class FastView:
             grid.row_step, grid.min_width_px, field.line_width,
         )  # fmt: skip
         columns = np.sort(np.asarray(grid.columns, dtype=float))
-        per_line = len(columns) + k.height // max(grid.row_step, 1) + 2
+        # each straight line meets a scan line at most once, the circle twice
+        per_line = len(columns) + k.height // grid.row_step + 2
         self.points = np.empty((2, (len(self._segments) + 2) * per_line))
         self.crossings = np.empty((len(self._crossings), 3))
         self.objects = np.empty((self.first_robot + 16, 5))

@@ -92,18 +92,32 @@ def _pixel(scan: tuple, li: int, i: int) -> int:
 
 @kernel
 def _brightness(image: np.ndarray, scan: tuple) -> np.ndarray:
-    """Y of every sample of the scan (see ``_pixel``)."""
+    """Y of every sample of the scan (see ``_pixel``). Neighbouring straight lines of one
+    shape that run down the image (columns) are read together, an image row at a time:
+    reading the image a column at a time is much slower."""
     pixel, start, first, stride = scan
     y = np.empty(start[-1], np.int16)
-    for li in range(start.size - 1):
-        if stride.size:
-            p, step = 3 * first[li], 3 * stride[li]
-            for i in range(start[li], start[li + 1]):
+    if not stride.size:  # rolled lines: by index
+        for i in range(y.size):
+            y[i] = image[3 * pixel[i]]
+        return y
+    a = 0
+    while a < stride.size:
+        n, step = start[a + 1] - start[a], stride[a]
+        b = a + 1  # lines a .. b - 1 have the same length and stride
+        while step != 1 and b < stride.size and stride[b] == step and start[b + 1] - start[b] == n:
+            b += 1
+        if b == a + 1:
+            p = 3 * first[a]
+            for i in range(start[a], start[a + 1]):
                 y[i] = image[p]
-                p += step
+                p += 3 * step
         else:
-            for i in range(start[li], start[li + 1]):
-                y[i] = image[3 * pixel[i]]
+            for i in range(n):
+                at = 3 * i * step
+                for li in range(a, b):
+                    y[start[li] + i] = image[3 * first[li] + at]
+        a = b
     return y
 
 

@@ -152,7 +152,8 @@ def object_polygons(
                 for c in range(3):
                     quad[j, c] = p[0] * m[0, c] + p[1] * m[1, c] + p[2] * m[2, c] + offset[c]
         else:
-            x, y, half, z0, z1 = uprights[i - n_w]
+            spec = uprights[i - n_w]
+            x, y, half, z0, z1 = spec[0], spec[1], spec[2], spec[3], spec[4]
             d = math.hypot(x, y)
             if d == 0.0:
                 d = 1.0
@@ -208,7 +209,8 @@ def _clip_near(poly: np.ndarray) -> np.ndarray:
         a, b = poly[i], poly[(i + 1) % n]
         a_in, b_in = a[2] >= PLANE, b[2] >= PLANE
         if a_in:
-            out[count] = a
+            for c in range(3):
+                out[count, c] = a[c]
             count += 1
         if a_in != b_in:
             t = (PLANE - a[2]) / (b[2] - a[2])

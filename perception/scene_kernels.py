@@ -99,9 +99,12 @@ def object_table(
         if zb <= NEAR or zt <= NEAR:
             continue
         w = half[i] if i <= n_l else robot_radius
-        boxes[i] = image_box(cam[low, 0], cam[low, 1], zb, cam[high, 0], cam[high, 1], zt,
-                             w, k[0], k[1], k[2], k[3], i == 0)  # fmt: skip
-    for g, left, right in goal_posts + 1:  # a goal spans its two posts
+        image = image_box(cam[low, 0], cam[low, 1], zb, cam[high, 0], cam[high, 1], zt,
+                          w, k[0], k[1], k[2], k[3], i == 0)  # fmt: skip
+        for c in range(8):
+            boxes[i, c] = image[c]
+    for row in range(len(goal_posts)):  # a goal spans its two posts
+        g, left, right = goal_posts[row, 0] + 1, goal_posts[row, 1] + 1, goal_posts[row, 2] + 1
         if np.isnan(boxes[left, 0]) or np.isnan(boxes[right, 0]):
             boxes[g] = np.nan
         elif not np.isnan(boxes[g, 0]):
@@ -128,9 +131,21 @@ def object_table(
         )
         depth[m] = box[7]
         m += 1
-    order = np.argsort(-depth[:m], kind="mergesort")  # stable: ties keep the table's order
-    out[:m] = out[:m][order]
+    _farthest_first(out[:m], depth[:m])
     return m
+
+
+@kernel
+def _farthest_first(rows: np.ndarray, depth: np.ndarray) -> None:
+    """Sort ``rows`` by decreasing ``depth`` in place, ties in their order (an insertion
+    sort: a frame has a dozen objects, and it compiles in a fraction of numpy's sorts)."""
+    for i in range(1, len(depth)):
+        j = i
+        while j > 0 and depth[j - 1] < depth[j]:
+            depth[j - 1], depth[j] = depth[j], depth[j - 1]
+            for c in range(rows.shape[1]):
+                rows[j - 1, c], rows[j, c] = rows[j, c], rows[j - 1, c]
+            j -= 1
 
 
 @kernel

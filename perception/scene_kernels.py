@@ -13,7 +13,8 @@ from perception.jit import kernel
 from perception.kernel_cache import forget_stale
 from perception.object_images import box_in_view, box_is_cut, goal_span, image_box
 
-forget_stale("scene", ("object_images", "scene_kernels"))  # ``object_table`` compiles them in
+# ``object_table`` compiles object_images' kernels in, and camera's NEAR into all of them
+forget_stale("scene", ("object_images", "scene_kernels", "camera"))
 
 # columns of ``object_table``'s rows
 INDEX, BODY_X, BODY_Y, U0, V0, U1, V1, U, V, SIZE, CUT, HIDDEN = range(12)

@@ -71,9 +71,9 @@ def object_table(
     out: np.ndarray,
 ) -> int:
     """The objects reaching into the image, farthest first, into ``out`` (at least one row
-    per object); how many. Rows of ``INDEX`` (0 the ball,
-    then the landmarks, then the robots), body x, y, box, reference pixel, apparent half
-    width, cut by the border, hidden behind a nearer robot (1.0 for true).
+    per object); how many. Row columns: ``INDEX`` (0 the ball, then the landmarks, then the
+    robots), body x, y, box, reference pixel, apparent half width, cut by the border,
+    hidden behind a nearer robot (1.0 for true).
 
     ``body`` and ``cam`` are a scene's points (landmark feet, landmark tops, ..., then from
     ``first_dynamic`` the ball's foot and top, the robots' jersey bottoms and tops);

@@ -20,6 +20,7 @@ import numpy as np
 from perception.camera import MAX_CAMERA_HEIGHT, Camera, CameraIntrinsics
 from perception.jit import kernel
 from perception.kernel_cache import forget_stale
+from perception.kernel_tools import set_row
 from perception.scene import LANDMARK_KINDS, RobotLook, _object_extents, field_features
 from perception.shadows import shadows
 from perception.view_frame import Lens, view_frame
@@ -29,7 +30,10 @@ from sim2d.controller import RobotTruth, SensorFrame
 from sim2d.field import FieldGeometry
 
 # the modules whose kernels ``look`` compiles in
-KERNELS = ("object_images", "view_frame", "shadows", "view_lines", "view_objects", "fast_view")
+KERNELS = (
+    "kernel_tools", "object_images", "view_frame", "shadows", "view_lines", "view_objects",
+    "fast_view",
+)  # fmt: skip
 forget_stale("fast_view", KERNELS)
 
 # ``look``'s numbers: the camera, how robots and the ball look, the centre circle, the scan
@@ -186,23 +190,25 @@ def look(
     # the other robots on the field: the object rows after the landmarks
     first, n_robots = 1 + len(landmarks), len(robots) // 3
     items = np.empty((first + n_robots, 7))
-    items[0] = (bx, by, 0.0, 2 * rb, rb, rb, 0.0)
-    items[1:first] = landmarks
+    set_row(items, np.int64(0), (bx, by, 0.0, 2 * rb, rb, rb, 0.0))  # the ball
+    for i in range(len(landmarks)):
+        for j in range(landmarks.shape[1]):
+            items[1 + i, j] = landmarks[i, j]
     which = np.empty(n_robots, dtype=np.int64)
     everyone = np.empty((n_robots, 2))
     near = np.empty((n_robots, 2))
-    n_others = n_near = 0
+    n_others = n_near = np.int64(0)  # (not literals: see perception.kernel_tools)
     jersey = p[JERSEY_BOTTOM]
     for j in range(n_robots):
         x, y, penalized = robots[3 * j], robots[3 * j + 1], robots[3 * j + 2]
         ex, ey = x - px, y - py
         if penalized or ex * ex + ey * ey <= 1e-12:
             continue
-        items[first + n_others] = (x, y, jersey, p[JERSEY_TOP], radius, jersey, 0.0)
+        set_row(items, first + n_others, (x, y, jersey, p[JERSEY_TOP], radius, jersey, 0.0))
         which[n_others] = j
-        everyone[n_others] = (fr.c * ex + fr.s * ey, -fr.s * ex + fr.c * ey)
+        set_row(everyone, n_others, (fr.c * ex + fr.s * ey, -fr.s * ex + fr.c * ey))
         if reaches_image(fr, k, x, y, radius, top):
-            near[n_near] = everyone[n_others]
+            set_row(near, n_near, (everyone[n_others, 0], everyone[n_others, 1]))
             n_near += 1
         n_others += 1
     # any robot may hide an object (whose reference point may be outside the image); a

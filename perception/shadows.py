@@ -13,6 +13,7 @@ from typing import NamedTuple
 import numpy as np
 
 from perception.jit import kernel
+from perception.kernel_tools import set_row
 from perception.view_frame import bearing
 
 
@@ -48,8 +49,8 @@ def shadows(occluders: np.ndarray, h: float, pan: float, radius: float, top: flo
         cw = math.sqrt(1.0 - sw * sw)
         ux, uy = qx / dist, qy / dist
         axis, half = bearing(qx, qy, pan), math.asin(sw) + 1e-6
-        wedges[i] = (qx, qy, ux * cw + uy * sw, uy * cw - ux * sw,
-                     ux * cw - uy * sw, uy * cw + ux * sw, axis - half, axis + half)  # fmt: skip
+        set_row(wedges, i, (qx, qy, ux * cw + uy * sw, uy * cw - ux * sw,
+                     ux * cw - uy * sw, uy * cw + ux * sw, axis - half, axis + half))  # fmt: skip
     return Shadows(occluders, wedges, by_wedge, h, pan, radius, top)
 
 
@@ -129,7 +130,9 @@ def unshadowed(
     a0 = bearing(x0 + t0 * dx, y0 + t0 * dy, sh.pan)
     a1 = bearing(x0 + t1 * dx, y0 + t1 * dy, sh.pan)
     left, right = (a0, a1) if a0 < a1 else (a1, a0)
-    first, last = ts[:n].min(), ts[:n].max()
+    first, last = math.inf, -math.inf
+    for i in range(n):
+        first, last = min(first, ts[i]), max(last, ts[i])
     w = sh.wedges
     for i in range(len(w)):
         if w[i, 7] < left or w[i, 6] > right:

@@ -17,6 +17,7 @@ import numpy as np
 
 from perception.camera import NEAR
 from perception.jit import kernel
+from perception.kernel_tools import bisect_left, bisect_right
 from perception.shadows import Shadows, shadowed, unshadowed
 from perception.view_frame import Lens, ViewFrame, to_body
 
@@ -81,7 +82,7 @@ def line_points(
         return 0
     clipped = np.empty(16)
     ts = np.empty(len(sc.columns) + int(k.height / sc.row_step) + 2)
-    n = 0
+    n = np.int64(0)  # (not a literal: see perception.kernel_tools)
     for g in segments:
         if _clip(fr, k, sc.reach2, g, clipped):
             n = _segment_points(fr, k, sc, sh, clipped, ts, out, n)
@@ -163,7 +164,7 @@ def _segment_points(
     cols = sc.columns
     lo, hi = (ua, ub) if ua < ub else (ub, ua)
     m = 0
-    for i in range(np.searchsorted(cols, lo), np.searchsorted(cols, hi, side="right")):
+    for i in range(bisect_left(cols, lo), bisect_right(cols, hi)):
         t = _meets(cols[i], L0, L1, Z0, Z1, t0, t1)
         if not math.isnan(t):
             ts[m] = t
@@ -244,8 +245,9 @@ def _circle_points(
     # centre o: its offset along n is (alpha + a beta) / |n|, |n|^2 = gamma + a (2 delta
     # + a epsilon), so most scan lines are ruled out in a few products.
     cols = sc.columns
-    first, last = np.searchsorted(cols, umin), np.searchsorted(cols, umax, side="right")
-    n = _circle_side(fr, k, sh, reach2, 0, cx - cols[first:last], ox, oy, r, out, n)
+    first, last = bisect_left(cols, umin), bisect_right(cols, umax)
+    columns, rows = np.int64(0), np.int64(1)  # the sides (not literals)
+    n = _circle_side(fr, k, sh, reach2, columns, cx - cols[first:last], ox, oy, r, out, n)
     if not math.isnan(sc.rows_v0):
         step = sc.row_step
         v = sc.rows_v0 + max(math.ceil((vmin - sc.rows_v0) / step), 0) * step
@@ -255,7 +257,7 @@ def _circle_points(
             a[m] = cy - v
             m += 1
             v += step
-        n = _circle_side(fr, k, sh, reach2, 1, a[:m], ox, oy, r, out, n)
+        n = _circle_side(fr, k, sh, reach2, rows, a[:m], ox, oy, r, out, n)
     return n
 
 

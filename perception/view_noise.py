@@ -15,6 +15,7 @@ import math
 import numpy as np
 
 from perception.jit import kernel
+from perception.kernel_tools import set_row
 
 # noise model kinds (rows of ``NoiseModel.matrix``) as ``KINDS`` orders them
 BALL, ROBOT, CROSSING, LINE_POINT = 0, 4, 5, 6
@@ -30,22 +31,19 @@ def random_state(seed: int) -> np.ndarray:
 
 
 @kernel
-def _rotl(x: np.uint64, k: int) -> np.uint64:
-    return (x << np.uint64(k)) | (x >> np.uint64(64 - k))
-
-
-@kernel
 def uniform(state: np.ndarray) -> float:
     """A number in [0, 1), advancing ``state`` (xoshiro256**: Blackman and Vigna)."""
     s0, s1, s2, s3 = state[0], state[1], state[2], state[3]
-    word = _rotl(s1 * np.uint64(5), 7) * np.uint64(9)
+    word = s1 * np.uint64(5)
+    word = ((word << np.uint64(7)) | (word >> np.uint64(57))) * np.uint64(9)
     t = s1 << np.uint64(17)
     s2 ^= s0
     s3 ^= s1
     s1 ^= s2
     s0 ^= s3
     s2 ^= t
-    state[0], state[1], state[2], state[3] = s0, s1, s2, _rotl(s3, 45)
+    s3 = (s3 << np.uint64(45)) | (s3 >> np.uint64(19))
+    state[0], state[1], state[2], state[3] = s0, s1, s2, s3
     return (word >> np.uint64(11)) * (1.0 / 9007199254740992.0)  # 53 bits
 
 
@@ -83,12 +81,12 @@ def turn(angle: float) -> tuple[float, float]:
 
 @kernel
 def measured(
-    x: float, y: float, kind: int, matrix: np.ndarray, edges: np.ndarray, state: np.ndarray
+    x: float, y: float, errors: np.ndarray, edges: np.ndarray, state: np.ndarray
 ) -> tuple[bool, float, float]:
-    """Whether a feature of ``kind`` at body (x, y) is detected, and its noisy distance and
-    bearing (in [-pi, pi))."""
+    """Whether a feature at body (x, y) whose kind has ``errors`` (the noise model's rows of
+    its kind) is detected, and its noisy distance and bearing (in [-pi, pi))."""
     dist = math.hypot(x, y)
-    row = matrix[kind, distance_bin(edges, dist)]
+    row = errors[distance_bin(edges, dist)]
     if uniform(state) >= row[DETECT]:
         return False, 0.0, 0.0
     z0, z1 = normal_pair(state)
@@ -111,19 +109,20 @@ def add_noise(
     their row among the field's crossings, or ``spurious_code + i`` for a spurious one of
     ``SPURIOUS_KINDS[i]``; line points as x, y columns. Returns the three counts.
     """
-    m_obj = 0
+    m_obj = np.int64(0)  # (not a literal: see perception.kernel_tools)
     for i in range(n_obj):
         row = int(objects[i, 0])
         kind = object_kinds[row] if row < len(object_kinds) else ROBOT
-        seen, d, b = measured(objects[i, 1], objects[i, 2], kind, matrix, edges, state)
+        seen, d, b = measured(objects[i, 1], objects[i, 2], matrix[kind], edges, state)
         if seen:
-            objects_out[m_obj] = (objects[i, 0], d, b, objects[i, 3], objects[i, 4])
+            set_row(objects_out, m_obj, (objects[i, 0], d, b, objects[i, 3], objects[i, 4]))
             m_obj += 1
-    m_cross = 0
+    m_cross = np.int64(0)
     for i in range(n_cross):
-        seen, d, b = measured(crossings[i, 0], crossings[i, 1], CROSSING, matrix, edges, state)
+        x, y = crossings[i, 0], crossings[i, 1]
+        seen, d, b = measured(x, y, matrix[CROSSING], edges, state)
         if seen:
-            crossings_out[m_cross] = (d * math.cos(b), d * math.sin(b), crossings[i, 2])
+            set_row(crossings_out, m_cross, (d * math.cos(b), d * math.sin(b), crossings[i, 2]))
             m_cross += 1
     m_pts = _line_points(n_pts, points, matrix[LINE_POINT], edges, state, points_out)
     if crossing_rate > 0 and m_pts:
@@ -174,6 +173,6 @@ def _spurious(
     for _ in range(count):
         at = min(int(uniform(state) * n_pts), n_pts - 1)
         kind = min(int(uniform(state) * 3), 2)
-        out[m] = (points[0, at], points[1, at], float(code + kind))
+        set_row(out, m, (points[0, at], points[1, at], float(code + kind)))
         m += 1
     return m

@@ -12,6 +12,7 @@ import numpy as np
 
 from perception.camera import NEAR
 from perception.jit import kernel
+from perception.kernel_tools import set_row, sort_rows_by
 from perception.object_images import box_in_view, box_is_cut, goal_span, image_box
 from perception.shadows import Shadows, hidden
 from perception.view_frame import Lens, ViewFrame, to_body
@@ -43,10 +44,11 @@ def visible_objects(
         if zcb <= NEAR or zct <= NEAR:  # (partly) behind the camera: not drawn
             continue
         r0, d0 = ax[0] * ex + ax[1] * ey, dx[0] * ex + dx[1] * ey
-        boxes[i] = image_box(r0 + ax[2] * hb, d0 + dx[2] * hb, zcb, r0 + ax[2] * ht,
-                             d0 + dx[2] * ht, zct, items[i, HALF], k.fx, k.fy, k.cx, k.cy,
-                             i == 0)  # fmt: skip
-    for g, left, right in goal_posts:  # a goal spans its two posts
+        bottom = (r0 + ax[2] * hb, d0 + dx[2] * hb, zcb)
+        top = (r0 + ax[2] * ht, d0 + dx[2] * ht, zct)
+        set_row(boxes, i, image_box(*bottom, *top, items[i, HALF], k.fx, k.fy, k.cx, k.cy, i == 0))
+    for j in range(len(goal_posts)):  # a goal spans its two posts
+        g, left, right = goal_posts[j, 0], goal_posts[j, 1], goal_posts[j, 2]
         if np.isnan(boxes[left, 0]) or np.isnan(boxes[right, 0]):
             boxes[g] = np.nan
         elif not np.isnan(boxes[g, 0]):
@@ -54,7 +56,7 @@ def visible_objects(
                 boxes[left, 0], boxes[left, 2], boxes[right, 0], boxes[right, 2]
             )
     depth = np.empty(n)
-    m = 0
+    m = np.int64(0)  # (not a literal: see perception.kernel_tools)
     for i in range(n):
         u0, v0, u1, v1, size = boxes[i, 0], boxes[i, 1], boxes[i, 2], boxes[i, 3], boxes[i, 6]
         if np.isnan(u0) or not box_in_view(u0, v0, u1, v1, size, k.width, k.height):
@@ -69,8 +71,7 @@ def visible_objects(
         out[m, FOOT_IN_IMAGE] = v1 <= k.height
         depth[m] = boxes[i, 7]
         m += 1
-    order = np.argsort(-depth[:m], kind="mergesort")  # stable: ties keep the table's order
-    out[:m] = out[order]
+    sort_rows_by(out, depth, m)  # farthest first, ties in the table's order
     return m
 
 

@@ -1,0 +1,62 @@
+"""Small helpers of the geometric mode's kernels, in place of numba's generic versions.
+
+numba's row assignment from a tuple (``a[i] = (x, y)``) and its ``np.searchsorted`` and
+``np.argsort`` compile general machinery (shape checks with formatted error messages, NaN
+and kind handling): seconds of compile time each, for a few numbers a frame.
+
+Also for compile time: numba compiles a kernel once for each constant integer or bool it is
+called with (``f(a, 0)`` and ``f(a, n)`` are two compilations), so counters handed to
+kernels start as ``np.int64(0)``, not as the literal 0.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from perception.jit import kernel
+
+
+@kernel
+def set_row(a: np.ndarray, i: int, values: tuple[float, ...]) -> None:
+    """``a[i] = values`` for a tuple of floats."""
+    for j in range(len(values)):
+        a[i, j] = values[j]
+
+
+@kernel
+def bisect_left(a: np.ndarray, x: float) -> int:
+    """Python's ``bisect.bisect_left`` of sorted ``a``: how many values are below x."""
+    lo, hi = 0, len(a)
+    while lo < hi:
+        mid = (lo + hi) // 2
+        if a[mid] < x:
+            lo = mid + 1
+        else:
+            hi = mid
+    return lo
+
+
+@kernel
+def bisect_right(a: np.ndarray, x: float) -> int:
+    """Python's ``bisect.bisect_right`` of sorted ``a``: how many values are at most x."""
+    lo, hi = 0, len(a)
+    while lo < hi:
+        mid = (lo + hi) // 2
+        if x < a[mid]:
+            hi = mid
+        else:
+            lo = mid + 1
+    return lo
+
+
+@kernel
+def sort_rows_by(rows: np.ndarray, keys: np.ndarray, n: int) -> None:
+    """Order ``rows[:n]`` by descending ``keys[:n]`` (both in place), keeping the order of
+    equal keys (insertion sort: a frame sorts a handful)."""
+    for i in range(1, n):
+        j = i
+        while j > 0 and keys[j - 1] < keys[j]:
+            keys[j - 1], keys[j] = keys[j], keys[j - 1]
+            for c in range(rows.shape[1]):
+                rows[j - 1, c], rows[j, c] = rows[j, c], rows[j - 1, c]
+            j -= 1

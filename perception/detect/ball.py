@@ -121,7 +121,7 @@ def _fit_circle(us: np.ndarray, vs: np.ndarray) -> tuple[bool, float, float, flo
     """Algebraic least-squares circle through outline points (u, v): the normal equations
     of 2 u a + 2 v b + c = u^2 + v^2, solved by Cramer's rule; whether there is one."""
     n = float(us.size)
-    sx = sy = sxx = syy = sxy = rx = ry = r1 = 0.0
+    sx = sy = sxx = syy = sxy = rx = ry = sq = 0.0
     for i in range(us.size):
         x, y = us[i], vs[i]
         q = x * x + y * y
@@ -132,19 +132,18 @@ def _fit_circle(us: np.ndarray, vs: np.ndarray) -> tuple[bool, float, float, flo
         sxy += x * y
         rx += q * x
         ry += q * y
-        r1 += q
+        sq += q
     # rows (2x, 2y, 1) . (a, b, c): A^T A and A^T r with the factors of two folded in
-    m = np.array([[4 * sxx, 4 * sxy, 2 * sx], [4 * sxy, 4 * syy, 2 * sy], [2 * sx, 2 * sy, n]])
-    r = np.array([2 * rx, 2 * ry, r1])
-    det = _det3(m)
-    if abs(det) < 1e-12 * max(1.0, abs(m[0, 0] * m[1, 1] * m[2, 2])):
+    m00, m01, m02 = 4 * sxx, 4 * sxy, 2 * sx
+    m10, m11, m12 = 4 * sxy, 4 * syy, 2 * sy
+    m20, m21, m22 = 2 * sx, 2 * sy, n
+    b0, b1, b2 = 2 * rx, 2 * ry, sq
+    det = _det3(m00, m01, m02, m10, m11, m12, m20, m21, m22)
+    if abs(det) < 1e-12 * max(1.0, abs(m00 * m11 * m22)):
         return False, 0.0, 0.0, 0.0
-    solved = np.empty(3)
-    for j in range(3):  # Cramer: column j replaced by r
-        mj = m.copy()
-        mj[:, j] = r
-        solved[j] = _det3(mj) / det
-    cu, cv, c = solved[0], solved[1], solved[2]
+    cu = _det3(b0, m01, m02, b1, m11, m12, b2, m21, m22) / det
+    cv = _det3(m00, b0, m02, m10, b1, m12, m20, b2, m22) / det
+    c = _det3(m00, m01, b0, m10, m11, b1, m20, m21, b2) / det
     r2 = c + cu * cu + cv * cv
     if not np.isfinite(r2) or r2 <= 0:
         return False, 0.0, 0.0, 0.0
@@ -152,8 +151,8 @@ def _fit_circle(us: np.ndarray, vs: np.ndarray) -> tuple[bool, float, float, flo
 
 
 @kernel
-def _det3(m: np.ndarray) -> float:
-    a, b, c = m[0, 0], m[0, 1], m[0, 2]
-    d, e, f = m[1, 0], m[1, 1], m[1, 2]
-    g, h, i = m[2, 0], m[2, 1], m[2, 2]
+def _det3(
+    a: float, b: float, c: float, d: float, e: float, f: float, g: float, h: float, i: float
+) -> float:
+    """The determinant of the 3 x 3 matrix of rows (a, b, c), (d, e, f), (g, h, i)."""
     return a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g)

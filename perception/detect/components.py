@@ -134,17 +134,22 @@ def _components(line: np.ndarray, start: np.ndarray, end: np.ndarray, n: int) ->
                     j += 1
         a, b = b, c
     blocks_per_row = (n + 1) // 2
-    key = np.full(runs, np.iinfo(np.int64).max, np.int64)
+    first_block = np.full(runs, np.iinfo(np.int64).max, np.int64)  # of each component's root
     for r in range(runs):
         root = _find(parent, r)
-        key[root] = min(key[root], (line[r] // 2) * blocks_per_row + start[r] // 2)
-    number = np.full(runs, -1, np.intp)
+        block = (line[r] // 2) * blocks_per_row + start[r] // 2
+        first_block[root] = min(first_block[root], block)
+    # number the components in the order of their first blocks (one root per block)
+    root_of = np.full((line[-1] // 2 + 1) * blocks_per_row if runs else 0, -1, np.intp)
+    for r in range(runs):
+        if parent[r] == r:
+            root_of[first_block[r]] = r
+    number = np.empty(runs, np.intp)
     roots = 0
-    for r in np.argsort(key):
-        if key[r] == np.iinfo(np.int64).max:
-            break
-        number[r] = roots
-        roots += 1
+    for block in range(root_of.size):
+        if root_of[block] >= 0:
+            number[root_of[block]] = roots
+            roots += 1
     out = np.empty(runs, np.intp)
     for r in range(runs):
         out[r] = number[_find(parent, r)]

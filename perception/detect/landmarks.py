@@ -225,15 +225,13 @@ def _on_goal_line(
     c0, c1 = max(u0, 0), min(max(u1, 0), width)
     if r0 >= r1 or c0 >= c1:
         return False
-    ys = np.empty((r1 - r0) * (c1 - c0), np.intp)
-    k = 0
+    counts = np.zeros(256, np.intp)  # of each brightness: their median without a sort
     for r in range(r0, r1):
         for c in range(c0, c1):
-            ys[k] = image[3 * (r * width + c)]
-            k += 1
-    ys.sort()
-    n = ys.size
-    median = float(ys[n // 2]) if n % 2 else (ys[n // 2 - 1] + ys[n // 2]) / 2
+            counts[image[3 * (r * width + c)]] += 1
+    n = (r1 - r0) * (c1 - c0)
+    lower, upper = _ranked(counts, (n - 1) // 2), _ranked(counts, n // 2)
+    median = (lower + upper) / 2 if n % 2 == 0 else float(upper)
     bright = min(median + 20, 180)
     for r in range(r0, r1):
         for c in range(c0, c1):
@@ -242,6 +240,17 @@ def _on_goal_line(
             if image[p] >= bright and grey:
                 return True
     return False
+
+
+@kernel
+def _ranked(counts: np.ndarray, rank: int) -> int:
+    """The value of the given rank (0 the least) of values counted by ``counts``."""
+    seen = 0
+    for value in range(counts.size):
+        seen += counts[value]
+        if seen > rank:
+            return value
+    return counts.size - 1
 
 
 def _class_of(color: str) -> ColorClass:

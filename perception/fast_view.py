@@ -29,10 +29,10 @@ from perception.view_objects import ROW, reaches_image, visible_crossings, visib
 from sim2d.controller import RobotTruth, SensorFrame
 from sim2d.field import FieldGeometry
 
-# the modules whose kernels ``look`` compiles in
+# the modules whose kernels ``look`` compiles in (and camera, whose NEAR is compiled in)
 KERNELS = (
-    "kernel_tools", "object_images", "view_frame", "shadows", "view_lines", "view_objects",
-    "fast_view",
+    "camera", "kernel_tools", "object_images", "view_frame", "shadows", "view_lines",
+    "view_objects", "fast_view",
 )  # fmt: skip
 forget_stale("fast_view", KERNELS)
 

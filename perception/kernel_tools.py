@@ -1,7 +1,7 @@
 """Small helpers of the geometric mode's kernels, in place of numba's generic versions.
 
-numba's row assignment from a tuple (``a[i] = (x, y)``) and its ``np.searchsorted`` and
-``np.argsort`` compile general machinery (shape checks with formatted error messages, NaN
+numba's row assignment from a tuple (``a[i] = (x, y)``) and its ``np.searchsorted``
+compile general machinery (shape checks with formatted error messages, NaN
 and kind handling): seconds of compile time each, for a few numbers a frame.
 
 Also for compile time: numba compiles a kernel once for each constant integer or bool it is
@@ -47,16 +47,3 @@ def bisect_right(a: np.ndarray, x: float) -> int:
         else:
             lo = mid + 1
     return lo
-
-
-@kernel
-def sort_rows_by(rows: np.ndarray, keys: np.ndarray, n: int) -> None:
-    """Order ``rows[:n]`` by descending ``keys[:n]`` (both in place), keeping the order of
-    equal keys (insertion sort: a frame sorts a handful)."""
-    for i in range(1, n):
-        j = i
-        while j > 0 and keys[j - 1] < keys[j]:
-            keys[j - 1], keys[j] = keys[j], keys[j - 1]
-            for c in range(rows.shape[1]):
-                rows[j - 1, c], rows[j, c] = rows[j, c], rows[j - 1, c]
-            j -= 1

@@ -6,12 +6,15 @@ renderer draws) and the geometric mode's ``FastView``, so both see the same boxe
 arithmetic is written once, as kernels of plain numbers (``image_box``, ``box_in_view``,
 ``box_is_cut``, ``goal_span``) that compiled code calls directly and the Python functions
 below call uncompiled (``.py_func``: for a few objects a frame, cheaper than a kernel call).
+``farthest_first`` orders a table of objects as a painter draws them.
 """
 
 from __future__ import annotations
 
 import math
 from typing import NamedTuple
+
+import numpy as np
 
 from perception.camera import NEAR, CameraIntrinsics
 from perception.jit import kernel
@@ -76,6 +79,20 @@ def box_in_view(
 def box_is_cut(u0: float, v0: float, u1: float, v1: float, width: float, height: float) -> bool:
     """Partly outside the image."""
     return u0 < 0 or u1 > width or v0 < 0 or v1 > height
+
+
+@kernel
+def farthest_first(rows: np.ndarray, depth: np.ndarray, n: int) -> None:
+    """Order ``rows[:n]`` by decreasing ``depth[:n]`` (both in place), ties in their order
+    (an insertion sort: a frame has a dozen objects, and numba's sorts take seconds to
+    compile)."""
+    for i in range(1, n):
+        j = i
+        while j > 0 and depth[j - 1] < depth[j]:
+            depth[j - 1], depth[j] = depth[j], depth[j - 1]
+            for c in range(rows.shape[1]):
+                rows[j - 1, c], rows[j, c] = rows[j, c], rows[j - 1, c]
+            j -= 1
 
 
 _image_box, _goal_span = image_box.py_func, goal_span.py_func

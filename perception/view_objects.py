@@ -12,8 +12,14 @@ import numpy as np
 
 from perception.camera import NEAR
 from perception.jit import kernel
-from perception.kernel_tools import set_row, sort_rows_by
-from perception.object_images import box_in_view, box_is_cut, goal_span, image_box
+from perception.kernel_tools import set_row
+from perception.object_images import (
+    box_in_view,
+    box_is_cut,
+    farthest_first,
+    goal_span,
+    image_box,
+)
 from perception.shadows import Shadows, hidden
 from perception.view_frame import Lens, ViewFrame, to_body
 
@@ -71,7 +77,7 @@ def visible_objects(
         out[m, FOOT_IN_IMAGE] = v1 <= k.height
         depth[m] = boxes[i, 7]
         m += 1
-    sort_rows_by(out, depth, m)  # farthest first, ties in the table's order
+    farthest_first(out, depth, m)
     return m
 
 

@@ -3,7 +3,8 @@
 A scan line runs down the image across the horizon, one sample per pixel. Colour segments
 are runs of samples of one colour class; intensity segments are runs of samples whose
 brightness (Y) rises, falls or stays flat from one sample to the next against a fixed
-threshold.
+threshold. ``flat_scan`` lays the lines of the field line scan end to end, the layout the
+stripe kernel (``detect.stripes``) reads.
 """
 
 from __future__ import annotations
@@ -51,13 +52,6 @@ class ScanLines:
     @cached_property
     def _column_list(self) -> list[int]:
         return [] if self.columns is None else self.columns.tolist()
-
-    def sample(self, image: np.ndarray) -> np.ndarray:
-        """Image values along the scan lines: (L, S, ...) (invalid samples read pixel 0, 0)."""
-        if self.columns is not None:  # evenly spaced columns: a view, no copy
-            c = self.columns
-            return np.swapaxes(image[:, c[0] :: self.step][:, : len(c)], 0, 1)
-        return image[self.v, self.u]
 
 
 def scan_lines(camera: Camera, step: int = 4) -> ScanLines:

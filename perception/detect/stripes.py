@@ -62,6 +62,7 @@ def _stripe_points(
     ray: tuple[float, ...],
     height: float,
 ) -> tuple[np.ndarray, np.ndarray]:
+    """``stripe_points`` on the arrays of its scan."""
     scan = (pixel, start, first, stride)
     on, centre = _stripes(cells, image, scan, lowest, _edge_runs(image, scan))
     n = on.size

@@ -17,8 +17,8 @@ import numpy as np
 from perception.jit import kernel
 from perception.kernel_tools import set_row
 
-# noise model kinds (rows of ``NoiseModel.matrix``) as ``KINDS`` orders them
-BALL, ROBOT, CROSSING, LINE_POINT = 0, 4, 5, 6
+# noise model kinds (rows of ``NoiseModel.matrix``) as ``perception.noise.KINDS`` orders them
+ROBOT, CROSSING, LINE_POINT = 4, 5, 6
 DETECT, BIAS, SIGMA, BEARING_SIGMA = range(4)
 MAX_SPURIOUS = 20  # spurious crossings in one frame at the most
 SPURIOUS_KINDS = ("L", "T", "X")
@@ -26,8 +26,7 @@ SPURIOUS_KINDS = ("L", "T", "X")
 
 def random_state(seed: int) -> np.ndarray:
     """A generator state for ``seed`` (four words, never all zero)."""
-    state = np.random.default_rng(seed).integers(1, 2**63, size=4, dtype=np.uint64)
-    return state
+    return np.random.default_rng(seed).integers(1, 2**63, size=4, dtype=np.uint64)
 
 
 @kernel

@@ -141,3 +141,10 @@ def test_small_turns_agree_with_the_library():
     for angle in np.linspace(-0.5, 0.5, 2001):
         c, s = turn(float(angle))
         assert abs(c - math.cos(angle)) < 1e-14 and abs(s - math.sin(angle)) < 1e-14
+
+
+def test_the_noise_kinds_are_the_models():
+    from perception.noise import KINDS
+    from perception.view_noise import CROSSING, LINE_POINT, ROBOT
+
+    assert (KINDS[ROBOT], KINDS[CROSSING], KINDS[LINE_POINT]) == ("robot", "crossing", "line_point")

@@ -16,9 +16,10 @@ import numpy as np
 
 from perception.jit import kernel
 from perception.kernel_tools import set_row
+from perception.noise import KINDS
 
-# noise model kinds (rows of ``NoiseModel.matrix``) as ``perception.noise.KINDS`` orders them
-ROBOT, CROSSING, LINE_POINT = 4, 5, 6
+# noise model kinds: rows of ``NoiseModel.matrix``
+ROBOT, CROSSING, LINE_POINT = (KINDS.index(k) for k in ("robot", "crossing", "line_point"))
 DETECT, BIAS, SIGMA, BEARING_SIGMA = range(4)
 MAX_SPURIOUS = 20  # spurious crossings in one frame at the most
 SPURIOUS_KINDS = ("L", "T", "X")

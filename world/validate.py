@@ -8,10 +8,11 @@ make the comparison raise (``TypeError``, or ``ValueError`` for an array) and ar
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, replace
 from functools import lru_cache
 
-from perception.percepts import LineCrossing, LinePoint, Percepts
+from perception.percepts import LineCrossing, LinePoint, LinePoints, Percepts
 from sim2d.field import FieldGeometry
 
 CROSSING_KINDS = frozenset({"L", "T", "X", "unknown"})
@@ -53,14 +54,19 @@ def _point_ok(x: float, y: float, reach: float) -> bool:
         return False
 
 
-def _points(points: list[LinePoint], reach: float) -> list[LinePoint]:
-    """The points at a possible distance; the list itself when all are (the usual case)."""
+def _points(points: Sequence[LinePoint], reach: float) -> Sequence[LinePoint]:
+    """The points at a possible distance; the sequence itself when all are (the usual case).
+
+    A camera's ``LinePoints`` are checked on their coordinate lists, without making a point
+    of each."""
     hypot = math.hypot
+    pairs = zip(points.xs, points.ys, strict=True) if isinstance(points, LinePoints) else points
     try:
-        kept = [p for p in points if 0.0 < hypot(p[0], p[1]) <= reach]
-    except (TypeError, ValueError):  # some coordinate is no number: check them one by one
-        kept = [p for p in points if _point_ok(p[0], p[1], reach)]
-    return points if len(kept) == len(points) else kept
+        if all(0.0 < hypot(x, y) <= reach for x, y in pairs):
+            return points
+    except (TypeError, ValueError):  # some coordinate is no number
+        pass
+    return [p for p in points if _point_ok(p[0], p[1], reach)]
 
 
 def _crossing_ok(c: LineCrossing, reach: float) -> bool:

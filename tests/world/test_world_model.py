@@ -7,7 +7,14 @@ import math
 import numpy as np
 import pytest
 
-from perception.percepts import BallPercept, LandmarkPercept, LineCrossing, LinePoint, Percepts
+from perception.percepts import (
+    BallPercept,
+    LandmarkPercept,
+    LineCrossing,
+    LinePoint,
+    Percepts,
+    line_points,
+)
 from sim2d.controller import Pose2D
 from sim2d.field import FieldGeometry
 from world import PoseBox, WorldModel, clean_percepts
@@ -93,3 +100,11 @@ def test_nan_odometry_and_bad_dt_do_not_poison_the_pose() -> None:
     assert state.rejected_percepts == 2
     assert all(math.isfinite(v) for v in (state.pose.x, state.pose.y, state.pose.theta))
     assert state.pose_box.contains(0.0, 0.0, 0.0)
+
+
+def test_cleaning_checks_a_cameras_line_points_and_drops_impossible_ones() -> None:
+    good = Percepts(time=0.0, line_points=line_points([1.0, 2.0], [0.0, 1.0]))
+    assert clean_percepts(good, FieldGeometry()) == (good, 0)
+    bad = Percepts(time=0.0, line_points=line_points([1.0, math.nan, 99.0], [0.0, 1.0, 0.0]))
+    cleaned, dropped = clean_percepts(bad, FieldGeometry())
+    assert dropped == 2 and cleaned.line_points == [LinePoint(1.0, 0.0)]

@@ -7,6 +7,10 @@ them compiled. ``kernel`` compiles a function of numbers and arrays with numba o
 use and caches the machine code beside the source (``__pycache__``), so only the first
 run after a change pays the compile time.
 
+numba checks only a kernel's own source file, not the kernels it calls in other modules:
+``perception.kernel_cache.drop_stale_kernels`` (run here, at import) drops the package's cached
+kernels whenever any of its sources changes.
+
 Kernels follow numpy's rules for floats (a division by zero gives inf or nan, not an
 exception): guard divisions where the Python code would.
 """
@@ -16,9 +20,14 @@ from __future__ import annotations
 from collections.abc import Callable
 from typing import TypeVar
 
+import numba
 from numba import njit
 
+from perception.kernel_cache import drop_stale_kernels
+
 F = TypeVar("F", bound=Callable)
+
+drop_stale_kernels(salt=f"numba {numba.__version__}")
 
 
 def kernel(fn: F) -> F:

@@ -16,9 +16,6 @@ import numpy as np
 
 from perception.camera import NEAR
 from perception.jit import kernel
-from perception.kernel_cache import forget_stale
-
-forget_stale("render", ("render_kernels", "camera"))  # camera's NEAR is compiled in
 
 SHIFT = 4  # fractional bits of OpenCV's sub-pixel drawing
 SCALE = 1 << SHIFT

@@ -10,11 +10,10 @@ import numpy as np
 
 from perception.camera import NEAR
 from perception.jit import kernel
-from perception.kernel_cache import forget_stale
 from perception.object_images import box_in_view, box_is_cut, goal_span, image_box
 
 # ``object_table`` compiles object_images' kernels in, and camera's NEAR into all of them
-forget_stale("scene", ("object_images", "scene_kernels", "camera"))
+# (``perception.kernel_cache`` drops them from the disk cache when those modules change)
 
 # columns of ``object_table``'s rows
 INDEX, BODY_X, BODY_Y, U0, V0, U1, V1, U, V, SIZE, CUT, HIDDEN = range(12)

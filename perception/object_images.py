@@ -95,8 +95,10 @@ def farthest_first(rows: np.ndarray, depth: np.ndarray, n: int) -> None:
             j -= 1
 
 
-_image_box, _goal_span = image_box.py_func, goal_span.py_func
-_box_in_view, _box_is_cut = box_in_view.py_func, box_is_cut.py_func
+_image_box, _goal_span, _box_in_view, _box_is_cut = (
+    getattr(f, "py_func", f)  # (plain functions already under NUMBA_DISABLE_JIT)
+    for f in (image_box, goal_span, box_in_view, box_is_cut)
+)
 
 
 def object_image(

@@ -41,6 +41,8 @@ FX, FY, CX, CY, WIDTH, HEIGHT = range(6)
 RADIUS, ROBOT_TOP, JERSEY_BOTTOM, JERSEY_TOP, BALL_RADIUS = range(6, 11)
 CIRCLE_X, CIRCLE_Y, CIRCLE_R = range(11, 14)
 ROW_STEP, MIN_WIDTH_PX, LINE_WIDTH = range(14, 17)
+# ``FastView.tables`` in order, as ``kernel_tools.pack`` numbers them
+NUMBERS, LANDMARKS, GOAL_POSTS, CROSSINGS, SEGMENTS, COLUMNS = range(6)
 
 
 class Sighting(NamedTuple):
@@ -111,7 +113,7 @@ class FastView:
             [feats.landmark_xy, z0, z1, half, feats.landmark_mid,
              [m.kind in LANDMARK_KINDS for m in marks]]
         )  # fmt: skip
-        self._goal_posts = 1 + np.array(feats.goal_posts, dtype=np.int64).reshape(-1, 3)
+        self._goal_posts = 1.0 + np.array(feats.goal_posts, dtype=float).reshape(-1, 3)
         self._crossings = np.asarray(feats.crossings, dtype=float).reshape(-1, 2)
         self.crossing_kinds = feats.crossing_kinds
         self._segments = np.array([(*a, b[0] - a[0], b[1] - a[1]) for a, b in field.lines])

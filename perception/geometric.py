@@ -5,17 +5,28 @@ from __future__ import annotations
 import numpy as np
 
 from perception.camera import CameraIntrinsics
-from perception.fast_view import KERNELS, FastView, look
+from perception.fast_view import (
+    COLUMNS,
+    CROSSINGS,
+    GOAL_POSTS,
+    KERNELS,
+    LANDMARKS,
+    NUMBERS,
+    SEGMENTS,
+    FastView,
+    look,
+)
 from perception.jit import kernel
 from perception.kernel_cache import forget_stale
+from perception.kernel_tools import pack, put_rows, unpack
 from perception.noise import KINDS, NoiseModel, default_model
 from perception.percepts import (
     BallPercept,
     LandmarkPercept,
     LineCrossing,
+    LinePoints,
     Percepts,
     RobotPercept,
-    line_points,
 )
 from perception.scanlines import ROW_STEP
 from perception.scene import RobotLook
@@ -59,61 +70,102 @@ class GeometricPerception:
         grid = ScanGrid(tuple(self.columns.tolist()), row_step, self.noise.line_min_width_px)
         self.view = view = FastView(self.field, self.intrinsics, self.look, grid)
         self._state = random_state(seed)
-        self._matrix = np.ascontiguousarray(self.noise.matrix, dtype=float)
-        self._edges = np.asarray(self.noise.bins[1:-1], dtype=float)
-        self._crossing_rate = float(self.noise.false_rates.get("crossing", 0.0))
         # noise kinds of the object rows before the robots: the ball, then the landmarks
-        self._object_kinds = np.array(
-            [KINDS.index("ball")] + [KINDS.index(kind) for kind, _ in view.landmarks]
+        object_kinds = [KINDS.index("ball")] + [KINDS.index(kind) for kind, _ in view.landmarks]
+        matrix = np.asarray(self.noise.matrix, dtype=float)
+        self._matrix_shape = matrix.shape
+        settings = (
+            float(self.noise.false_rates.get("crossing", 0.0)),  # CROSSING_RATE
+            len(view.crossing_kinds),  # SPURIOUS_CODE
+            view.points.shape[1],  # POINT_ROOM
+            *matrix.shape,  # MATRIX_SHAPE
         )
-        self._crossing_kinds = (*view.crossing_kinds, *SPURIOUS_KINDS)
-        self._crossings = np.empty((len(view.crossings) + MAX_SPURIOUS, 3))
-        self._points = np.empty_like(view.points)
-        self._objects = np.empty((0, 5))
-        self._noise = (
-            self._object_kinds, self._matrix, self._edges, self._crossing_rate,
-            len(view.crossing_kinds), self._state,
+        self._tables = pack(
+            (*view.tables, object_kinds, matrix.reshape(len(matrix), -1),
+             self.noise.bins[1:-1], settings)
         )  # fmt: skip
+        self._marks = [None] + [(name, kind) for kind, name in view.landmarks]
+        self._crossing_kinds = (*view.crossing_kinds, *SPURIOUS_KINDS)
+        self._fixed_room = 3 * (len(view.crossings) + MAX_SPURIOUS) + 2 * view.points.shape[1]
+        self._grow(16)
+
+    def _grow(self, n_robots: int) -> None:
+        """Room in the output array for frames of up to ``n_robots`` robots."""
+        self._robot_room = 3 * n_robots  # numbers of ``fast_view.robot_table``
+        objects = self.view.first_robot + n_robots
+        self._out = np.empty(5 * objects + self._fixed_room)
 
     def perceive(self, frame: SensorFrame) -> Percepts:
-        view = self.view
-        args = view.frame_args(frame)
-        if len(self._objects) < len(view.objects):
-            self._objects = np.empty_like(view.objects)
-        n_obj, n_cross, n_pts = _percepts(
-            *self._noise, self._objects, self._crossings, self._points,
-            *args, *view.tables, view.objects, view.crossings, view.points,
-        )  # fmt: skip
+        args = self.view.frame_args(frame)
+        if len(args[-1]) > self._robot_room:
+            self._grow(len(args[-1]) // 3)
+        n_obj, n_cross, n_pts = _percepts(*args, self._tables, self._state, self._out)
+        at_cross = 5 * n_obj
+        at_pts = at_cross + 3 * n_cross
+        vals = self._out[: at_pts + 2 * n_pts].tolist()
         ball, landmarks, robots = None, [], []
-        first_robot = view.first_robot
-        for row, d, b, cut, foot in self._objects[:n_obj].tolist():
+        marks, first_robot = self._marks, self.view.first_robot
+        for i in range(0, at_cross, 5):
+            row, d, b, cut, foot = vals[i : i + 5]
             if row == 0:
                 ball = BallPercept(d, b, None if cut else d, d)
             elif row < first_robot:
-                kind, name = view.landmarks[int(row) - 1]
+                name, kind = marks[int(row)]
                 landmarks.append(LandmarkPercept(name, kind, d, b, foot > 0))
             else:
                 team = frame.robots[int(row) - first_robot].id.team
                 robots.append(RobotPercept(team, d, b))
         kinds = self._crossing_kinds
         crossings = [
-            LineCrossing(x, y, kinds[int(i)]) for x, y, i in self._crossings[:n_cross].tolist()
+            LineCrossing(vals[i], vals[i + 1], kinds[int(vals[i + 2])])
+            for i in range(at_cross, at_pts, 3)
         ]
-        points = line_points(*self._points[:, :n_pts].tolist()) if n_pts else []
+        at_ys = at_pts + n_pts
+        points = LinePoints(vals[at_pts:at_ys], vals[at_ys:]) if n_pts else []
         # every field given: no default factories to call
         return Percepts(frame.time, ball, landmarks, points, crossings, robots, [])
 
 
+# ``_percepts``'s tables after the view's (``fast_view.NUMBERS`` and on)
+OBJECT_KINDS, MATRIX, EDGES, SETTINGS = range(6, 10)
+# ``SETTINGS``: the model's rate of spurious crossings, the crossing row of the first
+# spurious kind, room for line points, the noise matrix's shape
+CROSSING_RATE, SPURIOUS_CODE, POINT_ROOM, MATRIX_SHAPE = 0, 1, 2, 3
+
+
 @kernel
 def _percepts(
-    object_kinds: np.ndarray, matrix: np.ndarray, edges: np.ndarray, crossing_rate: float,
-    spurious_code: int, state: np.ndarray, objects_out: np.ndarray,
-    crossings_out: np.ndarray, points_out: np.ndarray, *view: object,
+    px: float, py: float, theta: float, h: float, pan: float, tilt: float, bx: float,
+    by: float, robots: np.ndarray, tables: np.ndarray, state: np.ndarray, out: np.ndarray,
 ) -> tuple[int, int, int]:  # fmt: skip
-    """``fast_view.look(*view)``, then ``view_noise.add_noise`` on what it saw (the last
-    three of ``view``): one kernel call a frame."""
-    n_obj, n_cross, n_pts = look(*view)
-    return add_noise(
-        n_obj, view[-3], object_kinds, n_cross, view[-2], n_pts, view[-1], matrix, edges,
-        crossing_rate, spurious_code, state, objects_out, crossings_out, points_out,
+    """``fast_view.look`` of a frame (``FastView.frame_args``), then ``view_noise.add_noise``
+    on what it saw: one kernel call a frame. ``tables`` packs (``kernel_tools.pack``) the
+    view's tables and the noise model's. Writes into ``out`` the objects (row, distance,
+    bearing, cut, foot in image), the crossings (x, y, kind row), the line points' x, then
+    their y; returns their counts."""
+    settings = unpack(tables, SETTINGS)[0]
+    s = MATRIX_SHAPE
+    matrix = unpack(tables, MATRIX).reshape(
+        (int(settings[s]), int(settings[s + 1]), int(settings[s + 2]))
+    )
+    landmarks, crossings = unpack(tables, LANDMARKS), unpack(tables, CROSSINGS)
+    objects = np.empty((1 + len(landmarks) + len(robots) // 3, 5))
+    seen_crossings = np.empty((len(crossings), 3))
+    points = np.empty((2, int(settings[POINT_ROOM])))
+    n_obj, n_cross, n_pts = look(
+        px, py, theta, h, pan, tilt, bx, by, robots, unpack(tables, NUMBERS)[0], landmarks,
+        unpack(tables, GOAL_POSTS), crossings, unpack(tables, SEGMENTS),
+        unpack(tables, COLUMNS)[0], objects, seen_crossings, points,
     )  # fmt: skip
+    objects_out = np.empty((n_obj, 5))
+    crossings_out = np.empty((n_cross + MAX_SPURIOUS, 3))
+    points_out = np.empty((2, n_pts))
+    m_obj, m_cross, m_pts = add_noise(
+        n_obj, objects, unpack(tables, OBJECT_KINDS)[0], n_cross, seen_crossings, n_pts,
+        points, matrix, unpack(tables, EDGES)[0], settings[CROSSING_RATE],
+        int(settings[SPURIOUS_CODE]), state, objects_out, crossings_out, points_out,
+    )  # fmt: skip
+    at = put_rows(out, 0, objects_out, m_obj, 5)
+    at = put_rows(out, at, crossings_out, m_cross, 3)
+    put_rows(out, at, points_out, 2, m_pts)
+    return m_obj, m_cross, m_pts

@@ -47,3 +47,35 @@ def bisect_right(a: np.ndarray, x: float) -> int:
         else:
             lo = mid + 1
     return lo
+
+
+def pack(tables: tuple[np.ndarray, ...]) -> np.ndarray:
+    """Float tables in one flat array, for one kernel argument in place of many (each
+    argument costs numba's dispatch a fraction of a microsecond). A header of offset, rows
+    and columns per table comes first; ``unpack(flat, i)`` gives table i back (a 1-d table
+    comes back as one row)."""
+    tables = tuple(np.asarray(t, dtype=float) for t in tables)
+    shapes = [t.shape if t.ndim == 2 else (1, t.size) for t in tables]
+    header, at = [], 3 * len(tables)
+    for rows, cols in shapes:
+        header += (at, rows, cols)
+        at += rows * cols
+    return np.concatenate([np.array(header, dtype=float), *(t.ravel() for t in tables)])
+
+
+@kernel
+def unpack(flat: np.ndarray, i: int) -> np.ndarray:
+    """Table i of ``pack``'s array, as a (rows, columns) view."""
+    at, rows, cols = int(flat[3 * i]), int(flat[3 * i + 1]), int(flat[3 * i + 2])
+    return flat[at : at + rows * cols].reshape((rows, cols))
+
+
+@kernel
+def put_rows(out: np.ndarray, at: int, a: np.ndarray, rows: int, cols: int) -> int:
+    """Copy ``a[:rows, :cols]`` row by row into flat ``out`` from index ``at``; returns the
+    index after it."""
+    for i in range(rows):
+        for j in range(cols):
+            out[at] = a[i, j]
+            at += 1
+    return at

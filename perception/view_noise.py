@@ -104,7 +104,8 @@ def add_noise(
 ) -> tuple[int, int, int]:  # fmt: skip
     """The percepts of a fast view's arrays (``FastView.look_at``) with the model's errors.
 
-    ``object_kinds`` gives the noise kind of each object row (rows past its end are robots).
+    ``object_kinds`` gives the noise kind of each object row (rows past its end are robots;
+    floats: it travels in a float table).
     Writes objects as row, distance, bearing, cut, foot in image; crossings as body x, y and
     their row among the field's crossings, or ``spurious_code + i`` for a spurious one of
     ``SPURIOUS_KINDS[i]``; line points as x, y columns. Returns the three counts.
@@ -112,7 +113,7 @@ def add_noise(
     m_obj = np.int64(0)  # (not a literal: see perception.kernel_tools)
     for i in range(n_obj):
         row = int(objects[i, 0])
-        kind = object_kinds[row] if row < len(object_kinds) else ROBOT
+        kind = int(object_kinds[row]) if row < len(object_kinds) else ROBOT
         seen, d, b = measured(objects[i, 1], objects[i, 2], matrix[kind], edges, state)
         if seen:
             set_row(objects_out, m_obj, (objects[i, 0], d, b, objects[i, 3], objects[i, 4]))

@@ -37,7 +37,8 @@ def visible_objects(
 ) -> int:  # fmt: skip
     """Write into ``out`` the objects of ``items`` that reach into the image and hide behind
     no robot of ``sh``, farthest first (as ``Scene``): row, body x, y, cut, foot in image;
-    returns how many. ``goal_posts`` rows are (goal, left post, right post) item rows."""
+    returns how many. ``goal_posts`` rows are (goal, left post, right post) item rows (as
+    floats: it travels in a float table)."""
     n = len(items)
     boxes = np.full((n, 8), np.nan)  # u0, v0, u1, v1, u, v, size, depth; nan: not imaged
     ax, dx, gx = fr.axes[0], fr.axes[1], fr.axes[2]
@@ -54,7 +55,7 @@ def visible_objects(
         top = (r0 + ax[2] * ht, d0 + dx[2] * ht, zct)
         set_row(boxes, i, image_box(*bottom, *top, items[i, HALF], k.fx, k.fy, k.cx, k.cy, i == 0))
     for j in range(len(goal_posts)):  # a goal spans its two posts
-        g, left, right = goal_posts[j, 0], goal_posts[j, 1], goal_posts[j, 2]
+        g, left, right = int(goal_posts[j, 0]), int(goal_posts[j, 1]), int(goal_posts[j, 2])
         if np.isnan(boxes[left, 0]) or np.isnan(boxes[right, 0]):
             boxes[g] = np.nan
         elif not np.isnan(boxes[g, 0]):

@@ -84,6 +84,7 @@ class GeometricPerception:
             (*view.tables, object_kinds, matrix.reshape(len(matrix), -1),
              self.noise.bins[1:-1], settings)
         )  # fmt: skip
+        self._frame_args, self._first_robot = view.frame_args, view.first_robot
         self._marks = [None] + [(name, kind) for kind, name in view.landmarks]
         self._crossing_kinds = (*view.crossing_kinds, *SPURIOUS_KINDS)
         self._fixed_room = 3 * (len(view.crossings) + MAX_SPURIOUS) + 2 * view.points.shape[1]
@@ -96,15 +97,16 @@ class GeometricPerception:
         self._out = np.empty(5 * objects + self._fixed_room)
 
     def perceive(self, frame: SensorFrame) -> Percepts:
-        args = self.view.frame_args(frame)
-        if len(args[-1]) > self._robot_room:
-            self._grow(len(args[-1]) // 3)
+        args = self._frame_args(frame)
+        robot_numbers = len(args[-1])
+        if robot_numbers > self._robot_room:
+            self._grow(robot_numbers // 3)
         n_obj, n_cross, n_pts = _percepts(*args, self._tables, self._state, self._out)
         at_cross = 5 * n_obj
         at_pts = at_cross + 3 * n_cross
         vals = self._out[: at_pts + 2 * n_pts].tolist()
         ball, landmarks, robots = None, [], []
-        marks, first_robot = self._marks, self.view.first_robot
+        marks, first_robot = self._marks, self._first_robot
         for i in range(0, at_cross, 5):
             row, d, b, cut, foot = vals[i : i + 5]
             if row == 0:

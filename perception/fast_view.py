@@ -19,7 +19,6 @@ import numpy as np
 
 from perception.camera import MAX_CAMERA_HEIGHT, Camera, CameraIntrinsics
 from perception.jit import kernel
-from perception.kernel_cache import forget_stale
 from perception.kernel_tools import set_row
 from perception.scene import LANDMARK_KINDS, RobotLook, _object_extents, field_features
 from perception.shadows import shadows
@@ -28,13 +27,6 @@ from perception.view_lines import ScanGrid, line_points, scan
 from perception.view_objects import ROW, reaches_image, visible_crossings, visible_objects
 from sim2d.controller import RobotTruth, SensorFrame
 from sim2d.field import FieldGeometry
-
-# the modules whose kernels ``look`` compiles in (and camera, whose NEAR is compiled in)
-KERNELS = (
-    "camera", "kernel_tools", "object_images", "view_frame", "shadows", "view_lines",
-    "view_objects", "fast_view",
-)  # fmt: skip
-forget_stale("fast_view", KERNELS)
 
 # ``look``'s numbers: the camera, how robots and the ball look, the centre circle, the scan
 FX, FY, CX, CY, WIDTH, HEIGHT = range(6)

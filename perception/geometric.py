@@ -9,7 +9,6 @@ from perception.fast_view import (
     COLUMNS,
     CROSSINGS,
     GOAL_POSTS,
-    KERNELS,
     LANDMARKS,
     NUMBERS,
     SEGMENTS,
@@ -17,7 +16,6 @@ from perception.fast_view import (
     look,
 )
 from perception.jit import kernel
-from perception.kernel_cache import forget_stale
 from perception.kernel_tools import pack, put_rows, unpack
 from perception.noise import KINDS, NoiseModel, default_model
 from perception.percepts import (
@@ -34,8 +32,6 @@ from perception.view_lines import ScanGrid
 from perception.view_noise import MAX_SPURIOUS, SPURIOUS_KINDS, add_noise, random_state
 from sim2d.controller import SensorFrame
 from sim2d.field import FieldGeometry
-
-forget_stale("geometric", (*KERNELS, "view_noise", "geometric"))
 
 
 class GeometricPerception:

@@ -79,28 +79,3 @@ def drop_stale_kernels(folder: Path = HERE, salt: str = "") -> list[str]:
         except OSError:  # a read-only install: numba then caches elsewhere (user-wide)
             pass
     return stale
-
-
-# superseded by drop_stale_kernels; removed once no module calls it
-def forget_stale(group: str, modules: tuple[str, ...], folder: Path = HERE) -> None:
-    """Delete the cached kernels of ``modules`` (names of files in ``folder``, by default
-    this package) unless their sources are those they were compiled from; call at import,
-    before any kernel runs."""
-    digest = hashlib.sha256()
-    for name in modules:
-        digest.update((folder / f"{name}.py").read_bytes())
-    cache = folder / "__pycache__"
-    stamp = cache / f"{group}.kernels-sha256"
-    try:
-        if stamp.read_text() == digest.hexdigest():
-            return
-    except OSError:
-        pass
-    for name in modules:
-        for entry in cache.glob(f"{name}.*.nb[ic]"):
-            entry.unlink(missing_ok=True)
-    try:
-        cache.mkdir(exist_ok=True)
-        stamp.write_text(digest.hexdigest())
-    except OSError:  # a read-only install: numba then caches elsewhere (user-wide)
-        pass

@@ -10,7 +10,13 @@ import numpy as np
 
 from perception.camera import NEAR
 from perception.jit import kernel
-from perception.object_images import box_in_view, box_is_cut, goal_span, image_box
+from perception.object_images import (
+    box_in_view,
+    box_is_cut,
+    farthest_first,
+    goal_span,
+    image_box,
+)
 
 # ``object_table`` compiles object_images' kernels in, and camera's NEAR into all of them
 # (``perception.kernel_cache`` drops them from the disk cache when those modules change)
@@ -131,21 +137,8 @@ def object_table(
         )
         depth[m] = box[7]
         m += 1
-    _farthest_first(out[:m], depth[:m])
+    farthest_first(out, depth, m)
     return m
-
-
-@kernel
-def _farthest_first(rows: np.ndarray, depth: np.ndarray) -> None:
-    """Sort ``rows`` by decreasing ``depth`` in place, ties in their order (an insertion
-    sort: a frame has a dozen objects, and it compiles in a fraction of numpy's sorts)."""
-    for i in range(1, len(depth)):
-        j = i
-        while j > 0 and depth[j - 1] < depth[j]:
-            depth[j - 1], depth[j] = depth[j], depth[j - 1]
-            for c in range(rows.shape[1]):
-                rows[j - 1, c], rows[j, c] = rows[j, c], rows[j - 1, c]
-            j -= 1
 
 
 @kernel

@@ -25,7 +25,7 @@ from perception.shadows import shadows
 from perception.view_frame import Lens, view_frame
 from perception.view_lines import ScanGrid, line_points, scan
 from perception.view_objects import ROW, reaches_image, visible_crossings, visible_objects
-from sim2d.controller import RobotTruth, SensorFrame
+from sim2d.controller import SensorFrame
 from sim2d.field import FieldGeometry
 
 # ``look``'s numbers: the camera, how robots and the ball look, the centre circle, the scan
@@ -58,22 +58,31 @@ class FrameView:
     line_y: list[float]
 
 
-_last_robots: list[tuple] = [((), np.empty(0))]  # the latest robots tuple with its table
+# ``frame_numbers``: the robot's pose, its camera, the ball, then each robot's x, y, penalized
+PX, PY, THETA, CAMERA_H, PAN, TILT, BALL_X, BALL_Y, FIRST_ROBOT_NUMBER = range(9)
 
 
-def robot_table(robots: tuple[RobotTruth, ...]) -> np.ndarray:
-    """Field x, y, penalized of each of ``SensorFrame.robots``, one after another. The frames
-    of one tick share their robots' tuple (immutable): its table is made once for all the
-    robots' cameras."""
-    last, table = _last_robots[0]  # one read: another thread may replace the pair
-    if robots is not last:
-        flat: list[float] = []
-        for r in robots:
-            pose = r.pose
-            flat += (pose.x, pose.y, 1.0 if r.penalized else 0.0)
-        table = np.array(flat)
-        _last_robots[0] = robots, table
-    return table
+def frame_numbers(frame: SensorFrame) -> np.ndarray:
+    """``look``'s frame argument: one float array (one ``np.array`` call and one kernel
+    argument; each costs about a microsecond, whatever its length)."""
+    pose, head = frame.pose, frame.head
+    flat = [pose.x, pose.y, pose.theta, head.camera_height, head.pan, head.tilt, *frame.ball]
+    for r in frame.robots:
+        pose = r.pose
+        flat += (pose.x, pose.y, r.penalized)
+    return np.array(flat, dtype=np.float64)
+
+
+@kernel
+def camera_ok(h: float, pan: float, tilt: float) -> bool:
+    """Whether ``Camera`` accepts a camera at height h, panned and tilted (nan fails)."""
+    return 0.0 < h <= MAX_CAMERA_HEIGHT and abs(pan) <= math.pi and abs(tilt) <= math.pi / 2
+
+
+def camera_error(frame: SensorFrame, k: CameraIntrinsics) -> None:
+    """Raise the camera's own error for a frame ``camera_ok`` refuses, naming the value."""
+    Camera.from_head(frame.head, k)
+    raise AssertionError(f"camera_ok and Camera disagree on {frame.head}")
 
 
 class Seen(NamedTuple):
@@ -88,9 +97,9 @@ class FastView:
     """``view(frame)``: the visible features of one camera frame (``Scene`` semantics).
 
     ``look_at(frame)`` is the same without Python objects: it fills ``objects``,
-    ``crossings`` and ``points`` and returns their counts (``Seen``); ``frame_args`` and
-    ``tables`` are the kernel ``look``'s arguments, for callers that compile it into their
-    own kernel. An object row is 0 for the ball, ``1 + i`` for landmark i of ``landmarks``
+    ``crossings`` and ``points`` and returns their counts (``Seen``); ``frame_numbers(frame)``
+    and ``tables`` are the kernel ``look``'s arguments, for callers that compile it into
+    their own kernel. An object row is 0 for the ball, ``1 + i`` for landmark i of ``landmarks``
     and ``first_robot + j`` for robot j of ``frame.robots``.
     """
 
@@ -128,23 +137,16 @@ class FastView:
             self._segments, columns,
         )  # fmt: skip
 
-    def frame_args(self, frame: SensorFrame) -> tuple:
-        """``look``'s arguments of one frame: the robot's pose, its camera, the ball, the
-        robots (the object rows grow to hold them all)."""
-        head, pose = frame.head, frame.pose
-        h, pan, tilt = head.camera_height, head.pan, head.tilt
-        if not (0.0 < h <= MAX_CAMERA_HEIGHT and abs(pan) <= math.pi and abs(tilt) <= math.pi / 2):
-            Camera.from_head(head, self.k)  # raises the camera's own error, naming the value
-        robots = robot_table(frame.robots)
-        if len(self.objects) < self.first_robot + len(robots) // 3:
-            self.objects = np.empty((self.first_robot + len(robots) // 3, 5))
-        bx, by = frame.ball
-        return pose.x, pose.y, pose.theta, h, pan, tilt, bx, by, robots
-
     def look_at(self, frame: SensorFrame) -> Seen:
         """Fill ``objects``, ``crossings`` and ``points`` with what ``frame`` shows."""
-        outputs = self.objects, self.crossings, self.points
-        return Seen(*look(*self.frame_args(frame), *self.tables, *outputs))
+        numbers = frame_numbers(frame)
+        rows = self.first_robot + (len(numbers) - FIRST_ROBOT_NUMBER) // 3
+        if len(self.objects) < rows:
+            self.objects = np.empty((rows, 5))
+        seen = Seen(*look(numbers, *self.tables, self.objects, self.crossings, self.points))
+        if seen.objects < 0:
+            camera_error(frame, self.k)
+        return seen
 
     def view(self, frame: SensorFrame) -> FrameView:
         seen = self.look_at(frame)
@@ -168,15 +170,19 @@ class FastView:
 
 @kernel
 def look(
-    px: float, py: float, theta: float, h: float, pan: float, tilt: float, bx: float,
-    by: float, robots: np.ndarray, numbers: np.ndarray, landmarks: np.ndarray,
-    goal_posts: np.ndarray, crossings: np.ndarray, segments: np.ndarray, columns: np.ndarray,
+    frame: np.ndarray, numbers: np.ndarray, landmarks: np.ndarray, goal_posts: np.ndarray,
+    crossings: np.ndarray, segments: np.ndarray, columns: np.ndarray,
     objects_out: np.ndarray, crossings_out: np.ndarray, points_out: np.ndarray,
 ) -> tuple[int, int, int]:  # fmt: skip
-    """One frame's view (see ``FastView``): the robot at (px, py, theta), its camera at
-    height h panned and tilted, the ball at (bx, by), ``robots`` field x, y, penalized of
-    each robot (``robot_table``: the robot itself among them); ``numbers`` as ``FX`` and
-    the other indices above say. Returns the counts of objects, crossings and points."""
+    """One frame's view (see ``FastView``) of ``frame_numbers``: the robot's pose, its
+    camera, the ball and every robot (the robot itself among them); ``numbers`` as ``FX``
+    and the other indices above say. Returns the counts of objects, crossings and points,
+    or -1 objects for a camera ``camera_ok`` refuses."""
+    px, py, theta, h = frame[PX], frame[PY], frame[THETA], frame[CAMERA_H]
+    pan, tilt, bx, by = frame[PAN], frame[TILT], frame[BALL_X], frame[BALL_Y]
+    if not camera_ok(h, pan, tilt):
+        return -1, 0, 0
+    robots = frame[FIRST_ROBOT_NUMBER:]
     fr = view_frame(px, py, theta, h, pan, tilt)
     p = numbers
     k = Lens(p[FX], p[FY], p[CX], p[CY], p[WIDTH], p[HEIGHT])

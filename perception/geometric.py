@@ -8,11 +8,14 @@ from perception.camera import CameraIntrinsics
 from perception.fast_view import (
     COLUMNS,
     CROSSINGS,
+    FIRST_ROBOT_NUMBER,
     GOAL_POSTS,
     LANDMARKS,
     NUMBERS,
     SEGMENTS,
     FastView,
+    camera_error,
+    frame_numbers,
     look,
 )
 from perception.jit import kernel
@@ -80,7 +83,7 @@ class GeometricPerception:
             (*view.tables, object_kinds, matrix.reshape(len(matrix), -1),
              self.noise.bins[1:-1], settings)
         )  # fmt: skip
-        self._frame_args, self._first_robot = view.frame_args, view.first_robot
+        self._first_robot = view.first_robot
         self._marks = [None] + [(name, kind) for kind, name in view.landmarks]
         self._crossing_kinds = (*view.crossing_kinds, *SPURIOUS_KINDS)
         self._fixed_room = 3 * (len(view.crossings) + MAX_SPURIOUS) + 2 * view.points.shape[1]
@@ -88,16 +91,17 @@ class GeometricPerception:
 
     def _grow(self, n_robots: int) -> None:
         """Room in the output array for frames of up to ``n_robots`` robots."""
-        self._robot_room = 3 * n_robots  # numbers of ``fast_view.robot_table``
+        self._numbers_room = FIRST_ROBOT_NUMBER + 3 * n_robots  # of ``frame_numbers``
         objects = self.view.first_robot + n_robots
         self._out = np.empty(5 * objects + self._fixed_room)
 
     def perceive(self, frame: SensorFrame) -> Percepts:
-        args = self._frame_args(frame)
-        robot_numbers = len(args[-1])
-        if robot_numbers > self._robot_room:
-            self._grow(robot_numbers // 3)
-        n_obj, n_cross, n_pts = _percepts(*args, self._tables, self._state, self._out)
+        numbers = frame_numbers(frame)
+        if len(numbers) > self._numbers_room:
+            self._grow((len(numbers) - FIRST_ROBOT_NUMBER) // 3)
+        n_obj, n_cross, n_pts = _percepts(numbers, self._tables, self._state, self._out)
+        if n_obj < 0:
+            camera_error(frame, self.intrinsics)
         at_cross = 5 * n_obj
         at_pts = at_cross + 3 * n_cross
         vals = self._out[: at_pts + 2 * n_pts].tolist()
@@ -133,11 +137,11 @@ CROSSING_RATE, SPURIOUS_CODE, POINT_ROOM, MATRIX_SHAPE = 0, 1, 2, 3
 
 @kernel
 def _percepts(
-    px: float, py: float, theta: float, h: float, pan: float, tilt: float, bx: float,
-    by: float, robots: np.ndarray, tables: np.ndarray, state: np.ndarray, out: np.ndarray,
-) -> tuple[int, int, int]:  # fmt: skip
-    """``fast_view.look`` of a frame (``FastView.frame_args``), then ``view_noise.add_noise``
-    on what it saw: one kernel call a frame. ``tables`` packs (``kernel_tools.pack``) the
+    frame: np.ndarray, tables: np.ndarray, state: np.ndarray, out: np.ndarray
+) -> tuple[int, int, int]:
+    """``fast_view.look`` of a frame (``fast_view.frame_numbers``), then
+    ``view_noise.add_noise`` on what it saw: one kernel call a frame (-1 objects: a camera
+    ``fast_view.camera_ok`` refuses). ``tables`` packs (``kernel_tools.pack``) the
     view's tables and the noise model's. Writes into ``out`` the objects (row, distance,
     bearing, cut, foot in image), the crossings (x, y, kind row), the line points' x, then
     their y; returns their counts."""
@@ -147,14 +151,15 @@ def _percepts(
         (int(settings[s]), int(settings[s + 1]), int(settings[s + 2]))
     )
     landmarks, crossings = unpack(tables, LANDMARKS), unpack(tables, CROSSINGS)
-    objects = np.empty((1 + len(landmarks) + len(robots) // 3, 5))
+    objects = np.empty((1 + len(landmarks) + (len(frame) - FIRST_ROBOT_NUMBER) // 3, 5))
     seen_crossings = np.empty((len(crossings), 3))
     points = np.empty((2, int(settings[POINT_ROOM])))
     n_obj, n_cross, n_pts = look(
-        px, py, theta, h, pan, tilt, bx, by, robots, unpack(tables, NUMBERS)[0], landmarks,
-        unpack(tables, GOAL_POSTS), crossings, unpack(tables, SEGMENTS),
-        unpack(tables, COLUMNS)[0], objects, seen_crossings, points,
+        frame, unpack(tables, NUMBERS)[0], landmarks, unpack(tables, GOAL_POSTS), crossings,
+        unpack(tables, SEGMENTS), unpack(tables, COLUMNS)[0], objects, seen_crossings, points,
     )  # fmt: skip
+    if n_obj < 0:
+        return n_obj, n_cross, n_pts
     objects_out = np.empty((n_obj, 5))
     crossings_out = np.empty((n_cross + MAX_SPURIOUS, 3))
     points_out = np.empty((2, n_pts))

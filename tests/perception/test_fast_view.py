@@ -9,7 +9,7 @@ import pytest
 
 from perception.camera import CameraError, CameraIntrinsics
 from perception.evaluate import random_frame
-from perception.fast_view import FastView
+from perception.fast_view import FastView, frame_numbers
 from perception.scanlines import ROW_STEP
 from perception.scene import LANDMARK_KINDS, RobotLook, Scene
 from perception.view_lines import ScanGrid
@@ -137,12 +137,12 @@ def test_centre_circle_points_lie_on_the_circle(frame):
     assert sum(on_circle) >= 10
 
 
-def test_frames_of_one_tick_share_one_robot_table(frame):
-    from perception.fast_view import robot_table
-
+def test_a_frame_is_one_array_of_pose_camera_ball_and_robots(frame):
     f = frame(others=(("blue", 1, 1.0, 0.3),))
-    table = robot_table(f.robots)
-    assert table.tolist() == [0.0, 0.0, 0.0, 1.0, 0.3, 0.0]
-    assert robot_table(f.robots) is table
-    g = frame(others=(("blue", 1, 1.5, 0.3),))
-    assert robot_table(g.robots).tolist() == [0.0, 0.0, 0.0, 1.5, 0.3, 0.0]
+    numbers = frame_numbers(f)
+    assert numbers.dtype == np.float64
+    head = f.head
+    assert numbers.tolist() == [
+        f.pose.x, f.pose.y, f.pose.theta, head.camera_height, head.pan, head.tilt, *f.ball,
+        0.0, 0.0, 0.0, 1.0, 0.3, 0.0,
+    ]  # fmt: skip

@@ -12,6 +12,7 @@ visibility as ``Scene`` in one compiled kernel a frame (``look``): the objects o
 from __future__ import annotations
 
 import math
+import struct
 from dataclasses import dataclass
 from typing import NamedTuple
 
@@ -58,19 +59,29 @@ class FrameView:
     line_y: list[float]
 
 
-# ``frame_numbers``: the robot's pose, its camera, the ball, then each robot's x, y, penalized
+# ``FrameNumbers``: the robot's pose, its camera, the ball, then each robot's x, y, penalized
 PX, PY, THETA, CAMERA_H, PAN, TILT, BALL_X, BALL_Y, FIRST_ROBOT_NUMBER = range(9)
 
 
-def frame_numbers(frame: SensorFrame) -> np.ndarray:
-    """``look``'s frame argument: one float array (one ``np.array`` call and one kernel
-    argument; each costs about a microsecond, whatever its length)."""
-    pose, head = frame.pose, frame.head
-    flat = [pose.x, pose.y, pose.theta, head.camera_height, head.pan, head.tilt, *frame.ball]
-    for r in frame.robots:
-        pose = r.pose
-        flat += (pose.x, pose.y, r.penalized)
-    return np.array(flat, dtype=np.float64)
+class FrameNumbers:
+    """``frame_numbers(frame)``: ``look``'s frame argument, one float array (one kernel
+    argument). One ``struct`` call writes the numbers into an array kept for their count,
+    half a microsecond less than a new ``np.array``: the array holds until the next call."""
+
+    def __init__(self) -> None:
+        self._layouts: dict[int, tuple[struct.Struct, np.ndarray]] = {}
+
+    def __call__(self, frame: SensorFrame) -> np.ndarray:
+        pose, head = frame.pose, frame.head
+        flat = [pose.x, pose.y, pose.theta, head.camera_height, head.pan, head.tilt, *frame.ball]
+        for r in frame.robots:
+            pose = r.pose
+            flat += (pose.x, pose.y, r.penalized)
+        layout = self._layouts.get(len(flat))
+        if layout is None:
+            layout = self._layouts[len(flat)] = struct.Struct(f"{len(flat)}d"), np.empty(len(flat))
+        layout[0].pack_into(layout[1], 0, *flat)
+        return layout[1]
 
 
 @kernel
@@ -98,9 +109,9 @@ class FastView:
 
     ``look_at(frame)`` is the same without Python objects: it fills ``objects``,
     ``crossings`` and ``points`` and returns their counts (``Seen``); ``frame_numbers(frame)``
-    and ``tables`` are the kernel ``look``'s arguments, for callers that compile it into
-    their own kernel. An object row is 0 for the ball, ``1 + i`` for landmark i of ``landmarks``
-    and ``first_robot + j`` for robot j of ``frame.robots``.
+    (``FrameNumbers``) and ``tables`` are the kernel ``look``'s arguments, for callers that
+    compile it into their own kernel. An object row is 0 for the ball, ``1 + i`` for landmark
+    i of ``landmarks`` and ``first_robot + j`` for robot j of ``frame.robots``.
     """
 
     def __init__(self, field: FieldGeometry, k: CameraIntrinsics, look: RobotLook, grid: ScanGrid):
@@ -131,6 +142,7 @@ class FastView:
         self.points = np.empty((2, (len(self._segments) + 2) * per_line))
         self.crossings = np.empty((len(self._crossings), 3))
         self.objects = np.empty((self.first_robot + 16, 5))
+        self.frame_numbers = FrameNumbers()
         # ``look``'s arguments after the frame's, in order
         self.tables = (
             np.array(numbers, dtype=float), self._landmarks, self._goal_posts, self._crossings,
@@ -139,7 +151,7 @@ class FastView:
 
     def look_at(self, frame: SensorFrame) -> Seen:
         """Fill ``objects``, ``crossings`` and ``points`` with what ``frame`` shows."""
-        numbers = frame_numbers(frame)
+        numbers = self.frame_numbers(frame)
         rows = self.first_robot + (len(numbers) - FIRST_ROBOT_NUMBER) // 3
         if len(self.objects) < rows:
             self.objects = np.empty((rows, 5))
@@ -174,7 +186,7 @@ def look(
     crossings: np.ndarray, segments: np.ndarray, columns: np.ndarray,
     objects_out: np.ndarray, crossings_out: np.ndarray, points_out: np.ndarray,
 ) -> tuple[int, int, int]:  # fmt: skip
-    """One frame's view (see ``FastView``) of ``frame_numbers``: the robot's pose, its
+    """One frame's view (see ``FastView``) of ``FrameNumbers``: the robot's pose, its
     camera, the ball and every robot (the robot itself among them); ``numbers`` as ``FX``
     and the other indices above say. Returns the counts of objects, crossings and points,
     or -1 objects for a camera ``camera_ok`` refuses."""

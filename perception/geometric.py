@@ -15,7 +15,6 @@ from perception.fast_view import (
     SEGMENTS,
     FastView,
     camera_error,
-    frame_numbers,
     look,
 )
 from perception.jit import kernel
@@ -83,7 +82,7 @@ class GeometricPerception:
             (*view.tables, object_kinds, matrix.reshape(len(matrix), -1),
              self.noise.bins[1:-1], settings)
         )  # fmt: skip
-        self._first_robot = view.first_robot
+        self._frame_numbers, self._first_robot = view.frame_numbers, view.first_robot
         self._marks = [None] + [(name, kind) for kind, name in view.landmarks]
         self._crossing_kinds = (*view.crossing_kinds, *SPURIOUS_KINDS)
         self._fixed_room = 3 * (len(view.crossings) + MAX_SPURIOUS) + 2 * view.points.shape[1]
@@ -91,12 +90,12 @@ class GeometricPerception:
 
     def _grow(self, n_robots: int) -> None:
         """Room in the output array for frames of up to ``n_robots`` robots."""
-        self._numbers_room = FIRST_ROBOT_NUMBER + 3 * n_robots  # of ``frame_numbers``
+        self._numbers_room = FIRST_ROBOT_NUMBER + 3 * n_robots  # of ``FastView.frame_numbers``
         objects = self.view.first_robot + n_robots
         self._out = np.empty(5 * objects + self._fixed_room)
 
     def perceive(self, frame: SensorFrame) -> Percepts:
-        numbers = frame_numbers(frame)
+        numbers = self._frame_numbers(frame)
         if len(numbers) > self._numbers_room:
             self._grow((len(numbers) - FIRST_ROBOT_NUMBER) // 3)
         n_obj, n_cross, n_pts = _percepts(numbers, self._tables, self._state, self._out)
@@ -139,7 +138,7 @@ CROSSING_RATE, SPURIOUS_CODE, POINT_ROOM, MATRIX_SHAPE = 0, 1, 2, 3
 def _percepts(
     frame: np.ndarray, tables: np.ndarray, state: np.ndarray, out: np.ndarray
 ) -> tuple[int, int, int]:
-    """``fast_view.look`` of a frame (``fast_view.frame_numbers``), then
+    """``fast_view.look`` of a frame (``fast_view.FrameNumbers``), then
     ``view_noise.add_noise`` on what it saw: one kernel call a frame (-1 objects: a camera
     ``fast_view.camera_ok`` refuses). ``tables`` packs (``kernel_tools.pack``) the
     view's tables and the noise model's. Writes into ``out`` the objects (row, distance,

@@ -9,7 +9,7 @@ import pytest
 
 from perception.camera import CameraError, CameraIntrinsics
 from perception.evaluate import random_frame
-from perception.fast_view import FastView, frame_numbers
+from perception.fast_view import FastView, FrameNumbers
 from perception.scanlines import ROW_STEP
 from perception.scene import LANDMARK_KINDS, RobotLook, Scene
 from perception.view_lines import ScanGrid
@@ -139,10 +139,13 @@ def test_centre_circle_points_lie_on_the_circle(frame):
 
 def test_a_frame_is_one_array_of_pose_camera_ball_and_robots(frame):
     f = frame(others=(("blue", 1, 1.0, 0.3),))
-    numbers = frame_numbers(f)
-    assert numbers.dtype == np.float64
+    numbers = FrameNumbers()
     head = f.head
-    assert numbers.tolist() == [
+    assert numbers(f).dtype == np.float64
+    assert numbers(f).tolist() == [
         f.pose.x, f.pose.y, f.pose.theta, head.camera_height, head.pan, head.tilt, *f.ball,
         0.0, 0.0, 0.0, 1.0, 0.3, 0.0,
     ]  # fmt: skip
+    alone = frame()
+    assert numbers(alone).tolist()[-3:] == [0.0, 0.0, 0.0]
+    assert numbers(f).tolist()[-3:] == [1.0, 0.3, 0.0]

@@ -148,3 +148,17 @@ def test_the_noise_kinds_are_the_models():
     from perception.view_noise import CROSSING, LINE_POINT, ROBOT
 
     assert (KINDS[ROBOT], KINDS[CROSSING], KINDS[LINE_POINT]) == ("robot", "crossing", "line_point")
+
+
+def test_a_crowded_frame_gives_the_percepts_of_a_perceiver_made_for_it(frame):
+    # 24 robots in a row ahead: more than the output array first holds
+    others = tuple(
+        ("blue" if i % 2 else "red", i, 0.4 + 0.15 * i, 0.3 - 0.05 * i) for i in range(24)
+    )
+    crowded, clear = frame(x=-2.0, others=others), frame(x=-2.0)
+    growing, grown = GeometricPerception(seed=5), GeometricPerception(seed=5)
+    grown._grow(30)
+    for f in (clear, crowded, clear):
+        p = growing.perceive(f)
+        assert p == grown.perceive(f)
+    assert p.line_points and growing.perceive(crowded).robots

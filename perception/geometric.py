@@ -18,7 +18,7 @@ from perception.fast_view import (
     look,
 )
 from perception.jit import kernel
-from perception.kernel_tools import carve, pack, put_rows, unpack
+from perception.kernel_tools import pack, put_rows, unpack
 from perception.noise import KINDS, NoiseModel, default_model
 from perception.percepts import (
     BallPercept,
@@ -89,11 +89,10 @@ class GeometricPerception:
         self._grow(16)
 
     def _grow(self, n_robots: int) -> None:
-        """Room in the output array for frames of up to ``n_robots`` robots: the results,
-        and twice as much for ``_percepts``'s work arrays."""
+        """Room in the output array for frames of up to ``n_robots`` robots."""
         self._numbers_room = FIRST_ROBOT_NUMBER + 3 * n_robots  # of ``FastView.frame_numbers``
         objects = self.view.first_robot + n_robots
-        self._out = np.empty(3 * (5 * objects + self._fixed_room))
+        self._out = np.empty(5 * objects + self._fixed_room)
 
     def perceive(self, frame: SensorFrame) -> Percepts:
         numbers = self._frame_numbers(frame)
@@ -144,29 +143,25 @@ def _percepts(
     ``fast_view.camera_ok`` refuses). ``tables`` packs (``kernel_tools.pack``) the
     view's tables and the noise model's. Writes into ``out`` the objects (row, distance,
     bearing, cut, foot in image), the crossings (x, y, kind row), the line points' x, then
-    their y; returns their counts. Its work arrays are cut from the end of ``out``."""
+    their y; returns their counts."""
     settings = unpack(tables, SETTINGS)[0]
     s = MATRIX_SHAPE
     matrix = unpack(tables, MATRIX).reshape(
         (int(settings[s]), int(settings[s + 1]), int(settings[s + 2]))
     )
     landmarks, crossings = unpack(tables, LANDMARKS), unpack(tables, CROSSINGS)
-    n_rows = 1 + len(landmarks) + (len(frame) - FIRST_ROBOT_NUMBER) // 3
-    n_crossings = len(crossings)
-    room = int(settings[POINT_ROOM])
-    at = len(out) - (10 * n_rows + 3 * n_crossings + 3 * (n_crossings + MAX_SPURIOUS) + 4 * room)
-    objects, at = carve(out, at, n_rows, 5)
-    seen_crossings, at = carve(out, at, n_crossings, 3)
-    points, at = carve(out, at, 2, room)
+    objects = np.empty((1 + len(landmarks) + (len(frame) - FIRST_ROBOT_NUMBER) // 3, 5))
+    seen_crossings = np.empty((len(crossings), 3))
+    points = np.empty((2, int(settings[POINT_ROOM])))
     n_obj, n_cross, n_pts = look(
         frame, unpack(tables, NUMBERS)[0], landmarks, unpack(tables, GOAL_POSTS), crossings,
         unpack(tables, SEGMENTS), unpack(tables, COLUMNS)[0], objects, seen_crossings, points,
     )  # fmt: skip
     if n_obj < 0:
         return n_obj, n_cross, n_pts
-    objects_out, at = carve(out, at, n_rows, 5)
-    crossings_out, at = carve(out, at, n_crossings + MAX_SPURIOUS, 3)
-    points_out, at = carve(out, at, 2, room)
+    objects_out = np.empty((n_obj, 5))
+    crossings_out = np.empty((n_cross + MAX_SPURIOUS, 3))
+    points_out = np.empty((2, n_pts))
     m_obj, m_cross, m_pts = add_noise(
         n_obj, objects, unpack(tables, OBJECT_KINDS)[0], n_cross, seen_crossings, n_pts,
         points, matrix, unpack(tables, EDGES)[0], settings[CROSSING_RATE],

@@ -67,15 +67,7 @@ def pack(tables: tuple[np.ndarray, ...]) -> np.ndarray:
 def unpack(flat: np.ndarray, i: int) -> np.ndarray:
     """Table i of ``pack``'s array, as a (rows, columns) view."""
     at, rows, cols = int(flat[3 * i]), int(flat[3 * i + 1]), int(flat[3 * i + 2])
-    return carve(flat, at, rows, cols)[0]
-
-
-@kernel
-def carve(flat: np.ndarray, at: int, rows: int, cols: int) -> tuple[np.ndarray, int]:
-    """A (rows, cols) view of flat ``flat`` from index ``at``, and the index after it: work
-    arrays cut from one array made once (each array a kernel makes costs it time)."""
-    end = at + rows * cols
-    return flat[at:end].reshape((rows, cols)), end
+    return flat[at : at + rows * cols].reshape((rows, cols))
 
 
 @kernel

@@ -3,10 +3,12 @@ import math
 import numpy as np
 import pytest
 
+from perception.camera import CameraError
 from perception.evaluate import random_frame
 from perception.geometric import GeometricPerception
 from perception.noise import KindErrors, NoiseModel, default_errors
 from perception.percepts import Percepts
+from sim2d.controller import HeadState, SensorFrame
 
 
 def exact_model() -> NoiseModel:
@@ -162,3 +164,12 @@ def test_a_crowded_frame_gives_the_percepts_of_a_perceiver_made_for_it(frame):
         p = growing.perceive(f)
         assert p == grown.perceive(f)
     assert p.line_points and growing.perceive(crowded).robots
+
+
+def test_an_impossible_camera_is_named_and_draws_no_noise(frame):
+    good = frame(x=-1.0, tilt=0.1)
+    bad = SensorFrame(good.time, good.pose, HeadState(0.0, 0.1, -0.2), good.ball, good.robots)
+    geo = GeometricPerception(seed=4)
+    with pytest.raises(CameraError, match="camera_height"):
+        geo.perceive(bad)
+    assert geo.perceive(good) == GeometricPerception(seed=4).perceive(good)

@@ -116,11 +116,13 @@ class GeometricPerception:
             else:
                 team = frame.robots[int(row) - first_robot].id.team
                 robots.append(RobotPercept(team, d, b))
-        kinds = self._crossing_kinds
-        crossings = [
-            LineCrossing(vals[i], vals[i + 1], kinds[int(vals[i + 2])])
-            for i in range(at_cross, at_pts, 3)
-        ]
+        crossings = []
+        if n_cross:  # (most frames have none)
+            kinds = self._crossing_kinds
+            crossings = [
+                LineCrossing(vals[i], vals[i + 1], kinds[int(vals[i + 2])])
+                for i in range(at_cross, at_pts, 3)
+            ]
         at_ys = at_pts + n_pts
         points = LinePoints(vals[at_pts:at_ys], vals[at_ys:]) if n_pts else []
         # every field given: no default factories to call

@@ -5,7 +5,9 @@ distance scaled by ``1 + bias + sigma N(0, 1)`` and its bearing turned by ``bear
 N(0, 1)`` (``perception.noise``); spurious crossings come at the model's rate (Poisson) on
 line points kept. Random numbers come from a small generator whose state is an array of the
 perceiving object (xoshiro256**): kernels cannot take numpy's generators cheaply, and numba's
-own generator is one for the whole process, not one per seeded camera.
+own generator is one for the whole process, not one per seeded camera. Normal numbers come
+from Marsaglia and Tsang's ziggurat: one random word and a table look-up almost always, where
+the polar method needs two words, a logarithm and a square root.
 """
 
 from __future__ import annotations
@@ -31,8 +33,8 @@ def random_state(seed: int) -> np.ndarray:
 
 
 @kernel
-def uniform(state: np.ndarray) -> float:
-    """A number in [0, 1), advancing ``state`` (xoshiro256**: Blackman and Vigna)."""
+def random_word(state: np.ndarray) -> np.uint64:
+    """64 random bits, advancing ``state`` (xoshiro256**: Blackman and Vigna)."""
     s0, s1, s2, s3 = state[0], state[1], state[2], state[3]
     word = s1 * np.uint64(5)
     word = ((word << np.uint64(7)) | (word >> np.uint64(57))) * np.uint64(9)
@@ -44,18 +46,57 @@ def uniform(state: np.ndarray) -> float:
     s2 ^= t
     s3 = (s3 << np.uint64(45)) | (s3 >> np.uint64(19))
     state[0], state[1], state[2], state[3] = s0, s1, s2, s3
-    return (word >> np.uint64(11)) * (1.0 / 9007199254740992.0)  # 53 bits
+    return word
 
 
 @kernel
-def normal_pair(state: np.ndarray) -> tuple[float, float]:
-    """Two independent N(0, 1) numbers (Marsaglia's polar method: no sines)."""
+def uniform(state: np.ndarray) -> float:
+    """A number in [0, 1), advancing ``state``."""
+    return (random_word(state) >> np.uint64(11)) * (1.0 / 9007199254740992.0)  # 53 bits
+
+
+# The ziggurat: 256 layers of equal area V under the half-normal density f(x) = exp(-x^2/2)
+# (unnormalised). Layer i >= 1 spans x in [0, x_i] between heights f(x_i) and f(x_i+1); layer
+# 0 is the strip [0, R] below f(R) plus the tail beyond R, as wide as V / f(R).
+ZIGGURAT_TAIL = 3.6541528853610088  # R = x_1
+ZIGGURAT_AREA = 4.92867323399e-3  # V
+
+
+def ziggurat_table() -> np.ndarray:
+    """Rows x_0 .. x_256 (x_256 = 0) and f(x_0) .. f(x_256)."""
+    x = np.zeros(257)
+    r, v = ZIGGURAT_TAIL, ZIGGURAT_AREA
+    x[0], x[1] = v / math.exp(-0.5 * r * r), r
+    for i in range(1, 255):
+        x[i + 1] = math.sqrt(-2.0 * math.log(math.exp(-0.5 * x[i] * x[i]) + v / x[i]))
+    return np.stack((x, np.exp(-0.5 * x * x)))
+
+
+ZIGGURAT = ziggurat_table()
+
+
+@kernel
+def normal(state: np.ndarray) -> float:
+    """An N(0, 1) number. Of one random word, bits 0-7 choose the layer, bit 8 the sign
+    and bits 11-63 the point across the layer; that point is under the density at once
+    unless it lies past the next layer's edge (1% of draws)."""
+    x_edge, height = ZIGGURAT[0], ZIGGURAT[1]
     while True:
-        a, b = 2.0 * uniform(state) - 1.0, 2.0 * uniform(state) - 1.0
-        r2 = a * a + b * b
-        if 0.0 < r2 < 1.0:
-            scale = math.sqrt(-2.0 * math.log(r2) / r2)
-            return a * scale, b * scale
+        word = random_word(state)
+        i = int(word & np.uint64(255))
+        sign = float(int((word >> np.uint64(8)) & np.uint64(1)) * 2 - 1)
+        x = (word >> np.uint64(11)) * (1.0 / 9007199254740992.0) * x_edge[i]
+        if x < x_edge[i + 1]:
+            return sign * x
+        if i == 0:  # the tail beyond R (Marsaglia): exponential proposals
+            r = ZIGGURAT_TAIL
+            while True:
+                a = -math.log(1.0 - uniform(state)) / r
+                if -2.0 * math.log(1.0 - uniform(state)) > a * a:
+                    return sign * (r + a)
+        y = height[i] + uniform(state) * (height[i + 1] - height[i])
+        if y < math.exp(-0.5 * x * x):
+            return sign * x
 
 
 @kernel
@@ -89,8 +130,8 @@ def measured(
     row = errors[distance_bin(edges, dist)]
     if uniform(state) >= row[DETECT]:
         return False, 0.0, 0.0
-    z0, z1 = normal_pair(state)
-    b = math.atan2(y, x) + row[BEARING_SIGMA] * z1
+    z0 = normal(state)
+    b = math.atan2(y, x) + row[BEARING_SIGMA] * normal(state)
     b = (b + math.pi) % (2 * math.pi) - math.pi
     return True, max(dist * (1 + row[BIAS] + row[SIGMA] * z0), 0.0), b
 
@@ -148,9 +189,8 @@ def _line_points(
         b = distance_bin(squared_edges, x * x + y * y)
         if uniform(state) >= rows[b, DETECT]:
             continue
-        z0, z1 = normal_pair(state)
-        scale = max(1.0 + rows[b, BIAS] + rows[b, SIGMA] * z0, 0.0)
-        c, s = turn(rows[b, BEARING_SIGMA] * z1)
+        scale = max(1.0 + rows[b, BIAS] + rows[b, SIGMA] * normal(state), 0.0)
+        c, s = turn(rows[b, BEARING_SIGMA] * normal(state))
         c, s = scale * c, scale * s
         out[0, m], out[1, m] = c * x - s * y, s * x + c * y
         m += 1

@@ -123,8 +123,9 @@ def test_ball_misses_and_bearing_errors_follow_the_model():
 def test_spurious_crossings_come_at_the_models_rate():
     model = model_with("crossing", detect=0.0, bias=0.0, sigma=0.0, bearing=0.0)
     model.false_rates = {"crossing": 0.5}
-    counts = [len(p.crossings) for view, p in truth_and_noisy(model, 600) if p.line_points]
-    assert len(counts) > 400
+    # about a thousand frames with line points: the bounds are 3.5 standard errors and more
+    counts = [len(p.crossings) for view, p in truth_and_noisy(model, 1500) if p.line_points]
+    assert len(counts) > 1000
     assert abs(np.mean(counts) - 0.5) < 0.08
     assert abs(np.var(counts) - 0.5) < 0.12  # Poisson: variance as the mean
 

@@ -119,6 +119,7 @@ class SoccerAgent:
         self.foreign_messages = 0
         self.lost_frames = 0  # camera frames the perception failed on (counted, not fatal)
         self.profile = dict.fromkeys(LAYERS, 0.0)
+        self.camera_seconds = 0.0  # of the perception time, the camera's (one frame a cycle)
         self.cycles = 0  # cognition cycles run
         self._executing: tuple[int, ...] = ()
         self._situation: Situation | None = None
@@ -159,6 +160,7 @@ class SoccerAgent:
         except Exception:  # noqa: BLE001 - a frame the camera model cannot make is a lost frame
             self.lost_frames += 1
             percepts = Percepts(time=obs.time)
+        self.camera_seconds += clock() - t0
         if self.acoustic is not None:
             percepts.acoustic = self._listen(obs.sensors)
         t1 = clock()

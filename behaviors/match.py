@@ -70,6 +70,7 @@ class MatchReport:
     profile: dict[str, float] = field(default_factory=dict)  # cpu/wall s per layer
     controller_errors: dict[str, int] = field(default_factory=dict)
     lost_frames: int = 0  # camera frames perception failed on (all robots)
+    camera_frames: int = 0  # camera frames of all robots (one a cognition cycle)
 
     @property
     def realtime(self) -> float:
@@ -153,6 +154,7 @@ def run_match(
     profile = {layer: sum(a.profile[layer] for a in agents.values()) for layer in LAYERS}
     profile["physics"] = result.profile.get("physics", 0.0) + result.profile.get("rules", 0.0)
     profile["log"] = result.profile.get("log", 0.0)
+    profile["camera"] = sum(a.camera_seconds for a in agents.values())  # part of perception
     if spec.log is not None:
         result.log.write(spec.log)
     if spec.video is not None:
@@ -172,6 +174,7 @@ def run_match(
         profile=profile,
         controller_errors=dict(result.controller_errors),
         lost_frames=sum(a.lost_frames for a in agents.values()),
+        camera_frames=sum(a.cycles for a in agents.values()),
     )
 
 

@@ -85,6 +85,13 @@ def main() -> int:
         "\nrealtime: simulated s per CPU s of this process; scripted: the same match with "
         "scripted controllers (the baseline); ratio = realtime / scripted"
     )
+    camera = {mode: 1e6 * r.profile["camera"] / max(r.camera_frames, 1) for mode, _, r, _ in rows}
+    print(
+        f"camera percepts in the match: {camera['geometric']:.1f} us a frame in geometric mode "
+        f"(the baseline), {camera['image']:.0f} us in image mode "
+        f"({camera['image'] / camera['geometric']:.1f}x; wall time, {rows[0][2].camera_frames} "
+        f"and {rows[1][2].camera_frames} frames)"
+    )
     met = figures["realtime_geometric"] >= 10 and figures["realtime_image"] >= 2
     print(f"targets (geometric >= 10x, image >= 2x): {'met' if met else 'NOT met'}")
     print(json.dumps(figures))

@@ -5,8 +5,10 @@
 Image mode: detection rates and errors by true distance, side by side with the geometric
 mode on the same frames (its fitted noise model should make the two agree); time of one
 frame (render plus vision) and of one geometric frame on one core (process CPU time, so
-that other work on a shared machine does not count). Acoustic: three robots
-emitting at once at -15 dB per-chip SNR (noise set from the wanted sender's received
+that other work on a shared machine does not count), each mode in a pass of its own over
+the same frames, and the geometric mode once more between image frames (the figure the
+speed-up is reported for: in a match, too, other work runs between frames). Acoustic: three
+robots emitting at once at -15 dB per-chip SNR (noise set from the wanted sender's received
 amplitude), 0.3 ms clock error, senders out to the field's diagonal. The last line is one
 JSON object with the figures the issue names.
 """
@@ -47,27 +49,63 @@ from sim2d.field import FieldGeometry  # noqa: E402
 BINS = (0.0, 0.5, 1.0, 1.5, 2.0, 3.0, 4.0, 5.0)
 
 
-def camera_figures(frames: int, seed: int) -> dict:
-    rng = np.random.default_rng(seed)
+def clock_cost() -> float:
+    """The CPU clock's own cost: two readings back to back (median), taken off every sample."""
+    gaps = []
+    for _ in range(2000):
+        t0 = time.process_time()
+        gaps.append(time.process_time() - t0)
+    return float(np.median(gaps))
+
+
+def image_pass(situations: list, seed: int) -> tuple[list, list[float]]:
+    """The image mode's percepts of every frame and its CPU time per frame."""
     image = ImagePerception(seed=seed)
-    geo = GeometricPerception(seed=seed)
-    situations = [random_frame(rng) for _ in range(frames)]
-    stats = {"image": defaultdict(list), "geometric": defaultdict(list)}
-    line_errs = {"image": [], "geometric": []}
-    spurious = {"image": defaultdict(int), "geometric": defaultdict(int)}
-    t_image, t_geo = [], []
+    percepts, times = [], []
     for i, frame in enumerate(situations):
         if i % 100 == 0 and i:
             image = ImagePerception(seed=seed * 1000 + i)  # another match's lighting
         t0 = time.process_time()  # CPU time: the machine may be shared with other work
-        p_img = image.perceive(frame)
-        t1 = time.process_time()
-        p_geo = geo.perceive(frame)
-        t2 = time.process_time()
-        t_image.append(t1 - t0)
-        t_geo.append(t2 - t1)
+        percepts.append(image.perceive(frame))
+        times.append(time.process_time() - t0)
+    return percepts, times
+
+
+def geometric_pass(situations: list, seed: int, between=None) -> tuple[list, list[float]]:
+    """The geometric mode's percepts and CPU time per frame; ``between(frame)`` runs before
+    each frame, untimed."""
+    geo = GeometricPerception(seed=seed)
+    percepts, times = [], []
+    for frame in situations:
+        if between is not None:
+            between(frame)
+        t0 = time.process_time()
+        percepts.append(geo.perceive(frame))
+        times.append(time.process_time() - t0)
+    return percepts, times
+
+
+def camera_figures(frames: int, seed: int) -> dict:
+    """Both modes on the same frames. Each mode is timed in a pass of its own, as a match runs
+    one mode; a third pass times the geometric mode between image frames, whose working set
+    (images, colour table) evicts the geometric mode's from the caches."""
+    rng = np.random.default_rng(seed)
+    situations = [random_frame(rng) for _ in range(frames)]
+    for frame in situations[:20]:  # load the compiled kernels before any timing
+        ImagePerception(seed=seed + 1).perceive(frame)
+        GeometricPerception(seed=seed + 1).perceive(frame)
+    clock = clock_cost()
+    perceived = {}
+    perceived["image"], t_image = image_pass(situations, seed)
+    perceived["geometric"], t_geo = geometric_pass(situations, seed)
+    _, t_between = geometric_pass(situations, seed, ImagePerception(seed=seed).perceive)
+    stats = {"image": defaultdict(list), "geometric": defaultdict(list)}
+    line_errs = {"image": [], "geometric": []}
+    spurious = {"image": defaultdict(int), "geometric": defaultdict(int)}
+    for i, frame in enumerate(situations):
         scene = Scene(frame)
-        for mode, p in (("image", p_img), ("geometric", p_geo)):
+        for mode in ("image", "geometric"):
+            p = perceived[mode][i]
             for o in compare(scene, p):
                 stats[mode][o.kind].append(o)
             for kind, count in false_positives(scene, p).items():
@@ -78,8 +116,10 @@ def camera_figures(frames: int, seed: int) -> dict:
         "stats": stats,
         "lines": {m: np.concatenate(v) for m, v in line_errs.items()},
         "spurious": {m: {k: v / frames for k, v in d.items()} for m, d in spurious.items()},
-        "t_image": np.array(t_image),
-        "t_geo": np.array(t_geo),
+        "t_image": np.array(t_image) - clock,
+        "t_geo": np.array(t_geo) - clock,
+        "t_between": np.array(t_between) - clock,
+        "clock": clock,
     }
 
 
@@ -129,6 +169,26 @@ def print_camera(fig: dict) -> None:
             fig["spurious"]["geometric"].get(kind, 0.0),
         )
         print(f"  {kind:9s} image {img:6.3f} | geometric {geo:6.3f}")
+    print()
+
+
+def print_times(fig: dict, frames: int) -> None:
+    image = fig["t_image"]
+    rows = (
+        ("image: render + vision (baseline)", image),
+        ("geometric, in a pass of its own", fig["t_geo"]),
+        ("geometric, between image frames", fig["t_between"]),
+    )
+    print(f"CPU time per frame on one core over the same {frames} frames (the clock's own")
+    print(f"{1e6 * fig['clock']:.2f} us taken off each sample)")
+    print(f"  {'mode':34s} {'median ms':>10s} {'mean ms':>9s} {'image / mode':>13s}")
+    for name, t in rows:
+        median, mean = np.median(t), np.mean(t)
+        ratio = np.median(image) / median
+        print(f"  {name:34s} {1e3 * median:10.4f} {1e3 * mean:9.4f} {ratio:13.2f}")
+    print("geometric_speedup is the last row's ratio (medians): in a match, too, other work runs")
+    print("between two frames of one camera and evicts the geometric mode's code and data from")
+    print("the caches (benchmarks/match_speed.py measures the camera frames inside matches)")
     print()
 
 
@@ -189,12 +249,8 @@ def main(argv: list[str] | None = None) -> int:
     fig = camera_figures(args.frames, args.seed)
     print_camera(fig)
     img_ms = float(np.median(fig["t_image"]) * 1e3)
-    geo_ms = float(np.median(fig["t_geo"]) * 1e3)
-    print("CPU time per frame on one core (median over the frames above)")
-    print(f"  {'mode':28s} {'ms':>8s} {'ratio':>8s}")
-    print(f"  {'geometric (baseline)':28s} {geo_ms:8.3f} {1.0:8.2f}")
-    print(f"  {'image: render + vision':28s} {img_ms:8.3f} {img_ms / geo_ms:8.2f}")
-    print()
+    speedup = float(np.median(fig["t_image"]) / np.median(fig["t_between"]))
+    print_times(fig, args.frames)
     balls = fig["stats"]["image"]["ball"]
     found = [o for o in balls if o.found]
     ac = acoustic_figures(args.trials, args.seed)
@@ -206,7 +262,7 @@ def main(argv: list[str] | None = None) -> int:
     print(f"  range RMSE to {diagonal:.1f} m    {ac['range_rmse_m']:.3f} m  (target <= 0.15)")
     result = {
         "frame_ms_median": round(img_ms, 3),
-        "geometric_speedup": round(img_ms / geo_ms, 2),
+        "geometric_speedup": round(speedup, 2),
         "ball_detect_rate": round(len(found) / max(len(balls), 1), 4),
         "ball_distance_rel_error": round(float(np.median([abs(o.rel_error) for o in found])), 4),
         "acoustic_detect_rate_m15db": round(ac["detect"], 4),

@@ -16,6 +16,7 @@ import numpy as np
 
 from perception.camera import NEAR, Camera, CameraIntrinsics
 from perception.scene_kernels import object_table, scene_points
+from perception.shadows import points_hidden
 from sim2d.controller import Pose2D, SensorFrame
 from sim2d.field import FieldGeometry, Landmark, Point
 
@@ -321,14 +322,6 @@ class Scene:
         """The field lines' centre segments in the body frame (M, 2, 2)."""
         return self._body[self._segs, :2].reshape(-1, 2, 2)
 
-    @property
-    def _robot_perp(self) -> np.ndarray:
-        """Each robot's body position turned a right angle clockwise (made when needed)."""
-        perp = self.__dict__.get("_perp")
-        if perp is None:
-            perp = self._perp = np.column_stack([self.robot_xy[:, 1], -self.robot_xy[:, 0]])
-        return perp
-
     def field_to_camera(self, points: np.ndarray) -> np.ndarray:
         """Field-frame points (..., 3) to this camera's coordinates."""
         return points @ self._a.T + self._b
@@ -346,19 +339,14 @@ class Scene:
 
     def occluded(self, xy: np.ndarray, z: float | np.ndarray = 0.0) -> np.ndarray:
         """Which body points (N, 2) at height z hide behind a nearer robot's cylinder."""
-        xy = np.atleast_2d(xy)
+        xy = np.ascontiguousarray(np.atleast_2d(xy), dtype=float)
         if len(self.robot_xy) == 0:
             return np.zeros(len(xy), dtype=bool)
-        d = np.maximum(np.hypot(xy[:, 0], xy[:, 1]), 1e-9)[:, None]
-        along = xy @ self.robot_xy.T  # (N, R): distance along the ray times d
-        across = xy @ self._robot_perp.T  # distance beside the ray times d
-        rad, h, top = self.look.radius, self.camera.height, self.look.height
-        hidden = (np.abs(across) < rad * d) & (along > 0) & (along < d * d)
-        zz = np.asarray(z, dtype=float)
-        if zz.ndim or zz > top or h > top:  # a ray from above may pass over the robot
-            front = np.maximum(along / d - rad, 0.0)
-            hidden &= h + (np.reshape(zz, (-1, 1)) - h) * front / d < top
-        return hidden.any(axis=1)
+        heights = np.ascontiguousarray(np.broadcast_to(np.asarray(z, dtype=float), len(xy)))
+        robots = np.ascontiguousarray(self.robot_xy, dtype=float)
+        return points_hidden(
+            robots, xy, heights, self.camera.height, self.look.radius, self.look.height
+        )
 
     # -- objects ----------------------------------------------------------------------------
 

@@ -17,6 +17,7 @@ from perception.object_images import (
     goal_span,
     image_box,
 )
+from perception.shadows import hidden_by
 
 # ``object_table`` compiles object_images' kernels in, and camera's NEAR into all of them
 # (``perception.kernel_cache`` drops them from the disk cache when those modules change)
@@ -132,29 +133,10 @@ def object_table(
         row[U0], row[V0], row[U1], row[V1] = u0, v0, u1, v1
         row[U], row[V], row[SIZE] = box[4], box[5], size
         row[CUT] = box_is_cut(u0, v0, u1, v1, k[4], k[5])
-        row[HIDDEN] = hidden(
-            robots, x * (1 - 1e-3), y * (1 - 1e-3), z, robot_radius, robot_height, camera_height
+        row[HIDDEN] = hidden_by(
+            robots, x * (1 - 1e-3), y * (1 - 1e-3), z, camera_height, robot_radius, robot_height
         )
         depth[m] = box[7]
         m += 1
     farthest_first(out, depth, m)
     return m
-
-
-@kernel
-def hidden(
-    robots: np.ndarray, x: float, y: float, z: float, rad: float, top: float, h: float
-) -> bool:
-    """Whether the body point (x, y, z) hides behind one of ``robots`` (body x, y rows),
-    cylinders of radius ``rad`` and height ``top``, seen from a camera at height ``h``."""
-    dist = math.hypot(x, y)
-    if dist < 1e-9:
-        return False
-    for j in range(len(robots)):
-        qx, qy = robots[j, 0], robots[j, 1]
-        along = (x * qx + y * qy) / dist
-        if along <= 0 or along >= dist or abs(x * qy - y * qx) / dist >= rad:
-            continue
-        if h + (z - h) * max(along - rad, 0.0) / dist < top:
-            return True
-    return False

@@ -146,18 +146,20 @@ def _percepts(
     view's tables and the noise model's. Writes into ``out`` the objects (row, distance,
     bearing, cut, foot in image), the crossings (x, y, kind row), the line points' x, then
     their y; returns their counts."""
-    settings = unpack(tables, SETTINGS)[0]
+    t = np.int64(0)  # table numbers t + i are no literals: one compiled unpack for all
+    settings = unpack(tables, t + SETTINGS)[0]
     s = MATRIX_SHAPE
-    matrix = unpack(tables, MATRIX).reshape(
+    matrix = unpack(tables, t + MATRIX).reshape(
         (int(settings[s]), int(settings[s + 1]), int(settings[s + 2]))
     )
-    landmarks, crossings = unpack(tables, LANDMARKS), unpack(tables, CROSSINGS)
+    landmarks, crossings = unpack(tables, t + LANDMARKS), unpack(tables, t + CROSSINGS)
     objects = np.empty((1 + len(landmarks) + (len(frame) - FIRST_ROBOT_NUMBER) // 3, 5))
     seen_crossings = np.empty((len(crossings), 3))
     points = np.empty((2, int(settings[POINT_ROOM])))
+    goal_posts, segments = unpack(tables, t + GOAL_POSTS), unpack(tables, t + SEGMENTS)
     n_obj, n_cross, n_pts = look(
-        frame, unpack(tables, NUMBERS)[0], landmarks, unpack(tables, GOAL_POSTS), crossings,
-        unpack(tables, SEGMENTS), unpack(tables, COLUMNS)[0], objects, seen_crossings, points,
+        frame, unpack(tables, t + NUMBERS)[0], landmarks, goal_posts, crossings, segments,
+        unpack(tables, t + COLUMNS)[0], objects, seen_crossings, points,
     )  # fmt: skip
     if n_obj < 0:
         return n_obj, n_cross, n_pts
@@ -165,11 +167,11 @@ def _percepts(
     crossings_out = np.empty((n_cross + MAX_SPURIOUS, 3))
     points_out = np.empty((2, n_pts))
     m_obj, m_cross, m_pts = add_noise(
-        n_obj, objects, unpack(tables, OBJECT_KINDS)[0], n_cross, seen_crossings, n_pts,
-        points, matrix, unpack(tables, EDGES)[0], settings[CROSSING_RATE],
+        n_obj, objects, unpack(tables, t + OBJECT_KINDS)[0], n_cross, seen_crossings, n_pts,
+        points, matrix, unpack(tables, t + EDGES)[0], settings[CROSSING_RATE],
         int(settings[SPURIOUS_CODE]), state, objects_out, crossings_out, points_out,
     )  # fmt: skip
-    at = put_rows(out, 0, objects_out, m_obj, 5)
-    at = put_rows(out, at, crossings_out, m_cross, 3)
-    put_rows(out, at, points_out, 2, m_pts)
+    at = put_rows(out, t, objects_out, m_obj, t + 5)
+    at = put_rows(out, at, crossings_out, m_cross, t + 3)
+    put_rows(out, at, points_out, t + 2, m_pts)
     return m_obj, m_cross, m_pts

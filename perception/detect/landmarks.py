@@ -24,6 +24,9 @@ MIN_GOAL_AREA = 6
 MAX_BLOBS = 6  # blobs of one colour considered
 _GREY, _RED, _BLUE = int(ColorClass.GREY), int(ColorClass.RED), int(ColorClass.BLUE)  # robots
 EDGE_REACH = 12  # pixels searched either side of a scan line for a goal's end
+# two posts found are a goal's only when their distance apart, as a share of the true one,
+# is in this range (their ground points are good to about 10% at 4 m)
+POSTS_APART = (0.6, 1.5)
 
 
 def _median(values: list[int]) -> float:
@@ -169,6 +172,9 @@ def _goal(ctx: VisionContext, blob: Blob, color: str) -> list[LandmarkPercept]:
         feet[side] = (d * math.cos(bearing), d * math.sin(bearing), reliable)
     if len(feet) == 2:
         (xl, yl, rl), (xr, yr, rr) = feet["left"], feet["right"]
+        apart = math.hypot(xl - xr, yl - yr) / (ctx.field.goal_width + 2 * ctx.field.post_radius)
+        if not POSTS_APART[0] <= apart <= POSTS_APART[1]:
+            return []  # not the two posts of a goal: a scrap of goal colour, a corner
         cx, cy = (xl + xr) / 2, (yl + yr) / 2
         out.append(
             LandmarkPercept(

@@ -102,3 +102,34 @@ def test_a_spurious_crossing_on_a_line_does_not_push_the_truth_out_of_the_box() 
     spots = ConstraintLocalizer(FIELD, MciConfig(crossing_spots=True), start=start)
     trusting = spots.update(percepts, Pose2D())
     assert not trusting.consistent or not trusting.box.contains(truth.x, truth.y, truth.theta)
+
+
+def wrong_post(truth: Pose2D) -> LandmarkPercept:
+    """A vision glitch: a goal post reported at 40% of its distance and 0.6 rad aside."""
+    (good,) = seen(truth, ["yellow_goal_left_post"]).landmarks
+    return LandmarkPercept(good.name, "post", 0.4 * good.distance, good.bearing + 0.6)
+
+
+def test_one_glitching_landmark_does_not_move_a_tight_belief() -> None:
+    truth = Pose2D(1.0, 0.5, 0.3)
+    box = PoseBox(0.95, 1.05, 0.45, 0.55, 0.25, 0.35)
+    loc = ConstraintLocalizer(FIELD, start=box)
+    percepts = seen(truth, ["beacon_left", "yellow_goal"])
+    percepts.landmarks.append(wrong_post(truth))
+    est = loc.update(percepts, Pose2D())
+    assert est.consistent and not est.reset and loc.rejected == 1
+    assert est.box.contains(truth.x, truth.y, truth.theta)
+    assert math.dist((est.pose.x, est.pose.y), (truth.x, truth.y)) < 0.05
+    # without the rule, the belief is widened towards the glitch
+    plain = ConstraintLocalizer(FIELD, MciConfig(outlier_patience=0), start=box)
+    assert not plain.update(percepts, Pose2D()).consistent
+
+
+def test_a_landmark_that_keeps_contradicting_the_belief_is_believed_in_the_end() -> None:
+    truth = Pose2D(1.0, 0.5, 0.3)
+    box = PoseBox(0.95, 1.05, 0.45, 0.55, 0.25, 0.35)
+    loc = ConstraintLocalizer(FIELD, MciConfig(outlier_patience=2), start=box)
+    percepts = seen(truth, ["beacon_left"])
+    percepts.landmarks.append(wrong_post(truth))
+    results = [loc.update(percepts, Pose2D()) for _ in range(3)]
+    assert [r.consistent for r in results] == [True, True, False]

@@ -9,7 +9,7 @@ first; when that does not help for a few updates it is reset to the percepts' ow
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 from perception.percepts import Percepts
 from sim2d.controller import Pose2D
@@ -53,6 +53,10 @@ class MciConfig:
     gate_rel: float = 0.08  # ... plus this share of their distance
     gate_box_xy: float = 0.5  # (only while the box's half-widths are below these)
     gate_box_theta: float = 0.35
+    # one landmark alone contradicting a tight belief the other percepts agree with is dropped
+    # as a vision glitch (a goal's back corner taken for a post, a scrap of goal colour), for
+    # this many updates in a row; a contradiction that lasts is the belief's fault
+    outlier_patience: int = 3
 
 
 @dataclass(frozen=True)
@@ -126,11 +130,13 @@ class ConstraintLocalizer:
         self.inconsistent = 0
         self.resets = 0
         self.rejected = 0  # constraints skipped as outliers
+        self.outlier_updates = 0  # updates in a row that dropped a landmark (``MciConfig``)
         self.point: tuple[float, float, float] | None = None  # the refined pose in the box
 
     def reset(self, box: PoseBox | None = None) -> None:
         self.belief = box.as_tuple() if box else self.universe
         self.inconsistent = 0
+        self.outlier_updates = 0
         self.point = None
 
     def update(
@@ -148,12 +154,21 @@ class ConstraintLocalizer:
         groups += extra or []
         groups = self._gate(groups, belief)
         result = propagate(belief, groups, cfg.max_iterations, cfg.epsilon)
+        dropped: list[int] = []
+        if result is None:
+            result, dropped = self._without_outliers(belief, groups, len(percepts.landmarks))
+            self.outlier_updates += 1 if dropped else 0
+        else:
+            self.outlier_updates = 0
         consistent, was_reset = result is not None, False
         if result is None:
             result, was_reset = self._inconsistent(belief, groups)
         else:
             self.inconsistent = 0
         self.belief = normalise(result)
+        if dropped:
+            kept = [m for i, m in enumerate(percepts.landmarks) if i not in dropped]
+            percepts = replace(percepts, landmarks=kept)
         self._refine(percepts, odometry, was_reset)
         return self._estimate(consistent, was_reset)
 
@@ -184,6 +199,31 @@ class ConstraintLocalizer:
             cfg.refine_iterations,
             grid=features.line_grid,
         )
+
+    def _without_outliers(
+        self, belief: Box, groups: list[Group], n_landmarks: int
+    ) -> tuple[Box | None, list[int]]:
+        """The belief propagated without the one landmark (of the first ``n_landmarks``
+        groups) that alone contradicts it, and its index; ``None`` when the belief is not
+        tight, the patience is used up, no landmark or several contradict it, or the rest
+        disagrees with it too."""
+        cfg = self.config
+        hx, hy, ht = half_widths(belief)
+        tight = hx <= cfg.gate_box_xy and hy <= cfg.gate_box_xy and ht <= cfg.gate_box_theta
+        if not tight or self.outlier_updates >= cfg.outlier_patience:
+            return None, []
+        eps, steps = cfg.epsilon, cfg.max_iterations
+        dropped = [
+            i for i in range(n_landmarks) if propagate(belief, [groups[i]], steps, eps) is None
+        ]
+        if len(dropped) != 1 or len(groups) == 1:
+            return None, []  # none, or several: then it is the belief that is wrong
+        rest = [g for i, g in enumerate(groups) if i not in dropped]
+        result = propagate(belief, rest, steps, eps)
+        if result is None:
+            return None, []
+        self.rejected += len(dropped)
+        return result, dropped
 
     def _inconsistent(self, belief: Box, groups: list[Group]) -> tuple[Box, bool]:
         """Widen a belief that contradicts the percepts; reset it when that keeps failing."""

@@ -203,3 +203,24 @@ def test_line_points_of_a_rolled_camera_lie_on_the_field_lines(frame):
     assert len(xy) > 20
     errors = line_point_errors(scene, xy)
     assert np.median(np.abs(errors[:, 1])) < 0.03
+
+
+def test_a_scrap_of_goal_colour_at_the_image_edge_is_no_goal():
+    """At kick-off, looking down at the ball: a few yellow pixels of the far goal at the top
+    corner of the image. Their two ends once made two posts 5 cm apart, and a goal."""
+    from sim2d.controller import HeadState, Pose2D, RobotId, RobotTruth, SensorFrame
+
+    me = Pose2D(-0.32, -0.08, 0.007)
+    others = [
+        ("red", 1, -1.53, -0.63, 2.64), ("red", 3, -1.14, 0.36, 1.33),
+        ("red", 4, -1.18, -1.05, 0.0), ("blue", 1, 1.73, -0.79, 0.63),
+        ("blue", 2, 0.95, -0.07, 3.13), ("blue", 3, 1.99, -0.58, 3.14),
+        ("blue", 4, 1.6, 0.32, 1.91),
+    ]  # fmt: skip
+    robots = [RobotTruth(RobotId("red", 2), me)]
+    robots += [RobotTruth(RobotId(t, n), Pose2D(x, y, th)) for t, n, x, y, th in others]
+    frame = SensorFrame(8.1, me, HeadState(0.233, 0.4514, 0.2), (0.0, 0.0), tuple(robots))
+    assert Scene(frame).landmark_views() == []  # no goal post is in view
+    for seed in range(3):
+        percepts = ImagePerception(seed=seed).perceive(frame)
+        assert percepts.ball is not None and percepts.landmarks == []

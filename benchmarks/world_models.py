@@ -1,11 +1,12 @@
 """World-model figures on seeded runs: MCI vs particle localisation, team ball, kidnap recovery.
 
-Percepts come from ``perception.geometric`` (the fast camera mode with its fitted noise model)
-on true poses of robots walking to random waypoints with noisy odometry; the world models'
-expected noise is read from the same noise model. Prints a table, then one JSON line.
+Percepts come from ``perception.geometric`` (the fast camera mode with its fitted noise model;
+``--perception image`` renders the images and runs the vision instead) on true poses of robots
+walking to random waypoints with noisy odometry; the world models' expected noise is read from
+the same noise model. Prints a table, then one JSON line.
 
     .venv/bin/python benchmarks/world_models.py [--seconds 40] [--seeds 4] [--first-seed 1]
-        [--kidnaps 5]
+        [--kidnaps 5] [--perception geometric|image]
 """
 
 from __future__ import annotations
@@ -27,6 +28,7 @@ import numpy as np  # noqa: E402
 from perception.geometric import GeometricPerception  # noqa: E402
 from perception.noise import default_model  # noqa: E402
 from perception.percepts import Percepts  # noqa: E402
+from perception.pipeline import ImagePerception  # noqa: E402
 from sim2d.controller import HeadState, Pose2D, RobotId, RobotTruth, SensorFrame  # noqa: E402
 from sim2d.field import FieldGeometry  # noqa: E402
 from world import (  # noqa: E402
@@ -115,11 +117,14 @@ class Recording:
     ticks: list[tuple[tuple[float, float], list[tuple[Percepts, Pose2D, Pose2D]]]]
 
 
-def record(seconds: float, seed: int, robots: int = 4) -> Recording:
+CAMERAS = {"geometric": GeometricPerception, "image": ImagePerception}
+
+
+def record(seconds: float, seed: int, robots: int = 4, camera: str = "geometric") -> Recording:
     rng = np.random.default_rng(seed)
     starts = [Pose2D(-2.0 + 1.3 * i, (-1) ** i * 0.8, 0.5 * i) for i in range(robots)]
     walkers = [Walker(np.random.default_rng(seed * 100 + i), p) for i, p in enumerate(starts)]
-    cams = [GeometricPerception(FIELD, seed=seed * 100 + i) for i in range(robots)]
+    cams = [CAMERAS[camera](FIELD, seed=seed * 100 + i) for i in range(robots)]
     ball = Ball(rng)
     ticks = []
     for k in range(int(seconds / DT)):
@@ -304,7 +309,7 @@ def time_filters(replay: list[tuple], start: Pose2D, noise: SensorNoise) -> tupl
     return best[0], best[1]
 
 
-def kidnap(trials: int, seed: int, noise: SensorNoise) -> list[float]:
+def kidnap(trials: int, seed: int, noise: SensorNoise, camera: str = "geometric") -> list[float]:
     """Seconds until the MCI error stays below 0.3 m (for 1 s) after a robot is carried away."""
     config = WorldModelConfig(mci=MciConfig(noise=noise))
     times: list[float] = []
@@ -312,7 +317,7 @@ def kidnap(trials: int, seed: int, noise: SensorNoise) -> list[float]:
         rng = np.random.default_rng(seed * 1000 + trial)
         start = Pose2D(float(rng.uniform(-2, 2)), float(rng.uniform(-1.5, 1.5)), 0.0)
         w = Walker(np.random.default_rng(seed * 1000 + trial + 1), start)
-        cam = GeometricPerception(FIELD, seed=seed * 1000 + trial)
+        cam = CAMERAS[camera](FIELD, seed=seed * 1000 + trial)
         wm = WorldModel(1, FIELD, config, start_box(start))
         ball = (0.0, 0.0)
         carried_at, good_since, recovered = 6.0, None, math.inf
@@ -344,6 +349,7 @@ def main() -> None:
     parser.add_argument("--seeds", type=int, default=4, help="seeded runs, pooled")
     parser.add_argument("--first-seed", type=int, default=1, help="the seeds run from here")
     parser.add_argument("--kidnaps", type=int, default=5)
+    parser.add_argument("--perception", choices=sorted(CAMERAS), default="geometric")
     args = parser.parse_args()
     noise = noise_from_perception()
     began = time.perf_counter()
@@ -351,7 +357,7 @@ def main() -> None:
     singles, best_errors, carried, resets, ms, timed = [], [], [], 0, [], []
     seeds = range(args.first_seed, args.first_seed + args.seeds)
     for seed in seeds:
-        rec = record(args.seconds, seed)
+        rec = record(args.seconds, seed, camera=args.perception)
         run = match(rec, noise, timed=not timed)
         for key in ("mci_pos", "mci_th", "in_box", "pf_pos", "pf_th", "team", "team_m", "avg",
                     "team_m1", "team_m2", "team_m_plain"):  # fmt: skip
@@ -364,7 +370,7 @@ def main() -> None:
         if "mci_ms" in run:
             timed.append((run["mci_ms"], run["pf_ms"]))
         ms.append((run["mci_ms_in_match"], run["pf_ms_in_match"]))
-    recovery = kidnap(args.kidnaps, 1, noise)
+    recovery = kidnap(args.kidnaps, 1, noise, args.perception)
     r = {**pooled, "resets": resets}
     (r["mci_ms"], r["pf_ms"]), (r["mci_ms_in_match"], r["pf_ms_in_match"]) = (
         [statistics.mean(v) for v in zip(*rows, strict=True)] for rows in (timed, ms)
@@ -384,7 +390,7 @@ def main() -> None:
         "teamball_rmse_mirrored_m": rmse(r["team_m"]),
         "recovery_s": statistics.median(recovery),
     }
-    print(f"percepts: perception.geometric (noise model frames={default_model().frames}), "
+    print(f"percepts: {args.perception} mode (noise model frames={default_model().frames}), "
           f"{args.seeds} seeded runs (seeds {seeds.start}-{seeds.stop - 1}, pooled) of 4 robots "
           f"x {args.seconds:.0f} s at 30 Hz")  # fmt: skip
     print(f"{'localisation':<14}{'pos RMSE m':>12}{'head RMSE deg':>15}{'ms/update':>11}")

@@ -37,6 +37,7 @@ from perception.acoustic import AcousticChannel, AcousticDetector, Microphones  
 from perception.evaluate import (  # noqa: E402
     compare,
     false_positives,
+    gross_landmark_errors,
     line_point_errors,
     random_frame,
 )
@@ -95,6 +96,7 @@ def camera_figures(frames: int, seed: int) -> dict:
         ImagePerception(seed=seed + 1).perceive(frame)
         GeometricPerception(seed=seed + 1).perceive(frame)
     clock = clock_cost()
+    field = FieldGeometry()
     perceived = {}
     perceived["image"], t_image = image_pass(situations, seed)
     perceived["geometric"], t_geo = geometric_pass(situations, seed)
@@ -110,6 +112,7 @@ def camera_figures(frames: int, seed: int) -> dict:
                 stats[mode][o.kind].append(o)
             for kind, count in false_positives(scene, p).items():
                 spurious[mode][kind] += count
+            spurious[mode]["landmark far from its name"] += gross_landmark_errors(frame, p, field)
             pts = np.array([(q.x, q.y) for q in p.line_points]).reshape(-1, 2)
             line_errs[mode].append(line_point_errors(scene, pts))
     return {
@@ -169,6 +172,10 @@ def print_camera(fig: dict) -> None:
             fig["spurious"]["geometric"].get(kind, 0.0),
         )
         print(f"  {kind:9s} image {img:6.3f} | geometric {geo:6.3f}")
+    far = "landmark far from its name"
+    img, geo = (fig["spurious"][m].get(far, 0.0) for m in ("image", "geometric"))
+    print("Landmarks seen with a reliable distance but more than 30% or 0.2 rad from the one")
+    print(f"they name, per frame: image {img:6.3f} | geometric {geo:6.3f}")
     print()
 
 

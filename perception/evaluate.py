@@ -127,6 +127,27 @@ def false_positives(scene: Scene, percepts: Percepts) -> dict[str, int]:
     }
 
 
+def gross_landmark_errors(
+    frame: SensorFrame, percepts: Percepts, field: FieldGeometry, rel: float = 0.3,
+    bearing: float = 0.2,
+) -> int:  # fmt: skip
+    """Landmark percepts with a reliable distance that are far from the landmark they name:
+    distance off by more than ``rel`` of the true one, or bearing by more than ``bearing``
+    rad (a post given the other post's name, a goal's corner taken for a post)."""
+    pose = frame.pose
+    count = 0
+    for m in percepts.landmarks:
+        if not m.distance_reliable:
+            continue
+        x, y = field.landmark(m.name).position
+        true_d = math.hypot(x - pose.x, y - pose.y)
+        true_b = math.atan2(y - pose.y, x - pose.x) - pose.theta
+        off = abs(m.distance / max(true_d, 1e-6) - 1)
+        if off > rel or abs(_wrap(m.bearing - true_b)) > bearing:
+            count += 1
+    return count
+
+
 def line_point_errors(scene: Scene, points: np.ndarray) -> np.ndarray:
     """(N, 2) true distance and relative range error of detected ground points: the truth
     is the field line met by the same viewing direction nearest in range."""

@@ -154,10 +154,12 @@ class ConstraintLocalizer:
         groups += extra or []
         groups = self._gate(groups, belief)
         result = propagate(belief, groups, cfg.max_iterations, cfg.epsilon)
-        dropped: list[int] = []
+        outlier = None  # the index of a landmark dropped as a glitch
         if result is None:
-            result, dropped = self._without_outliers(belief, groups, len(percepts.landmarks))
-            self.outlier_updates += 1 if dropped else 0
+            found = self._without_outlier(belief, groups, len(percepts.landmarks))
+            if found is not None:
+                result, outlier = found
+                self.outlier_updates += 1
         else:
             self.outlier_updates = 0
         consistent, was_reset = result is not None, False
@@ -166,9 +168,9 @@ class ConstraintLocalizer:
         else:
             self.inconsistent = 0
         self.belief = normalise(result)
-        if dropped:
-            kept = [m for i, m in enumerate(percepts.landmarks) if i not in dropped]
-            percepts = replace(percepts, landmarks=kept)
+        if outlier is not None:
+            marks = percepts.landmarks
+            percepts = replace(percepts, landmarks=marks[:outlier] + marks[outlier + 1 :])
         self._refine(percepts, odometry, was_reset)
         return self._estimate(consistent, was_reset)
 
@@ -200,30 +202,34 @@ class ConstraintLocalizer:
             grid=features.line_grid,
         )
 
-    def _without_outliers(
+    def _without_outlier(
         self, belief: Box, groups: list[Group], n_landmarks: int
-    ) -> tuple[Box | None, list[int]]:
+    ) -> tuple[Box, int] | None:
         """The belief propagated without the one landmark (of the first ``n_landmarks``
-        groups) that alone contradicts it, and its index; ``None`` when the belief is not
-        tight, the patience is used up, no landmark or several contradict it, or the rest
-        disagrees with it too."""
+        groups) that alone contradicts it, and that landmark's index; ``None`` when the
+        belief is not tight, the patience is used up, no landmark or several contradict it,
+        or the rest disagrees with it too."""
         cfg = self.config
-        hx, hy, ht = half_widths(belief)
-        tight = hx <= cfg.gate_box_xy and hy <= cfg.gate_box_xy and ht <= cfg.gate_box_theta
-        if not tight or self.outlier_updates >= cfg.outlier_patience:
-            return None, []
+        if not self._tight(belief) or self.outlier_updates >= cfg.outlier_patience:
+            return None
         eps, steps = cfg.epsilon, cfg.max_iterations
-        dropped = [
+        alone = [
             i for i in range(n_landmarks) if propagate(belief, [groups[i]], steps, eps) is None
         ]
-        if len(dropped) != 1 or len(groups) == 1:
-            return None, []  # none, or several: then it is the belief that is wrong
-        rest = [g for i, g in enumerate(groups) if i not in dropped]
-        result = propagate(belief, rest, steps, eps)
+        if len(alone) != 1 or len(groups) == 1:
+            return None  # none, or several: then it is the belief that is wrong
+        (outlier,) = alone
+        result = propagate(belief, groups[:outlier] + groups[outlier + 1 :], steps, eps)
         if result is None:
-            return None, []
-        self.rejected += len(dropped)
-        return result, dropped
+            return None
+        self.rejected += 1
+        return result, outlier
+
+    def _tight(self, box: Box) -> bool:
+        """Whether the box is small enough for its centre to predict what is seen."""
+        cfg = self.config
+        hx, hy, ht = half_widths(box)
+        return hx <= cfg.gate_box_xy and hy <= cfg.gate_box_xy and ht <= cfg.gate_box_theta
 
     def _inconsistent(self, belief: Box, groups: list[Group]) -> tuple[Box, bool]:
         """Widen a belief that contradicts the percepts; reset it when that keeps failing."""
@@ -246,9 +252,7 @@ class ConstraintLocalizer:
         """Keep only the field regions a seen point can match from the belief box and near its
         place predicted from the box centre; a point matching none is an outlier."""
         cfg = self.config
-        hx, hy, ht = half_widths(belief)
-        near = hx <= cfg.gate_box_xy and hy <= cfg.gate_box_xy and ht <= cfg.gate_box_theta
-        middle = centre(belief) if near else None  # a wide box's centre predicts nothing
+        middle = centre(belief) if self._tight(belief) else None  # a wide box's predicts nothing
         gated: list[Group] = []
         for group in groups:
             if len(group) == 1 and isinstance(group[0], PolarConstraint):

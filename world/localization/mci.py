@@ -252,7 +252,8 @@ class ConstraintLocalizer:
         """Keep only the field regions a seen point can match from the belief box and near its
         place predicted from the box centre; a point matching none is an outlier."""
         cfg = self.config
-        middle = centre(belief) if self._tight(belief) else None  # a wide box's predicts nothing
+        # the centre of a wide box predicts nothing
+        middle = centre(belief) if self._tight(belief) else None
         gated: list[Group] = []
         for group in groups:
             if len(group) == 1 and isinstance(group[0], PolarConstraint):

@@ -127,15 +127,24 @@ def object_table(
         if np.isnan(u0) or not box_in_view(u0, v0, u1, v1, size, k[4], k[5]):
             continue
         x, y = body[rows[i], 0], body[rows[i], 1]
-        z = mid[i] if i <= n_l else robot_mid
         row = out[m]
         row[INDEX], row[BODY_X], row[BODY_Y] = i, x, y
         row[U0], row[V0], row[U1], row[V1] = u0, v0, u1, v1
         row[U], row[V], row[SIZE] = box[4], box[5], size
         row[CUT] = box_is_cut(u0, v0, u1, v1, k[4], k[5])
-        row[HIDDEN] = hidden_by(
-            robots, x * (1 - 1e-3), y * (1 - 1e-3), z, camera_height, robot_radius, robot_height
-        )
+        # a goal hides when either of its posts does (the image mode finds it by its posts)
+        tested = (i, i)
+        for j in range(len(goal_posts)):
+            if goal_posts[j, 0] + 1 == i:
+                tested = (goal_posts[j, 1] + 1, goal_posts[j, 2] + 1)
+        row[HIDDEN] = False
+        for t in tested:
+            x, y = body[rows[t], 0], body[rows[t], 1]
+            z = mid[t] if t <= n_l else robot_mid
+            row[HIDDEN] = row[HIDDEN] or hidden_by(
+                robots, x * (1 - 1e-3), y * (1 - 1e-3), z, camera_height, robot_radius,
+                robot_height,
+            )  # fmt: skip
         depth[m] = box[7]
         m += 1
     farthest_first(out, depth, m)

@@ -71,7 +71,7 @@ def visible_objects(
         if items[i, BOTH_SIDES] and (u0 < 0 or u1 > k.width):
             continue
         bx, by = to_body(items[i, X] - fr.px, items[i, Y] - fr.py, fr.c, fr.s)
-        if hidden(sh, bx * (1 - 1e-3), by * (1 - 1e-3), items[i, MID]):
+        if _hidden(fr, sh, items, goal_posts, i):
             continue
         out[m, ROW], out[m, BODY_X], out[m, BODY_Y] = i, bx, by
         out[m, CUT] = box_is_cut(u0, v0, u1, v1, k.width, k.height)
@@ -80,6 +80,21 @@ def visible_objects(
         m += 1
     farthest_first(out, depth, m)
     return m
+
+
+@kernel
+def _hidden(fr: ViewFrame, sh: Shadows, items: np.ndarray, goal_posts: np.ndarray, i: int) -> bool:
+    """Whether object row i hides behind a robot of ``sh``; a goal does when either of its
+    posts does (the image mode finds a goal by its two posts, the middle may be hidden)."""
+    rows = (i, i)
+    for j in range(len(goal_posts)):
+        if int(goal_posts[j, 0]) == i:
+            rows = (int(goal_posts[j, 1]), int(goal_posts[j, 2]))
+    for r in rows:
+        bx, by = to_body(items[r, X] - fr.px, items[r, Y] - fr.py, fr.c, fr.s)
+        if hidden(sh, bx * (1 - 1e-3), by * (1 - 1e-3), items[r, MID]):
+            return True
+    return False
 
 
 @kernel

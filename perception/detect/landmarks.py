@@ -27,6 +27,9 @@ EDGE_REACH = 12  # pixels searched either side of a scan line for a goal's end
 # two posts found are a goal's only when their distance apart, as a share of the true one,
 # is in this range (their ground points are good to about 10% at 4 m)
 POSTS_APART = (0.6, 1.5)
+# a goal cut by the image's top and by its other side, seen on fewer rows than this at a
+# post, is a scrap of one post's foot: which post it is cannot be told
+SCRAP_ROWS = 6
 
 
 def _median(values: list[int]) -> float:
@@ -134,6 +137,7 @@ def _goal(ctx: VisionContext, blob: Blob, color: str) -> list[LandmarkPercept]:
     k = ctx.camera.intrinsics
     lv = ctx.lines
     bottoms = [v + 1.0 for v in lv.pixels(lines, [blob.last[i] for i in full])[1]]
+    tops = lv.pixels(lines, [blob.first[i] for i in full])[1]
     columns = lv.pixels(lines, [0] * len(lines))[0]
     out = []
     feet = {}
@@ -151,11 +155,13 @@ def _goal(ctx: VisionContext, blob: Blob, color: str) -> list[LandmarkPercept]:
             part = bottoms[len(lines) - half :]
             bottom = max(part)
             j = len(lines) - 1 - part[::-1].index(bottom)
-        outer = lines[0] if side == "left" else lines[-1]
-        if (side == "left" and outer == 0) or (side == "right" and outer == n_lines - 1):
-            continue  # the goal runs out of the image on this side
         left = side == "left"
-        edge = _outer_edge(cells, image, w, h, cls, columns[j], int(bottom) - 2, left)
+        outer, other = (lines[0], lines[-1]) if left else (lines[-1], lines[0])
+        if outer == (0 if left else n_lines - 1):
+            continue  # the goal runs out of the image on this side
+        if tops[j] <= 1 and bottom - tops[j] < SCRAP_ROWS and other == (n_lines - 1 if left else 0):
+            continue  # the goal's foot alone, at the image's top corner: either post's
+        edge = _outer_edge(cells, image, w, h, cls, columns[j], tops[j], int(bottom) - 2, left)
         if edge <= 0.5 or edge >= w - 0.5:
             continue
         if bottom < h - 1 and not _on_goal_line(image, w, h, edge, bottom, left):
@@ -164,6 +170,8 @@ def _goal(ctx: VisionContext, blob: Blob, color: str) -> list[LandmarkPercept]:
         if foot is None:
             continue
         d = math.hypot(*foot) + ctx.field.post_radius  # the foot seen is the post's front
+        if d > ctx.field.diagonal:
+            continue  # a foot at the horizon: goal colour off the ground (a beacon's part)
         # the post's centre is one post radius inside its outer edge
         inward = -1.0 if side == "left" else 1.0
         bearing = math.atan2(foot[1], foot[0]) + inward * ctx.field.post_radius / max(d, 0.1)
@@ -186,12 +194,15 @@ def _goal(ctx: VisionContext, blob: Blob, color: str) -> list[LandmarkPercept]:
 
 @kernel
 def _outer_edge(
-    cells: np.ndarray, image: np.ndarray, width: int, height: int, cls: int, u: int, v: int,
-    left: bool,
+    cells: np.ndarray, image: np.ndarray, width: int, height: int, cls: int, u: int,
+    v_top: int, v: int, left: bool,
 ) -> float:  # fmt: skip
     """Outer end, on image row v, of the run of class ``cls`` that contains column u (its
     left end when ``left``), looked for within ``EDGE_REACH`` pixels; negative when there
-    is none there or a robot stands right beside it (then the end is the robot's edge)."""
+    is none there or a robot stands right beside it (then the end is the robot's edge, and
+    the goal may go on behind the robot). Beside it means on row v or on the rows up to the
+    goal's top (``v_top``) there: a robot's legs may be the carpet's colour, its jersey
+    not."""
     u0, u1 = max(u - EDGE_REACH, 0), min(u + EDGE_REACH + 1, width)
     row = min(max(v, 0), height - 1) * width
     if u >= u1 or cell_class(cells, image, row + u) != cls:
@@ -212,10 +223,12 @@ def _outer_edge(
         edge = j
         outside = range(edge, min(edge + 4, u1))
     # beside a post is carpet, a line or sky; a robot's colours mean it hides the goal's end
-    for i in outside:
-        c = cell_class(cells, image, row + i)
-        if c == _GREY or c == _RED or c == _BLUE:
-            return -1.0
+    for r in (v, (v_top + v) // 2, v_top):
+        row = min(max(r, 0), height - 1) * width
+        for i in outside:
+            c = cell_class(cells, image, row + i)
+            if c == _GREY or c == _RED or c == _BLUE:
+                return -1.0
     return float(edge)
 
 

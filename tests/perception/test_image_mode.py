@@ -10,6 +10,8 @@ from perception.evaluate import line_point_errors
 from perception.image import Lighting, Renderer
 from perception.pipeline import ImagePerception, Vision
 from perception.scene import Scene
+from sim2d.controller import HeadState, Pose2D, RobotId, RobotTruth, SensorFrame
+from sim2d.field import FieldGeometry
 
 
 def test_render_gives_a_yuv_image_with_the_ball_where_it_projects(frame):
@@ -208,7 +210,6 @@ def test_line_points_of_a_rolled_camera_lie_on_the_field_lines(frame):
 def test_a_scrap_of_goal_colour_at_the_image_edge_is_no_goal():
     """At kick-off, looking down at the ball: a few yellow pixels of the far goal at the top
     corner of the image. Their two ends once made two posts 5 cm apart, and a goal."""
-    from sim2d.controller import HeadState, Pose2D, RobotId, RobotTruth, SensorFrame
 
     me = Pose2D(-0.32, -0.08, 0.007)
     others = [
@@ -224,3 +225,51 @@ def test_a_scrap_of_goal_colour_at_the_image_edge_is_no_goal():
     for seed in range(3):
         percepts = ImagePerception(seed=seed).perceive(frame)
         assert percepts.ball is not None and percepts.landmarks == []
+
+
+def _match_frame(me: tuple, head: tuple, ball: tuple, others: list, who: tuple) -> SensorFrame:
+    """A frame of robot ``who`` (team, number) from a match: its pose, head pan and tilt,
+    the ball and the others (team, number, x, y, theta)."""
+    robots = [RobotTruth(RobotId(*who), Pose2D(*me))]
+    robots += [RobotTruth(RobotId(t, n), Pose2D(x, y, th)) for t, n, x, y, th in others]
+    return SensorFrame(1.0, Pose2D(*me), HeadState(*head, 0.2), ball, tuple(robots))
+
+
+def _misnamed(frame: SensorFrame, seeds: range) -> list[str]:
+    """Landmarks the image mode reports more than 30% or 0.2 rad from the one they name."""
+    field, pose, wrong = FieldGeometry(), frame.pose, []
+    for seed in seeds:
+        for m in ImagePerception(seed=seed).perceive(frame).landmarks:
+            x, y = field.landmark(m.name).position
+            true_d = math.hypot(x - pose.x, y - pose.y)
+            true_b = math.atan2(y - pose.y, x - pose.x) - pose.theta
+            off = math.remainder(m.bearing - true_b, math.tau)
+            if abs(m.distance / true_d - 1) > 0.3 or abs(off) > 0.2:
+                wrong.append(m.name)
+    return wrong
+
+
+def test_a_goal_foot_alone_at_the_top_corner_names_no_post():
+    """Looking down near the centre: the yellow goal's right post's foot pokes into the
+    image's top right corner. It was reported as the left post in every lighting."""
+    others = [
+        ("red", 1, 1.94, -0.7, 0.75), ("red", 2, 0.96, -0.08, 3.14), ("red", 3, 2.1, -0.41, -2.51),
+        ("red", 4, 1.51, 0.64, 3.08), ("blue", 1, -1.76, -0.49, 2.7),
+        ("blue", 3, -1.07, 0.69, 0.11), ("blue", 4, -1.07, -1.06, 0.01),
+    ]  # fmt: skip
+    frame = _match_frame((-0.32, -0.089, 0.008), (0.262, 0.4519), (0.0, 0.0), others, ("blue", 2))
+    assert _misnamed(frame, range(6)) == []
+
+
+def test_goal_colour_off_the_ground_is_no_goal():
+    """A beacon's yellow part, not paired with its sky-blue part, once became a goal and two
+    posts ten times too far (their feet at the horizon)."""
+    others = [
+        ("red", 1, -2.81, -0.55, 0.0), ("red", 3, -0.82, -0.59, -0.46),
+        ("red", 4, -1.69, -0.38, -0.36), ("blue", 1, 2.81, -0.52, -3.13),
+        ("blue", 2, -0.11, -0.58, 2.83), ("blue", 3, 0.02, -0.81, -3.03),
+        ("blue", 4, 0.94, -0.39, -2.83),
+    ]  # fmt: skip
+    me, head, ball = (-0.594, -0.451, -0.163), (-0.8828, 0.377), (-0.39, -0.8)
+    frame = _match_frame(me, head, ball, others, ("red", 2))
+    assert _misnamed(frame, range(6)) == []

@@ -3,6 +3,7 @@ import math
 import numpy as np
 
 from perception.camera import Camera
+from perception.geometric import GeometricPerception
 from perception.scene import Scene, field_features
 from sim2d.field import FieldGeometry
 
@@ -42,6 +43,19 @@ def test_goal_and_posts_in_view_from_the_own_half(frame):
     names = {v.name for v in scene.landmark_views()}
     assert {"yellow_goal", "yellow_goal_left_post", "yellow_goal_right_post"} <= names
     assert not names & {"skyblue_goal", "beacon_left"}
+
+
+def test_a_goal_hides_when_a_post_does_not_when_its_middle_does(frame):
+    """The image mode finds a goal by its two posts: a goalie in front of the goal's middle
+    leaves it in view, a robot in front of one post hides it (and that post)."""
+    geometric = GeometricPerception(seed=0)
+    for goalie, seen in (((2.5, 0.0), True), ((2.5, 0.61), False)):
+        f = frame(x=0.0, tilt=0.05, ball=(-1.0, 0.0), others=(("blue", 1, *goalie),))
+        names = {v.name for v in Scene(f).landmark_views()}
+        assert ("yellow_goal" in names) is seen
+        assert ("yellow_goal_left_post" in names) is seen
+        assert "yellow_goal_right_post" in names
+        assert names == {o.name for o in geometric.view.view(f).objects if o.kind != "robot"}
 
 
 def test_objects_come_farthest_first(frame):

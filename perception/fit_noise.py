@@ -39,6 +39,7 @@ def fit(frames: int = 1500, seed: int = 0) -> NoiseModel:
     line_errs = []
     candidates = np.zeros(n_bins)
     spurious: dict[str, int] = defaultdict(int)
+    with_points = 0  # frames with line points: spurious crossings need lines to meet
     perception = ImagePerception(seed=seed)
     columns = None
     for i in range(frames):
@@ -55,6 +56,7 @@ def fit(frames: int = 1500, seed: int = 0) -> NoiseModel:
                 found[o.kind][b].append((o.rel_error, o.bearing_error))
         for kind, count in false_positives(scene, percepts).items():
             spurious[kind] += count
+        with_points += len(percepts.line_points) > 0
         result = perception.last
         assert result is not None
         line_errs.append(line_point_errors(scene, result.line_points))
@@ -79,6 +81,7 @@ def fit(frames: int = 1500, seed: int = 0) -> NoiseModel:
         detect = hits[kind] / np.maximum(seen[kind], 1)
         kinds[kind] = _errors(found[kind], detect, seen[kind])
     rates = {kind: round(count / frames, 5) for kind, count in spurious.items()}
+    rates["crossing"] = round(spurious["crossing"] / max(with_points, 1), 5)
     return NoiseModel(bins, kinds, LINE_MIN_WIDTH_PX, frames, rates)
 
 

@@ -9,7 +9,8 @@ JSON layout (``noise_model.json``)::
     {"bins": [0.0, 0.5, ...],             # distance bin edges, metres (n + 1 values)
      "line_min_width_px": 0.03,            # thinner lines are not looked for
      "frames": 2500,                       # image-mode frames of the fit
-     "false_rates": {"crossing": 0.13},    # spurious percepts per frame
+     "false_rates": {"crossing": 0.2},     # spurious percepts per frame (crossings:
+                                           # per frame with line points)
      "kinds": {"ball": {"detect": [...], "dist_bias": [...], "dist_sigma": [...],
                         "bearing_sigma": [...]}, ...}}   # n values each
 
@@ -55,7 +56,8 @@ class NoiseModel:
     kinds: dict[str, KindErrors] = field(default_factory=dict)
     line_min_width_px: float = 0.6  # thinner lines are not found by the image mode
     frames: int = 0  # how many image-mode frames the fit used (0: hand-set defaults)
-    false_rates: dict[str, float] = field(default_factory=dict)  # spurious percepts per frame
+    # spurious percepts per frame; crossings per frame with line points (lines must meet)
+    false_rates: dict[str, float] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         n = len(self.bins) - 1

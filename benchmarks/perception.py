@@ -38,10 +38,12 @@ from perception.evaluate import (  # noqa: E402
     compare,
     false_positives,
     gross_landmark_errors,
-    line_point_errors,
+    line_point_matches,
+    line_point_shared,
     random_frame,
 )
 from perception.geometric import GeometricPerception  # noqa: E402
+from perception.noise import default_model  # noqa: E402
 from perception.pipeline import ImagePerception  # noqa: E402
 from perception.scene import Scene  # noqa: E402
 from sim2d.controller import Pose2D, RobotId, SoundEmission  # noqa: E402
@@ -114,10 +116,11 @@ def camera_figures(frames: int, seed: int) -> dict:
                 spurious[mode][kind] += count
             spurious[mode]["landmark far from its name"] += gross_landmark_errors(frame, p, field)
             pts = np.array([(q.x, q.y) for q in p.line_points]).reshape(-1, 2)
-            line_errs[mode].append(line_point_errors(scene, pts))
+            line_errs[mode].append(line_point_matches(scene, pts))
     return {
         "stats": stats,
         "lines": {m: np.concatenate(v) for m, v in line_errs.items()},
+        "line_shared": {m: line_point_shared(v, default_model()) for m, v in line_errs.items()},
         "spurious": {m: {k: v / frames for k, v in d.items()} for m, d in spurious.items()},
         "t_image": np.array(t_image) - clock,
         "t_geo": np.array(t_geo) - clock,
@@ -164,6 +167,9 @@ def print_camera(fig: dict) -> None:
             )
         print(f"  {lo:3.1f}-{hi:3.1f} m  image {row[0][0]:6d} pts {row[0][1]:7.4f} |"
               f"  geometric {row[1][0]:6d} pts {row[1][1]:7.4f}")  # fmt: skip
+    img, geo = fig["line_shared"]["image"], fig["line_shared"]["geometric"]
+    print("Share of the (standardised) range errors that one line's points have in common in")
+    print(f"a frame: image {img:5.2f} | geometric {geo:5.2f}")
     print()
     print("Spurious percepts per frame (nothing true behind them)")
     for kind in ("ball", "landmark", "robot", "crossing"):

@@ -9,6 +9,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from perception.camera import ERS7_HFOV
+from perception.noise import NoiseModel
 from perception.percepts import Percepts
 from perception.scene import Scene, View
 from sim2d.controller import HeadState, Pose2D, RobotId, RobotTruth, SensorFrame
@@ -151,8 +152,15 @@ def gross_landmark_errors(
 def line_point_errors(scene: Scene, points: np.ndarray) -> np.ndarray:
     """(N, 2) true distance and relative range error of detected ground points: the truth
     is the field line met by the same viewing direction nearest in range."""
+    return line_point_matches(scene, points)[:, :2]
+
+
+def line_point_matches(scene: Scene, points: np.ndarray) -> np.ndarray:
+    """``line_point_errors`` and a third column: the field line each point was matched to
+    (the index of ``FieldGeometry.lines``; the centre circle's pieces are one line, the
+    last index)."""
     if len(points) == 0:
-        return np.zeros((0, 2))
+        return np.zeros((0, 3))
     segs = scene.segments
     d = np.hypot(points[:, 0], points[:, 1])
     u = points / d[:, None]
@@ -165,9 +173,45 @@ def line_point_errors(scene: Scene, points: np.ndarray) -> np.ndarray:
         s = (a[None, :, 0] * u[:, None, 1] - a[None, :, 1] * u[:, None, 0]) / den
     ok = (s >= -0.02) & (s <= 1.02) & (r > 0) & np.isfinite(r)
     r = np.where(ok, r, np.inf)
-    nearest = np.take_along_axis(r, np.argmin(np.abs(r - d[:, None]), axis=1)[:, None], 1)[:, 0]
+    line = np.argmin(np.abs(r - d[:, None]), axis=1)
+    nearest = np.take_along_axis(r, line[:, None], 1)[:, 0]
     good = np.isfinite(nearest)
-    return np.column_stack([nearest[good], d[good] / nearest[good] - 1])
+    line = np.minimum(line, len(scene.field.lines))  # the circle's pieces: one line
+    return np.column_stack([nearest[good], d[good] / nearest[good] - 1, line[good]])
+
+
+def line_point_shared(per_frame: list[np.ndarray], model: NoiseModel) -> float:
+    """The share of line points' error variance common to one line's points in one frame,
+    from each frame's ``line_point_matches`` rows, the errors standardised by the bias and
+    spread of their distance bin in ``model`` (and clipped at 4: gross errors would swamp
+    the share)."""
+    _, bias, sigma, _ = model.tables("line_point")
+    edges = np.asarray(model.bins[1:-1])
+    standardised = []
+    for rows in per_frame:
+        b = np.searchsorted(edges, rows[:, 0])
+        z = np.clip((rows[:, 1] - bias[b]) / np.maximum(sigma[b], 1e-6), -4.0, 4.0)
+        standardised.append((z, rows[:, 2]))
+    return min(shared_error_share(standardised), 0.9)
+
+
+def shared_error_share(errors: list[tuple[np.ndarray, np.ndarray]]) -> float:
+    """Of the variance of standardised errors, the share a group's members have in common
+    (the intraclass correlation of a one-way analysis of variance), from (values, group)
+    array pairs, one pair per frame; groups of fewer than three values are left out."""
+    groups = []
+    for values, group in errors:
+        for g in np.unique(group):
+            members = values[group == g]
+            if len(members) >= 3:
+                groups.append(members)
+    if len(groups) < 2:
+        return 0.0
+    sizes = np.array([len(g) for g in groups], dtype=float)
+    means = np.array([g.mean() for g in groups])
+    within = float(np.sum([((g - g.mean()) ** 2).sum() for g in groups]) / np.sum(sizes - 1))
+    between = float(np.var(means, ddof=1) - np.mean(within / sizes))
+    return max(between, 0.0) / (max(between, 0.0) + within) if within > 0 else 0.0
 
 
 def _outcome(kind: str, view: View, measured: tuple[float, float] | None) -> Outcome:

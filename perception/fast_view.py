@@ -101,7 +101,7 @@ class Seen(NamedTuple):
 
     objects: int  # rows of ``FastView.objects``: object row, body x, y, cut, foot in image
     crossings: int  # rows of ``FastView.crossings``: body x, y, crossing row
-    points: int  # columns of ``FastView.points``: body x, y of line points
+    points: int  # columns of ``FastView.points``: body x, y of line points, their line
 
 
 class FastView:
@@ -139,7 +139,7 @@ class FastView:
         columns = np.sort(np.asarray(grid.columns, dtype=float))
         # each straight line meets a scan line at most once, the circle twice
         per_line = len(columns) + k.height // grid.row_step + 2
-        self.points = np.empty((2, (len(self._segments) + 2) * per_line))
+        self.points = np.empty((3, (len(self._segments) + 2) * per_line))
         self.crossings = np.empty((len(self._crossings), 3))
         self.objects = np.empty((self.first_robot + 16, 5))
         self.frame_numbers = FrameNumbers()
@@ -176,7 +176,7 @@ class FastView:
             (x, y, self.crossing_kinds[int(i)])
             for x, y, i in self.crossings[: seen.crossings].tolist()
         ]
-        xs, ys = self.points[:, : seen.points].tolist()
+        xs, ys = self.points[:2, : seen.points].tolist()
         return FrameView(objects, crossings, xs, ys)
 
 

@@ -5,7 +5,9 @@
 Random situations (``evaluate.random_frame``) are rendered and run through the vision; per
 percept kind and distance bin the detection rate, the relative distance bias and spread and
 the bearing spread are measured against the scene's truth (spreads robustly, from the median
-absolute deviation, so that rare gross errors do not inflate them).
+absolute deviation, so that rare gross errors do not inflate them). The share of line
+points' errors one line's points have in common in a frame is measured too, and the
+geometric mode's setting chosen that shows the same share on the same frames.
 """
 
 from __future__ import annotations
@@ -13,11 +15,19 @@ from __future__ import annotations
 import argparse
 import sys
 from collections import defaultdict
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
 
-from perception.evaluate import compare, false_positives, line_point_errors, random_frame
+from perception.evaluate import (
+    compare,
+    false_positives,
+    line_point_matches,
+    line_point_shared,
+    random_frame,
+)
+from perception.geometric import GeometricPerception
 from perception.noise import DEFAULT_BINS, KINDS, MODEL_FILE, KindErrors, NoiseModel
 from perception.pipeline import ImagePerception
 from perception.scanlines import ROW_STEP
@@ -42,12 +52,14 @@ def fit(frames: int = 1500, seed: int = 0) -> NoiseModel:
     with_points = 0  # frames with line points: spurious crossings need lines to meet
     perception = ImagePerception(seed=seed)
     columns = None
+    situations = []  # (frame, scene) pairs, for the line points' shared share
     for i in range(frames):
         if i % 100 == 0:  # lighting of another match now and then
             perception = ImagePerception(seed=seed * 1000 + i)
         frame = random_frame(rng)
         percepts = perception.perceive(frame)
         scene = Scene(frame, perception.field, look=perception.look)
+        situations.append((frame, scene))
         for o in compare(scene, percepts):
             b = int(np.searchsorted(edges, o.distance))
             seen[o.kind][b] += 1
@@ -59,7 +71,7 @@ def fit(frames: int = 1500, seed: int = 0) -> NoiseModel:
         with_points += len(percepts.line_points) > 0
         result = perception.last
         assert result is not None
-        line_errs.append(line_point_errors(scene, result.line_points))
+        line_errs.append(line_point_matches(scene, result.line_points))
         if columns is None:  # the columns the image mode looks for lines on
             step = perception.vision.scan_step
             columns = np.arange(step // 2, scene.camera.intrinsics.width, step) + 0.5
@@ -70,9 +82,9 @@ def fit(frames: int = 1500, seed: int = 0) -> NoiseModel:
     kinds = {}
     for kind in KINDS:
         if kind == "line_point":
-            errs = np.concatenate(line_errs) if line_errs else np.zeros((0, 2))
+            errs = np.concatenate(line_errs) if line_errs else np.zeros((0, 3))
             per_bin = [[] for _ in range(n_bins)]
-            for d, e in errs:
+            for d, e, _ in errs:
                 per_bin[int(np.searchsorted(edges, d))].append((e, 0.0))
             counts = np.array([len(p) for p in per_bin], dtype=float)
             detect = np.minimum(counts / np.maximum(candidates, 1), 1.0)
@@ -82,7 +94,32 @@ def fit(frames: int = 1500, seed: int = 0) -> NoiseModel:
         kinds[kind] = _errors(found[kind], detect, seen[kind])
     rates = {kind: round(count / frames, 5) for kind, count in spurious.items()}
     rates["crossing"] = round(spurious["crossing"] / max(with_points, 1), 5)
-    return NoiseModel(bins, kinds, LINE_MIN_WIDTH_PX, frames, rates)
+    model = NoiseModel(bins, kinds, LINE_MIN_WIDTH_PX, frames, rates)
+    target = line_point_shared(line_errs, model)
+    model.line_point_shared = round(_simulated_shared(target, model, situations, seed), 4)
+    return model
+
+
+def _simulated_shared(target: float, model: NoiseModel, situations: list, seed: int) -> float:
+    """The ``line_point_shared`` whose geometric percepts of the same frames show the
+    image mode's share ``target``, as ``evaluate.line_point_shared`` measures it (by
+    bisection). The measure understates the share: a bearing error moves a point along a
+    line the camera sees at a grazing angle, an error of its own."""
+
+    def measured(share: float) -> float:
+        camera = GeometricPerception(noise=replace(model, line_point_shared=share), seed=seed)
+        rows = []
+        for frame, scene in situations:
+            points = camera.perceive(frame).line_points
+            xy = np.array([(p.x, p.y) for p in points]).reshape(-1, 2)
+            rows.append(line_point_matches(scene, xy))
+        return line_point_shared(rows, model)
+
+    lo, hi = 0.0, 0.9
+    for _ in range(7):  # to 0.01
+        mid = (lo + hi) / 2
+        lo, hi = (mid, hi) if measured(mid) < target else (lo, mid)
+    return (lo + hi) / 2
 
 
 def _errors(
@@ -142,6 +179,7 @@ def main(argv: list[str] | None = None) -> int:
         e = model.kinds[kind]
         print(f"  {kind:10s} detect {e.detect}")
     print(f"  spurious percepts per frame: {model.false_rates}")
+    print(f"  line points: share of error variance common to a line: {model.line_point_shared}")
     return 0
 
 

@@ -76,6 +76,7 @@ class GeometricPerception:
             float(self.noise.false_rates.get("crossing", 0.0)),  # CROSSING_RATE
             len(view.crossing_kinds),  # SPURIOUS_CODE
             view.points.shape[1],  # POINT_ROOM
+            self.noise.line_point_shared,  # LINE_SHARED
             *matrix.shape,  # MATRIX_SHAPE
         )
         self._tables = pack(
@@ -132,8 +133,9 @@ class GeometricPerception:
 # ``_percepts``'s tables after the view's (``fast_view.NUMBERS`` and on)
 OBJECT_KINDS, MATRIX, EDGES, SETTINGS = range(6, 10)
 # ``SETTINGS``: the model's rate of spurious crossings, the crossing row of the first
-# spurious kind, room for line points, the noise matrix's shape
-CROSSING_RATE, SPURIOUS_CODE, POINT_ROOM, MATRIX_SHAPE = 0, 1, 2, 3
+# spurious kind, room for line points, the share of line points' errors common to a line,
+# the noise matrix's shape
+CROSSING_RATE, SPURIOUS_CODE, POINT_ROOM, LINE_SHARED, MATRIX_SHAPE = range(5)
 
 
 @kernel
@@ -155,7 +157,7 @@ def _percepts(
     landmarks, crossings = unpack(tables, t + LANDMARKS), unpack(tables, t + CROSSINGS)
     objects = np.empty((1 + len(landmarks) + (len(frame) - FIRST_ROBOT_NUMBER) // 3, 5))
     seen_crossings = np.empty((len(crossings), 3))
-    points = np.empty((2, int(settings[POINT_ROOM])))
+    points = np.empty((3, int(settings[POINT_ROOM])))
     goal_posts, segments = unpack(tables, t + GOAL_POSTS), unpack(tables, t + SEGMENTS)
     n_obj, n_cross, n_pts = look(
         frame, unpack(tables, t + NUMBERS)[0], landmarks, goal_posts, crossings, segments,
@@ -169,7 +171,8 @@ def _percepts(
     m_obj, m_cross, m_pts = add_noise(
         n_obj, objects, unpack(tables, t + OBJECT_KINDS)[0], n_cross, seen_crossings, n_pts,
         points, matrix, unpack(tables, t + EDGES)[0], settings[CROSSING_RATE],
-        int(settings[SPURIOUS_CODE]), state, objects_out, crossings_out, points_out,
+        int(settings[SPURIOUS_CODE]), settings[LINE_SHARED], state, objects_out,
+        crossings_out, points_out,
     )  # fmt: skip
     at = put_rows(out, t, objects_out, m_obj, t + 5)
     at = put_rows(out, at, crossings_out, m_cross, t + 3)

@@ -11,11 +11,15 @@ JSON layout (``noise_model.json``)::
      "frames": 2500,                       # image-mode frames of the fit
      "false_rates": {"crossing": 0.2},     # spurious percepts per frame (crossings:
                                            # per frame with line points)
+     "line_point_shared": 0.4,             # of a line's points' error variance, shared
      "kinds": {"ball": {"detect": [...], "dist_bias": [...], "dist_sigma": [...],
                         "bearing_sigma": [...]}, ...}}   # n values each
 
 Kinds: ball, goal, post, beacon, robot, crossing, line_point. A measured distance is
 ``d * (1 + bias + sigma * N(0, 1))``; spreads are robust (1.4826 x median absolute deviation).
+The line points of one field line in one frame err together in part: ``line_point_shared``
+is the share of their error variance they have in common (one normal draw per line and
+frame; the image mode finds all of a line's points on the same blurred edges).
 """
 
 from __future__ import annotations
@@ -58,8 +62,13 @@ class NoiseModel:
     frames: int = 0  # how many image-mode frames the fit used (0: hand-set defaults)
     # spurious percepts per frame; crossings per frame with line points (lines must meet)
     false_rates: dict[str, float] = field(default_factory=dict)
+    line_point_shared: float = 0.0  # of a line's points' error variance in one frame
 
     def __post_init__(self) -> None:
+        if not 0.0 <= self.line_point_shared < 1.0:
+            raise NoiseModelError(
+                f"noise model line_point_shared={self.line_point_shared!r}: need a share in [0, 1)"
+            )
         n = len(self.bins) - 1
         if n < 1 or any(b1 <= b0 for b0, b1 in zip(self.bins, self.bins[1:], strict=False)):
             raise NoiseModelError(f"noise model bins={self.bins}: need increasing edges")
@@ -88,6 +97,7 @@ class NoiseModel:
             "line_min_width_px": self.line_min_width_px,
             "frames": self.frames,
             "false_rates": self.false_rates,
+            "line_point_shared": self.line_point_shared,
             "kinds": {k: asdict(v) for k, v in self.kinds.items()},
         }
         return json.dumps(data, indent=1)
@@ -107,6 +117,7 @@ class NoiseModel:
                 line_min_width_px=float(data.get("line_min_width_px", 0.6)),
                 frames=int(data.get("frames", 0)),
                 false_rates={k: float(v) for k, v in data.get("false_rates", {}).items()},
+                line_point_shared=float(data.get("line_point_shared", 0.0)),
             )
         except (OSError, ValueError, KeyError, TypeError) as exc:
             raise NoiseModelError(f"{path}: not a noise model ({exc})") from exc

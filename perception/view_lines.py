@@ -75,18 +75,19 @@ def line_points(
     fr: ViewFrame, k: Lens, sc: Scan, sh: Shadows, segments: np.ndarray, circle: np.ndarray,
     out: np.ndarray,
 ) -> int:  # fmt: skip
-    """Write into ``out`` (2, n) the body-frame ground points where scan lines cross the
-    field lines (``segments`` rows x0, y0, dx, dy) and the centre circle (x, y, radius);
-    returns n. ``out`` must hold every crossing of every scan line."""
+    """Write into ``out`` (3, n) the body-frame ground points where scan lines cross the
+    field lines (``segments`` rows x0, y0, dx, dy) and the centre circle (x, y, radius),
+    and the line each is on (the segment's row, the circle's ``len(segments)``); returns n.
+    ``out`` must hold every crossing of every scan line."""
     if sc.reach2 <= 0:
         return 0
     clipped = np.empty(16)
     ts = np.empty(len(sc.columns) + int(k.height / sc.row_step) + 2)
     n = np.int64(0)  # (not a literal: see perception.kernel_tools)
-    for g in segments:
-        if _clip(fr, k, sc.reach2, g, clipped):
-            n = _segment_points(fr, k, sc, sh, clipped, ts, out, n)
-    return _circle_points(fr, k, sc, sh, circle, out, n)
+    for i in range(len(segments)):
+        if _clip(fr, k, sc.reach2, segments[i], clipped):
+            n = _segment_points(fr, k, sc, sh, clipped, ts, out, n, float(i))
+    return _circle_points(fr, k, sc, sh, circle, out, n, float(len(segments)))
 
 
 @kernel
@@ -148,10 +149,10 @@ def _clip(fr: ViewFrame, k: Lens, reach2: float, g: np.ndarray, line: np.ndarray
 @kernel
 def _segment_points(
     fr: ViewFrame, k: Lens, sc: Scan, sh: Shadows, line: np.ndarray, ts: np.ndarray,
-    out: np.ndarray, n: int,
+    out: np.ndarray, n: int, line_id: float,
 ) -> int:  # fmt: skip
     """Append to ``out`` after its first n points the scan-line crossings of one field
-    line's visible part (``_clip``); returns the new count."""
+    line's visible part (``_clip``), on line ``line_id``; returns the new count."""
     t0, t1, L0, T0, Z0 = line[0], line[1], line[2], line[4], line[6]
     L1, T1, Z1 = line[7], line[9], line[11]
     bx0, by0, bdx, bdy = line[12], line[13], line[14], line[15]
@@ -186,6 +187,7 @@ def _segment_points(
     for i in range(m):
         out[0, n + i] = bx0 + ts[i] * bdx
         out[1, n + i] = by0 + ts[i] * bdy
+        out[2, n + i] = line_id
     return n + m
 
 
@@ -203,10 +205,11 @@ def _meets(a: float, p0: float, p1: float, z0: float, z1: float, t0: float, t1: 
 
 @kernel
 def _circle_points(
-    fr: ViewFrame, k: Lens, sc: Scan, sh: Shadows, circle: np.ndarray, out: np.ndarray, n: int
-) -> int:
-    """Append to ``out`` after its first n points where scan lines cross the centre circle;
-    returns the new count.
+    fr: ViewFrame, k: Lens, sc: Scan, sh: Shadows, circle: np.ndarray, out: np.ndarray, n: int,
+    line_id: float,
+) -> int:  # fmt: skip
+    """Append to ``out`` after its first n points where scan lines cross the centre circle
+    (line ``line_id``); returns the new count.
 
     Each scan line is a plane through the lens; on the ground it is a straight line,
     which meets the circle in at most two points. Only scan lines within the image of the
@@ -247,7 +250,7 @@ def _circle_points(
     cols = sc.columns
     first, last = bisect_left(cols, umin), bisect_right(cols, umax)
     columns, rows = np.int64(0), np.int64(1)  # the sides (not literals)
-    n = _circle_side(fr, k, sh, reach2, columns, cx - cols[first:last], ox, oy, r, out, n)
+    n = _circle_side(fr, k, sh, reach2, columns, cx - cols[first:last], ox, oy, r, out, n, line_id)
     if not math.isnan(sc.rows_v0):
         step = sc.row_step
         v = sc.rows_v0 + max(math.ceil((vmin - sc.rows_v0) / step), 0) * step
@@ -257,14 +260,14 @@ def _circle_points(
             a[m] = cy - v
             m += 1
             v += step
-        n = _circle_side(fr, k, sh, reach2, rows, a[:m], ox, oy, r, out, n)
+        n = _circle_side(fr, k, sh, reach2, rows, a[:m], ox, oy, r, out, n, line_id)
     return n
 
 
 @kernel
 def _circle_side(
     fr: ViewFrame, k: Lens, sh: Shadows, reach2: float, side: int, planes: np.ndarray,
-    ox: float, oy: float, r: float, out: np.ndarray, n: int,
+    ox: float, oy: float, r: float, out: np.ndarray, n: int, line_id: float,
 ) -> int:  # fmt: skip
     """Append the points where scan lines meet the circle of radius r about body point
     (ox, oy) inside the image and outside shadows: columns (``side`` 0) or rows (1), whose
@@ -297,6 +300,6 @@ def _circle_side(
                 continue
             inside = 0 <= c_in + f_in * (C0 * x + C1 * y - C2 * h) / z < size_in
             if inside and not (len(sh.occluders) and shadowed(sh, x, y)):
-                out[0, n], out[1, n] = x, y
+                out[0, n], out[1, n], out[2, n] = x, y, line_id
                 n += 1
     return n

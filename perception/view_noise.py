@@ -2,12 +2,14 @@
 
 Each seen feature is kept with the detection rate of its kind and true distance bin, its
 distance scaled by ``1 + bias + sigma N(0, 1)`` and its bearing turned by ``bearing_sigma
-N(0, 1)`` (``perception.noise``); spurious crossings come at the model's rate (Poisson) on
-line points kept. Random numbers come from a small generator whose state is an array of the
-perceiving object (xoshiro256**): kernels cannot take numpy's generators cheaply, and numba's
-own generator is one for the whole process, not one per seeded camera. Normal numbers come
-from Marsaglia and Tsang's ziggurat: one random word and a table look-up almost always, where
-the polar method needs two words, a logarithm and a square root.
+N(0, 1)`` (``perception.noise``); a line point's N(0, 1) is part one draw for its whole line
+in this frame, part its own (the model's ``line_point_shared``); spurious crossings come at
+the model's rate (Poisson) on line points kept. Random numbers come from a small generator
+whose state is an array of the perceiving object (xoshiro256**): kernels cannot take
+numpy's generators cheaply, and numba's own generator is one for the whole process, not one
+per seeded camera. Normal numbers come from Marsaglia and Tsang's ziggurat: one random word
+and a table look-up almost always, where the polar method needs two words, a logarithm and
+a square root.
 """
 
 from __future__ import annotations
@@ -140,8 +142,9 @@ def measured(
 def add_noise(
     n_obj: int, objects: np.ndarray, object_kinds: np.ndarray, n_cross: int,
     crossings: np.ndarray, n_pts: int, points: np.ndarray, matrix: np.ndarray,
-    edges: np.ndarray, crossing_rate: float, spurious_code: int, state: np.ndarray,
-    objects_out: np.ndarray, crossings_out: np.ndarray, points_out: np.ndarray,
+    edges: np.ndarray, crossing_rate: float, spurious_code: int, line_shared: float,
+    state: np.ndarray, objects_out: np.ndarray, crossings_out: np.ndarray,
+    points_out: np.ndarray,
 ) -> tuple[int, int, int]:  # fmt: skip
     """The percepts of a fast view's arrays (``FastView.look_at``) with the model's errors.
 
@@ -149,7 +152,8 @@ def add_noise(
     floats: it travels in a float table).
     Writes objects as row, distance, bearing, cut, foot in image; crossings as body x, y and
     their row among the field's crossings, or ``spurious_code + i`` for a spurious one of
-    ``SPURIOUS_KINDS[i]``; line points as x, y columns. Returns the three counts.
+    ``SPURIOUS_KINDS[i]``; line points (x, y, line columns in) as x, y columns. Returns the
+    three counts.
     """
     m_obj = np.int64(0)  # (not a literal: see perception.kernel_tools)
     for i in range(n_obj):
@@ -166,7 +170,7 @@ def add_noise(
         if seen:
             set_row(crossings_out, m_cross, (d * math.cos(b), d * math.sin(b), crossings[i, 2]))
             m_cross += 1
-    m_pts = _line_points(n_pts, points, matrix[LINE_POINT], edges, state, points_out)
+    m_pts = _line_points(n_pts, points, matrix[LINE_POINT], edges, line_shared, state, points_out)
     if crossing_rate > 0 and m_pts:
         m_cross = _spurious(
             crossing_rate, spurious_code, m_pts, points_out, state, crossings_out, m_cross
@@ -176,20 +180,32 @@ def add_noise(
 
 @kernel
 def _line_points(
-    n: int, points: np.ndarray, rows: np.ndarray, edges: np.ndarray, state: np.ndarray,
-    out: np.ndarray,
+    n: int, points: np.ndarray, rows: np.ndarray, edges: np.ndarray, shared: float,
+    state: np.ndarray, out: np.ndarray,
 ) -> int:  # fmt: skip
     """The detected line points with their errors: a distance error scales the point, a
-    bearing error turns it about the camera's foot. (Bins by squared distance: a hundred
-    square roots less.)"""
+    bearing error turns it about the camera's foot. ``points`` rows are x, y and the line
+    each is on; a ``shared`` share of the distance error's variance is the line's. (Bins by
+    squared distance: a hundred square roots less.)"""
     squared_edges = edges * edges
+    own = math.sqrt(1.0 - shared)
+    lines = 0
+    for i in range(n):
+        lines = max(lines, int(points[2, i]) + 1)
+    line_z = np.empty(lines)  # each line's draw, made when its first point is kept
+    line_z[:] = np.nan
+    shared = math.sqrt(shared)
     m = 0
     for i in range(n):
         x, y = points[0, i], points[1, i]
         b = distance_bin(squared_edges, x * x + y * y)
         if uniform(state) >= rows[b, DETECT]:
             continue
-        scale = max(1.0 + rows[b, BIAS] + rows[b, SIGMA] * normal(state), 0.0)
+        line = int(points[2, i])
+        if math.isnan(line_z[line]):
+            line_z[line] = normal(state)
+        z = shared * line_z[line] + own * normal(state)
+        scale = max(1.0 + rows[b, BIAS] + rows[b, SIGMA] * z, 0.0)
         c, s = turn(rows[b, BEARING_SIGMA] * normal(state))
         c, s = scale * c, scale * s
         out[0, m], out[1, m] = c * x - s * y, s * x + c * y

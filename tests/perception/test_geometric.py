@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from perception.camera import CameraError
-from perception.evaluate import random_frame
+from perception.evaluate import random_frame, shared_error_share
 from perception.geometric import GeometricPerception
 from perception.noise import KindErrors, NoiseModel, default_errors
 from perception.percepts import Percepts
@@ -99,6 +99,37 @@ def test_line_points_are_kept_and_scaled_as_the_model_says():
     assert abs(kept / true_points - 0.7) < 0.02
     assert abs(np.mean(errors) - 0.02) < 0.003
     assert abs(np.std(errors) - 0.05) < 0.003
+
+
+@pytest.mark.parametrize("shared", [0.0, 0.6])
+def test_the_points_of_one_line_share_the_models_part_of_their_error(shared):
+    """Within a frame, the points of one field line err together by ``line_point_shared``
+    of their variance (the image mode finds a line's points on the same edges); across
+    lines and frames the spread stays the model's."""
+    model = model_with("line_point", detect=0.9, bias=0.0, sigma=0.05, bearing=0.0)
+    model.line_point_shared = shared
+    rng = np.random.default_rng(3)
+    geo = GeometricPerception(noise=model, seed=3)
+    exact = GeometricPerception(noise=model, seed=3).view
+    per_frame, errors = [], []
+    for _ in range(200):
+        frame = random_frame(rng)
+        n = exact.look_at(frame).points
+        x, y, line = exact.points[:, :n]
+        truth = {
+            round(math.atan2(b, a), 9): (math.hypot(a, b), k)
+            for a, b, k in zip(x, y, line, strict=True)
+        }
+        z, lines = [], []
+        for q in geo.perceive(frame).line_points:
+            d, k = truth[round(math.atan2(q.y, q.x), 9)]
+            z.append((math.hypot(q.x, q.y) / d - 1) / 0.05)
+            lines.append(k)
+        per_frame.append((np.array(z), np.array(lines)))
+        errors += z
+    assert len(errors) > 4000
+    assert abs(shared_error_share(per_frame) - shared) < 0.06
+    assert abs(np.std(errors) - 1.0) < 0.08
 
 
 def test_ball_misses_and_bearing_errors_follow_the_model():

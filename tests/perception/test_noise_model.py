@@ -44,6 +44,16 @@ def test_bad_model_files_are_named(tmp_path, text, word):
         NoiseModel.load(path)
 
 
+def test_the_shared_share_of_line_point_errors_is_kept_and_checked(tmp_path):
+    assert 0.3 < default_model().line_point_shared < 0.9  # fitted from the image mode
+    path = tmp_path / "model.json"
+    default_model().save(path)
+    assert NoiseModel.load(path).line_point_shared == default_model().line_point_shared
+    for share in (-0.1, 1.0, float("nan")):
+        with pytest.raises(NoiseModelError, match="line_point_shared"):
+            NoiseModel(line_point_shared=share)
+
+
 def test_inconsistent_bins_are_rejected():
     with pytest.raises(NoiseModelError, match="increasing"):
         NoiseModel(bins=[0.0, 2.0, 1.0])

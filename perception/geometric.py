@@ -12,12 +12,7 @@ from perception.fast_view import (
     GOAL_POSTS,
     LANDMARKS,
     NUMBERS,
-    PAN,
-    PX,
-    PY,
     SEGMENTS,
-    THETA,
-    TILT,
     FastView,
     camera_error,
     look,
@@ -36,17 +31,7 @@ from perception.percepts import (
 from perception.scanlines import ROW_STEP
 from perception.scene import RobotLook
 from perception.view_lines import ScanGrid
-from perception.view_noise import (
-    MAX_SPURIOUS,
-    MEMORY_COLUMNS,
-    SPURIOUS_KINDS,
-    VIEW_HEADING,
-    VIEW_TILT,
-    VIEW_X,
-    VIEW_Y,
-    add_noise,
-    random_state,
-)
+from perception.view_noise import MAX_SPURIOUS, SPURIOUS_KINDS, add_noise, random_state
 from sim2d.controller import SensorFrame
 from sim2d.field import FieldGeometry
 
@@ -92,11 +77,6 @@ class GeometricPerception:
             len(view.crossing_kinds),  # SPURIOUS_CODE
             view.points.shape[1],  # POINT_ROOM
             self.noise.line_point_shared,  # LINE_SHARED
-            self.noise.object_persistence.slow,  # RECALL: view_noise.OBJECT_SLOW ...
-            self.noise.object_persistence.view_change,
-            self.noise.line_persistence.slow,
-            self.noise.line_persistence.view_change,
-            1 + view.line_count,  # FIRST_OBJECT_ROW
             *matrix.shape,  # MATRIX_SHAPE
         )
         self._tables = pack(
@@ -107,26 +87,19 @@ class GeometricPerception:
         self._marks = [None] + [(name, kind) for kind, name in view.landmarks]
         self._crossing_kinds = (*view.crossing_kinds, *SPURIOUS_KINDS)
         self._fixed_room = 3 * (len(view.crossings) + MAX_SPURIOUS) + 2 * view.points.shape[1]
-        # the errors' memory (``view_noise.VIEW_X`` ...): the frame's view, then the lines'
-        # and the object rows' slow error parts, none drawn yet
-        self._memory = np.full((1 + view.line_count, MEMORY_COLUMNS), np.nan)
         self._grow(16)
 
     def _grow(self, n_robots: int) -> None:
-        """Room in the output array and the memory for frames of up to ``n_robots`` robots."""
+        """Room in the output array for frames of up to ``n_robots`` robots."""
         self._numbers_room = FIRST_ROBOT_NUMBER + 3 * n_robots  # of ``FastView.frame_numbers``
         objects = self.view.first_robot + n_robots
         self._out = np.empty(5 * objects + self._fixed_room)
-        more = 1 + self.view.line_count + objects - len(self._memory)
-        self._memory = np.concatenate([self._memory, np.full((more, MEMORY_COLUMNS), np.nan)])
 
     def perceive(self, frame: SensorFrame) -> Percepts:
         numbers = self._frame_numbers(frame)
         if len(numbers) > self._numbers_room:
             self._grow((len(numbers) - FIRST_ROBOT_NUMBER) // 3)
-        n_obj, n_cross, n_pts = _percepts(
-            numbers, self._tables, self._state, self._memory, self._out
-        )
+        n_obj, n_cross, n_pts = _percepts(numbers, self._tables, self._state, self._out)
         if n_obj < 0:
             camera_error(frame, self.intrinsics)
         at_cross = 5 * n_obj
@@ -161,24 +134,20 @@ class GeometricPerception:
 OBJECT_KINDS, MATRIX, EDGES, SETTINGS = range(6, 10)
 # ``SETTINGS``: the model's rate of spurious crossings, the crossing row of the first
 # spurious kind, room for line points, the share of line points' errors common to a line,
-# how errors last (``view_noise.add_noise``'s five ``recall`` numbers), the noise matrix's
-# shape
-CROSSING_RATE, SPURIOUS_CODE, POINT_ROOM, LINE_SHARED, RECALL = range(5)
-MATRIX_SHAPE = RECALL + 5
+# the noise matrix's shape
+CROSSING_RATE, SPURIOUS_CODE, POINT_ROOM, LINE_SHARED, MATRIX_SHAPE = range(5)
 
 
 @kernel
 def _percepts(
-    frame: np.ndarray, tables: np.ndarray, state: np.ndarray, memory: np.ndarray,
-    out: np.ndarray,
-) -> tuple[int, int, int]:  # fmt: skip
+    frame: np.ndarray, tables: np.ndarray, state: np.ndarray, out: np.ndarray
+) -> tuple[int, int, int]:
     """``fast_view.look`` of a frame (``fast_view.FrameNumbers``), then
     ``view_noise.add_noise`` on what it saw: one kernel call a frame (-1 objects: a camera
     ``fast_view.camera_ok`` refuses). ``tables`` packs (``kernel_tools.pack``) the
-    view's tables and the noise model's; ``memory`` keeps the slow parts of the errors
-    (``view_noise.recalled``), its row 0 the frame's view. Writes into ``out`` the objects
-    (row, distance, bearing, cut, foot in image), the crossings (x, y, kind row), the line
-    points' x, then their y; returns their counts."""
+    view's tables and the noise model's. Writes into ``out`` the objects (row, distance,
+    bearing, cut, foot in image), the crossings (x, y, kind row), the line points' x, then
+    their y; returns their counts."""
     t = np.int64(0)  # table numbers t + i are no literals: one compiled unpack for all
     settings = unpack(tables, t + SETTINGS)[0]
     s = MATRIX_SHAPE
@@ -196,17 +165,14 @@ def _percepts(
     )  # fmt: skip
     if n_obj < 0:
         return n_obj, n_cross, n_pts
-    view = memory[0]
-    view[VIEW_X], view[VIEW_Y] = frame[PX], frame[PY]
-    view[VIEW_HEADING], view[VIEW_TILT] = frame[THETA] + frame[PAN], frame[TILT]
     objects_out = np.empty((n_obj, 5))
     crossings_out = np.empty((n_cross + MAX_SPURIOUS, 3))
     points_out = np.empty((2, n_pts))
     m_obj, m_cross, m_pts = add_noise(
         n_obj, objects, unpack(tables, t + OBJECT_KINDS)[0], n_cross, seen_crossings, n_pts,
         points, matrix, unpack(tables, t + EDGES)[0], settings[CROSSING_RATE],
-        int(settings[SPURIOUS_CODE]), settings[LINE_SHARED], settings[RECALL : RECALL + 5],
-        state, memory, objects_out, crossings_out, points_out,
+        int(settings[SPURIOUS_CODE]), settings[LINE_SHARED], state, objects_out,
+        crossings_out, points_out,
     )  # fmt: skip
     at = put_rows(out, t, objects_out, m_obj, t + 5)
     at = put_rows(out, at, crossings_out, m_cross, t + 3)

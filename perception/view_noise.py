@@ -152,8 +152,8 @@ def add_noise(
     floats: it travels in a float table).
     Writes objects as row, distance, bearing, cut, foot in image; crossings as body x, y and
     their row among the field's crossings, or ``spurious_code + i`` for a spurious one of
-    ``SPURIOUS_KINDS[i]``; line points (x, y, line columns in) as x, y columns. Returns the
-    three counts.
+    ``SPURIOUS_KINDS[i]``; line points (``points`` columns: x, y and the line each is on)
+    as x, y columns. Returns the three counts.
     """
     m_obj = np.int64(0)  # (not a literal: see perception.kernel_tools)
     for i in range(n_obj):
@@ -188,13 +188,12 @@ def _line_points(
     each is on; a ``shared`` share of the distance error's variance is the line's. (Bins by
     squared distance: a hundred square roots less.)"""
     squared_edges = edges * edges
-    own = math.sqrt(1.0 - shared)
+    common, own = math.sqrt(shared), math.sqrt(1.0 - shared)
     lines = 0
     for i in range(n):
         lines = max(lines, int(points[2, i]) + 1)
     line_z = np.empty(lines)  # each line's draw, made when its first point is kept
     line_z[:] = np.nan
-    shared = math.sqrt(shared)
     m = 0
     for i in range(n):
         x, y = points[0, i], points[1, i]
@@ -204,7 +203,7 @@ def _line_points(
         line = int(points[2, i])
         if math.isnan(line_z[line]):
             line_z[line] = normal(state)
-        z = shared * line_z[line] + own * normal(state)
+        z = common * line_z[line] + own * normal(state)
         scale = max(1.0 + rows[b, BIAS] + rows[b, SIGMA] * z, 0.0)
         c, s = turn(rows[b, BEARING_SIGMA] * normal(state))
         c, s = scale * c, scale * s

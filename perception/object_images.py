@@ -6,7 +6,8 @@ renderer draws) and the geometric mode's ``FastView``, so both see the same boxe
 arithmetic is written once, as kernels of plain numbers (``image_box``, ``box_in_view``,
 ``box_is_cut``, ``goal_span``) that compiled code calls directly and the Python functions
 below call uncompiled (``.py_func``: for a few objects a frame, cheaper than a kernel call).
-``farthest_first`` orders a table of objects as a painter draws them.
+``farthest_first`` orders a table of objects as a painter draws them; ``occlusion_rows``
+says which rows' occlusion hides an object (a goal's: its posts').
 """
 
 from __future__ import annotations
@@ -65,6 +66,18 @@ def goal_span(a_u0: float, a_u1: float, b_u0: float, b_u1: float) -> tuple[float
     """A goal's sides and half width from its two posts' box sides."""
     u0, u1 = min(a_u0, b_u0), max(a_u1, b_u1)
     return u0, u1, (u1 - u0) / 2
+
+
+@kernel
+def occlusion_rows(goal_posts: np.ndarray, i: int, offset: int) -> tuple[int, int]:
+    """The object rows whose occlusion decides whether row i is hidden: a goal's two posts
+    (the image mode finds a goal by them, its middle may be hidden), else row i itself.
+    ``goal_posts`` rows are (goal, left post, right post), ``offset`` less than object
+    rows."""
+    for j in range(len(goal_posts)):
+        if int(goal_posts[j, 0]) + offset == i:
+            return int(goal_posts[j, 1]) + offset, int(goal_posts[j, 2]) + offset
+    return i, i
 
 
 @kernel

@@ -16,6 +16,7 @@ from perception.object_images import (
     farthest_first,
     goal_span,
     image_box,
+    occlusion_rows,
 )
 from perception.shadows import hidden_by
 
@@ -58,6 +59,16 @@ def scene_points(
         b[i] = rot[i, 0] * tx + rot[i, 1] * ty - rot[i, 2] * height
         for j in range(3):
             a[i, j] = rot[i, 0] * rb[0, j] + rot[i, 1] * rb[1, j] + rot[i, 2] * rb[2, j]
+
+
+@kernel
+def _hides(
+    robots: np.ndarray, point: np.ndarray, z: float, camera_height: float, robot_radius: float,
+    robot_height: float,
+) -> bool:  # fmt: skip
+    """Whether a body point (a hair nearer than it is) at height z hides behind a robot."""
+    x, y = point[0] * (1 - 1e-3), point[1] * (1 - 1e-3)
+    return hidden_by(robots, x, y, z, camera_height, robot_radius, robot_height)
 
 
 @kernel
@@ -132,19 +143,12 @@ def object_table(
         row[U0], row[V0], row[U1], row[V1] = u0, v0, u1, v1
         row[U], row[V], row[SIZE] = box[4], box[5], size
         row[CUT] = box_is_cut(u0, v0, u1, v1, k[4], k[5])
-        # a goal hides when either of its posts does (the image mode finds it by its posts)
-        tested = (i, i)
-        for j in range(len(goal_posts)):
-            if goal_posts[j, 0] + 1 == i:
-                tested = (goal_posts[j, 1] + 1, goal_posts[j, 2] + 1)
-        row[HIDDEN] = False
-        for t in tested:
-            x, y = body[rows[t], 0], body[rows[t], 1]
-            z = mid[t] if t <= n_l else robot_mid
-            row[HIDDEN] = row[HIDDEN] or hidden_by(
-                robots, x * (1 - 1e-3), y * (1 - 1e-3), z, camera_height, robot_radius,
-                robot_height,
-            )  # fmt: skip
+        a, b = occlusion_rows(goal_posts, i, 1)
+        za = mid[a] if a <= n_l else robot_mid
+        hid = _hides(robots, body[rows[a]], za, camera_height, robot_radius, robot_height)
+        if not hid and b != a:  # a goal's second post
+            hid = _hides(robots, body[rows[b]], mid[b], camera_height, robot_radius, robot_height)
+        row[HIDDEN] = hid
         depth[m] = box[7]
         m += 1
     farthest_first(out, depth, m)

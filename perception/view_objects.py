@@ -19,6 +19,7 @@ from perception.object_images import (
     farthest_first,
     goal_span,
     image_box,
+    occlusion_rows,
 )
 from perception.shadows import Shadows, hidden
 from perception.view_frame import Lens, ViewFrame, to_body
@@ -84,17 +85,15 @@ def visible_objects(
 
 @kernel
 def _hidden(fr: ViewFrame, sh: Shadows, items: np.ndarray, goal_posts: np.ndarray, i: int) -> bool:
-    """Whether object row i hides behind a robot of ``sh``; a goal does when either of its
-    posts does (the image mode finds a goal by its two posts, the middle may be hidden)."""
-    rows = (i, i)
-    for j in range(len(goal_posts)):
-        if int(goal_posts[j, 0]) == i:
-            rows = (int(goal_posts[j, 1]), int(goal_posts[j, 2]))
-    for r in rows:
-        bx, by = to_body(items[r, X] - fr.px, items[r, Y] - fr.py, fr.c, fr.s)
-        if hidden(sh, bx * (1 - 1e-3), by * (1 - 1e-3), items[r, MID]):
-            return True
-    return False
+    """Whether object row i hides behind a robot of ``sh`` (a goal: either of its posts)."""
+    a, b = occlusion_rows(goal_posts, i, 0)
+    return _hidden_row(fr, sh, items, a) or (b != a and _hidden_row(fr, sh, items, b))
+
+
+@kernel
+def _hidden_row(fr: ViewFrame, sh: Shadows, items: np.ndarray, r: int) -> bool:
+    bx, by = to_body(items[r, X] - fr.px, items[r, Y] - fr.py, fr.c, fr.s)
+    return hidden(sh, bx * (1 - 1e-3), by * (1 - 1e-3), items[r, MID])
 
 
 @kernel

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 
 from perception.camera import CameraIntrinsics
@@ -34,6 +36,11 @@ from perception.view_lines import ScanGrid
 from perception.view_noise import MAX_SPURIOUS, SPURIOUS_KINDS, add_noise, random_state
 from sim2d.controller import SensorFrame
 from sim2d.field import FieldGeometry
+
+try:  # the frame's steps around the kernel in C, when built (perception/percept_glue.c)
+    from perception import _percept_glue
+except ImportError:  # no C compiler at install: the same steps in Python, slower
+    _percept_glue = None
 
 
 class GeometricPerception:
@@ -88,14 +95,47 @@ class GeometricPerception:
         self._crossing_kinds = (*view.crossing_kinds, *SPURIOUS_KINDS)
         self._fixed_room = 3 * (len(view.crossings) + MAX_SPURIOUS) + 2 * view.points.shape[1]
         self._grow(16)
+        self._glue = None if _percept_glue is None else _percept_glue.perceive
+        self._prepare_glue()
+
+    def _prepare_glue(self) -> None:
+        """``_percept_glue.perceive``'s camera: the kernel's entry point, its arrays and what
+        the percepts are made of (see perception/percept_glue.c), checked once."""
+        if _percept_glue is None:
+            return
+        from perception.kernel_entry import ADDRESS  # (compiled on its first import)
+
+        classes = (BallPercept, LandmarkPercept, RobotPercept, LineCrossing, Percepts)
+        fields = [(c, tuple(f.name for f in dataclasses.fields(c))) for c in classes]
+        fields.insert(4, (LinePoints, LinePoints.__slots__))
+        context = (self._marks, self._first_robot, self._crossing_kinds, *fields)
+        arrays = (self._numbers, self._tables, self._state, self._out)
+        self._glue_camera = _percept_glue.prepare(ADDRESS, *arrays, context)
 
     def _grow(self, n_robots: int) -> None:
         """Room in the output array for frames of up to ``n_robots`` robots."""
         self._numbers_room = FIRST_ROBOT_NUMBER + 3 * n_robots  # of ``FastView.frame_numbers``
+        self._numbers = np.empty(self._numbers_room)  # (the C steps write them here)
         objects = self.view.first_robot + n_robots
         self._out = np.empty(5 * objects + self._fixed_room)
+        if hasattr(self, "_glue_camera"):  # (not yet in __init__)
+            self._prepare_glue()
 
     def perceive(self, frame: SensorFrame) -> Percepts:
+        glue = self._glue
+        if glue is None:
+            return self.perceive_in_python(frame)
+        percepts = glue(frame, self._glue_camera)
+        if type(percepts) is Percepts:
+            return percepts
+        if percepts is None:
+            camera_error(frame, self.intrinsics)
+        self._grow(percepts)  # the number of robots to make room for
+        return self.perceive(frame)
+
+    def perceive_in_python(self, frame: SensorFrame) -> Percepts:
+        """``perceive``'s steps in Python: the reference for ``perception._percept_glue``,
+        and what runs when it was not built (a third slower)."""
         numbers = self._frame_numbers(frame)
         if len(numbers) > self._numbers_room:
             self._grow((len(numbers) - FIRST_ROBOT_NUMBER) // 3)

@@ -95,14 +95,10 @@ class GeometricPerception:
         self._crossing_kinds = (*view.crossing_kinds, *SPURIOUS_KINDS)
         self._fixed_room = 3 * (len(view.crossings) + MAX_SPURIOUS) + 2 * view.points.shape[1]
         self._grow(16)
-        self._glue = None if _percept_glue is None else _percept_glue.perceive
-        self._prepare_glue()
 
-    def _prepare_glue(self) -> None:
+    def _glue(self) -> object:
         """``_percept_glue.perceive``'s camera: the kernel's entry point, its arrays and what
         the percepts are made of (see perception/percept_glue.c), checked once."""
-        if _percept_glue is None:
-            return
         from perception.kernel_entry import ADDRESS  # (compiled on its first import)
 
         classes = (BallPercept, LandmarkPercept, RobotPercept, LineCrossing, Percepts)
@@ -110,7 +106,7 @@ class GeometricPerception:
         fields.insert(4, (LinePoints, LinePoints.__slots__))
         context = (self._marks, self._first_robot, self._crossing_kinds, *fields)
         arrays = (self._numbers, self._tables, self._state, self._out)
-        self._glue_camera = _percept_glue.prepare(ADDRESS, *arrays, context)
+        return _percept_glue.prepare(ADDRESS, *arrays, context)
 
     def _grow(self, n_robots: int) -> None:
         """Room in the output array for frames of up to ``n_robots`` robots."""
@@ -118,14 +114,13 @@ class GeometricPerception:
         self._numbers = np.empty(self._numbers_room)  # (the C steps write them here)
         objects = self.view.first_robot + n_robots
         self._out = np.empty(5 * objects + self._fixed_room)
-        if hasattr(self, "_glue_camera"):  # (not yet in __init__)
-            self._prepare_glue()
+        self._glue_camera = None if _percept_glue is None else self._glue()
 
     def perceive(self, frame: SensorFrame) -> Percepts:
-        glue = self._glue
-        if glue is None:
+        camera = self._glue_camera
+        if camera is None:
             return self.perceive_in_python(frame)
-        percepts = glue(frame, self._glue_camera)
+        percepts = _percept_glue.perceive(frame, camera)
         if type(percepts) is Percepts:
             return percepts
         if percepts is None:
@@ -135,13 +130,15 @@ class GeometricPerception:
 
     def perceive_in_python(self, frame: SensorFrame) -> Percepts:
         """``perceive``'s steps in Python: the reference for ``perception._percept_glue``,
-        and what runs when it was not built (a third slower)."""
+        and what runs when it was not built (between image frames, 1.7 times the time)."""
         numbers = self._frame_numbers(frame)
         if len(numbers) > self._numbers_room:
             self._grow((len(numbers) - FIRST_ROBOT_NUMBER) // 3)
         n_obj, n_cross, n_pts = _percepts(numbers, self._tables, self._state, self._out)
-        if n_obj < 0:
+        if n_obj == -1:
             camera_error(frame, self.intrinsics)
+        if n_obj < 0:
+            raise RuntimeError("perception.geometric: the output array is too short")
         at_cross = 5 * n_obj
         at_pts = at_cross + 3 * n_cross
         vals = self._out[: at_pts + 2 * n_pts].tolist()
@@ -187,7 +184,7 @@ def _percepts(
     ``fast_view.camera_ok`` refuses). ``tables`` packs (``kernel_tools.pack``) the
     view's tables and the noise model's. Writes into ``out`` the objects (row, distance,
     bearing, cut, foot in image), the crossings (x, y, kind row), the line points' x, then
-    their y; returns their counts."""
+    their y; returns their counts (-2 objects: ``out`` is too short for them)."""
     t = np.int64(0)  # table numbers t + i are no literals: one compiled unpack for all
     settings = unpack(tables, t + SETTINGS)[0]
     s = MATRIX_SHAPE
@@ -214,6 +211,8 @@ def _percepts(
         int(settings[SPURIOUS_CODE]), settings[LINE_SHARED], state, objects_out,
         crossings_out, points_out,
     )  # fmt: skip
+    if 5 * m_obj + 3 * m_cross + 2 * m_pts > len(out):
+        return -2, 0, 0  # (the callers size ``out`` for this never to happen)
     at = put_rows(out, t, objects_out, m_obj, t + 5)
     at = put_rows(out, at, crossings_out, m_cross, t + 3)
     put_rows(out, at, points_out, t + 2, m_pts)

@@ -69,7 +69,7 @@ static int read_attr(PyObject *obj, PyObject *name, double *dst, const char *fie
 /* FrameNumbers of `frame` into buf: their count; minus it when buf has room for fewer; -1
  * with an exception set. */
 static Py_ssize_t frame_numbers(PyObject *frame, double *buf, Py_ssize_t room) {
-    PyObject *pose = NULL, *head = NULL, *ball = NULL, *robots = NULL, *seq = NULL;
+    PyObject *pose = NULL, *head = NULL, *ball = NULL, *ball_xy = NULL, *robots = NULL, *seq = NULL;
     Py_ssize_t count = -1;
     if ((pose = PyObject_GetAttr(frame, s_pose)) == NULL ||
         (head = PyObject_GetAttr(frame, s_head)) == NULL ||
@@ -89,12 +89,14 @@ static Py_ssize_t frame_numbers(PyObject *frame, double *buf, Py_ssize_t room) {
         read_attr(head, s_pan, buf + 4, "head.pan", -1) ||
         read_attr(head, s_tilt, buf + 5, "head.tilt", -1))
         goto done;
-    if (!PyTuple_Check(ball) || PyTuple_GET_SIZE(ball) != 2) {
-        PyErr_Format(PyExc_TypeError, "frame.ball: %R is no (x, y) tuple", ball);
+    if ((ball_xy = PySequence_Fast(ball, "frame.ball: no (x, y) sequence")) == NULL)
+        goto done;
+    if (PySequence_Fast_GET_SIZE(ball_xy) != 2) {
+        PyErr_Format(PyExc_TypeError, "frame.ball: %R is no (x, y) pair", ball);
         goto done;
     }
-    if (read_number(PyTuple_GET_ITEM(ball, 0), buf + 6, "ball[0]", -1) ||
-        read_number(PyTuple_GET_ITEM(ball, 1), buf + 7, "ball[1]", -1))
+    if (read_number(PySequence_Fast_GET_ITEM(ball_xy, 0), buf + 6, "ball[0]", -1) ||
+        read_number(PySequence_Fast_GET_ITEM(ball_xy, 1), buf + 7, "ball[1]", -1))
         goto done;
     PyObject **items = PySequence_Fast_ITEMS(seq);
     for (Py_ssize_t j = 0; j < n_robots; j++) {
@@ -113,6 +115,7 @@ done:
     Py_XDECREF(pose);
     Py_XDECREF(head);
     Py_XDECREF(ball);
+    Py_XDECREF(ball_xy);
     Py_XDECREF(robots);
     Py_XDECREF(seq);
     return count;
@@ -441,9 +444,9 @@ static PyObject *perceive(PyObject *self, PyObject *const *args, Py_ssize_t narg
     double *out = camera->out.data;
     camera->kernel(numbers, count, camera->tables.data, camera->tables.length,
                    camera->state.data, out, camera->out.length, counts);
-    if (counts[0] < 0)
+    if (counts[0] == -1)
         Py_RETURN_NONE;
-    if (counts[1] < 0 || counts[2] < 0 ||
+    if (counts[0] < 0 || counts[1] < 0 || counts[2] < 0 ||
         counts[0] * OBJECT_COLUMNS + counts[1] * CROSSING_COLUMNS + counts[2] * 2 >
             camera->out.length) {
         PyErr_SetString(PyExc_RuntimeError, "the kernel's counts run past its output");

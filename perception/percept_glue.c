@@ -164,7 +164,7 @@ typedef struct {
 typedef struct {
     kernel_fn kernel;
     Array numbers, tables, state, out;
-    PyObject *landmarks, *crossing_kinds; /* held */
+    PyObject *landmarks, *crossing_kinds; /* tuples, held */
     Py_ssize_t first_robot;
     Class classes[PERCEPT_CLASSES]; /* types held */
 } Camera;
@@ -218,7 +218,9 @@ static int hold_class(PyObject *pair, int i, Class *cls) {
     for (Py_ssize_t j = 0; j < cls->n_fields; j++) {
         PyObject *name = PyTuple_GET_ITEM(names, j);
         PyObject *descr = PyDict_GetItemWithError(type->tp_dict, name); /* borrowed */
+        /* a slot of this very class (another's may lie beyond its instances' end) */
         if (descr == NULL || !PyObject_TypeCheck(descr, &PyMemberDescr_Type) ||
+            ((PyMemberDescrObject *)descr)->d_common.d_type != type ||
             ((PyMemberDescrObject *)descr)->d_member->type != T_OBJECT_EX) {
             if (!PyErr_Occurred())
                 PyErr_Format(PyExc_TypeError, "%s.%S: not a slot", type->tp_name, name);
@@ -267,21 +269,23 @@ static PyObject *prepare(PyObject *self, PyObject *const *args, Py_ssize_t nargs
     camera->first_robot = PyLong_AsSsize_t(PyTuple_GET_ITEM(context, 1));
     if (camera->first_robot == -1 && PyErr_Occurred())
         goto fail;
-    PyObject *landmarks = PyTuple_GET_ITEM(context, 0), *kinds = PyTuple_GET_ITEM(context, 2);
-    if (!PyList_Check(landmarks) || camera->first_robot < 1 ||
-        PyList_GET_SIZE(landmarks) != camera->first_robot || !PyTuple_Check(kinds)) {
+    PyObject *kinds = PyTuple_GET_ITEM(context, 2);
+    /* a tuple of its own: the caller's list may change later */
+    if ((camera->landmarks = PySequence_Tuple(PyTuple_GET_ITEM(context, 0))) == NULL)
+        goto fail;
+    if (camera->first_robot < 1 || PyTuple_GET_SIZE(camera->landmarks) != camera->first_robot ||
+        !PyTuple_Check(kinds)) {
         PyErr_SetString(PyExc_TypeError,
-                        "context: a list of first_robot landmarks, a tuple of crossing kinds");
+                        "context: first_robot landmarks and a tuple of crossing kinds");
         goto fail;
     }
     for (Py_ssize_t row = 1; row < camera->first_robot; row++) {
-        PyObject *mark = PyList_GET_ITEM(landmarks, row);
+        PyObject *mark = PyTuple_GET_ITEM(camera->landmarks, row);
         if (!PyTuple_Check(mark) || PyTuple_GET_SIZE(mark) != 2) {
             PyErr_Format(PyExc_TypeError, "context: landmark row %zd has no (name, kind)", row);
             goto fail;
         }
     }
-    camera->landmarks = Py_NewRef(landmarks);
     camera->crossing_kinds = Py_NewRef(kinds);
     for (int i = 0; i < PERCEPT_CLASSES; i++)
         if (hold_class(PyTuple_GET_ITEM(context, 3 + i), i, &camera->classes[i]) < 0)
@@ -332,7 +336,7 @@ static int add_object(PyObject *frame, const Camera *camera, const double *o, Py
             status = 0;
         }
     } else if (row < camera->first_robot) { /* LandmarkPercept(name, kind, d, b, foot > 0) */
-        PyObject *mark = PyList_GET_ITEM(camera->landmarks, row); /* checked by prepare() */
+        PyObject *mark = PyTuple_GET_ITEM(camera->landmarks, row); /* checked by prepare() */
         PyObject *values[5] = {PyTuple_GET_ITEM(mark, 0), PyTuple_GET_ITEM(mark, 1), distance,
                                bearing, o[4] > 0 ? Py_True : Py_False};
         status = append_new(landmarks, &camera->classes[LANDMARK], values);

@@ -136,6 +136,11 @@ def test_prepare_refuses_what_it_cannot_use():
         distance_from_size: float
         distance_from_geometry: float
 
+    class Borrowed:  # another class's slots, which may lie beyond this one's instances
+        __slots__ = ()
+        distance = Percepts.__dict__["time"]
+        bearing = distance_from_size = distance_from_geometry = distance
+
     bad = [
         ((0, *arrays, (*context, *percept_classes)), ValueError, "address"),
         ((ADDRESS, "numbers", *arrays[1:], (*context, *percept_classes)), TypeError, "bytes-like"),
@@ -150,6 +155,8 @@ def test_prepare_refuses_what_it_cannot_use():
          "landmarks"),
         ((ADDRESS, *arrays, (*context, (BallPercept, ("distance",)), *percept_classes[1:])),
          TypeError, "field names"),
+        ((ADDRESS, *arrays, (*context, (Borrowed, fields(BallPercept)[1]),
+                             *percept_classes[1:])), TypeError, "not a slot"),
     ]  # fmt: skip
     for args, error, match in bad:
         with pytest.raises(error, match=match):
@@ -161,3 +168,12 @@ def test_prepare_refuses_what_it_cannot_use():
     with pytest.raises(RuntimeError, match="past its output"):  # the kernel writes nothing
         for frame in frames:
             glue.perceive(frame, short)
+
+
+def test_a_prepared_camera_keeps_its_own_landmark_names():
+    rng = np.random.default_rng(6)
+    frames = [random_frame(rng) for _ in range(40)]
+    geo, same = GeometricPerception(seed=5), GeometricPerception(seed=5)
+    reference = [same.perceive(f) for f in frames]
+    geo._marks.clear()  # the C steps copied them when the camera was prepared
+    assert [geo.perceive(f) for f in frames] == reference

@@ -33,6 +33,7 @@ import numpy as np  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
+from perception import geometric  # noqa: E402
 from perception.acoustic import AcousticChannel, AcousticDetector, Microphones  # noqa: E402
 from perception.evaluate import (  # noqa: E402
     compare,
@@ -202,6 +203,8 @@ def print_times(fig: dict, frames: int) -> None:
     print("geometric_speedup is the last row's ratio (medians): in a match, too, other work runs")
     print("between two frames of one camera and evicts the geometric mode's code and data from")
     print("the caches (benchmarks/match_speed.py measures the camera frames inside matches)")
+    steps = "in C (perception._percept_glue)" if geometric._percept_glue else "in Python"
+    print(f"the geometric frame's steps around its kernel ran {steps}")
     print()
 
 

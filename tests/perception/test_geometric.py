@@ -3,6 +3,7 @@ import math
 import numpy as np
 import pytest
 
+from perception import geometric
 from perception.camera import CameraError
 from perception.evaluate import random_frame, shared_error_share
 from perception.geometric import GeometricPerception
@@ -205,3 +206,11 @@ def test_an_impossible_camera_is_named_and_draws_no_noise(frame):
     with pytest.raises(CameraError, match="camera_height"):
         geo.perceive(bad)
     assert geo.perceive(good) == GeometricPerception(seed=4).perceive(good)
+
+
+def test_without_the_c_module_the_python_steps_run(monkeypatch):
+    monkeypatch.setattr(geometric, "_percept_glue", None)  # as when no compiler built it
+    geo, reference = GeometricPerception(seed=3), GeometricPerception(seed=3)
+    frames = [random_frame(np.random.default_rng(i)) for i in range(30)]
+    assert [geo.perceive(f) for f in frames] == [reference.perceive_in_python(f) for f in frames]
+    assert geo._glue_camera is None

@@ -42,6 +42,12 @@ try:  # the frame's steps around the kernel in C, when built (perception/percept
 except ImportError:  # no C compiler at install: the same steps in Python, slower
     _percept_glue = None
 
+# the percept classes the C steps make, each with its fields in the order they give them
+PERCEPT_FIELDS = tuple(
+    (c, c.__slots__ if c is LinePoints else tuple(f.name for f in dataclasses.fields(c)))
+    for c in (BallPercept, LandmarkPercept, RobotPercept, LineCrossing, LinePoints, Percepts)
+)
+
 
 class GeometricPerception:
     """``perceive(frame)`` gives the image mode's percept types without rendering pixels.
@@ -101,10 +107,7 @@ class GeometricPerception:
         the percepts are made of (see perception/percept_glue.c), checked once."""
         from perception.kernel_entry import ADDRESS  # (compiled on its first import)
 
-        classes = (BallPercept, LandmarkPercept, RobotPercept, LineCrossing, Percepts)
-        fields = [(c, tuple(f.name for f in dataclasses.fields(c))) for c in classes]
-        fields.insert(4, (LinePoints, LinePoints.__slots__))
-        context = (self._marks, self._first_robot, self._crossing_kinds, *fields)
+        context = (self._marks, self._first_robot, self._crossing_kinds, *PERCEPT_FIELDS)
         arrays = (self._numbers, self._tables, self._state, self._out)
         return _percept_glue.prepare(ADDRESS, *arrays, context)
 

@@ -9,16 +9,9 @@ import numpy as np
 import pytest
 
 from perception.evaluate import random_frame
-from perception.geometric import GeometricPerception
+from perception.geometric import PERCEPT_FIELDS, GeometricPerception
 from perception.kernel_entry import ADDRESS
-from perception.percepts import (
-    BallPercept,
-    LandmarkPercept,
-    LineCrossing,
-    LinePoints,
-    Percepts,
-    RobotPercept,
-)
+from perception.percepts import BallPercept, LandmarkPercept, Percepts
 from sim2d.controller import Pose2D, RobotId, RobotTruth, SensorFrame
 
 glue = pytest.importorskip(
@@ -123,10 +116,7 @@ def test_prepare_refuses_what_it_cannot_use():
     def fields(cls):
         return cls, tuple(f.name for f in dataclasses.fields(cls))
 
-    percept_classes = (
-        fields(BallPercept), fields(LandmarkPercept), fields(RobotPercept),
-        fields(LineCrossing), (LinePoints, LinePoints.__slots__), fields(Percepts),
-    )  # fmt: skip
+    percept_classes = PERCEPT_FIELDS
     assert glue.prepare(ADDRESS, *arrays, (*context, *percept_classes)) is not None
 
     @dataclasses.dataclass
@@ -155,8 +145,8 @@ def test_prepare_refuses_what_it_cannot_use():
          "landmarks"),
         ((ADDRESS, *arrays, (*context, (BallPercept, ("distance",)), *percept_classes[1:])),
          TypeError, "field names"),
-        ((ADDRESS, *arrays, (*context, (Borrowed, fields(BallPercept)[1]),
-                             *percept_classes[1:])), TypeError, "not a slot"),
+        ((ADDRESS, *arrays, (*context, (Borrowed, PERCEPT_FIELDS[0][1]), *percept_classes[1:])),
+         TypeError, "not a slot"),
     ]  # fmt: skip
     for args, error, match in bad:
         with pytest.raises(error, match=match):

@@ -102,7 +102,7 @@ class GeometricPerception:
         self._fixed_room = 3 * (len(view.crossings) + MAX_SPURIOUS) + 2 * view.points.shape[1]
         self._grow(16)
 
-    def _glue(self) -> object:
+    def _prepared_camera(self) -> object:
         """``_percept_glue.perceive``'s camera: the kernel's entry point, its arrays and what
         the percepts are made of (see perception/percept_glue.c), checked once."""
         from perception.kernel_entry import ADDRESS  # (compiled on its first import)
@@ -117,7 +117,7 @@ class GeometricPerception:
         self._numbers = np.empty(self._numbers_room)  # (the C steps write them here)
         objects = self.view.first_robot + n_robots
         self._out = np.empty(5 * objects + self._fixed_room)
-        self._glue_camera = None if _percept_glue is None else self._glue()
+        self._glue_camera = None if _percept_glue is None else self._prepared_camera()
 
     def perceive(self, frame: SensorFrame) -> Percepts:
         camera = self._glue_camera

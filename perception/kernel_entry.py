@@ -1,8 +1,8 @@
 """The geometric kernel as a C function, for ``perception._percept_glue`` to call.
 
-numba's dispatcher checks the type of every argument on each call; a frame's worth of
-microseconds between image frames, when its tables are out of the caches. ``address()`` is a
-C entry point of ``perception.geometric._percepts`` that takes raw pointers instead: the
+numba's dispatcher checks the type of every argument on each call: 4 us of a frame between
+image frames, when its tables are out of the caches. ``ADDRESS`` is a C entry point of
+``perception.geometric._percepts`` that takes raw pointers instead: the
 frame's numbers, the packed tables, the random state and the output array, each with its
 length, and an array of three counts it writes back. It is compiled (or loaded from numba's
 cache) when this module is imported: ``perception.geometric`` imports it with its first
@@ -23,7 +23,7 @@ RANDOM_WORDS = 4  # ``view_noise.random_state``
 
 
 @cfunc(SIGNATURE, cache=True, error_model="numpy")
-def _entry(frame, n_frame, tables, n_tables, state, out, n_out, counts):  # noqa: ANN001
+def _entry(frame, n_frame, tables, n_tables, state, out, n_out, counts):  # types: SIGNATURE
     n_obj, n_cross, n_pts = _percepts(
         carray(frame, (n_frame,)),
         carray(tables, (n_tables,)),

@@ -364,7 +364,8 @@ static int add_crossing(const Camera *camera, const double *c, PyObject *crossin
     PyObject *x = PyFloat_FromDouble(c[0]), *y = PyFloat_FromDouble(c[1]);
     int status = -1;
     if (x != NULL && y != NULL) {
-        PyObject *values[3] = {x, y, PyTuple_GET_ITEM(camera->crossing_kinds, (Py_ssize_t)kind_value)};
+        PyObject *kind = PyTuple_GET_ITEM(camera->crossing_kinds, (Py_ssize_t)kind_value);
+        PyObject *values[3] = {x, y, kind};
         status = append_new(crossings, &camera->classes[CROSSING], values);
     }
     Py_XDECREF(x);
@@ -389,7 +390,8 @@ static PyObject *float_list(const double *values, Py_ssize_t n) {
 }
 
 /* The kernel's output (perception.geometric._percepts) as a Percepts */
-static PyObject *build(PyObject *frame, const Camera *camera, const double *out, const long long *counts) {
+static PyObject *build(PyObject *frame, const Camera *camera, const double *out,
+                       const long long *counts) {
     PyObject *ball = Py_NewRef(Py_None), *landmarks = PyList_New(0), *robots = PyList_New(0),
              *crossings = PyList_New(0), *acoustic = PyList_New(0), *points = NULL, *xs = NULL,
              *ys = NULL, *time = NULL, *result = NULL;
@@ -404,7 +406,9 @@ static PyObject *build(PyObject *frame, const Camera *camera, const double *out,
             goto done;
     Py_ssize_t n_points = (Py_ssize_t)counts[2];
     if (n_points) { /* LinePoints(xs, ys): the x of every point, then the y */
-        if ((xs = float_list(at, n_points)) == NULL || (ys = float_list(at + n_points, n_points)) == NULL)
+        xs = float_list(at, n_points);
+        ys = xs == NULL ? NULL : float_list(at + n_points, n_points);
+        if (ys == NULL)
             goto done;
         PyObject *values[2] = {xs, ys};
         points = make(&camera->classes[LINE_POINTS], values);

@@ -37,11 +37,13 @@ from perception import geometric  # noqa: E402
 from perception.acoustic import AcousticChannel, AcousticDetector, Microphones  # noqa: E402
 from perception.evaluate import (  # noqa: E402
     compare,
+    error_pairs,
     false_positives,
     gross_landmark_errors,
     line_point_matches,
     line_point_shared,
     random_frame,
+    random_walk,
 )
 from perception.geometric import GeometricPerception  # noqa: E402
 from perception.noise import default_model  # noqa: E402
@@ -122,12 +124,42 @@ def camera_figures(frames: int, seed: int) -> dict:
         "stats": stats,
         "lines": {m: np.concatenate(v) for m, v in line_errs.items()},
         "line_shared": {m: line_point_shared(v, default_model()) for m, v in line_errs.items()},
+        "remembered": remembered(seed),
         "spurious": {m: {k: v / frames for k, v in d.items()} for m, d in spurious.items()},
         "t_image": np.array(t_image) - clock,
         "t_geo": np.array(t_geo) - clock,
         "t_between": np.array(t_between) - clock,
         "clock": clock,
     }
+
+
+CHANGES = ((0.0, 0.01), (0.05, 0.1), (0.1, 0.2), (0.2, 0.5))
+
+
+def remembered(seed: int, walks: int = 200) -> dict:
+    """How errors last: the correlation of one feature's standardised errors in two frames
+    of one walk, by the camera's view change between them (rad turned and tilted plus m
+    walked), for objects (ball, landmarks) and for line means, in both modes (the
+    geometric mode as by default and with ``lasting_errors``)."""
+    rng = np.random.default_rng([seed, 11])
+    paths = [random_walk(rng, 4) for _ in range(walks)]
+    cameras = {
+        "image": [ImagePerception(seed=seed * 1000 + i) for i in range(walks)],
+        "geometric": [GeometricPerception(seed=seed * 1000 + i) for i in range(walks)],
+        "lasting": [
+            GeometricPerception(seed=seed * 1000 + i, lasting_errors=True) for i in range(walks)
+        ],
+    }
+    out = {}
+    for mode, cams in cameras.items():
+        found = error_pairs(paths, cams, default_model())
+        for what, pairs in zip(("objects", "lines"), found, strict=True):
+            c, z0, z1 = np.array(pairs).T
+            out[mode, what] = [
+                float(np.corrcoef(z0[sel], z1[sel])[0, 1]) if sel.sum() > 20 else float("nan")
+                for sel in ((c >= lo) & (c < hi) for lo, hi in CHANGES)
+            ]
+    return out
 
 
 def by_distance(outcomes: list, lo: float, hi: float) -> tuple[int, float, float, float]:
@@ -171,6 +203,14 @@ def print_camera(fig: dict) -> None:
     img, geo = fig["line_shared"]["image"], fig["line_shared"]["geometric"]
     print("Share of the (standardised) range errors that one line's points have in common in")
     print(f"a frame: image {img:5.2f} | geometric {geo:5.2f}")
+    print("Errors remembered between two frames of one walk: correlation by the camera's view")
+    print("change (rad turned and tilted + m walked): image, geometric (default), geometric")
+    print("with lasting_errors=True")
+    print("  view change   " + "  ".join(f"{lo:4.2f}-{hi:4.2f}" for lo, hi in CHANGES))
+    for what in ("objects", "lines"):
+        for mode in ("image", "geometric", "lasting"):
+            row = "  ".join(f"{r:9.2f}" for r in fig["remembered"][mode, what])
+            print(f"  {what:7s} {mode:9s} {row}")
     print()
     print("Spurious percepts per frame (nothing true behind them)")
     for kind in ("ball", "landmark", "robot", "crossing"):

@@ -57,6 +57,84 @@ def random_frame(rng: np.random.Generator, field: FieldGeometry | None = None) -
     return SensorFrame(0.0, pose, head, ball, (me, *others))
 
 
+def random_walk(
+    rng: np.random.Generator, steps: int, field: FieldGeometry | None = None
+) -> list[SensorFrame]:
+    """``steps`` frames of one robot, 0.1 s apart, from a ``random_frame``: it walks, turns,
+    pans and tilts at speeds drawn once (standing still one time in four)."""
+    start = random_frame(rng, field)
+    still = rng.uniform() < 0.25
+    walk, turn, pan, tilt = (0.0, 0.0, 0.0, 0.0) if still else (
+        float(rng.uniform(0.0, 0.03)), float(rng.uniform(-0.06, 0.06)),
+        float(rng.uniform(-0.15, 0.15)), float(rng.uniform(-0.03, 0.03)),
+    )  # fmt: skip
+    frames = []
+    p, h = start.pose, start.head
+    for k in range(steps):
+        pose = Pose2D(
+            p.x + k * walk * math.cos(p.theta), p.y + k * walk * math.sin(p.theta),
+            p.theta + k * turn,
+        )  # fmt: skip
+        head = HeadState(
+            max(-1.5, min(1.5, h.pan + k * pan)), max(-0.3, min(0.7, h.tilt + k * tilt)),
+            h.camera_height,
+        )  # fmt: skip
+        robots = (RobotTruth(start.robots[0].id, pose), *start.robots[1:])
+        frames.append(SensorFrame(1.0 + 0.1 * k, pose, head, start.ball, robots))
+    return frames
+
+
+def view_change(a: SensorFrame, b: SensorFrame) -> float:
+    """How far the camera's view moved between two frames: its turn and tilt (rad) plus its
+    walk (m), as ``perception.view_noise.recalled`` measures it."""
+    turn = _wrap((b.pose.theta + b.head.pan) - (a.pose.theta + a.head.pan))
+    walk = math.hypot(b.pose.x - a.pose.x, b.pose.y - a.pose.y)
+    return abs(turn) + abs(b.head.tilt - a.head.tilt) + walk
+
+
+def error_pairs(paths: list, cameras: list, model: NoiseModel) -> tuple[list, list]:
+    """(view change, z, z') of one feature seen in two frames of one walk: the standardised
+    distance errors of the ball and of landmarks with reliable distances, and the mean
+    standardised range error of one line's points (three or more)."""
+    edges = np.asarray(model.bins[1:-1])
+
+    def z(kind: str, measured: float, true: float) -> float:
+        _, bias, sigma, _ = model.tables(kind)
+        b = int(np.searchsorted(edges, true))
+        return float(np.clip((measured / true - 1 - bias[b]) / sigma[b], -4.0, 4.0))
+
+    objects, lines = [], []
+    for frames, camera in zip(paths, cameras, strict=True):
+        seen = []
+        for frame in frames:
+            percepts, scene = camera.perceive(frame), Scene(frame)
+            found: dict = {}
+            ball = scene.ball_view()
+            if percepts.ball is not None and ball is not None:
+                found["ball"] = z("ball", percepts.ball.distance, ball.distance)
+            views = {v.name: v for v in scene.landmark_views()}
+            for m in percepts.landmarks:
+                if m.distance_reliable and m.name in views:
+                    found[m.name] = z(m.kind, m.distance, views[m.name].distance)
+            xy = np.array([(p.x, p.y) for p in percepts.line_points]).reshape(-1, 2)
+            rows = line_point_matches(scene, xy)
+            _, bias, sigma, _ = model.tables("line_point")
+            b = np.searchsorted(edges, rows[:, 0])
+            zs = np.clip((rows[:, 1] - bias[b]) / sigma[b], -4.0, 4.0)
+            line_means = {
+                int(g): float(zs[rows[:, 2] == g].mean())
+                for g in np.unique(rows[:, 2])
+                if np.sum(rows[:, 2] == g) >= 3
+            }
+            seen.append((frame, found, line_means))
+        for i, (a, fa, la) in enumerate(seen):
+            for b_frame, fb, lb in seen[i + 1 :]:
+                c = view_change(a, b_frame)
+                objects += [(c, fa[k], fb[k]) for k in fa.keys() & fb.keys()]
+                lines += [(c, la[k], lb[k]) for k in la.keys() & lb.keys()]
+    return objects, lines
+
+
 def fully_in_view(view: View, width: int) -> bool:
     """Landmarks count as seen only with both sides in the image (the image mode needs
     the edges)."""

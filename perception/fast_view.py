@@ -129,6 +129,7 @@ class FastView:
         self._crossings = np.asarray(feats.crossings, dtype=float).reshape(-1, 2)
         self.crossing_kinds = feats.crossing_kinds
         self._segments = np.array([(*a, b[0] - a[0], b[1] - a[1]) for a, b in field.lines])
+        self.line_count = len(self._segments) + 1  # a line point's line: a segment, the circle
         (ccx, ccy), radius = field.circles[0]
         numbers = (
             k.fx, k.fy, k.cx, k.cy, k.width, k.height,

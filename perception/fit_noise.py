@@ -22,13 +22,15 @@ import numpy as np
 
 from perception.evaluate import (
     compare,
+    error_pairs,
     false_positives,
     line_point_matches,
     line_point_shared,
     random_frame,
+    random_walk,
 )
 from perception.geometric import GeometricPerception
-from perception.noise import DEFAULT_BINS, KINDS, MODEL_FILE, KindErrors, NoiseModel
+from perception.noise import DEFAULT_BINS, KINDS, MODEL_FILE, KindErrors, NoiseModel, Persistence
 from perception.pipeline import ImagePerception
 from perception.scanlines import ROW_STEP
 from perception.scene import Scene
@@ -97,7 +99,65 @@ def fit(frames: int = 1500, seed: int = 0) -> NoiseModel:
     model = NoiseModel(bins, kinds, LINE_MIN_WIDTH_PX, frames, rates)
     target = line_point_shared(line_errs, model)
     model.line_point_shared = round(_simulated_shared(target, model, situations, seed), 4)
+    model.object_persistence, model.line_persistence = _persistence(model, seed, frames // 8)
     return model
+
+
+def _persistence(model: NoiseModel, seed: int, walks: int) -> tuple[Persistence, Persistence]:
+    """How the image mode's errors last over ``walks`` short walks (``evaluate.random_walk``,
+    a lighting each): the objects' directly, the lines' shared errors by the slow share
+    whose geometric percepts of the same walks show the image mode's (their means over a
+    line's points dilute it, as ``_simulated_shared`` says)."""
+    rng = np.random.default_rng([seed, 7])
+    paths = [random_walk(rng, 4) for _ in range(walks)]
+    images = [ImagePerception(seed=seed * 1000 + i) for i in range(walks)]
+    objects, lines = error_pairs(paths, images, model)
+    slow, change = _decay_fit(objects)
+    objects_kept = Persistence(round(slow, 4), round(change, 4))
+    line_slow, line_change = _decay_fit(lines)
+
+    def shown(share: float) -> float:
+        trial = replace(model, line_persistence=Persistence(share, line_change))
+        cameras = [
+            GeometricPerception(noise=trial, seed=seed + i, lasting_errors=True)
+            for i in range(walks)
+        ]
+        return _decay_fit(error_pairs(paths, cameras, model)[1], line_change)[0]
+
+    lo, hi = 0.0, 0.95
+    for _ in range(7):  # to 0.01
+        mid = (lo + hi) / 2
+        lo, hi = (mid, hi) if shown(mid) < line_slow else (lo, mid)
+    return objects_kept, Persistence(round((lo + hi) / 2, 4), round(line_change, 4))
+
+
+CHANGE_BINS = (0.0, 0.01, 0.05, 0.1, 0.2, 0.35, 0.5, 0.8, 1.2, 2.0)
+
+
+def _decay_fit(pairs: list, change: float | None = None) -> tuple[float, float]:
+    """The slow share p and the view change s that fit corr(z, z') = p exp(-c / s) to the
+    pairs' correlations in bins of view change c (least squares, weighted by the bins'
+    counts, over a grid of s unless ``change`` is given)."""
+    if not pairs:
+        return 0.0, 0.0
+    c, z0, z1 = np.array(pairs).T
+    centres, corrs, counts = [], [], []
+    for lo, hi in zip(CHANGE_BINS, CHANGE_BINS[1:], strict=False):
+        sel = (c >= lo) & (c < hi)
+        if sel.sum() >= 30 and z0[sel].std() > 0 and z1[sel].std() > 0:
+            centres.append(float(np.mean(c[sel])))
+            corrs.append(float(np.corrcoef(z0[sel], z1[sel])[0, 1]))
+            counts.append(float(sel.sum()))
+    if not centres:
+        return 0.0, 0.0
+    x, r, w = np.array(centres), np.array(corrs), np.array(counts)
+    best = (np.inf, 0.0, 0.0)
+    for s in [change] if change else np.geomspace(0.01, 5.0, 200):
+        f = np.exp(-x / s)
+        p = float(np.clip(np.sum(w * r * f) / np.sum(w * f * f), 0.0, 0.95))
+        err = float(np.sum(w * (r - p * f) ** 2))
+        best = min(best, (err, p, float(s)))
+    return best[1], best[2]
 
 
 def _simulated_shared(target: float, model: NoiseModel, situations: list, seed: int) -> float:
@@ -180,6 +240,8 @@ def main(argv: list[str] | None = None) -> int:
         print(f"  {kind:10s} detect {e.detect}")
     print(f"  spurious percepts per frame: {model.false_rates}")
     print(f"  line points: share of error variance common to a line: {model.line_point_shared}")
+    print(f"  errors remembered between views: objects {model.object_persistence},")
+    print(f"    lines {model.line_persistence}")
     return 0
 
 

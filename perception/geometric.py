@@ -14,7 +14,12 @@ from perception.fast_view import (
     GOAL_POSTS,
     LANDMARKS,
     NUMBERS,
+    PAN,
+    PX,
+    PY,
     SEGMENTS,
+    THETA,
+    TILT,
     FastView,
     camera_error,
     look,
@@ -33,7 +38,17 @@ from perception.percepts import (
 from perception.scanlines import ROW_STEP
 from perception.scene import RobotLook
 from perception.view_lines import ScanGrid
-from perception.view_noise import MAX_SPURIOUS, SPURIOUS_KINDS, add_noise, random_state
+from perception.view_noise import (
+    MAX_SPURIOUS,
+    MEMORY_COLUMNS,
+    SPURIOUS_KINDS,
+    VIEW_HEADING,
+    VIEW_TILT,
+    VIEW_X,
+    VIEW_Y,
+    add_noise,
+    random_state,
+)
 from sim2d.controller import SensorFrame
 from sim2d.field import FieldGeometry
 
@@ -59,6 +74,12 @@ class GeometricPerception:
     ``perception.view_noise`` draws them). ``seed`` makes runs repeat. ``scan_step`` and
     ``row_step`` space the scan columns and rows (the image mode scans every 4th column and
     every 6th row); sparser scans give fewer line points in less time.
+
+    With ``lasting_errors`` a fitted slow share of each object's and each field line's error
+    is kept from frame to frame and forgotten as the view changes
+    (``NoiseModel.object_persistence`` and ``line_persistence``), as the image mode's errors
+    last. It is off by default: the world models are tuned on errors drawn afresh, and their
+    team ball does worse with lasting ones (see the README).
     """
 
     def __init__(
@@ -70,6 +91,7 @@ class GeometricPerception:
         intrinsics: CameraIntrinsics | None = None,
         look: RobotLook | None = None,
         row_step: int = ROW_STEP,
+        lasting_errors: bool = False,
     ) -> None:
         self.field = field or FieldGeometry()
         self.noise = noise or default_model()
@@ -90,6 +112,12 @@ class GeometricPerception:
             len(view.crossing_kinds),  # SPURIOUS_CODE
             view.points.shape[1],  # POINT_ROOM
             self.noise.line_point_shared,  # LINE_SHARED
+            # RECALL: view_noise.OBJECT_SLOW ... (slow shares of 0: no memory is kept)
+            self.noise.object_persistence.slow if lasting_errors else 0.0,
+            self.noise.object_persistence.view_change,
+            self.noise.line_persistence.slow if lasting_errors else 0.0,
+            self.noise.line_persistence.view_change,
+            1 + view.line_count,  # FIRST_OBJECT_ROW
             *matrix.shape,  # MATRIX_SHAPE
         )
         self._tables = pack(
@@ -100,6 +128,9 @@ class GeometricPerception:
         self._marks = [None] + [(name, kind) for kind, name in view.landmarks]
         self._crossing_kinds = (*view.crossing_kinds, *SPURIOUS_KINDS)
         self._fixed_room = 3 * (len(view.crossings) + MAX_SPURIOUS) + 2 * view.points.shape[1]
+        # the errors' memory (``view_noise.VIEW_X`` ...): the frame's view, then the lines'
+        # and the object rows' slow error parts, none drawn yet
+        self._memory = np.full((1 + view.line_count, MEMORY_COLUMNS), np.nan)
         self._grow(16)
 
     def _prepared_camera(self) -> object:
@@ -108,15 +139,17 @@ class GeometricPerception:
         from perception.kernel_entry import ADDRESS  # (compiled on its first import)
 
         context = (self._marks, self._first_robot, self._crossing_kinds, *PERCEPT_FIELDS)
-        arrays = (self._numbers, self._tables, self._state, self._out)
+        arrays = (self._numbers, self._tables, self._state, self._memory, self._out)
         return _percept_glue.prepare(ADDRESS, *arrays, context)
 
     def _grow(self, n_robots: int) -> None:
-        """Room in the output array for frames of up to ``n_robots`` robots."""
+        """Room in the output array and the memory for frames of up to ``n_robots`` robots."""
         self._numbers_room = FIRST_ROBOT_NUMBER + 3 * n_robots  # of ``FastView.frame_numbers``
         self._numbers = np.empty(self._numbers_room)  # (the C steps write them here)
         objects = self.view.first_robot + n_robots
         self._out = np.empty(5 * objects + self._fixed_room)
+        more = 1 + self.view.line_count + objects - len(self._memory)
+        self._memory = np.concatenate([self._memory, np.full((more, MEMORY_COLUMNS), np.nan)])
         self._glue_camera = None if _percept_glue is None else self._prepared_camera()
 
     def perceive(self, frame: SensorFrame) -> Percepts:
@@ -137,7 +170,9 @@ class GeometricPerception:
         numbers = self._frame_numbers(frame)
         if len(numbers) > self._numbers_room:
             self._grow((len(numbers) - FIRST_ROBOT_NUMBER) // 3)
-        n_obj, n_cross, n_pts = _percepts(numbers, self._tables, self._state, self._out)
+        n_obj, n_cross, n_pts = _percepts(
+            numbers, self._tables, self._state, self._memory, self._out
+        )
         if n_obj == -1:
             camera_error(frame, self.intrinsics)
         if n_obj < 0:
@@ -174,20 +209,25 @@ class GeometricPerception:
 OBJECT_KINDS, MATRIX, EDGES, SETTINGS = range(6, 10)
 # ``SETTINGS``: the model's rate of spurious crossings, the crossing row of the first
 # spurious kind, room for line points, the share of line points' errors common to a line,
-# the noise matrix's shape
-CROSSING_RATE, SPURIOUS_CODE, POINT_ROOM, LINE_SHARED, MATRIX_SHAPE = range(5)
+# how errors last (``view_noise.add_noise``'s five ``recall`` numbers), the noise matrix's
+# shape
+CROSSING_RATE, SPURIOUS_CODE, POINT_ROOM, LINE_SHARED, RECALL = range(5)
+MATRIX_SHAPE = RECALL + 5
 
 
 @kernel
 def _percepts(
-    frame: np.ndarray, tables: np.ndarray, state: np.ndarray, out: np.ndarray
-) -> tuple[int, int, int]:
+    frame: np.ndarray, tables: np.ndarray, state: np.ndarray, memory: np.ndarray,
+    out: np.ndarray,
+) -> tuple[int, int, int]:  # fmt: skip
     """``fast_view.look`` of a frame (``fast_view.FrameNumbers``), then
     ``view_noise.add_noise`` on what it saw: one kernel call a frame (-1 objects: a camera
     ``fast_view.camera_ok`` refuses). ``tables`` packs (``kernel_tools.pack``) the
-    view's tables and the noise model's. Writes into ``out`` the objects (row, distance,
-    bearing, cut, foot in image), the crossings (x, y, kind row), the line points' x, then
-    their y; returns their counts (-2 objects: ``out`` is too short for them)."""
+    view's tables and the noise model's; ``memory`` keeps the slow parts of the errors
+    (``view_noise.recalled``), its row 0 the frame's view. Writes into ``out`` the objects
+    (row, distance, bearing, cut, foot in image), the crossings (x, y, kind row), the line
+    points' x, then their y; returns their counts (-2 objects: ``out`` is too short for
+    them)."""
     t = np.int64(0)  # table numbers t + i are no literals: one compiled unpack for all
     settings = unpack(tables, t + SETTINGS)[0]
     s = MATRIX_SHAPE
@@ -205,14 +245,17 @@ def _percepts(
     )  # fmt: skip
     if n_obj < 0:
         return n_obj, n_cross, n_pts
+    view = memory[0]
+    view[VIEW_X], view[VIEW_Y] = frame[PX], frame[PY]
+    view[VIEW_HEADING], view[VIEW_TILT] = frame[THETA] + frame[PAN], frame[TILT]
     objects_out = np.empty((n_obj, 5))
     crossings_out = np.empty((n_cross + MAX_SPURIOUS, 3))
     points_out = np.empty((2, n_pts))
     m_obj, m_cross, m_pts = add_noise(
         n_obj, objects, unpack(tables, t + OBJECT_KINDS)[0], n_cross, seen_crossings, n_pts,
         points, matrix, unpack(tables, t + EDGES)[0], settings[CROSSING_RATE],
-        int(settings[SPURIOUS_CODE]), settings[LINE_SHARED], state, objects_out,
-        crossings_out, points_out,
+        int(settings[SPURIOUS_CODE]), settings[LINE_SHARED], settings[RECALL : RECALL + 5],
+        state, memory, objects_out, crossings_out, points_out,
     )  # fmt: skip
     if 5 * m_obj + 3 * m_cross + 2 * m_pts > len(out):
         return -2, 0, 0  # (the callers size ``out`` for this never to happen)

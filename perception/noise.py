@@ -12,6 +12,7 @@ JSON layout (``noise_model.json``)::
      "false_rates": {"crossing": 0.2},     # spurious percepts per frame (crossings:
                                            # per frame with line points)
      "line_point_shared": 0.4,             # of a line's points' error variance, shared
+     "persistence": {"objects": {"slow": 0.4, "view_change": 0.3}, "lines": {...}},
      "kinds": {"ball": {"detect": [...], "dist_bias": [...], "dist_sigma": [...],
                         "bearing_sigma": [...]}, ...}}   # n values each
 
@@ -19,12 +20,17 @@ Kinds: ball, goal, post, beacon, robot, crossing, line_point. A measured distanc
 ``d * (1 + bias + sigma * N(0, 1))``; spreads are robust (1.4826 x median absolute deviation).
 The line points of one field line in one frame err together in part: ``line_point_shared``
 is the share of their error variance they have in common (one normal draw per line and
-frame; the image mode finds all of a line's points on the same blurred edges).
+frame; the image mode finds all of a line's points on the same blurred edges). Errors also
+last from frame to frame while the view changes little, since they depend on the view: of an
+object's error variance (ball, landmarks, robots), and of a line's shared error, a ``slow``
+share is remembered, correlated by exp(-c / ``view_change``) between two frames whose
+camera turned and tilted by c rad and walked c m in all (``Persistence``).
 """
 
 from __future__ import annotations
 
 import json
+import math
 from dataclasses import asdict, dataclass, field
 from functools import lru_cache
 from pathlib import Path
@@ -38,6 +44,24 @@ DEFAULT_BINS = (0.0, 0.5, 1.0, 1.5, 2.0, 3.0, 4.0, 5.0, 8.0)
 
 class NoiseModelError(ValueError):
     pass
+
+
+@dataclass
+class Persistence:
+    """How errors last: a ``slow`` share of their variance is remembered between frames,
+    correlated by exp(-c / ``view_change``) for a camera that turned and tilted by c rad
+    and walked c m in all (0: drawn afresh every frame)."""
+
+    slow: float = 0.0
+    view_change: float = 0.0
+
+    def check(self, name: str) -> None:
+        if not 0.0 <= self.slow < 1.0:
+            raise NoiseModelError(f"noise model {name}.slow={self.slow!r}: need a share in [0, 1)")
+        if not 0.0 <= self.view_change < math.inf:
+            raise NoiseModelError(
+                f"noise model {name}.view_change={self.view_change!r}: need a change >= 0"
+            )
 
 
 @dataclass
@@ -63,12 +87,16 @@ class NoiseModel:
     # spurious percepts per frame; crossings per frame with line points (lines must meet)
     false_rates: dict[str, float] = field(default_factory=dict)
     line_point_shared: float = 0.0  # of a line's points' error variance in one frame
+    object_persistence: Persistence = field(default_factory=Persistence)
+    line_persistence: Persistence = field(default_factory=Persistence)  # of the shared part
 
     def __post_init__(self) -> None:
         if not 0.0 <= self.line_point_shared < 1.0:
             raise NoiseModelError(
                 f"noise model line_point_shared={self.line_point_shared!r}: need a share in [0, 1)"
             )
+        self.object_persistence.check("persistence.objects")
+        self.line_persistence.check("persistence.lines")
         n = len(self.bins) - 1
         if n < 1 or any(b1 <= b0 for b0, b1 in zip(self.bins, self.bins[1:], strict=False)):
             raise NoiseModelError(f"noise model bins={self.bins}: need increasing edges")
@@ -98,6 +126,10 @@ class NoiseModel:
             "frames": self.frames,
             "false_rates": self.false_rates,
             "line_point_shared": self.line_point_shared,
+            "persistence": {
+                "objects": asdict(self.object_persistence),
+                "lines": asdict(self.line_persistence),
+            },
             "kinds": {k: asdict(v) for k, v in self.kinds.items()},
         }
         return json.dumps(data, indent=1)
@@ -111,6 +143,7 @@ class NoiseModel:
         try:
             data = json.loads(path.read_text())
             kinds = {k: KindErrors(**v) for k, v in data["kinds"].items()}
+            persistence = data.get("persistence", {})
             return cls(
                 bins=[float(b) for b in data["bins"]],
                 kinds=kinds,
@@ -118,6 +151,8 @@ class NoiseModel:
                 frames=int(data.get("frames", 0)),
                 false_rates={k: float(v) for k, v in data.get("false_rates", {}).items()},
                 line_point_shared=float(data.get("line_point_shared", 0.0)),
+                object_persistence=Persistence(**persistence.get("objects", {})),
+                line_persistence=Persistence(**persistence.get("lines", {})),
             )
         except (OSError, ValueError, KeyError, TypeError) as exc:
             raise NoiseModelError(f"{path}: not a noise model ({exc})") from exc

@@ -10,7 +10,7 @@
  * the reference, and uses them when this module was not built; tests check that both give
  * equal percepts.
  *
- * prepare(address, numbers, tables, state, out, context) checks a camera's arrays and
+ * prepare(address, numbers, tables, state, memory, out, context) checks a camera's arrays and
  * percept classes once and returns them as a capsule; perceive(frame, capsule) returns the
  * frame's Percepts; None when the kernel refuses the camera (the caller raises the camera's
  * error); or, when `numbers` has no room for the frame's robots, the number of robots to make
@@ -32,10 +32,10 @@
 #define CROSSING_COLUMNS 3 /* x, y, kind row */
 #define PERCEPT_CLASSES 6  /* ball, landmark, robot, crossing, line points, percepts */
 
-/* perception.kernel_entry: frame, its length, tables, their length, random state, out, its
- * length, and the three counts written back */
+/* perception.kernel_entry: frame, its length, tables, their length, random state, the errors'
+ * memory, its length, out, its length, and the three counts written back */
 typedef void (*kernel_fn)(double *, long long, double *, long long, unsigned long long *,
-                          double *, long long, long long *);
+                          double *, long long, double *, long long, long long *);
 
 static PyObject *s_pose, *s_head, *s_ball, *s_robots, *s_x, *s_y, *s_theta, *s_camera_height,
     *s_pan, *s_tilt, *s_penalized, *s_id, *s_team, *s_time;
@@ -163,7 +163,7 @@ typedef struct {
 /* What prepare() checked once: the kernel, its arrays, and how to make the percepts */
 typedef struct {
     kernel_fn kernel;
-    Array numbers, tables, state, out;
+    Array numbers, tables, state, memory, out;
     PyObject *landmarks, *crossing_kinds; /* tuples, held */
     Py_ssize_t first_robot;
     Class classes[PERCEPT_CLASSES]; /* types held */
@@ -178,6 +178,7 @@ static void release_camera(PyObject *capsule) {
     Py_XDECREF(camera->numbers.array);
     Py_XDECREF(camera->tables.array);
     Py_XDECREF(camera->state.array);
+    Py_XDECREF(camera->memory.array);
     Py_XDECREF(camera->out.array);
     Py_XDECREF(camera->landmarks);
     Py_XDECREF(camera->crossing_kinds);
@@ -234,8 +235,9 @@ static int hold_class(PyObject *pair, int i, Class *cls) {
 
 static PyObject *prepare(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
     (void)self;
-    if (nargs != 6) {
-        PyErr_SetString(PyExc_TypeError, "prepare(address, numbers, tables, state, out, context)");
+    if (nargs != 7) {
+        PyErr_SetString(PyExc_TypeError,
+                        "prepare(address, numbers, tables, state, memory, out, context)");
         return NULL;
     }
     Camera *camera = PyMem_Calloc(1, sizeof(Camera));
@@ -246,7 +248,7 @@ static PyObject *prepare(PyObject *self, PyObject *const *args, Py_ssize_t nargs
         PyMem_Free(camera);
         return NULL;
     }
-    PyObject *context = args[5];
+    PyObject *context = args[6];
     camera->kernel = (kernel_fn)PyLong_AsVoidPtr(args[0]);
     if (camera->kernel == NULL) {
         if (!PyErr_Occurred())
@@ -256,7 +258,8 @@ static PyObject *prepare(PyObject *self, PyObject *const *args, Py_ssize_t nargs
     if (hold_array(args[1], &camera->numbers, 1, "numbers") < 0 ||
         hold_array(args[2], &camera->tables, 0, "tables") < 0 ||
         hold_array(args[3], &camera->state, 1, "state") < 0 ||
-        hold_array(args[4], &camera->out, 1, "out") < 0)
+        hold_array(args[4], &camera->memory, 1, "memory") < 0 ||
+        hold_array(args[5], &camera->out, 1, "out") < 0)
         goto fail;
     if (camera->state.length != 4) {
         PyErr_SetString(PyExc_ValueError, "state: need four 64-bit words");
@@ -451,7 +454,8 @@ static PyObject *perceive(PyObject *self, PyObject *const *args, Py_ssize_t narg
     long long counts[3];
     double *out = camera->out.data;
     camera->kernel(numbers, count, camera->tables.data, camera->tables.length,
-                   camera->state.data, out, camera->out.length, counts);
+                   camera->state.data, camera->memory.data, camera->memory.length, out,
+                   camera->out.length, counts);
     if (counts[0] == -1)
         Py_RETURN_NONE;
     if (counts[0] < 0 || counts[1] < 0 || counts[2] < 0 ||
@@ -465,7 +469,7 @@ static PyObject *perceive(PyObject *self, PyObject *const *args, Py_ssize_t narg
 
 static PyMethodDef methods[] = {
     {"prepare", (PyCFunction)(void (*)(void))prepare, METH_FASTCALL,
-     "prepare(address, numbers, tables, state, out, context) -> camera: see the source"},
+     "prepare(address, numbers, tables, state, memory, out, context) -> camera"},
     {"perceive", (PyCFunction)(void (*)(void))perceive, METH_FASTCALL,
      "perceive(frame, camera) -> Percepts, None or a robot count: see the source"},
     {NULL, NULL, 0, NULL},

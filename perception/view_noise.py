@@ -25,6 +25,14 @@ from perception.noise import KINDS
 # noise model kinds: rows of ``NoiseModel.matrix``
 ROBOT, CROSSING, LINE_POINT = (KINDS.index(k) for k in ("robot", "crossing", "line_point"))
 DETECT, BIAS, SIGMA, BEARING_SIGMA = range(4)
+# ``memory``: row 0 holds the frame's view (camera x, y, heading = theta + pan, tilt); each
+# later row a feature's slow error parts (distance, bearing) and the view they were drawn in
+VIEW_X, VIEW_Y, VIEW_HEADING, VIEW_TILT, SLOW_D, SLOW_B = range(6)
+MEMORY_COLUMNS = 6
+# ``add_noise``'s ``recall``: the objects' slow share of error variance and the view change
+# over which it is forgotten, the same for the lines' shared errors, the memory row of
+# object row 0
+OBJECT_SLOW, OBJECT_CHANGE, LINE_SLOW, LINE_CHANGE, FIRST_OBJECT_ROW = range(5)
 MAX_SPURIOUS = 20  # spurious crossings in one frame at the most
 SPURIOUS_KINDS = ("L", "T", "X")
 
@@ -123,19 +131,49 @@ def turn(angle: float) -> tuple[float, float]:
 
 
 @kernel
+def recalled(memory: np.ndarray, row: int, change: float, state: np.ndarray) -> tuple[float, float]:
+    """The slow parts (distance, bearing; N(0, 1) each) of the error of ``memory`` row
+    ``row``, moved on from the view they were last drawn in to the frame's (row 0):
+    correlated by exp(-c / change), c the camera's turn and tilt (rad) plus its walk (m)
+    between the two views; drawn afresh the first time."""
+    view = memory[0]
+    last = memory[row]
+    c = (
+        abs((view[VIEW_HEADING] - last[VIEW_HEADING] + math.pi) % (2 * math.pi) - math.pi)
+        + abs(view[VIEW_TILT] - last[VIEW_TILT])
+        + math.hypot(view[VIEW_X] - last[VIEW_X], view[VIEW_Y] - last[VIEW_Y])
+    )
+    zd, zb = normal(state), normal(state)
+    if change > 0.0 and not math.isnan(c):  # (nan: never drawn)
+        rho = math.exp(-c / change)
+        fresh = math.sqrt(1.0 - rho * rho)
+        zd, zb = rho * last[SLOW_D] + fresh * zd, rho * last[SLOW_B] + fresh * zb
+    for j in range(SLOW_D):
+        last[j] = view[j]
+    last[SLOW_D], last[SLOW_B] = zd, zb
+    return zd, zb
+
+
+@kernel
 def measured(
-    x: float, y: float, errors: np.ndarray, edges: np.ndarray, state: np.ndarray
-) -> tuple[bool, float, float]:
+    x: float, y: float, errors: np.ndarray, edges: np.ndarray, state: np.ndarray,
+    memory: np.ndarray, row: int, slow: float, change: float,
+) -> tuple[bool, float, float]:  # fmt: skip
     """Whether a feature at body (x, y) whose kind has ``errors`` (the noise model's rows of
-    its kind) is detected, and its noisy distance and bearing (in [-pi, pi))."""
+    its kind) is detected, and its noisy distance and bearing (in [-pi, pi)). A ``slow``
+    share of the errors' variance is the feature's memory row (``recalled``)."""
     dist = math.hypot(x, y)
-    row = errors[distance_bin(edges, dist)]
-    if uniform(state) >= row[DETECT]:
+    e = errors[distance_bin(edges, dist)]
+    if uniform(state) >= e[DETECT]:
         return False, 0.0, 0.0
-    z0 = normal(state)
-    b = math.atan2(y, x) + row[BEARING_SIGMA] * normal(state)
+    z0, z1 = normal(state), normal(state)
+    if slow > 0.0:
+        zd, zb = recalled(memory, row, change, state)
+        keep, own = math.sqrt(slow), math.sqrt(1.0 - slow)
+        z0, z1 = keep * zd + own * z0, keep * zb + own * z1
+    b = math.atan2(y, x) + e[BEARING_SIGMA] * z1
     b = (b + math.pi) % (2 * math.pi) - math.pi
-    return True, max(dist * (1 + row[BIAS] + row[SIGMA] * z0), 0.0), b
+    return True, max(dist * (1 + e[BIAS] + e[SIGMA] * z0), 0.0), b
 
 
 @kernel
@@ -143,13 +181,15 @@ def add_noise(
     n_obj: int, objects: np.ndarray, object_kinds: np.ndarray, n_cross: int,
     crossings: np.ndarray, n_pts: int, points: np.ndarray, matrix: np.ndarray,
     edges: np.ndarray, crossing_rate: float, spurious_code: int, line_shared: float,
-    state: np.ndarray, objects_out: np.ndarray, crossings_out: np.ndarray,
-    points_out: np.ndarray,
+    recall: np.ndarray, state: np.ndarray, memory: np.ndarray, objects_out: np.ndarray,
+    crossings_out: np.ndarray, points_out: np.ndarray,
 ) -> tuple[int, int, int]:  # fmt: skip
     """The percepts of a fast view's arrays (``FastView.look_at``) with the model's errors.
 
     ``object_kinds`` gives the noise kind of each object row (rows past its end are robots;
-    floats: it travels in a float table).
+    floats: it travels in a float table). ``recall`` holds the slow shares of the objects'
+    and the lines' errors and the view changes that forget them (``OBJECT_SLOW`` ...) and
+    the ``memory`` row of object row 0; the lines' rows come first, from row 1.
     Writes objects as row, distance, bearing, cut, foot in image; crossings as body x, y and
     their row among the field's crossings, or ``spurious_code + i`` for a spurious one of
     ``SPURIOUS_KINDS[i]``; line points (``points`` columns: x, y and the line each is on)
@@ -159,18 +199,24 @@ def add_noise(
     for i in range(n_obj):
         row = int(objects[i, 0])
         kind = int(object_kinds[row]) if row < len(object_kinds) else ROBOT
-        seen, d, b = measured(objects[i, 1], objects[i, 2], matrix[kind], edges, state)
+        seen, d, b = measured(
+            objects[i, 1], objects[i, 2], matrix[kind], edges, state, memory,
+            int(recall[FIRST_OBJECT_ROW]) + row, recall[OBJECT_SLOW], recall[OBJECT_CHANGE],
+        )  # fmt: skip
         if seen:
             set_row(objects_out, m_obj, (objects[i, 0], d, b, objects[i, 3], objects[i, 4]))
             m_obj += 1
     m_cross = np.int64(0)
     for i in range(n_cross):
         x, y = crossings[i, 0], crossings[i, 1]
-        seen, d, b = measured(x, y, matrix[CROSSING], edges, state)
+        seen, d, b = measured(x, y, matrix[CROSSING], edges, state, memory, 0, 0.0, 0.0)
         if seen:
             set_row(crossings_out, m_cross, (d * math.cos(b), d * math.sin(b), crossings[i, 2]))
             m_cross += 1
-    m_pts = _line_points(n_pts, points, matrix[LINE_POINT], edges, line_shared, state, points_out)
+    m_pts = _line_points(
+        n_pts, points, matrix[LINE_POINT], edges, line_shared, recall[LINE_SLOW],
+        recall[LINE_CHANGE], state, memory, points_out,
+    )  # fmt: skip
     if crossing_rate > 0 and m_pts:
         m_cross = _spurious(
             crossing_rate, spurious_code, m_pts, points_out, state, crossings_out, m_cross
@@ -181,11 +227,12 @@ def add_noise(
 @kernel
 def _line_points(
     n: int, points: np.ndarray, rows: np.ndarray, edges: np.ndarray, shared: float,
-    state: np.ndarray, out: np.ndarray,
+    slow: float, change: float, state: np.ndarray, memory: np.ndarray, out: np.ndarray,
 ) -> int:  # fmt: skip
     """The detected line points with their errors: a distance error scales the point, a
     bearing error turns it about the camera's foot. ``points`` rows are x, y and the line
-    each is on; a ``shared`` share of the distance error's variance is the line's. (Bins by
+    each is on; a ``shared`` share of the distance error's variance is the line's, and of
+    that a ``slow`` share is the line's memory row (1 + line: ``recalled``). (Bins by
     squared distance: a hundred square roots less.)"""
     squared_edges = edges * edges
     common, own = math.sqrt(shared), math.sqrt(1.0 - shared)
@@ -203,6 +250,9 @@ def _line_points(
         line = int(points[2, i])
         if math.isnan(line_z[line]):
             line_z[line] = normal(state)
+            if slow > 0.0:
+                zd = recalled(memory, 1 + line, change, state)[0]
+                line_z[line] = math.sqrt(slow) * zd + math.sqrt(1.0 - slow) * line_z[line]
         z = common * line_z[line] + own * normal(state)
         scale = max(1.0 + rows[b, BIAS] + rows[b, SIGMA] * z, 0.0)
         c, s = turn(rows[b, BEARING_SIGMA] * normal(state))

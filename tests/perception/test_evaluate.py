@@ -5,8 +5,15 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import pytest
 
-from perception.evaluate import gross_landmark_errors, line_point_matches, shared_error_share
+from perception.evaluate import (
+    gross_landmark_errors,
+    line_point_matches,
+    random_walk,
+    shared_error_share,
+    view_change,
+)
 from perception.percepts import LandmarkPercept, Percepts
 from perception.scene import Scene
 from sim2d.controller import HeadState, Pose2D, SensorFrame
@@ -59,3 +66,14 @@ def test_line_points_are_matched_to_their_field_line(frame):
     matches = line_point_matches(scene, np.vstack([on_halfway, on_circle]))
     assert matches[:, 2].tolist() == [halfway, halfway, len(lines)]
     assert np.allclose(matches[:, 1], 0.0, atol=1e-9)
+
+
+def test_a_random_walk_moves_one_robot_smoothly():
+    rng = np.random.default_rng(2)
+    for _ in range(20):
+        frames = random_walk(rng, 4)
+        assert [f.time for f in frames] == pytest.approx([1.0, 1.1, 1.2, 1.3])
+        steps = [view_change(a, b) for a, b in zip(frames, frames[1:], strict=False)]
+        assert max(steps) < 0.25  # turn, tilt and walk of one step
+        assert frames[0].robots[1:] == frames[-1].robots[1:] and frames[0].ball == frames[-1].ball
+        assert all(f.robots[0].pose == f.pose for f in frames)

@@ -1,4 +1,5 @@
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -7,8 +8,9 @@ from perception import geometric
 from perception.camera import CameraError
 from perception.evaluate import random_frame, shared_error_share
 from perception.geometric import GeometricPerception
-from perception.noise import KindErrors, NoiseModel, default_errors
+from perception.noise import KindErrors, NoiseModel, Persistence, default_errors
 from perception.percepts import Percepts
+from perception.scene import Scene
 from sim2d.controller import HeadState, SensorFrame
 
 
@@ -131,6 +133,40 @@ def test_the_points_of_one_line_share_the_models_part_of_their_error(shared):
     assert len(errors) > 4000
     assert abs(shared_error_share(per_frame) - shared) < 0.06
     assert abs(np.std(errors) - 1.0) < 0.08
+
+
+def _ball_error_pairs(model: NoiseModel, turn: float) -> np.ndarray:
+    """The ball's relative distance errors in two frames of one robot whose camera turned
+    by ``turn`` rad between them (a new camera for each of 1500 robots)."""
+    rng, pairs = np.random.default_rng(8), []
+    for i in range(1500):
+        first = random_frame(rng)
+        while Scene(first).ball_view() is None:
+            first = random_frame(rng)
+        head = replace(first.head, pan=first.head.pan + turn)
+        second = replace(first, time=first.time + 0.1, head=head)
+        camera, errors = GeometricPerception(noise=model, seed=i, lasting_errors=True), []
+        for frame in (first, second):
+            ball, true = camera.perceive(frame).ball, Scene(frame).ball_view()
+            errors.append(
+                np.nan if ball is None or true is None else ball.distance / true.distance - 1
+            )
+        pairs.append(errors)
+    pairs = np.array(pairs)
+    return pairs[~np.isnan(pairs).any(axis=1)]
+
+
+def test_errors_are_remembered_while_the_view_changes_little():
+    """A slow share of an object's error is kept between frames, forgotten as the camera
+    turns (``Persistence``); without it every frame draws afresh."""
+    model = model_with("ball", detect=1.0, bias=0.0, sigma=0.05, bearing=0.0)
+    model.object_persistence = Persistence(slow=0.8, view_change=0.2)
+    same = np.corrcoef(_ball_error_pairs(model, 0.0).T)[0, 1]
+    turned = np.corrcoef(_ball_error_pairs(model, 0.2).T)[0, 1]
+    assert abs(same - 0.8) < 0.06
+    assert abs(turned - 0.8 * math.exp(-1.0)) < 0.08
+    model.object_persistence = Persistence()
+    assert abs(np.corrcoef(_ball_error_pairs(model, 0.0).T)[0, 1]) < 0.07
 
 
 def test_ball_misses_and_bearing_errors_follow_the_model():

@@ -6,7 +6,7 @@ import pytest
 from perception.evaluate import compare, random_frame
 from perception.fit_noise import main as fit_main
 from perception.geometric import GeometricPerception
-from perception.noise import KINDS, NoiseModel, NoiseModelError, default_model
+from perception.noise import KINDS, NoiseModel, NoiseModelError, Persistence, default_model
 from perception.scene import Scene
 
 
@@ -52,6 +52,21 @@ def test_the_shared_share_of_line_point_errors_is_kept_and_checked(tmp_path):
     for share in (-0.1, 1.0, float("nan")):
         with pytest.raises(NoiseModelError, match="line_point_shared"):
             NoiseModel(line_point_shared=share)
+
+
+def test_how_errors_last_is_fitted_kept_and_checked(tmp_path):
+    model = default_model()
+    for kept in (model.object_persistence, model.line_persistence):
+        assert 0.3 < kept.slow < 1.0 and 0.05 < kept.view_change < 2.0  # fitted
+    path = tmp_path / "model.json"
+    model.save(path)
+    loaded = NoiseModel.load(path)
+    assert loaded.object_persistence == model.object_persistence
+    assert loaded.line_persistence == model.line_persistence
+    with pytest.raises(NoiseModelError, match="persistence.objects.slow"):
+        NoiseModel(object_persistence=Persistence(slow=1.0))
+    with pytest.raises(NoiseModelError, match="persistence.lines.view_change"):
+        NoiseModel(line_persistence=Persistence(view_change=-1.0))
 
 
 def test_inconsistent_bins_are_rejected():

@@ -32,17 +32,20 @@ def crowded(frame: SensorFrame, n: int, rng: np.random.Generator) -> SensorFrame
     return dataclasses.replace(frame, robots=frame.robots + extra)
 
 
-def test_c_steps_give_the_python_steps_percepts_and_random_stream():
+@pytest.mark.parametrize("lasting", [False, True])
+def test_c_steps_give_the_python_steps_percepts_and_random_stream(lasting):
     rng = np.random.default_rng(11)
     frames = [random_frame(rng) for _ in range(400)]
     frames += [crowded(random_frame(rng), n, rng) for n in (2, 13, 30, 5)]  # beyond 16 robots
-    c_steps, python_steps = GeometricPerception(seed=4), GeometricPerception(seed=4)
+    c_steps = GeometricPerception(seed=4, lasting_errors=lasting)
+    python_steps = GeometricPerception(seed=4, lasting_errors=lasting)
     for frame in frames:
         made, reference = c_steps.perceive(frame), python_steps.perceive_in_python(frame)
         assert made == reference
         assert type(made.line_points) is type(reference.line_points)
         assert [type(m) for m in made.landmarks] == [type(m) for m in reference.landmarks]
     assert np.array_equal(c_steps._state, python_steps._state)
+    assert np.array_equal(c_steps._memory, python_steps._memory, equal_nan=True)
     assert sum(len(p.robots) for p in map(c_steps.perceive, frames[-4:])) > 0
 
 
@@ -110,7 +113,7 @@ def test_nan_numbers_reach_the_kernel_as_in_python():
 
 def test_prepare_refuses_what_it_cannot_use():
     geo = GeometricPerception()
-    arrays = (geo._numbers, geo._tables, geo._state, geo._out)
+    arrays = (geo._numbers, geo._tables, geo._state, geo._memory, geo._out)
     context = (geo._marks, geo._first_robot, geo._crossing_kinds)
 
     def fields(cls):
@@ -134,7 +137,7 @@ def test_prepare_refuses_what_it_cannot_use():
     bad = [
         ((0, *arrays, (*context, *percept_classes)), ValueError, "address"),
         ((ADDRESS, "numbers", *arrays[1:], (*context, *percept_classes)), TypeError, "bytes-like"),
-        ((ADDRESS, *arrays[:2], np.zeros(3, np.uint64), arrays[3], (*context, *percept_classes)),
+        ((ADDRESS, *arrays[:2], np.zeros(3, np.uint64), *arrays[3:], (*context, *percept_classes)),
          ValueError, "state"),
         ((ADDRESS, np.zeros(4, np.int32), *arrays[1:], (*context, *percept_classes)),
          TypeError, "numbers"),
@@ -153,7 +156,7 @@ def test_prepare_refuses_what_it_cannot_use():
             glue.prepare(*args)
     with pytest.raises(ValueError):
         glue.perceive(random_frame(np.random.default_rng(0)), "not a camera")
-    short = glue.prepare(ADDRESS, *arrays[:3], np.empty(4), (*context, *percept_classes))
+    short = glue.prepare(ADDRESS, *arrays[:4], np.empty(4), (*context, *percept_classes))
     frames = [random_frame(np.random.default_rng(i)) for i in range(20)]
     with pytest.raises(RuntimeError, match="past its output"):  # the kernel writes nothing
         for frame in frames:

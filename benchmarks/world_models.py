@@ -1,12 +1,13 @@
 """World-model figures on seeded runs: MCI vs particle localisation, team ball, kidnap recovery.
 
 Percepts come from ``perception.geometric`` (the fast camera mode with its fitted noise model;
-``--perception image`` renders the images and runs the vision instead) on true poses of robots
-walking to random waypoints with noisy odometry; the world models' expected noise is read from
-the same noise model. Prints a table, then one JSON line.
+``--perception image`` renders the images and runs the vision instead; ``geometric-lasting``
+keeps a slow share of the errors from frame to frame, as the image mode's errors last) on
+true poses of robots walking to random waypoints with noisy odometry; the world models'
+expected noise is read from the same noise model. Prints a table, then one JSON line.
 
     .venv/bin/python benchmarks/world_models.py [--seconds 40] [--seeds 4] [--first-seed 1]
-        [--kidnaps 5] [--perception geometric|image]
+        [--kidnaps 5] [--perception geometric|geometric-lasting|image]
 """
 
 from __future__ import annotations
@@ -18,6 +19,7 @@ import statistics
 import sys
 import time
 from dataclasses import dataclass, replace
+from functools import partial
 from pathlib import Path
 
 # this folder holds scripts named like the packages (perception.py): import the packages
@@ -117,7 +119,11 @@ class Recording:
     ticks: list[tuple[tuple[float, float], list[tuple[Percepts, Pose2D, Pose2D]]]]
 
 
-CAMERAS = {"geometric": GeometricPerception, "image": ImagePerception}
+CAMERAS = {
+    "geometric": GeometricPerception,
+    "geometric-lasting": partial(GeometricPerception, lasting_errors=True),  # errors that last
+    "image": ImagePerception,
+}
 
 
 def record(seconds: float, seed: int, robots: int = 4, camera: str = "geometric") -> Recording:

@@ -20,6 +20,7 @@ from behaviors.match import (
     run_match,
     run_tournament,
 )
+from behaviors.sensors import PERCEPTION_MODES
 from sim2d.config import ConfigError
 
 
@@ -32,7 +33,7 @@ def _common(p: argparse.ArgumentParser) -> None:
     p.add_argument("--halves", type=int, default=2, help="halves (default 2)")
     p.add_argument(
         "--perception",
-        choices=("geometric", "image"),
+        choices=PERCEPTION_MODES,
         default="geometric",
         help="camera mode (default geometric)",
     )

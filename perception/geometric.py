@@ -97,6 +97,7 @@ class GeometricPerception:
         self.noise = noise or default_model()
         self.intrinsics = intrinsics or CameraIntrinsics()
         self.look = look or RobotLook()
+        self.lasting_errors = lasting_errors
         if isinstance(scan_step, bool) or not isinstance(scan_step, int) or scan_step < 1:
             raise ValueError(f"scan_step={scan_step!r}: need a whole number of pixels >= 1")
         self.columns = np.arange(scan_step // 2, self.intrinsics.width, scan_step) + 0.5

@@ -1,6 +1,7 @@
 """Does coordination pay? The XABSL team against the same team without roles or passes.
 
     .venv/bin/python benchmarks/coordination.py [--matches 20] [--duration 120] [--jobs 2]
+        [--first-seed 1] [--perception geometric|geometric-lasting|image]
 
 ``behaviors/soccer`` (capacity roles: one striker, one supporter, two defenders; synchronized
 pass play) plays ``behaviors/soccer_chase`` (the same options with capacities and
@@ -35,6 +36,7 @@ import warnings  # noqa: E402
 
 from behaviors.build import CHASE_BEHAVIOR, DEFAULT_BEHAVIOR  # noqa: E402
 from behaviors.match import MatchSpec, run_tournament  # noqa: E402
+from behaviors.sensors import PERCEPTION_MODES  # noqa: E402
 
 
 def main() -> int:
@@ -44,18 +46,26 @@ def main() -> int:
     p.add_argument("--duration", type=float, default=120.0, help="playing seconds per match")
     p.add_argument("--jobs", type=int, default=2)
     p.add_argument("--first-seed", type=int, default=1)
+    p.add_argument("--perception", choices=PERCEPTION_MODES, default="geometric")
     ns = p.parse_args()
     coordinated, chase = str(DEFAULT_BEHAVIOR), str(CHASE_BEHAVIOR)
     specs = []
     for i in range(ns.matches):
         seed = ns.first_seed + i
         home, away = (coordinated, chase) if i % 2 == 0 else (chase, coordinated)
-        specs.append(MatchSpec(home=home, away=away, seed=seed, duration=ns.duration))
+        specs.append(
+            MatchSpec(
+                home=home, away=away, seed=seed, duration=ns.duration, perception=ns.perception
+            )
+        )
     started = time.perf_counter()
     reports = run_tournament(specs, jobs=ns.jobs)
     wall = time.perf_counter() - started
 
-    print(f"\n{ns.matches} matches of {ns.duration:.0f} s playing time (2 halves), {wall:.0f} s")
+    print(
+        f"\n{ns.matches} matches of {ns.duration:.0f} s playing time (2 halves), "
+        f"{ns.perception} perception, {wall:.0f} s"
+    )
     print(
         f"{'seed':>5} {'coord':>6} {'score':>7} {'passes':>7} {'multi-striker':>14} "
         f"{'chase baseline':>15}"

@@ -1,10 +1,13 @@
 """The soccer agent: one robot's cognition loop, a ``sim2d`` controller.
 
-Each cognition tick: perception (camera percepts and acoustic detections) -> world models (own
-ball, team ball from the teammates' messages, localisation, teammates) -> input symbols ->
-XABSL engine cycle (with the teammates' cooperative messages and a priority from the approach
-cost to the ball) -> the basic behaviours' requests become walk, head, kick and sound commands ->
-the outgoing team message.
+:meth:`SoccerAgent.step` runs every simulator tick. When a cognition cycle is due
+(:meth:`SoccerAgent.cycle`): perception (camera percepts and acoustic detections) -> world
+models (own ball, team ball from the teammates' messages, localisation, teammates) -> input
+symbols (:mod:`behaviors.inputs`, pass selection in :mod:`behaviors.passing`) -> XABSL engine
+cycle (with the teammates' cooperative states, :mod:`behaviors.cooperation`, and a priority from
+the approach cost to the ball) -> the basic behaviours' requests become walk, head and kick
+commands (:mod:`behaviors.commands`) -> sound and the outgoing team message. Between cycles
+motion runs on the last requests. The tuning numbers are :class:`AgentOptions`.
 
 Only perception's sensor models read ``Observation.sensors`` (the ground truth they simulate
 sensors from); behaviour and world models see percepts, odometry and messages.
@@ -14,58 +17,41 @@ from __future__ import annotations
 
 import math
 import time as wallclock
-from dataclasses import dataclass
-from typing import Any
 
-from behaviors import motion as walk
-from behaviors.bindings import SIM_GAME_STATE, Inputs, Requests, register
-from behaviors.frames import TeamFrame, to_body, wrap
-from behaviors.kicks import KickModel
+from behaviors import inputs as symbols
+from behaviors.bindings import Inputs, Requests, register
+from behaviors.commands import MotionControl
+from behaviors.cooperation import SharedDecodings, TeammateStates
+from behaviors.frames import TeamFrame
+from behaviors.inputs import PlayedBall, Point
 from behaviors.message import TeamMessage as SoccerMessage
-from behaviors.motion import (
-    ball_close_in_front,
-    ball_in_reach,
-    creep_to_ball,
-    look_at,
-    scan,
-)
+from behaviors.options import AgentOptions
+from behaviors.passing import choose_pass
 from behaviors.sensors import Camera, make_camera
-from behaviors.situation import Situation
-from behaviors.team import TeamView, approach_cost, mate_cost
-from perception.percepts import Percepts
-from runtime import Engine, Host, MessageError, encode_message
+from behaviors.situation import situation_at
+from behaviors.team import TeamView
+from perception.percepts import AcousticDetection, Percepts
+from runtime import Engine, Host, encode_message
+from runtime.coop import TeamMessage as CoopMessage
 from sim2d.config import MatchConfig
-from sim2d.controller import Command, Kick, Observation, Pose2D, SensorFrame
+from sim2d.controller import Command, Observation, Pose2D, SensorFrame
 from sim2d.game import start_pose as sim2d_start_pose
 from world import BallMessage, PoseBox, TeammateMessage, WorldModel, WorldState
 
-# kick-off places in the team frame (mm): the kicking-off team and the other one
-KICKOFF_SPOTS = {
-    True: ((-2700.0, 0.0), (-270.0, 0.0), (-1000.0, 1000.0), (-1000.0, -1000.0)),
-    False: ((-2700.0, 0.0), (-925.0, 0.0), (-1400.0, 900.0), (-1400.0, -900.0)),
-}
-LAYERS = ("perception", "world", "behaviour")
-# cooperative messages decoded for one behaviour (its fingerprint), shared by the teammates that
-# receive the same bytes: the runtime's messages are immutable
-_COOP_DECODED: dict[tuple[Any, bytes], Any] = {}
-CONTEST_RADIUS = 0.5  # m: an opponent this close to the ball contests it
-OPEN_RADIUS = 0.8  # m: a robot with no opponent this close is open for a pass
+__all__ = ["LAYERS", "AgentOptions", "SoccerAgent", "start_pose"]
 
-
-@dataclass(frozen=True)
-class AgentOptions:
-    perception: str = "geometric"
-    acoustic: bool = True  # detect teammates' acoustic codes (and emit the own one)
-    synchronization_ticks: int = 2  # cycles a capacity/synchronized state must be wanted first
-    cognition_hz: float = 10.0  # perception, world models and behaviour; motion runs every tick
-    message_interval: float = 0.1  # s between team messages (the radio allows 10 per second)
-    message_max_age: float = 0.6  # s a teammate's message stays valid
-    overlay: bool = False  # draw estimates in videos (costs log space)
-    uncertain_sigma: float = 0.35  # m: position uncertainty above which we scan for landmarks
+LAYERS = ("perception", "world", "behaviour")  # the agent's share of a match's time
+CYCLE_TOLERANCE = 1e-6  # s: a cycle due this close to now runs now
+SEND_TOLERANCE = 1e-9  # s: a message due this close to now is sent now
+BALL_AGE_CAP = 60.0  # s: the team message's ball age saturates here
+NO_BALL_AGE_MS = 0xFFFF  # the team message's ball age of a robot that has no ball
 
 
 class SoccerAgent:
-    """A ``sim2d`` controller playing the XABSL behaviour in ``code`` as robot ``number``."""
+    """A ``sim2d`` controller playing the XABSL behaviour in ``code`` as robot ``number``.
+
+    ``shared`` decodes the teammates' cooperative messages once for all robots of a match that
+    run the same behaviour; each agent makes its own when none is given."""
 
     def __init__(
         self,
@@ -77,11 +63,13 @@ class SoccerAgent:
         seed: int = 0,
         camera: Camera | None = None,
         match_seed: int = 0,
+        shared: SharedDecodings | None = None,
     ) -> None:
         self.config = config or MatchConfig()
         self.options = opts = options or AgentOptions()
         self.team, self.number = team, number
-        self.inputs = Inputs(is_goalie=number == 1)
+        self.is_goalie = number == opts.goalie_number
+        self.inputs = Inputs(is_goalie=self.is_goalie)
         self.requests = Requests()
         host = Host()
         register(host, self.inputs, self.requests)
@@ -91,7 +79,6 @@ class SoccerAgent:
         self._striker_index = roles.get(("field_player", "striker"))
         self._supporter_index = roles.get(("field_player", "supporter"))
         self._role_names = {s.index: s.state for s in self.engine.coop_states}
-        self.kicks = KickModel.of(self.config)
         self.camera = camera or make_camera(opts.perception, self.config, seed, match_seed)
         self.acoustic = None
         if opts.acoustic:
@@ -105,86 +92,57 @@ class SoccerAgent:
             )
         self.world: WorldModel | None = None
         self.state: WorldState | None = None
-        self.view = TeamView(number, opts.message_max_age)
+        self.view = TeamView(number, opts.message_max_age, opts.goalie_number)
+        self.mates = TeammateStates(self.engine, shared or SharedDecodings())
+        self.motion = MotionControl(self.config, opts)
         self.frame = TeamFrame(1)
         self.half = 0
-        self.last_sent = -math.inf
-        self.last_sound = -math.inf
-        self._sound_was = False
+        self.last_sent = -math.inf  # s, the last team message
+        self.last_sound = -math.inf  # s, the last acoustic emission
+        self._sound_requested = False  # in the last cycle
         self._heard: set[tuple[int, float]] = set()
         self.pass_target = 0
         self.open_for_pass = True  # no opponent seen close by (told to teammates)
-        self.role = ""  # the capacity state executed in the last tick ("" when none)
-        self.kicked = False  # a kick was commanded this tick
-        self.foreign_messages = 0
+        self.role = ""  # the capacity state executed in the last cycle ("" when none)
         self.lost_frames = 0  # camera frames the perception failed on (counted, not fatal)
         self.profile = dict.fromkeys(LAYERS, 0.0)
         self.camera_seconds = 0.0  # of the perception time, the camera's (one frame a cycle)
         self.cycles = 0  # cognition cycles run
         self._executing: tuple[int, ...] = ()
-        self._situation: Situation | None = None
         self._inbox: list[SoccerMessage] = []
         self._last_ball: tuple[float, float] | None = None
-        self._cost = math.inf  # own approach cost to the ball (m), sets the priority
-        self._kicked_at = -math.inf
-        self._last: Command | None = None
         self._next_cycle = -math.inf
-        self._coop: dict[int, tuple[bytes, Any]] = {}  # sender -> (coop bytes, decoded)
-        self.pushing = walk.PushingGuard()
 
     # -- the loop ---------------------------------------------------------------------------
 
     def step(self, obs: Observation) -> Command:
-        """A cognition cycle when one is due, else the last walk and head request again."""
-        game = obs.game
-        if game.half != self.half or self.world is None:
+        """A cognition cycle when one is due, else motion on the last requests."""
+        if obs.game.half != self.half or self.world is None:
             self._start_half(obs)
             self._next_cycle = -math.inf
         # the radio delivers on any tick: keep what arrives until the next cognition cycle
         self._inbox.extend(self.view.receive(obs.messages, obs.time))
-        if obs.time < self._next_cycle - 1e-6 and self._last is not None:
-            return self._between_cycles(obs)
-        period = 1.0 / self.options.cognition_hz
-        self._next_cycle = max(self._next_cycle + period, obs.time)
+        if obs.time < self._next_cycle - CYCLE_TOLERANCE and self.motion.last is not None:
+            began = wallclock.perf_counter()
+            command = self.motion.between_cycles(obs, self.requests)
+            self.profile["behaviour"] += wallclock.perf_counter() - began
+            return command
+        self._next_cycle = max(self._next_cycle + 1.0 / self.options.cognition_hz, obs.time)
         self.cycles += 1
-        self._last = command = self._think(obs)
-        if command.kick is not None:
-            self._kicked_at = obs.time
+        command = self.cycle(obs)
+        self.motion.sent(command, obs.time)
         return command
 
-    def _think(self, obs: Observation) -> Command:
+    def cycle(self, obs: Observation) -> Command:
+        """One cognition cycle: perception, world models, behaviour, the command."""
         clock = wallclock.perf_counter
         t0 = clock()
-        try:
-            percepts = self.camera.perceive(obs.sensors)
-        except Exception:  # noqa: BLE001 - a frame the camera model cannot make is a lost frame
-            self.lost_frames += 1
-            percepts = Percepts(time=obs.time)
-        self.camera_seconds += clock() - t0
-        if self.acoustic is not None:
-            percepts.acoustic = self._listen(obs.sensors)
+        percepts = self._perceive(obs)
         t1 = clock()
-        fresh, self._inbox = self._inbox, []
-        balls = [
-            BallMessage(m.sender, m.ball, m.ball_covariance)
-            for m in fresh
-            if m.ball_seen and m.ball_age_ms <= 500 and not m.penalized
-        ]
-        mates = [
-            TeammateMessage(m.sender, *m.pose, 0.15 if m.localization_trusted else 1.0)
-            for m in fresh
-        ]
-        assert self.world is not None
-        dt = 1.0 / self.options.cognition_hz
-        state = self.state = self.world.update(percepts, obs.odometry, balls, mates, dt)
+        state = self._believe(obs, percepts)
         t2 = clock()
-        ball = self._ball(state)
-        self._set_inputs(obs, state, ball)
-        self._opponent_inputs(percepts)
-        self.engine.priority = 0 if ball is None else max(0, int(10000 - 1000 * self._cost))
-        self.requests.clear()
-        self.engine.execute(1000.0 * obs.time, self._coop_messages())
-        command = self._command(obs, state, ball, percepts)
+        ball, ball_body = self._decide(obs, state, percepts)
+        command = self._act(obs, state, percepts, ball, ball_body)
         t3 = clock()
         prof = self.profile
         prof["perception"] += t1 - t0
@@ -192,16 +150,122 @@ class SoccerAgent:
         prof["behaviour"] += t3 - t2
         return command
 
+    # -- the steps of a cycle ---------------------------------------------------------------
+
+    def _perceive(self, obs: Observation) -> Percepts:
+        began = wallclock.perf_counter()
+        try:
+            percepts = self.camera.perceive(obs.sensors)
+        except Exception:  # noqa: BLE001 - a frame the camera model cannot make is a lost frame
+            self.lost_frames += 1
+            percepts = Percepts(time=obs.time)
+        self.camera_seconds += wallclock.perf_counter() - began
+        if self.acoustic is not None:
+            percepts.acoustic = self._listen(obs.sensors)
+        return percepts
+
+    def _believe(self, obs: Observation, percepts: Percepts) -> WorldState:
+        """The world models updated with the percepts and the messages since the last cycle."""
+        opts = self.options
+        fresh, self._inbox = self._inbox, []
+        balls = [
+            BallMessage(m.sender, m.ball, m.ball_covariance)
+            for m in fresh
+            if m.ball_seen and m.ball_age_ms <= 1000.0 * opts.mate_ball_max_age and not m.penalized
+        ]
+        mates = [
+            TeammateMessage(
+                m.sender,
+                *m.pose,
+                opts.trusted_mate_sigma if m.localization_trusted else opts.untrusted_mate_sigma,
+            )
+            for m in fresh
+        ]
+        assert self.world is not None
+        dt = 1.0 / opts.cognition_hz
+        self.state = self.world.update(percepts, obs.odometry, balls, mates, dt)
+        return self.state
+
+    def _decide(
+        self, obs: Observation, state: WorldState, percepts: Percepts
+    ) -> tuple[PlayedBall | None, Point | None]:
+        """The input symbols from the world state, then one engine cycle; returns the ball
+        played (field frame) and where it is in the body frame."""
+        opts, frame, inputs = self.options, self.frame, self.inputs
+        ball = symbols.ball_to_play(state, self._last_ball, opts)
+        if ball is not None:
+            self._last_ball = (ball.x, ball.y)
+        ball_body = symbols.ball_in_body(state, ball, opts)
+        kicking_off = obs.game.kickoff_team == self.team
+        inputs.assign(symbols.robot_symbols(obs.game, state, frame, self.number, kicking_off, opts))
+        inputs.assign(symbols.ball_symbols(state, ball, ball_body, frame, opts))
+        players = self.view.field_players()
+        rank, priority = 0.0, 0
+        if ball is not None:
+            cost, rank = symbols.approach_rank(state, ball, players, frame)
+            priority = max(0, int(opts.priority_at_ball - 1000.0 * cost))
+        choice = choose_pass(self.number, state.pose, players, self._is_supporter, frame, opts)
+        self.pass_target = choice.target
+        inputs.assign(symbols.team_symbols(state, rank, choice.offer, choice.partner, frame))
+        near_ball, self.open_for_pass = symbols.opponents_near(
+            percepts.robots, self.team, ball_body, opts
+        )
+        inputs.opponent_near_ball = near_ball
+        self.engine.priority = priority
+        self.requests.clear()
+        self.engine.execute(1000.0 * obs.time, self.mates.messages(self.view.mates()))
+        return ball, ball_body
+
+    def _act(
+        self,
+        obs: Observation,
+        state: WorldState,
+        percepts: Percepts,
+        ball: PlayedBall | None,
+        ball_body: Point | None,
+    ) -> Command:
+        """The requests of the engine cycle as a command, with sound, message and overlay."""
+        opts, req = self.options, self.requests
+        situation = situation_at(
+            obs.time, obs.odometry, state, ball_body, percepts.robots, self.team, opts
+        )
+        command = self.motion.at_cycle(req, situation)
+        if (
+            req.sound
+            and not self._sound_requested
+            and obs.time - self.last_sound > opts.sound_interval
+        ):
+            command.sound = self.acoustic is not None
+            self.last_sound = obs.time
+        self._sound_requested = req.sound
+        coop = self.engine.message  # built once a cycle: roles, statistics and the radio
+        executing = self._executing = coop.executing
+        self.role = next((self._role_names[i] for i in executing), "")
+        if self.is_goalie:
+            self.role = "goalie"
+        if obs.time - self.last_sent >= opts.message_interval - SEND_TOLERANCE:
+            command.message = self._message(obs, state, coop).encode()
+            self.last_sent = obs.time
+        if opts.overlay:
+            command.overlay = {"pose": list(situation.pose), "text": self.role or req.motion[0]}
+            if ball is not None:
+                command.overlay["ball"] = [ball.x, ball.y]
+        return command
+
+    # -- helpers ----------------------------------------------------------------------------
+
     def _start_half(self, obs: Observation) -> None:
         """New half (sides swap): the world models restart from the known start place."""
+        opts = self.options
         self.half = obs.game.half
-        self.frame = TeamFrame(obs.game.attack_sign)
+        self.frame = self.motion.frame = TeamFrame(obs.game.attack_sign)
         x, y, theta = start_pose(self.config, obs.game.attack_sign, self.number)
-        box = PoseBox(x - 0.2, x + 0.2, y - 0.2, y + 0.2, theta - 0.2, theta + 0.2)
+        dp, dh = opts.start_position_spread, opts.start_heading_spread
+        box = PoseBox(x - dp, x + dp, y - dp, y + dp, theta - dh, theta + dh)
         self.world = WorldModel(self.number, self.config.field, start=box)
         self._last_ball = (0.0, 0.0)  # the ball waits on the centre spot for the kick-off
 
-    def _listen(self, frame: SensorFrame) -> list:
+    def _listen(self, frame: SensorFrame) -> list[AcousticDetection]:
         """Acoustic detections, computed once per new teammate emission."""
         new = {
             (s.sender.number, s.start_time)
@@ -214,300 +278,37 @@ class SoccerAgent:
         assert self.acoustic is not None
         return self.acoustic.detect(frame)
 
-    # -- inputs -----------------------------------------------------------------------------
-
-    def _ball(self, state: WorldState) -> tuple[float, float, float] | None:
-        """The ball this robot plays: field x, y (m) and distance, own model first."""
-        own = state.ball
-        p = state.pose
-        if own.valid and own.seen_age < 2.0:
-            bx, by = own.field_position
-        elif state.team_ball is not None:
-            bx, by = state.team_ball.position
-        elif own.valid:
-            bx, by = own.field_position
-        elif self._last_ball is not None:
-            bx, by = self._last_ball  # where it was last known: the search starts there
-        else:
-            return None
-        self._last_ball = (bx, by)
-        return bx, by, math.hypot(bx - p.x, by - p.y)
-
-    def _set_inputs(
-        self, obs: Observation, state: WorldState, ball: tuple[float, float, float] | None
-    ) -> None:
-        inp, frame, game = self.inputs, self.frame, obs.game
-        pose = state.pose
-        inp.game_state = SIM_GAME_STATE.get(game.state, "init")
-        inp.penalized = game.penalized
-        inp.x, inp.y = frame.point_to_team(pose.x, pose.y)
-        inp.theta = frame.angle_to_team(pose.theta)
-        hx, hy, _ = state.pose_box.half_widths
-        inp.localization_uncertain = 0.5 * math.hypot(hx, hy) > self.options.uncertain_sigma
-        own = state.ball
-        inp.ball_seen = own.valid and own.seen_age < 0.5
-        inp.ball_time_since_seen = min(1e6, 1000.0 * own.seen_age) if own.valid else 1e6
-        inp.team_ball_valid = state.team_ball is not None
-        if ball is None:
-            inp.ball_distance, inp.ball_angle = 8000.0, 0.0
-            inp.ball_x, inp.ball_y = 0.0, 0.0
-        else:
-            bx, by, d = ball
-            if inp.ball_seen:
-                lx, ly = own.position
-            else:
-                lx, ly = to_body((pose.x, pose.y, pose.theta), bx, by)
-            inp.ball_distance = 1000.0 * math.hypot(lx, ly)
-            inp.ball_angle = math.degrees(math.atan2(ly, lx))
-            inp.ball_x, inp.ball_y = frame.point_to_team(bx, by)
-        self._team_inputs(state, ball)
-        kicking_off = game.kickoff_team == self.team
-        spots = KICKOFF_SPOTS[kicking_off]
-        inp.kickoff_x, inp.kickoff_y = spots[min(self.number, len(spots)) - 1]
-
-    def _opponent_inputs(self, percepts: Percepts) -> None:
-        """Opponents the camera sees now: one near the ball, or one near this robot."""
-        inp = self.inputs
-        ball = self._ball_body()
-        near_ball = near_me = False
-        for r in percepts.robots:
-            if r.team == self.team:
-                continue
-            if r.distance < OPEN_RADIUS:
-                near_me = True
-            if ball is not None:
-                ox, oy = r.distance * math.cos(r.bearing), r.distance * math.sin(r.bearing)
-                near_ball = near_ball or math.hypot(ox - ball[0], oy - ball[1]) < CONTEST_RADIUS
-        inp.opponent_near_ball = near_ball
-        self.open_for_pass = not near_me
-
-    def _ball_body(self) -> tuple[float, float] | None:
-        """The ball in the body frame, as the input symbols give it (m)."""
-        inp = self.inputs
-        if inp.ball_distance >= 8000.0:
-            return None
-        d, a = 0.001 * inp.ball_distance, math.radians(inp.ball_angle)
-        return d * math.cos(a), d * math.sin(a)
-
-    def _team_inputs(self, state: WorldState, ball: tuple[float, float, float] | None) -> None:
-        inp, frame = self.inputs, self.frame
-        pose = state.pose
-        players = self.view.field_players()
-        if ball is None:
-            inp.ball_distance_rank = 0.0
-        else:
-            ball_xy, sign = (ball[0], ball[1]), self.frame.sign
-            mine = self._cost = approach_cost((pose.x, pose.y), ball_xy, sign)
-            inp.ball_distance_rank = float(
-                sum(1 for m in players if mate_cost(m, ball_xy, sign) < mine)
-            )
-        offer = next((m for m in players if m.pass_intent and m.pass_target == self.number), None)
-        partner = offer
-        if offer is None:
-            partner = self._best_receiver(players)
-        inp.pass_offered = offer is not None
-        inp.receiver_available = offer is None and partner is not None
-        self.pass_target = partner.sender if partner is not None and offer is None else 0
-        if partner is None:
-            inp.partner_x = inp.partner_y = inp.partner_angle = 0.0
-            return
-        px, py, _ = partner.pose
-        inp.partner_x, inp.partner_y = frame.point_to_team(px, py)
-        lx, ly = to_body((pose.x, pose.y, pose.theta), px, py)
-        inp.partner_angle = math.degrees(math.atan2(ly, lx))
-
-    def _best_receiver(self, players: list[SoccerMessage]) -> SoccerMessage | None:
-        """An open supporter ahead of this robot at a passing distance (the most advanced)."""
-        if self.state is None:
-            return None
-        pose = self.state.pose
-        mx, _ = self.frame.point_to_team(pose.x, pose.y)
-        best, best_x = None, -math.inf
-        for m in players:
-            if not self._is_supporter(m):
-                continue
-            x, y, _ = m.pose
-            tx, _ = self.frame.point_to_team(x, y)
-            d = math.hypot(x - pose.x, y - pose.y)
-            if m.open_for_pass and tx > mx + 300.0 and 0.7 < d < 2.5 and tx > best_x:
-                best, best_x = m, tx
-        return best
-
     def _is_supporter(self, mate: SoccerMessage) -> bool:
         if self._supporter_index is None:
             return True
-        coop = self._decoded(mate)
-        return coop is not None and self._supporter_index in coop.executing
+        return self.mates.executes(mate, self._supporter_index)
 
-    def _decoded(self, mate: SoccerMessage) -> Any:
-        """A teammate's cooperative message (decoded once), None when foreign or empty."""
-        cached = self._coop.get(mate.sender)
-        if cached is not None and cached[0] == mate.coop:
-            return cached[1]
-        decoded = None
-        if mate.coop:
-            key = (self.engine.fingerprint, mate.coop)
-            decoded = _COOP_DECODED.get(key)
-            if decoded is None:
-                try:
-                    decoded = self.engine.decode(mate.coop)
-                except MessageError:
-                    self.foreign_messages += 1
-                else:
-                    if len(_COOP_DECODED) >= 64:
-                        _COOP_DECODED.clear()
-                    _COOP_DECODED[key] = decoded
-        self._coop[mate.sender] = (mate.coop, decoded)
-        return decoded
-
-    def _coop_messages(self) -> list[Any]:
-        return [c for c in map(self._decoded, self.view.mates()) if c is not None]
-
-    # -- outputs ----------------------------------------------------------------------------
-
-    def _command(
-        self,
-        obs: Observation,
-        state: WorldState,
-        ball: tuple[float, float, float] | None,
-        percepts: Percepts,
-    ) -> Command:
-        pose = state.pose
-        me = (pose.x, pose.y, pose.theta)
-        own = state.ball
-        fresh = own.valid and own.seen_age < 0.5
-        if fresh:
-            ball_body: tuple[float, float] | None = own.position
-        elif ball is not None:
-            ball_body = to_body(me, ball[0], ball[1])
-        else:
-            ball_body = None
-        near = [r for r in percepts.robots if r.distance < 0.6]
-        obstacles = tuple(
-            (r.distance * math.cos(r.bearing), r.distance * math.sin(r.bearing)) for r in near
-        )
-        opponents = tuple(o for o, r in zip(obstacles, near, strict=True) if r.team != self.team)
-        seen_at = obs.time - own.seen_age if own.valid else -math.inf
-        self._situation = situation = Situation(
-            obs.time, obs.odometry, me, ball_body, own.velocity if fresh else (0.0, 0.0),
-            seen_at, obstacles, opponents,
-        )  # fmt: skip
-        command = self._motion(obs, situation)
-        req = self.requests
-        if req.sound and not self._sound_was and obs.time - self.last_sound > 1.5:
-            command.sound = self.acoustic is not None
-            self.last_sound = obs.time
-        self._sound_was = req.sound
-        coop = self.engine.message  # built once a cycle: roles, statistics and the radio
-        executing = self._executing = coop.executing
-        self.role = next((self._role_names[i] for i in executing), "")
-        if self.number == 1:
-            self.role = "goalie"
-        if obs.time - self.last_sent >= self.options.message_interval - 1e-9:
-            command.message = self._message(obs, state, coop).encode()
-            self.last_sent = obs.time
-        if self.options.overlay:
-            command.overlay = {"pose": list(me), "text": self.role or req.motion[0]}
-            if ball is not None:
-                command.overlay["ball"] = [ball[0], ball[1]]
-        return command
-
-    def _motion(self, obs: Observation, sit: Situation) -> Command:
-        """Walk, head and kick for the basic behaviours' requests in situation ``sit``."""
-        frame = self.frame
-        me, ball_body, obstacles = sit.pose, sit.ball, sit.obstacles
-        name, args = self.requests.motion
-        command = Command()
-        if name == "walk_to":
-            tx, ty = frame.point_to_field(args[0], args[1])
-            heading = frame.angle_to_field(args[2])
-            command.walk = walk.go_to(to_body(me, tx, ty), wrap(heading - me[2]), obstacles)
-        elif name == "approach_ball" and ball_body is not None:
-            ax, ay = frame.point_to_field(args[0], args[1])
-            command.walk = walk.approach_ball(ball_body, to_body(me, ax, ay), obstacles)
-        elif name == "kick" and ball_body is not None:
-            if obs.time - sit.seen_at < 0.4 and ball_in_reach(ball_body):
-                kind = str(args[0]).removeprefix("kick_kind.")
-                command.kick = Kick(kind, float(args[1]))
-            else:
-                command.walk = creep_to_ball(ball_body)
-        elif name == "kick_to" and ball_body is not None:
-            aim = to_body(me, *frame.point_to_field(args[0], args[1]))
-            kick = self.kicks.kick_towards(ball_body, aim, float(args[2]))
-            if kick is not None and obs.time - sit.seen_at < 0.4 and ball_in_reach(ball_body):
-                command.kick = kick
-            elif kick is not None and ball_close_in_front(ball_body):
-                command.walk = creep_to_ball(ball_body)
-            else:
-                command.walk = walk.approach_ball(ball_body, aim, obstacles)
-        elif name == "intercept_ball" and ball_body is not None:
-            command.walk = walk.intercept(ball_body, sit.ball_velocity, obstacles)
-        elif name == "turn":
-            command.walk = walk.limit(0.0, 0.0, math.radians(args[0]))
-        command.walk = self._keep_inside(self.pushing.limit(command.walk, sit), me)
-        head, hargs = self.requests.head
-        if head == "scan_head":
-            command.head_pan, command.head_tilt = scan(obs.time, hargs[0])
-        else:
-            command.head_pan, command.head_tilt = look_at(ball_body)
-        self.kicked = command.kick is not None
-        return command
-
-    def _keep_inside(
-        self, request: tuple[float, float, float], me: tuple[float, float, float]
-    ) -> tuple[float, float, float]:
-        """Drop the part of a walk that would carry the robot over a field line."""
-        vx, vy, omega = (float(v) for v in request)
-        geo = self.config.field
-        x, y, th = me
-        c, s = math.cos(th), math.sin(th)
-        fx, fy = c * vx - s * vy, s * vx + c * vy  # field-frame velocity
-        margin = 0.05
-        if (x > geo.half_length - margin and fx > 0) or (x < -geo.half_length + margin and fx < 0):
-            fx = 0.0
-        if (y > geo.half_width - margin and fy > 0) or (y < -geo.half_width + margin and fy < 0):
-            fy = 0.0
-        return (c * fx + s * fy, -s * fx + c * fy, omega)
-
-    def _between_cycles(self, obs: Observation) -> Command:
-        """Motion between cognition cycles (every other tick, 15 Hz): the last situation moved
-        on by odometry, the same requests; on the ticks between, the same walk and head."""
-        sit, last = self._situation, self._last
-        if sit is None or last is None:
-            return Command()
-        if obs.tick % 2:
-            return Command(last.walk, last.head_pan, last.head_tilt, overlay=last.overlay)
-        began = wallclock.perf_counter()
-        command = self._motion(obs, sit.moved(obs.odometry, obs.time))
-        if command.kick is not None and self._kicked_at > sit.time:
-            command.kick = None  # one kick per cognition cycle
-        if command.kick is not None:
-            self._kicked_at = obs.time
-        command.overlay = last.overlay
-        self._last = command
-        self.profile["behaviour"] += wallclock.perf_counter() - began
-        return command
-
-    def _message(self, obs: Observation, state: WorldState, coop: Any) -> SoccerMessage:
-        own = state.ball
-        pose = state.pose
-        hx, hy, _ = state.pose_box.half_widths
+    def _message(self, obs: Observation, state: WorldState, coop: CoopMessage) -> SoccerMessage:
+        own, pose = state.ball, state.pose
+        ball_seen = symbols.ball_seen(state, self.options)
+        ball_age_ms = int(min(own.seen_age, BALL_AGE_CAP) * 1000) if own.valid else NO_BALL_AGE_MS
         return SoccerMessage(
             sender=self.number,
             pose=(pose.x, pose.y, pose.theta),
             ball=own.field_position,
             ball_covariance=own.field_covariance,
-            ball_age_ms=int(min(own.seen_age, 60.0) * 1000) if own.valid else 0xFFFF,
-            ball_seen=own.valid and own.seen_age < 0.5,
+            ball_age_ms=ball_age_ms,
+            ball_seen=ball_seen,
             pass_intent=self.requests.pass_intent,
             pass_target=self.pass_target if self.requests.pass_intent else 0,
             penalized=obs.game.penalized,
             open_for_pass=self.open_for_pass,
-            localization_trusted=0.5 * math.hypot(hx, hy) <= self.options.uncertain_sigma,
+            localization_trusted=symbols.position_sigma(state.pose_box)
+            <= self.options.uncertain_sigma,
             coop=encode_message(coop, self.engine.fingerprint),
         )
 
     # -- for statistics ---------------------------------------------------------------------
+
+    @property
+    def foreign_messages(self) -> int:
+        """Teammates' cooperative messages this robot's behaviour could not read."""
+        return self.mates.foreign_messages
 
     @property
     def pose(self) -> Pose2D | None:
@@ -518,7 +319,7 @@ class SoccerAgent:
     def is_striker(self) -> bool:
         """In the striker state; for a behaviour without one: going for the ball."""
         if self._striker_index is None:
-            return self.number != 1 and self.requests.motion[0] in ("approach_ball", "kick")
+            return not self.is_goalie and self.requests.motion[0] in ("approach_ball", "kick")
         return self._striker_index in self._executing
 
 

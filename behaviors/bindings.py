@@ -13,7 +13,7 @@ import math
 from dataclasses import dataclass, field
 from functools import partial
 from operator import attrgetter
-from typing import Any
+from typing import Any, Protocol
 
 from runtime import Host
 
@@ -26,6 +26,14 @@ SIM_GAME_STATE = {
     "PLAYING": "playing",
     "FINISHED": "finished",
 }
+NO_BALL_DISTANCE = 8000.0  # mm: ball.distance while no ball is known
+NEVER_MS = 1e6  # ms: ball.time_since_seen of a ball never seen
+
+
+class SymbolValues(Protocol):
+    """Values of some input symbols, named by their fields of :class:`Inputs`."""
+
+    def _asdict(self) -> dict[str, Any]: ...
 
 
 @dataclass
@@ -43,9 +51,9 @@ class Inputs:
     theta: float = 0.0  # deg
     localization_uncertain: bool = True
     ball_seen: bool = False
-    ball_distance: float = 8000.0  # mm
+    ball_distance: float = NO_BALL_DISTANCE  # mm
     ball_angle: float = 0.0  # deg
-    ball_time_since_seen: float = 1e6  # ms
+    ball_time_since_seen: float = NEVER_MS  # ms
     ball_x: float = 0.0
     ball_y: float = 0.0
     team_ball_valid: bool = False
@@ -58,6 +66,10 @@ class Inputs:
     opponent_near_ball: bool = False
     kickoff_x: float = 0.0
     kickoff_y: float = 0.0
+
+    def assign(self, values: SymbolValues) -> None:
+        """Set the fields a group of values names (the named tuples of ``behaviors.inputs``)."""
+        vars(self).update(values._asdict())
 
 
 # input symbol -> (type, field of Inputs)

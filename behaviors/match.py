@@ -25,6 +25,7 @@ from typing import Any, TextIO
 
 from behaviors.agent import LAYERS, AgentOptions, SoccerAgent
 from behaviors.build import DEFAULT_BEHAVIOR, Behavior, BehaviorError, load_behavior
+from behaviors.cooperation import SharedDecodings
 from behaviors.stats import StatsRecorder, TeamStats
 from runtime import RuntimeEngineError
 from sim2d.config import MatchConfig, RadioConfig, RulesConfig
@@ -105,6 +106,7 @@ def build_agents(
 ) -> dict[str, SoccerAgent]:
     """One agent per robot; ``behaviors`` maps team colours to compiled behaviours."""
     agents = {}
+    shared = SharedDecodings()  # the match's cache of decoded cooperative messages
     for t, team in enumerate(config.teams):
         for number in range(1, config.robots_per_team + 1):
             agent_seed = seed * 1000 + 100 * t + number
@@ -117,6 +119,7 @@ def build_agents(
                     options,
                     seed=agent_seed,
                     match_seed=seed,
+                    shared=shared,
                 )
             except RuntimeEngineError as exc:  # symbols the soccer platform does not offer
                 where = behaviors[team].agents_file

@@ -3,11 +3,14 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
-from behaviors.frames import wrap
+from behaviors.options import AgentOptions
+from perception.percepts import RobotPercept
 from sim2d.controller import Pose2D
-from world import odometry_delta
+from sim2d.geometry import wrap_angle
+from world import WorldState, odometry_delta
 
 
 @dataclass(frozen=True)
@@ -28,7 +31,7 @@ class Situation:
         d = odometry_delta(self.odometry, odometry)
         x, y, th = self.pose
         c, s = math.cos(th), math.sin(th)
-        pose = (x + c * d.x - s * d.y, y + s * d.x + c * d.y, wrap(th + d.theta))
+        pose = (x + c * d.x - s * d.y, y + s * d.x + c * d.y, wrap_angle(th + d.theta))
         cd, sd = math.cos(d.theta), math.sin(d.theta)
 
         def body(p: tuple[float, float]) -> tuple[float, float]:
@@ -45,3 +48,33 @@ class Situation:
         obstacles = tuple(body(o) for o in self.obstacles)
         opponents = tuple(body(o) for o in self.opponents)
         return Situation(time, odometry, pose, ball, velocity, self.seen_at, obstacles, opponents)
+
+
+def situation_at(
+    time: float,
+    odometry: Pose2D,
+    state: WorldState,
+    ball_body: tuple[float, float] | None,
+    robots: Sequence[RobotPercept],
+    team: str,
+    options: AgentOptions,
+) -> Situation:
+    """The situation a cognition cycle leaves to motion: the world state, the ball in the body
+    frame (``behaviors.inputs.ball_in_body``) and the robots the camera sees close by."""
+    pose, own = state.pose, state.ball
+    fresh = own.valid and own.seen_age < options.ball_seen_within
+    near = [r for r in robots if r.distance < options.obstacle_radius]
+    obstacles = tuple(
+        (r.distance * math.cos(r.bearing), r.distance * math.sin(r.bearing)) for r in near
+    )
+    opponents = tuple(o for o, r in zip(obstacles, near, strict=True) if r.team != team)
+    return Situation(
+        time=time,
+        odometry=odometry,
+        pose=(pose.x, pose.y, pose.theta),
+        ball=ball_body,
+        ball_velocity=own.velocity if fresh else (0.0, 0.0),
+        seen_at=time - own.seen_age if own.valid else -math.inf,
+        obstacles=obstacles,
+        opponents=opponents,
+    )

@@ -19,9 +19,10 @@ class Heard:
 class TeamView:
     """The newest message of every teammate; messages older than ``max_age`` s are forgotten."""
 
-    def __init__(self, number: int, max_age: float = 0.6) -> None:
+    def __init__(self, number: int, max_age: float = 0.6, goalie: int = 1) -> None:
         self.number = number
         self.max_age = max_age
+        self.goalie = goalie  # the number of the team's goalie
         self.heard: dict[int, Heard] = {}
         self.bad_messages = 0
 
@@ -47,7 +48,7 @@ class TeamView:
 
     def field_players(self) -> list[TeamMessage]:
         """Teammates in play that are not the goalie."""
-        return [m for m in self.mates() if m.sender != 1 and not m.penalized]
+        return [m for m in self.mates() if m.sender != self.goalie and not m.penalized]
 
 
 DETOUR = 0.8  # m added to the way to the ball of a robot standing ahead of it

@@ -7,7 +7,7 @@ PY := $(VENV)/bin/python
 
 .PHONY: demo test lint format clean
 
-$(STAMP): pyproject.toml setup.py perception/percept_glue.c  # (the C module is built at install)
+$(STAMP): pyproject.toml setup.py perception/geometric/percept_glue.c  # (the C module is built at install)
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install -q --upgrade pip
 	$(PY) -m pip install -q -e '.[dev]'

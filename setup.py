@@ -1,14 +1,18 @@
 """The project's one C module; every other setting is in pyproject.toml.
 
-``perception._percept_glue`` (perception/percept_glue.c) runs the geometric camera's steps
-around its kernel without bytecode. It is optional: without a C compiler the install goes on
-and ``perception.geometric`` runs the same steps in Python.
+``perception.geometric._percept_glue`` (perception/geometric/percept_glue.c) runs the
+geometric camera's steps around its kernel without bytecode. It is optional: without a C
+compiler the install goes on and ``perception.geometric`` runs the same steps in Python.
 """
 
 from setuptools import Extension, setup
 
 setup(
     ext_modules=[
-        Extension("perception._percept_glue", ["perception/percept_glue.c"], optional=True)
+        Extension(
+            "perception.geometric._percept_glue",
+            ["perception/geometric/percept_glue.c"],
+            optional=True,
+        )
     ]
 )

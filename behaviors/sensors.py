@@ -1,36 +1,6 @@
-"""The camera models of the two perception modes."""
+"""The perception modes' cameras, made by ``perception.make_camera``."""
 
-from __future__ import annotations
+from perception import PERCEPTION_MODES, make_camera
+from perception import CameraModel as Camera
 
-from typing import Protocol
-
-from perception.percepts import Percepts
-from sim2d.config import MatchConfig
-from sim2d.controller import SensorFrame
-
-PERCEPTION_MODES = ("geometric", "geometric-lasting", "image")
-
-
-class Camera(Protocol):
-    def perceive(self, frame: SensorFrame) -> Percepts: ...
-
-
-def make_camera(mode: str, config: MatchConfig, seed: int, match_seed: int = 0) -> Camera:
-    """The camera model of a perception mode: ``geometric`` (fast), ``geometric-lasting``
-    (fast, with errors that last from frame to frame as the image mode's do) or ``image``
-    (pixels).
-
-    ``seed`` is the robot's own noise; the lighting is the match's (``match_seed``)."""
-    if mode in PERCEPTION_MODES[:2]:
-        from perception.geometric import GeometricPerception
-
-        lasting = mode == "geometric-lasting"
-        return GeometricPerception(config.field, seed=seed, scan_step=16, lasting_errors=lasting)
-    if mode == "image":
-        from perception.image import Lighting
-        from perception.pipeline import ImagePerception
-
-        return ImagePerception(
-            config.field, seed=seed, lighting=Lighting.for_match(match_seed), scan_step=8
-        )
-    raise ValueError(f"perception mode {mode!r}: expected one of {', '.join(PERCEPTION_MODES)}")
+__all__ = ["PERCEPTION_MODES", "Camera", "make_camera"]

@@ -33,9 +33,8 @@ import numpy as np  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from perception import geometric  # noqa: E402
 from perception.acoustic import AcousticChannel, AcousticDetector, Microphones  # noqa: E402
-from perception.evaluate import (  # noqa: E402
+from perception.fitting.evaluate import (  # noqa: E402
     compare,
     error_pairs,
     false_positives,
@@ -45,10 +44,11 @@ from perception.evaluate import (  # noqa: E402
     random_frame,
     random_walk,
 )
-from perception.geometric import GeometricPerception  # noqa: E402
-from perception.noise import default_model  # noqa: E402
-from perception.pipeline import ImagePerception  # noqa: E402
-from perception.scene import Scene  # noqa: E402
+from perception.geometric import fast_camera  # noqa: E402
+from perception.geometric.fast_camera import GeometricPerception  # noqa: E402
+from perception.geometric.noise import default_model  # noqa: E402
+from perception.image.pipeline import ImagePerception  # noqa: E402
+from perception.visibility.scene import Scene  # noqa: E402
 from sim2d.controller import Pose2D, RobotId, SoundEmission  # noqa: E402
 from sim2d.field import FieldGeometry  # noqa: E402
 
@@ -243,7 +243,9 @@ def print_times(fig: dict, frames: int) -> None:
     print("geometric_speedup is the last row's ratio (medians): in a match, too, other work runs")
     print("between two frames of one camera and evicts the geometric mode's code and data from")
     print("the caches (benchmarks/match_speed.py measures the camera frames inside matches)")
-    steps = "in C (perception._percept_glue)" if geometric._percept_glue else "in Python"
+    steps = (
+        "in C (perception.geometric._percept_glue)" if fast_camera._percept_glue else "in Python"
+    )
     print(f"the geometric frame's steps around its kernel ran {steps}")
     print()
 

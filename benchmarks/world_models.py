@@ -27,10 +27,10 @@ sys.path[:] = [p for p in sys.path if Path(p or ".").resolve() != Path(__file__)
 
 import numpy as np  # noqa: E402
 
-from perception.geometric import GeometricPerception  # noqa: E402
-from perception.noise import default_model  # noqa: E402
+from perception.geometric.fast_camera import GeometricPerception  # noqa: E402
+from perception.geometric.noise import default_model  # noqa: E402
+from perception.image.pipeline import ImagePerception  # noqa: E402
 from perception.percepts import Percepts  # noqa: E402
-from perception.pipeline import ImagePerception  # noqa: E402
 from sim2d.controller import HeadState, Pose2D, RobotId, RobotTruth, SensorFrame  # noqa: E402
 from sim2d.field import FieldGeometry  # noqa: E402
 from world import (  # noqa: E402

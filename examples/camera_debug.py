@@ -18,9 +18,9 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from perception.camera import Camera  # noqa: E402
-from perception.debug import save_debug_image  # noqa: E402
-from perception.pipeline import ImagePerception  # noqa: E402
-from perception.scene import Scene  # noqa: E402
+from perception.image.debug import save_debug_image  # noqa: E402
+from perception.image.pipeline import ImagePerception  # noqa: E402
+from perception.visibility.scene import Scene  # noqa: E402
 from sim2d.controller import HeadState, Pose2D, RobotId, RobotTruth, SensorFrame  # noqa: E402
 
 

@@ -7,7 +7,7 @@ import bisect
 import numpy as np
 
 from perception.kernel_tools import bisect_left, bisect_right, set_row
-from perception.object_images import farthest_first
+from perception.visibility.object_images import farthest_first
 
 
 def test_bisection_is_pythons():

@@ -1,5 +1,0 @@
-"""Percepts from scan-line segments: ball, goals and posts, beacons, field lines, robots."""
-
-from perception.detect.context import Blob, VisionContext, blobs_by_class
-
-__all__ = ["Blob", "VisionContext", "blobs_by_class"]

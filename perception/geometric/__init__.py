@@ -1,0 +1,3 @@
+"""The geometric mode: percepts straight from what the camera sees (``perception.visibility``)
+with the errors of a model fitted to the image mode (``noise``, drawn by ``errors``);
+``fast_camera.GeometricPerception`` is the camera."""

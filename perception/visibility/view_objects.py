@@ -1,0 +1,143 @@
+"""The fast view's ball, landmarks, robots and line crossings: which the image shows.
+
+Objects are rows of a table: field x, y, the lowest and highest coloured heights, half width,
+the height occlusion is tested at, and whether both sides must be in the image (goals, posts
+and beacons: the image mode needs their edges). Row 0 is the ball, then the landmarks, then
+the other robots.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from perception.camera import NEAR
+from perception.jit import kernel
+from perception.kernel_tools import set_row
+from perception.visibility.object_images import (
+    box_in_view,
+    box_is_cut,
+    farthest_first,
+    goal_span,
+    image_box,
+    occlusion_rows,
+)
+from perception.visibility.shadows import Shadows, hidden
+from perception.visibility.view_frame import Lens, ViewFrame, to_body
+
+CROSSING_MARGIN = 4.0  # px: a crossing nearer the border than this is not recognised
+
+# columns of an object table row and of the objects' output rows
+X, Y, Z_BOTTOM, Z_TOP, HALF, MID, BOTH_SIDES = range(7)
+ROW, BODY_X, BODY_Y, CUT, FOOT_IN_IMAGE = range(5)
+
+
+@kernel
+def visible_objects(
+    fr: ViewFrame, k: Lens, sh: Shadows, items: np.ndarray, goal_posts: np.ndarray,
+    out: np.ndarray,
+) -> int:  # fmt: skip
+    """Write into ``out`` the objects of ``items`` that reach into the image and hide behind
+    no robot of ``sh``, farthest first (as ``Scene``): row, body x, y, cut, foot in image;
+    returns how many. ``goal_posts`` rows are (goal, left post, right post) item rows (as
+    floats: it travels in a float table)."""
+    n = len(items)
+    boxes = np.full((n, 8), np.nan)  # u0, v0, u1, v1, u, v, size, depth; nan: not imaged
+    ax, dx, gx = fr.axes[0], fr.axes[1], fr.axes[2]
+    h = fr.h
+    for i in range(n):
+        ex, ey = items[i, X] - fr.px, items[i, Y] - fr.py
+        f0 = gx[0] * ex + gx[1] * ey
+        hb, ht = items[i, Z_BOTTOM] - h, items[i, Z_TOP] - h
+        zcb, zct = f0 + gx[2] * hb, f0 + gx[2] * ht
+        if zcb <= NEAR or zct <= NEAR:  # (partly) behind the camera: not drawn
+            continue
+        r0, d0 = ax[0] * ex + ax[1] * ey, dx[0] * ex + dx[1] * ey
+        bottom = (r0 + ax[2] * hb, d0 + dx[2] * hb, zcb)
+        top = (r0 + ax[2] * ht, d0 + dx[2] * ht, zct)
+        set_row(boxes, i, image_box(*bottom, *top, items[i, HALF], k.fx, k.fy, k.cx, k.cy, i == 0))
+    for j in range(len(goal_posts)):  # a goal spans its two posts
+        g, left, right = int(goal_posts[j, 0]), int(goal_posts[j, 1]), int(goal_posts[j, 2])
+        if np.isnan(boxes[left, 0]) or np.isnan(boxes[right, 0]):
+            boxes[g] = np.nan
+        elif not np.isnan(boxes[g, 0]):
+            boxes[g, 0], boxes[g, 2], boxes[g, 6] = goal_span(
+                boxes[left, 0], boxes[left, 2], boxes[right, 0], boxes[right, 2]
+            )
+    depth = np.empty(n)
+    m = np.int64(0)  # (not a literal: see perception.kernel_tools)
+    for i in range(n):
+        u0, v0, u1, v1, size = boxes[i, 0], boxes[i, 1], boxes[i, 2], boxes[i, 3], boxes[i, 6]
+        if np.isnan(u0) or not box_in_view(u0, v0, u1, v1, size, k.width, k.height):
+            continue
+        if items[i, BOTH_SIDES] and (u0 < 0 or u1 > k.width):
+            continue
+        bx, by = to_body(items[i, X] - fr.px, items[i, Y] - fr.py, fr.c, fr.s)
+        if _hidden(fr, sh, items, goal_posts, i):
+            continue
+        out[m, ROW], out[m, BODY_X], out[m, BODY_Y] = i, bx, by
+        out[m, CUT] = box_is_cut(u0, v0, u1, v1, k.width, k.height)
+        out[m, FOOT_IN_IMAGE] = v1 <= k.height
+        depth[m] = boxes[i, 7]
+        m += 1
+    farthest_first(out, depth, m)
+    return m
+
+
+@kernel
+def _hidden(fr: ViewFrame, sh: Shadows, items: np.ndarray, goal_posts: np.ndarray, i: int) -> bool:
+    """Whether object row i hides behind a robot of ``sh`` (a goal: either of its posts)."""
+    a, b = occlusion_rows(goal_posts, i, 0)
+    return _hidden_row(fr, sh, items, a) or (b != a and _hidden_row(fr, sh, items, b))
+
+
+@kernel
+def _hidden_row(fr: ViewFrame, sh: Shadows, items: np.ndarray, r: int) -> bool:
+    bx, by = to_body(items[r, X] - fr.px, items[r, Y] - fr.py, fr.c, fr.s)
+    return hidden(sh, bx * (1 - 1e-3), by * (1 - 1e-3), items[r, MID])
+
+
+@kernel
+def reaches_image(fr: ViewFrame, k: Lens, qx: float, qy: float, radius: float, top: float) -> bool:
+    """Whether a robot's cylinder at field (qx, qy) may cover some pixel (conservatively):
+    only such a robot can hide anything the image shows."""
+    ax, dx, gx = fr.axes[0], fr.axes[1], fr.axes[2]
+    ex, ey = qx - fr.px, qy - fr.py
+    r0, d0, f0 = ax[0] * ex + ax[1] * ey, dx[0] * ex + dx[1] * ey, gx[0] * ex + gx[1] * ey
+    umin, umax, vmin, vmax = np.inf, -np.inf, np.inf, -np.inf
+    for z in (-fr.h, top - fr.h):
+        depth = f0 + gx[2] * z
+        if depth <= radius + NEAR:
+            return depth >= -radius  # too near to bound: kept, unless wholly behind the camera
+        grow = 2 + 1.5 * max(k.fx, k.fy) * radius / (depth - radius)
+        u, v = k.cx + k.fx * (r0 + ax[2] * z) / depth, k.cy + k.fy * (d0 + dx[2] * z) / depth
+        umin, umax = min(umin, u - grow), max(umax, u + grow)
+        vmin, vmax = min(vmin, v - grow), max(vmax, v + grow)
+    return umax >= 0 and umin <= k.width and vmax >= 0 and vmin <= k.height
+
+
+@kernel
+def visible_crossings(
+    fr: ViewFrame, k: Lens, sh: Shadows, crossings: np.ndarray, out: np.ndarray
+) -> int:
+    """Write into ``out`` the line crossings (field x, y rows) the image shows clear of its
+    border and of robots: body x, y and the crossing's row; returns how many."""
+    m, margin = 0, CROSSING_MARGIN
+    ax, dx, gx = fr.axes[0], fr.axes[1], fr.axes[2]
+    h = fr.h
+    for i in range(len(crossings)):
+        ex, ey = crossings[i, 0] - fr.px, crossings[i, 1] - fr.py
+        z = gx[0] * ex + gx[1] * ey - gx[2] * h
+        if z <= NEAR:
+            continue
+        u = k.cx + k.fx * (ax[0] * ex + ax[1] * ey - ax[2] * h) / z
+        if u < margin or u > k.width - margin:
+            continue
+        v = k.cy + k.fy * (dx[0] * ex + dx[1] * ey - dx[2] * h) / z
+        if v < margin or v > k.height - margin:
+            continue
+        bx, by = to_body(ex, ey, fr.c, fr.s)
+        if hidden(sh, bx, by, 0.0):
+            continue
+        out[m, 0], out[m, 1], out[m, 2] = bx, by, i
+        m += 1
+    return m

@@ -60,7 +60,7 @@ def main() -> None:
             print(
                 f"  {event['time']:6.1f} s  {event['kind']}: {event.get('team') or event['robot']}"
             )
-    print(f"match log: {len(result.log.lines)} lines, sha256 {result.log.sha256()[:16]}...")
+    print(f"match log: {result.log.count} lines, sha256 {result.log.sha256()[:16]}...")
     if args.video:
         frames = render_log(parse_log(result.log.text()), args.video, every=2, scale=60)
         print(f"{frames} frames written to {args.video}")

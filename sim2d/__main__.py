@@ -8,10 +8,9 @@ import os
 import sys
 import time
 from collections.abc import Sequence
-from pathlib import Path
 
 from sim2d.config import ConfigError, MatchConfig, RulesConfig
-from sim2d.log import LogError, LoggedMatch, read_log
+from sim2d.log import LogError, LoggedMatch, MatchLog, log_lines, parse_log, read_log
 from sim2d.match import Match, rerun
 from sim2d.render import RenderError, render_log
 from sim2d.scripted import chase_team, scripted_from_settings
@@ -29,7 +28,9 @@ def _match_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--halves", type=int, default=None, help="number of halves (default 2)")
     p.add_argument("--half-duration", type=float, default=None, help="seconds per half (600)")
-    p.add_argument("--log", metavar="PATH", help="write the match log (JSON lines) here")
+    p.add_argument(
+        "--log", metavar="PATH", help="write the match log here (.jsonl, or .jsonl.gz compressed)"
+    )
     p.add_argument("--video", metavar="PATH", help="write a video (.mp4 or .gif)")
     p.add_argument("--frames", metavar="DIR", help="write PNG frames into this folder")
     p.add_argument("--every", type=int, default=1, help="draw every n-th log frame (default 1)")
@@ -39,7 +40,7 @@ def _match_parser() -> argparse.ArgumentParser:
 
 def _replay_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="python -m sim2d replay", description="Replay a match log.")
-    p.add_argument("log", help="a match log written by python -m sim2d --log")
+    p.add_argument("log", help="a match log (.jsonl or .jsonl.gz) written by python -m sim2d --log")
     p.add_argument(
         "--verify",
         action="store_true",
@@ -74,8 +75,11 @@ def _play(ns: argparse.Namespace) -> int:
         raise ConfigError("--every", f"{ns.every} must be at least 1")
     config = MatchConfig(rules=dataclasses.replace(RulesConfig(), **rules))
     controllers = chase_team(config)
+    log = MatchLog(ns.log) if ns.log else MatchLog()  # a file is checked before kick-off
     start = time.perf_counter()
-    result = Match(config, ns.seed, controllers).run(ns.duration)
+    match = Match(config, ns.seed, controllers, log)
+    result = match.run(ns.duration)
+    match.close()
     wall = time.perf_counter() - start
     teams = config.teams
     print(
@@ -88,15 +92,9 @@ def _play(ns: argparse.Namespace) -> int:
             print(f"  {event['time']:7.1f} s  {event['kind']}: {details}")
     print(f"log sha256 {result.log.sha256()}")
     if ns.log:
-        try:
-            result.log.write(ns.log)
-        except OSError as exc:
-            raise LogError(f"{ns.log}: cannot write the match log ({exc.strerror})") from None
         print(f"log written to {ns.log}")
     if ns.video or ns.frames:
-        from sim2d.log import parse_log
-
-        logged = parse_log(result.log.text(), ns.log or "<match>")
+        logged = read_log(ns.log) if ns.log else parse_log(result.log.text(), "<match>")
         count = render_log(logged, ns.video, ns.frames, ns.every, _scale(ns.scale))
         print(f"{count} frames drawn" + (f" into {ns.video}" if ns.video else ""))
     return 0
@@ -119,14 +117,14 @@ def _replay(ns: argparse.Namespace) -> int:
     )
     status = 0
     if ns.verify:
-        status = _verify(logged, Path(ns.log).read_text(encoding="utf-8"))
+        status = _verify(logged, ns.log)
     if ns.video or ns.frames:
         count = render_log(logged, ns.video, ns.frames, ns.every, _scale(ns.scale))
         print(f"{count} frames drawn" + (f" into {ns.video}" if ns.video else ""))
     return status
 
 
-def _verify(logged: LoggedMatch, text: str) -> int:
+def _verify(logged: LoggedMatch, path: str) -> int:
     """Play the logged match again; 0 when the new log is identical, else 1."""
     named = {k: v for k, v in logged.header.get("controllers", {}).items() if v is not None}
     scripted = logged.header.get("scripted", {})
@@ -137,15 +135,17 @@ def _verify(logged: LoggedMatch, text: str) -> int:
         controllers = scripted_from_settings(scripted)
     except ValueError as exc:
         raise LogError(f"cannot verify: {exc}") from None
-    again = rerun(logged, controllers).log.text()
-    if again == text:
-        print(f"verified: the match replays identically ({len(text.splitlines())} lines)")
-        return 0
-    old, new = text.splitlines(), again.splitlines()
-    pairs = enumerate(zip(old, new, strict=False))
-    line = next((i for i, (a, b) in pairs if a != b), min(len(old), len(new)))
-    print(f"the replayed match differs from line {line + 1} on")
-    return 1
+    again = rerun(logged, controllers).log.text().splitlines(keepends=True)
+    count = 0
+    for count, line in log_lines(path):
+        if count > len(again) or again[count - 1] != line:
+            print(f"the replayed match differs from line {count} on")
+            return 1
+    if count != len(again):
+        print(f"the replayed match differs from line {count + 1} on")
+        return 1
+    print(f"verified: the match replays identically ({count} lines)")
+    return 0
 
 
 if __name__ == "__main__":

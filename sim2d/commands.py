@@ -56,6 +56,7 @@ def check_command(command: Any) -> None:
                         and (command.sound is False or command.sound is True)
                         and (message is None or type(message) is bytes)
                         and type(command.overlay) is dict
+                        and (command.record is None or type(command.record) is dict)
                     ):
                         return
     _check_command(command)
@@ -95,3 +96,5 @@ def _check_command(command: Any) -> None:
         raise CommandError(f"message must be bytes or None, got {type(command.message).__name__}")
     if not isinstance(command.overlay, dict):
         raise CommandError(f"overlay must be a dict, got {type(command.overlay).__name__}")
+    if command.record is not None and not isinstance(command.record, dict):
+        raise CommandError(f"record must be a dict or None, got {type(command.record).__name__}")

@@ -9,7 +9,7 @@ behaviour and world models must never read it directly.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Protocol
+from typing import Any, Protocol
 
 
 @dataclass(frozen=True)
@@ -111,6 +111,9 @@ class Command:
     sound: bool = False  # emit the own acoustic code
     message: bytes | None = None
     overlay: dict = field(default_factory=dict)  # drawing hints, keys in sim2d.render
+    # the controller's own data for the match log (a JSON-ready mapping), written unchanged
+    # as a "record" line; sim2d does not read it
+    record: dict[str, Any] | None = None
 
 
 class Controller(Protocol):

@@ -67,12 +67,14 @@ class Match:
         config: MatchConfig | None = None,
         seed: int = 0,
         controllers: Mapping[str | RobotId, Controller] | None = None,
+        log: MatchLog | None = None,
     ) -> None:
+        """``log`` receives the lines (default: an in-memory :class:`MatchLog`); a file log
+        is closed by :meth:`close`."""
         self.config = config = config if config is not None else MatchConfig()
         if isinstance(seed, bool) or not isinstance(seed, int):
             raise ConfigError("seed", f"{seed!r} must be a whole number")
         self.seed = seed
-        self._end_written = False
         self.dt = 1.0 / config.timing.cognition_hz
         self.substeps = config.timing.physics_substeps
         self.physics = Physics(config)
@@ -96,7 +98,7 @@ class Match:
         ]
         self._truth_cache: list[tuple | None] = [None] * len(self.robots)
         self.radio = Radio(config.radio, [r.id for r in self.robots], seed)
-        self.log = MatchLog()
+        self.log = log if log is not None else MatchLog()
         self.events: list[dict[str, Any]] = []
         self.errors: dict[str, int] = {}
         self.sounds: list[SoundEmission] = []
@@ -145,16 +147,14 @@ class Match:
 
     def result(self) -> MatchResult:
         """The result so far; the log ends with an ``end`` line (taken back if play goes on)."""
-        if not self._end_written:
-            self.log.add(
-                {
-                    "type": "end",
-                    "tick": self.tick,
-                    "time": round(self.time, 4),
-                    "score": dict(self.game.score),
-                }
-            )
-            self._end_written = True
+        self.log.set_end(
+            {
+                "type": "end",
+                "tick": self.tick,
+                "time": round(self.time, 4),
+                "score": dict(self.game.score),
+            }
+        )
         return MatchResult(
             dict(self.game.score),
             list(self.events),
@@ -167,9 +167,8 @@ class Match:
 
     def step(self) -> None:
         """One cognition tick."""
-        if self._end_written:  # playing on after result(): the end line moves to the end
-            self.log.lines.pop()
-            self._end_written = False
+        if self.log.has_end:  # playing on after result(): the end line moves to the end
+            self.log.clear_end()
         clock = wallclock.perf_counter
         t0 = clock()
         now = self.time
@@ -204,6 +203,10 @@ class Match:
         prof["physics"] += t3 - t2
         prof["rules"] += t5 - t4
         prof["log"] += clock() - t5
+
+    def close(self) -> None:
+        """Finish the log: its end line (when :meth:`result` was called) and its file."""
+        self.log.close()
 
     # -- controllers ------------------------------------------------------------------------
 
@@ -268,6 +271,9 @@ class Match:
             except Exception as exc:  # a controller's failure must not stop the match
                 self._controller_error(robot.key, exc)
                 command = None
+            else:
+                if command.record:
+                    self._log_record(robot.key, tick, now, command.record)
             commands[i] = command
         return commands
 
@@ -347,6 +353,17 @@ class Match:
         self.events.append(record)
         self.log.add(record)
 
+    def _log_record(self, key: str, tick: int, now: float, data: dict) -> None:
+        """A controller's own record, as it gave it (only checked to be JSON)."""
+        try:
+            line = dumps(
+                {"type": "record", "tick": tick, "time": round(now, 4), "robot": key, "data": data}
+            )
+        except (TypeError, ValueError, RecursionError) as exc:
+            self._controller_error(key, CommandError(f"record: {exc}"))
+            return
+        self.log.add_line(line)
+
     def _log_frame(self) -> None:
         """One frame line, formatted by hand (fixed decimals) because it is the hot path."""
         game = self.game
@@ -371,7 +388,7 @@ class Match:
                     self._controller_error(key, CommandError(f"overlay: {exc}"))
             if clean:
                 line += ',"overlays":' + dumps(clean)
-        self.log.lines.append(line + "}")
+        self.log.add_line(line + "}")
 
 
 def _build(cls: type, **fields: Any) -> Any:

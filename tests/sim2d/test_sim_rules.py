@@ -157,7 +157,7 @@ def test_halves_swap_sides_and_kickoff_and_the_match_finishes(sim) -> None:
     result = match.run()
     assert match.game.state == "FINISHED"
     assert [e["half"] for e in result.events if e["kind"] == "half_end"] == [1, 2]
-    assert result.log.lines[-1].startswith('{"type":"end"')
+    assert result.log.text().splitlines()[-1].startswith('{"type":"end"')
 
 
 def test_a_stuck_ball_is_moved_to_the_centre(sim) -> None:

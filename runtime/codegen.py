@@ -3,7 +3,9 @@
 The source is built only from numbers the reader parsed (printed with ``repr`` of a finite float)
 and from indices into the linker's tables (``IV[3]``, ``F2``, ``P0[1]``); no name or other text of
 the intermediate code ever reaches it. Each option becomes two functions: ``X<i>(now, cy)`` and
-the traced ``T<i>(now, cy, d)`` that also records the activation tree. Deep expressions and
+the traced ``T<i>(now, cy, d)`` that also records the activation tree; on request a third,
+the explained ``E<i>(now, cy, d)``, records besides which branch of each decision fired (an index
+into :attr:`Generated.branches`) and every input symbol read. Deep expressions and
 decision trees are split into helper functions so the generated code stays within the limits
 of Python's compiler.
 """
@@ -59,20 +61,44 @@ class CoopInfo:
     number: int
 
 
+@dataclass(frozen=True)
+class Branch:
+    """One leaf of a state's decision tree: where the decision of ``state`` can end.
+
+    ``leaf`` counts the state's leaves depth first (``then`` before ``else``), the order in
+    which the compiler writes them; ``line`` is the transition's line in the intermediate code.
+    """
+
+    option: str
+    state: str
+    leaf: int
+    target: str
+    line: int
+
+
 @dataclass
 class Generated:
     source: str  # the untraced functions X<i>
     sites: list[tuple[str, str]]  # (option, state) of each modulo, for its runtime error
     coop: list[CoopInfo]
     option_params: list[list[Param]]
+    branches: list[Branch] = field(default_factory=list)  # every decision leaf, by index
+    branch_targets: list[int] = field(default_factory=list)  # state index of each branch
     generator: _Generator | None = field(default=None, repr=False)
     _traced: str | None = field(default=None, repr=False)
+    _explained: str | None = field(default=None, repr=False)
 
     def traced_source(self) -> str:
         """The traced functions T<i>, generated on first request."""
         if self._traced is None:
             self._traced = self.generator.run(traced=True)
         return self._traced
+
+    def explained_source(self) -> str:
+        """The explained functions E<i>, generated on first request."""
+        if self._explained is None:
+            self._explained = self.generator.run(traced=True, explained=True)
+        return self._explained
 
 
 @dataclass
@@ -84,6 +110,7 @@ class _Ctx:
     coop: int | None  # coop index of the state, when cooperative
     sub_options: tuple[int, ...]  # options called by the state's actions (for action_done)
     traced: bool
+    explained: bool = False  # traced, and recording branches and input reads
     local: bool = True  # inside the option's function, where ``r`` and ``st_`` exist
 
 
@@ -112,6 +139,20 @@ class _Generator:
                     kind = "capacity" if state.coop == "c" else "synchronized"
                     self.coop_of[(i, s)] = len(self.coop)
                     self.coop.append(CoopInfo(len(self.coop), i, s, kind, state.number))
+        self.branches: list[Branch] = []
+        self.first_branch: dict[tuple[int, int], int] = {}  # (option, state) -> its first leaf
+        self.branch_targets: list[int] = []  # the state index each branch goes to
+        for i, option in enumerate(graph.options):
+            names = [st.name for st in option.states]
+            for s, state in enumerate(option.states):
+                self.first_branch[(i, s)] = len(self.branches)
+                for leaf, node in enumerate(_leaves(state.decision)):
+                    self.branches.append(
+                        Branch(option.name, state.name, leaf, node.state, node.line)
+                    )
+                    self.branch_targets.append(names.index(node.state))
+        self.next_branch = 0
+        self.explained = False
         self.option_params: list[list[Param]] = []
         for option in graph.options:
             params = []
@@ -130,11 +171,20 @@ class _Generator:
 
     def generated(self) -> Generated:
         source = self.run(traced=False)
-        return Generated(source, self.sites, self.coop, self.option_params, self)
+        return Generated(
+            source,
+            self.sites,
+            self.coop,
+            self.option_params,
+            self.branches,
+            self.branch_targets,
+            self,
+        )
 
-    def run(self, traced: bool) -> str:
-        """The source of every option's function, untraced or traced."""
+    def run(self, traced: bool, explained: bool = False) -> str:
+        """The source of every option's function, untraced, traced or explained."""
         self.lines, self.helpers = [], []
+        self.explained = explained
         for i, option in enumerate(self.graph.options):
             self.option_function(i, option, traced)
         for helper in self.helpers:
@@ -145,7 +195,8 @@ class _Generator:
         out = self.lines
         names = [s.name for s in option.states]
         initial = names.index(option.initial)
-        head = f"def T{i}(now, cy, d):" if traced else f"def X{i}(now, cy):"
+        prefix = "E" if self.explained else "T"
+        head = f"def {prefix}{i}(now, cy, d):" if traced else f"def X{i}(now, cy):"
         out += [head, f"    r = R{i}", "    t = r.stamp", "    if t != cy - 1:"]
         out += ["        if t == cy:", f"            return _twice({i})", "        r.t0 = now"]
         out += [f"        r.st = {initial}", "        r.st0 = now", "    r.prev = t"]
@@ -158,7 +209,10 @@ class _Generator:
             coop = self.coop_of.get((i, s))
             if coop is not None and state.coop == "c":
                 out.append(f"        C{coop}.update_conflict()")
+            self.next_branch = self.first_branch[(i, s)]
             self.decision(state.decision, ctx, names, "        ")
+            if ctx.explained:
+                out.append("        n = BN[b_]")
             keyword = "if"  # only the check of the decided state runs
             for target in sorted(self.targets(state.decision, names)):
                 target_coop = self.coop_of.get((i, target))
@@ -175,7 +229,8 @@ class _Generator:
         if traced:
             params = ", ".join(f"P{i}[{k}]" for k in range(len(option.params)))
             params = f"({params},)" if option.params else "()"
-            out.append(f"    TR.append((d, {i}, {params}, s, now - r.st0, now - r.t0))")
+            branch = ", b_" if self.explained else ""
+            out.append(f"    TR.append((d, {i}, {params}, s, now - r.st0, now - r.t0{branch}))")
         actions_present = [s for s, state in enumerate(option.states) if state.actions]
         if actions_present:
             if _uses_state_time([a for s in option.states for a in s.actions]):
@@ -198,7 +253,7 @@ class _Generator:
                 if isinstance(a, Call) and a.option and a.name in self.index
             )
         )
-        return _Ctx(i, option, state, s, self.coop_of.get((i, s)), subs, traced)
+        return _Ctx(i, option, state, s, self.coop_of.get((i, s)), subs, traced, self.explained)
 
     @staticmethod
     def targets(statement: Statement, names: list[str]) -> set[int]:
@@ -214,7 +269,15 @@ class _Generator:
     # ------------------------------------------------------------ decisions
 
     def decision(self, statement: Statement, ctx: _Ctx, names: list[str], indent: str) -> None:
-        self.statement(statement, ctx, names, indent, self.lines, "n = {}", 0)
+        leaf = "b_ = {}" if ctx.explained else "n = {}"
+        self.statement(statement, ctx, names, indent, self.lines, leaf, 0)
+
+    def leaf(self, node: Transition, names: list[str], ctx: _Ctx) -> int:
+        """What a leaf yields: the next state, or (explained) its branch index."""
+        if not ctx.explained:
+            return names.index(node.state)
+        self.next_branch += 1
+        return self.next_branch - 1
 
     def statement(
         self,
@@ -227,7 +290,7 @@ class _Generator:
         level: int,
     ) -> None:
         if isinstance(node, Transition):
-            out.append(indent + leaf.format(names.index(node.state)))
+            out.append(indent + leaf.format(self.leaf(node, names, ctx)))
             return
         if level >= HOIST_STMT:
             name = self.helper_name("_s")
@@ -243,7 +306,7 @@ class _Generator:
             self.statement(node.then, ctx, names, indent + "    ", out, leaf, level + 1)
             keyword, node = "elif", node.otherwise
         out.append(f"{indent}else:")
-        out.append(indent + "    " + leaf.format(names.index(node.state)))
+        out.append(indent + "    " + leaf.format(self.leaf(node, names, ctx)))
 
     def helper_name(self, prefix: str) -> str:
         self.helper_count += 1
@@ -288,7 +351,7 @@ class _Generator:
         for k in grouped(params):
             self.lines.append(f"{indent}P{callee}[{k}] = {values[k]}")
         if ctx.traced:
-            self.lines.append(f"{indent}T{callee}(now, cy, d + 1)")
+            self.lines.append(f"{indent}{'E' if ctx.explained else 'T'}{callee}(now, cy, d + 1)")
         else:
             self.lines.append(f"{indent}X{callee}(now, cy)")
 
@@ -554,6 +617,8 @@ class _Generator:
                     f"input symbol {e.name}: called with parameters at line "
                     f"{e.line}, registered as a variable",
                 )
+            if ctx.explained:
+                return f"_rd({slot.index}, IV[{slot.store}])"
             return f"IV[{slot.store}]"
         values = self.arguments(e.args, slot.params, ctx, f"input symbol {e.name}", e.line)
         texts = [self.host_form(v, p.type) for v, p in zip(values, slot.params, strict=True)]
@@ -568,9 +633,24 @@ class _Generator:
             call = f"F{slot.index}({', '.join(texts)})"
         if ctx.traced and slot.params:
             call = f"_ic({slot.index}, F{slot.index}, {args})"
+        elif ctx.explained:
+            call = f"_rd({slot.index}, {call})"
         if slot.type.kind is Kind.ENUM:
             return f"EV{self.t.enum_index[slot.type.enum]}[{call}]"
         return call
+
+
+def _leaves(statement: Statement) -> list[Transition]:
+    """The transitions of a decision tree, depth first, ``then`` before ``otherwise``."""
+    found: list[Transition] = []
+    pending = [statement]
+    while pending:
+        node = pending.pop()
+        if isinstance(node, Transition):
+            found.append(node)
+        else:
+            pending += [node.otherwise, node.then]
+    return found
 
 
 def _children(node: object) -> list:

@@ -18,7 +18,7 @@ from collections.abc import Callable, Iterable
 from types import CodeType
 from typing import Any
 
-from runtime.codegen import Generated, generate
+from runtime.codegen import Branch, Generated, generate
 from runtime.coop import (
     CoopState,
     TeamMessage,
@@ -36,7 +36,14 @@ from runtime.host import Host, default_value
 from runtime.linker import Tables, link_tables
 from runtime.loops import check_loops
 from runtime.reader import read_code, read_file
-from runtime.trace import Activation, BehaviorEntry, InputCall, OptionEntry, TickRecord
+from runtime.trace import (
+    Activation,
+    BehaviorEntry,
+    InputCall,
+    InputRead,
+    OptionEntry,
+    TickRecord,
+)
 
 INACTIVE = -(10**9)  # the stamp of an option or basic behaviour that never ran
 _CODE_CACHE: dict[str, CodeType] = {}
@@ -90,6 +97,7 @@ class Engine:
         self.clock = clock
         self.team = TeamSettings()
         self._tracing = False
+        self._explaining = False
         self.activation: Activation | None = None  # the last traced cycle
         self.warnings: list[str] = []
         self._cycle = 0
@@ -115,6 +123,8 @@ class Engine:
         self._ns = ns
         if self._tracing:
             exec(_compiled(generated.traced_source(), graph.source), ns)
+        if self._explaining:
+            exec(_compiled(generated.explained_source(), graph.source), ns)
         self._view = _View(graph, generated, self.host, tables, self._enum_values, self._enum_names)
         self.agents = [a.name for a in graph.agents]
 
@@ -183,14 +193,20 @@ class Engine:
         self.fingerprint = fingerprint(self._coop)
         self._trace: list[tuple] = []
         self._calls: list[tuple] = []
+        self._reads: list[tuple] = []
         ns.update(IV=self._inputs, OV=self._store, TR=self._trace)
+        ns["BN"] = tuple(gen.branch_targets)
         ns.update(_mod=self._modulo, _div=_divide, _perm=_permute, _done=_done)
-        ns.update(_twice=self._twice, _ic=self._input_call)
+        ns.update(_twice=self._twice, _ic=self._input_call, _rd=self._input_read)
         return ns
 
     def _input_call(self, k: int, function: Callable[..., Any], args: tuple) -> Any:
         value = function(*args)
         self._calls.append((k, args, value))
+        return value
+
+    def _input_read(self, k: int, value: Any) -> Any:
+        self._reads.append((k, value))
         return value
 
     def _modulo(self, a: float, b: float, site: int) -> float:
@@ -246,6 +262,26 @@ class Engine:
             self._root_traced = self._ns[self._root_name.replace("X", "T", 1)]
         self._tracing = bool(on)
 
+    @property
+    def explaining(self) -> bool:
+        """Record, besides the activation tree, which branch each option's decision ended in
+        (``OptionEntry.branch``, an index into :attr:`branches`) and every input symbol read
+        (``Activation.reads``). Costs more than ``tracing``; the trace lines are the same."""
+        return self._explaining
+
+    @explaining.setter
+    def explaining(self, on: bool) -> None:
+        if on and "E0" not in self._ns:
+            exec(_compiled(self._gen.explained_source(), self.graph.source), self._ns)
+            self._root_explained = self._ns[self._root_name.replace("X", "E", 1)]
+        self._explaining = bool(on)
+
+    @property
+    def branches(self) -> list[Branch]:
+        """Every leaf of every state's decision tree, in the order ``OptionEntry.branch``
+        counts them."""
+        return list(self._gen.branches)
+
     def select_agent(self, name: str) -> None:
         agent = next((a for a in self.graph.agents if a.name == name), None)
         if agent is None:
@@ -255,6 +291,7 @@ class Engine:
         self._root_name = f"X{root}"
         self._root = self._ns[f"X{root}"]
         self._root_traced = self._ns.get(f"T{root}")
+        self._root_explained = self._ns.get(f"E{root}")
         self._root_params = self._ns[f"P{root}"]
         self._root_defaults = list(self._root_params)
 
@@ -345,14 +382,19 @@ class Engine:
         self._cycle += 1
         if self._root_defaults:
             self._root_params[:] = self._root_defaults
-        if not self._tracing:
+        if self._explaining:
+            trace, calls, reads = [], [], []
+            self._ns["TR"], self._calls, self._reads = trace, calls, reads
+            self._root_explained(now, self._cycle, 0)
+        elif not self._tracing:
             self._root(now, self._cycle)
             return None
-        trace, calls = [], []
-        self._ns["TR"], self._calls = trace, calls
-        self._root_traced(now, self._cycle, 0)
+        else:
+            trace, calls, reads = [], [], []
+            self._ns["TR"], self._calls = trace, calls
+            self._root_traced(now, self._cycle, 0)
         view = self._view
-        self.activation = Activation(loader=lambda: view.entries(trace, calls))
+        self.activation = Activation(loader=lambda: view.entries(trace, calls, reads))
         return self.activation
 
     def tick_record(
@@ -470,13 +512,15 @@ class _View:
         self.inputs = list(tables.inputs.values())
         self.enum_values, self.enum_names = values, names
 
-    def entries(self, trace: list[tuple], calls: list[tuple]) -> tuple[list, list]:
+    def entries(
+        self, trace: list[tuple], calls: list[tuple], reads: list[tuple]
+    ) -> tuple[list, list, list]:
         """Activation entries from the raw tuples the generated code recorded."""
         graph, gen, behaviors = self.graph, self.gen, self.behaviors
         tree: list[OptionEntry | BehaviorEntry] = []
         for entry in trace:
-            if len(entry) == 6:
-                depth, i, values, st, state_time, option_time = entry
+            if len(entry) != 4:
+                depth, i, values, st, state_time, option_time = entry[:6]
                 option = graph.options[i]
                 params = {
                     p.name: host_form(self.enum_values, self.enum_names, p.type, v)
@@ -492,6 +536,7 @@ class _View:
                         state.target,
                         int(state_time),
                         int(option_time),
+                        entry[6] if len(entry) == 7 else None,
                     )
                 )
             else:
@@ -515,7 +560,13 @@ class _View:
                     slot.name, shown, host_form(self.enum_values, self.enum_names, slot.type, value)
                 )
             )
-        return tree, shown_calls
+        shown_reads = [
+            InputRead(
+                inputs[k].name, host_form(self.enum_values, self.enum_names, inputs[k].type, v)
+            )
+            for k, v in reads
+        ]
+        return tree, shown_calls, shown_reads
 
 
 def host_form(values: dict, names: dict, type_: Type, value: Any) -> Any:

@@ -128,8 +128,9 @@ def _ignore(*args: Any) -> None:
     """Basic behaviours of a replay do nothing; the trace shows their calls."""
 
 
-def replay(case: Path | str) -> tuple[dict, Iterator[TickRecord]]:
-    """Header and tick records of a run case, produced lazily tick by tick."""
+def replay(case: Path | str, explaining: bool = False) -> tuple[dict, Iterator[TickRecord]]:
+    """Header and tick records of a run case, produced lazily tick by tick (``explaining``:
+    by explaining engines, whose activations also say which branches fired)."""
     case = Path(case)
     scenario = Scenario.read(case / "scenario.json")
     code = read_file(case / "expected.dat")
@@ -141,6 +142,7 @@ def replay(case: Path | str) -> tuple[dict, Iterator[TickRecord]]:
         engine.priority = scenario.priorities[r]
         engine.synchronization_ticks = scenario.synchronization_ticks
         engine.tracing = True
+        engine.explaining = explaining
         robots.append((engine, tables))
     first = robots[0][0]
     header = trace_header(

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import json
 from collections.abc import Callable, Iterable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -24,6 +24,9 @@ class OptionEntry:
     target: bool
     state_time: int
     option_time: int
+    # the branch the state's decision ended in (Engine.branches index) when the engine was
+    # explaining; not part of the trace line
+    branch: int | None = field(default=None, compare=False)
 
     def to_json(self) -> dict:
         return {
@@ -58,6 +61,14 @@ class InputCall:
         return {"symbol": self.symbol, "args": self.args, "value": self.value}
 
 
+@dataclass
+class InputRead:
+    """An input symbol without parameters read while explaining, with the value read."""
+
+    symbol: str
+    value: Value
+
+
 class Activation:
     """What one ``execute()`` ran, depth first in execution order.
 
@@ -69,15 +80,16 @@ class Activation:
         tree: list[OptionEntry | BehaviorEntry] | None = None,
         input_calls: list[InputCall] | None = None,
         *,
-        loader: Callable[[], tuple[list, list]] | None = None,
+        loader: Callable[[], tuple[list, list, list]] | None = None,
     ) -> None:
         self._tree, self._calls, self._loader = tree, input_calls, loader
+        self._reads: list[InputRead] | None = []
         if loader is None:
             self._tree, self._calls = tree or [], input_calls or []
 
     def _load(self) -> None:
         if self._loader is not None:
-            self._tree, self._calls = self._loader()
+            self._tree, self._calls, self._reads = self._loader()
             self._loader = None
 
     @property
@@ -89,6 +101,13 @@ class Activation:
     def input_calls(self) -> list[InputCall]:
         self._load()
         return self._calls
+
+    @property
+    def reads(self) -> list[InputRead]:
+        """Input symbols without parameters read, in reading order (explaining engines only;
+        those with parameters are in ``input_calls``)."""
+        self._load()
+        return self._reads
 
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, Activation):

@@ -17,7 +17,7 @@ from behaviors.options import AgentOptions
 from behaviors.situation import Situation
 from sim2d.config import MatchConfig
 from sim2d.controller import Command, Kick, Observation
-from sim2d.geometry import to_body, wrap_angle
+from sim2d.geometry import to_body, to_field, wrap_angle
 
 Walk = tuple[float, float, float]
 Pose = tuple[float, float, float]
@@ -109,10 +109,10 @@ class MotionControl:
         vx, vy, omega = (float(v) for v in request)
         geo, margin = self.field, self.options.line_margin
         x, y, th = me
-        c, s = math.cos(th), math.sin(th)
-        fx, fy = c * vx - s * vy, s * vx + c * vy  # field-frame velocity
+        turn = (0.0, 0.0, th)
+        fx, fy = to_field(turn, vx, vy)  # field-frame velocity
         if (x > geo.half_length - margin and fx > 0) or (x < -geo.half_length + margin and fx < 0):
             fx = 0.0
         if (y > geo.half_width - margin and fy > 0) or (y < -geo.half_width + margin and fy < 0):
             fy = 0.0
-        return (c * fx + s * fy, -s * fx + c * fy, omega)
+        return (*to_body(turn, fx, fy), omega)

@@ -10,14 +10,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-
-def wrap(angle: float) -> float:
-    """An angle in radians in [-pi, pi)."""
-    return (angle + math.pi) % (2 * math.pi) - math.pi
-
-
-def wrap_deg(angle: float) -> float:
-    return (angle + 180.0) % 360.0 - 180.0
+from sim2d.geometry import wrap_angle, wrap_degrees
 
 
 @dataclass(frozen=True)
@@ -36,15 +29,7 @@ class TeamFrame:
 
     def angle_to_team(self, theta: float) -> float:
         """A field heading (rad) as a team heading (deg)."""
-        return wrap_deg(math.degrees(theta) + (0.0 if self.sign > 0 else 180.0))
+        return wrap_degrees(math.degrees(theta) + (0.0 if self.sign > 0 else 180.0))
 
     def angle_to_field(self, degrees: float) -> float:
-        return wrap(math.radians(degrees) + (0.0 if self.sign > 0 else math.pi))
-
-
-def to_body(pose: tuple[float, float, float], x: float, y: float) -> tuple[float, float]:
-    """A field point in the body frame of ``pose`` (x, y, theta)."""
-    px, py, th = pose
-    c, s = math.cos(th), math.sin(th)
-    dx, dy = x - px, y - py
-    return c * dx + s * dy, -s * dx + c * dy
+        return wrap_angle(math.radians(degrees) + (0.0 if self.sign > 0 else math.pi))

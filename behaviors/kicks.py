@@ -15,6 +15,7 @@ from dataclasses import dataclass
 
 from sim2d.config import MatchConfig
 from sim2d.controller import Kick
+from sim2d.geometry import wrap_angle
 
 MAX_ANGLE = math.radians(30)  # how far a kick can be angled off its nominal direction
 MIN_STRENGTH = 0.25  # softer kicks barely move the ball out of the robot's feet
@@ -43,7 +44,7 @@ class KickModel:
         dx, dy = aim[0] - ball[0], aim[1] - ball[1]
         angle = math.atan2(dy, dx)
         for kind, nominal in NOMINAL.items():
-            off = (angle - nominal + math.pi) % (2 * math.pi) - math.pi
+            off = wrap_angle(angle - nominal)
             if abs(off) <= MAX_ANGLE:
                 full = self.forward_speed if kind == "forward" else self.side_speed
                 needed = math.sqrt(speed_there**2 + 2.0 * self.deceleration * math.hypot(dx, dy))

@@ -26,7 +26,7 @@ VERSION = 1
 _HEAD = struct.Struct("<BBBB3f2f3fHBB")
 
 
-class MessageError(ValueError):
+class SoccerMessageError(ValueError):
     """A received message that cannot be read; says which field is wrong."""
 
 
@@ -54,7 +54,7 @@ class TeamMessage:
             | self.open_for_pass << 4
         )
         if len(self.coop) > 255:
-            raise MessageError(f"coop: {len(self.coop)} bytes, at most 255 fit")
+            raise SoccerMessageError(f"coop: {len(self.coop)} bytes, at most 255 fit")
         head = _HEAD.pack(
             MAGIC,
             VERSION,
@@ -82,21 +82,25 @@ class TeamMessage:
     @classmethod
     def decode(cls, data: bytes) -> TeamMessage:
         if len(data) < _HEAD.size:
-            raise MessageError(f"length: {len(data)} bytes, a message has at least {_HEAD.size}")
+            raise SoccerMessageError(
+                f"length: {len(data)} bytes, a message has at least {_HEAD.size}"
+            )
         values = _HEAD.unpack_from(data)
         magic, version, sender, flags = values[:4]
         if magic != MAGIC:
-            raise MessageError(f"magic: 0x{magic:02x}, expected 0x{MAGIC:02x}")
+            raise SoccerMessageError(f"magic: 0x{magic:02x}, expected 0x{MAGIC:02x}")
         if version != VERSION:
-            raise MessageError(f"version: {version}, this build reads version {VERSION}")
+            raise SoccerMessageError(f"version: {version}, this build reads version {VERSION}")
         floats = values[4:12]
         total = sum(floats)  # NaN or infinity in any of them makes the sum not finite
         if total - total != 0.0:
-            raise MessageError("pose/ball: not a finite number")
+            raise SoccerMessageError("pose/ball: not a finite number")
         age, target, coop_length = values[12:15]
         coop = data[_HEAD.size :]
         if len(coop) != coop_length:
-            raise MessageError(f"coop: {len(coop)} bytes follow, the header says {coop_length}")
+            raise SoccerMessageError(
+                f"coop: {len(coop)} bytes follow, the header says {coop_length}"
+            )
         return cls(
             sender=sender,
             pose=tuple(floats[0:3]),

@@ -11,8 +11,8 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
-from behaviors.frames import wrap
 from behaviors.situation import Situation
+from sim2d.geometry import wrap_angle
 
 Walk = tuple[float, float, float]
 Point = tuple[float, float]
@@ -79,16 +79,16 @@ def go_to(
     tx, ty = target
     dist = math.hypot(tx, ty)
     if dist < 0.04:
-        turn = wrap(heading)
+        turn = wrap_angle(heading)
         return (0.0, 0.0, 3.0 * turn) if abs(turn) > 0.06 else (0.0, 0.0, 0.0)
     v = min(speed, 1.2 * dist + 0.05)
     vx, vy = v * tx / dist, v * ty / dist
     vx, vy = avoid(vx, vy, obstacles)
     # far away: face where we walk (walking forwards is fastest); near: the final heading
     face = math.atan2(ty, tx) if dist > 0.6 else heading
-    if dist > 0.6 and abs(wrap(face)) > 2.3:  # target behind: walk backwards a little first
-        face = wrap(heading)
-    return limit(vx, vy, 2.5 * wrap(face))
+    if dist > 0.6 and abs(wrap_angle(face)) > 2.3:  # target behind: walk backwards a little first
+        face = wrap_angle(heading)
+    return limit(vx, vy, 2.5 * wrap_angle(face))
 
 
 def approach_ball(ball: Point, aim: Point, obstacles: Sequence[Point] = ()) -> Walk:
@@ -114,7 +114,7 @@ def approach_ball(ball: Point, aim: Point, obstacles: Sequence[Point] = ()) -> W
         px, py = bx - 0.35 * ux, by - 0.35 * uy
         return go_to((px, py), heading, [o for o in obstacles if math.dist(o, ball) > 0.25])
     px, py = bx - BEHIND * ux, by - BEHIND * uy
-    turn = wrap(heading)
+    turn = wrap_angle(heading)
     err = math.hypot(px, py)
     v = min(0.25, 1.5 * err + 0.03)
     vx, vy = (v * px / err, v * py / err) if err > 1e-6 else (0.0, 0.0)

@@ -9,7 +9,7 @@ from dataclasses import dataclass
 from behaviors.options import AgentOptions
 from perception.percepts import RobotPercept
 from sim2d.controller import Pose2D
-from sim2d.geometry import wrap_angle
+from sim2d.geometry import to_body, to_field, wrap_angle
 from world import WorldState, odometry_delta
 
 
@@ -29,14 +29,12 @@ class Situation:
     def moved(self, odometry: Pose2D, time: float) -> Situation:
         """The situation after the motion the odometry measured since (the ball rolls on)."""
         d = odometry_delta(self.odometry, odometry)
-        x, y, th = self.pose
-        c, s = math.cos(th), math.sin(th)
-        pose = (x + c * d.x - s * d.y, y + s * d.x + c * d.y, wrap_angle(th + d.theta))
-        cd, sd = math.cos(d.theta), math.sin(d.theta)
+        step = (d.x, d.y, d.theta)  # the robot's motion: the new body frame in the old one
+        pose = (*to_field(self.pose, d.x, d.y), wrap_angle(self.pose[2] + d.theta))
+        turn = (0.0, 0.0, d.theta)
 
         def body(p: tuple[float, float]) -> tuple[float, float]:
-            px, py = p[0] - d.x, p[1] - d.y
-            return cd * px + sd * py, -sd * px + cd * py
+            return to_body(step, p[0], p[1])
 
         ball = None
         if self.ball is not None:
@@ -44,7 +42,7 @@ class Situation:
             vx, vy = self.ball_velocity
             ball = body((self.ball[0] + vx * dt, self.ball[1] + vy * dt))
         vx, vy = self.ball_velocity
-        velocity = (cd * vx + sd * vy, -sd * vx + cd * vy)
+        velocity = to_body(turn, vx, vy)
         obstacles = tuple(body(o) for o in self.obstacles)
         opponents = tuple(body(o) for o in self.opponents)
         return Situation(time, odometry, pose, ball, velocity, self.seen_at, obstacles, opponents)

@@ -6,7 +6,7 @@ import math
 from collections.abc import Iterable
 from dataclasses import dataclass
 
-from behaviors.message import MessageError, TeamMessage
+from behaviors.message import SoccerMessageError, TeamMessage
 from sim2d.controller import Message
 
 
@@ -32,7 +32,7 @@ class TeamView:
         for m in messages:
             try:
                 decoded = TeamMessage.received(m.payload)
-            except MessageError:
+            except SoccerMessageError:
                 self.bad_messages += 1
                 continue
             if decoded.sender == self.number or decoded.sender != m.sender:

@@ -51,6 +51,7 @@ from perception.pipeline import ImagePerception  # noqa: E402
 from perception.scene import Scene  # noqa: E402
 from sim2d.controller import Pose2D, RobotId, SoundEmission  # noqa: E402
 from sim2d.field import FieldGeometry  # noqa: E402
+from sim2d.geometry import wrap_angle  # noqa: E402
 
 BINS = (0.0, 0.5, 1.0, 1.5, 2.0, 3.0, 4.0, 5.0)
 
@@ -281,7 +282,7 @@ def acoustic_figures(trials: int, seed: int, snr_db: float = -15.0) -> dict:
         found = {d.sender: d for d in detector.detect(signal, {2: 1.0, 3: 1.0, 4: 1.0}, pan)}
         if 2 in found:
             hits += 1
-            err = (found[2].bearing - (pan + bearing) + math.pi) % (2 * math.pi) - math.pi
+            err = wrap_angle(found[2].bearing - (pan + bearing))
             bearing_err.append(err)
             range_err.append(found[2].distance - distance)
         silent += 2

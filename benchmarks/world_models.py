@@ -33,6 +33,7 @@ from perception.percepts import Percepts  # noqa: E402
 from perception.pipeline import ImagePerception  # noqa: E402
 from sim2d.controller import HeadState, Pose2D, RobotId, RobotTruth, SensorFrame  # noqa: E402
 from sim2d.field import FieldGeometry  # noqa: E402
+from sim2d.geometry import wrap_angle  # noqa: E402
 from world import (  # noqa: E402
     ConstraintLocalizer,
     MciConfig,
@@ -84,7 +85,7 @@ def head_pan(t: float, pose: Pose2D, ball: tuple[float, float], phase: float) ->
     """Track the ball two seconds out of three, scan for landmarks in the third."""
     if (t + phase) % 3.0 < 2.0:
         bearing = math.atan2(ball[1] - pose.y, ball[0] - pose.x) - pose.theta
-        return max(-1.5, min(1.5, (bearing + math.pi) % (2 * math.pi) - math.pi))
+        return max(-1.5, min(1.5, wrap_angle(bearing)))
     return 1.5 * math.sin(2 * math.pi * ((t + phase) % 3.0 - 2.0))
 
 
@@ -103,7 +104,7 @@ def start_box(p: Pose2D, xy: float = 0.25, th: float = 0.25) -> PoseBox:
 
 
 def angle_error(a: float, b: float) -> float:
-    return abs((a - b + math.pi) % (2 * math.pi) - math.pi)
+    return abs(wrap_angle(a - b))
 
 
 def rmse(values: list[float]) -> float:

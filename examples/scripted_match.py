@@ -17,6 +17,7 @@ import math
 
 from sim2d import ChaseBall, Command, Kick, Match, MatchConfig, Observation
 from sim2d.config import RulesConfig
+from sim2d.geometry import bearing_from
 from sim2d.log import parse_log
 from sim2d.render import render_log
 
@@ -26,8 +27,7 @@ class Striker:
 
     def step(self, observation: Observation) -> Command:
         me, (bx, by) = observation.sensors.pose, observation.sensors.ball
-        bearing = math.atan2(by - me.y, bx - me.x) - me.theta
-        bearing = (bearing + math.pi) % (2 * math.pi) - math.pi
+        bearing = bearing_from((me.x, me.y, me.theta), bx, by)
         distance = math.hypot(bx - me.x, by - me.y)
         command = Command(head_pan=max(-1.5, min(1.5, bearing)), head_tilt=0.3)
         if observation.game.state in ("READY", "PLAYING") and not observation.game.penalized:

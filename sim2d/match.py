@@ -31,6 +31,7 @@ from sim2d.controller import (
     SoundEmission,
 )
 from sim2d.game import FINISHED, Game
+from sim2d.geometry import wrap_angle
 from sim2d.log import FORMAT, VERSION, LoggedMatch, MatchLog, dumps
 from sim2d.physics import Physics
 from sim2d.radio import SENT, TOO_SOON, Radio
@@ -280,7 +281,7 @@ class Match:
             entry = cache[i]
             if entry is None or entry[0] != xya or entry[1].penalized != robot.penalized:
                 x, y, a = xya
-                pose = _build(Pose2D, x=x, y=y, theta=_wrap(a))
+                pose = _build(Pose2D, x=x, y=y, theta=wrap_angle(a))
                 truth = _build(RobotTruth, id=robot.id, pose=pose, penalized=robot.penalized)
                 entry = (xya, truth)
                 cache[i] = entry
@@ -383,10 +384,6 @@ def _build(cls: type, **fields: Any) -> Any:
     obj = object.__new__(cls)
     obj.__dict__.update(fields)
     return obj
-
-
-def _wrap(angle: float) -> float:
-    return (angle + math.pi) % (2 * math.pi) - math.pi
 
 
 def rerun(logged: LoggedMatch, controllers: Mapping[str | RobotId, Controller]) -> MatchResult:

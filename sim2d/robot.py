@@ -14,6 +14,7 @@ import numpy as np
 
 from sim2d.config import RobotConfig
 from sim2d.controller import HeadState, Kick, Pose2D, RobotId
+from sim2d.geometry import to_body, to_field, wrap_angle
 from sim2d.physics import Physics, cp
 
 KICK_KINDS = ("forward", "left", "right", "dribble")
@@ -92,7 +93,7 @@ class Robot:
 
     def pose(self) -> Pose2D:
         x, y, a = self._poses[self.index]
-        return Pose2D(x, y, _wrap(a))
+        return Pose2D(x, y, wrap_angle(a))
 
     def head(self) -> HeadState:
         head = self._head
@@ -210,17 +211,14 @@ class Robot:
             return
         self._last_true = pose
         x, y, a = pose
-        lx, ly, la = last
-        dx, dy, da = x - lx, y - ly, a - la
-        c, s = math.cos(la), math.sin(la)
-        fx, fy = dx * c + dy * s, -dx * s + dy * c  # step in the previous robot frame
+        da = a - last[2]
+        fx, fy = to_body(last, x, y)  # the step in the previous robot frame
         g = self.normal
         fx *= 1.0 + self._noise_t * g()
         fy *= 1.0 + self._noise_t * g()
         da *= 1.0 + self._noise_r * g()
-        ox, oy, ot = self._odometry
-        co, so = math.cos(ot), math.sin(ot)
-        self._odometry = (ox + fx * co - fy * so, oy + fx * so + fy * co, _wrap(ot + da))
+        ot = self._odometry[2]
+        self._odometry = (*to_field(self._odometry, fx, fy), wrap_angle(ot + da))
         self._odometry_pose = None
 
     @property
@@ -230,7 +228,3 @@ class Robot:
         if pose is None:
             pose = self._odometry_pose = Pose2D(*self._odometry)
         return pose
-
-
-def _wrap(angle: float) -> float:
-    return (angle + math.pi) % (2 * math.pi) - math.pi

@@ -14,6 +14,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 from sim2d.controller import Command, Kick, Observation
+from sim2d.geometry import bearing_from, to_body, wrap_angle
 
 if TYPE_CHECKING:
     from sim2d.config import MatchConfig
@@ -25,10 +26,6 @@ class StandStill:
 
     def step(self, observation: Observation) -> Command:
         return Command()
-
-
-def _wrap(angle: float) -> float:
-    return (angle + math.pi) % (2 * math.pi) - math.pi
 
 
 def _clamp(value: float, limit: float) -> float:
@@ -56,7 +53,7 @@ class ChaseBall:
         hl = self.field_half_length
         sound = bool(self.speak_every) and observation.tick % self.speak_every == 0
         message = f"{me.x:.2f},{me.y:.2f}".encode() if self.talk else None
-        pan = _clamp(_wrap(math.atan2(by - me.y, bx - me.x) - me.theta), 1.5)
+        pan = _clamp(bearing_from((me.x, me.y, me.theta), bx, by), 1.5)
         command = Command(head_pan=pan, head_tilt=0.4, sound=sound, message=message)
         number = observation.robot.number
         if game.state == "READY":
@@ -79,7 +76,7 @@ class ChaseBall:
         lx, ly = hl + 0.05, self.field_half_width + 0.05  # stay inside the leaving margin
         tx, ty = max(-lx, min(lx, tx)), max(-ly, min(ly, ty))
         dist = math.hypot(tx - me.x, ty - me.y)
-        facing = abs(_wrap(aim - me.theta))
+        facing = abs(wrap_angle(aim - me.theta))
         if dist < 0.06 and facing < 0.35:
             command.kick = Kick(self.kick, 1.0)
             command.walk = (0.1, 0.0, 0.0)
@@ -104,14 +101,13 @@ def _go_to(
     """Omnidirectional walk towards a target pose (robot frame velocities)."""
     dx, dy = tx - x, ty - y
     dist = math.hypot(dx, dy)
-    c, s = math.cos(theta), math.sin(theta)
-    fx, fy = dx * c + dy * s, -dx * s + dy * c
+    fx, fy = to_body((x, y, theta), tx, ty)
     if dist < 0.03:
-        turn = _wrap(heading - theta)
+        turn = wrap_angle(heading - theta)
         return (0.0, 0.0, _clamp(3.0 * turn, 2.0)) if abs(turn) > 0.05 else (0.0, 0.0, 0.0)
     speed = min(0.35, 1.5 * dist)
     far = dist > 0.4
-    turn = _wrap((math.atan2(dy, dx) if far else heading) - theta)
+    turn = wrap_angle((math.atan2(dy, dx) if far else heading) - theta)
     return (speed * fx / dist, speed * fy / dist, _clamp(3.0 * turn, 2.0))
 
 

@@ -1,6 +1,6 @@
 """World models: what one robot believes (GermanTeam 2008 ball, team ball, localisation)."""
 
-from world.ball import BallConfig, BallEstimate, BallModel
+from world.ball import BallEstimate, BallModel, BallModelConfig
 from world.frames import PoseUncertainty, to_field
 from world.localization import (
     ConstraintLocalizer,
@@ -18,7 +18,7 @@ from world.teammates import Teammate, TeammateConfig, TeammateTracker
 from world.validate import clean_percepts
 
 __all__ = [
-    "BallConfig",
+    "BallModelConfig",
     "BallEstimate",
     "BallMessage",
     "BallModel",

@@ -19,7 +19,7 @@ from world.localization.noise import SensorNoise
 
 
 @dataclass(frozen=True)
-class BallConfig:
+class BallModelConfig:
     friction: float = 0.8  # 1/s: the velocity decays as exp(-friction * t)
     accel_noise: float = 1.0  # m/s^2, process noise of the velocity
     odometry_noise: float = 0.05  # relative error of the odometry motion
@@ -44,8 +44,10 @@ class BallEstimate:
 
 
 class BallModel:
-    def __init__(self, config: BallConfig | None = None, noise: SensorNoise | None = None) -> None:
-        self.config = config or BallConfig()
+    def __init__(
+        self, config: BallModelConfig | None = None, noise: SensorNoise | None = None
+    ) -> None:
+        self.config = config or BallModelConfig()
         self.noise = noise or SensorNoise()
         self.filter = RollingBall(0.0, 0.0, (100.0, 0.0, 100.0), 10.0)
         self.initialised = False

@@ -2,17 +2,11 @@
 
 from __future__ import annotations
 
-import math
-
 from sim2d.controller import Pose2D
-
-
-def _wrap(a: float) -> float:
-    return (a + math.pi) % (2 * math.pi) - math.pi
+from sim2d.geometry import to_body, wrap_angle
 
 
 def odometry_delta(previous: Pose2D, current: Pose2D) -> Pose2D:
     """The body-frame motion between two accumulated odometry poses."""
-    dx, dy = current.x - previous.x, current.y - previous.y
-    c, s = math.cos(previous.theta), math.sin(previous.theta)
-    return Pose2D(c * dx + s * dy, -s * dx + c * dy, _wrap(current.theta - previous.theta))
+    dx, dy = to_body((previous.x, previous.y, previous.theta), current.x, current.y)
+    return Pose2D(dx, dy, wrap_angle(current.theta - previous.theta))

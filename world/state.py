@@ -10,7 +10,7 @@ from dataclasses import dataclass, field
 from perception.percepts import BallPercept, Percepts
 from sim2d.controller import Pose2D
 from sim2d.field import FieldGeometry
-from world.ball import BallConfig, BallEstimate, BallModel
+from world.ball import BallEstimate, BallModel, BallModelConfig
 from world.frames import PoseUncertainty, field_point
 from world.localization.box import Box, PoseBox, half_widths
 from world.localization.mci import ConstraintLocalizer, MciConfig
@@ -42,7 +42,7 @@ class WorldState:
 @dataclass(frozen=True)
 class WorldModelConfig:
     mci: MciConfig = field(default_factory=MciConfig)
-    ball: BallConfig = field(default_factory=BallConfig)
+    ball: BallModelConfig = field(default_factory=BallModelConfig)
     team_ball: TeamBallConfig = field(default_factory=TeamBallConfig)
     teammates: TeammateConfig = field(default_factory=TeammateConfig)
     share_own_ball: bool = True  # the own ball percepts join the team ball's measurements

@@ -15,11 +15,8 @@ import numpy as np
 from perception.percepts import BallPercept, LandmarkPercept, LinePoint, Percepts
 from sim2d.controller import Pose2D
 from sim2d.field import FieldGeometry
+from sim2d.geometry import to_body, to_field, wrap_angle
 from world.localization.noise import SensorNoise
-
-
-def _wrap(a: float) -> float:
-    return (a + math.pi) % (2 * math.pi) - math.pi
 
 
 @dataclass
@@ -49,7 +46,8 @@ class SyntheticCamera:
         self._line_samples = np.array(samples)
 
     def _visible(self, distance: float, bearing: float, pan: float, reach: float) -> bool:
-        return self.min_range <= distance <= reach and abs(_wrap(bearing - pan)) <= self.fov / 2
+        in_range = self.min_range <= distance <= reach
+        return in_range and abs(wrap_angle(bearing - pan)) <= self.fov / 2
 
     def perceive(
         self,
@@ -60,11 +58,10 @@ class SyntheticCamera:
         ball: tuple[float, float] | None = None,
     ) -> Percepts:
         nz = self.noise
-        c, s = math.cos(pose.theta), math.sin(pose.theta)
+        me = (pose.x, pose.y, pose.theta)
 
         def body(px: float, py: float) -> tuple[float, float]:
-            dx, dy = px - pose.x, py - pose.y
-            bx, by = c * dx + s * dy, -s * dx + c * dy
+            bx, by = to_body(me, px, py)
             return math.hypot(bx, by), math.atan2(by, bx)
 
         out = Percepts(time=time)
@@ -87,6 +84,7 @@ class SyntheticCamera:
                     b + rng.normal(0.0, nz.ball_bearing),
                 )
         pts = self._line_samples - (pose.x, pose.y)
+        c, s = math.cos(pose.theta), math.sin(pose.theta)
         bx, by = c * pts[:, 0] + s * pts[:, 1], -s * pts[:, 0] + c * pts[:, 1]
         dist, bear = np.hypot(bx, by), np.arctan2(by, bx)
         ok = (dist >= self.min_range) & (dist <= self.line_range)
@@ -133,13 +131,13 @@ class Walker:
         if math.hypot(tx - p.x, ty - p.y) < 0.2:
             self.target = self._waypoint()
         heading = math.atan2(ty - p.y, tx - p.x)
-        turn = max(-self.turn_rate * dt, min(self.turn_rate * dt, _wrap(heading - p.theta)))
-        forward = self.speed * dt * max(0.0, math.cos(_wrap(heading - p.theta)))
+        turn = max(-self.turn_rate * dt, min(self.turn_rate * dt, wrap_angle(heading - p.theta)))
+        forward = self.speed * dt * max(0.0, math.cos(wrap_angle(heading - p.theta)))
         self.teleport(
             Pose2D(
                 p.x + forward * math.cos(p.theta),
                 p.y + forward * math.sin(p.theta),
-                _wrap(p.theta + turn),
+                wrap_angle(p.theta + turn),
             )
         )
         self._accumulate(forward, 0.0, turn)
@@ -153,5 +151,5 @@ class Walker:
         dx *= 1.0 + self.rng.normal(0.0, n)
         dtheta = dtheta * (1.0 + self.rng.normal(0.0, n)) + self.rng.normal(0.0, 0.002)
         o = self.odometry
-        c, s = math.cos(o.theta), math.sin(o.theta)
-        self.odometry = Pose2D(o.x + c * dx - s * dy, o.y + s * dx + c * dy, o.theta + dtheta)
+        x, y = to_field((o.x, o.y, o.theta), dx, dy)
+        self.odometry = Pose2D(x, y, o.theta + dtheta)

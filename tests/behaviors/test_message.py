@@ -2,7 +2,7 @@
 
 import pytest
 
-from behaviors.message import MessageError, TeamMessage
+from behaviors.message import SoccerMessageError, TeamMessage
 
 
 def sample(**changes) -> TeamMessage:
@@ -41,12 +41,12 @@ def test_ball_age_saturates_instead_of_overflowing():
     ],
 )
 def test_malformed_bytes_name_the_field(mangle, field):
-    with pytest.raises(MessageError, match=field):
+    with pytest.raises(SoccerMessageError, match=field):
         TeamMessage.decode(mangle(sample().encode()))
 
 
 def test_non_finite_numbers_are_rejected():
-    with pytest.raises(MessageError, match="finite"):
+    with pytest.raises(SoccerMessageError, match="finite"):
         TeamMessage.decode(sample(pose=(float("nan"), 0.0, 0.0)).encode())
 
 
@@ -54,5 +54,5 @@ def test_teammates_receiving_the_same_bytes_share_one_decoded_message():
     data = sample().encode()
     assert TeamMessage.received(data) is TeamMessage.received(bytes(data))
     assert TeamMessage.received(data) == sample()
-    with pytest.raises(MessageError, match="magic"):
+    with pytest.raises(SoccerMessageError, match="magic"):
         TeamMessage.received(b"\x00" + data[1:])

@@ -8,7 +8,7 @@ import pytest
 
 from perception.percepts import BallPercept
 from sim2d.controller import Pose2D
-from world.ball import BallConfig, BallModel
+from world.ball import BallModel, BallModelConfig
 
 
 def percept(x: float, y: float) -> BallPercept:
@@ -43,7 +43,7 @@ def test_odometry_moves_the_ball_in_the_body_frame() -> None:
 
 
 def test_rolling_ball_slows_down_by_friction() -> None:
-    model = BallModel(BallConfig(friction=1.0))
+    model = BallModel(BallModelConfig(friction=1.0))
     model.update(percept(1.0, 0.0))
     model.x[2] = 1.0
     model.predict(Pose2D(), 1.0)
@@ -52,7 +52,7 @@ def test_rolling_ball_slows_down_by_friction() -> None:
 
 
 def test_outlier_is_gated_then_a_persistent_jump_is_followed() -> None:
-    model = BallModel(BallConfig(reset_after=3))
+    model = BallModel(BallModelConfig(reset_after=3))
     for _ in range(5):
         model.update(percept(1.0, 0.0))
     assert not model.update(percept(-2.0, 2.0))  # one surprise: rejected, counted
@@ -63,7 +63,7 @@ def test_outlier_is_gated_then_a_persistent_jump_is_followed() -> None:
 
 
 def test_far_jump_that_stays_gated_restarts_the_filter() -> None:
-    model = BallModel(BallConfig(reset_after=2, max_inflation=1.0))
+    model = BallModel(BallModelConfig(reset_after=2, max_inflation=1.0))
     for _ in range(5):
         model.update(percept(1.0, 0.0))
     assert not model.update(percept(-2.0, 2.0))
@@ -72,7 +72,7 @@ def test_far_jump_that_stays_gated_restarts_the_filter() -> None:
 
 
 def test_ball_is_lost_after_a_while_unseen() -> None:
-    model = BallModel(BallConfig(lost_after=1.0))
+    model = BallModel(BallModelConfig(lost_after=1.0))
     model.update(percept(1.0, 0.0))
     for _ in range(40):
         model.predict(Pose2D(), 1 / 30)

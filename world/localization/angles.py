@@ -13,11 +13,6 @@ HALF_PI = 0.5 * math.pi
 THREE_HALF_PI = 1.5 * math.pi
 
 
-def wrap(angle: float) -> float:
-    """The angle in [-pi, pi)."""
-    return (angle + math.pi) % TAU - math.pi
-
-
 def cos_range(lo: float, hi: float) -> tuple[float, float]:
     """Minimum and maximum of cos over the angle interval [lo, hi]."""
     if hi - lo >= TAU:

@@ -5,7 +5,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from world.localization.angles import TAU, wrap
+from sim2d.geometry import wrap_angle
+from world.localization.angles import TAU
 
 # Internally a box is a tuple (x0, x1, y0, y1, t0, t1): plain floats keep propagation cheap.
 Box = tuple[float, float, float, float, float, float]
@@ -43,7 +44,7 @@ class PoseBox:
 
 def centre(box: Box) -> tuple[float, float, float]:
     x0, x1, y0, y1, t0, t1 = box
-    return 0.5 * (x0 + x1), 0.5 * (y0 + y1), wrap(0.5 * (t0 + t1))
+    return 0.5 * (x0 + x1), 0.5 * (y0 + y1), wrap_angle(0.5 * (t0 + t1))
 
 
 def half_widths(box: Box) -> tuple[float, float, float]:
@@ -67,7 +68,7 @@ def normalise(box: Box) -> Box:
     if t1 - t0 >= TAU:
         return (x0, x1, y0, y1, -math.pi, math.pi + (t1 - t0 - TAU))
     centre = 0.5 * (t0 + t1)
-    shift = wrap(centre) - centre
+    shift = wrap_angle(centre) - centre
     return (x0, x1, y0, y1, t0 + shift, t1 + shift)
 
 

@@ -14,6 +14,7 @@ from dataclasses import dataclass, field, replace
 from perception.percepts import Percepts
 from sim2d.controller import Pose2D
 from sim2d.field import FieldGeometry
+from sim2d.geometry import to_field
 from world.localization.angles import TAU, cos_sin_range
 from world.localization.box import Box, PoseBox, centre, contains, half_widths, normalise, widen
 from world.localization.constraints import (
@@ -181,8 +182,7 @@ class ConstraintLocalizer:
         prior = centre(box)
         if self.point is not None and not was_reset:
             x, y, t = self.point
-            c, s = math.cos(t), math.sin(t)
-            moved = (x + c * odometry.x - s * odometry.y, y + s * odometry.x + c * odometry.y)
+            moved = to_field((x, y, t), odometry.x, odometry.y)
             moved_t = t + odometry.theta
             if contains(box, moved[0], moved[1], moved_t):
                 prior = (moved[0], moved[1], moved_t)

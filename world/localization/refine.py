@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import math
 
-from world.localization.angles import wrap
+from sim2d.geometry import wrap_angle
 from world.localization.box import Box
 from world.localization.nearest import CIRCLE, HORIZONTAL, VERTICAL, Circles, LineGrid, Lines, scan
 
@@ -49,7 +49,7 @@ def refine(
         a00 = a11 = wp
         a22 = wt
         a01 = a02 = a12 = 0.0
-        g0, g1, g2 = wp * (prior[0] - x), wp * (prior[1] - y), wt * wrap(prior[2] - t)
+        g0, g1, g2 = wp * (prior[0] - x), wp * (prior[1] - y), wt * wrap_angle(prior[2] - t)
         for code, d, b, w, p, q, r in terms:
             if code <= CIRCLE:  # a line point: its signed distance from the line
                 ox, oy = d * cos(t + b), d * sin(t + b)
@@ -83,7 +83,7 @@ def refine(
                 if dist < 1e-6:
                     continue
                 j0, j1 = dy / r2, -dx / r2  # j2 = -1
-                res = -wrap(atan2(dy, dx) - t - b)
+                res = -wrap_angle(atan2(dy, dx) - t - b)
                 a00 += w * j0 * j0
                 a01 += w * j0 * j1
                 a02 -= w * j0
@@ -124,7 +124,7 @@ def refine(
     tt = t0 + (t - t0) % (2 * math.pi)
     if tt > t1:
         tt = t1 if tt - t1 < t0 + 2 * math.pi - tt else t0
-    return x, y, wrap(tt)
+    return x, y, wrap_angle(tt)
 
 
 def _terms(

@@ -12,7 +12,7 @@ renderer. Self-loops (``stay``) are left out of the state-machine graphs unless
 
 from __future__ import annotations
 
-from .render import RenderError, find_renderer
+from .render import GraphRenderError, find_renderer
 from .site import DocsError, write_site
 
-__all__ = ["DocsError", "RenderError", "find_renderer", "write_site"]
+__all__ = ["DocsError", "GraphRenderError", "find_renderer", "write_site"]

@@ -11,7 +11,7 @@ from pathlib import Path
 ENVIRONMENT = "XABSLC_DOT"  # a renderer command, or "none" to write DOT only
 
 
-class RenderError(Exception):
+class GraphRenderError(Exception):
     """Graphviz failed on one graph (``graph`` names it) or could not be run."""
 
     def __init__(self, message: str, graph: str | None = None) -> None:
@@ -31,7 +31,7 @@ def find_renderer() -> Path | None:
             return None
         found = shutil.which(chosen)
         if found is None:
-            raise RenderError(f"{ENVIRONMENT}={chosen!r} is not an executable command")
+            raise GraphRenderError(f"{ENVIRONMENT}={chosen!r} is not an executable command")
         return Path(found)
     for candidate in (
         shutil.which("dot"),
@@ -62,10 +62,10 @@ def render_svg(dot: str, renderer: Path, graph: str) -> str:
             check=False,
         )
     except (OSError, subprocess.TimeoutExpired) as err:
-        raise RenderError(f"cannot run {renderer}: {err}", graph) from err
+        raise GraphRenderError(f"cannot run {renderer}: {err}", graph) from err
     if done.returncode != 0 or b"<svg" not in done.stdout:
         message = done.stderr.decode("utf-8", "replace").strip() or f"exit {done.returncode}"
-        raise RenderError(f"{renderer.name} failed: {message}", graph)
+        raise GraphRenderError(f"{renderer.name} failed: {message}", graph)
     return done.stdout.decode("utf-8")
 
 

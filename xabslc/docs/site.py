@@ -17,7 +17,7 @@ from ..model import Option, Program, State, Symbol, SymbolKind, Type
 from . import graphs, links
 from .links import Linker
 from .pseudo import Line, action_lines, decision_lines
-from .render import RenderError, find_renderer, inline, render_svg
+from .render import GraphRenderError, find_renderer, inline, render_svg
 from .transitions import Edge, edges
 from .xref import CrossReference, Place, reachable
 
@@ -59,11 +59,11 @@ def write_site(
         self_loops = os.environ.get(SELF_LOOPS, "").strip().lower() not in _OFF
     try:
         renderer = find_renderer()
-    except RenderError as err:
+    except GraphRenderError as err:
         raise DocsError(str(err)) from err
     try:
         files = build(program, renderer, self_loops=self_loops)
-    except RenderError as err:
+    except GraphRenderError as err:
         raise DocsError(f"cannot render graph {err}") from err
     if renderer is None:
         warn(

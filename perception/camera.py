@@ -139,16 +139,6 @@ class Camera:
         (r0, r1, r2), (d0, d1, d2), (f0, f1, f2) = self._rows  # type: ignore[attr-defined]
         return (a * r0 + b * d0 + f0, a * r1 + b * d1 + f1, a * r2 + b * d2 + f2)
 
-    def in_image(self, uv: np.ndarray, margin: float = 0.0) -> np.ndarray:
-        k = self.intrinsics
-        uv = np.atleast_2d(uv)
-        return (
-            (uv[:, 0] >= -margin)
-            & (uv[:, 0] <= k.width + margin)
-            & (uv[:, 1] >= -margin)
-            & (uv[:, 1] <= k.height + margin)
-        )
-
     def project_segment(
         self, a: tuple[float, float, float], b: tuple[float, float, float]
     ) -> tuple[tuple[float, float], tuple[float, float]] | None:

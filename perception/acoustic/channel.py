@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from perception.acoustic.codes import LENGTH, code_index, kasami_codes
-from sim2d.controller import Pose2D, RobotId, SensorFrame, SoundEmission
+from sim2d.controller import Pose2D, SensorFrame, SoundEmission
 
 SAMPLE_RATE = 16000.0
 SPEED_OF_SOUND = 343.0
@@ -133,7 +133,3 @@ class AcousticChannel:
 
 def listener_mics(frame: SensorFrame, spacing: float = MIC_SPACING) -> Microphones:
     return Microphones.on_head(frame.pose, frame.head.pan, spacing)
-
-
-def emissions_of(frame: SensorFrame, exclude: RobotId | None = None) -> tuple[SoundEmission, ...]:
-    return tuple(s for s in frame.sounds if s.sender != exclude)

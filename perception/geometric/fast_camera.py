@@ -108,7 +108,6 @@ class GeometricPerception:
         # noise kinds of the object rows before the robots: the ball, then the landmarks
         object_kinds = [KINDS.index("ball")] + [KINDS.index(kind) for kind, _ in view.landmarks]
         matrix = np.asarray(self.noise.matrix, dtype=float)
-        self._matrix_shape = matrix.shape
         settings = (
             float(self.noise.false_rates.get("crossing", 0.0)),  # CROSSING_RATE
             len(view.crossing_kinds),  # SPURIOUS_CODE

@@ -107,14 +107,9 @@ class NoiseModel:
                     raise NoiseModelError(
                         f"noise model {kind}.{name} has {len(values)} values, bins need {n}"
                     )
-        edges = np.asarray(self.bins, dtype=float)
-        self._edges = edges[1:-1]
         self._tables = {kind: self.kinds[kind].arrays() for kind in KINDS}
         # (kind, bin, [detect, bias, sigma, bearing sigma]) in the order of KINDS
         self.matrix = np.stack([np.stack(self._tables[k], axis=1) for k in KINDS])
-
-    def bin_of(self, distance: np.ndarray) -> np.ndarray:
-        return np.searchsorted(self._edges, distance)
 
     def tables(self, kind: str) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         return self._tables[kind]

@@ -46,4 +46,3 @@ SURFACE_CLASS: dict[str, ColorClass] = {
 }
 
 TEAM_CLASS = {"red": ColorClass.RED, "blue": ColorClass.BLUE}
-GOAL_CLASS = {"yellow": ColorClass.YELLOW, "skyblue": ColorClass.SKYBLUE}

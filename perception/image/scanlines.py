@@ -1,9 +1,9 @@
 """Scan lines perpendicular to the horizon, and the segments found along them.
 
-A scan line runs down the image across the horizon, one sample per pixel. Colour segments
-are runs of samples of one colour class; intensity segments are runs of samples whose
-brightness (Y) rises, falls or stays flat from one sample to the next against a fixed
-threshold. ``flat_scan`` lays the lines of the field line scan end to end, the layout the
+A scan line runs down the image across the horizon, one sample per pixel. Segments are
+runs of samples of one value (``runs``: a colour class, say); edge runs are runs of steps
+whose brightness (Y) rises or falls from one sample to the next against a fixed threshold
+(``edge_runs``). ``flat_scan`` lays the lines of the field line scan end to end, the layout the
 stripe kernel (``detect.stripes``) reads.
 """
 
@@ -17,7 +17,7 @@ import numpy as np
 
 from perception.camera import Camera
 
-RISING, FLAT, FALLING = 1, 0, -1
+RISING, FALLING = 1, -1  # ``edge_runs`` values
 ROW_STEP = 6  # image rows between the extra scans along rows (for lines running down)
 
 
@@ -240,22 +240,10 @@ def runs(values: np.ndarray) -> Segments:
     return Segments(line, start, end, values[line, start])
 
 
-def color_segments(classes: np.ndarray, lines: ScanLines, invalid: int = 255) -> Segments:
-    """Colour segments of the colour classes sampled along the scan lines (L, S)."""
-    if lines.columns is None:
-        classes = np.where(lines.valid, classes, invalid)
-    return runs(classes)
-
-
-def intensity_states(y: np.ndarray, threshold: int) -> np.ndarray:
-    """Per step between samples (L, S-1): RISING, FALLING or FLAT Y against ``threshold``."""
-    d = np.diff(y.astype(np.int16), axis=1)
-    return (d > threshold).astype(np.int8) - (d < -threshold).astype(np.int8)
-
-
 def edge_runs(y: np.ndarray, threshold: int) -> Segments:
-    """The rising and falling runs of ``intensity_states(y, threshold)`` only, in scan order
-    (``y`` (L, S) brightness). Flat runs are left out: most steps of a camera image are flat, so
+    """The runs of steps from one sample to the next whose brightness rises (value
+    ``RISING``) or falls (``FALLING``) by more than ``threshold``, in scan order (``y`` (L, S)
+    brightness). Flat runs are left out: most steps of a camera image are flat, so
     working on the few others costs much less than run-length coding everything."""
     n_lines, n = y.shape
     d = np.zeros((n_lines, n), dtype=np.int16)  # the extra last step is flat: a line break
@@ -274,9 +262,3 @@ def edge_runs(y: np.ndarray, threshold: int) -> Segments:
     start = idx.take(first)
     line, sample = np.divmod(start, n)
     return Segments(line, sample, idx.take(last) - line * n + 1, value.take(first))
-
-
-def intensity_segments(y: np.ndarray, threshold: int = 12) -> Segments:
-    """Runs of rising, falling or flat brightness; a run's samples are the steps between
-    sample ``start`` .. ``end`` and their successors."""
-    return runs(intensity_states(y, threshold))

@@ -4,8 +4,7 @@ An object is known by the camera coordinates of its lowest and highest coloured 
 axis and its half width; the ball is a sphere seen as a circle. Shared by ``Scene`` (which the
 renderer draws) and the geometric mode's ``FastView``, so both see the same boxes: the
 arithmetic is written once, as kernels of plain numbers (``image_box``, ``box_in_view``,
-``box_is_cut``, ``goal_span``) that compiled code calls directly and the Python functions
-below call uncompiled (``.py_func``: for a few objects a frame, cheaper than a kernel call).
+``box_is_cut``, ``goal_span``).
 ``farthest_first`` orders a table of objects as a painter draws them; ``occlusion_rows``
 says which rows' occlusion hides an object (a goal's: its posts').
 """
@@ -13,23 +12,11 @@ says which rows' occlusion hides an object (a goal's: its posts').
 from __future__ import annotations
 
 import math
-from typing import NamedTuple
 
 import numpy as np
 
-from perception.camera import NEAR, CameraIntrinsics
+from perception.camera import NEAR
 from perception.jit import kernel
-
-Vec = tuple[float, float, float]
-Box = tuple[float, float, float, float]  # u0, v0, u1, v1
-
-
-class ObjectImage(NamedTuple):
-    box: Box
-    u: float  # the reference point: the ball's centre, else the image of the lowest point
-    v: float
-    size: float  # apparent half width, pixels
-    depth: float  # the nearer of the two points' depths
 
 
 @kernel
@@ -106,47 +93,3 @@ def farthest_first(rows: np.ndarray, depth: np.ndarray, n: int) -> None:
             for c in range(rows.shape[1]):
                 rows[j - 1, c], rows[j, c] = rows[j, c], rows[j - 1, c]
             j -= 1
-
-
-_image_box, _goal_span, _box_in_view, _box_is_cut = (
-    getattr(f, "py_func", f)  # (plain functions already under NUMBA_DISABLE_JIT)
-    for f in (image_box, goal_span, box_in_view, box_is_cut)
-)
-
-
-def object_image(
-    bottom: Vec, top: Vec, half: float, k: CameraIntrinsics, ball: bool = False
-) -> ObjectImage | None:
-    """The image of one object, or None when part of it is behind the near plane."""
-    (xb, yb, zb), (xt, yt, zt) = bottom, top
-    if zb <= NEAR or zt <= NEAR:
-        return None
-    u0, v0, u1, v1, u, v, size, depth = _image_box(
-        xb, yb, zb, xt, yt, zt, half, k.fx, k.fy, k.cx, k.cy, ball
-    )
-    return ObjectImage((u0, v0, u1, v1), u, v, size, depth)
-
-
-def span_goals(
-    images: list[ObjectImage | None], goal_posts: tuple[tuple[int, int, int], ...], first: int
-) -> None:
-    """A goal spans its two posts: its box from their boxes, in place (``goal_posts`` holds
-    (goal, left post, right post) landmark rows; ``first`` is the list index of landmark 0)."""
-    for g, left, right in goal_posts:
-        goal, a, b = images[first + g], images[first + left], images[first + right]
-        if goal is None or a is None or b is None:
-            images[first + g] = None
-            continue
-        u0, u1, size = _goal_span(a.box[0], a.box[2], b.box[0], b.box[2])
-        box = (u0, goal.box[1], u1, goal.box[3])
-        images[first + g] = goal._replace(box=box, size=size)
-
-
-def in_view(image: ObjectImage | None, k: CameraIntrinsics) -> bool:
-    """Large enough to be seen (half a pixel) and reaching into the image."""
-    return image is not None and _box_in_view(*image.box, image.size, k.width, k.height)
-
-
-def is_cut(box: Box, k: CameraIntrinsics) -> bool:
-    """Partly outside the image."""
-    return _box_is_cut(*box, k.width, k.height)

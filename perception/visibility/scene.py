@@ -331,10 +331,6 @@ class Scene:
         """``(m, offset)``: field points p (N, 3) to camera coordinates ``p @ m + offset``."""
         return self._a.T, self._b
 
-    def field_dir_to_camera(self, vectors: np.ndarray) -> np.ndarray:
-        """Field-frame directions (..., 3) to this camera's coordinates (no offset)."""
-        return vectors @ self._a.T
-
     # -- occlusion --------------------------------------------------------------------------
 
     def occluded(self, xy: np.ndarray, z: float | np.ndarray = 0.0) -> np.ndarray:

@@ -3,7 +3,7 @@ import math
 import numpy as np
 
 from perception.camera import Camera
-from perception.image.scanlines import FALLING, FLAT, RISING, intensity_states, runs, scan_lines
+from perception.image.scanlines import FALLING, RISING, edge_runs, runs, scan_lines
 
 
 def test_level_horizon_gives_columns_starting_at_the_horizon():
@@ -36,24 +36,18 @@ def test_runs_split_at_changes_and_line_ends():
     ]
 
 
-def test_intensity_states_against_the_threshold():
-    y = np.array([[100, 100, 130, 160, 160, 120, 119]])
-    assert intensity_states(y, 10).tolist() == [[FLAT, RISING, RISING, FLAT, FALLING, FLAT]]
-
-
-def test_edge_runs_are_the_non_flat_intensity_segments():
-    from perception.image.scanlines import edge_runs, intensity_segments
-
+def test_edge_runs_are_the_runs_of_rising_and_falling_steps():
+    y = np.array([[100, 100, 130, 160, 160, 120, 119, 100], [7, 7, 7, 7, 7, 7, 7, 7]])
+    edges = edge_runs(y, 10)
+    # steps: flat, rise, rise, flat, fall, flat, fall; the flat line has none
+    assert list(zip(edges.line, edges.start, edges.end, edges.value, strict=True)) == [
+        (0, 1, 3, RISING),
+        (0, 4, 5, FALLING),
+        (0, 6, 7, FALLING),
+    ]
     rng = np.random.default_rng(8)
     y = rng.integers(90, 140, size=(9, 40)).astype(np.int16)
-    y[3, :] = 100  # a flat line
-    y[5, 10:14] = [200, 220, 240, 40]  # rise, rise, fall, fall across runs
-    full = intensity_segments(y, 10)
-    keep = full.value != FLAT
     edges = edge_runs(y, 10)
-    for name in ("line", "start", "end", "value"):
-        assert getattr(edges, name).tolist() == getattr(full, name)[keep].tolist(), name
-    assert len(edge_runs(np.full((3, 8), 7, dtype=np.int16), 10)) == 0
     as_bytes = edge_runs(y.astype(np.uint8), 10)  # no wrap-around of falling uint8 steps
     assert as_bytes.value.tolist() == edges.value.tolist()
 

@@ -9,7 +9,8 @@ run after a change pays the compile time.
 
 numba checks only a kernel's own source file, not the kernels it calls in other modules:
 ``perception.kernel_cache.drop_stale_kernels`` (run here, at import) drops the package's cached
-kernels whenever any of its sources changes.
+kernels whenever any of its sources changes, or ``sim2d/geometry.py``, whose ``wrap_angle``
+kernels call compiled (``wrap_angle`` here).
 
 Kernels follow numpy's rules for floats (a division by zero gives inf or nan, not an
 exception): guard divisions where the Python code would.
@@ -17,19 +18,26 @@ exception): guard divisions where the Python code would.
 
 from __future__ import annotations
 
+import hashlib
 from collections.abc import Callable
+from pathlib import Path
 from typing import TypeVar
 
 import numba
 from numba import njit
 
 from perception.kernel_cache import drop_stale_kernels
+from sim2d import geometry
 
 F = TypeVar("F", bound=Callable)
 
-drop_stale_kernels(salt=f"numba {numba.__version__}")
+_GEOMETRY = hashlib.sha256(Path(geometry.__file__).read_bytes()).hexdigest()
+drop_stale_kernels(salt=f"numba {numba.__version__}; sim2d.geometry {_GEOMETRY}")
 
 
 def kernel(fn: F) -> F:
     """``fn`` compiled in nopython mode, cached on disk."""
     return njit(cache=True, nogil=True, error_model="numpy")(fn)
+
+
+wrap_angle = kernel(geometry.wrap_angle)  # for kernels: the angle (radians) in [-pi, pi)

@@ -28,6 +28,7 @@ from perception.acoustic.codes import CODES_PER_TEAM, LENGTH, code_index, kasami
 from perception.percepts import AcousticDetection
 from sim2d.controller import RobotId, SensorFrame
 from sim2d.field import FieldGeometry
+from sim2d.geometry import wrap_angle
 
 FIELD_NOISE = 0.2  # default noise of the simulated channel (speaker amplitude 1 at 1 m)
 _HALF = 8  # correlation samples either side of a peak used for interpolation
@@ -167,7 +168,7 @@ class AcousticDetector:
         if t0 is not None and number in self._codes:
             arrival = signal.start_time + (fine[0][0] + fine[1][0]) / 2 / fs
             distance = max(0.0, (arrival - t0) * self.speed)
-        return AcousticDetection(number, _wrap(math.asin(sin_b) + pan), distance, score)
+        return AcousticDetection(number, wrap_angle(math.asin(sin_b) + pan), distance, score)
 
     def _windows(
         self, signal: StereoSignal, start_times: Mapping[int, float] | None, valid: int
@@ -227,7 +228,3 @@ def _refine(corr: np.ndarray, peaks: np.ndarray) -> tuple[np.ndarray, np.ndarray
         step = np.where(den < 0, 0.5 * (y0 - y2) / den, 0.0)
     step = np.clip(step, -1.0, 1.0)
     return peaks + _GRID[j] + step * (_GRID[1] - _GRID[0]), y1
-
-
-def _wrap(a: float) -> float:
-    return (a + math.pi) % (2 * math.pi) - math.pi

@@ -14,6 +14,7 @@ from perception.percepts import Percepts
 from perception.visibility.scene import Scene, View
 from sim2d.controller import HeadState, Pose2D, RobotId, RobotTruth, SensorFrame
 from sim2d.field import FieldGeometry
+from sim2d.geometry import bearing_from, wrap_angle
 
 
 @dataclass(frozen=True)
@@ -87,7 +88,7 @@ def random_walk(
 def view_change(a: SensorFrame, b: SensorFrame) -> float:
     """How far the camera's view moved between two frames: its turn and tilt (rad) plus its
     walk (m), as ``perception.geometric.errors.recalled`` measures it."""
-    turn = _wrap((b.pose.theta + b.head.pan) - (a.pose.theta + a.head.pan))
+    turn = wrap_angle((b.pose.theta + b.head.pan) - (a.pose.theta + a.head.pan))
     walk = math.hypot(b.pose.x - a.pose.x, b.pose.y - a.pose.y)
     return abs(turn) + abs(b.head.tilt - a.head.tilt) + walk
 
@@ -161,10 +162,10 @@ def compare(scene: Scene, percepts: Percepts) -> list[Outcome]:
             continue
         best = min(
             (r for r in robots if r.team == view.name),
-            key=lambda r: abs(_wrap(r.bearing - view.bearing)),
+            key=lambda r: abs(wrap_angle(r.bearing - view.bearing)),
             default=None,
         )
-        if best is not None and abs(_wrap(best.bearing - view.bearing)) < 0.15:
+        if best is not None and abs(wrap_angle(best.bearing - view.bearing)) < 0.15:
             robots.remove(best)
             out.append(_outcome("robot", view, (best.distance, best.bearing)))
         else:
@@ -193,7 +194,7 @@ def false_positives(scene: Scene, percepts: Percepts) -> dict[str, int]:
             1
             for r in percepts.robots
             if not any(
-                v.name == r.team and abs(_wrap(v.bearing - r.bearing)) < 0.15 for v in robots
+                v.name == r.team and abs(wrap_angle(v.bearing - r.bearing)) < 0.15 for v in robots
             )
         ),
         "crossing": sum(
@@ -220,9 +221,9 @@ def gross_landmark_errors(
             continue
         x, y = field.landmark(m.name).position
         true_d = math.hypot(x - pose.x, y - pose.y)
-        true_b = math.atan2(y - pose.y, x - pose.x) - pose.theta
+        true_b = bearing_from((pose.x, pose.y, pose.theta), x, y)
         off = abs(m.distance / max(true_d, 1e-6) - 1)
-        if off > rel or abs(_wrap(m.bearing - true_b)) > bearing:
+        if off > rel or abs(wrap_angle(m.bearing - true_b)) > bearing:
             count += 1
     return count
 
@@ -297,9 +298,5 @@ def _outcome(kind: str, view: View, measured: tuple[float, float] | None) -> Out
         return Outcome(kind, view.distance, False)
     d, b = measured
     return Outcome(
-        kind, view.distance, True, d / max(view.distance, 1e-6) - 1, _wrap(b - view.bearing)
+        kind, view.distance, True, d / max(view.distance, 1e-6) - 1, wrap_angle(b - view.bearing)
     )
-
-
-def _wrap(a: float) -> float:
-    return (a + math.pi) % (2 * math.pi) - math.pi

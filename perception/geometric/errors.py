@@ -19,7 +19,7 @@ import math
 import numpy as np
 
 from perception.geometric.noise import KINDS
-from perception.jit import kernel
+from perception.jit import kernel, wrap_angle
 from perception.kernel_tools import set_row
 
 # noise model kinds: rows of ``NoiseModel.matrix``
@@ -139,7 +139,7 @@ def recalled(memory: np.ndarray, row: int, change: float, state: np.ndarray) -> 
     view = memory[0]
     last = memory[row]
     c = (
-        abs((view[VIEW_HEADING] - last[VIEW_HEADING] + math.pi) % (2 * math.pi) - math.pi)
+        abs(wrap_angle(view[VIEW_HEADING] - last[VIEW_HEADING]))
         + abs(view[VIEW_TILT] - last[VIEW_TILT])
         + math.hypot(view[VIEW_X] - last[VIEW_X], view[VIEW_Y] - last[VIEW_Y])
     )
@@ -172,7 +172,7 @@ def measured(
         keep, own = math.sqrt(slow), math.sqrt(1.0 - slow)
         z0, z1 = keep * zd + own * z0, keep * zb + own * z1
     b = math.atan2(y, x) + e[BEARING_SIGMA] * z1
-    b = (b + math.pi) % (2 * math.pi) - math.pi
+    b = wrap_angle(b)
     return True, max(dist * (1 + e[BIAS] + e[SIGMA] * z0), 0.0), b
 
 

@@ -21,9 +21,9 @@ import numpy as np
 from perception.camera import MAX_CAMERA_HEIGHT, Camera, CameraIntrinsics
 from perception.jit import kernel
 from perception.kernel_tools import set_row
+from perception.visibility.camera_pose import Lens, camera_pose
 from perception.visibility.scene import LANDMARK_KINDS, RobotLook, _object_extents, field_features
 from perception.visibility.shadows import shadows
-from perception.visibility.view_frame import Lens, view_frame
 from perception.visibility.view_lines import ScanGrid, line_points, scan
 from perception.visibility.view_objects import (
     ROW,
@@ -201,7 +201,7 @@ def look(
     if not camera_ok(h, pan, tilt):
         return -1, 0, 0
     robots = frame[FIRST_ROBOT_NUMBER:]
-    fr = view_frame(px, py, theta, h, pan, tilt)
+    fr = camera_pose(px, py, theta, h, pan, tilt)
     p = numbers
     k = Lens(p[FX], p[FY], p[CX], p[CY], p[WIDTH], p[HEIGHT])
     radius, top, rb = p[RADIUS], p[ROBOT_TOP], p[BALL_RADIUS]

@@ -17,7 +17,7 @@ import numpy as np
 from perception.camera import NEAR, Camera, CameraIntrinsics
 from perception.visibility.scene_kernels import object_table, scene_points
 from perception.visibility.shadows import points_hidden
-from sim2d.controller import Pose2D, SensorFrame
+from sim2d.controller import SensorFrame
 from sim2d.field import FieldGeometry, Landmark, Point
 
 CIRCLE_PIECES = 64  # fine enough that pieces of the circle do not look like corners
@@ -220,13 +220,6 @@ def _object_extents(
         "robot": (lk.radius, lk.jersey_bottom, lk.jersey_top),
     }
     return tuple(np.array([table[k][j] for k in kinds]) for j in range(3))  # type: ignore
-
-
-def to_body(pose: Pose2D, xy: np.ndarray) -> np.ndarray:
-    """Field points (..., 2) to the body frame of a robot at ``pose``."""
-    c, s = math.cos(pose.theta), math.sin(pose.theta)
-    d = np.asarray(xy, dtype=float) - (pose.x, pose.y)
-    return d @ np.array([[c, -s], [s, c]])
 
 
 class View(NamedTuple):

@@ -14,7 +14,7 @@ import numpy as np
 
 from perception.jit import kernel
 from perception.kernel_tools import set_row
-from perception.visibility.view_frame import bearing
+from perception.visibility.camera_pose import bearing
 
 
 class Shadows(NamedTuple):

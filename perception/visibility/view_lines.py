@@ -18,8 +18,8 @@ import numpy as np
 from perception.camera import NEAR
 from perception.jit import kernel
 from perception.kernel_tools import bisect_left, bisect_right
+from perception.visibility.camera_pose import CameraPose, Lens, to_body
 from perception.visibility.shadows import Shadows, shadowed, unshadowed
-from perception.visibility.view_frame import Lens, ViewFrame, to_body
 
 
 @dataclass(frozen=True)
@@ -54,7 +54,7 @@ class Scan(NamedTuple):
 
 @kernel
 def scan(
-    fr: ViewFrame, k: Lens, columns: np.ndarray, row_step: float, min_width_px: float,
+    fr: CameraPose, k: Lens, columns: np.ndarray, row_step: float, min_width_px: float,
     line_width: float,
 ) -> Scan:  # fmt: skip
     """The scan lines of frame ``fr``."""
@@ -72,7 +72,7 @@ def scan(
 
 @kernel
 def line_points(
-    fr: ViewFrame, k: Lens, sc: Scan, sh: Shadows, segments: np.ndarray, circle: np.ndarray,
+    fr: CameraPose, k: Lens, sc: Scan, sh: Shadows, segments: np.ndarray, circle: np.ndarray,
     out: np.ndarray,
 ) -> int:  # fmt: skip
     """Write into ``out`` (3, n) the body-frame ground points where scan lines cross the
@@ -91,7 +91,7 @@ def line_points(
 
 
 @kernel
-def _clip(fr: ViewFrame, k: Lens, reach2: float, g: np.ndarray, line: np.ndarray) -> bool:
+def _clip(fr: CameraPose, k: Lens, reach2: float, g: np.ndarray, line: np.ndarray) -> bool:
     """Clip field line ``g`` (x0, y0, dx, dy) to the view: the disk beyond which lines are
     too thin to find, the view frustum and the near plane. False when nothing is left.
 
@@ -148,7 +148,7 @@ def _clip(fr: ViewFrame, k: Lens, reach2: float, g: np.ndarray, line: np.ndarray
 
 @kernel
 def _segment_points(
-    fr: ViewFrame, k: Lens, sc: Scan, sh: Shadows, line: np.ndarray, ts: np.ndarray,
+    fr: CameraPose, k: Lens, sc: Scan, sh: Shadows, line: np.ndarray, ts: np.ndarray,
     out: np.ndarray, n: int, line_id: float,
 ) -> int:  # fmt: skip
     """Append to ``out`` after its first n points the scan-line crossings of one field
@@ -205,7 +205,7 @@ def _meets(a: float, p0: float, p1: float, z0: float, z1: float, t0: float, t1: 
 
 @kernel
 def _circle_points(
-    fr: ViewFrame, k: Lens, sc: Scan, sh: Shadows, circle: np.ndarray, out: np.ndarray, n: int,
+    fr: CameraPose, k: Lens, sc: Scan, sh: Shadows, circle: np.ndarray, out: np.ndarray, n: int,
     line_id: float,
 ) -> int:  # fmt: skip
     """Append to ``out`` after its first n points where scan lines cross the centre circle
@@ -266,7 +266,7 @@ def _circle_points(
 
 @kernel
 def _circle_side(
-    fr: ViewFrame, k: Lens, sh: Shadows, reach2: float, side: int, planes: np.ndarray,
+    fr: CameraPose, k: Lens, sh: Shadows, reach2: float, side: int, planes: np.ndarray,
     ox: float, oy: float, r: float, out: np.ndarray, n: int, line_id: float,
 ) -> int:  # fmt: skip
     """Append the points where scan lines meet the circle of radius r about body point

@@ -13,6 +13,7 @@ import numpy as np
 from perception.camera import NEAR
 from perception.jit import kernel
 from perception.kernel_tools import set_row
+from perception.visibility.camera_pose import CameraPose, Lens, to_body
 from perception.visibility.object_images import (
     box_in_view,
     box_is_cut,
@@ -22,7 +23,6 @@ from perception.visibility.object_images import (
     occlusion_rows,
 )
 from perception.visibility.shadows import Shadows, hidden
-from perception.visibility.view_frame import Lens, ViewFrame, to_body
 
 CROSSING_MARGIN = 4.0  # px: a crossing nearer the border than this is not recognised
 
@@ -33,7 +33,7 @@ ROW, BODY_X, BODY_Y, CUT, FOOT_IN_IMAGE = range(5)
 
 @kernel
 def visible_objects(
-    fr: ViewFrame, k: Lens, sh: Shadows, items: np.ndarray, goal_posts: np.ndarray,
+    fr: CameraPose, k: Lens, sh: Shadows, items: np.ndarray, goal_posts: np.ndarray,
     out: np.ndarray,
 ) -> int:  # fmt: skip
     """Write into ``out`` the objects of ``items`` that reach into the image and hide behind
@@ -84,20 +84,20 @@ def visible_objects(
 
 
 @kernel
-def _hidden(fr: ViewFrame, sh: Shadows, items: np.ndarray, goal_posts: np.ndarray, i: int) -> bool:
+def _hidden(fr: CameraPose, sh: Shadows, items: np.ndarray, goal_posts: np.ndarray, i: int) -> bool:
     """Whether object row i hides behind a robot of ``sh`` (a goal: either of its posts)."""
     a, b = occlusion_rows(goal_posts, i, 0)
     return _hidden_row(fr, sh, items, a) or (b != a and _hidden_row(fr, sh, items, b))
 
 
 @kernel
-def _hidden_row(fr: ViewFrame, sh: Shadows, items: np.ndarray, r: int) -> bool:
+def _hidden_row(fr: CameraPose, sh: Shadows, items: np.ndarray, r: int) -> bool:
     bx, by = to_body(items[r, X] - fr.px, items[r, Y] - fr.py, fr.c, fr.s)
     return hidden(sh, bx * (1 - 1e-3), by * (1 - 1e-3), items[r, MID])
 
 
 @kernel
-def reaches_image(fr: ViewFrame, k: Lens, qx: float, qy: float, radius: float, top: float) -> bool:
+def reaches_image(fr: CameraPose, k: Lens, qx: float, qy: float, radius: float, top: float) -> bool:
     """Whether a robot's cylinder at field (qx, qy) may cover some pixel (conservatively):
     only such a robot can hide anything the image shows."""
     ax, dx, gx = fr.axes[0], fr.axes[1], fr.axes[2]
@@ -117,7 +117,7 @@ def reaches_image(fr: ViewFrame, k: Lens, qx: float, qy: float, radius: float, t
 
 @kernel
 def visible_crossings(
-    fr: ViewFrame, k: Lens, sh: Shadows, crossings: np.ndarray, out: np.ndarray
+    fr: CameraPose, k: Lens, sh: Shadows, crossings: np.ndarray, out: np.ndarray
 ) -> int:
     """Write into ``out`` the line crossings (field x, y rows) the image shows clear of its
     border and of robots: body x, y and the crossing's row; returns how many."""

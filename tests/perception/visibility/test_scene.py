@@ -89,7 +89,8 @@ def test_thin_far_lines_are_dropped(frame):
 
 
 def test_segments_in_view_keep_every_segment_the_image_shows(frame):
-    from perception.visibility.scene import scan_planes, to_body
+    from perception.visibility.scene import scan_planes
+    from sim2d.geometry import to_body
 
     rng = np.random.default_rng(5)
     for _ in range(20):
@@ -105,7 +106,7 @@ def test_segments_in_view_keep_every_segment_the_image_shows(frame):
         # every segment with a sample point inside the image is kept
         for i, (a, b) in enumerate(scene.features.segments):
             for t in np.linspace(0, 1, 21):
-                x, y = to_body(scene.pose, a + t * (b - a))
+                x, y = to_body((f.pose.x, f.pose.y, f.pose.theta), *(a + t * (b - a)))
                 uv = scene.camera.project_point((float(x), float(y), 0.0))
                 if uv is not None and 0 <= uv[0] <= k.width and 0 <= uv[1] <= k.height:
                     assert i in seen

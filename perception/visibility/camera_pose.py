@@ -7,7 +7,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from perception.jit import kernel
+from perception.jit import kernel, wrap_angle
 
 
 class Lens(NamedTuple):
@@ -21,7 +21,7 @@ class Lens(NamedTuple):
     height: float
 
 
-class ViewFrame(NamedTuple):
+class CameraPose(NamedTuple):
     px: float  # the robot's field position
     py: float
     c: float  # cos and sin of its heading
@@ -34,7 +34,9 @@ class ViewFrame(NamedTuple):
 
 
 @kernel
-def view_frame(px: float, py: float, theta: float, h: float, pan: float, tilt: float) -> ViewFrame:
+def camera_pose(
+    px: float, py: float, theta: float, h: float, pan: float, tilt: float
+) -> CameraPose:
     """The frame of a camera at height h, panned and tilted, on a robot at (px, py, theta).
 
     A field point (X, Y, Z) has camera coordinate ``axes[i] . (X - px, Y - py, Z - h)``.
@@ -53,13 +55,13 @@ def view_frame(px: float, py: float, theta: float, h: float, pan: float, tilt: f
         axes[i, 0] = rows[i, 0] * c - rows[i, 1] * s
         axes[i, 1] = rows[i, 0] * s + rows[i, 1] * c
         axes[i, 2] = rows[i, 2]
-    return ViewFrame(px, py, c, s, h, pan, tilt, axes, rows)
+    return CameraPose(px, py, c, s, h, pan, tilt, axes, rows)
 
 
 @kernel
 def bearing(x: float, y: float, pan: float) -> float:
     """Bearing of a body point from the camera's axis, in [-pi, pi)."""
-    return (math.atan2(y, x) - pan + math.pi) % (2 * math.pi) - math.pi
+    return wrap_angle(math.atan2(y, x) - pan)
 
 
 @kernel

@@ -17,7 +17,7 @@ import numpy as np
 from perception.camera import NEAR, Camera, CameraIntrinsics
 from perception.visibility.scene_kernels import object_table, scene_points
 from perception.visibility.shadows import points_hidden
-from sim2d.controller import Pose2D, SensorFrame
+from sim2d.controller import SensorFrame
 from sim2d.field import FieldGeometry, Landmark, Point
 
 CIRCLE_PIECES = 64  # fine enough that pieces of the circle do not look like corners
@@ -222,13 +222,6 @@ def _object_extents(
     return tuple(np.array([table[k][j] for k in kinds]) for j in range(3))  # type: ignore
 
 
-def to_body(pose: Pose2D, xy: np.ndarray) -> np.ndarray:
-    """Field points (..., 2) to the body frame of a robot at ``pose``."""
-    c, s = math.cos(pose.theta), math.sin(pose.theta)
-    d = np.asarray(xy, dtype=float) - (pose.x, pose.y)
-    return d @ np.array([[c, -s], [s, c]])
-
-
 class View(NamedTuple):
     """An object as the camera sees it; ``x, y`` are body-frame ground coordinates (a named
     tuple: a scene makes several a frame)."""
@@ -330,10 +323,6 @@ class Scene:
     def field_to_camera_map(self) -> tuple[np.ndarray, np.ndarray]:
         """``(m, offset)``: field points p (N, 3) to camera coordinates ``p @ m + offset``."""
         return self._a.T, self._b
-
-    def field_dir_to_camera(self, vectors: np.ndarray) -> np.ndarray:
-        """Field-frame directions (..., 3) to this camera's coordinates (no offset)."""
-        return vectors @ self._a.T
 
     # -- occlusion --------------------------------------------------------------------------
 

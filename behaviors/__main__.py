@@ -1,4 +1,4 @@
-"""Command line: ``python -m behaviors match ...`` and ``python -m behaviors tournament ...``.
+"""Command line: ``python -m behaviors match ...``, ``... tournament ...`` and ``... explain LOG``.
 
 Exit status: 0 played, 1 a behaviour does not compile (the compiler's diagnostics are
 printed, nothing is played), 2 misuse (bad option or value).
@@ -11,7 +11,9 @@ import json
 import sys
 import warnings
 from collections.abc import Sequence
+from pathlib import Path
 
+from behaviors import explain
 from behaviors.build import DEFAULT_BEHAVIOR, BehaviorError, load_behavior
 from behaviors.match import (
     MatchSpec,
@@ -22,6 +24,7 @@ from behaviors.match import (
 )
 from behaviors.sensors import PERCEPTION_MODES
 from sim2d.config import ConfigError
+from sim2d.log import LogError, check_log_path
 
 
 def _common(p: argparse.ArgumentParser) -> None:
@@ -52,12 +55,25 @@ def parser() -> argparse.ArgumentParser:
     _common(m)
     m.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
     m.add_argument("--video", metavar="PATH", help="write a top-down video (.mp4 or .gif)")
-    m.add_argument("--log", metavar="PATH", help="write the match log (JSON lines)")
+    m.add_argument(
+        "--log", metavar="PATH", help="write the match log (.jsonl, or .jsonl.gz compressed)"
+    )
+    m.add_argument(
+        "--no-behaviour-log",
+        action="store_true",
+        help="leave the robots' behaviour records out of the log",
+    )
     t = sub.add_parser("tournament", help="play seeded matches in parallel processes")
     _common(t)
     t.add_argument("--matches", type=int, default=4, help="number of matches (default 4)")
     t.add_argument("--first-seed", type=int, default=0, help="seed of the first match")
     t.add_argument("--jobs", type=int, default=2, help="parallel processes (default 2)")
+    t.add_argument(
+        "--log-dir",
+        metavar="DIR",
+        help="write one log with behaviour per match into this folder (seed<N>.jsonl.gz)",
+    )
+    explain.add_parser(sub)
     return p
 
 
@@ -79,16 +95,38 @@ def _spec(ns: argparse.Namespace, seed: int, **extra: object) -> MatchSpec:
     return spec
 
 
+def _tournament_log(folder: str | None, seed: int) -> str | None:
+    """The log of one tournament match, in ``folder`` (which must exist)."""
+    if folder is None:
+        return None
+    if not Path(folder).is_dir():
+        raise ConfigError("--log-dir", f"{folder} is not a folder")
+    return str(check_log_path(Path(folder) / f"seed{seed}.jsonl.gz"))
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     ns = parser().parse_args(argv)
     # numpy's invalid-value warnings from perception's projections are not the user's business
     warnings.filterwarnings("ignore", category=RuntimeWarning, module=r"perception\.")
+    if ns.command == "explain":
+        try:
+            explain.run(ns, sys.stdout)
+        except (explain.ExplainError, LogError) as exc:
+            print(f"error: {exc}", file=sys.stderr)
+            return 2
+        return 0
     try:
         # compile both teams first: errors stop everything before kick-off
         load_behavior(ns.home)
         load_behavior(ns.away)
         if ns.command == "match":
-            spec = _spec(ns, ns.seed, video=ns.video, log=ns.log)
+            spec = _spec(
+                ns,
+                ns.seed,
+                video=ns.video,
+                log=ns.log,
+                behaviour_log=not ns.no_behaviour_log,
+            )
             report = run_match(spec)
             print(format_report(report))
             if ns.video:
@@ -100,7 +138,10 @@ def main(argv: Sequence[str] | None = None) -> int:
             return 0
         if ns.matches < 1 or ns.jobs < 1:
             raise ConfigError("--matches/--jobs", "must be at least 1")
-        specs = [_spec(ns, ns.first_seed + i) for i in range(ns.matches)]
+        specs = [
+            _spec(ns, ns.first_seed + i, log=_tournament_log(ns.log_dir, ns.first_seed + i))
+            for i in range(ns.matches)
+        ]
         reports = run_tournament(specs, jobs=ns.jobs)
         print(format_tournament(reports))
         if ns.json:

@@ -29,6 +29,7 @@ from behaviors.motion import (
     look_at,
     scan,
 )
+from behaviors.recording import BehaviourRecorder
 from behaviors.sensors import Camera, make_camera
 from behaviors.situation import Situation
 from behaviors.team import TeamView, approach_cost, mate_cost
@@ -131,6 +132,7 @@ class SoccerAgent:
         self._next_cycle = -math.inf
         self._coop: dict[int, tuple[bytes, Any]] = {}  # sender -> (coop bytes, decoded)
         self.pushing = walk.PushingGuard()
+        self.recorder: BehaviourRecorder | None = None  # behaviour records for the match log
 
     # -- the loop ---------------------------------------------------------------------------
 
@@ -183,8 +185,11 @@ class SoccerAgent:
         self._opponent_inputs(percepts)
         self.engine.priority = 0 if ball is None else max(0, int(10000 - 1000 * self._cost))
         self.requests.clear()
-        self.engine.execute(1000.0 * obs.time, self._coop_messages())
+        received = self._coop_messages()
+        activation = self.engine.execute(1000.0 * obs.time, list(received.values()))
         command = self._command(obs, state, ball, percepts)
+        if self.recorder is not None:
+            command.record = self.recorder.record(activation, obs.time, received)
         t3 = clock()
         prof = self.profile
         prof["perception"] += t1 - t0
@@ -360,8 +365,10 @@ class SoccerAgent:
         self._coop[mate.sender] = (mate.coop, decoded)
         return decoded
 
-    def _coop_messages(self) -> list[Any]:
-        return [c for c in map(self._decoded, self.view.mates()) if c is not None]
+    def _coop_messages(self) -> dict[int, Any]:
+        """Teammate number -> its cooperative message, for the engine."""
+        decoded = ((mate.sender, self._decoded(mate)) for mate in self.view.mates())
+        return {sender: coop for sender, coop in decoded if coop is not None}
 
     # -- outputs ----------------------------------------------------------------------------
 

@@ -25,9 +25,12 @@ from typing import Any, TextIO
 
 from behaviors.agent import LAYERS, AgentOptions, SoccerAgent
 from behaviors.build import DEFAULT_BEHAVIOR, Behavior, BehaviorError, load_behavior
+from behaviors.recording import BehaviourRecorder, branch_table
+from behaviors.sources import branch_sources
 from behaviors.stats import StatsRecorder, TeamStats
 from runtime import RuntimeEngineError
 from sim2d.config import MatchConfig, RadioConfig, RulesConfig
+from sim2d.log import MatchLog, parse_log, read_log
 from sim2d.match import Match
 
 
@@ -45,7 +48,8 @@ class MatchSpec:
     acoustic: bool = True
     cognition_hz: float = 10.0  # perception, world models and behaviour (motion: every tick)
     video: str | None = None
-    log: str | None = None
+    log: str | None = None  # .jsonl or .jsonl.gz, streamed while the match is played
+    behaviour_log: bool = True  # with a log: every robot's behaviour records in it
     video_every: int = 3  # draw every n-th log frame (the log holds 10 frames per second)
     rules: tuple[
         tuple[str, Any], ...
@@ -102,10 +106,14 @@ def build_agents(
     behaviors: dict[str, Behavior],
     seed: int,
     options: AgentOptions,
+    record: bool = False,
 ) -> dict[str, SoccerAgent]:
-    """One agent per robot; ``behaviors`` maps team colours to compiled behaviours."""
+    """One agent per robot; ``behaviors`` maps team colours to compiled behaviours.
+
+    With ``record`` every agent writes behaviour records (:mod:`behaviors.recording`)."""
     agents = {}
     for t, team in enumerate(config.teams):
+        branches = None
         for number in range(1, config.robots_per_team + 1):
             agent_seed = seed * 1000 + 100 * t + number
             try:
@@ -121,6 +129,11 @@ def build_agents(
             except RuntimeEngineError as exc:  # symbols the soccer platform does not offer
                 where = behaviors[team].agents_file
                 raise BehaviorError(f"{where}: cannot run on the soccer platform: {exc}") from None
+            if record:
+                agent = agents[f"{team}{number}"]
+                if branches is None:  # one table a team: the robots share the code
+                    branches = branch_table(agent.engine, branch_sources(behaviors[team]))
+                agent.recorder = BehaviourRecorder(agent.engine, behaviors[team].name, branches)
     return agents
 
 
@@ -138,31 +151,36 @@ def run_match(
         cognition_hz=spec.cognition_hz,
         overlay=spec.video is not None or spec.log is not None,
     )
-    agents = build_agents(config, {red: home, blue: away}, spec.seed, options)
-    match = Match(config, spec.seed, agents)
+    record = spec.log is not None and spec.behaviour_log
+    agents = build_agents(config, {red: home, blue: away}, spec.seed, options, record)
+    log = MatchLog(spec.log) if spec.log is not None else MatchLog()  # checked before kick-off
+    match = Match(config, spec.seed, agents, log)
     recorder = StatsRecorder(match, agents)
     wall0, cpu0 = time.perf_counter(), time.process_time()
     last_report = 0.0
-    while not match.finished:
-        match.step()
-        recorder.tick()
-        if progress is not None and match.time - last_report >= 5.0:
-            last_report = match.time
-            progress(match.time)
-    result = match.result()
+    try:
+        while not match.finished:
+            match.step()
+            recorder.tick()
+            if progress is not None and match.time - last_report >= 5.0:
+                last_report = match.time
+                progress(match.time)
+        result = match.result()
+        match.close()
+    except BaseException:
+        log.discard()  # no half-written log
+        raise
     wall, cpu = time.perf_counter() - wall0, time.process_time() - cpu0
     profile = {layer: sum(a.profile[layer] for a in agents.values()) for layer in LAYERS}
     profile["physics"] = result.profile.get("physics", 0.0) + result.profile.get("rules", 0.0)
     profile["log"] = result.profile.get("log", 0.0)
     profile["camera"] = sum(a.camera_seconds for a in agents.values())  # part of perception
-    if spec.log is not None:
-        result.log.write(spec.log)
     if spec.video is not None:
-        from sim2d.log import parse_log
         from sim2d.render import render_log
 
         Path(spec.video).parent.mkdir(parents=True, exist_ok=True)
-        render_log(parse_log(result.log.text(), "<match>"), spec.video, None, spec.video_every)
+        logged = read_log(spec.log) if spec.log else parse_log(log.text(), "<match>")
+        render_log(logged, spec.video, None, spec.video_every)
     return MatchReport(
         spec=spec,
         teams={red: home.name, blue: away.name},

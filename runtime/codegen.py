@@ -227,7 +227,10 @@ class _Generator:
                     out.append(f"                n = {s}")
             out += [f"        if n != {s}:", "            r.st = s = n", "            r.st0 = now"]
         if traced:
-            params = ", ".join(f"P{i}[{k}]" for k in range(len(option.params)))
+            params = ", ".join(
+                self.host_form(f"P{i}[{k}]", p.type) if self.explained else f"P{i}[{k}]"
+                for k, p in enumerate(self.option_params[i])
+            )
             params = f"({params},)" if option.params else "()"
             branch = ", b_" if self.explained else ""
             out.append(f"    TR.append((d, {i}, {params}, s, now - r.st0, now - r.t0{branch}))")

@@ -277,6 +277,15 @@ class Engine:
         self._explaining = bool(on)
 
     @property
+    def input_names(self) -> list[str]:
+        """The input symbols in the order the raw activation numbers them."""
+        return list(self._tables.inputs)
+
+    def host_value(self, type_: Type, value: Any) -> Any:
+        """An engine-form value (enumerated values as integers) in host form."""
+        return self._host_form(type_, value)
+
+    @property
     def branches(self) -> list[Branch]:
         """Every leaf of every state's decision tree, in the order ``OptionEntry.branch``
         counts them."""
@@ -394,7 +403,9 @@ class Engine:
             self._ns["TR"], self._calls = trace, calls
             self._root_traced(now, self._cycle, 0)
         view = self._view
-        self.activation = Activation(loader=lambda: view.entries(trace, calls, reads))
+        self.activation = Activation(
+            loader=lambda: view.entries(trace, calls, reads), raw=(trace, calls, reads)
+        )
         return self.activation
 
     def tick_record(

@@ -73,7 +73,17 @@ class Activation:
     """What one ``execute()`` ran, depth first in execution order.
 
     The engine records raw tuples while executing and builds the entries on first access, so
-    recording stays cheap when nobody looks."""
+    recording stays cheap when nobody looks. ``raw`` gives those tuples, for hosts that log
+    every cycle (index numbers as in ``Engine.graph``, ``Engine.host.behaviors`` and
+    ``Engine.input_names``):
+
+    - tree: ``(depth, option, params, state, state_time, option_time, branch)`` for an option
+      (``branch`` only when explaining; ``params`` in host form when explaining) and
+      ``(depth, ~behaviour, params, time)`` for a basic behaviour;
+    - calls: ``(input, args, value)`` of input symbols with parameters;
+    - reads: ``(input, value)`` of the others (explaining only; the value of a variable in
+      engine form: an enumerated value as its integer).
+    """
 
     def __init__(
         self,
@@ -81,7 +91,9 @@ class Activation:
         input_calls: list[InputCall] | None = None,
         *,
         loader: Callable[[], tuple[list, list, list]] | None = None,
+        raw: tuple[list[tuple], list[tuple], list[tuple]] = ([], [], []),
     ) -> None:
+        self.raw = raw
         self._tree, self._calls, self._loader = tree, input_calls, loader
         self._reads: list[InputRead] | None = []
         if loader is None:

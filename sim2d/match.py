@@ -293,13 +293,15 @@ class Match:
             out.append(entry[1])
         return tuple(out)
 
-    def _controller_error(self, key: str, exc: Exception) -> None:
+    def _controller_error(
+        self, key: str, exc: Exception, consequence: str = "it stands still"
+    ) -> None:
         count = self.errors.get(key, 0) + 1
         self.errors[key] = count
         error = f"{type(exc).__name__}: {exc}"
         if count == 1:
             LOG.warning(
-                "controller of %s failed at tick %d: %s (it stands still)", key, self.tick, error
+                "controller of %s failed at tick %d: %s (%s)", key, self.tick, error, consequence
             )
         if count <= MAX_LOGGED_ERRORS:
             self._emit("controller_error", robot=key, error=error, count=count)
@@ -360,7 +362,7 @@ class Match:
                 {"type": "record", "tick": tick, "time": round(now, 4), "robot": key, "data": data}
             )
         except (TypeError, ValueError, RecursionError) as exc:
-            self._controller_error(key, CommandError(f"record: {exc}"))
+            self._controller_error(key, CommandError(f"record: {exc}"), "the record is left out")
             return
         self.log.add_line(line)
 
@@ -385,7 +387,9 @@ class Match:
                 try:
                     clean[key] = plain(overlay)
                 except (TypeError, ValueError) as exc:
-                    self._controller_error(key, CommandError(f"overlay: {exc}"))
+                    self._controller_error(
+                        key, CommandError(f"overlay: {exc}"), "the overlay is left out"
+                    )
             if clean:
                 line += ',"overlays":' + dumps(clean)
         self.log.add_line(line + "}")

@@ -27,11 +27,12 @@ from behaviors.inputs import PlayedBall, Point
 from behaviors.message import TeamMessage as SoccerMessage
 from behaviors.options import AgentOptions
 from behaviors.passing import choose_pass
+from behaviors.recording import BehaviourRecorder
 from behaviors.sensors import Camera, make_camera
 from behaviors.situation import situation_at
 from behaviors.team import TeamView
 from perception.percepts import AcousticDetection, Percepts
-from runtime import Engine, Host, encode_message
+from runtime import Activation, Engine, Host, encode_message
 from runtime.coop import TeamMessage as CoopMessage
 from sim2d.config import MatchConfig
 from sim2d.controller import Command, Observation, Pose2D, SensorFrame
@@ -112,6 +113,9 @@ class SoccerAgent:
         self._inbox: list[SoccerMessage] = []
         self._last_ball: tuple[float, float] | None = None
         self._next_cycle = -math.inf
+        self.recorder: BehaviourRecorder | None = None  # behaviour records for the match log
+        self._activation: Activation | None = None  # the engine's last cycle
+        self._received: dict[int, CoopMessage] = {}  # teammate -> its cooperative message
 
     # -- the loop ---------------------------------------------------------------------------
 
@@ -143,6 +147,8 @@ class SoccerAgent:
         t2 = clock()
         ball, ball_body = self._decide(obs, state, percepts)
         command = self._act(obs, state, percepts, ball, ball_body)
+        if self.recorder is not None:
+            command.record = self.recorder.record(self._activation, obs.time, self._received)
         t3 = clock()
         prof = self.profile
         prof["perception"] += t1 - t0
@@ -213,7 +219,8 @@ class SoccerAgent:
         inputs.opponent_near_ball = near_ball
         self.engine.priority = priority
         self.requests.clear()
-        self.engine.execute(1000.0 * obs.time, self.mates.messages(self.view.mates()))
+        self._received = self.mates.by_sender(self.view.mates())
+        self._activation = self.engine.execute(1000.0 * obs.time, list(self._received.values()))
         return ball, ball_body
 
     def _act(

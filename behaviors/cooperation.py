@@ -57,9 +57,10 @@ class TeammateStates:
         self._last[mate.sender] = (mate.coop, decoded)
         return decoded
 
-    def messages(self, mates: Iterable[TeamMessage]) -> list[CoopMessage]:
-        """The engine's input for a cycle: the teammates' decodable messages."""
-        return [c for c in map(self.of, mates) if c is not None]
+    def by_sender(self, mates: Iterable[TeamMessage]) -> dict[int, CoopMessage]:
+        """The engine's input for a cycle: teammate number -> its decodable message."""
+        decoded = ((mate.sender, self.of(mate)) for mate in mates)
+        return {sender: coop for sender, coop in decoded if coop is not None}
 
     def executes(self, mate: TeamMessage, state_index: int) -> bool:
         """The teammate's last message says it executes the cooperative state."""

@@ -28,7 +28,7 @@ def test_robots_of_one_match_share_decodings_and_count_foreign_messages() -> Non
     first, second = TeammateStates(engine(soccer), shared), TeammateStates(engine(soccer), shared)
     decoded = first.of(message(2, data))
     assert decoded is not None and second.of(message(2, data)) is decoded  # decoded once
-    assert first.messages([message(2, data), message(3, b"")]) == [decoded]
+    assert first.by_sender([message(2, data), message(3, b"")]) == {2: decoded}
     other = TeammateStates(engine(chase), shared)  # another behaviour: foreign bytes
     assert other.of(message(2, data)) is None and other.foreign_messages == 1
     assert other.of(message(2, data)) is None and other.foreign_messages == 1  # counted once

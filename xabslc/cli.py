@@ -15,6 +15,9 @@ examples:
   xabslc agents.xabsl                      check only
   xabslc agents.xabsl --diagnostics json   diagnostics as one JSON document on stdout
   xabslc agents.xabsl --doc site/          also write the documentation site
+  xabslc agents.xabsl --diagnostics sarif  diagnostics as SARIF 2.1.0, for code scanning in CI
+  xabslc --explain XABSL0301               what a diagnostic's code means, with an example
+  xabslc lsp                               the language server for editors (stdio)
 """
 
 
@@ -38,9 +41,12 @@ def _arguments() -> argparse.ArgumentParser:
     )
     p.add_argument(
         "--diagnostics",
-        choices=("text", "json"),
+        choices=("text", "json", "sarif"),
         default="text",
-        help="text (default, on stderr) or json (one document on stdout)",
+        help="text (default, on stderr), json or sarif (one document on stdout)",
+    )
+    p.add_argument(
+        "--explain", metavar="CODE", action=_Explain, help="explain a diagnostic's code and exit"
     )
     p.add_argument("--doc", metavar="DIR", help="write the HTML documentation into DIR")
     p.add_argument("--no-lint", action="store_true", help="skip the warnings beyond the original")
@@ -61,6 +67,22 @@ class _Version(argparse.Action):
         parser.exit(0)
 
 
+class _Explain(argparse.Action):
+    def __call__(
+        self, parser: argparse.ArgumentParser, _ns: object, code: object, *_: object
+    ) -> None:
+        from .codes import BY_CODE, explain
+
+        wanted = str(code).upper()
+        if wanted not in BY_CODE:
+            parser.error(
+                f"argument --explain: no code {code}; the codes run from {min(BY_CODE)}"
+                f" to {max(BY_CODE)} (docs/diagnostics.md lists them)"
+            )
+        print(explain(wanted))
+        parser.exit(0)
+
+
 def main(argv: list[str] | None = None) -> int:
     try:
         return _run(argv)
@@ -70,6 +92,11 @@ def main(argv: list[str] | None = None) -> int:
 
 
 def _run(argv: list[str] | None) -> int:
+    argv = sys.argv[1:] if argv is None else argv
+    if argv[:1] == ["lsp"]:
+        from .lsp import run
+
+        return run(argv[1:])
     args = _arguments().parse_args(argv)
     from . import compile_file
     from .diagnostics import render_all, to_json
@@ -88,6 +115,10 @@ def _run(argv: list[str] | None) -> int:
     shown = [d for d in result.diagnostics if d.is_error or not args.quiet]
     if args.diagnostics == "json":
         print(to_json(shown))
+    elif args.diagnostics == "sarif":
+        from .sarif import to_sarif
+
+        print(to_sarif(shown))
     elif shown:
         errors = len(result.errors)
         summary = f"{errors} error{'s' * (errors != 1)}"

@@ -27,9 +27,18 @@ class Diagnostic:
     def is_error(self) -> bool:
         return self.severity == "error"
 
+    @property
+    def code(self) -> str | None:
+        """The diagnostic's stable code (``XABSL0301``), from the table in codes.py."""
+        from .codes import code_of
+
+        return code_of(self.message)
+
     def render(self) -> str:
-        """``file:line:col: severity: message``, the source line, a caret and the hint."""
-        lines = [f"{self.file}:{self.line}:{self.column}: {self.severity}: {self.message}"]
+        """``file:line:col: severity: message [CODE]``, the source line, a caret and the hint."""
+        code = self.code
+        tag = f" [{code}]" if code else ""
+        lines = [f"{self.file}:{self.line}:{self.column}: {self.severity}: {self.message}{tag}"]
         if self.source is not None:
             shown = self.source.replace("\t", " ")
             lines.append(f"  {shown}")
@@ -43,6 +52,7 @@ class Diagnostic:
         data = asdict(self)
         data.pop("length")
         data["end_column"] = self.column + self.length
+        data["code"] = self.code
         return data
 
 

@@ -9,9 +9,13 @@ from __future__ import annotations
 import os
 import sys
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 from .diagnostics import Diagnostic, Reporter
 from .model import Program
+
+if TYPE_CHECKING:
+    from .session import Session
 
 __all__ = ["CompileResult", "Diagnostic", "compile_file", "write_atomically"]
 
@@ -38,7 +42,12 @@ class CompileResult:
 
 
 def compile_file(
-    path: str | os.PathLike[str], *, write: str | os.PathLike[str] | None = None, lint: bool = True
+    path: str | os.PathLike[str],
+    *,
+    write: str | os.PathLike[str] | None = None,
+    lint: bool = True,
+    session: Session | None = None,
+    code: bool = True,
 ) -> CompileResult:
     """Compile the agents file ``path`` and everything it includes.
 
@@ -47,7 +56,8 @@ def compile_file(
     is returned whenever every file parsed, even with semantic errors, so
     tools can still show what was declared. The warnings beyond the original compiler's come
     only for error-free programs; ``lint=False`` skips them (the activation-tree checks, which
-    are errors, always run).
+    are errors, always run). An editor passes the ``session`` it keeps between runs, and
+    ``code=False`` when it needs no intermediate code (``code`` is then None).
     """
     import gc
 
@@ -59,7 +69,7 @@ def compile_file(
     limit = sys.getrecursionlimit()
     sys.setrecursionlimit(max(limit, _RECURSION_LIMIT))
     try:
-        return _compile(os.fspath(path), write, lint)
+        return _compile(os.fspath(path), write, lint, session, code or write is not None)
     except RecursionError:
         return _too_deep(os.fspath(path))
     finally:
@@ -68,28 +78,39 @@ def compile_file(
             gc.enable()
 
 
-def _compile(agents: str, write: str | os.PathLike[str] | None, lint: bool) -> CompileResult:
+def _compile(
+    agents: str,
+    write: str | os.PathLike[str] | None,
+    lint: bool,
+    session: Session | None,
+    code: bool,
+) -> CompileResult:
     from .checker import check
     from .codegen import generate
     from .lint import check_activation, lint_program
+    from .session import Session
     from .sources import load
 
     reporter = Reporter()
-    files = load(agents, reporter)
+    session = session or Session()
+    memo = session.bodies
+    files = load(agents, reporter, session.read, session.parses)
     if reporter.errors:  # still check what parsed, leaving out errors about unknown names
-        check(files, reporter, agents, complete=False)
+        check(files, reporter, agents, complete=False, memo=memo)
         return CompileResult(None, None, reporter.diagnostics)
-    program = check(files, reporter, agents)
+    program = check(files, reporter, agents, memo=memo)
     if not reporter.errors:
         check_activation(program, reporter)
     if reporter.errors:  # warnings about a broken program would only be noise
         return CompileResult(None, program, reporter.diagnostics)
     if lint:
         lint_program(program, reporter)
-    code = generate(program)
+    if not code:
+        return CompileResult(None, program, reporter.diagnostics)
+    text = generate(program)
     if write is not None:
-        write_atomically(os.fspath(write), code)
-    return CompileResult(code, program, reporter.diagnostics)
+        write_atomically(os.fspath(write), text)
+    return CompileResult(text, program, reporter.diagnostics)
 
 
 def _too_deep(agents: str) -> CompileResult:

@@ -7,10 +7,12 @@ silent, so one mistake gives one error.
 from __future__ import annotations
 
 import re
+from collections import Counter
+from dataclasses import dataclass, field
 
 from . import model as m
 from . import syntax as s
-from .diagnostics import Reporter, did_you_mean
+from .diagnostics import Diagnostic, Reporter, did_you_mean
 
 _TITLE = re.compile(r"title:([^\r\n]*)", re.IGNORECASE)
 _KIND_WORDS = {
@@ -26,9 +28,38 @@ def title_of(header: str | None) -> str:
     return found.group(1).strip(" \t\r\n\f\v") if found else ""
 
 
+@dataclass
+class _Body:
+    """A checked option body and its diagnostics, valid while its ``context`` holds."""
+
+    context: tuple[object, ...]
+    states: list[m.State]
+    initial: str
+    common_decision: m.If | None
+    common_action: list[m.Action]
+    diagnostics: list[Diagnostic]
+
+
+@dataclass
+class BodyMemo:
+    """Checked option bodies kept between runs over one program (an editor's), by the syntax
+    object of their declaration: a body is checked again only when its file changed (a new
+    object) or when something it may refer to did (the namespaces or the options' signatures).
+    """
+
+    bodies: dict[s.OptionDecl, _Body] = field(default_factory=dict)
+
+
 class Checker:
-    def __init__(self, files: list[s.File], reporter: Reporter, complete: bool = True) -> None:
+    def __init__(
+        self,
+        files: list[s.File],
+        reporter: Reporter,
+        complete: bool = True,
+        memo: BodyMemo | None = None,
+    ) -> None:
         self.files = files
+        self.memo = memo
         self.r = reporter
         # False when some file did not parse: names it declares are then unknown, so errors
         # about missing names could be wrong and are left out.
@@ -132,10 +163,7 @@ class Checker:
         for f, decl in self.option_decls:
             self.file = f.path
             self._option_signature(decl)
-        for f, decl in self.option_decls:
-            self.file = f.path
-            if decl.name.text in p.options:
-                self._option_body(decl, p.options[decl.name.text])
+        self._option_bodies()
         for agent in p.agents:
             if agent.root not in p.options and self.complete:
                 self.r.at_span(
@@ -149,6 +177,50 @@ class Checker:
             self.file = agents_path
             self.error("no agent is declared", 0, 'declare one: agent id("Title", option);')
         return p
+
+    def _option_bodies(self) -> None:
+        """Check every option's body, or take it from the memo when nothing it reads changed."""
+        context = self._context()
+        count = Counter(decl.name.text for _, decl in self.option_decls)
+        kept: dict[s.OptionDecl, _Body] = {}
+        for f, decl in self.option_decls:
+            self.file = f.path
+            option = self.program.options.get(decl.name.text)
+            if option is None:
+                continue
+            if count[option.name] > 1:  # bodies of one name all fill the first's option
+                self._option_body(decl, option)
+                continue
+            body = self.memo.bodies.get(decl) if self.memo is not None else None
+            if body is not None and body.context == context:
+                option.states, option.initial = body.states, body.initial
+                option.common_decision = body.common_decision
+                option.common_action = body.common_action
+                self.r.diagnostics.extend(body.diagnostics)
+            else:
+                first = len(self.r.diagnostics)
+                self._option_body(decl, option)
+                body = _Body(
+                    context,
+                    option.states,
+                    option.initial,
+                    option.common_decision,
+                    option.common_action,
+                    self.r.diagnostics[first:],
+                )
+            kept[decl] = body
+        if self.memo is not None:
+            self.memo.bodies = kept
+
+    def _context(self) -> tuple[object, ...]:
+        """What an option body may refer to: every namespace file (the same syntax object
+        while its text is unchanged) and every option's name and parameters."""
+        namespaces = tuple(f for f in self.files if isinstance(f.body, s.NamespaceDecl))
+        signatures = tuple(
+            (o.name, tuple((q.name, q.type) for q in o.parameters))
+            for o in self.program.options.values()
+        )
+        return (self.complete, namespaces, signatures)
 
     # ---- namespaces ----------------------------------------------------------------------
 
@@ -340,6 +412,10 @@ def _where(span: m.Span | None) -> str:
 
 
 def check(
-    files: list[s.File], reporter: Reporter, agents_path: str, complete: bool = True
+    files: list[s.File],
+    reporter: Reporter,
+    agents_path: str,
+    complete: bool = True,
+    memo: BodyMemo | None = None,
 ) -> m.Program:
-    return Checker(files, reporter, complete).run(agents_path)
+    return Checker(files, reporter, complete, memo).run(agents_path)

@@ -92,8 +92,11 @@ class Reporter:
         self._lines: dict[str, list[str]] = {}
         self._tables: dict[str, LineTable] = {}
 
-    def add_source(self, path: str, text: str) -> None:
+    def add_source(self, path: str, text: str, lines: LineTable | None = None) -> None:
+        """A file's text, and its line table if already made (an editor keeps them)."""
         self._texts[path] = text
+        if lines is not None:
+            self._tables[path] = lines
 
     def source_line(self, path: str, line: int) -> str | None:
         if path not in self._lines:

@@ -7,10 +7,12 @@ so one file reached through two spellings is read twice, as the original does.
 from __future__ import annotations
 
 import os
+from collections.abc import Callable
+from dataclasses import dataclass, field
 
 from . import syntax as s
 from .diagnostics import Reporter
-from .lexer import LexError, tokenize
+from .lexer import LexError, LineTable, tokenize
 from .parser import SyntaxError_, leading_includes, parse_tokens
 
 EXTENSIONS = (".xabsl", ".yabsl")
@@ -22,12 +24,51 @@ def read_text(path: str) -> str:
         return f.read().decode("latin-1")
 
 
-def load(agents_path: str, reporter: Reporter) -> list[s.File]:
+@dataclass
+class Parsed:
+    """One file's parse: the syntax (None when it does not parse), its errors and includes."""
+
+    file: s.File | None
+    includes: list[s.Include]
+    errors: list[tuple[str, int, int, str | None, int]] = field(default_factory=list)
+    lines: LineTable | None = None  # made on first use by a run that keeps the parse
+
+    def line_table(self, text: str) -> LineTable:
+        if self.lines is None:
+            self.lines = LineTable(text)
+        return self.lines
+
+
+class ParseCache:
+    """Parses by path and text: a file whose text has not changed is not parsed again.
+
+    An editor keeps one between runs; each path holds its latest parse only.
+    """
+
+    def __init__(self) -> None:
+        self._entries: dict[str, tuple[str, Parsed]] = {}
+
+    def parse(self, path: str, text: str) -> Parsed:
+        entry = self._entries.get(path)
+        if entry is not None and entry[0] == text:
+            return entry[1]
+        parsed = parse_file(path, text)
+        self._entries[path] = (text, parsed)
+        return parsed
+
+
+def load(
+    agents_path: str,
+    reporter: Reporter,
+    read: Callable[[str], str] = read_text,
+    cache: ParseCache | None = None,
+) -> list[s.File]:
     """Parse the agents file and all included files, depth first in include order.
 
     Lexical and syntax errors are reported (the first per file, plus the first of each later
     state, agent or namespace declaration) and the file is left out; the includes at its head
-    are still followed.
+    are still followed. ``read`` gives a file's text (an editor passes its unsaved buffers);
+    ``cache`` keeps parses between runs.
     """
     files: list[s.File] = []
     seen: set[str] = {agents_path}
@@ -35,7 +76,7 @@ def load(agents_path: str, reporter: Reporter) -> list[s.File]:
     while pending:
         path, parent, pos, written = pending.pop()
         try:
-            text = read_text(path)
+            text = read(path)
         except (OSError, ValueError) as err:  # ValueError: a NUL byte in the path
             reason = getattr(err, "strerror", None) or str(err)
             if parent is None:
@@ -49,8 +90,13 @@ def load(agents_path: str, reporter: Reporter) -> list[s.File]:
                     len(written) + 2,
                 )
             continue
-        reporter.add_source(path, text)
-        includes = _parse(path, text, reporter, files)
+        parsed = cache.parse(path, text) if cache is not None else parse_file(path, text)
+        reporter.add_source(path, text, parsed.line_table(text) if cache is not None else None)
+        for message, line, column, hint, length in parsed.errors:
+            reporter.report("error", message, path, line, column, hint, length)
+        if parsed.file is not None:
+            files.append(parsed.file)
+        includes = parsed.includes
         here: set[str] = set()
         found: list[tuple[str, str, s.Pos, str]] = []
         for inc in includes:
@@ -71,17 +117,16 @@ def load(agents_path: str, reporter: Reporter) -> list[s.File]:
     return files
 
 
-def _parse(path: str, text: str, reporter: Reporter, files: list[s.File]) -> list[s.Include]:
+def parse_file(path: str, text: str) -> Parsed:
+    """Tokenize and parse one file's text, keeping its errors rather than raising them."""
     try:
         tokens = tokenize(text)
     except LexError as err:
-        reporter.report("error", err.message, path, err.line, err.column, err.hint)
-        return leading_includes(err.tokens or [])
+        error = (err.message, err.line, err.column, err.hint, 1)
+        return Parsed(None, leading_includes(err.tokens or []), [error])
     try:
         parsed = parse_tokens(tokens, path, text)
     except SyntaxError_ as err:
-        for e in [err, *err.later]:
-            reporter.report("error", e.message, path, e.line, e.column, e.hint, e.length)
-        return leading_includes(tokens)
-    files.append(parsed)
-    return parsed.includes
+        errors = [(e.message, e.line, e.column, e.hint, e.length) for e in [err, *err.later]]
+        return Parsed(None, leading_includes(tokens), errors)
+    return Parsed(parsed, parsed.includes)

@@ -1,0 +1,18 @@
+"""What an editor keeps between compile runs of one program, so that a run after an edit redoes
+only what the edit touched: the text of each file (its unsaved buffer, if open), the parses of
+files whose text is unchanged (shareable between programs) and the checked option bodies."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+from .checker import BodyMemo
+from .sources import ParseCache, read_text
+
+
+@dataclass
+class Session:
+    read: Callable[[str], str] = read_text
+    parses: ParseCache = field(default_factory=ParseCache)
+    bodies: BodyMemo = field(default_factory=BodyMemo)

@@ -121,14 +121,26 @@ class Client:
                     raise ServerError(method, message["error"])
                 return message.get("result")
 
-    # ---- documents -----------------------------------------------------------------------
+    def settle(self) -> None:
+        """Wait until the server has handled all sent so far (it answers a request only after
+        the notifications before it), then drop the notifications received."""
+        try:
+            self.request("xabslc/settle", None)
+        except ServerError:  # no such method: the answer is all that was wanted
+            pass
+        self.notifications.clear()
+
+    # ---- documents: each first settles, so that ``diagnostics`` gives what follows ------
 
     def open(self, path: str | os.PathLike[str], text: str) -> None:
+        self.settle()
         self.versions[uri(path)] = 1
         document = {"uri": uri(path), "languageId": "xabsl", "version": 1, "text": text}
         self.notify("textDocument/didOpen", {"textDocument": document})
 
-    def change(self, path: str | os.PathLike[str], text: str) -> None:
+    def change(self, path: str | os.PathLike[str], text: str, settle: bool = True) -> None:
+        if settle:
+            self.settle()
         key = uri(path)
         self.versions[key] = self.versions.get(key, 0) + 1
         self.notify(
@@ -140,6 +152,7 @@ class Client:
         )
 
     def save(self, path: str | os.PathLike[str], text: str) -> None:
+        self.settle()
         self.notify("textDocument/didSave", {"textDocument": {"uri": uri(path)}, "text": text})
 
     def diagnostics(self, path: str | os.PathLike[str]) -> list[dict[str, Any]]:

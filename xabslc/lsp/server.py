@@ -1,7 +1,7 @@
 """The language server: the protocol's messages wired to the workspace and its features.
 
-Diagnostics are published on open, change and save for every file of the programs reading the
-changed file (only for files whose diagnostics changed since they were last published).
+Diagnostics are published on open, change and save: for the document itself, and for every
+other file of the programs reading it whose diagnostics changed since they were last published.
 """
 
 from __future__ import annotations
@@ -47,8 +47,10 @@ class XabslServer(LanguageServer):
         found = ws.diagnostics(programs)
         if not programs:
             found = {os.path.normpath(path): ws.syntax_only(path)}
+        edited = os.path.normpath(path)
+        found.setdefault(edited, [])
         for file, diagnostics in found.items():
-            if self.published.get(file, []) != diagnostics or file not in self.published:
+            if file == edited or self.published.get(file) != diagnostics:
                 self.published[file] = diagnostics
                 shown = [features.to_protocol(d) for d in diagnostics]
                 self.text_document_publish_diagnostics(

@@ -15,6 +15,7 @@ from collections.abc import Iterable, Iterator
 from dataclasses import dataclass, field
 
 from .. import CompileResult, compile_file
+from .. import syntax as s
 from ..checker import check
 from ..diagnostics import Diagnostic, Reporter
 from ..session import Session
@@ -45,6 +46,7 @@ class Workspace:
         self.programs: dict[str, Program] = {}
         self._disk: dict[str, tuple[int, int, str]] = {}
         self._scanned: set[str] = set()
+        self._good: dict[str, s.File] = {}  # each file's latest parse without errors
 
     # ---- texts ---------------------------------------------------------------------------
 
@@ -155,7 +157,8 @@ class Workspace:
     # ---- navigation ----------------------------------------------------------------------
 
     def index(self, program: Program) -> ix.Index:
-        """The program's occurrence index, made from its last run."""
+        """The program's occurrence index, made from its last run; a file that does not parse
+        now takes part as it last parsed (so completion knows its option while it is typed)."""
         if program.index is not None:
             return program.index
         texts: dict[str, str] = {}
@@ -167,9 +170,13 @@ class Workspace:
                 continue
             syntax = self.parses.parse(path, texts[path]).file
             if syntax is not None:
+                self._good[path] = syntax
+            else:  # while a file is being typed: its declarations as they last parsed
+                syntax = self._good.get(path)
+            if syntax is not None:
                 parsed.append(syntax)
         model = program.result.model if program.result is not None else None
-        if model is None:  # some file does not parse: the declarations of the others
+        if model is None:  # some file does not parse: check the others, as they parse
             reporter = Reporter()
             for path, text in texts.items():
                 reporter.add_source(path, text)

@@ -10,7 +10,10 @@ from xabslc import compile_file
 from xabslc.lsp.client import Client, uri
 
 sys.path.insert(0, str(Path(__file__).parent))
-from lsp_team import position, server, team  # noqa: E402, F401  (fixtures)
+import lsp_team  # noqa: E402
+from lsp_team import position  # noqa: E402
+
+team, server = lsp_team.team, lsp_team.server  # the fixtures
 
 
 def test_an_open_file_without_errors_gets_an_empty_list(server: Client, team: Path) -> None:

@@ -10,7 +10,10 @@ import pytest
 from xabslc.lsp.client import Client, ServerError, uri
 
 sys.path.insert(0, str(Path(__file__).parent))
-from lsp_team import position, server, team  # noqa: E402, F401  (fixtures)
+import lsp_team  # noqa: E402
+from lsp_team import position  # noqa: E402
+
+team, server = lsp_team.team, lsp_team.server  # the fixtures
 
 
 def complete_after(client: Client, path: Path, text: str, where: str, typed: str) -> dict:

@@ -11,7 +11,10 @@ import pytest
 from xabslc.lsp.client import Client, uri
 
 sys.path.insert(0, str(Path(__file__).parent))
-from lsp_team import position, server, team  # noqa: E402, F401  (fixtures)
+import lsp_team  # noqa: E402
+from lsp_team import position  # noqa: E402
+
+team, server = lsp_team.team, lsp_team.server  # the fixtures
 
 
 @pytest.fixture(scope="module")

@@ -104,7 +104,7 @@ def _compile(
     if reporter.errors:  # warnings about a broken program would only be noise
         return CompileResult(None, program, reporter.diagnostics)
     if lint:
-        lint_program(program, reporter)
+        lint_program(program, reporter, session.lint)
     if not code:
         return CompileResult(None, program, reporter.diagnostics)
     text = generate(program)

@@ -89,7 +89,6 @@ class Reporter:
     def __init__(self) -> None:
         self.diagnostics: list[Diagnostic] = []
         self._texts: dict[str, str] = {}
-        self._lines: dict[str, list[str]] = {}
         self._tables: dict[str, LineTable] = {}
 
     def add_source(self, path: str, text: str, lines: LineTable | None = None) -> None:
@@ -99,12 +98,14 @@ class Reporter:
             self._tables[path] = lines
 
     def source_line(self, path: str, line: int) -> str | None:
-        if path not in self._lines:
-            if path not in self._texts:
-                return None
-            self._lines[path] = self._texts[path].split("\n")
-        lines = self._lines[path]
-        return lines[line - 1].rstrip("\r") if 0 < line <= len(lines) else None
+        text = self._texts.get(path)
+        if text is None:
+            return None
+        starts = self.lines(path).starts
+        if not 0 < line <= len(starts):
+            return None
+        end = starts[line] - 1 if line < len(starts) else len(text)
+        return text[starts[line - 1] : end].rstrip("\r")
 
     def report(
         self,

@@ -173,43 +173,45 @@ def _reads(decision: m.Decision | None, actions: list[m.Action]) -> _Uses:
     return _Uses().add(decision_expressions(decision)).add(action_expressions(actions))
 
 
-def lint_program(program: m.Program, reporter: Reporter) -> None:
+Warning = tuple[str, m.Span | None, str | None, int]  # message, place, hint, length
+
+
+@dataclass
+class _OptionLint:
+    """What linting one option's body found; valid while the body is (``states`` is its list:
+    a body taken from the checker's memo keeps it)."""
+
+    states: list[m.State]
+    used: set[str]  # symbols (read or set) and constants
+    called: set[str]  # options
+    warnings: list[Warning]
+
+
+@dataclass
+class LintMemo:
+    """The lint of each option's body, kept between runs over one program (an editor's)."""
+
+    options: dict[str, _OptionLint] = field(default_factory=dict)
+
+
+def lint_program(program: m.Program, reporter: Reporter, memo: LintMemo | None = None) -> None:
     def warn(message: str, span: m.Span | None, hint: str | None = None, length: int = 1) -> None:
         reporter.at_span("warning", message, span, hint, length)
 
     used: set[str] = set()  # symbols (read or set) and constants
     called: set[str] = {a.root for a in program.agents}
+    kept: dict[str, _OptionLint] = {}
     for option in program.options.values():
-        common = _reads(option.common_decision, option.common_action)
-        has_capacity = any(s.coop and s.coop.kind == "capacity" for s in option.states)
-        if not has_capacity:
-            for q in common.conflicts:
-                message = "`conflict` in an option without capacity states is always false"
-                warn(message, q.span, length=8)
-        parameters = set(common.parameters)
-        used |= common.names
-        for state in option.states:
-            own = _reads(state.decision, state.actions)
-            if not (state.coop and state.coop.kind == "capacity"):
-                for q in own.conflicts:
-                    warn(
-                        f"`conflict` outside a capacity state is always false "
-                        f"(state `{state.name}`)",
-                        q.span,
-                        length=8,
-                    )
-            parameters |= own.parameters
-            used |= own.names
-        for a in [*option.common_action, *(a for st in option.states for a in st.actions)]:
-            if isinstance(a, m.Assignment):
-                used.add(a.symbol)
-            elif a.kind is m.CalleeKind.OPTION:
-                called.add(a.callee)
-        for p in option.parameters:
-            if p.name not in parameters:
-                message = f"parameter `@{p.short}` of option `{option.name}` is never read"
-                warn(message, p.span, length=len(p.short) + 1)
-        _states(option, warn)
+        facts = memo.options.get(option.name) if memo is not None else None
+        if facts is None or facts.states is not option.states:
+            facts = _lint_option(option)
+        kept[option.name] = facts
+        used |= facts.used
+        called |= facts.called
+        for warning in facts.warnings:
+            warn(*warning)
+    if memo is not None:
+        memo.options = kept
     for option in program.options.values():
         if option.name not in called:
             warn(
@@ -229,6 +231,45 @@ def lint_program(program: m.Program, reporter: Reporter) -> None:
                 constant.span,
                 length=len(constant.name),
             )
+
+
+def _lint_option(option: m.Option) -> _OptionLint:
+    found = _OptionLint(option.states, set(), set(), [])
+    used, called = found.used, found.called
+
+    def warn(message: str, span: m.Span | None, hint: str | None = None, length: int = 1) -> None:
+        found.warnings.append((message, span, hint, length))
+
+    common = _reads(option.common_decision, option.common_action)
+    has_capacity = any(s.coop and s.coop.kind == "capacity" for s in option.states)
+    if not has_capacity:
+        for q in common.conflicts:
+            message = "`conflict` in an option without capacity states is always false"
+            warn(message, q.span, length=8)
+    parameters = set(common.parameters)
+    used |= common.names
+    for state in option.states:
+        own = _reads(state.decision, state.actions)
+        if not (state.coop and state.coop.kind == "capacity"):
+            for q in own.conflicts:
+                warn(
+                    f"`conflict` outside a capacity state is always false (state `{state.name}`)",
+                    q.span,
+                    length=8,
+                )
+        parameters |= own.parameters
+        used |= own.names
+    for a in [*option.common_action, *(a for st in option.states for a in st.actions)]:
+        if isinstance(a, m.Assignment):
+            used.add(a.symbol)
+        elif a.kind is m.CalleeKind.OPTION:
+            called.add(a.callee)
+    for p in option.parameters:
+        if p.name not in parameters:
+            message = f"parameter `@{p.short}` of option `{option.name}` is never read"
+            warn(message, p.span, length=len(p.short) + 1)
+    _states(option, warn)
+    return found
 
 
 def _states(option: m.Option, warn: Callable[..., None]) -> None:

@@ -352,6 +352,10 @@ class CalleeKind(Enum):
     OPTION = "option"
     BEHAVIOR = "behavior"
 
+    # Members are singletons, so identity hashing agrees with equality; Enum's own hash is
+    # Python code, and the activation check hashes kinds for every call it follows.
+    __hash__ = object.__hash__
+
 
 @dataclass
 class Call:

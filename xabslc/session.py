@@ -1,6 +1,7 @@
 """What an editor keeps between compile runs of one program, so that a run after an edit redoes
 only what the edit touched: the text of each file (its unsaved buffer, if open), the parses of
-files whose text is unchanged (shareable between programs) and the checked option bodies."""
+files whose text is unchanged (shareable between programs), the checked option bodies and
+their lint."""
 
 from __future__ import annotations
 
@@ -8,6 +9,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 
 from .checker import BodyMemo
+from .lint import LintMemo
 from .sources import ParseCache, read_text
 
 
@@ -16,3 +18,4 @@ class Session:
     read: Callable[[str], str] = read_text
     parses: ParseCache = field(default_factory=ParseCache)
     bodies: BodyMemo = field(default_factory=BodyMemo)
+    lint: LintMemo = field(default_factory=LintMemo)

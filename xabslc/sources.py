@@ -56,6 +56,11 @@ class ParseCache:
         self._entries[path] = (text, parsed)
         return parsed
 
+    def latest(self, path: str) -> Parsed | None:
+        """The latest parse of ``path``, if it was parsed."""
+        entry = self._entries.get(path)
+        return entry[1] if entry is not None else None
+
 
 def load(
     agents_path: str,

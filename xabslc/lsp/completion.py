@@ -16,7 +16,6 @@ from lsprotocol import types as t
 
 from .. import model as m
 from ..lexer import KEYWORDS
-from .index import Index
 
 _WORD = r"[A-Za-z0-9_.]*"
 _GOTO = re.compile(rf"\bgoto\s+{_WORD}\Z")
@@ -28,10 +27,14 @@ _STATES = re.compile(r"\bstate\s+([A-Za-z_][A-Za-z0-9_.]*)")
 _CALLEE = re.compile(r"([A-Za-z_][A-Za-z0-9_.]*)\s*(?:option|behavior)?\s*\Z")
 
 
-def complete(index: Index | None, path: str, text: str, offset: int) -> t.CompletionList:
+def complete(
+    program: m.Program | None, option_name: str | None, text: str, offset: int
+) -> t.CompletionList:
+    """What may be written at ``offset`` of ``text``, a file of ``program`` declaring the
+    option ``option_name`` (if it declares one)."""
     before = text[:offset]
-    p = index.program if index is not None else m.Program(title="")
-    option = p.options.get(index.options_of.get(path, "")) if index is not None else None
+    p = program or m.Program(title="")
+    option = p.options.get(option_name or "")
     if _GOTO.search(before):
         return _list(_item(n, t.CompletionItemKind.EnumMember, "state") for n in _states(text))
     if _PARAMETER.search(before):

@@ -103,12 +103,41 @@ class Index:
         return line - 1, column - 1
 
 
-def build(program: m.Program, files: list[s.File], texts: dict[str, str]) -> Index:
-    """The index of a checked program over its parsed files."""
+# A file's occurrences, kept while its syntax object and the program's declarations are those
+# they were found with: (syntax, declarations, occurrences).
+Kept = dict[str, tuple[s.File, object, list[Occurrence]]]
+
+
+def declarations(program: m.Program, files: list[s.File]) -> object:
+    """What resolving a file's names depends on: the namespace files (each the same syntax
+    object while unchanged) and the options' names and parameters."""
+    namespaces = tuple(f for f in files if isinstance(f.body, s.NamespaceDecl))
+    signatures = tuple(
+        (o.name, tuple((q.name, q.type) for q in o.parameters)) for o in program.options.values()
+    )
+    return (namespaces, signatures)
+
+
+def build(
+    program: m.Program, files: list[s.File], texts: dict[str, str], kept: Kept | None = None
+) -> Index:
+    """The index of a checked program over its parsed files; ``kept`` (updated) holds each
+    file's occurrences from an earlier build, walked again only where something changed."""
     index = Index(program, texts)
-    walker = _Walker(program, index)
+    walker = _Walker(program)
+    context = declarations(program, files)
     for f in files:
-        walker.file(f)
+        old = kept.get(f.path) if kept is not None else None
+        if old is not None and old[0] is f and old[1] == context:
+            found = old[2]
+        else:
+            found = walker.file(f)
+            if kept is not None:
+                kept[f.path] = (f, context, found)
+        for occurrence in found:
+            index.add(occurrence)
+        if isinstance(f.body, s.OptionDecl):
+            index.options_of[f.path] = f.body.name.text
     index.finish()
     return index
 
@@ -119,9 +148,9 @@ def include_target(including: str, written: str) -> str:
 
 
 class _Walker:
-    def __init__(self, program: m.Program, index: Index) -> None:
+    def __init__(self, program: m.Program) -> None:
         self.p = program
-        self.index = index
+        self.found: list[Occurrence] = []
         self.symbols: dict[str, m.Symbol] = {}
         for symbol in program.symbols:
             self.symbols.setdefault(symbol.name, symbol)
@@ -134,7 +163,7 @@ class _Walker:
         self.option: m.Option | None = None
 
     def add(self, key: Key, pos: int, length: int, definition: bool = False) -> None:
-        self.index.add(Occurrence(key, self.path, pos, length, definition))
+        self.found.append(Occurrence(key, self.path, pos, length, definition))
 
     def name(self, key: Key, name: s.Name, definition: bool = False) -> None:
         text = name.text
@@ -145,8 +174,10 @@ class _Walker:
 
     # ---- files and declarations --------------------------------------------------------
 
-    def file(self, f: s.File) -> None:
+    def file(self, f: s.File) -> list[Occurrence]:
+        """The occurrences of one file."""
         self.path = f.path
+        self.found = []
         for inc in f.includes:
             self.add(Key("file", include_target(f.path, inc.path)), inc.pos + 1, len(inc.path))
         body = f.body
@@ -154,12 +185,12 @@ class _Walker:
             for item in body.items:
                 self.namespace_item(item)
         elif isinstance(body, s.OptionDecl):
-            self.index.options_of[f.path] = body.name.text
             self.option_decl(body)
         elif isinstance(body, list):
             for agent in body:
                 self.name(Key("agent", agent.name.text), agent.name, True)
                 self.name(Key("option", agent.root.text), agent.root)
+        return self.found
 
     def type_ref(self, ref: s.TypeRef) -> None:
         if ref.enum is not None:

@@ -134,7 +134,8 @@ def completion(ls: XabslServer, params: t.CompletionParams) -> t.CompletionList:
     path = _path(params.text_document.uri)
     document = ls.workspace.get_text_document(params.text_document.uri)
     offset = document.offset_at_position(params.position)
-    return complete(ls.xabsl.index_for(path), path, document.source, offset)
+    ws = ls.xabsl
+    return complete(ws.model_for(path), ws.option_of(path), document.source, offset)
 
 
 @server.feature(t.TEXT_DOCUMENT_DOCUMENT_SYMBOL)

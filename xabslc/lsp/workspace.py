@@ -15,6 +15,7 @@ from collections.abc import Iterable, Iterator
 from dataclasses import dataclass, field
 
 from .. import CompileResult, compile_file
+from .. import model as m
 from .. import syntax as s
 from ..checker import check
 from ..diagnostics import Diagnostic, Reporter
@@ -36,6 +37,8 @@ class Program:
     files: list[str] = field(default_factory=list)  # the paths the last run read, in order
     result: CompileResult | None = None
     index: ix.Index | None = None  # made on the first request that needs it after a run
+    model: m.Program | None = None  # the checked program, also where some file does not parse
+    occurrences: ix.Kept = field(default_factory=dict)  # each file's, between index builds
 
 
 class Workspace:
@@ -121,6 +124,11 @@ class Workspace:
         program.result = compile_file(program.agents, session=program.session, code=False)
         program.files = read_paths
         program.index = None
+        program.model = None
+        for path in read_paths:
+            parsed = self.parses.latest(path)
+            if parsed is not None and parsed.file is not None:
+                self._good[path] = parsed.file
 
     def ensure_run(self) -> None:
         for program in self.programs.values():
@@ -157,10 +165,38 @@ class Workspace:
     # ---- navigation ----------------------------------------------------------------------
 
     def index(self, program: Program) -> ix.Index:
-        """The program's occurrence index, made from its last run; a file that does not parse
-        now takes part as it last parsed (so completion knows its option while it is typed)."""
-        if program.index is not None:
-            return program.index
+        """The program's occurrence index, made from its last run."""
+        if program.index is None:
+            texts, parsed = self._parsed(program)
+            model = self.model(program)
+            program.index = ix.build(model, parsed, texts, program.occurrences)
+        return program.index
+
+    def model(self, program: Program) -> m.Program:
+        """The program as last checked; where some file does not parse, the others checked
+        with that file as it last parsed (so completion knows its option while it is typed)."""
+        if program.model is None:
+            program.model = program.result.model if program.result is not None else None
+        if program.model is None:
+            texts, parsed = self._parsed(program)
+            reporter = Reporter()
+            for path, text in texts.items():
+                reporter.add_source(path, text)
+            program.model = check(parsed, reporter, program.agents, complete=False)
+        return program.model
+
+    def option_of(self, path: str) -> str | None:
+        """The option a file declares (as it last parsed)."""
+        key = os.path.normpath(path)
+        try:
+            syntax = self.parses.parse(key, self.read(key)).file or self._good.get(key)
+        except OSError:
+            return None
+        return syntax.body.name.text if syntax and isinstance(syntax.body, s.OptionDecl) else None
+
+    def _parsed(self, program: Program) -> tuple[dict[str, str], list[s.File]]:
+        """The texts of the program's files, and their syntax: a file that does not parse now
+        as it last parsed."""
         texts: dict[str, str] = {}
         parsed = []
         for path in dict.fromkeys(program.files):
@@ -175,19 +211,17 @@ class Workspace:
                 syntax = self._good.get(path)
             if syntax is not None:
                 parsed.append(syntax)
-        model = program.result.model if program.result is not None else None
-        if model is None:  # some file does not parse: check the others, as they parse
-            reporter = Reporter()
-            for path, text in texts.items():
-                reporter.add_source(path, text)
-            model = check(parsed, reporter, program.agents, complete=False)
-        program.index = ix.build(model, parsed, texts)
-        return program.index
+        return texts, parsed
 
     def index_for(self, path: str) -> ix.Index | None:
         """The index of the first program reading ``path``."""
         programs = self.containing(path)
         return self.index(programs[0]) if programs else None
+
+    def model_for(self, path: str) -> m.Program | None:
+        """The checked program of the first program reading ``path``."""
+        programs = self.containing(path)
+        return self.model(programs[0]) if programs else None
 
 
 def _inside(path: str, folder: str) -> bool:

@@ -2,13 +2,15 @@
 
 The corpus is made from the soccer team's files: eight copies of its namespaces and options
 (every declared name given the copy's suffix, each option's states once more as `<name>_w`),
-one agents file including them all: about 10,000 lines in 113 files (the copied states are
-reached from no initial state, so the corpus has that warning for each of them). ``xabslc lsp`` is started
-as an editor starts it and driven through the protocol (xabslc.lsp.client): one option file is
-opened, then edited again and again (every fifth edit an error and its fix), and the time from
-sending the change to receiving that file's diagnostics is measured; then completion requests in
-an action block. Baseline, measured in the same run: a fresh check of the whole corpus in this
-process (``compile_file(..., code=False)``), what a server without its session would redo.
+one agents file including them all: about 10,000 lines in 113 files. The copied states are
+reached from no initial state, so the corpus has that warning for each of them.
+
+``xabslc lsp`` is started as an editor starts it and driven through the protocol
+(xabslc.lsp.client): one option file is opened, then edited again and again (every fifth edit
+an error and its fix), and the time from sending the change to receiving that file's
+diagnostics is measured; then completion requests in an action block. Baseline, measured in
+the same run: a fresh check of the whole corpus in this process (``compile_file(...,
+code=False)``), what a server without its session would redo.
 
 Prints a table and, as the last line, JSON with the keys diagnostics_ms_p50, diagnostics_ms_p95,
 completion_ms_p50 (and the corpus size and the baseline).

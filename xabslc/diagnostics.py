@@ -27,9 +27,18 @@ class Diagnostic:
     def is_error(self) -> bool:
         return self.severity == "error"
 
+    @property
+    def code(self) -> str | None:
+        """The diagnostic's stable code (``XABSL0301``), from the table in codes.py."""
+        from .codes import code_of
+
+        return code_of(self.message)
+
     def render(self) -> str:
-        """``file:line:col: severity: message``, the source line, a caret and the hint."""
-        lines = [f"{self.file}:{self.line}:{self.column}: {self.severity}: {self.message}"]
+        """``file:line:col: severity: message [CODE]``, the source line, a caret and the hint."""
+        code = self.code
+        tag = f" [{code}]" if code else ""
+        lines = [f"{self.file}:{self.line}:{self.column}: {self.severity}: {self.message}{tag}"]
         if self.source is not None:
             shown = self.source.replace("\t", " ")
             lines.append(f"  {shown}")
@@ -43,6 +52,7 @@ class Diagnostic:
         data = asdict(self)
         data.pop("length")
         data["end_column"] = self.column + self.length
+        data["code"] = self.code
         return data
 
 
@@ -79,19 +89,23 @@ class Reporter:
     def __init__(self) -> None:
         self.diagnostics: list[Diagnostic] = []
         self._texts: dict[str, str] = {}
-        self._lines: dict[str, list[str]] = {}
         self._tables: dict[str, LineTable] = {}
 
-    def add_source(self, path: str, text: str) -> None:
+    def add_source(self, path: str, text: str, lines: LineTable | None = None) -> None:
+        """A file's text, and its line table if already made (an editor keeps them)."""
         self._texts[path] = text
+        if lines is not None:
+            self._tables[path] = lines
 
     def source_line(self, path: str, line: int) -> str | None:
-        if path not in self._lines:
-            if path not in self._texts:
-                return None
-            self._lines[path] = self._texts[path].split("\n")
-        lines = self._lines[path]
-        return lines[line - 1].rstrip("\r") if 0 < line <= len(lines) else None
+        text = self._texts.get(path)
+        if text is None:
+            return None
+        starts = self.lines(path).starts
+        if not 0 < line <= len(starts):
+            return None
+        end = starts[line] - 1 if line < len(starts) else len(text)
+        return text[starts[line - 1] : end].rstrip("\r")
 
     def report(
         self,

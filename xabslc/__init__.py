@@ -77,6 +77,7 @@ def _compile(agents: str, write: str | os.PathLike[str] | None, lint: bool) -> C
     reporter = Reporter()
     files = load(agents, reporter)
     if reporter.errors:  # still check what parsed, leaving out errors about unknown names
+        _note_left_out(files, reporter)
         check(files, reporter, agents, complete=False)
         return CompileResult(None, None, reporter.diagnostics)
     program = check(files, reporter, agents)
@@ -90,6 +91,21 @@ def _compile(agents: str, write: str | os.PathLike[str] | None, lint: bool) -> C
     if write is not None:
         write_atomically(os.fspath(write), code)
     return CompileResult(code, program, reporter.diagnostics)
+
+
+def _note_left_out(parsed: list[object], reporter: Reporter) -> None:
+    """A note after the errors of each file that did not parse: the rest is checked without it."""
+    parsed_paths = {getattr(f, "path", None) for f in parsed}
+    found = reporter.diagnostics
+    broken = {d.file for d in found if d.is_error and d.file not in parsed_paths}
+    for file in broken & set(reporter.texts):
+        last = max(i for i, d in enumerate(found) if d.file == file)
+        message = (
+            "the other files were checked without this file's declarations "
+            "(errors about names it declares are left out until it parses)"
+        )
+        first = next(d for d in found if d.file == file)
+        found.insert(last + 1, Diagnostic("note", message, file, first.line, first.column))
 
 
 def _too_deep(agents: str) -> CompileResult:

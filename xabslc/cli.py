@@ -91,7 +91,7 @@ def _run(argv: list[str] | None) -> int:
     elif shown:
         errors = len(result.errors)
         summary = f"{errors} error{'s' * (errors != 1)}"
-        warnings = len(shown) - errors
+        warnings = sum(d.severity == "warning" for d in shown)
         if warnings:
             summary += f", {warnings} warning{'s' * (warnings != 1)}"
         print(render_all(shown) + "\n" + summary, file=sys.stderr)

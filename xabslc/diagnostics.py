@@ -11,7 +11,7 @@ from .model import Span
 
 @dataclass
 class Diagnostic:
-    severity: str  # "error" | "warning"
+    severity: str  # "error" | "warning" | "note" (context for the diagnostics around it)
     message: str
     file: str
     line: int
@@ -58,7 +58,7 @@ def to_json(diagnostics: list[Diagnostic]) -> str:
     return json.dumps(
         {
             "errors": errors,
-            "warnings": len(diagnostics) - errors,
+            "warnings": sum(d.severity == "warning" for d in diagnostics),
             "diagnostics": [d.to_json() for d in diagnostics],
         },
         indent=2,
@@ -84,6 +84,11 @@ class Reporter:
 
     def add_source(self, path: str, text: str) -> None:
         self._texts[path] = text
+
+    @property
+    def texts(self) -> dict[str, str]:
+        """The text of every source file read, by path."""
+        return self._texts
 
     def source_line(self, path: str, line: int) -> str | None:
         if path not in self._lines:

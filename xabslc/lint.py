@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 
 from . import model as m
 from .diagnostics import Reporter
+from .platform import platform_files
 
 Key = tuple[m.CalleeKind, str]
 
@@ -218,12 +219,17 @@ def lint_program(program: m.Program, reporter: Reporter) -> None:
                 "no agent or option calls it",
                 len(option.name),
             )
+    platform = platform_files(program.files[0], reporter.texts) if program.files else set()
+
+    def own(span: m.Span | None) -> bool:  # the platform's declarations may go unused
+        return span is None or span.file not in platform
+
     for symbol in program.symbols:
-        if symbol.name not in used:
+        if symbol.name not in used and own(symbol.span):
             message = f"{symbol.kind.value} symbol `{symbol.name}` is never used"
             warn(message, symbol.span, length=len(symbol.name))
     for constant in program.constants.values():
-        if constant.name not in used:
+        if constant.name not in used and own(constant.span):
             warn(
                 f"constant `{constant.name}` is never used",
                 constant.span,

@@ -1,14 +1,16 @@
 """Symbol, enumeration and basic-behaviour declarations of a source tree, via the compiler.
 
-The only module of the runtime that touches ``xabslc``: the replayer needs the declarations
-that intermediate code does not carry (input and output symbols, external enumerations, basic
-behaviours and their parameters), and takes them from the compiler's checked program model.
+The only module of the runtime that touches ``xabslc``: the replayer and the behaviour tests
+need the declarations that intermediate code does not carry (input and output symbols, external
+enumerations, basic behaviours and their parameters), and take them from the compiler's checked
+program model; the behaviour tests also take the intermediate code from it.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 from runtime.errors import LoadError
 from runtime.graph import BOOLEAN, DECIMAL, Type, enum_type
@@ -41,6 +43,18 @@ def _type(model_type: object) -> Type:
 
 def load_declarations(agents_file: Path | str) -> Declarations:
     """Declarations of ``agents_file`` and everything it includes."""
+    return _compile(agents_file, need_code=False)[1]
+
+
+def compile_behaviour(agents_file: Path | str) -> tuple[str, Declarations]:
+    """The intermediate code of ``agents_file`` and its declarations (LoadError: it does not
+    compile; the message holds the compiler's diagnostics)."""
+    code, found = _compile(agents_file, need_code=True)
+    assert code is not None
+    return code, found
+
+
+def _compile(agents_file: Path | str, need_code: bool) -> tuple[str | None, Declarations]:
     from xabslc import compile_file
 
     try:
@@ -48,9 +62,14 @@ def load_declarations(agents_file: Path | str) -> Declarations:
     except Exception as error:  # the compiler's own failure must not look like ours
         raise LoadError(f"the compiler failed on {agents_file}: {error!r}") from error
     program = result.model
-    if program is None:
+    if program is None or (need_code and result.code is None):
         errors = "\n".join(str(d) for d in result.errors)
-        raise LoadError(f"cannot read the declarations of {agents_file}:\n{errors}")
+        what = "compile" if need_code else "read the declarations of"
+        raise LoadError(f"cannot {what} {agents_file}:\n{errors}")
+    return result.code, _declarations(program)
+
+
+def _declarations(program: Any) -> Declarations:  # xabslc.model.Program
     found = Declarations()
     for enum in program.enumerations.values():
         if not enum.internal:

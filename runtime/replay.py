@@ -18,7 +18,7 @@ from runtime.coop import TeamMessage
 from runtime.declarations import Declarations, InputDecl, load_declarations
 from runtime.engine import Engine
 from runtime.errors import LoadError
-from runtime.graph import Kind, Type
+from runtime.graph import Graph, Kind, Type
 from runtime.host import Host
 from runtime.reader import read_file
 from runtime.trace import TickRecord, trace_header
@@ -134,6 +134,16 @@ def replay(case: Path | str) -> tuple[dict, Iterator[TickRecord]]:
     scenario = Scenario.read(case / "scenario.json")
     code = read_file(case / "expected.dat")
     decls = load_declarations(case / "agents.xabsl")
+    robots = team(code, decls, scenario)
+    first = robots[0][0]
+    header = trace_header(
+        case.name, first, scenario.team_size, scenario.synchronization_ticks, scenario.priorities
+    )
+    return header, run_ticks(scenario, robots, decls)
+
+
+def team(code: str | Graph, decls: Declarations, scenario: Scenario) -> list:
+    """One traced engine (with its parameterised inputs' tables) per robot of ``scenario``."""
     robots = []
     for r in range(scenario.team_size):
         host, tables = _host(decls, {})
@@ -142,14 +152,12 @@ def replay(case: Path | str) -> tuple[dict, Iterator[TickRecord]]:
         engine.synchronization_ticks = scenario.synchronization_ticks
         engine.tracing = True
         robots.append((engine, tables))
-    first = robots[0][0]
-    header = trace_header(
-        case.name, first, scenario.team_size, scenario.synchronization_ticks, scenario.priorities
-    )
-    return header, _ticks(scenario, robots, decls)
+    return robots
 
 
-def _ticks(scenario: Scenario, robots: list, decls: Declarations) -> Iterator[TickRecord]:
+def run_ticks(scenario: Scenario, robots: list, decls: Declarations) -> Iterator[TickRecord]:
+    """The team loop of ENGINE.md section 5 over ``scenario.ticks``, one record per robot per
+    tick. The tick list is read as the run goes, so a tick not yet run may still be changed."""
     size = scenario.team_size
     previous: list[TeamMessage | None] = [None] * size
     inputs = {d.name: d for d in decls.inputs}

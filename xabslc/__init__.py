@@ -72,6 +72,7 @@ def _compile(agents: str, write: str | os.PathLike[str] | None, lint: bool) -> C
     from .checker import check
     from .codegen import generate
     from .lint import check_activation, lint_program
+    from .platform import mark_platform
     from .sources import load
 
     reporter = Reporter()
@@ -81,6 +82,7 @@ def _compile(agents: str, write: str | os.PathLike[str] | None, lint: bool) -> C
         check(files, reporter, agents, complete=False)
         return CompileResult(None, None, reporter.diagnostics)
     program = check(files, reporter, agents)
+    mark_platform(program, agents, reporter.texts)
     if not reporter.errors:
         check_activation(program, reporter)
     if reporter.errors:  # warnings about a broken program would only be noise

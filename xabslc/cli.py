@@ -15,6 +15,7 @@ examples:
   xabslc agents.xabsl                      check only
   xabslc agents.xabsl --diagnostics json   diagnostics as one JSON document on stdout
   xabslc agents.xabsl --doc site/          also write the documentation site
+  xabslc test tests/                       run the behaviour tests (xabslc test --help)
 """
 
 
@@ -70,6 +71,11 @@ def main(argv: list[str] | None = None) -> int:
 
 
 def _run(argv: list[str] | None) -> int:
+    argv = sys.argv[1:] if argv is None else argv
+    if argv[:1] == ["test"]:  # behaviour tests: their own command (xabslc/test_command.py)
+        from .test_command import main as test_main
+
+        return test_main(argv[1:])
     args = _arguments().parse_args(argv)
     from . import compile_file
     from .diagnostics import render_all, to_json
@@ -98,11 +104,12 @@ def _run(argv: list[str] | None) -> int:
     if not result.ok:
         return 1
     if args.doc:
-        return _doc(result.model, args.doc)
+        return write_doc(result.model, args.doc)
     return 0
 
 
-def _doc(model: object, folder: str) -> int:
+def write_doc(model: object, folder: str, **extra: object) -> int:
+    """Write the documentation site of ``model`` into ``folder``; the exit status."""
     from pathlib import Path
 
     try:
@@ -111,7 +118,7 @@ def _doc(model: object, folder: str) -> int:
         print(f"xabslc: error: documentation generator unavailable ({err})", file=sys.stderr)
         return 2
     try:
-        write_site(model, Path(folder))
+        write_site(model, Path(folder), **extra)
     except OSError as err:
         print(
             f"xabslc: error: cannot write the documentation into {folder}: {err}", file=sys.stderr

@@ -12,7 +12,6 @@ from dataclasses import dataclass, field
 
 from . import model as m
 from .diagnostics import Reporter
-from .platform import platform_files
 
 Key = tuple[m.CalleeKind, str]
 
@@ -219,17 +218,17 @@ def lint_program(program: m.Program, reporter: Reporter) -> None:
                 "no agent or option calls it",
                 len(option.name),
             )
-    platform = platform_files(program.files[0], reporter.texts) if program.files else set()
+    platform = {ns.name for ns in program.namespaces if ns.platform}
 
-    def own(span: m.Span | None) -> bool:  # the platform's declarations may go unused
-        return span is None or span.file not in platform
+    def own(namespace: str | None) -> bool:  # the platform's declarations may go unused
+        return namespace not in platform
 
     for symbol in program.symbols:
-        if symbol.name not in used and own(symbol.span):
+        if symbol.name not in used and own(symbol.namespace):
             message = f"{symbol.kind.value} symbol `{symbol.name}` is never used"
             warn(message, symbol.span, length=len(symbol.name))
     for constant in program.constants.values():
-        if constant.name not in used and own(constant.span):
+        if constant.name not in used and own(constant.namespace):
             warn(
                 f"constant `{constant.name}` is never used",
                 constant.span,

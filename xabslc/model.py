@@ -111,6 +111,7 @@ class Namespace:
     holds_behaviors: bool
     doc: str | None = None
     span: Span | None = None
+    platform: bool = False  # declared in a platform file (``xabslc/platform.py``)
 
 
 @dataclass

@@ -11,6 +11,8 @@ from __future__ import annotations
 import os
 import re
 
+from .model import Program
+
 PRAGMA = "// xabsl: platform"
 _PRAGMA = re.compile(r"^[ \t]*//[ \t]*xabsl:[ \t]*platform[ \t]*\r?$", re.MULTILINE)
 
@@ -30,3 +32,10 @@ def platform_files(agents_file: str, texts: dict[str, str]) -> set[str]:
     """The files of ``texts`` (path to source text) that are the platform's."""
     folder = os.path.dirname(agents_file) or os.curdir
     return {path for path, text in texts.items() if outside(path, folder) or has_pragma(text)}
+
+
+def mark_platform(program: Program, agents_file: str, texts: dict[str, str]) -> None:
+    """Set ``platform`` on every namespace of ``program`` declared in a platform file."""
+    platform = platform_files(agents_file, texts)
+    for namespace in program.namespaces:
+        namespace.platform = namespace.span is not None and namespace.span.file in platform

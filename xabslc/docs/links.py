@@ -12,6 +12,8 @@ from ..model import Program, SymbolKind
 INDEX = "index.html"
 SYMBOLS = "symbols.html"
 BEHAVIORS = "behaviors.html"
+PLATFORM = "platform.html"
+COVERAGE = "coverage.html"
 
 _UNSAFE = re.compile(r"[^A-Za-z0-9_.-]")
 

@@ -13,8 +13,10 @@ from pathlib import Path
 import jinja2
 from markupsafe import Markup, escape
 
+from ..coverage import OptionCoverage
 from ..model import Option, Program, State, Symbol, SymbolKind, Type
 from . import graphs, links
+from .interface import platform_sections
 from .links import Linker
 from .pseudo import Line, action_lines, decision_lines
 from .render import RenderError, find_renderer, inline, render_svg
@@ -45,6 +47,7 @@ def write_site(
     *,
     self_loops: bool | None = None,
     warn: Callable[[str], None] = _warn,
+    coverage: list[OptionCoverage] | None = None,
 ) -> list[Path]:
     """Write the documentation of ``program`` into ``out_dir``; return the files, sorted.
 
@@ -52,6 +55,7 @@ def write_site(
     existing ``out_dir`` is replaced only if it is empty or an earlier site. Self-loops are
     drawn when ``self_loops`` is true (default: ``$XABSLC_DOC_SELF_LOOPS`` is set and not 0).
     Without a Graphviz renderer the pages and DOT files are written and ``warn`` says so.
+    With ``coverage`` (from ``xabslc test``) the site has a page of the tests' coverage.
     """
     target = Path(out_dir)
     _check_target(target)
@@ -62,7 +66,7 @@ def write_site(
     except RenderError as err:
         raise DocsError(str(err)) from err
     try:
-        files = build(program, renderer, self_loops=self_loops)
+        files = build(program, renderer, self_loops=self_loops, coverage=coverage)
     except RenderError as err:
         raise DocsError(f"cannot render graph {err}") from err
     if renderer is None:
@@ -74,9 +78,15 @@ def write_site(
     return sorted(target / name for name in files)
 
 
-def build(program: Program, renderer: Path | None, *, self_loops: bool = False) -> dict[str, bytes]:
+def build(
+    program: Program,
+    renderer: Path | None,
+    *,
+    self_loops: bool = False,
+    coverage: list[OptionCoverage] | None = None,
+) -> dict[str, bytes]:
     """Every file of the site by relative path (``renderer`` None: DOT only)."""
-    return _Builder(program, renderer, self_loops).files()
+    return _Builder(program, renderer, self_loops, coverage).files()
 
 
 @dataclass
@@ -97,8 +107,16 @@ class StatePage:
 
 
 class _Builder:
-    def __init__(self, program: Program, renderer: Path | None, self_loops: bool) -> None:
+    def __init__(
+        self,
+        program: Program,
+        renderer: Path | None,
+        self_loops: bool,
+        coverage: list[OptionCoverage] | None = None,
+    ) -> None:
         self.program = program
+        self.coverage = coverage
+        self.platform = platform_sections(program)
         self.renderer = renderer
         self.self_loops = self_loops
         self.linker = Linker.of(program)
@@ -124,6 +142,8 @@ class _Builder:
             coop_label=graphs.coop_label,
             source_name=self.source_name,
             SymbolKind=SymbolKind,
+            has_platform=bool(self.platform),
+            has_coverage=coverage is not None,
         )
 
     def files(self) -> dict[str, bytes]:
@@ -147,6 +167,10 @@ class _Builder:
             self.option_page(option)
         self.page(links.SYMBOLS, "symbols.html", title="Symbols", groups=self.symbol_groups())
         self.page(links.BEHAVIORS, "behaviors.html", title="Basic behaviours")
+        if self.platform:
+            self.page(links.PLATFORM, "platform.html", title="Platform", sections=self.platform)
+        if self.coverage is not None:
+            self.page(links.COVERAGE, "coverage.html", title="Test coverage", options=self.coverage)
         return dict(sorted(self.out.items()))
 
     def page(self, name: str, template: str, **context: object) -> None:

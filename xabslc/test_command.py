@@ -38,13 +38,13 @@ def _arguments() -> argparse.ArgumentParser:
 
 def main(argv: list[str]) -> int:
     args = _arguments().parse_args(argv)
-    from runtime.testing import Coverage, TestFileError, run_test, test_files
+    from runtime.testing import Coverage, TestFileError, find_test_files, run_test
 
     missing = [p for p in args.paths if not Path(p).exists()]
     if missing:
         print(f"xabslc test: error: no such file or folder: {missing[0]}", file=sys.stderr)
         return 2
-    files = test_files(args.paths)
+    files = find_test_files(args.paths)
     if not files:
         print("xabslc test: error: no test files (test_*.toml) found", file=sys.stderr)
         return 2

@@ -8,7 +8,7 @@ The compiler is asked for the code and the declarations through ``runtime.declar
 """
 
 from runtime.testing.coverage import Coverage
-from runtime.testing.runner import Failure, TestResult, holds, run_test, test_files
+from runtime.testing.runner import Failure, TestResult, find_test_files, holds, run_test
 from runtime.testing.spec import TestFileError, TestSpec, read_spec
 
 __all__ = [
@@ -20,5 +20,5 @@ __all__ = [
     "holds",
     "read_spec",
     "run_test",
-    "test_files",
+    "find_test_files",
 ]

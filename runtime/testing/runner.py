@@ -97,7 +97,7 @@ def run_test(path: Path | str) -> TestResult:
     return result
 
 
-def test_files(paths: Iterable[Path | str]) -> list[Path]:
+def find_test_files(paths: Iterable[Path | str]) -> list[Path]:
     """The test files named or found (``test_*.toml``, recursively) under ``paths``."""
     found: list[Path] = []
     for path in map(Path, paths):
@@ -267,4 +267,4 @@ def _failure(
     return Failure(spec.path, e.line, n, records[n][0].time, when + whose, trees)
 
 
-__all__ = ["Failure", "Step", "TestResult", "holds", "run_test", "test_files"]
+__all__ = ["Failure", "Step", "TestResult", "holds", "run_test", "find_test_files"]

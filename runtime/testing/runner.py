@@ -162,8 +162,9 @@ def _check_names(spec: TestSpec, names: _Names) -> None:
 
     for stub in spec.stubs:
         if stub.behavior not in names.behaviors:
-            raise TestFileError(spec.path, 1, f"stubs.{stub.behavior}", "no such basic behaviour")
-        inputs(stub.inputs, 1, f"stubs.{stub.behavior}.inputs")
+            where = f"stubs.{stub.behavior}"
+            raise TestFileError(spec.path, stub.line, where, "no such basic behaviour")
+        inputs(stub.inputs, stub.line, f"stubs.{stub.behavior}.inputs")
     for index, step in enumerate(spec.steps, start=1):
         for key, table in step.inputs.items():
             where = f"step {index}." + ("inputs" if key == "*" else f"robot.{key}")

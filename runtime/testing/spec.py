@@ -19,8 +19,8 @@ from runtime.errors import LoadError
 DEFAULT_TICK_MS = 100
 _DURATION = re.compile(r"^\s*(\d+(?:\.\d*)?)\s*(ms|s)\s*$")
 _COMPARISON = re.compile(r"^\s*(<=|>=|==|!=|<|>)\s*(-?\d+(?:\.\d*)?)\s*$")
-_STEP_HEADER = re.compile(r"^\s*\[\[\s*step\s*\]\]", re.MULTILINE)
-_EXPECT_HEADER = re.compile(r"^\s*\[\[\s*step\s*\.\s*expect\s*\]\]", re.MULTILINE)
+_STEP_HEADER = re.compile(r"^[ \t]*\[\[\s*step\s*\]\]", re.MULTILINE)
+_EXPECT_HEADER = re.compile(r"^[ \t]*\[\[\s*step\s*\.\s*expect\s*\]\]", re.MULTILINE)
 WHEN_WORDS = ("always", "never", "eventually")
 ROBOT_WORDS = ("any", "all")
 
@@ -132,6 +132,7 @@ class Stub:
     behavior: str
     after_ms: float
     inputs: dict[str, Any]
+    line: int = 1
 
 
 @dataclass
@@ -182,7 +183,7 @@ class _Reader:
         return TestFileError(self.path, line, where, message)
 
     def top_line(self, key: str) -> int:
-        found = re.search(rf"^\s*{re.escape(key)}\s*=", self.text, re.MULTILINE)
+        found = re.search(rf"^[ \t]*{re.escape(key)}\s*=", self.text, re.MULTILINE)
         return _line_of(self.text, found.start()) if found else 1
 
     def spec(self) -> TestSpec:
@@ -291,7 +292,8 @@ class _Reader:
         return round(self.milliseconds(value, line, where) / tick_ms)
 
     def stubs(self, raw: object, tick_ms: float) -> list[Stub]:
-        line = self.top_line("[stubs")
+        first = re.search(r"^[ \t]*\[\s*stubs\b", self.text, re.MULTILINE)
+        line = _line_of(self.text, first.start()) if first else 1
         if not isinstance(raw, dict):
             raise self.fail(line, "stubs", "tables [stubs.BEHAVIOUR]")
         found = []
@@ -304,7 +306,7 @@ class _Reader:
                 if key not in ("inputs", "after"):
                     raise self.fail(here, f"{where}.{key}", "unknown field (known: after, inputs)")
             after = self.milliseconds(table.get("after", 0), here, f"{where}.after")
-            found.append(Stub(name, after, dict(table["inputs"])))
+            found.append(Stub(name, after, dict(table["inputs"]), here))
         return found
 
     def step(self, raw: object, line: int, where: str, spec: TestSpec) -> Step:
@@ -477,5 +479,5 @@ def _line_of(text: str, offset: int) -> int:
 
 def _header_line(text: str, table: str) -> int | None:
     pattern = r"\s*\.\s*".join(re.escape(part) for part in table.split("."))
-    found = re.search(rf"^\s*\[\s*{pattern}\s*\]", text, re.MULTILINE)
+    found = re.search(rf"^[ \t]*\[\s*{pattern}\s*\]", text, re.MULTILINE)
     return _line_of(text, found.start()) if found else None

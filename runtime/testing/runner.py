@@ -85,8 +85,9 @@ def run_test(path: Path | str) -> TestResult:
             if stub and entry.time >= stub.after_ms and record.tick + 1 < len(scenario.ticks):
                 given = scenario.ticks[record.tick + 1].setdefault("inputs", {})
                 mine = given.setdefault(str(record.agent), {})
-                for name, value in stub.inputs.items():
-                    mine.setdefault(name, names.value(name, value))
+                for name, value in stub.inputs.items():  # the step's own inputs come first
+                    if name not in given.get("*", {}):
+                        mine.setdefault(name, names.value(name, value))
     initial = {o.name: o.initial for o in robots[0][0].graph.options}
     result = TestResult(spec, coverage=Coverage.of(records, initial))
     for step in spec.steps:

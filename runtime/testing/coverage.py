@@ -1,5 +1,8 @@
 """What a set of runs covered: per option, the states that were active and the transitions
-seen between two ticks of one robot (a state that stayed counts as its transition to itself)."""
+seen between two ticks of one robot (a state that stayed counts as its transition to itself).
+
+An option's initial state decides in the tick the option starts, so an option that leaves it
+at once still covers it: as entered, and with that transition."""
 
 from __future__ import annotations
 
@@ -12,7 +15,7 @@ from runtime.trace import OptionEntry, TickRecord
 
 @dataclass
 class Coverage:
-    states: Counter[tuple[str, str]] = field(default_factory=Counter)  # (option, state): ticks
+    states: Counter[tuple[str, str]] = field(default_factory=Counter)  # (option, state): ticks run
     transitions: Counter[tuple[str, str, str]] = field(default_factory=Counter)  # option, from, to
     activations: Counter[str] = field(default_factory=Counter)  # option: fresh activations
 
@@ -32,6 +35,8 @@ class Coverage:
                     if option not in previous:
                         found.activations[option] += 1
                     start = previous.get(option, initial.get(option, state))
+                    if start != state and option not in previous:
+                        found.states[(option, start)] += 1  # its decision ran on activation
                     found.transitions[(option, start, state)] += 1
                 before[record.agent] = now
         return found

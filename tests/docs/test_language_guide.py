@@ -35,7 +35,9 @@ def _examples() -> list[Example]:
     found = []
     for match in BLOCK.finditer(text):
         marker, code = match.group("marker") or "", match.group("code")
-        found.append(Example(text.count("\n", 0, match.start("code")) + 1, code, marker, dict(saved)))
+        found.append(
+            Example(text.count("\n", 0, match.start("code")) + 1, code, marker, dict(saved))
+        )
         if marker.startswith("file:"):
             saved[marker.removeprefix("file:").strip()] = code
     return found
@@ -43,7 +45,9 @@ def _examples() -> list[Example]:
 
 def _compile(example: Example, folder: Path) -> list[str]:
     files = {} if example.marker == "standalone" else dict(example.files)
-    name = example.marker.removeprefix("file:").strip() if example.marker.startswith("file:") else ""
+    name = (
+        example.marker.removeprefix("file:").strip() if example.marker.startswith("file:") else ""
+    )
     if re.search(r"^\s*agent\s", example.code, re.MULTILINE):
         files["agents.xabsl"] = example.code
     else:
@@ -68,10 +72,27 @@ EXAMPLES = _examples()
 def test_the_guide_has_an_example_of_each_construct() -> None:
     code = "\n".join(e.code for e in EXAMPLES)
     for word in (
-        "namespace", "input", "output", "internal", "enum", "const", "behavior", "option",
-        "initial state", "target state", "common decision", "common action", "capacity",
-        "synchronized", "conflict", "state_time", "option_time", "action_done", "include",
-        "agent", "@speed",
+        "namespace",
+        "input",
+        "output",
+        "internal",
+        "enum",
+        "const",
+        "behavior",
+        "option",
+        "initial state",
+        "target state",
+        "common decision",
+        "common action",
+        "capacity",
+        "synchronized",
+        "conflict",
+        "state_time",
+        "option_time",
+        "action_done",
+        "include",
+        "agent",
+        "@speed",
     ):
         assert word in code, word
 

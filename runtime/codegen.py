@@ -3,7 +3,8 @@
 The source is built only from numbers the reader parsed (printed with ``repr`` of a finite float)
 and from indices into the linker's tables (``IV[3]``, ``F2``, ``P0[1]``); no name or other text of
 the intermediate code ever reaches it. Each option becomes two functions: ``X<i>(now, cy)`` and
-the traced ``T<i>(now, cy, d)`` that also records the activation tree. Deep expressions and
+the traced ``T<i>(now, cy, d)`` that also records the activation tree and the decision leaves
+taken (``BR``: option, state and leaf number, for test coverage). Deep expressions and
 decision trees are split into helper functions so the generated code stays within the limits
 of Python's compiler.
 """
@@ -102,6 +103,7 @@ class _Generator:
         self.lines: list[str] = []
         self.helpers: list[list[str]] = []
         self.helper_count = 0
+        self.leaf = 0  # the next decision leaf's number within its state
         self.sites: list[tuple[str, str]] = []
         self.index = {o.name: i for i, o in enumerate(graph.options)}
         self.coop: list[CoopInfo] = []
@@ -158,6 +160,7 @@ class _Generator:
             coop = self.coop_of.get((i, s))
             if coop is not None and state.coop == "c":
                 out.append(f"        C{coop}.update_conflict()")
+            self.leaf = 0  # the decision's leaves are numbered depth first, `then` before `else`
             self.decision(state.decision, ctx, names, "        ")
             keyword = "if"  # only the check of the decided state runs
             for target in sorted(self.targets(state.decision, names)):
@@ -227,6 +230,7 @@ class _Generator:
         level: int,
     ) -> None:
         if isinstance(node, Transition):
+            self.leaf_line(ctx, indent, out)
             out.append(indent + leaf.format(names.index(node.state)))
             return
         if level >= HOIST_STMT:
@@ -243,7 +247,14 @@ class _Generator:
             self.statement(node.then, ctx, names, indent + "    ", out, leaf, level + 1)
             keyword, node = "elif", node.otherwise
         out.append(f"{indent}else:")
+        self.leaf_line(ctx, indent + "    ", out)
         out.append(indent + "    " + leaf.format(names.index(node.state)))
+
+    def leaf_line(self, ctx: _Ctx, indent: str, out: list[str]) -> None:
+        """Traced code records each decision leaf taken: (option, state, leaf number)."""
+        if ctx.traced:
+            out.append(f"{indent}BR.append(({ctx.option}, {ctx.state_index}, {self.leaf}))")
+        self.leaf += 1
 
     def helper_name(self, prefix: str) -> str:
         self.helper_count += 1

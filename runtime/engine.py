@@ -183,7 +183,8 @@ class Engine:
         self.fingerprint = fingerprint(self._coop)
         self._trace: list[tuple] = []
         self._calls: list[tuple] = []
-        ns.update(IV=self._inputs, OV=self._store, TR=self._trace)
+        self._branches: list[tuple[int, int, int]] = []
+        ns.update(IV=self._inputs, OV=self._store, TR=self._trace, BR=self._branches)
         ns.update(_mod=self._modulo, _div=_divide, _perm=_permute, _done=_done)
         ns.update(_twice=self._twice, _ic=self._input_call)
         return ns
@@ -348,12 +349,21 @@ class Engine:
         if not self._tracing:
             self._root(now, self._cycle)
             return None
-        trace, calls = [], []
-        self._ns["TR"], self._calls = trace, calls
+        trace, calls, branches = [], [], []
+        self._ns["TR"], self._ns["BR"], self._calls = trace, branches, calls
+        self._branches = branches
         self._root_traced(now, self._cycle, 0)
         view = self._view
         self.activation = Activation(loader=lambda: view.entries(trace, calls))
         return self.activation
+
+    @property
+    def decisions(self) -> list[tuple[str, str, int]]:
+        """The decision leaves the last traced cycle took: (option, state, leaf), the leaves of
+        a state's whole decision (its option's common decision first) numbered from 0 depth
+        first, the `then` branch before the `else`."""
+        options = self.graph.options
+        return [(options[o].name, options[o].states[s].name, k) for o, s, k in self._branches]
 
     def tick_record(
         self, tick: int, time: int, agent: int = 1, received: Iterable[int] = ()

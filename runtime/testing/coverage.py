@@ -1,13 +1,13 @@
-"""What a set of runs covered: per option, the states that were active and the transitions
-seen between two ticks of one robot (a state that stayed counts as its transition to itself).
+"""What a set of runs covered: the states each option was in and the decision leaves taken.
 
-An option's initial state decides in the tick the option starts, so an option that leaves it
-at once still covers it: as entered, and with that transition."""
+A leaf is named by its option, its state and its number in the state's whole decision (the
+option's common decision first), depth first with the `then` branch before the `else`: the
+numbering of ``Engine.decisions``.
+"""
 
 from __future__ import annotations
 
 from collections import Counter
-from collections.abc import Iterable
 from dataclasses import dataclass, field
 
 from runtime.trace import OptionEntry, TickRecord
@@ -15,39 +15,24 @@ from runtime.trace import OptionEntry, TickRecord
 
 @dataclass
 class Coverage:
-    states: Counter[tuple[str, str]] = field(default_factory=Counter)  # (option, state): ticks run
-    transitions: Counter[tuple[str, str, str]] = field(default_factory=Counter)  # option, from, to
-    activations: Counter[str] = field(default_factory=Counter)  # option: fresh activations
+    states: Counter[tuple[str, str]] = field(default_factory=Counter)  # (option, state): ticks
+    branches: Counter[tuple[str, str, int]] = field(default_factory=Counter)  # option, state, leaf
 
-    @classmethod
-    def of(cls, ticks: Iterable[Iterable[TickRecord]], initial: dict[str, str]) -> Coverage:
-        """The coverage of a run given tick by tick (each tick: one record per robot);
-        ``initial`` names each option's initial state, whose decision runs on activation."""
-        found = cls()
-        before: dict[int, dict[str, str]] = {}
-        for records in ticks:
-            for record in records:
-                tree = record.activation.tree
-                now = {e.option: e.state for e in tree if isinstance(e, OptionEntry)}
-                previous = before.get(record.agent, {})
-                for option, state in now.items():
-                    found.states[(option, state)] += 1
-                    if option not in previous:
-                        found.activations[option] += 1
-                    start = previous.get(option, initial.get(option, state))
-                    if start != state and option not in previous:
-                        found.states[(option, start)] += 1  # its decision ran on activation
-                    found.transitions[(option, start, state)] += 1
-                before[record.agent] = now
-        return found
+    def add(self, record: TickRecord, decisions: list[tuple[str, str, int]]) -> None:
+        """One robot's tick: its activation tree and the decision leaves it took."""
+        for entry in record.activation.tree:
+            if isinstance(entry, OptionEntry):
+                self.states[(entry.option, entry.state)] += 1
+        self.branches.update(decisions)
 
     def merge(self, other: Coverage) -> None:
         self.states.update(other.states)
-        self.transitions.update(other.transitions)
-        self.activations.update(other.activations)
+        self.branches.update(other.branches)
 
     def to_json(self) -> dict[str, list[list[object]]]:
+        """Plain data for ``xabslc.coverage``: ``states`` [option, state, ticks] and
+        ``branches`` [option, state, leaf, ticks]."""
         return {
             "states": [[o, s, n] for (o, s), n in sorted(self.states.items())],
-            "transitions": [[o, a, b, n] for (o, a, b), n in sorted(self.transitions.items())],
+            "branches": [[o, s, k, n] for (o, s, k), n in sorted(self.branches.items())],
         }

@@ -78,8 +78,10 @@ def run_test(path: Path | str) -> TestResult:
     scenario.ticks = _ticks(spec, names)
     stubs = {s.behavior: s for s in spec.stubs}
     records: list[list[TickRecord]] = [[] for _ in scenario.ticks]
+    coverage = Coverage()
     for record in run_ticks(scenario, robots, decls):
         records[record.tick].append(record)
+        coverage.add(record, robots[record.agent - 1][0].decisions)
         for entry in record.activation.behaviors:
             stub = stubs.get(entry.behavior)
             if stub and entry.time >= stub.after_ms and record.tick + 1 < len(scenario.ticks):
@@ -88,8 +90,7 @@ def run_test(path: Path | str) -> TestResult:
                 for name, value in stub.inputs.items():  # the step's own inputs come first
                     if name not in given.get("*", {}):
                         mine.setdefault(name, names.value(name, value))
-    initial = {o.name: o.initial for o in robots[0][0].graph.options}
-    result = TestResult(spec, coverage=Coverage.of(records, initial))
+    result = TestResult(spec, coverage=coverage)
     for step in spec.steps:
         for expectation in step.expectations:
             failure = _verify(spec, expectation, records)

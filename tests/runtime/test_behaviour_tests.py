@@ -55,7 +55,11 @@ while = { robot = 2, path = "play.fetch" }
 def test_a_team_run_meets_its_expectations(tmp_path: Path) -> None:
     result = run_test(write(tmp_path, FETCH))
     assert result.ok, "\n".join(map(str, result.failures))
-    assert result.coverage.transitions[("play", "search", "fetch")] == 1
+    # play.search's decision: common `goto line_up` (leaf 0), `goto fetch` (1), `stay` (2)
+    # both see the ball: robot 1 wants fetch on all 10 ticks (refused: robot 2 holds it, with
+    # the higher priority), robot 2 twice (waiting one synchronization tick, then entering)
+    assert result.coverage.branches[("play", "search", 1)] == 12
+    assert result.coverage.branches[("play", "search", 2)] == 0
     assert result.coverage.states[("play", "fetch")] == 9  # robot 2 enters at the second tick
 
 

@@ -26,7 +26,8 @@ def test_docs_platform_md_is_up_to_date(monkeypatch) -> None:
     monkeypatch.chdir(ROOT)
     written = (ROOT / "docs" / "platform.md").read_text(encoding="utf-8")
     assert written == _generated(), (
-        f"docs/platform.md is stale: run `python -m xabslc.platform_doc {AGENTS} > docs/platform.md`"
+        "docs/platform.md is stale: run "
+        f"`python -m xabslc.platform_doc {AGENTS} > docs/platform.md`"
     )
 
 

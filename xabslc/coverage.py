@@ -30,7 +30,7 @@ class Leaf:
         where = f"line {self.line}" if self.line else "no line"
         if self.common:
             where = f"common decision, {where}"
-        move = "stay" if self.stay or self.target == state else f"goto {self.target}"
+        move = "stay" if self.stay else f"goto {self.target}"
         return f"{state}: {move} ({where})"
 
 

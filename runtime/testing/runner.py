@@ -79,9 +79,13 @@ def run_test(path: Path | str) -> TestResult:
     stubs = {s.behavior: s for s in spec.stubs}
     records: list[list[TickRecord]] = [[] for _ in scenario.ticks]
     coverage = Coverage()
+    priorities = _priorities(spec)
+    _set_priorities(robots, priorities.get(0))
     for record in run_ticks(scenario, robots, decls):
         records[record.tick].append(record)
         coverage.add(record, robots[record.agent - 1][0].decisions)
+        if record.agent == spec.robots:  # the tick is over: the next one may change priorities
+            _set_priorities(robots, priorities.get(record.tick + 1))
         for entry in record.activation.behaviors:
             stub = stubs.get(entry.behavior)
             if stub and entry.time >= stub.after_ms and record.tick + 1 < len(scenario.ticks):
@@ -175,6 +179,22 @@ def _check_names(spec: TestSpec, names: _Names) -> None:
             check(e.check, e.line, "expect")
             if e.guard:
                 check(e.guard[1], e.line, "expect.while")
+
+
+def _priorities(spec: TestSpec) -> dict[int, list[int]]:
+    """The priorities each step sets, by the tick it starts at."""
+    found, start = {}, 0
+    for step in spec.steps:
+        if step.priorities is not None:
+            found[start] = step.priorities
+        start += step.ticks
+    return found
+
+
+def _set_priorities(robots: list[Any], priorities: list[int] | None) -> None:
+    if priorities is not None:
+        for (engine, _), priority in zip(robots, priorities, strict=True):
+            engine.priority = priority
 
 
 def _ticks(spec: TestSpec, names: _Names) -> list[dict[str, Any]]:

@@ -123,6 +123,7 @@ class Step:
     inputs: dict[str, dict[str, Any]]  # "*" or a robot number as text -> symbol -> value
     drop: list[Any]
     expectations: list[Expectation] = field(default_factory=list)
+    priorities: list[int] | None = None  # the engines' priorities from the step's start on
 
 
 @dataclass(frozen=True)
@@ -312,7 +313,7 @@ class _Reader:
     def step(self, raw: object, line: int, where: str, spec: TestSpec) -> Step:
         if not isinstance(raw, dict):
             raise self.fail(line, where, "a [[step]] table")
-        known = {"for", "inputs", "robot", "drop", "expect"}
+        known = {"for", "inputs", "robot", "drop", "expect", "priorities"}
         for key in raw:
             if key not in known:
                 raise self.fail(line, f"{where}.{key}", f"unknown field (known: {_list(known)})")
@@ -346,7 +347,14 @@ class _Reader:
                 raise self.fail(
                     line, f"{where}.drop", f"{item!r}: a robot 1..{spec.robots} or a [from, to]"
                 )
-        return Step(line, ticks, inputs, drop)
+        priorities = raw.get("priorities")
+        if priorities is not None and (
+            not isinstance(priorities, list)
+            or len(priorities) != spec.robots
+            or not all(type(p) is int for p in priorities)
+        ):
+            raise self.fail(line, f"{where}.priorities", f"{spec.robots} integers")
+        return Step(line, ticks, inputs, drop, priorities=priorities)
 
     def expectation(
         self, raw: object, line: int, step: Step, first_tick: int, spec: TestSpec

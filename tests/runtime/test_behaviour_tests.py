@@ -76,6 +76,26 @@ def test_a_failing_expectation_names_file_line_tick_and_shows_the_tree(tmp_path:
     assert "    play -> search" in text
 
 
+def test_a_step_sets_the_priorities_that_decide_a_capacity_state(tmp_path: Path) -> None:
+    body = """
+[[step]]
+for = 5
+priorities = [2, 1]
+inputs = { "ball.seen" = true, "ball.distance" = 2000 }
+
+[[step.expect]]
+always = true
+robot = 2
+not_path = "play.fetch"
+
+[[step.expect]]
+robot = 1
+path = "play.fetch"
+"""
+    result = run_test(write(tmp_path, body))
+    assert result.ok, "\n".join(map(str, result.failures))
+
+
 def test_lost_messages_let_both_robots_take_the_capacity_state(tmp_path: Path) -> None:
     body = """
 [[step]]
@@ -141,6 +161,7 @@ path = "play.line_up"
         ('[[step]]\nfor = 2\n[[step.expect]]\nat = 5\npath = "play"\n', 6, "beyond"),
         ('[[step]]\n[[step.expect]]\nrobot = 3\npath = "play"\n', 5, "expect.robot"),
         ("[[step]]\n[[step.expect]]\nalways = true\n", 5, "nothing to check"),
+        ("[[step]]\npriorities = [1]\n", 4, "step 1.priorities: 2 integers"),
         ("[[step]\n", 4, "not TOML"),
         ("", 1, "at least one [[step]]"),
         ("[stubs.dance]\ninputs = {}\n[[step]]\n", 4, "stubs.dance: no such basic behaviour"),

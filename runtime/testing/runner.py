@@ -13,7 +13,15 @@ from runtime.errors import RuntimeEngineError
 from runtime.graph import Kind
 from runtime.replay import Scenario, run_ticks, team
 from runtime.testing.coverage import Coverage
-from runtime.testing.spec import Check, Expectation, Step, TestFileError, TestSpec, read_spec
+from runtime.testing.spec import (
+    Check,
+    Comparison,
+    Expectation,
+    Step,
+    TestFileError,
+    TestSpec,
+    read_spec,
+)
 from runtime.trace import BehaviorEntry, OptionEntry, TickRecord
 
 
@@ -34,7 +42,7 @@ class Failure:
         ]
         for whose, tree in self.trees:
             lines.append(f"  activation tree of {whose} at tick {self.tick}:")
-            lines.extend(f"    {row}" for row in (tree.splitlines() or ["(nothing ran)"]))
+            lines.extend(f"    {row}" for row in tree.splitlines())
         return "\n".join(lines)
 
 
@@ -286,8 +294,23 @@ def _failure(
     if e.guard:
         whose += f" (while robot {e.guard[0]}: {e.guard[1].describe()})"
         shown = sorted({*shown, e.guard[0]})
-    trees = [(f"robot {r}", records[n][r - 1].activation.pretty()) for r in shown]
+    named = [name for name, _ in e.check.outputs]
+    if e.guard:
+        named += [name for name, _ in e.guard[1].outputs]
+    trees = [(f"robot {r}", _tree(records[n][r - 1], named)) for r in shown]
     return Failure(spec.path, e.line, n, records[n][0].time, when + whose, trees)
+
+
+def _tree(record: TickRecord, outputs: list[str]) -> str:
+    """The activation tree, and the values of the outputs an expectation names."""
+    tree = record.activation.pretty() or "(nothing ran)"
+    values = {**record.outputs, **record.internal}
+    shown = ", ".join(f"{name} = {_value(values.get(name))}" for name in dict.fromkeys(outputs))
+    return f"{tree}\noutputs: {shown}" if shown else tree
+
+
+def _value(value: object) -> str:
+    return str(Comparison("==", value)) if isinstance(value, bool | float | str) else str(value)
 
 
 __all__ = ["Failure", "Step", "TestResult", "holds", "run_test", "find_test_files"]

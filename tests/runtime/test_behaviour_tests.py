@@ -96,6 +96,15 @@ path = "play.fetch"
     assert result.ok, "\n".join(map(str, result.failures))
 
 
+def test_a_failing_output_expectation_shows_the_output_beside_the_tree(tmp_path: Path) -> None:
+    body = FETCH.replace('outputs = { "head.pan" = 0 }', 'outputs = { "head.pan" = "> 10" }')
+    result = run_test(write(tmp_path, body))
+    assert len(result.failures) == 1
+    text = str(result.failures[0])
+    assert "output `head.pan` is > 10" in text
+    assert "    outputs: head.pan = 0" in text
+
+
 def test_lost_messages_let_both_robots_take_the_capacity_state(tmp_path: Path) -> None:
     body = """
 [[step]]

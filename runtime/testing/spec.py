@@ -385,8 +385,11 @@ class _Reader:
             )
             start = first_tick + offset
         else:
-            key = "from" if "from" in raw else "at"
-            offset = self.ticks(raw[key], line, f"{where}.{key}", spec.tick_ms) if key in raw else 0
+            if "at" in raw:
+                raise self.fail(line, f"{where}.at", f"`at` is one tick: {when} takes `from`")
+            offset = (
+                self.ticks(raw["from"], line, f"{where}.from", spec.tick_ms) if "from" in raw else 0
+            )
             start = first_tick + offset
         if start > last:
             raise self.fail(

@@ -171,6 +171,7 @@ path = "play.line_up"
         ('[[step]]\n[[step.expect]]\nrobot = 3\npath = "play"\n', 5, "expect.robot"),
         ("[[step]]\n[[step.expect]]\nalways = true\n", 5, "nothing to check"),
         ("[[step]]\npriorities = [1]\n", 4, "step 1.priorities: 2 integers"),
+        ('[[step]]\n[[step.expect]]\nnever = true\nat = 0\npath = "play"\n', 5, "expect.at"),
         ("[[step]\n", 4, "not TOML"),
         ("", 1, "at least one [[step]]"),
         ("[stubs.dance]\ninputs = {}\n[[step]]\n", 4, "stubs.dance: no such basic behaviour"),

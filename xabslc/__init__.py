@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 
 from .diagnostics import Diagnostic, Reporter
 from .model import Program
+from .syntax import File
 
 __all__ = ["CompileResult", "Diagnostic", "compile_file", "write_atomically"]
 
@@ -95,9 +96,9 @@ def _compile(agents: str, write: str | os.PathLike[str] | None, lint: bool) -> C
     return CompileResult(code, program, reporter.diagnostics)
 
 
-def _note_left_out(parsed: list[object], reporter: Reporter) -> None:
+def _note_left_out(parsed: list[File], reporter: Reporter) -> None:
     """A note after the errors of each file that did not parse: the rest is checked without it."""
-    parsed_paths = {getattr(f, "path", None) for f in parsed}
+    parsed_paths = {f.path for f in parsed}
     found = reporter.diagnostics
     broken = {d.file for d in found if d.is_error and d.file not in parsed_paths}
     for file in broken & set(reporter.texts):

@@ -29,7 +29,9 @@ def _arguments() -> argparse.ArgumentParser:
     )
     p.add_argument("paths", nargs="+", metavar="PATH", help="test files or folders")
     p.add_argument(
-        "--coverage", action="store_true", help="print the states and decision outcomes covered"
+        "--coverage",
+        action="store_true",
+        help="print the states entered and decision branches taken",
     )
     p.add_argument("--doc", metavar="DIR", help="write the behaviour's documentation with coverage")
     p.add_argument("-q", "--quiet", action="store_true", help="print failures only")

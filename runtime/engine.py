@@ -291,6 +291,19 @@ class Engine:
         counts them."""
         return list(self._gen.branches)
 
+    @property
+    def decisions(self) -> list[tuple[str, str, int]]:
+        """The decision leaves the last explained cycle took: (option, state, leaf), with the
+        leaves of a state's whole decision numbered as in :attr:`branches`."""
+        if not self._explaining or self.activation is None:
+            return []
+        branches = self._gen.branches
+        taken = (entry[6] for entry in self.activation.raw[0] if len(entry) == 7)
+        return [
+            (b.option, b.state, b.leaf)
+            for b in (branches[k] for k in taken if k is not None)
+        ]
+
     def select_agent(self, name: str) -> None:
         agent = next((a for a in self.graph.agents if a.name == name), None)
         if agent is None:

@@ -18,6 +18,7 @@ examples:
   xabslc agents.xabsl --diagnostics sarif  diagnostics as SARIF 2.1.0, for code scanning in CI
   xabslc --explain XABSL0301               what a diagnostic's code means, with an example
   xabslc lsp                               the language server for editors (stdio)
+  xabslc test tests/                       run the behaviour tests (xabslc test --help)
 """
 
 
@@ -97,6 +98,10 @@ def _run(argv: list[str] | None) -> int:
         from .lsp import run
 
         return run(argv[1:])
+    if argv[:1] == ["test"]:  # behaviour tests: their own command (xabslc/test_command.py)
+        from .test_command import main as test_main
+
+        return test_main(argv[1:])
     args = _arguments().parse_args(argv)
     from . import compile_file
     from .diagnostics import render_all, to_json
@@ -122,18 +127,19 @@ def _run(argv: list[str] | None) -> int:
     elif shown:
         errors = len(result.errors)
         summary = f"{errors} error{'s' * (errors != 1)}"
-        warnings = len(shown) - errors
+        warnings = sum(d.severity == "warning" for d in shown)
         if warnings:
             summary += f", {warnings} warning{'s' * (warnings != 1)}"
         print(render_all(shown) + "\n" + summary, file=sys.stderr)
     if not result.ok:
         return 1
     if args.doc:
-        return _doc(result.model, args.doc)
+        return write_doc(result.model, args.doc)
     return 0
 
 
-def _doc(model: object, folder: str) -> int:
+def write_doc(model: object, folder: str, **extra: object) -> int:
+    """Write the documentation site of ``model`` into ``folder``; the exit status."""
     from pathlib import Path
 
     try:
@@ -142,7 +148,7 @@ def _doc(model: object, folder: str) -> int:
         print(f"xabslc: error: documentation generator unavailable ({err})", file=sys.stderr)
         return 2
     try:
-        write_site(model, Path(folder))
+        write_site(model, Path(folder), **extra)
     except OSError as err:
         print(
             f"xabslc: error: cannot write the documentation into {folder}: {err}", file=sys.stderr

@@ -12,7 +12,7 @@ import sys
 import warnings
 from collections.abc import Sequence
 
-from behaviors.build import DEFAULT_BEHAVIOR, BehaviorError, load_behavior
+from behaviors.build import DEFAULT_BEHAVIOR, BehaviorError, agents_file, load_behavior
 from behaviors.match import (
     MatchSpec,
     format_report,
@@ -21,6 +21,7 @@ from behaviors.match import (
     run_tournament,
 )
 from behaviors.sensors import PERCEPTION_MODES
+from behaviors.viewer import command as viewer
 from sim2d.config import ConfigError
 
 
@@ -53,11 +54,16 @@ def parser() -> argparse.ArgumentParser:
     m.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
     m.add_argument("--video", metavar="PATH", help="write a top-down video (.mp4 or .gif)")
     m.add_argument("--log", metavar="PATH", help="write the match log (JSON lines)")
+    m.add_argument("--view", action="store_true", help="watch the match in the browser")
+    m.add_argument("--docs", metavar="DIR", help="write each team's xabslc --doc site there")
+    viewer.add_view_options(m)
     t = sub.add_parser("tournament", help="play seeded matches in parallel processes")
     _common(t)
     t.add_argument("--matches", type=int, default=4, help="number of matches (default 4)")
     t.add_argument("--first-seed", type=int, default=0, help="seed of the first match")
     t.add_argument("--jobs", type=int, default=2, help="parallel processes (default 2)")
+    v = sub.add_parser("view", help="show a match log in the browser (docs/viewer.md)")
+    viewer.add_arguments(v)
     return p
 
 
@@ -83,12 +89,16 @@ def main(argv: Sequence[str] | None = None) -> int:
     ns = parser().parse_args(argv)
     # numpy's invalid-value warnings from perception's projections are not the user's business
     warnings.filterwarnings("ignore", category=RuntimeWarning, module=r"perception\.")
+    if ns.command == "view":
+        return viewer.run(ns)
     try:
         # compile both teams first: errors stop everything before kick-off
         load_behavior(ns.home)
         load_behavior(ns.away)
         if ns.command == "match":
-            spec = _spec(ns, ns.seed, video=ns.video, log=ns.log)
+            view = viewer.MatchView.prepare(ns, agents_file(ns.home), agents_file(ns.away))
+            spec = _spec(ns, ns.seed, video=ns.video, log=view.log)
+            view.start()
             report = run_match(spec)
             print(format_report(report))
             if ns.video:
@@ -97,6 +107,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                 print(f"log written to {ns.log}")
             if ns.json:
                 print(json.dumps(report.to_dict()))
+            view.serve()
             return 0
         if ns.matches < 1 or ns.jobs < 1:
             raise ConfigError("--matches/--jobs", "must be at least 1")

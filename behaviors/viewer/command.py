@@ -117,8 +117,9 @@ def open_viewer(
     return Viewer(server)
 
 
-def run(ns: argparse.Namespace, out: TextIO = sys.stdout, err: TextIO = sys.stderr) -> int:
+def run(ns: argparse.Namespace) -> int:
     """The ``view`` command."""
+    out, err = sys.stdout, sys.stderr
     try:
         if ns.html:
             if ns.live:
@@ -177,11 +178,11 @@ class MatchView:
             self.viewer.server.start()
             print(f"watching the match at {self.viewer.url}", flush=True)
 
-    def serve(self, out: TextIO = sys.stdout) -> None:
+    def serve(self) -> None:
         """After the match: keep the page served until Ctrl-C."""
         if self.viewer is not None:
             print(f"the match is over; the viewer stays at {self.viewer.url} (Ctrl-C to stop)",
-                  file=out, flush=True)  # fmt: skip
+                  flush=True)  # fmt: skip
             try:
                 threading.Event().wait()
             except KeyboardInterrupt:

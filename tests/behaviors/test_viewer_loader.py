@@ -1,0 +1,158 @@
+"""The viewer's log loader, its files and its command line, without a browser."""
+
+from __future__ import annotations
+
+import gzip
+import json
+import re
+import sys
+from pathlib import Path
+
+import pytest
+
+from behaviors.__main__ import main
+from behaviors.build import DEFAULT_BEHAVIOR, agents_file
+from behaviors.viewer.docs import find_sites, write_sites
+from behaviors.viewer.loader import LogFollower, load
+from behaviors.viewer.page import standalone_page
+from sim2d.log import LogError
+
+sys.path.insert(0, str(Path(__file__).parent))
+from viewer_logs import ROBOTS, handmade_log  # noqa: E402
+
+RED2 = str(ROBOTS.index("red2"))
+
+
+def test_a_log_becomes_frames_marks_and_each_robots_behaviour(tmp_path: Path) -> None:
+    handmade_log(tmp_path / "m.jsonl")
+    data = load(tmp_path / "m.jsonl")
+    match = data["match"]
+    assert [r["key"] for r in match["robots"]] == ROBOTS
+    assert [r["team"] for r in match["robots"]] == [0] * 4 + [1] * 4
+    assert match["field"]["length"] == 6.0 and len(match["field"]["beacons"]) == 2
+    frames = data["frames"]
+    assert len(frames["time"]) == 31 and frames["state"][0] == "PLAYING"
+    clock = frames["clock"]
+    assert clock[0] == match["half_duration"] and clock[-1] == pytest.approx(clock[0] - 3.0)
+    assert [m[1:] for m in data["marks"]] == [["kick", "red2 kicks forward", 1]]
+    red2 = data["behaviour"][RED2]
+    assert red2["tables"]["team"] == "handmade"
+    assert len(red2["cycles"]["time"]) == 31 and set(red2["trees"]) == {"0", "1"}
+    assert red2["transitions"] == [[10, "pass_play", "approach", "execute_pass", 1, False, None]]
+    assert red2["inputs"]["0"][0] == [0, 1.0] and red2["outputs"]["0"][1] == [10, "role.striker"]
+    assert [1, 1.0, "execute_pass"] in data["roles"]
+
+
+def test_a_log_still_being_written_is_read_line_by_line(tmp_path: Path) -> None:
+    lines = handmade_log(tmp_path / "whole.jsonl")
+    for name in ("m.jsonl", "m.jsonl.gz"):
+        path = tmp_path / name
+        follower = LogFollower(path, wait=True)
+        assert follower.poll() == {}  # not there yet
+        text = "".join(lines).encode()
+        cut = text.index(b'"type":"frame"', len(text) // 2) + 5  # in the middle of a frame line
+        with open(path, "wb") as raw:
+            out = gzip.GzipFile(fileobj=raw, mode="wb") if name.endswith(".gz") else raw
+            out.write(text[:cut])
+            out.flush()
+            first = follower.poll()
+            out.write(text[cut:])
+            out.flush()
+            second = follower.poll()
+            if out is not raw:
+                out.close()
+        assert first["match"]["source"] == str(path)
+        frames = len(first["frames"]["time"]) + len(second["frames"]["time"])
+        assert frames == 31 and "end" in second and "match" not in second
+        cycles = (
+            first["behaviour"][RED2]["cycles"]["time"] + second["behaviour"][RED2]["cycles"]["time"]
+        )
+        assert cycles == sorted(cycles) and len(cycles) == 31
+
+
+def test_following_stops_at_a_damaged_line_and_says_where(tmp_path: Path) -> None:
+    lines = handmade_log(tmp_path / "m.jsonl")
+    path = tmp_path / "live.jsonl"
+    path.write_text("".join(lines[:20]) + "{not json\n", encoding="utf-8")
+    chunk = LogFollower(path).poll()
+    assert chunk["error"].startswith(f"{path}:21:")
+    assert len(chunk["frames"]["time"]) > 0
+
+
+def _damaged(tmp_path: Path, kind: str) -> tuple[Path, int]:
+    lines = handmade_log(tmp_path / "m.jsonl")
+    path = tmp_path / f"{kind}.jsonl"
+    if kind == "truncated":
+        lines[40] = lines[40][: len(lines[40]) // 2] + "\n"
+        bad = 41
+    elif kind == "unknown-tree":
+        record = json.loads(lines[6])
+        record["data"]["tree"] = 99
+        lines[6] = json.dumps(record) + "\n"
+        bad = 7
+    elif kind == "bad-times":
+        record = json.loads(lines[6])
+        record["data"]["times"] = [1, 2]
+        lines[6] = json.dumps(record) + "\n"
+        bad = 7
+    else:  # foreign: some other JSON lines file
+        lines = ['{"event": "login", "user": "x"}\n']
+        bad = 1
+    path.write_text("".join(lines), encoding="utf-8")
+    return path, bad
+
+
+@pytest.mark.parametrize("kind", ["truncated", "unknown-tree", "bad-times", "foreign"])
+def test_a_bad_log_is_one_line_naming_file_and_line(
+    tmp_path: Path, kind: str, capsys: pytest.CaptureFixture[str]
+) -> None:
+    path, bad = _damaged(tmp_path, kind)
+    out = tmp_path / "page.html"
+    assert main(["view", str(path), "--html", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and err.startswith(f"error: {path}:{bad}")
+    assert "Traceback" not in err and not out.exists()
+    with pytest.raises(LogError, match=re.escape(f"{path}:{bad}")):
+        load(path)
+
+
+def test_a_missing_log_or_docs_folder_is_misuse(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    assert main(["view", str(tmp_path / "none.jsonl"), "--no-browser"]) == 2
+    assert "none.jsonl: cannot read the match log" in capsys.readouterr().err
+    handmade_log(tmp_path / "m.jsonl")
+    assert main(["view", str(tmp_path / "m.jsonl"), "--docs", str(tmp_path), "--no-browser"]) == 2
+    assert "no xabslc --doc site here" in capsys.readouterr().err
+
+
+def test_the_page_file_holds_everything_and_log_text_stays_text(tmp_path: Path) -> None:
+    hostile = "<script>window.pwned=1</script><img src=x onerror=alert(1)>"
+    handmade_log(tmp_path / "m.jsonl", option=hostile)
+    out = tmp_path / "page.html"
+    assert main(["view", str(tmp_path / "m.jsonl"), "--html", str(out)]) == 0
+    page = out.read_text(encoding="utf-8")
+    assert "<script>window.pwned" not in page and "<img src=x" not in page
+    assert len(re.findall(r"<script\b", page)) == 2  # the data and the viewer itself
+    assert not re.search(r"""(src|href)\s*=\s*["']?(https?:)?//""", page)  # no CDN, no network
+    data = json.loads(re.search(r'id="match-data">(.*?)</script>', page, re.S).group(1))  # type: ignore[union-attr]
+    assert data[0]["behaviour"][RED2]["transitions"][0][1] == hostile
+
+
+def test_doc_links_point_at_existing_pages_of_the_teams_sites(tmp_path: Path) -> None:
+    write_sites(tmp_path / "docs", {"red": agents_file(DEFAULT_BEHAVIOR)})
+    handmade_log(tmp_path / "m.jsonl")
+    sites = find_sites(tmp_path / "docs", ["red", "blue"], "docs/")
+    links = {
+        (kind, name): href for _, kind, name, href in load(tmp_path / "m.jsonl", sites)["links"]
+    }
+    assert links[("option", "pass_play")] == "docs/red/option-pass_play.html"
+    assert (
+        links[("state", "pass_play.execute_pass")]
+        == "docs/red/option-pass_play.html#state-execute_pass"
+    )
+    assert ("behavior", "walk_to") in links
+    for href in links.values():
+        assert (tmp_path / href.split("#")[0]).is_file()
+    page = standalone_page([load(tmp_path / "m.jsonl", sites)])
+    assert "option-pass_play.html" in page

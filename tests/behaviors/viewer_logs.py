@@ -40,9 +40,12 @@ def _line(record: dict[str, Any]) -> str:
     return json.dumps(record, separators=(",", ":")) + "\n"
 
 
-def handmade_log(path: Path, option: str = "pass_play", seconds: float = 3.0) -> list[str]:
+def handmade_log(
+    path: Path, option: str = "pass_play", seconds: float = 3.0, spread: float = 0.55
+) -> list[str]:
     """Write a log of ``seconds`` of play where red2 runs ``option``: state ``approach`` until
-    1 s, then ``execute_pass``; every robot stands in a row. Returns its lines."""
+    1 s, then ``execute_pass``; the robots stand in a row ``spread`` m apart. Returns its
+    lines."""
     config = MatchConfig().to_dict()
     lines = [
         _line(
@@ -78,7 +81,7 @@ def handmade_log(path: Path, option: str = "pass_play", seconds: float = 3.0) ->
     ticks = round(seconds * RATE)
     for tick in range(ticks + 1):
         time = round(tick / RATE, 4)
-        robots = [[-2.0 + 0.55 * i, 0.4 * math.sin(i), 0.0, 0.0, 0] for i in range(len(ROBOTS))]
+        robots = [[spread * (i - 3.5), 0.4 * spread * math.sin(i), 0.0, 0.0, 0] for i in range(8)]
         robots[1][0] += 0.1 * time
         if tick == 0:
             data: dict[str, Any] = tables

@@ -995,6 +995,7 @@ function buildControls() {
 function onKey(event) {
   const target = event.target;
   if (target instanceof HTMLInputElement && (target.type === "search" || target.type === "text")) return;
+  if (target instanceof HTMLButtonElement && (event.key === " " || event.key === "Enter")) return;
   if (target instanceof HTMLSelectElement || event.ctrlKey || event.metaKey || event.altKey) return;
   if (!model.match) return;
   const step = 1 / model.match.log_rate_hz;
@@ -1009,6 +1010,7 @@ function onKey(event) {
     setSpeed(SPEEDS[Math.max(0, Math.min(SPEEDS.length - 1, i))]);
   } else if (event.key === "Home" || event.key === "End") {
     seek(event.key === "Home" ? 0 : endTime());
+    view.following = event.key === "End" && !$("live").hidden;
   } else if (/^[1-9]$/.test(event.key)) {
     select(Number(event.key) - 1);
   } else if (event.key === "/") {
@@ -1139,6 +1141,7 @@ async function main() {
     if (!response.ok) throw new Error(`the viewer server answered ${response.status}`);
     const reply = await response.json();
     $("live").hidden = !reply.live;
+    view.following = reply.live;  // a match being played is shown at its newest moment
     if (reply.chunks.length && takeChunks(reply.chunks)) startViewer();
     if (reply.live && !model.end && !model.error) setTimeout(() => poll(reply.next), POLL_MS);
     else if (!model.match) throw new Error(model.error || "the log holds no match");
@@ -1148,12 +1151,20 @@ async function main() {
   }
 }
 
+function scaled(box, keys) {
+  const canvas = $("field");
+  const f = canvas.getBoundingClientRect().width / canvas.width;
+  return Object.fromEntries(keys.map((k) => [k, box[k] * f]));
+}
+
 window.viewer = {
   get time() { return view.time; },
   get selected() { return view.selected; },
   get playing() { return view.playing; },
   get speed() { return view.speed; },
-  get labelBoxes() { return view.labelBoxes.map((b) => ({ ...b })); },
+  // where the robots and labels were drawn, in CSS pixels of the field canvas
+  get robots() { return view.robotsDrawn.map((b) => scaled(b, ["x", "y", "r"])); },
+  get labelBoxes() { return view.labelBoxes.map((b) => scaled(b, ["x", "y", "w", "h"])); },
   get stats() { return { draws: view.draws, drawMs: view.drawMs }; },
   seek: (t) => { setPlaying(false); seek(t); },
   draw,

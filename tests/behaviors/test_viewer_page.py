@@ -1,0 +1,248 @@
+"""The viewer in a browser, used as a person would: play, scrub, click a robot, read the
+panels, follow a doc link, search. Headless chromium driven by Playwright."""
+
+from __future__ import annotations
+
+import sys
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from behaviors.build import DEFAULT_BEHAVIOR, agents_file
+from behaviors.viewer.docs import find_sites, write_sites
+from behaviors.viewer.loader import LogFollower, load
+from behaviors.viewer.page import write_standalone
+from behaviors.viewer.server import DOCS_URL, MatchSource, ViewerHTTPServer
+
+sys.path.insert(0, str(Path(__file__).parent))
+from viewer_logs import ROBOTS, browser_or_skip, handmade_log  # noqa: E402
+
+RED2 = ROBOTS.index("red2")
+
+
+@pytest.fixture(scope="module")
+def browser() -> Iterator[Any]:
+    playwright, browser = browser_or_skip()
+    yield browser
+    browser.close()
+    playwright.stop()
+
+
+@pytest.fixture(scope="module")
+def docs(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    folder = tmp_path_factory.mktemp("docs")
+    write_sites(
+        folder, {"red": agents_file(DEFAULT_BEHAVIOR), "blue": agents_file(DEFAULT_BEHAVIOR)}
+    )
+    return folder
+
+
+def serve(source: MatchSource, docs: Path | None = None) -> ViewerHTTPServer:
+    server = ViewerHTTPServer(source, docs)
+    server.start()
+    return server
+
+
+@pytest.fixture
+def page(browser: Any) -> Iterator[Any]:
+    # the served page forbids eval, which Playwright's wait_for_function needs
+    context = browser.new_context(viewport={"width": 1400, "height": 900}, bypass_csp=True)
+    page = context.new_page()
+    errors: list[str] = []
+    page.on("pageerror", lambda error: errors.append(str(error)))
+    yield page
+    context.close()
+    assert not errors, errors
+
+
+def open_page(page: Any, url: str) -> None:
+    page.goto(url)
+    page.wait_for_selector("body[data-ready='1']")
+
+
+def click_robot(page: Any, index: int) -> None:
+    body = page.evaluate(f"viewer.robots[{index}]")
+    box = page.locator("#field").bounding_box()
+    page.mouse.click(box["x"] + body["x"], box["y"] + body["y"])
+
+
+def tree_of(page: Any) -> list[tuple[str, str]]:
+    pairs = page.eval_on_selector_all(
+        "#tree li[data-option]", "items => items.map(li => [li.dataset.option, li.dataset.state])"
+    )
+    return [(option, state) for option, state in pairs]
+
+
+def logged_tree(data: dict[str, Any], robot: int, time: float) -> list[tuple[str, str]]:
+    """What the log says robot's activation tree was at ``time`` (the last cycle before)."""
+    b = data["behaviour"][str(robot)]
+    k = max(i for i, t in enumerate(b["cycles"]["time"]) if t <= time + 1e-9)
+    nodes = b["trees"][str(b["cycles"]["tree"][k])]
+    return [(n["option"], n["state"]) for n in nodes if "option" in n]
+
+
+def test_play_scrub_and_click_a_robot_to_read_its_tree(page: Any, tmp_path: Path) -> None:
+    handmade_log(tmp_path / "m.jsonl")
+    data = load(tmp_path / "m.jsonl")
+    server = serve(MatchSource([data]))
+    try:
+        open_page(page, server.url)
+        page.get_by_role("button", name="Play").click()
+        page.wait_for_function("viewer.time > 0.3")
+        page.keyboard.press("Space")
+        assert page.evaluate("viewer.playing") is False
+        page.locator("#scrubber").fill("2.05")
+        page.wait_for_function("Math.abs(viewer.time - 2.05) < 1e-6")
+        click_robot(page, RED2)
+        page.wait_for_function(f"viewer.selected === {RED2}")
+        assert page.locator("#robot-title").inner_text().startswith("red2")
+        assert tree_of(page) == logged_tree(data, RED2, 2.05)
+        assert ("pass_play", "execute_pass") in tree_of(page)
+        assert "cycle 21 at 2.00 s" in page.locator("#robot-cycle").inner_text()
+        transition = page.locator("#transitions li").first.inner_text()
+        assert "approach → execute_pass because ball.distance < 0.3" in transition
+        assert "options/pass.xabsl:11" in transition
+        inputs = page.locator("#inputs").inner_text()
+        assert "ball.distance" in inputs and "ball.seen\ttrue" in inputs
+        assert "role.striker" in page.locator("#outputs").inner_text()
+        team = page.locator("#team").inner_text()
+        assert "red2\texecute_pass" in team
+        assert (
+            "from red3: executing nothing waits to enter execute_pass"
+            in page.locator("#messages").inner_text()
+        )
+        page.keyboard.press("Shift+ArrowLeft")  # back 5 s: to the start, before the pass
+        page.wait_for_function("viewer.time === 0")
+        assert ("pass_play", "approach") in tree_of(page)
+        page.keyboard.press("ArrowRight")
+        page.wait_for_function("Math.abs(viewer.time - 0.1) < 1e-6")
+        page.keyboard.press("ArrowUp")
+        assert page.evaluate("viewer.speed") == 2
+        page.keyboard.press("5")
+        assert page.evaluate("viewer.selected") == 4
+    finally:
+        server.shutdown()
+
+
+def test_search_jumps_to_when_a_robot_entered_a_state(page: Any, tmp_path: Path) -> None:
+    handmade_log(tmp_path / "m.jsonl")
+    server = serve(MatchSource([load(tmp_path / "m.jsonl")]))
+    try:
+        open_page(page, server.url)
+        page.locator("#search").fill("execute_pass")
+        assert page.locator("#search-results li").count() == 1
+        assert "1.0 s red2 pass_play.execute_pass" in page.locator("#search-results").inner_text()
+        page.locator("#search").press("Enter")
+        page.wait_for_function(f"viewer.selected === {RED2} && viewer.time === 1")
+        assert ("pass_play", "execute_pass") in tree_of(page)
+        assert page.locator("#tree li.changed").count() >= 1  # the state just entered
+        page.locator("#search").fill("pass_play.no_such_state")
+        assert page.locator("#search-results li").count() == 0
+    finally:
+        server.shutdown()
+
+
+def test_option_and_state_links_open_their_doc_pages(page: Any, tmp_path: Path, docs: Path) -> None:
+    handmade_log(tmp_path / "m.jsonl")
+    sites = find_sites(docs, ["red", "blue"], DOCS_URL)
+    server = serve(MatchSource([load(tmp_path / "m.jsonl", sites)]), docs)
+    try:
+        open_page(page, server.url)
+        page.keyboard.press("2")
+        page.locator("#scrubber").fill("2")
+        link = page.locator("#tree li[data-option='pass_play'] a.state")
+        assert link.inner_text() == "execute_pass"
+        with page.expect_popup() as popup:
+            link.click()
+        doc = popup.value
+        doc.wait_for_load_state()
+        assert doc.url == f"{server.url}docs/red/option-pass_play.html#state-execute_pass"
+        assert "pass_play" in doc.title()
+        assert doc.locator("[id='state-execute_pass']").count() == 1
+        assert page.locator("#tree a.option", has_text="play_soccer").get_attribute("href") == (
+            "docs/red/option-play_soccer.html"
+        )
+    finally:
+        server.shutdown()
+
+
+def test_names_from_the_log_are_shown_as_text_never_run(page: Any, tmp_path: Path) -> None:
+    hostile = "<script>window.pwned=1</script><img src=x onerror='window.pwned=2'>"
+    handmade_log(tmp_path / "m.jsonl", option=hostile)
+    out = tmp_path / "page.html"
+    write_standalone(out, [load(tmp_path / "m.jsonl")])
+    open_page(page, out.as_uri())
+    page.keyboard.press("2")
+    page.locator("#search").fill(hostile)
+    page.locator("#search").press("Enter")
+    page.wait_for_function(f"viewer.selected === {RED2}")
+    assert page.evaluate("window.pwned") is None
+    assert hostile in page.locator("#tree").inner_text()
+    assert page.locator("#tree script, #tree img, #transitions img").count() == 0
+
+
+def test_the_page_file_works_offline(page: Any, tmp_path: Path) -> None:
+    handmade_log(tmp_path / "m.jsonl")
+    out = tmp_path / "page.html"
+    write_standalone(out, [load(tmp_path / "m.jsonl")])
+    requests: list[str] = []
+    page.on("request", lambda request: requests.append(request.url))
+    open_page(page, out.as_uri())
+    page.keyboard.press("2")
+    assert ("pass_play", "approach") in tree_of(page)
+    assert requests == [out.as_uri()]
+
+
+def test_labels_of_robots_in_a_crowd_never_overlap(page: Any, tmp_path: Path) -> None:
+    handmade_log(tmp_path / "m.jsonl", spread=0.12)  # eight robots within a metre
+    out = tmp_path / "page.html"
+    write_standalone(out, [load(tmp_path / "m.jsonl")])
+    for width in (1400, 900):
+        page.set_viewport_size({"width": width, "height": 800})
+        open_page(page, out.as_uri())
+        page.evaluate("viewer.draw()")
+        boxes = page.evaluate("viewer.labelBoxes")
+        assert len(boxes) == len(ROBOTS)
+        for i, a in enumerate(boxes):
+            for b in boxes[i + 1 :]:
+                apart = (
+                    a["x"] + a["w"] <= b["x"] or b["x"] + b["w"] <= a["x"]
+                    or a["y"] + a["h"] <= b["y"] or b["y"] + b["h"] <= a["y"]
+                )  # fmt: skip
+                assert apart, (a, b)
+
+
+def test_a_damaged_log_is_a_clear_message_in_the_page(page: Any, tmp_path: Path) -> None:
+    lines = handmade_log(tmp_path / "m.jsonl")
+    path = tmp_path / "live.jsonl"
+    path.write_text("".join(lines[:30]) + '{"type": "frame"}\n', encoding="utf-8")
+    follower = LogFollower(path)
+    server = serve(MatchSource([], follower))
+    try:
+        page.goto(server.url)
+        message = page.locator("#message")
+        message.wait_for(state="visible")
+        assert f"{path}:31: frame.tick and frame.time must be numbers" in message.inner_text()
+    finally:
+        server.shutdown()
+
+
+def test_the_live_view_follows_a_growing_log(page: Any, tmp_path: Path) -> None:
+    lines = handmade_log(tmp_path / "m.jsonl")
+    path = tmp_path / "live.jsonl"
+    half = len(lines) // 2
+    path.write_text("".join(lines[:half]), encoding="utf-8")
+    server = serve(MatchSource([], LogFollower(path)))
+    try:
+        open_page(page, server.url)
+        assert page.locator("#live").is_visible()
+        before = float(page.locator("#scrubber").get_attribute("max"))
+        with open(path, "a", encoding="utf-8") as log:
+            log.write("".join(lines[half:]))
+        page.wait_for_function(f"Number(document.getElementById('scrubber').max) > {before}")
+        page.wait_for_function("Number(document.getElementById('scrubber').max) === 3")
+        page.wait_for_function("viewer.time === 3")  # it follows the newest moment
+    finally:
+        server.shutdown()

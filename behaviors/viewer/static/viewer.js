@@ -831,8 +831,7 @@ function renderRobotPanel() {
   }
   if (key === view.robotKey) return;
   view.robotKey = key;
-  document.querySelectorAll("#robot-toggles tr").forEach((tr) =>
-    tr.classList.toggle("selected", Number(tr.dataset.robot) === r));
+  robotToggles().forEach((row) => row.classList.toggle("selected", Number(row.dataset.robot) === r));
   if (r < 0) return;
   const robot = model.match.robots[r];
   const title = $("robot-title");
@@ -1021,25 +1020,30 @@ function onKey(event) {
   event.preventDefault();
 }
 
+function robotToggles() {
+  return document.querySelectorAll("#robot-toggles .robot");
+}
+
 function syncToggles() {
-  document.querySelectorAll("#robot-toggles tr").forEach((tr) => {
-    const r = Number(tr.dataset.robot);
-    tr.querySelector(".pose").checked = view.showPose[r];
-    tr.querySelector(".ball").checked = view.showBall[r];
+  robotToggles().forEach((row) => {
+    const r = Number(row.dataset.robot);
+    row.querySelector("input.pose").checked = view.showPose[r];
+    row.querySelector("input.ball").checked = view.showBall[r];
   });
   view.dirty = true;
 }
 
 function buildRobotToggles() {
   const rows = model.match.robots.map((robot, r) => {
-    const tr = el("tr");
-    tr.dataset.robot = String(r);
-    const key = el("td", `${r + 1}: ${robot.key}`, "key");
+    const row = el("div", null, "robot");
+    row.dataset.robot = String(r);
+    const key = el("span", `${r + 1} ${robot.key}`, "key");
     key.style.color = teamColor(robot.team);
+    key.title = `select ${robot.key} (key ${r + 1})`;
     key.addEventListener("click", () => select(r));
-    const role = el("td", "", "role");
-    const cells = [key, role];
+    row.append(key, el("span", "", "role"));
     for (const which of ["pose", "ball"]) {
+      const label = el("label", null);
       const box = el("input", null, which);
       box.type = "checkbox";
       box.checked = true;
@@ -1048,20 +1052,17 @@ function buildRobotToggles() {
         (which === "pose" ? view.showPose : view.showBall)[r] = box.checked;
         view.dirty = true;
       });
-      const td = el("td");
-      td.append(box);
-      cells.push(td);
+      label.append(box, el("span", which));
+      row.append(label);
     }
-    tr.append(...cells);
-    return tr;
+    return row;
   });
-  $("robot-toggles").tBodies[0].replaceChildren(...rows);
+  $("robot-toggles").replaceChildren(...rows);
 }
 
 function updateRoleCells() {
-  document.querySelectorAll("#robot-toggles tr").forEach((tr) => {
-    const cell = tr.querySelector(".role");
-    if (cell) cell.textContent = roleAt(Number(tr.dataset.robot), view.time);
+  robotToggles().forEach((row) => {
+    row.querySelector(".role").textContent = roleAt(Number(row.dataset.robot), view.time);
   });
 }
 

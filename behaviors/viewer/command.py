@@ -111,6 +111,7 @@ def open_viewer(
     else:
         sites = _sites(docs, _teams(log), DOCS_URL)
         source = MatchSource([load(log, sites)])
+        source.answer(0)  # made before the browser asks
     server = ViewerHTTPServer(source, Path(docs) if docs else None, port)
     if browser:
         webbrowser.open(server.url)
@@ -176,7 +177,7 @@ class MatchView:
             except OSError as exc:
                 raise ViewerError(f"--port {self.port}: {exc.strerror or exc}") from None
             self.viewer.server.start()
-            print(f"watching the match at {self.viewer.url}", flush=True)
+            print(f"watching the match at {self.viewer.url} (log: {self.log})", flush=True)
 
     def serve(self) -> None:
         """After the match: keep the page served until Ctrl-C."""

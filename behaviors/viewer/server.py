@@ -35,6 +35,7 @@ class MatchSource:
         self.chunks: list[Chunk] = list(chunks or [])
         self.follower = follower
         self._lock = threading.Lock()
+        self._answers: dict[int, bytes] = {}  # a whole log's answers, made once
 
     @property
     def live(self) -> bool:
@@ -47,6 +48,17 @@ class MatchSource:
                 if chunk:
                     self.chunks.append(chunk)
             return self.chunks[max(0, first) :], len(self.chunks)
+
+    def answer(self, first: int) -> bytes:
+        """The ``/data?from=first`` answer as JSON bytes (kept for a log that does not grow)."""
+        if first in self._answers:
+            return self._answers[first]
+        chunks, following = self.since(first)
+        body = {"chunks": chunks, "next": following, "live": self.live}
+        answer = json_for_script(body).encode()
+        if not self.live:
+            self._answers[first] = answer
+        return answer
 
 
 class _Handler(BaseHTTPRequestHandler):
@@ -75,9 +87,7 @@ class _Handler(BaseHTTPRequestHandler):
         if not first.isdigit():
             self.send_error(HTTPStatus.BAD_REQUEST, "from must be a whole number")
             return
-        chunks, following = self.server.source.since(int(first))
-        body = {"chunks": chunks, "next": following, "live": self.server.source.live}
-        self._send(json_for_script(body).encode(), "application/json")
+        self._send(self.server.source.answer(int(first)), "application/json")
 
     def _doc(self, relative: str) -> None:
         root = self.server.docs

@@ -914,7 +914,7 @@ function tick(now) {
     view.time += ((now - lastTick) / 1000) * view.speed;
     if (view.time >= endTime()) {
       view.time = endTime();
-      if (!($("live").hidden === false && !model.end)) setPlaying(false);
+      if (model.end || $("live").hidden) setPlaying(false);
     }
     view.dirty = true;
   }
@@ -1069,7 +1069,7 @@ function updateRoleCells() {
 // -- loading -------------------------------------------------------------------------------
 
 function takeChunks(chunks) {
-  const wasAtEnd = view.following || (model.frames && view.time >= endTime() - 1e-6);
+  const wasAtEnd = view.following;
   for (const chunk of chunks) {
     if (!isObject(chunk)) throw new Error("the page data is damaged (a chunk is not an object)");
     if (chunk.match && chunk.match.format !== PAGE_FORMAT) {
@@ -1081,8 +1081,7 @@ function takeChunks(chunks) {
   derive();
   const end = endTime();
   $("scrubber").max = String(end);
-  if (model.error) showMessage(`The log cannot be read further: ${model.error}`);
-  if (wasAtEnd && $("live").hidden === false) {
+  if (wasAtEnd) {
     view.time = end;
     view.following = true;
   }
@@ -1113,39 +1112,45 @@ function startViewer() {
   document.body.dataset.ready = "1";
 }
 
-async function poll(next) {
+async function fetchData(next) {
+  const response = await fetch(`data?from=${next}`, { cache: "no-store" });
+  if (!response.ok) throw new Error(`the viewer server answered ${response.status}`);
+  return response.json();
+}
+
+// Take what the server has from chunk `next` on; while the match is played, ask again.
+async function follow(next) {
+  let reply;
   try {
-    const response = await fetch(`data?from=${next}`, { cache: "no-store" });
-    if (!response.ok) throw new Error(`the viewer server answered ${response.status}`);
-    const reply = await response.json();
+    reply = await fetchData(next);
+    if (next === 0) view.following = Boolean(reply.live);  // a match being played: its newest moment
     if (reply.chunks.length && takeChunks(reply.chunks)) startViewer();
-    else if (!model.match) showMessage("Waiting for the match to start...");
-    if (model.match && !model.error && !model.end) setTimeout(() => poll(reply.next), POLL_MS);
-    else if (model.match && started) showMessage(model.error ? `The log cannot be read further: ${model.error}` : "");
-    if (!model.match && !model.error) setTimeout(() => poll(reply.next), POLL_MS);
   } catch (error) {
     showMessage(`Lost the viewer server (${error.message}); reload the page when it runs again.`);
+    return;
+  }
+  $("live").hidden = !reply.live || Boolean(model.end);
+  if (!model.match && !model.error) showMessage("Waiting for the match to start...");
+  else if (model.match && !model.error && $("message").textContent.startsWith("Waiting")) showMessage("");
+  if (model.error) {
+    showMessage(`The log cannot be read${model.match ? " further" : ""}: ${model.error}`);
+  } else if (reply.live && !model.end) {
+    setTimeout(() => follow(reply.next), POLL_MS);
   }
 }
 
 async function main() {
   buildControls();
+  const embedded = document.getElementById("match-data");
+  if (!embedded) {
+    await follow(0);
+    if (!model.match && !model.error && $("live").hidden) showMessage("This match cannot be shown: the log holds no match.");
+    return;
+  }
   try {
-    const embedded = document.getElementById("match-data");
-    if (embedded) {
-      takeChunks(JSON.parse(embedded.textContent));
-      if (!model.match) throw new Error(model.error || "the page holds no match");
-      startViewer();
-      return;
-    }
-    const response = await fetch("data?from=0", { cache: "no-store" });
-    if (!response.ok) throw new Error(`the viewer server answered ${response.status}`);
-    const reply = await response.json();
-    $("live").hidden = !reply.live;
-    view.following = reply.live;  // a match being played is shown at its newest moment
-    if (reply.chunks.length && takeChunks(reply.chunks)) startViewer();
-    if (reply.live && !model.end && !model.error) setTimeout(() => poll(reply.next), POLL_MS);
-    else if (!model.match) throw new Error(model.error || "the log holds no match");
+    takeChunks(JSON.parse(embedded.textContent));
+    if (!model.match) throw new Error(model.error || "the page holds no match");
+    startViewer();
   } catch (error) {
     showMessage(`This match cannot be shown: ${error.message}`);
     document.body.dataset.ready = "error";

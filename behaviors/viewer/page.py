@@ -8,10 +8,11 @@ match is JSON in a ``<script type="application/json">`` element with every ``<``
 
 from __future__ import annotations
 
-import json
 import os
 from pathlib import Path
 from typing import Any
+
+from behaviors.viewer.loader import to_json
 
 STATIC = Path(__file__).parent / "static"
 SCRIPT, STYLE, SKELETON = "viewer.js", "viewer.css", "viewer.html"
@@ -40,7 +41,7 @@ def served_page() -> str:
 
 def json_for_script(value: Any) -> str:
     """``value`` as JSON that is safe inside a ``<script>`` element."""
-    text = json.dumps(value, separators=(",", ":"), allow_nan=False, ensure_ascii=False)
+    text = to_json(value)
     return text.replace("<", "\\u003c").replace(">", "\\u003e").replace("&", "\\u0026")
 
 

@@ -13,34 +13,36 @@ import pytest
 from behaviors.__main__ import main
 from behaviors.build import DEFAULT_BEHAVIOR, agents_file
 from behaviors.viewer.docs import find_sites, write_sites
-from behaviors.viewer.loader import LogFollower, load
+from behaviors.viewer.loader import LogFollower, load, to_json
 from behaviors.viewer.page import standalone_page
 from sim2d.log import LogError
 
 sys.path.insert(0, str(Path(__file__).parent))
 from viewer_logs import ROBOTS, handmade_log  # noqa: E402
 
-RED2 = str(ROBOTS.index("red2"))
 
-
-def test_a_log_becomes_frames_marks_and_each_robots_behaviour(tmp_path: Path) -> None:
-    handmade_log(tmp_path / "m.jsonl")
+def test_a_log_becomes_the_match_its_frames_marks_and_behaviour_records(tmp_path: Path) -> None:
+    lines = handmade_log(tmp_path / "m.jsonl")
     data = load(tmp_path / "m.jsonl")
     match = data["match"]
     assert [r["key"] for r in match["robots"]] == ROBOTS
     assert [r["team"] for r in match["robots"]] == [0] * 4 + [1] * 4
     assert match["field"]["length"] == 6.0 and len(match["field"]["beacons"]) == 2
-    frames = data["frames"]
-    assert len(frames["time"]) == 31 and frames["state"][0] == "PLAYING"
-    clock = frames["clock"]
-    assert clock[0] == match["half_duration"] and clock[-1] == pytest.approx(clock[0] - 3.0)
+    assert data["frames"] == [line.strip() for line in lines if '"type":"frame"' in line]
+    assert data["records"] == [line.strip() for line in lines if '"type":"record"' in line]
     assert [m[1:] for m in data["marks"]] == [["kick", "red2 kicks forward", 1]]
-    red2 = data["behaviour"][RED2]
-    assert red2["tables"]["team"] == "handmade"
-    assert len(red2["cycles"]["time"]) == 31 and set(red2["trees"]) == {"0", "1"}
-    assert red2["transitions"] == [[10, "pass_play", "approach", "execute_pass", 1, False, None]]
-    assert red2["inputs"]["0"][0] == [0, 1.0] and red2["outputs"]["0"][1] == [10, "role.striker"]
-    assert [1, 1.0, "execute_pass"] in data["roles"]
+    assert data["end"]["score"] == {"red": 0, "blue": 0}
+    page = json.loads(to_json([data]))  # the lines spliced in as they are
+    assert (
+        page[0]["frames"][30]["time"] == 3.0 and page[0]["records"][0]["data"]["team"] == "handmade"
+    )
+
+
+def test_other_controllers_records_stay_out_of_the_page(tmp_path: Path) -> None:
+    lines = handmade_log(tmp_path / "m.jsonl")
+    other = '{"type":"record","tick":0,"time":0.0,"robot":"blue1","data":{"kind":"debug","x":1}}\n'
+    (tmp_path / "o.jsonl").write_text("".join([lines[0], other, *lines[1:]]), encoding="utf-8")
+    assert load(tmp_path / "o.jsonl")["records"] == load(tmp_path / "m.jsonl")["records"]
 
 
 def test_a_log_still_being_written_is_read_line_by_line(tmp_path: Path) -> None:
@@ -62,12 +64,9 @@ def test_a_log_still_being_written_is_read_line_by_line(tmp_path: Path) -> None:
             if out is not raw:
                 out.close()
         assert first["match"]["source"] == str(path)
-        frames = len(first["frames"]["time"]) + len(second["frames"]["time"])
-        assert frames == 31 and "end" in second and "match" not in second
-        cycles = (
-            first["behaviour"][RED2]["cycles"]["time"] + second["behaviour"][RED2]["cycles"]["time"]
-        )
-        assert cycles == sorted(cycles) and len(cycles) == 31
+        assert first["frames"] + second["frames"] == load(tmp_path / "whole.jsonl")["frames"]
+        assert first["records"] + second["records"] == load(tmp_path / "whole.jsonl")["records"]
+        assert "end" in second and "match" not in second
 
 
 def test_following_stops_at_a_damaged_line_and_says_where(tmp_path: Path) -> None:
@@ -76,7 +75,7 @@ def test_following_stops_at_a_damaged_line_and_says_where(tmp_path: Path) -> Non
     path.write_text("".join(lines[:20]) + "{not json\n", encoding="utf-8")
     chunk = LogFollower(path).poll()
     assert chunk["error"].startswith(f"{path}:21:")
-    assert len(chunk["frames"]["time"]) > 0
+    assert len(chunk["frames"]) > 0
 
 
 def _damaged(tmp_path: Path, kind: str) -> tuple[Path, int]:
@@ -136,7 +135,7 @@ def test_the_page_file_holds_everything_and_log_text_stays_text(tmp_path: Path) 
     assert len(re.findall(r"<script\b", page)) == 2  # the data and the viewer itself
     assert not re.search(r"""(src|href)\s*=\s*["']?(https?:)?//""", page)  # no CDN, no network
     data = json.loads(re.search(r'id="match-data">(.*?)</script>', page, re.S).group(1))  # type: ignore[union-attr]
-    assert data[0]["behaviour"][RED2]["transitions"][0][1] == hostile
+    assert data[0]["records"][0]["data"]["coop"][0]["option"] == hostile
 
 
 def test_doc_links_point_at_existing_pages_of_the_teams_sites(tmp_path: Path) -> None:

@@ -15,6 +15,7 @@ from behaviors.viewer.docs import find_sites, write_sites
 from behaviors.viewer.loader import LogFollower, load
 from behaviors.viewer.page import write_standalone
 from behaviors.viewer.server import DOCS_URL, MatchSource, ViewerHTTPServer
+from sim2d.log import iter_log
 
 sys.path.insert(0, str(Path(__file__).parent))
 from viewer_logs import ROBOTS, browser_or_skip, handmade_log  # noqa: E402
@@ -75,11 +76,18 @@ def tree_of(page: Any) -> list[tuple[str, str]]:
     return [(option, state) for option, state in pairs]
 
 
-def logged_tree(data: dict[str, Any], robot: int, time: float) -> list[tuple[str, str]]:
-    """What the log says robot's activation tree was at ``time`` (the last cycle before)."""
-    b = data["behaviour"][str(robot)]
-    k = max(i for i, t in enumerate(b["cycles"]["time"]) if t <= time + 1e-9)
-    nodes = b["trees"][str(b["cycles"]["tree"][k])]
+def logged_tree(log: Path, robot: str, time: float) -> list[tuple[str, str]]:
+    """What the log says robot's activation tree was at ``time`` (its last cycle before)."""
+    trees: dict[int, list[dict[str, Any]]] = {}
+    nodes: list[dict[str, Any]] = []
+    for _, record in iter_log(log):
+        if record["type"] != "record" or record["robot"] != robot or record["time"] > time:
+            continue
+        data = record["data"]
+        if data["kind"] == "cycle":
+            if isinstance(data["tree"], dict):
+                trees[data["tree"]["id"]] = data["tree"]["nodes"]
+            nodes = trees[data["tree"]["id"] if isinstance(data["tree"], dict) else data["tree"]]
     return [(n["option"], n["state"]) for n in nodes if "option" in n]
 
 
@@ -98,7 +106,7 @@ def test_play_scrub_and_click_a_robot_to_read_its_tree(page: Any, tmp_path: Path
         click_robot(page, RED2)
         page.wait_for_function(f"viewer.selected === {RED2}")
         assert page.locator("#robot-title").inner_text().startswith("red2")
-        assert tree_of(page) == logged_tree(data, RED2, 2.05)
+        assert tree_of(page) == logged_tree(tmp_path / "m.jsonl", "red2", 2.05)
         assert ("pass_play", "execute_pass") in tree_of(page)
         assert "cycle 21 at 2.00 s" in page.locator("#robot-cycle").inner_text()
         transition = page.locator("#transitions li").first.inner_text()

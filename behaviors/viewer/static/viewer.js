@@ -21,6 +21,8 @@ const $ = (id) => document.getElementById(id);
 
 // -- data ----------------------------------------------------------------------------------
 
+// The match as the page holds it: `match`, `marks`, `links`, `end` and `error` as the loader
+// sent them; `frames` (columns), `behaviour` (per robot index) and `roles` decoded here.
 const model = { match: null, frames: null, marks: [], roles: [], behaviour: {}, links: [],
   end: null, error: null };
 const derived = { roles: [], bands: [], links: new Map(), transitions: [] };
@@ -61,6 +63,118 @@ function valueAt(changes, k) {
   if (!changes) return undefined;
   const i = lastAtOrBefore(changes, k, (c) => c[0]);
   return i < 0 ? undefined : changes[i];
+}
+
+// -- decoding the log's frames and behaviour records (docs/match_log.md) --------------------
+
+const decoder = { robotIndex: new Map(), played: 0, last: null, roles: [] };
+
+function point(value, size) {
+  return Array.isArray(value) && value.length === size && value.every(Number.isFinite) ? value : null;
+}
+
+function setRole(robot, time, role) {
+  if (decoder.roles[robot] === role) return;
+  decoder.roles[robot] = role;
+  model.roles.push([robot, time, role]);
+}
+
+function estimatesOf(overlays, time) {
+  if (!isObject(overlays)) return null;
+  return model.match.robots.map((robot, r) => {
+    const overlay = Object.hasOwn(overlays, robot.key) ? overlays[robot.key] : null;
+    if (!isObject(overlay)) return null;
+    if (!model.behaviour[String(r)] && typeof overlay.text === "string") setRole(r, time, overlay.text);
+    return [point(overlay.pose, 3), point(overlay.ball, 2)];
+  });
+}
+
+// Frames become columns; the clock counts the playing time of the half down.
+function takeFrames(frames) {
+  if (!model.frames) {
+    model.frames = { tick: [], time: [], state: [], half: [], score: [], clock: [], ball: [],
+      robots: [], estimates: [] };
+  }
+  const f = model.frames;
+  for (const frame of frames) {
+    const { time, state, half } = frame;
+    if (decoder.last) {
+      const [lastTime, lastState, lastHalf] = decoder.last;
+      if (half !== lastHalf) decoder.played = 0;
+      else if (lastState === "PLAYING") decoder.played += time - lastTime;
+    }
+    decoder.last = [time, state, half];
+    f.tick.push(frame.tick);
+    f.time.push(time);
+    f.state.push(state);
+    f.half.push(half);
+    f.score.push(frame.score);
+    f.clock.push(Math.max(0, model.match.half_duration - decoder.played));
+    f.ball.push(frame.ball);
+    f.robots.push(frame.robots.flat());
+    f.estimates.push(estimatesOf(frame.overlays, time));
+  }
+}
+
+function newBehaviour(tables) {
+  return {
+    tables: { team: String(tables.team ?? ""), agent: String(tables.agent ?? ""),
+      inputs: tables.inputs, outputs: tables.outputs, coop: tables.coop ?? [],
+      branches: tables.branches ?? [] },
+    trees: new Map(),
+    cycles: { tick: [], time: [], cycle: [], tree: [], times: [], params: [], branches: [] },
+    transitions: [], read: [], inputs: {}, outputs: {}, calls: [], coop: [],
+  };
+}
+
+function roleOf(b, coop) {
+  const executing = isObject(coop.sent) && Array.isArray(coop.sent.executing) ? coop.sent.executing : [];
+  return executing.map((i) => (b.tables.coop[i] ? b.tables.coop[i].state : "")).filter(Boolean).join("+");
+}
+
+// One cycle record: its columns, and the lists of what changed, by cycle index k.
+function addCycle(b, robot, record, data) {
+  const k = b.cycles.time.length;
+  let tree = data.tree;
+  if (isObject(tree)) {
+    b.trees.set(tree.id, tree.nodes);
+    tree = tree.id;
+  }
+  const c = b.cycles;
+  c.tick.push(record.tick);
+  c.time.push(record.time);
+  c.cycle.push(data.cycle ?? k + 1);
+  c.tree.push(tree);
+  c.times.push(data.times ?? []);
+  c.params.push(data.params ?? []);
+  c.branches.push(data.branches ?? []);
+  for (const t of data.transitions ?? []) {
+    b.transitions.push([k, t.option, t.from, t.to, t.branch ?? -1, Boolean(t.activated),
+      typeof t.blocked === "string" ? t.blocked : null]);
+  }
+  if (data.read) b.read.push([k, data.read]);
+  for (const column of ["inputs", "outputs"]) {
+    if (!isObject(data[column])) continue;
+    for (const [index, value] of Object.entries(data[column])) {
+      (b[column][index] ||= []).push([k, value]);
+    }
+  }
+  if (data.calls) b.calls.push([k, data.calls]);
+  if (isObject(data.coop)) {
+    b.coop.push([k, data.coop]);
+    setRole(robot, record.time, roleOf(b, data.coop));
+  }
+}
+
+function takeRecords(records) {
+  for (const record of records) {
+    const robot = decoder.robotIndex.get(record.robot);
+    const data = record.data;
+    if (robot === undefined || !isObject(data)) continue;
+    const b = model.behaviour[String(robot)];
+    if (data.kind === "behaviour" && !b) model.behaviour[String(robot)] = newBehaviour(data);
+    else if (data.kind === "cycle" && b) addCycle(b, robot, record, data);
+  }
 }
 
 function derive() {
@@ -656,11 +770,11 @@ function branchTitle(branch) {
 
 function renderTree(b, k, team) {
   const list = $("tree");
-  const tree = b.trees[String(b.cycles.tree[k])];
+  const tree = b.trees.get(b.cycles.tree[k]);
   const times = b.cycles.times[k];
   const params = b.cycles.params[k];
   const branches = b.cycles.branches[k];
-  const before = k > 0 ? new Set(nodeKeys(b.trees[String(b.cycles.tree[k - 1])])) : new Set();
+  const before = k > 0 ? new Set(nodeKeys(b.trees.get(b.cycles.tree[k - 1]))) : new Set();
   const keys = nodeKeys(tree);
   let ti = 0;
   let pi = 0;
@@ -669,7 +783,7 @@ function renderTree(b, k, team) {
     const li = el("li");
     li.style.paddingLeft = `${4 + node.depth * 14}px`;
     if (k > 0 && !before.has(keys[n])) li.classList.add("changed");
-    const values = node.params.map((name) => `${name}=${show(params[pi++])}`);
+    const values = (node.params || []).map((name) => `${name}=${show(params[pi++])}`);
     if (node.option !== undefined) {
       li.dataset.option = node.option;
       li.dataset.state = node.state;
@@ -1075,7 +1189,12 @@ function takeChunks(chunks) {
     if (chunk.match && chunk.match.format !== PAGE_FORMAT) {
       throw new Error(`this page reads viewer data version ${PAGE_FORMAT}, not ${chunk.match.format}`);
     }
-    append(model, chunk);
+    const { frames, records, ...rest } = chunk;
+    append(model, rest);
+    if (!model.match) continue;
+    if (!decoder.robotIndex.size) model.match.robots.forEach((r, i) => decoder.robotIndex.set(r.key, i));
+    if (records) takeRecords(records);
+    if (frames) takeFrames(frames);
   }
   if (!model.match) return false;
   derive();

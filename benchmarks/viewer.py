@@ -1,7 +1,7 @@
 """The match viewer's speed: how fast a full match log opens in Chromium, how fast the page
 redraws while the timeline is scrubbed, and what recording behaviour costs the match.
 
-    python benchmarks/viewer.py                    # a full 2 x 10 min match, seed 1
+    python benchmarks/viewer.py                    # a full 2 x 10 min match (1200 s of play), seed 1
     python benchmarks/viewer.py --duration 120     # a shorter match, for a quick look
     python benchmarks/viewer.py --keep DIR         # keep the two logs in DIR
 
@@ -113,7 +113,7 @@ def measure(
 
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    p.add_argument("--duration", type=float, default=600.0, help="playing seconds (default 600)")
+    p.add_argument("--duration", type=float, default=1200.0, help="playing seconds in all (default 1200: 2 x 10 min)")
     p.add_argument("--halves", type=int, default=2)
     p.add_argument("--seed", type=int, default=1)
     p.add_argument("--repeat", type=int, default=3, help="page loads and scrubs per log")

@@ -26,17 +26,15 @@ import json
 import os
 import zlib
 from collections.abc import Iterable, Iterator
-from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from behaviors.explain import RobotBehaviour
 from behaviors.viewer.docs import DocSite
 from sim2d.config import ConfigError, MatchConfig
 from sim2d.log import LogError, check_records, log_lines
 
 PAGE_FORMAT = 1  # the version of the page data (checked by viewer.js)
-BEHAVIOUR_FORMAT = "xabsl-behaviour"
-BEHAVIOUR_VERSIONS = (1,)
 GZIP_MAGIC = b"\x1f\x8b"
 _MARKED_EVENTS = ("state", "goal", "kick", "ball_out", "ball_stuck", "penalty", "unpenalized")
 
@@ -45,23 +43,6 @@ Chunk = dict[str, Any]
 
 def _number(value: Any) -> bool:
     return isinstance(value, int | float) and not isinstance(value, bool)
-
-
-def _whole(value: Any) -> bool:
-    return isinstance(value, int) and not isinstance(value, bool)
-
-
-def _ints(value: Any) -> bool:
-    return isinstance(value, list) and all(_whole(v) for v in value)
-
-
-def _value(value: Any) -> bool:
-    """A symbol or parameter value: a number, a truth value, a name, or null (not finite)."""
-    return value is None or isinstance(value, int | float | str)
-
-
-def _symbol_values(value: Any) -> bool:
-    return isinstance(value, dict) and all(key.isdigit() and _value(v) for key, v in value.items())
 
 
 def _field(geometry: dict[str, Any]) -> dict[str, Any]:
@@ -100,153 +81,25 @@ def _team_of(key: str, teams: list[str]) -> tuple[int, int]:
     return -1, 0
 
 
-@dataclass
-class BehaviourCheck:
-    """Checks one robot's behaviour records in order: the fields the page reads, the trees
-    they refer to (ids of earlier trees, times and parameters that fit them)."""
-
-    where: str = ""
-    tables: bool = False
-    trees: dict[int, list[dict[str, Any]]] = field(default_factory=dict)
-
-    def _fail(self, message: str) -> LogError:
-        return LogError(f"{self.where}: {message}")
-
-    def add(self, data: dict[str, Any], where: str) -> list[tuple[str, str, str]]:
-        """Check one record; returns the (kind, option, state) names it brought, for links."""
-        self.where = where
-        kind = data.get("kind")
-        if kind == "behaviour":
-            return self._add_tables(data)
-        if kind == "cycle":
-            if not self.tables:
-                raise self._fail("a behaviour cycle before the robot's behaviour tables")
-            return self._add_cycle(data)
-        return []
-
-    def _add_tables(self, data: dict[str, Any]) -> list[tuple[str, str, str]]:
-        if data.get("format") != BEHAVIOUR_FORMAT or data.get("version") not in BEHAVIOUR_VERSIONS:
-            raise self._fail(
-                f"behaviour tables of format {data.get('format')!r} version "
-                f"{data.get('version')!r}; this viewer reads {BEHAVIOUR_FORMAT} "
-                f"{', '.join(map(str, BEHAVIOUR_VERSIONS))}"
-            )
-        for name in ("inputs", "outputs"):
-            names = data.get(name)
-            if not isinstance(names, list) or not all(isinstance(n, str) for n in names):
-                raise self._fail(f"behaviour.{name} must be a list of symbol names")
-        coop = data.get("coop", [])
-        if not isinstance(coop, list) or not all(
-            isinstance(c, dict)
-            and isinstance(c.get("option"), str)
-            and isinstance(c.get("state"), str)
-            for c in coop
-        ):
-            raise self._fail("behaviour.coop must list {option, state, kind} objects")
-        branches = data.get("branches", [])
-        if not isinstance(branches, list) or not all(self._branch_ok(b) for b in branches):
-            raise self._fail("behaviour.branches must list {option, state, to, file, line, path}")
-        self.tables = True
-        names = [("option", c["option"], c["state"]) for c in coop]
-        for b in branches:
+def _names(data: dict[str, Any]) -> list[tuple[str, str, str]]:
+    """(kind, option or behaviour, state) of what a checked cycle record names, for links."""
+    names = []
+    tables = data.get("behaviour")
+    if isinstance(tables, dict):
+        for c in tables.get("coop", []):
+            names.append(("option", c["option"], c["state"]))
+        for b in tables.get("branches", []):
             names += [("option", b["option"], b["state"]), ("option", b["option"], b["to"])]
-        return names
-
-    @staticmethod
-    def _branch_ok(b: Any) -> bool:
-        if not isinstance(b, dict) or not all(
-            isinstance(b.get(k), str) for k in ("option", "state", "to")
-        ):
-            return False
-        path = b.get("path", [])
-        return (
-            (b.get("file") is None or isinstance(b.get("file"), str))
-            and _whole(b.get("line", 0))
-            and isinstance(path, list)
-            and all(
-                isinstance(p, list)
-                and len(p) == 3
-                and isinstance(p[0], str)
-                and isinstance(p[1], bool)
-                and _whole(p[2])
-                for p in path
-            )
-        )
-
-    def _tree(self, value: Any) -> tuple[int, list[tuple[str, str, str]]]:
-        if _whole(value):
-            if value not in self.trees:
-                raise self._fail(f"cycle.tree names tree {value}, which this robot has not had")
-            return value, []
-        if not isinstance(value, dict) or not _whole(value.get("id")):
-            raise self._fail("cycle.tree must be a tree id or {id, nodes}")
-        nodes = value.get("nodes")
-        if not isinstance(nodes, list):
-            raise self._fail("cycle.tree.nodes must be a list")
-        names = []
-        for node in nodes:
-            if not isinstance(node, dict) or not _whole(node.get("depth")):
-                raise self._fail("a tree node needs a depth")
-            params = node.get("params", [])
-            if not isinstance(params, list) or not all(isinstance(p, str) for p in params):
-                raise self._fail("tree node params must be a list of names")
-            if isinstance(node.get("option"), str) and isinstance(node.get("state"), str):
+    tree = data.get("tree")
+    if isinstance(tree, dict):
+        for node in tree["nodes"]:
+            if "option" in node:
                 names.append(("option", node["option"], node["state"]))
-            elif isinstance(node.get("behavior"), str):
-                names.append(("behavior", node["behavior"], ""))
             else:
-                raise self._fail("a tree node is an option with a state or a basic behaviour")
-        tree_id: int = value["id"]
-        self.trees[tree_id] = nodes
-        return tree_id, names
-
-    def _add_cycle(self, data: dict[str, Any]) -> list[tuple[str, str, str]]:
-        tree_id, names = self._tree(data.get("tree"))
-        tree = self.trees[tree_id]
-        times, params, branches = (
-            data.get("times", []),
-            data.get("params", []),
-            data.get("branches", []),
-        )
-        want_times = sum(2 if "option" in n else 1 for n in tree)
-        if not (
-            isinstance(times, list) and len(times) == want_times and all(_number(t) for t in times)
-        ):
-            raise self._fail(f"cycle.times must hold {want_times} numbers for its tree")
-        want_params = sum(len(n["params"]) for n in tree)
-        if not (
-            isinstance(params, list)
-            and len(params) == want_params
-            and all(_value(p) for p in params)
-        ):
-            raise self._fail(f"cycle.params must hold {want_params} values for its tree")
-        if not _ints(branches):
-            raise self._fail("cycle.branches must be a list of branch indices")
-        transitions = data.get("transitions", [])
-        if not isinstance(transitions, list):
-            raise self._fail("cycle.transitions must be a list")
-        for t in transitions:
-            if not (
-                isinstance(t, dict)
-                and all(isinstance(t.get(n), str) for n in ("option", "from", "to"))
-                and _whole(t.get("branch", -1))
-            ):
-                raise self._fail("a transition needs option, from, to and a branch index")
-            names += [("option", t["option"], t["from"]), ("option", t["option"], t["to"])]
-        if "read" in data:
-            if not _ints(data["read"]):
-                raise self._fail("cycle.read must be a list of input indices")
-        for name in ("inputs", "outputs"):
-            if name in data:
-                if not _symbol_values(data[name]):
-                    raise self._fail(f"cycle.{name} must map symbol indices to values")
-        if "calls" in data:
-            if not isinstance(data["calls"], list):
-                raise self._fail("cycle.calls must be a list of [input, arguments, value]")
-        if "coop" in data:
-            if not isinstance(data["coop"], dict):
-                raise self._fail("cycle.coop must be an object")
-        return names
+                names.append(("behavior", node["behavior"], ""))
+    for t in data.get("transitions", []):
+        names += [("option", t["option"], t["from"]), ("option", t["option"], t["to"])]
+    return names
 
 
 class Raw(list[str]):
@@ -276,7 +129,7 @@ class PageData:
         self.robots: list[str] = []
         self.teams: list[str] = []
         self.team_of: list[int] = []
-        self.behaviour: dict[int, BehaviourCheck] = {}
+        self.behaviour: dict[int, RobotBehaviour] = {}
         self.linked: set[tuple[int, str, str]] = set()
         self.out: Chunk = {}
 
@@ -342,17 +195,19 @@ class PageData:
         self.out.setdefault("marks", []).append([time, kind, _event_text(record), index])
 
     def _record(self, record: dict[str, Any], where: str) -> bool:
-        """Check a controller's record; true when it is a behaviour record (for the page)."""
+        """Check a controller's record (by folding it into the robot's behaviour as ``explain``
+        does); true when it is a behaviour record, for the page."""
         data = record["data"]
+        if data.get("kind") != "cycle":
+            return False  # another controller's records
         index = self.robots.index(record["robot"])
-        check = self.behaviour.get(index)
-        if check is None:
-            if data.get("kind") != "behaviour":
-                return False  # another controller's records
-            check = self.behaviour[index] = BehaviourCheck()
-        if data.get("kind") not in ("behaviour", "cycle"):
-            return False
-        self._links(self.team_of[index], check.add(data, where))
+        state = self.behaviour.setdefault(index, RobotBehaviour(record["robot"]))
+        state.apply(record["time"], data, where)
+        try:
+            names = _names(data)
+        except (KeyError, TypeError, AttributeError):
+            raise LogError(f"{where}: a behaviour record names a node without its fields") from None
+        self._links(self.team_of[index], names)
         return True
 
     def _links(self, team: int, names: Iterable[tuple[str, str, str]]) -> None:

@@ -34,7 +34,8 @@ def test_a_log_becomes_the_match_its_frames_marks_and_behaviour_records(tmp_path
     assert data["end"]["score"] == {"red": 0, "blue": 0}
     page = json.loads(to_json([data]))  # the lines spliced in as they are
     assert (
-        page[0]["frames"][30]["time"] == 3.0 and page[0]["records"][0]["data"]["team"] == "handmade"
+        page[0]["frames"][30]["time"] == 3.0
+        and page[0]["records"][0]["data"]["behaviour"]["team"] == "handmade"
     )
 
 
@@ -85,15 +86,15 @@ def _damaged(tmp_path: Path, kind: str) -> tuple[Path, int]:
         lines[40] = lines[40][: len(lines[40]) // 2] + "\n"
         bad = 41
     elif kind == "unknown-tree":
-        record = json.loads(lines[6])
+        record = json.loads(lines[5])
         record["data"]["tree"] = 99
-        lines[6] = json.dumps(record) + "\n"
-        bad = 7
-    elif kind == "bad-times":
-        record = json.loads(lines[6])
-        record["data"]["times"] = [1, 2]
-        lines[6] = json.dumps(record) + "\n"
-        bad = 7
+        lines[5] = json.dumps(record) + "\n"
+        bad = 6
+    elif kind == "unknown-branch":
+        record = json.loads(lines[5])
+        record["data"]["transitions"] = [{"option": "a", "from": "b", "to": "c", "branch": 99}]
+        lines[5] = json.dumps(record) + "\n"
+        bad = 6
     else:  # foreign: some other JSON lines file
         lines = ['{"event": "login", "user": "x"}\n']
         bad = 1
@@ -101,7 +102,7 @@ def _damaged(tmp_path: Path, kind: str) -> tuple[Path, int]:
     return path, bad
 
 
-@pytest.mark.parametrize("kind", ["truncated", "unknown-tree", "bad-times", "foreign"])
+@pytest.mark.parametrize("kind", ["truncated", "unknown-tree", "unknown-branch", "foreign"])
 def test_a_bad_log_is_one_line_naming_file_and_line(
     tmp_path: Path, kind: str, capsys: pytest.CaptureFixture[str]
 ) -> None:
@@ -135,7 +136,7 @@ def test_the_page_file_holds_everything_and_log_text_stays_text(tmp_path: Path) 
     assert len(re.findall(r"<script\b", page)) == 2  # the data and the viewer itself
     assert not re.search(r"""(src|href)\s*=\s*["']?(https?:)?//""", page)  # no CDN, no network
     data = json.loads(re.search(r'id="match-data">(.*?)</script>', page, re.S).group(1))  # type: ignore[union-attr]
-    assert data[0]["records"][0]["data"]["coop"][0]["option"] == hostile
+    assert data[0]["records"][0]["data"]["behaviour"]["coop"][0]["option"] == hostile
 
 
 def test_doc_links_point_at_existing_pages_of_the_teams_sites(tmp_path: Path) -> None:

@@ -109,6 +109,9 @@ def test_play_scrub_and_click_a_robot_to_read_its_tree(page: Any, tmp_path: Path
         assert tree_of(page) == logged_tree(tmp_path / "m.jsonl", "red2", 2.05)
         assert ("pass_play", "execute_pass") in tree_of(page)
         assert "cycle 21 at 2.00 s" in page.locator("#robot-cycle").inner_text()
+        passing = page.locator("#tree li[data-option='pass_play']").inner_text()
+        assert "(speed=0.5)" in passing and "state 1.0 s · option 2.0 s" in passing
+        assert "kick(x=2) 1.0 s" in page.locator("#tree li.behavior").inner_text()
         transition = page.locator("#transitions li").first.inner_text()
         assert "approach → execute_pass because ball.distance < 0.3" in transition
         assert "options/pass.xabsl:11" in transition

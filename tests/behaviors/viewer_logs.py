@@ -56,7 +56,7 @@ def handmade_log(
         )
     ]  # fmt: skip
     tables = {
-        "kind": "behaviour", "format": "xabsl-behaviour", "version": 1, "team": "handmade",
+        "format": "xabsl-behaviour", "version": 1, "team": "handmade",
         "agent": "soccer", "inputs": ["ball.distance", "ball.seen"], "outputs": ["role"],
         "coop": [{"option": option, "state": "execute_pass", "kind": "capacity", "number": 1}],
         "branches": [
@@ -83,36 +83,33 @@ def handmade_log(
         time = round(tick / RATE, 4)
         robots = [[spread * (i - 3.5), 0.4 * spread * math.sin(i), 0.0, 0.0, 0] for i in range(8)]
         robots[1][0] += 0.1 * time
-        if tick == 0:
-            data: dict[str, Any] = tables
-            lines.append(_line({"type": "record", "tick": tick, "time": time, "robot": "red2",
-                                "data": data}))  # fmt: skip
         passed = tick >= RATE
+        since = 100 * (tick - RATE if passed else tick)  # ms in the state and its behaviour
         cycle: dict[str, Any] = {
             "kind": "cycle",
             "cycle": tick + 1,
             "tree": {"id": 0, "nodes": tree} if tick == 0 else (0 if not passed else 1),
-            "times": [100 * tick, 100 * tick, 100 * (tick % 10), 100 * tick, 100],
-            "params": [0.5, 1.0 + tick],
-            "branches": [2, 1 if passed else 0],
             "inputs": {"0": round(1.0 - 0.1 * tick, 3)},
         }
+        if tick in (0, RATE):  # otherwise left out: the same, times advanced by 100 ms
+            cycle["times"] = [100 * tick, 100 * tick, since, 100 * tick, since]
+            cycle["params"] = [0.5, 2.0 if passed else 1.0]
+            cycle["branches"] = [2, 1 if passed else 0]
         if tick == 0:
+            cycle["behaviour"] = tables
             cycle["read"] = [0, 1]
             cycle["inputs"]["1"] = True
             cycle["outputs"] = {"0": "role.supporter"}
-            sent = {"executing": [], "entering": [], "in_option": [0], "priority": 1}
-            cycle["coop"] = {"sent": sent, "received": {}, "engine": [[0, 0, 0]]}
+            cycle["coop"] = {"sent": [[], [], [0]], "received": {}, "engine": [[0, 0, 0]]}
         if tick == RATE:
             cycle["tree"] = {"id": 1, "nodes": passing}
             cycle["transitions"] = [
                 {"option": option, "from": "approach", "to": "execute_pass", "branch": 1}
             ]
             cycle["outputs"] = {"0": "role.striker"}
-            cycle["coop"] = {"sent": {"executing": [0], "entering": [], "in_option": [0],
-                                      "priority": 1}, "received": {"3": {"executing": [],
-                                      "entering": [0], "in_option": [0], "priority": 2}},
+            cycle["coop"] = {"sent": [[0], [], [0]], "received": {"3": [[], [0], [0]]},
                              "engine": [[1, 1, 1]]}  # fmt: skip
+            cycle["priorities"] = {"3": 2}
         lines.append(_line({"type": "record", "tick": tick, "time": time, "robot": "red2",
                             "data": cycle}))  # fmt: skip
         lines.append(_line({"type": "frame", "tick": tick, "time": time, "state": "PLAYING",

@@ -25,7 +25,7 @@ const $ = (id) => document.getElementById(id);
 // sent them; `frames` (columns), `behaviour` (per robot index) and `roles` decoded here.
 const model = { match: null, frames: null, marks: [], roles: [], behaviour: {}, links: [],
   end: null, error: null };
-const derived = { roles: [], bands: [], links: new Map(), transitions: [] };
+const derived = { roles: [], bands: [], links: new Map() };
 
 // Append a chunk to the model: lists grow, objects merge, other values are replaced.
 function append(target, chunk) {
@@ -119,50 +119,68 @@ function takeFrames(frames) {
 function newBehaviour(tables) {
   return {
     tables: { team: String(tables.team ?? ""), agent: String(tables.agent ?? ""),
-      inputs: tables.inputs, outputs: tables.outputs, coop: tables.coop ?? [],
+      inputs: tables.inputs ?? [], inputParams: isObject(tables.input_params) ? tables.input_params : {},
+      outputs: tables.outputs ?? [], internals: tables.internals ?? [], coop: tables.coop ?? [],
       branches: tables.branches ?? [] },
     trees: new Map(),
     cycles: { tick: [], time: [], cycle: [], tree: [], times: [], params: [], branches: [] },
-    transitions: [], read: [], inputs: {}, outputs: {}, calls: [], coop: [],
+    transitions: [], read: [], inputs: {}, outputs: {}, internals: {}, calls: [], coop: [],
+    priorities: [], priorityKey: "", treeSets: new Map(),
   };
 }
 
-function roleOf(b, coop) {
-  const executing = isObject(coop.sent) && Array.isArray(coop.sent.executing) ? coop.sent.executing : [];
-  return executing.map((i) => (b.tables.coop[i] ? b.tables.coop[i].state : "")).filter(Boolean).join("+");
+// A cooperative message ([executing, entering, in_option], indices into the coop table).
+function message(value) {
+  const lists = Array.isArray(value) ? value : [];
+  const list = (i) => (Array.isArray(lists[i]) ? lists[i] : []);
+  return { executing: list(0), entering: list(1), inOption: list(2) };
 }
 
-// One cycle record: its columns, and the lists of what changed, by cycle index k.
+function roleOf(b, coop) {
+  return message(coop.sent).executing
+    .map((i) => (b.tables.coop[i] ? b.tables.coop[i].state : "")).filter(Boolean).join("+");
+}
+
+// One cycle record (docs/match_log.md): its columns, and the lists of what changed, by cycle
+// index k. Fields left out are those of the previous cycle (times: advanced by the time since).
 function addCycle(b, robot, record, data) {
-  const k = b.cycles.time.length;
+  const c = b.cycles;
+  const k = c.time.length;
   let tree = data.tree;
   if (isObject(tree)) {
-    b.trees.set(tree.id, tree.nodes);
+    b.trees.set(tree.id, Array.isArray(tree.nodes) ? tree.nodes : []);
     tree = tree.id;
   }
-  const c = b.cycles;
+  const elapsed = k ? Math.round(1000 * (record.time - c.time[k - 1])) : 0;
   c.tick.push(record.tick);
   c.time.push(record.time);
   c.cycle.push(data.cycle ?? k + 1);
   c.tree.push(tree);
-  c.times.push(data.times ?? []);
-  c.params.push(data.params ?? []);
-  c.branches.push(data.branches ?? []);
-  for (const t of data.transitions ?? []) {
+  c.times.push(data.times ?? (k ? c.times[k - 1].map((t) => t + elapsed) : []));
+  c.params.push(data.params ?? (k ? c.params[k - 1] : []));
+  c.branches.push(data.branches ?? (k ? c.branches[k - 1] : []));
+  for (const t of Array.isArray(data.transitions) ? data.transitions : []) {
     b.transitions.push([k, t.option, t.from, t.to, t.branch ?? -1, Boolean(t.activated),
       typeof t.blocked === "string" ? t.blocked : null]);
   }
-  if (data.read) b.read.push([k, data.read]);
-  for (const column of ["inputs", "outputs"]) {
+  if (Array.isArray(data.read)) b.read.push([k, data.read]);
+  for (const column of ["inputs", "outputs", "internals"]) {
     if (!isObject(data[column])) continue;
     for (const [index, value] of Object.entries(data[column])) {
-      (b[column][index] ||= []).push([k, value]);
+      if (/^[0-9]+$/.test(index)) (b[column][index] ||= []).push([k, value]);
     }
   }
-  if (data.calls) b.calls.push([k, data.calls]);
+  if (Array.isArray(data.calls)) b.calls.push([k, data.calls]);
   if (isObject(data.coop)) {
     b.coop.push([k, data.coop]);
     setRole(robot, record.time, roleOf(b, data.coop));
+  }
+  // priorities: in the cycles where this robot or a teammate enters a cooperative state
+  const priorities = { own: data.priority, received: isObject(data.priorities) ? data.priorities : {} };
+  const key = JSON.stringify(priorities);
+  if (key !== b.priorityKey) {
+    b.priorityKey = key;
+    b.priorities.push([k, priorities]);
   }
 }
 
@@ -171,9 +189,12 @@ function takeRecords(records) {
     const robot = decoder.robotIndex.get(record.robot);
     const data = record.data;
     if (robot === undefined || !isObject(data)) continue;
+    // the robot's tables come with its first cycle record
+    if (isObject(data.behaviour) && !model.behaviour[String(robot)]) {
+      model.behaviour[String(robot)] = newBehaviour(data.behaviour);
+    }
     const b = model.behaviour[String(robot)];
-    if (data.kind === "behaviour" && !b) model.behaviour[String(robot)] = newBehaviour(data);
-    else if (data.kind === "cycle" && b) addCycle(b, robot, record, data);
+    if (data.kind === "cycle" && b) addCycle(b, robot, record, data);
   }
 }
 
@@ -198,13 +219,6 @@ function derive() {
   }
   derived.links = new Map();
   for (const [team, kind, name, href] of model.links) derived.links.set(`${team}|${kind}|${name}`, href);
-  derived.transitions = [];
-  for (const [index, b] of Object.entries(model.behaviour)) {
-    const robot = Number(index);
-    if (!b.cycles || !b.transitions) continue;
-    for (const t of b.transitions) derived.transitions.push({ robot, time: b.cycles.time[t[0]], t });
-  }
-  derived.transitions.sort((a, b) => a.time - b.time || a.robot - b.robot);
 }
 
 function endTime() {
@@ -731,6 +745,7 @@ function show(value) {
 }
 
 function seconds(ms) {
+  if (!Number.isFinite(ms)) return "-";
   return `${(ms / 1000).toFixed(1)} s`;
 }
 
@@ -854,7 +869,9 @@ function renderSymbols(b, k) {
     for (const call of calls[1]) {
       if (!Array.isArray(call) || call.length !== 3) continue;
       const [index, args, value] = call;
-      const shownArgs = isObject(args) ? Object.entries(args).map(([n, v]) => `${n}=${show(v)}`).join(", ") : "";
+      const params = b.tables.inputParams[String(index)] || [];
+      const shownArgs = Array.isArray(args)
+        ? args.map((v, i) => `${String(params[i] ?? `#${i}`).split(".").pop()}=${show(v)}`).join(", ") : "";
       const tr = el("tr");
       tr.append(el("td", `${names[index] ?? `#${index}`}(${shownArgs})`), el("td", show(value), "value"));
       inputs.push(tr);
@@ -862,14 +879,16 @@ function renderSymbols(b, k) {
   }
   $("inputs").tBodies[0].replaceChildren(...inputs);
   const outputs = [];
-  b.tables.outputs.forEach((name, index) => {
-    const change = valueAt(b.outputs && b.outputs[String(index)], k);
-    if (!change) return;
-    const tr = el("tr");
-    if (change[0] === k) tr.className = "changed";
-    tr.append(el("td", name), el("td", show(change[1]), "value"));
-    outputs.push(tr);
-  });
+  for (const [column, suffix] of [["outputs", ""], ["internals", " (internal)"]]) {
+    b.tables[column].forEach((name, index) => {
+      const change = valueAt(b[column][String(index)], k);
+      if (!change) return;
+      const tr = el("tr");
+      if (change[0] === k) tr.className = "changed";
+      tr.append(el("td", `${name}${suffix}`), el("td", show(change[1]), "value"));
+      outputs.push(tr);
+    });
+  }
   $("outputs").tBodies[0].replaceChildren(...outputs);
 }
 
@@ -884,7 +903,8 @@ function coopAt(index, time) {
   if (!b || !b.cycles) return null;
   const k = lastAtOrBefore(b.cycles.time, time);
   const change = k < 0 ? undefined : valueAt(b.coop, k);
-  return change ? { b, coop: change[1] } : null;
+  const priorities = k < 0 ? undefined : valueAt(b.priorities, k);
+  return change ? { b, coop: change[1], priorities: priorities ? priorities[1] : null } : null;
 }
 
 function renderTeam() {
@@ -894,12 +914,12 @@ function renderTeam() {
   model.match.robots.forEach((robot, r) => {
     if (robot.team !== team) return;
     const found = coopAt(r, view.time);
-    const sent = found && isObject(found.coop.sent) ? found.coop.sent : null;
+    const sent = found ? message(found.coop.sent) : null;
     const tr = el("tr");
     tr.append(el("td", robot.key));
     tr.append(el("td", sent ? coopNames(found.b, sent.executing) || "-" : "-"));
     tr.append(el("td", sent ? coopNames(found.b, sent.entering) || "-" : "-"));
-    tr.append(el("td", sent ? coopNames(found.b, sent.in_option, "option") || "-" : "-"));
+    tr.append(el("td", sent ? coopNames(found.b, sent.inOption, "option") || "-" : "-"));
     rows.push(tr);
   });
   $("team").tBodies[0].replaceChildren(...rows);
@@ -909,16 +929,20 @@ function renderTeam() {
     ? `Messages ${robotName(view.selected)} received` : "Messages received (select a robot)";
   if (found && isObject(found.coop.received)) {
     const teamName = model.match.teams[team];
-    for (const [number, message] of Object.entries(found.coop.received)) {
-      if (!isObject(message)) continue;
+    const priorities = found.priorities ? found.priorities.received : {};
+    for (const [number, value] of Object.entries(found.coop.received)) {
+      const said = message(value);
       const parts = [`from ${teamName}${number}:`];
-      const executing = coopNames(found.b, message.executing);
-      const entering = coopNames(found.b, message.entering);
+      const executing = coopNames(found.b, said.executing);
+      const entering = coopNames(found.b, said.entering);
       parts.push(executing ? `executing ${executing}` : "executing nothing");
       if (entering) parts.push(`waits to enter ${entering}`);
-      if (message.priority !== undefined) parts.push(`priority ${show(message.priority)}`);
+      if (Object.hasOwn(priorities, number)) parts.push(`priority ${show(priorities[number])}`);
       messages.push(el("li", parts.join(" ")));
     }
+  }
+  if (found && found.priorities && found.priorities.own !== undefined) {
+    messages.push(el("li", `${robotName(view.selected)} itself enters with priority ${show(found.priorities.own)}`));
   }
   if (found && Array.isArray(found.coop.engine)) {
     const counted = found.coop.engine.map((counts, i) => {
@@ -971,17 +995,58 @@ function renderRobotPanel() {
 
 // -- search --------------------------------------------------------------------------------
 
+// What a tree holds, for the search: "o:option", "s:state" and "os:option.state", each with
+// the option.state it stands for.
+function treeNames(b, id) {
+  let names = b.treeSets.get(id);
+  if (!names) {
+    names = new Map();
+    for (const node of b.trees.get(id) || []) {
+      if (node.option === undefined) continue;
+      const label = `${node.option}.${node.state}`;
+      for (const key of [`o:${node.option}`, `s:${node.state}`, `os:${label}`]) {
+        if (!names.has(key)) names.set(key, label);
+      }
+    }
+    b.treeSets.set(id, names);
+  }
+  return names;
+}
+
+// When any robot entered what `query` names: a state, option.state or an option (in a cycle
+// whose tree holds it when the one before did not). A name that matches nothing exactly is
+// looked for as a part of option.state.
 function search(query) {
   const q = query.trim();
   if (!q) return [];
-  const entering = (t) => !t[6] && (t[3] !== t[2] || t[5]);
-  const exact = (t) => `${t[1]}.${t[3]}` === q || t[3] === q || (t[1] === q && t[5]);
-  let hits = derived.transitions.filter((h) => entering(h.t) && exact(h.t));
-  if (!hits.length) {
-    const lower = q.toLowerCase();
-    hits = derived.transitions.filter((h) => entering(h.t) && `${h.t[1]}.${h.t[3]}`.toLowerCase().includes(lower));
+  const exact = (names) => {
+    for (const key of q.includes(".") ? [`os:${q}`] : [`s:${q}`, `o:${q}`]) {
+      if (names.has(key)) return names.get(key);
+    }
+    return null;
+  };
+  const lower = q.toLowerCase();
+  const part = (names) => {
+    for (const [key, label] of names) {
+      if (key.startsWith("os:") && label.toLowerCase().includes(lower)) return label;
+    }
+    return null;
+  };
+  for (const match of [exact, part]) {
+    const hits = [];
+    for (const [index, b] of Object.entries(model.behaviour)) {
+      const c = b.cycles;
+      let before = null;
+      for (let k = 0; k < c.tree.length; k++) {
+        if (k > 0 && c.tree[k] === c.tree[k - 1]) continue;
+        const now = match(treeNames(b, c.tree[k]));
+        if (now && !before) hits.push({ robot: Number(index), time: c.time[k], label: now });
+        before = now;
+      }
+    }
+    if (hits.length) return hits.sort((a, b) => a.time - b.time || a.robot - b.robot);
   }
-  return hits;
+  return [];
 }
 
 function renderResults() {
@@ -990,7 +1055,7 @@ function renderResults() {
   $("search-count").textContent = q
     ? `${hits.length} time${hits.length === 1 ? "" : "s"}${hits.length ? " (Enter: next)" : ""}` : "";
   const buttons = hits.slice(0, RESULTS_SHOWN).map((h, i) => {
-    const button = el("button", `${h.time.toFixed(1)} s ${robotName(h.robot)} ${h.t[1]}.${h.t[3]}`);
+    const button = el("button", `${h.time.toFixed(1)} s ${robotName(h.robot)} ${h.label}`);
     button.type = "button";
     if (i === view.resultIndex) button.className = "current";
     button.addEventListener("click", () => jumpTo(i));

@@ -1,9 +1,10 @@
 """The match viewer's speed: how fast a full match log opens in Chromium, how fast the page
 redraws while the timeline is scrubbed, and what recording behaviour costs the match.
 
-    python benchmarks/viewer.py                    # a full 2 x 10 min match (1200 s of play), seed 1
-    python benchmarks/viewer.py --duration 120     # a shorter match, for a quick look
-    python benchmarks/viewer.py --keep DIR         # keep the two logs in DIR
+    python benchmarks/viewer.py                 # a full 2 x 10 min match (1200 s of play), seed 1
+    python benchmarks/viewer.py --duration 120  # a shorter match, for a quick look
+    python benchmarks/viewer.py --keep DIR      # keep the two logs (and match times) in DIR
+    python benchmarks/viewer.py --reuse DIR     # measure the viewer again on the logs in DIR
 
 The match is played twice with the same seed, with the behaviour log and without it (the
 baseline); each log is then opened in headless Chromium (Debian's, driven by Playwright)
@@ -113,11 +114,14 @@ def measure(
 
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    p.add_argument("--duration", type=float, default=1200.0, help="playing seconds in all (default 1200: 2 x 10 min)")
+    p.add_argument(
+        "--duration", type=float, default=1200.0, help="playing seconds (default 1200: 2 x 10 min)"
+    )
     p.add_argument("--halves", type=int, default=2)
     p.add_argument("--seed", type=int, default=1)
     p.add_argument("--repeat", type=int, default=3, help="page loads and scrubs per log")
     p.add_argument("--keep", metavar="DIR", help="keep the logs and pages in DIR")
+    p.add_argument("--reuse", metavar="DIR", help="the logs and match times of an earlier --keep")
     ns = p.parse_args(argv)
     try:
         from playwright.sync_api import sync_playwright
@@ -127,15 +131,23 @@ def main(argv: list[str] | None = None) -> int:
     if not Path(CHROMIUM).is_file():
         print(f"error: needs {CHROMIUM} (apt-get install -y chromium)", file=sys.stderr)
         return 2
-    folder = Path(ns.keep) if ns.keep else Path(tempfile.mkdtemp(prefix="viewer-bench-"))
+    folder = Path(ns.reuse or ns.keep or tempfile.mkdtemp(prefix="viewer-bench-"))
     folder.mkdir(parents=True, exist_ok=True)
     base = dict(seed=ns.seed, duration=ns.duration, halves=ns.halves)
     logs = {True: folder / "with_behaviour.jsonl", False: folder / "without_behaviour.jsonl"}
-    cpu = {}
-    for behaviour, log in logs.items():
-        print(f"playing seed {ns.seed} ({ns.duration:.0f} s), behaviour log {behaviour} ...",
-              file=sys.stderr, flush=True)  # fmt: skip
-        cpu[behaviour] = play(MatchSpec(**base, log=str(log), behaviour_log=behaviour))  # type: ignore[arg-type]
+    times = folder / "match_cpu.json"
+    if ns.reuse:
+        saved = json.loads(times.read_text())
+        cpu = {True: saved["with"], False: saved["without"]}
+        base = saved["spec"]
+    else:
+        cpu = {}
+        for behaviour, log in logs.items():
+            print(f"playing seed {ns.seed} ({ns.duration:.0f} s), behaviour log {behaviour} ...",
+                  file=sys.stderr, flush=True)  # fmt: skip
+            spec = MatchSpec(**base, log=str(log), behaviour_log=behaviour)  # type: ignore[arg-type]
+            cpu[behaviour] = play(spec)
+        times.write_text(json.dumps({"with": cpu[True], "without": cpu[False], "spec": base}))
     figures = {}
     with sync_playwright() as playwright:
         browser = playwright.chromium.launch(executable_path=CHROMIUM, args=["--no-sandbox"])
@@ -155,7 +167,8 @@ def main(argv: list[str] | None = None) -> int:
         ("scrub redraws per s", on.fps, off.fps),
         ("one redraw (ms)", on.draw_ms, off.draw_ms),
     ]
-    print(f"{ns.duration:.0f} s match, seed {ns.seed}, {ns.halves} halves; medians of {ns.repeat}")
+    print(f"{base['duration']:.0f} s of play, seed {base['seed']}, {base['halves']} halves; "
+          f"medians of {ns.repeat}")  # fmt: skip
     print(f"{'':30}{'behaviour':>12}{'baseline':>12}{'ratio':>8}")
     for name, a, b in rows:
         print(f"{name:30}{a:12.2f}{b:12.2f}{a / b if b else float('nan'):8.2f}")

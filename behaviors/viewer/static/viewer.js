@@ -254,6 +254,7 @@ const view = {
   time: 0, playing: false, speed: 1, selected: -1, dirty: true, lastFrame: null,
   showPose: [], showBall: [], labels: true, following: false,
   labelBoxes: [], robotsDrawn: [], draws: 0, drawMs: 0, results: [], resultIndex: -1,
+  timings: {},  // ms: parse (the page file's data), decode (all chunks so far)
   panelKey: "",
 };
 
@@ -824,15 +825,24 @@ function renderTree(b, k, team) {
   list.replaceChildren(...items);
 }
 
+// The last transitions up to cycle k, newest first; the same transition in a row of cycles
+// (a state the team keeps refusing) is one item with its count.
 function renderTransitions(b, k, team) {
-  const list = $("transitions");
   const all = b.transitions || [];
-  const last = lastAtOrBefore(all, k, (t) => t[0]);
   const items = [];
-  for (let i = last; i >= 0 && items.length < TRANSITIONS_SHOWN; i--) {
+  let i = lastAtOrBefore(all, k, (t) => t[0]);
+  while (i >= 0 && items.length < TRANSITIONS_SHOWN) {
     const [cycle, option, from, to, branchIndex, activated, blocked] = all[i];
+    const same = (t) => t[1] === option && t[2] === from && t[3] === to && t[4] === branchIndex
+      && t[6] === blocked;
+    let first = i;
+    while (first > 0 && same(all[first - 1]) && all[first - 1][0] === all[first][0] - 1) first--;
     const li = el("li");
-    li.append(el("span", `${b.cycles.time[cycle].toFixed(1)} s`, "when"));
+    const times = b.cycles.time;
+    const count = i - first + 1;
+    li.append(el("span", count > 1
+      ? `${times[all[first][0]].toFixed(1)}-${times[cycle].toFixed(1)} s (${count} cycles)`
+      : `${times[cycle].toFixed(1)} s`, "when"));
     li.append(link(option, docHref(team, "option", option), "option"));
     li.append(el("span", ": "));
     if (blocked) {
@@ -848,9 +858,10 @@ function renderTransitions(b, k, team) {
     }
     li.append(...because(b.tables.branches[branchIndex]));
     items.push(li);
+    i = first - 1;
   }
   if (!items.length) items.push(el("li", "none yet", "muted"));
-  list.replaceChildren(...items);
+  $("transitions").replaceChildren(...items);
 }
 
 function renderSymbols(b, k) {
@@ -1248,6 +1259,7 @@ function updateRoleCells() {
 // -- loading -------------------------------------------------------------------------------
 
 function takeChunks(chunks) {
+  const t0 = performance.now();
   const wasAtEnd = view.following;
   for (const chunk of chunks) {
     if (!isObject(chunk)) throw new Error("the page data is damaged (a chunk is not an object)");
@@ -1271,6 +1283,7 @@ function takeChunks(chunks) {
   }
   drawMarksLayer();
   view.dirty = true;
+  view.timings.decode = (view.timings.decode || 0) + performance.now() - t0;
   return true;
 }
 
@@ -1332,7 +1345,10 @@ async function main() {
     return;
   }
   try {
-    takeChunks(JSON.parse(embedded.textContent));
+    const t0 = performance.now();
+    const chunks = JSON.parse(embedded.textContent);
+    view.timings.parse = performance.now() - t0;
+    takeChunks(chunks);
     if (!model.match) throw new Error(model.error || "the page holds no match");
     startViewer();
   } catch (error) {
@@ -1355,7 +1371,7 @@ window.viewer = {
   // where the robots and labels were drawn, in CSS pixels of the field canvas
   get robots() { return view.robotsDrawn.map((b) => scaled(b, ["x", "y", "r"])); },
   get labelBoxes() { return view.labelBoxes.map((b) => scaled(b, ["x", "y", "w", "h"])); },
-  get stats() { return { draws: view.draws, drawMs: view.drawMs }; },
+  get stats() { return { draws: view.draws, drawMs: view.drawMs, ...view.timings }; },
   seek: (t) => { setPlaying(false); seek(t); },
   draw,
 };

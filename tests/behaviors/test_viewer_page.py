@@ -4,13 +4,15 @@ panels, follow a doc link, search. Headless chromium driven by Playwright."""
 from __future__ import annotations
 
 import sys
+import threading
 from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
 import pytest
 
-from behaviors.build import DEFAULT_BEHAVIOR, agents_file
+from behaviors.build import DEFAULT_BEHAVIOR, agents_file, load_behavior
+from behaviors.match import MatchSpec, run_match
 from behaviors.viewer.docs import find_sites, write_sites
 from behaviors.viewer.loader import LogFollower, load
 from behaviors.viewer.page import write_standalone
@@ -18,7 +20,7 @@ from behaviors.viewer.server import DOCS_URL, MatchSource, ViewerHTTPServer
 from sim2d.log import iter_log
 
 sys.path.insert(0, str(Path(__file__).parent))
-from viewer_logs import ROBOTS, browser_or_skip, handmade_log  # noqa: E402
+from viewer_logs import ROBOTS, browser_or_skip, handmade_log, logged_tree  # noqa: E402
 
 RED2 = ROBOTS.index("red2")
 
@@ -74,21 +76,6 @@ def tree_of(page: Any) -> list[tuple[str, str]]:
         "#tree li[data-option]", "items => items.map(li => [li.dataset.option, li.dataset.state])"
     )
     return [(option, state) for option, state in pairs]
-
-
-def logged_tree(log: Path, robot: str, time: float) -> list[tuple[str, str]]:
-    """What the log says robot's activation tree was at ``time`` (its last cycle before)."""
-    trees: dict[int, list[dict[str, Any]]] = {}
-    nodes: list[dict[str, Any]] = []
-    for _, record in iter_log(log):
-        if record["type"] != "record" or record["robot"] != robot or record["time"] > time:
-            continue
-        data = record["data"]
-        if data["kind"] == "cycle":
-            if isinstance(data["tree"], dict):
-                trees[data["tree"]["id"]] = data["tree"]["nodes"]
-            nodes = trees[data["tree"]["id"] if isinstance(data["tree"], dict) else data["tree"]]
-    return [(n["option"], n["state"]) for n in nodes if "option" in n]
 
 
 def test_play_scrub_and_click_a_robot_to_read_its_tree(page: Any, tmp_path: Path) -> None:
@@ -255,5 +242,76 @@ def test_the_live_view_follows_a_growing_log(page: Any, tmp_path: Path) -> None:
         page.wait_for_function(f"Number(document.getElementById('scrubber').max) > {before}")
         page.wait_for_function("Number(document.getElementById('scrubber').max) === 3")
         page.wait_for_function("viewer.time === 3")  # it follows the newest moment
+    finally:
+        server.shutdown()
+
+
+QUICK = (("initial_duration", 0.5), ("ready_duration", 4.0), ("set_duration", 0.5))
+
+
+@pytest.fixture(scope="module")
+def match_being_played(tmp_path_factory: pytest.TempPathFactory) -> Iterator[tuple[Path, Any]]:
+    """A short match of the soccer behaviour, played in a thread while the tests look."""
+    folder = tmp_path_factory.mktemp("match")
+    log = folder / "m.jsonl"
+    patch = pytest.MonkeyPatch()
+    patch.setenv("XABSL_SOCCER_CACHE", str(folder / "cache"))
+    spec = MatchSpec(seed=2, duration=6.0, halves=1, rules=QUICK, log=str(log))
+    load_behavior(spec.home)  # compiled before the match starts
+    thread = threading.Thread(target=run_match, args=(spec,), daemon=True)
+    thread.start()
+    yield log, thread
+    thread.join()
+    patch.undo()
+
+
+def test_the_live_view_follows_a_match_while_it_is_played(
+    page: Any, match_being_played: tuple[Path, Any]
+) -> None:
+    log, thread = match_being_played
+    server = serve(MatchSource([], LogFollower(log, wait=True)))
+    try:
+        open_page(page, server.url)
+        assert page.locator("#live").is_visible()
+        page.keyboard.press("3")
+        thread.join()
+        page.wait_for_function("document.getElementById('live').hidden", timeout=60_000)
+        end = load(log)["end"]["time"]
+        page.wait_for_function(f"Math.abs(viewer.time - {end}) < 0.2")
+        assert tree_of(page) == logged_tree(log, "red3", end)
+        score = page.locator("#score").inner_text()
+        assert score.startswith("red (soccer)") and score.endswith("(soccer) blue")
+    finally:
+        server.shutdown()
+
+
+def test_a_played_match_shows_each_robots_tree_at_a_logged_moment(
+    page: Any, match_being_played: tuple[Path, Any]
+) -> None:
+    log, thread = match_being_played
+    thread.join()
+    playing = [
+        r["time"] for _, r in iter_log(log) if r["type"] == "frame" and r["state"] == "PLAYING"
+    ]
+    cycles = [
+        (r["time"], r["tick"])
+        for _, r in iter_log(log)
+        if r["type"] == "record" and r["robot"] == "red3" and playing[0] <= r["time"] <= playing[-1]
+    ]
+    time, tick = cycles[len(cycles) // 2]
+    server = serve(MatchSource([load(log)]))
+    try:
+        open_page(page, server.url)
+        page.get_by_role("button", name="Play").click()
+        page.wait_for_function("viewer.time > 0.5")
+        page.get_by_role("button", name="Pause").click()
+        page.locator("#scrubber").fill(str(time))
+        page.wait_for_function(f"Math.abs(viewer.time - {time}) < 1e-6")
+        click_robot(page, ROBOTS.index("red3"))
+        page.wait_for_function(f"viewer.selected === {ROBOTS.index('red3')}")
+        assert tree_of(page) == logged_tree(log, "red3", time)
+        assert f"(tick {tick})" in page.locator("#robot-cycle").inner_text()
+        assert page.locator("#inputs tr").count() > 0
+        assert page.locator("#team tbody tr").count() == 4
     finally:
         server.shutdown()

@@ -12,6 +12,7 @@ from typing import Any
 import pytest
 
 from sim2d.config import MatchConfig
+from sim2d.log import iter_log
 
 CHROMIUM = "/usr/bin/chromium"
 NO_BROWSER = (
@@ -122,3 +123,18 @@ def handmade_log(
                         "score": {"red": 0, "blue": 0}}))  # fmt: skip
     path.write_text("".join(lines), encoding="utf-8")
     return lines
+
+
+def logged_tree(log: Path, robot: str, time: float) -> list[tuple[str, str]]:
+    """What the log says robot's activation tree was at ``time`` (its last cycle before)."""
+    trees: dict[int, list[dict[str, Any]]] = {}
+    nodes: list[dict[str, Any]] = []
+    for _, record in iter_log(log):
+        if record["type"] != "record" or record["robot"] != robot or record["time"] > time:
+            continue
+        data = record["data"]
+        if data["kind"] == "cycle":
+            if isinstance(data["tree"], dict):
+                trees[data["tree"]["id"]] = data["tree"]["nodes"]
+            nodes = trees[data["tree"]["id"] if isinstance(data["tree"], dict) else data["tree"]]
+    return [(n["option"], n["state"]) for n in nodes if "option" in n]

@@ -14,7 +14,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from behaviors import explain
-from behaviors.build import DEFAULT_BEHAVIOR, BehaviorError, load_behavior
+from behaviors.build import DEFAULT_BEHAVIOR, BehaviorError, agents_file, load_behavior
 from behaviors.match import (
     MatchSpec,
     format_report,
@@ -23,6 +23,7 @@ from behaviors.match import (
     run_tournament,
 )
 from behaviors.sensors import PERCEPTION_MODES
+from behaviors.viewer import command as viewer
 from sim2d.config import ConfigError
 from sim2d.log import LogError, check_log_path
 
@@ -63,6 +64,9 @@ def parser() -> argparse.ArgumentParser:
         action="store_true",
         help="leave the robots' behaviour records out of the log",
     )
+    m.add_argument("--view", action="store_true", help="watch the match in the browser")
+    m.add_argument("--docs", metavar="DIR", help="write each team's xabslc --doc site there")
+    viewer.add_view_options(m)
     t = sub.add_parser("tournament", help="play seeded matches in parallel processes")
     _common(t)
     t.add_argument("--matches", type=int, default=4, help="number of matches (default 4)")
@@ -74,6 +78,8 @@ def parser() -> argparse.ArgumentParser:
         help="write one log with behaviour per match into this folder (seed<N>.jsonl.gz)",
     )
     explain.add_parser(sub)
+    v = sub.add_parser("view", help="show a match log in the browser (docs/viewer.md)")
+    viewer.add_arguments(v)
     return p
 
 
@@ -108,6 +114,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     ns = parser().parse_args(argv)
     # numpy's invalid-value warnings from perception's projections are not the user's business
     warnings.filterwarnings("ignore", category=RuntimeWarning, module=r"perception\.")
+    if ns.command == "view":
+        return viewer.run(ns)
     if ns.command == "explain":
         try:
             explain.run(ns, sys.stdout)
@@ -120,13 +128,15 @@ def main(argv: Sequence[str] | None = None) -> int:
         load_behavior(ns.home)
         load_behavior(ns.away)
         if ns.command == "match":
+            view = viewer.MatchView.prepare(ns, agents_file(ns.home), agents_file(ns.away))
             spec = _spec(
                 ns,
                 ns.seed,
                 video=ns.video,
-                log=ns.log,
+                log=view.log,
                 behaviour_log=not ns.no_behaviour_log,
             )
+            view.start()
             report = run_match(spec)
             print(format_report(report))
             if ns.video:
@@ -135,6 +145,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                 print(f"log written to {ns.log}")
             if ns.json:
                 print(json.dumps(report.to_dict()))
+            view.serve()
             return 0
         if ns.matches < 1 or ns.jobs < 1:
             raise ConfigError("--matches/--jobs", "must be at least 1")

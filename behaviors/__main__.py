@@ -13,8 +13,8 @@ import warnings
 from collections.abc import Sequence
 
 from behaviors.build import DEFAULT_BEHAVIOR, BehaviorError, load_behavior
+from behaviors.cli_checks import check_options, match_spec
 from behaviors.match import (
-    MatchSpec,
     format_report,
     format_tournament,
     run_match,
@@ -61,34 +61,17 @@ def parser() -> argparse.ArgumentParser:
     return p
 
 
-def _spec(ns: argparse.Namespace, seed: int, **extra: object) -> MatchSpec:
-    if ns.duration <= 0:
-        raise ConfigError("--duration", f"{ns.duration} must be positive")
-    spec = MatchSpec(
-        home=ns.home,
-        away=ns.away,
-        seed=seed,
-        duration=ns.duration,
-        halves=ns.halves,
-        perception=ns.perception,
-        radio_loss=ns.radio_loss,
-        acoustic=not ns.no_acoustic,
-        **extra,  # type: ignore[arg-type]
-    )
-    spec.config()  # validates halves, durations and the radio loss
-    return spec
-
-
 def main(argv: Sequence[str] | None = None) -> int:
     ns = parser().parse_args(argv)
     # numpy's invalid-value warnings from perception's projections are not the user's business
     warnings.filterwarnings("ignore", category=RuntimeWarning, module=r"perception\.")
     try:
-        # compile both teams first: errors stop everything before kick-off
+        # check every option and compile both teams first: errors stop everything before kick-off
+        check_options(ns)
         load_behavior(ns.home)
         load_behavior(ns.away)
         if ns.command == "match":
-            spec = _spec(ns, ns.seed, video=ns.video, log=ns.log)
+            spec = match_spec(ns, ns.seed, "--seed", video=ns.video, log=ns.log)
             report = run_match(spec)
             print(format_report(report))
             if ns.video:
@@ -98,9 +81,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             if ns.json:
                 print(json.dumps(report.to_dict()))
             return 0
-        if ns.matches < 1 or ns.jobs < 1:
-            raise ConfigError("--matches/--jobs", "must be at least 1")
-        specs = [_spec(ns, ns.first_seed + i) for i in range(ns.matches)]
+        specs = [match_spec(ns, ns.first_seed + i, "--first-seed") for i in range(ns.matches)]
         reports = run_tournament(specs, jobs=ns.jobs)
         print(format_tournament(reports))
         if ns.json:

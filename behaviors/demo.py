@@ -18,6 +18,7 @@ VIDEO = Path("out") / "demo.mp4"
 
 def main() -> int:
     warnings.filterwarnings("ignore", category=RuntimeWarning)  # numpy noise from perception
+    VIDEO.parent.mkdir(parents=True, exist_ok=True)
     spec = MatchSpec(seed=1, duration=240.0, halves=2, radio_loss=0.1, video=str(VIDEO))
     print(
         "Demo: the XABSL team of behaviors/soccer against itself, 2 x 2 minutes, seed 1 "

@@ -20,7 +20,6 @@ import time
 from collections.abc import Callable, Iterable, Sequence
 from concurrent.futures import Executor, Future, ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, field
-from pathlib import Path
 from typing import Any, TextIO
 
 from behaviors.agent import LAYERS, AgentOptions, SoccerAgent
@@ -29,6 +28,7 @@ from behaviors.stats import StatsRecorder, TeamStats
 from runtime import RuntimeEngineError
 from sim2d.config import MatchConfig, RadioConfig, RulesConfig
 from sim2d.match import Match
+from sim2d.outputs import LOG_EXTENSIONS, VIDEO_EXTENSIONS, check_output
 
 
 @dataclass(frozen=True)
@@ -129,6 +129,10 @@ def run_match(
     progress: Callable[[float], None] | None = None,
 ) -> MatchReport:
     """Play one match. Raises ``BehaviorError`` (compile errors) before kick-off."""
+    if spec.log is not None:  # checked before kick-off: a bad path must not cost the match
+        check_output(spec.log, "log", LOG_EXTENSIONS)
+    if spec.video is not None:
+        check_output(spec.video, "video", VIDEO_EXTENSIONS)
     home, away = load_behavior(spec.home), load_behavior(spec.away)
     config = spec.config()
     red, blue = config.teams
@@ -161,7 +165,6 @@ def run_match(
         from sim2d.log import parse_log
         from sim2d.render import render_log
 
-        Path(spec.video).parent.mkdir(parents=True, exist_ok=True)
         render_log(parse_log(result.log.text(), "<match>"), spec.video, None, spec.video_every)
     return MatchReport(
         spec=spec,
@@ -281,7 +284,7 @@ def format_report(report: MatchReport) -> str:
             f"{sa.localization_error * 100:.0f} cm",
             f"{sb.localization_error * 100:.0f} cm",
         ),
-        ("multi-striker time", f"{sa.multi_striker_share:.1%}", f"{sb.multi_striker_share:.1%}"),
+        ("2+ going for the ball", f"{sa.crowding_share:.1%}", f"{sb.crowding_share:.1%}"),
     ]
     lines += [f"{name:24}{x:>10}{y:>10}" for name, x, y in rows]
     total = sum(report.profile.get(k, 0.0) for k in (*LAYERS, "physics")) or 1e-9
@@ -301,7 +304,7 @@ def format_tournament(reports: Iterable[MatchReport]) -> str:
     reports = list(reports)
     header = (
         f"{'seed':>5} {'score':>7} {'poss':>6} {'shots':>7} {'passes':>7} {'loc cm':>8} "
-        f"{'multi-striker':>14}"
+        f"{'2+ at ball':>14}"
     )
     lines = [header]
     wins = draws = losses = gd = 0
@@ -315,7 +318,7 @@ def format_tournament(reports: Iterable[MatchReport]) -> str:
             f"{r.spec.seed:>5} {r.score[red]:>3}:{r.score[blue]:<3} {s.possession:>6.0%} "
             f"{s.shots:>3}/{t.shots:<3} {s.passes:>3}/{t.passes:<3} "
             f"{100 * s.localization_error:>3.0f}/{100 * t.localization_error:<4.0f}"
-            f"{s.multi_striker_share:>7.1%}/{t.multi_striker_share:<6.1%}"
+            f"{s.crowding_share:>7.1%}/{t.crowding_share:<6.1%}"
         )
     if reports:
         names = reports[0].teams
@@ -323,7 +326,16 @@ def format_tournament(reports: Iterable[MatchReport]) -> str:
         lines += [
             "",
             f"home ({names[red]}, red) against away ({names[blue]}, blue): "
-            f"{wins} wins, {draws} draws, {losses} losses, goal difference {gd:+d}",
-            "columns: home/away; poss = home possession",
+            f"{_count(wins, 'win')}, {_count(draws, 'draw')}, {_count(losses, 'loss')}, "
+            f"goal difference {gd:+d}",
+            "columns: home/away; poss = home possession; 2+ at ball = share of the time two or "
+            "more robots of a team went for the ball at once",
         ]
     return "\n".join(lines)
+
+
+def _count(number: int, noun: str) -> str:
+    """``1 win``, ``2 wins``, ``1 loss``, ``0 losses``."""
+    if number == 1:
+        return f"1 {noun}"
+    return f"{number} {noun}{'es' if noun.endswith('s') else 's'}"

@@ -7,8 +7,11 @@
   ``PASS_MIN_DISTANCE`` away, with no opponent touch in between;
 - localisation error: mean distance between each field robot's pose estimate and its true
   pose (robots in play only);
-- multi-striker share: share of playing time in which two or more robots of the team were in
-  the striker state at once.
+- crowding share: share of playing time in which two or more robots of the team went for the
+  ball at once, judged from the simulator's truth alone (the same rule for every team,
+  whatever its behaviour calls its states): a robot goes for the ball when it is within
+  ``AT_BALL_DISTANCE`` of it, or within ``CHASE_RANGE`` and closing in on it at
+  ``CHASE_SPEED`` or faster by its own movement, heading within 30 degrees of it.
 """
 
 from __future__ import annotations
@@ -19,6 +22,10 @@ from typing import Any
 
 PASS_MIN_DISTANCE = 0.5  # m between the touching robots
 KICK_SPEEDUP = 0.4  # m/s: a jump in ball speed this large after a touch is a kick
+AT_BALL_DISTANCE = 0.3  # m from the robot's centre to the ball's: at the ball
+CHASE_RANGE = 1.5  # m: farther away, walking towards the ball is not going for it
+CHASE_SPEED = 0.15  # m/s: the robot's own speed towards the ball that counts as going for it
+CHASE_AIM_COSINE = math.cos(math.radians(30.0))  # moving within 30 degrees of the ball's bearing
 
 
 @dataclass
@@ -28,8 +35,8 @@ class TeamStats:
     shots: int = 0
     passes: int = 0
     localization_error: float = 0.0  # m, mean
-    multi_striker_share: float = 0.0  # share of playing time
-    striker_time: float = 0.0  # s with at least one striker
+    crowding_share: float = 0.0  # share of playing time with 2+ robots going for the ball
+    chasing_time: float = 0.0  # s with at least one robot going for the ball
 
     def to_dict(self) -> dict[str, Any]:
         return asdict(self)
@@ -42,8 +49,8 @@ class _Tally:
     passes: int = 0
     loc_sum: float = 0.0
     loc_count: int = 0
-    multi: float = 0.0
-    striker: float = 0.0
+    crowded: float = 0.0
+    chasing: float = 0.0
 
 
 @dataclass
@@ -62,6 +69,7 @@ class StatsRecorder:
         self._touch: int | None = None  # robot index of the last touch
         self._touch_at: tuple[float, float] | None = None
         self._touch_team: str | None = None
+        self._positions: dict[str, tuple[float, float]] = {}  # robot key -> last tick's x, y
 
     def tick(self) -> None:
         m = self.match
@@ -86,24 +94,29 @@ class StatsRecorder:
             if speed > previous_speed + KICK_SPEEDUP and speed > 0.8:
                 if self._is_shot(team, previous_ball, ball):
                     self.tallies[team].shots += 1
-        strikers: dict[str, int] = {}
+        chasers: dict[str, int] = {}
         for robot in robots:
-            agent = self.agents.get(robot.key)
-            if agent is None or robot.penalized:
+            x, y, _ = robot.xya
+            before = self._positions.get(robot.key, (x, y))
+            self._positions[robot.key] = (x, y)
+            if robot.penalized:
                 continue
             team = robot.id.team
-            if agent.is_striker:
-                strikers[team] = strikers.get(team, 0) + 1
+            if _goes_for_ball((x, y), before, ball, dt):
+                chasers[team] = chasers.get(team, 0) + 1
+            agent = self.agents.get(robot.key)
+            if agent is None:
+                continue
             pose = agent.pose
             if pose is not None and robot.id.number != 1:
                 x, y, _ = robot.xya
                 tally = self.tallies[team]
                 tally.loc_sum += math.hypot(pose.x - x, pose.y - y)
                 tally.loc_count += 1
-        for team, count in strikers.items():
-            self.tallies[team].striker += dt
+        for team, count in chasers.items():
+            self.tallies[team].chasing += dt
             if count >= 2:
-                self.tallies[team].multi += dt
+                self.tallies[team].crowded += dt
 
     def _new_touch(self, touch: int, team: str, at: tuple[float, float]) -> None:
         if (
@@ -138,7 +151,23 @@ class StatsRecorder:
                 shots=t.shots,
                 passes=t.passes,
                 localization_error=t.loc_sum / t.loc_count if t.loc_count else math.nan,
-                multi_striker_share=t.multi / total,
-                striker_time=t.striker,
+                crowding_share=t.crowded / total,
+                chasing_time=t.chasing,
             )
         return out
+
+
+def _goes_for_ball(
+    at: tuple[float, float], before: tuple[float, float], ball: tuple[float, float], dt: float
+) -> bool:
+    """The robot at ``at`` (``before`` one tick earlier) is at the ball or closing in on it."""
+    dx, dy = ball[0] - at[0], ball[1] - at[1]
+    distance = math.hypot(dx, dy)
+    if distance <= AT_BALL_DISTANCE:
+        return True
+    if distance > CHASE_RANGE:
+        return False
+    mx, my = at[0] - before[0], at[1] - before[1]
+    towards = (mx * dx + my * dy) / distance
+    aimed = towards >= CHASE_AIM_COSINE * math.hypot(mx, my)
+    return aimed and towards >= CHASE_SPEED * dt

@@ -79,13 +79,13 @@ def main() -> int:
         gd += diff
         wins, losses = wins + (diff > 0), losses + (diff < 0)
         passes, chase_passes = passes + r.stats[us].passes, chase_passes + r.stats[them].passes
-        multi += r.stats[us].multi_striker_share * ns.duration
-        chase_multi += r.stats[them].multi_striker_share * ns.duration
+        multi += r.stats[us].crowding_share * ns.duration
+        chase_multi += r.stats[them].crowding_share * ns.duration
         playing += ns.duration
         print(
             f"{spec.seed:>5} {us:>6} {r.score[us]:>3}:{r.score[them]:<3} "
             f"{r.stats[us].passes:>3}/{r.stats[them].passes:<3} "
-            f"{r.stats[us].multi_striker_share:>14.2%} {r.stats[them].multi_striker_share:>15.2%}"
+            f"{r.stats[us].crowding_share:>14.2%} {r.stats[them].crowding_share:>15.2%}"
         )
     share = multi / playing if playing else 0.0
     base = chase_multi / playing if playing else 0.0

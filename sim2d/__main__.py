@@ -13,6 +13,7 @@ from pathlib import Path
 from sim2d.config import ConfigError, MatchConfig, RulesConfig
 from sim2d.log import LogError, LoggedMatch, read_log
 from sim2d.match import Match, rerun
+from sim2d.outputs import LOG_EXTENSIONS, VIDEO_EXTENSIONS, check_output
 from sim2d.render import RenderError, render_log
 from sim2d.scripted import chase_team, scripted_from_settings
 
@@ -72,6 +73,13 @@ def _play(ns: argparse.Namespace) -> int:
         rules["half_duration"] = ns.half_duration
     if ns.every < 1:
         raise ConfigError("--every", f"{ns.every} must be at least 1")
+    if ns.duration is not None and not ns.duration > 0:
+        raise ConfigError("--duration", f"{ns.duration} must be positive")
+    if ns.log:
+        check_output(ns.log, "--log", LOG_EXTENSIONS)
+    if ns.video:
+        check_output(ns.video, "--video", VIDEO_EXTENSIONS)
+    _scale(ns.scale)
     config = MatchConfig(rules=dataclasses.replace(RulesConfig(), **rules))
     controllers = chase_team(config)
     start = time.perf_counter()

@@ -19,6 +19,7 @@ Records (``"type"`` tells which):
 
 from __future__ import annotations
 
+import gzip
 import hashlib
 import json
 from collections.abc import Iterator
@@ -58,7 +59,9 @@ class MatchLog:
         return hashlib.sha256(self.text().encode()).hexdigest()
 
     def write(self, path: str | Path) -> None:
-        Path(path).write_text(self.text(), encoding="utf-8")
+        """Write the log; a name ending in ``.gz`` is gzip-compressed."""
+        data = self.text().encode("utf-8")
+        Path(path).write_bytes(gzip.compress(data, mtime=0) if str(path).endswith(".gz") else data)
 
 
 @dataclass

@@ -63,8 +63,8 @@ def test_match_command_stops_before_kickoff_on_compile_errors(
 def test_missing_folder_is_a_clear_error(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    assert main(["match", "--home", str(tmp_path / "nothing")]) == 1
-    assert "no behaviour here" in capsys.readouterr().err
+    assert main(["match", "--home", str(tmp_path / "nothing")]) == 2  # misuse
+    assert capsys.readouterr().err.startswith("error: --home: ")
 
 
 def test_symbols_the_platform_does_not_offer_stop_the_match(

@@ -7,7 +7,7 @@ import sys
 from pathlib import Path
 
 from runtime.errors import RuntimeEngineError
-from runtime.replay import compare_case, replay
+from runtime.replay import check_case, compare_case, replay
 from runtime.trace import write_trace
 
 
@@ -25,6 +25,11 @@ def main(argv: list[str] | None = None) -> int:
     )
     args = parser.parse_args(argv)
     try:
+        check_case(args.case)
+        if not (args.show or args.trace or args.compare):  # replaying alone checks the case runs
+            _, records = replay(args.case)
+            ticks = sum(1 for _ in records)
+            print(f"{args.case}: {ticks} robot ticks replayed (more: --show, --trace, --compare)")
         if args.show:
             _, records = replay(args.case)
             for record in records:

@@ -47,6 +47,7 @@ from runtime.linker import Tables
 
 HOIST_EXPR = 24  # expression nesting that moves a sub-expression into a helper function
 HOIST_STMT = 12  # decision nesting that moves a sub-tree into a helper function
+DISPATCH_CHAIN = 16  # states tested one after the other; more are split by bisection on `s`
 _KIND_ORDER = {Kind.DECIMAL: 0, Kind.BOOLEAN: 1, Kind.ENUM: 2}
 
 
@@ -143,16 +144,17 @@ class _Generator:
 
     def option_function(self, i: int, option: Option, traced: bool) -> None:
         out = self.lines
-        names = [s.name for s in option.states]
-        initial = names.index(option.initial)
+        names = {s.name: k for k, s in enumerate(option.states)}
+        initial = names[option.initial]
         head = f"def T{i}(now, cy, d):" if traced else f"def X{i}(now, cy):"
         out += [head, f"    r = R{i}", "    t = r.stamp", "    if t != cy - 1:"]
         out += ["        if t == cy:", f"            return _twice({i})", "        r.t0 = now"]
         out += [f"        r.st = {initial}", "        r.st0 = now", "    r.prev = t"]
         out += ["    r.stamp = cy", "    s = r.st"]
+        decisions = []
         for s, state in enumerate(option.states):
+            start = len(out)
             ctx = self.context(i, option, s, state, traced)
-            out.append(f"    {'if' if s == 0 else 'elif'} s == {s}:")
             if _uses_state_time([state.decision]):
                 out.append("        st_ = now - r.st0")
             coop = self.coop_of.get((i, s))
@@ -172,6 +174,9 @@ class _Generator:
                     out.append(f"            if not C{target_coop}.check():")
                     out.append(f"                n = {s}")
             out += [f"        if n != {s}:", "            r.st = s = n", "            r.st0 = now"]
+            decisions.append((s, out[start:]))
+            del out[start:]
+        out += _dispatch(decisions, "    ")
         if traced:
             params = ", ".join(f"P{i}[{k}]" for k in range(len(option.params)))
             params = f"({params},)" if option.params else "()"
@@ -180,15 +185,17 @@ class _Generator:
         if actions_present:
             if _uses_state_time([a for s in option.states for a in s.actions]):
                 out.append("    st_ = now - r.st0")
-        first = True
+        actions = []
         for s, state in enumerate(option.states):
             if not state.actions:
                 continue
+            start = len(out)
             ctx = self.context(i, option, s, state, traced)
-            out.append(f"    {'if' if first else 'elif'} s == {s}:")
-            first = False
             for action in state.actions:
                 self.action(action, ctx, "        ")
+            actions.append((s, out[start:]))
+            del out[start:]
+        out += _dispatch(actions, "    ")
 
     def context(self, i: int, option: Option, s: int, state: State, traced: bool) -> _Ctx:
         subs = tuple(
@@ -201,33 +208,33 @@ class _Generator:
         return _Ctx(i, option, state, s, self.coop_of.get((i, s)), subs, traced)
 
     @staticmethod
-    def targets(statement: Statement, names: list[str]) -> set[int]:
+    def targets(statement: Statement, names: dict[str, int]) -> set[int]:
         found, pending = set(), [statement]
         while pending:
             node = pending.pop()
             if isinstance(node, If):
                 pending += [node.then, node.otherwise]
             else:
-                found.add(names.index(node.state))
+                found.add(names[node.state])
         return found
 
     # ------------------------------------------------------------ decisions
 
-    def decision(self, statement: Statement, ctx: _Ctx, names: list[str], indent: str) -> None:
+    def decision(self, statement: Statement, ctx: _Ctx, names: dict[str, int], indent: str) -> None:
         self.statement(statement, ctx, names, indent, self.lines, "n = {}", 0)
 
     def statement(
         self,
         node: Statement,
         ctx: _Ctx,
-        names: list[str],
+        names: dict[str, int],
         indent: str,
         out: list[str],
         leaf: str,
         level: int,
     ) -> None:
         if isinstance(node, Transition):
-            out.append(indent + leaf.format(names.index(node.state)))
+            out.append(indent + leaf.format(names[node.state]))
             return
         if level >= HOIST_STMT:
             name = self.helper_name("_s")
@@ -243,7 +250,7 @@ class _Generator:
             self.statement(node.then, ctx, names, indent + "    ", out, leaf, level + 1)
             keyword, node = "elif", node.otherwise
         out.append(f"{indent}else:")
-        out.append(indent + "    " + leaf.format(names.index(node.state)))
+        out.append(indent + "    " + leaf.format(names[node.state]))
 
     def helper_name(self, prefix: str) -> str:
         self.helper_count += 1
@@ -590,3 +597,28 @@ def _uses_state_time(roots: list) -> bool:
             return True
         pending += _children(node)
     return False
+
+
+def _dispatch(cases: list[tuple[int, list[str]]], indent: str) -> list[str]:
+    """Code running the lines of the case whose number equals ``s``.
+
+    ``cases`` are (state number, lines written at an 8-space indent), ascending. Up to
+    ``DISPATCH_CHAIN`` cases are an ``if``/``elif`` chain; longer lists are halved by
+    ``if s < middle:``, so thousands of states nest only about log2(n) blocks deep (a long
+    ``elif`` chain would exhaust the Python compiler's recursion).
+    """
+    if not cases:
+        return []
+    if len(cases) <= DISPATCH_CHAIN:
+        out: list[str] = []
+        for k, (s, lines) in enumerate(cases):
+            out.append(f"{indent}{'if' if k == 0 else 'elif'} s == {s}:")
+            out += [indent + "    " + line[8:] for line in lines] or [f"{indent}    pass"]
+        return out
+    middle = len(cases) // 2
+    return [
+        f"{indent}if s < {cases[middle][0]}:",
+        *_dispatch(cases[:middle], indent + "    "),
+        f"{indent}else:",
+        *_dispatch(cases[middle:], indent + "    "),
+    ]

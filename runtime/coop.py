@@ -259,13 +259,29 @@ def message_for(states: Sequence[CoopState], cycle: int, priority: int) -> TeamM
 
 
 def check_message(message: TeamMessage, size: int) -> None:
-    """Every index of ``message`` names one of ``size`` cooperative states."""
-    for group in (message.executing, message.entering, message.in_option):
+    """A message handed to ``execute`` holds what a decoded one would: an integer priority and,
+    in each list, indices of ``size`` cooperative states, ascending, each at most once."""
+    if not isinstance(message, TeamMessage):
+        raise MessageError(
+            f"a team message is a TeamMessage or bytes, not {type(message).__name__}"
+        )
+    priority = message.priority
+    if not isinstance(priority, int) or isinstance(priority, bool):
+        raise MessageError(f"team message priority {priority!r} is not an integer")
+    for name in ("executing", "entering", "in_option"):
+        group = getattr(message, name)
+        if not isinstance(group, tuple | list):
+            raise MessageError(f"team message: {name} is not a list of indices")
+        previous = -1
         for index in group:
-            if not isinstance(index, int) or not 0 <= index < size:
+            if not isinstance(index, int) or isinstance(index, bool) or not 0 <= index < size:
                 raise MessageError(
                     f"team message names cooperative state {index!r}, but the behaviour has {size}"
                 )
+            if index <= previous:
+                problem = "twice" if index == previous else "out of ascending order"
+                raise MessageError(f"team message: {name} lists state {index} {problem}")
+            previous = index
 
 
 def process_message(states: Sequence[CoopState], message: TeamMessage) -> None:

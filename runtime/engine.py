@@ -333,6 +333,8 @@ class Engine:
                 raise RegistrationError("execute() needs `now` or an engine clock")
             now = self.clock()
         now = float(now)
+        if not math.isfinite(now):
+            raise ExecutionError(f"execute(): the time must be a finite number of ms, not {now}")
         coop = self._coop
         if coop or messages:
             received = [m if isinstance(m, TeamMessage) else self.decode(m) for m in messages]

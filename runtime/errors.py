@@ -39,3 +39,7 @@ class ExecutionError(RuntimeEngineError):
 
 class MessageError(RuntimeEngineError):
     """A team message that is malformed or does not belong to this behaviour."""
+
+
+class FileError(LoadError):
+    """A file that cannot be read: missing, not a regular file, or larger than its limit."""

@@ -13,9 +13,9 @@ import os
 import re
 from collections.abc import Callable
 from dataclasses import dataclass
-from pathlib import Path
 
 from runtime.errors import CodeError
+from runtime.files import MAX_CODE_BYTES, read_bounded
 from runtime.graph import (
     BOOLEAN,
     DECIMAL,
@@ -89,8 +89,8 @@ def read_code(text: str | bytes, source: str = "<code>", max_depth: int = MAX_DE
 
 
 def read_file(path: str | os.PathLike[str], max_depth: int = MAX_DEPTH) -> Graph:
-    """Read a .dat file."""
-    return read_code(Path(path).read_bytes(), str(path), max_depth)
+    """Read a .dat file (a regular file of at most ``MAX_CODE_BYTES``, else FileError)."""
+    return read_code(read_bounded(path, MAX_CODE_BYTES), os.fspath(path), max_depth)
 
 
 class _Reader:
@@ -174,10 +174,12 @@ class _Reader:
             type_, name, line = self.typed("an internal symbol")
             internals.append(Declaration(type_, name, line))
         options: list[Option] = []
+        option_names: set[str] = set()
         for _ in range(self.count("the number of options")):
             name, line = self.name("an option name")
-            if any(o.name == name for o in options):
+            if name in option_names:
                 raise self.fail(f"option {name} is declared twice")
+            option_names.add(name)
             params = []
             for _ in range(self.count(f"the number of parameters of option {name}")):
                 type_, pname, pline = self.typed(f"a parameter of option {name}")
@@ -186,15 +188,17 @@ class _Reader:
         for option in options:
             self.option_body(option)
         agents: list[AgentDecl] = []
+        agent_names: set[str] = set()
         count = self.count("the number of agents")
         if count == 0:
             raise self.fail("the code declares no agent")
         for _ in range(count):
             name, line = self.name("an agent name")
-            if any(a.name == name for a in agents):
+            if name in agent_names:
                 raise self.fail(f"agent {name} is declared twice")
+            agent_names.add(name)
             root, _ = self.name(f"the root option of agent {name}")
-            if not any(o.name == root for o in options):
+            if root not in option_names:
                 raise self.fail(f"agent {name} names unknown option {root}")
             agents.append(AgentDecl(name, root, line))
         if self.pos < len(self.tokens):
@@ -206,10 +210,12 @@ class _Reader:
         size = self.count(f"the number of states of option {option.name}")
         if size == 0:
             raise self.fail(f"option {option.name} has no states")
+        names: set[str] = set()
         for _ in range(size):
             name, line = self.name(f"a state name of option {option.name}")
-            if option.state(name) is not None:
+            if name in names:
                 raise self.fail(f"state {name} appears twice in option {option.name}")
+            names.add(name)
             marker, _ = self.next(f"the cooperation marker of state {name}")
             number = 0
             if marker in ("c", "s"):
@@ -218,7 +224,7 @@ class _Reader:
                 raise self.fail(f"expected n, c or s after state {name}")
             option.states.append(State(name, marker, number, line))
         option.initial, _ = self.name(f"the initial state of option {option.name}")
-        if option.state(option.initial) is None:
+        if option.initial not in names:
             raise self.fail(f"initial state {option.initial} is not a state of {option.name}")
         for state in option.states:
             where = f"state {state.name} of option {option.name}"
@@ -229,15 +235,15 @@ class _Reader:
             for _ in range(self.count(f"the number of actions of {where}")):
                 state.actions.append(self.action(where))
             state.decision = self.tree(_STATEMENT)
-            self.check_targets(option, state)
+            self.check_targets(option, state, names)
 
-    def check_targets(self, option: Option, state: State) -> None:
+    def check_targets(self, option: Option, state: State, names: set[str]) -> None:
         pending: list[Statement] = [state.decision]
         while pending:
             node = pending.pop()
             if isinstance(node, If):
                 pending += [node.then, node.otherwise]
-            elif option.state(node.state) is None:
+            elif node.state not in names:
                 raise CodeError(
                     self.source,
                     node.line,

@@ -17,15 +17,19 @@ from typing import Any
 from runtime.coop import TeamMessage
 from runtime.declarations import Declarations, InputDecl, load_declarations
 from runtime.engine import Engine
-from runtime.errors import LoadError
+from runtime.errors import FileError, LoadError
+from runtime.files import MAX_SCENARIO_BYTES, read_bounded
 from runtime.graph import Kind, Type
 from runtime.host import Host
 from runtime.reader import read_file
-from runtime.trace import TickRecord, trace_header
+from runtime.trace import TickRecord, trace_header, trace_lines
+
+MAX_TEAM_SIZE = 64  # robots of one replayed team
+MAX_TIME_MS = 1e15  # |tick time| in ms; about 30,000 years
 
 
 class ScenarioError(LoadError):
-    """A scenario.json that does not describe a run; names the field."""
+    """A scenario.json or trace.jsonl that does not describe a run; names the field."""
 
 
 @dataclass
@@ -38,10 +42,7 @@ class Scenario:
 
     @classmethod
     def read(cls, path: Path) -> Scenario:
-        try:
-            data = json.loads(path.read_text(encoding="utf-8"))
-        except (OSError, ValueError) as error:
-            raise ScenarioError(f"{path}: {error}") from None
+        data = _load_json(path, read_bounded(path, MAX_SCENARIO_BYTES))
         if not isinstance(data, dict):
             raise ScenarioError(f"{path}: expected a JSON object")
 
@@ -52,19 +53,34 @@ class Scenario:
             return value
 
         size = field("team_size", int, 1)
-        if size < 1:
-            raise ScenarioError(f"{path}: field 'team_size' must be at least 1")
+        if not 1 <= size <= MAX_TEAM_SIZE:
+            raise ScenarioError(f"{path}: field 'team_size' must be 1 to {MAX_TEAM_SIZE}")
         priorities = field("priorities", list, list(range(1, size + 1)))
         if len(priorities) != size or not all(isinstance(p, int) for p in priorities):
             raise ScenarioError(f"{path}: field 'priorities' must list {size} integers")
         ticks = field("ticks", list, [])
         for index, tick in enumerate(ticks):
-            if not isinstance(tick, dict) or not isinstance(tick.get("time"), int | float):
+            time = tick.get("time") if isinstance(tick, dict) else None
+            if not isinstance(time, int | float) or isinstance(time, bool):
                 raise ScenarioError(f"{path}: ticks[{index}] needs a numeric 'time'")
+            if not math.isfinite(time) or abs(time) > MAX_TIME_MS:
+                raise ScenarioError(f"{path}: ticks[{index}].time {time} is out of range")
         agent = data.get("agent")
         if agent is not None and not isinstance(agent, str):
             raise ScenarioError(f"{path}: field 'agent' must be a string")
         return cls(size, field("synchronization_ticks", int, 0), priorities, agent, ticks)
+
+
+def _load_json(path: Path, data: bytes) -> Any:
+    """One JSON document; ScenarioError for text that is not JSON or nests too deeply."""
+    try:
+        return json.loads(data.decode("utf-8"))
+    except UnicodeDecodeError as error:
+        raise ScenarioError(f"{path}: not UTF-8 text (byte {error.start})") from None
+    except json.JSONDecodeError as error:
+        raise ScenarioError(f"{path}:{error.lineno}:{error.colno}: {error.msg}") from None
+    except RecursionError:
+        raise ScenarioError(f"{path}: the JSON nests too deeply") from None
 
 
 class _Table:
@@ -118,6 +134,19 @@ def _host(decls: Declarations, code_enums: dict[str, list[str]]) -> tuple[Host, 
     return host, tables
 
 
+CASE_FILES = ("scenario.json", "expected.dat", "agents.xabsl")
+
+
+def check_case(case: Path) -> None:
+    """FileError unless ``case`` is a folder holding the files of a run case."""
+    if not case.is_dir():
+        what = "is not a folder" if case.exists() else "does not exist"
+        raise FileError(f"{case}: {what} (a run case folder holds {', '.join(CASE_FILES)})")
+    missing = [name for name in CASE_FILES if not (case / name).exists()]
+    if missing:
+        raise FileError(f"{case}: not a run case, {', '.join(missing)} missing")
+
+
 def declared_host(agents_file: Path | str) -> Host:
     """A host registering everything ``agents_file`` declares: inputs at their defaults,
     engine-held outputs and basic behaviours that do nothing."""
@@ -131,6 +160,7 @@ def _ignore(*args: Any) -> None:
 def replay(case: Path | str) -> tuple[dict, Iterator[TickRecord]]:
     """Header and tick records of a run case, produced lazily tick by tick."""
     case = Path(case)
+    check_case(case)
     scenario = Scenario.read(case / "scenario.json")
     code = read_file(case / "expected.dat")
     decls = load_declarations(case / "agents.xabsl")
@@ -223,14 +253,19 @@ def first_difference(expected: Any, actual: Any, path: str = "") -> str | None:
     return f"{path}: expected {expected!r}, got {actual!r}".lstrip(".")
 
 
+def _without_name(header: dict) -> dict:
+    return {key: value for key, value in header.items() if key != "case"}
+
+
 def compare_case(case: Path | str) -> list[str]:
     """Replay a case and compare it with its ``trace.jsonl``; the mismatches, first per line."""
     case = Path(case)
+    trace = case / "trace.jsonl"
+    expected = [data for _, data in trace_lines(trace)]
     header, records = replay(case)
-    lines = (case / "trace.jsonl").read_text(encoding="utf-8").splitlines()
-    expected = [json.loads(line) for line in lines if line.strip()]
     problems = []
-    difference = first_difference(expected[0], header)
+    # a copied case folder is the same case: the name in the header is only a label
+    difference = first_difference(_without_name(expected[0]), _without_name(header))
     if difference:
         problems.append(f"header: {difference}")
     produced = 0

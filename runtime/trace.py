@@ -12,6 +12,9 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from runtime.errors import LoadError
+from runtime.files import MAX_TRACE_BYTES, read_bounded
+
 Value = float | bool | str
 
 
@@ -242,22 +245,42 @@ def write_trace(path: Path | str, header: dict, records: Iterable[TickRecord]) -
             out.write(json.dumps(record.to_json()) + "\n")
 
 
+class TraceError(LoadError, ValueError):
+    """A trace file that cannot be read: names the file and line."""
+
+
+def trace_lines(path: Path | str) -> list[tuple[int, dict]]:
+    """The JSON objects of a trace file with their line numbers, the header first; TraceError
+    for a file that is not one (too large, not UTF-8, a line that is not a JSON object)."""
+    try:
+        text = read_bounded(path, MAX_TRACE_BYTES).decode("utf-8")
+    except UnicodeDecodeError as error:
+        raise TraceError(f"{path}: not UTF-8 text (byte {error.start})") from None
+    lines = []
+    for number, line in enumerate(text.splitlines(), start=1):
+        if not line.strip():
+            continue
+        try:
+            data = json.loads(line)
+        except json.JSONDecodeError as error:
+            raise TraceError(f"{path}:{number}:{error.colno}: not JSON ({error.msg})") from None
+        except RecursionError:
+            raise TraceError(f"{path}:{number}: the JSON nests too deeply") from None
+        if not isinstance(data, dict):
+            raise TraceError(f"{path}:{number}: not a trace line (expected a JSON object)")
+        lines.append((number, data))
+    if not lines or lines[0][1].get("type") != "header":
+        raise TraceError(f"{path}: no header line")
+    return lines
+
+
 def read_trace(path: Path | str) -> tuple[dict, list[TickRecord]]:
     """Read a trace file back: its header and its tick records."""
-    header: dict | None = None
+    (_, header), *ticks = trace_lines(path)
     records = []
-    with open(path, encoding="utf-8") as lines:
-        for number, line in enumerate(lines, start=1):
-            if not line.strip():
-                continue
-            try:
-                data = json.loads(line)
-                if data.get("type") == "header":
-                    header = data
-                else:
-                    records.append(TickRecord.from_json(data))
-            except (ValueError, KeyError, TypeError, AttributeError) as error:
-                raise ValueError(f"{path}:{number}: not a trace line ({error})") from None
-    if header is None:
-        raise ValueError(f"{path}: no header line")
+    for number, data in ticks:
+        try:
+            records.append(TickRecord.from_json(data))
+        except (ValueError, KeyError, TypeError, AttributeError) as error:
+            raise TraceError(f"{path}:{number}: not a trace line ({error})") from None
     return header, records

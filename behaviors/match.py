@@ -24,8 +24,10 @@ from typing import Any, TextIO
 
 from behaviors.agent import LAYERS, AgentOptions, SoccerAgent
 from behaviors.build import DEFAULT_BEHAVIOR, Behavior, BehaviorError, load_behavior
+from behaviors.platform_check import platform_problems
 from behaviors.stats import StatsRecorder, TeamStats
 from runtime import RuntimeEngineError
+from runtime.errors import MissingRegistrations
 from sim2d.config import MatchConfig, RadioConfig, RulesConfig
 from sim2d.match import Match
 from sim2d.outputs import LOG_EXTENSIONS, VIDEO_EXTENSIONS, check_output
@@ -118,7 +120,9 @@ def build_agents(
                     seed=agent_seed,
                     match_seed=seed,
                 )
-            except RuntimeEngineError as exc:  # symbols the soccer platform does not offer
+            except MissingRegistrations as exc:  # symbols the soccer platform does not offer
+                raise BehaviorError(platform_problems(exc, behaviors[team].agents_file)) from None
+            except RuntimeEngineError as exc:
                 where = behaviors[team].agents_file
                 raise BehaviorError(f"{where}: cannot run on the soccer platform: {exc}") from None
     return agents

@@ -107,7 +107,7 @@ class Engine:
         tables = link_tables(graph, self.host)
         generated = generate(graph, self.host, tables)
         if tables.problems:
-            raise MissingRegistrations(list(tables.problems.values()))
+            raise MissingRegistrations(list(tables.problems.values()), list(tables.problems))
         check_loops(graph)
         self.graph, self._tables, self._gen = graph, tables, generated
         ns = self._namespace(graph, tables, generated)

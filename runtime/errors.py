@@ -21,10 +21,15 @@ class LoadError(RuntimeEngineError):
 
 
 class MissingRegistrations(LoadError):
-    """Every name the code uses that the host has not registered (or registered differently)."""
+    """Every name the code uses that the host has not registered (or registered differently).
 
-    def __init__(self, problems: list[str]) -> None:
+    ``names`` pairs each problem with what it is about: (``"input"``, ``"ball.height"``); the
+    kinds are input, output, behavior, enum, element, option, param and type.
+    """
+
+    def __init__(self, problems: list[str], names: list[tuple[str, str]] | None = None) -> None:
         self.problems = problems
+        self.names = names or []
         lines = "\n".join(f"  - {p}" for p in problems)
         super().__init__(f"{len(problems)} registration problem(s):\n{lines}")
 

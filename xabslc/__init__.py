@@ -10,7 +10,7 @@ import os
 import sys
 from dataclasses import dataclass, field
 
-from .diagnostics import Diagnostic, Reporter
+from .diagnostics import Diagnostic, Reporter, TooManyErrors
 from .model import Program
 
 __all__ = ["CompileResult", "Diagnostic", "compile_file", "write_atomically"]
@@ -58,8 +58,11 @@ def compile_file(
     # Long `a + b + ...` chains are checked by recursion (pure Python frames, cheap in 3.11).
     limit = sys.getrecursionlimit()
     sys.setrecursionlimit(max(limit, _RECURSION_LIMIT))
+    reporter = Reporter()
     try:
-        return _compile(os.fspath(path), write, lint)
+        return _compile(os.fspath(path), write, lint, reporter)
+    except TooManyErrors:
+        return CompileResult(None, None, reporter.diagnostics)
     except RecursionError:
         return _too_deep(os.fspath(path))
     finally:
@@ -68,13 +71,15 @@ def compile_file(
             gc.enable()
 
 
-def _compile(agents: str, write: str | os.PathLike[str] | None, lint: bool) -> CompileResult:
+def _compile(
+    agents: str, write: str | os.PathLike[str] | None, lint: bool, reporter: Reporter
+) -> CompileResult:
     from .checker import check
     from .codegen import generate
+    from .limits import check_limits
     from .lint import check_activation, lint_program
     from .sources import load
 
-    reporter = Reporter()
     files = load(agents, reporter)
     if reporter.errors:  # still check what parsed, leaving out errors about unknown names
         check(files, reporter, agents, complete=False)
@@ -82,6 +87,8 @@ def _compile(agents: str, write: str | os.PathLike[str] | None, lint: bool) -> C
     program = check(files, reporter, agents)
     if not reporter.errors:
         check_activation(program, reporter)
+    if not reporter.errors:
+        check_limits(program, reporter)
     if reporter.errors:  # warnings about a broken program would only be noise
         return CompileResult(None, program, reporter.diagnostics)
     if lint:

@@ -156,10 +156,14 @@ class OptionChecker:
                 return m.Transition(self.state, self.c.span(t.pos), stay=True)
             name = t.target.text
             if name not in self.state_names:
+                hint = did_you_mean(name, self.state_names)
+                if name in self.c.program.options:
+                    hint = (
+                        f"`{name}` is an option: `goto` names a state of this option; an option "
+                        f"is called in a state's action block: `action {{ {name}(); }}`"
+                    )
                 self.c.name_error(
-                    f"no state `{name}` in option `{self.option.name}`",
-                    t.target,
-                    did_you_mean(name, self.state_names),
+                    f"no state `{name}` in option `{self.option.name}`", t.target, hint
                 )
                 return None
             return m.Transition(name, self.c.span(t.target.pos))

@@ -181,15 +181,14 @@ class Checker:
         if name in self.program.enumerations:
             self.name_error(f"enumeration `{name}` is defined more than once", decl.name)
             return
-        full: list[str] = []
-        lookup: dict[str, str] = {}
+        lookup: dict[str, str] = {}  # short and full name -> full name
         for value in decl.values:
             f = f"{name}.{value.text}"
-            if f in full:
+            if value.text in lookup:
                 self.name_error(f"value `{value.text}` is defined more than once", value)
                 continue
-            full.append(f)
             lookup[value.text] = f
+        full = list(lookup.values())
         for f in full:
             lookup[f] = f
         self.values[name] = lookup

@@ -74,6 +74,13 @@ def _run(argv: list[str] | None) -> int:
     from . import compile_file
     from .diagnostics import render_all, to_json
 
+    if os.path.isdir(args.agents):
+        print(
+            f"xabslc: error: {args.agents} is a folder; give its agents file "
+            f"(e.g. {os.path.join(args.agents, 'agents.xabsl')})",
+            file=sys.stderr,
+        )
+        return 2
     if not os.path.isfile(args.agents):
         print(f"xabslc: error: no such file: {args.agents}", file=sys.stderr)
         return 2
@@ -107,11 +114,15 @@ def _doc(model: object, folder: str) -> int:
 
     try:
         from .docs import write_site
+        from .docs.site import DocsError
     except ImportError as err:
         print(f"xabslc: error: documentation generator unavailable ({err})", file=sys.stderr)
         return 2
     try:
         write_site(model, Path(folder))
+    except DocsError as err:  # a folder the site may not be written into: misuse
+        print(f"xabslc: error: {err}", file=sys.stderr)
+        return 2
     except OSError as err:
         print(
             f"xabslc: error: cannot write the documentation into {folder}: {err}", file=sys.stderr

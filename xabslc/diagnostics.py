@@ -73,11 +73,20 @@ def did_you_mean(name: str, candidates: Iterable[str]) -> str | None:
     return f"did you mean `{found[0]}`?" if found else None
 
 
+MAX_ERRORS = 100  # a compilation stops at this many errors
+
+
+class TooManyErrors(Exception):
+    """Raised by :class:`Reporter` at its ``MAX_ERRORS``-th error to stop the compilation."""
+
+
 class Reporter:
-    """Collects diagnostics, attaching the source line each one points at."""
+    """Collects diagnostics, attaching the source line each one points at; stops the
+    compilation (:class:`TooManyErrors`) at the ``MAX_ERRORS``-th error."""
 
     def __init__(self) -> None:
         self.diagnostics: list[Diagnostic] = []
+        self.error_count = 0
         self._texts: dict[str, str] = {}
         self._lines: dict[str, list[str]] = {}
         self._tables: dict[str, LineTable] = {}
@@ -109,6 +118,10 @@ class Reporter:
         self.diagnostics.append(
             Diagnostic(severity, message, file, line, column, hint, source, length)
         )
+        if severity == "error":
+            self.error_count += 1
+            if self.error_count >= MAX_ERRORS:
+                raise TooManyErrors(f"stopped after {MAX_ERRORS} errors")
 
     def lines(self, file: str) -> LineTable:
         """The offset-to-line table of a source file."""
@@ -146,4 +159,4 @@ class Reporter:
 
     @property
     def errors(self) -> int:
-        return sum(d.is_error for d in self.diagnostics)
+        return self.error_count

@@ -33,7 +33,8 @@ def callback(
     helpers whose lists are spliced in; a helper rule's value is its list of children; an
     ``?rule`` with one child left is that child.
     """
-    target = list if helper else getattr(build, method)
+    # a helper's list is its (fresh) children: kept, not copied, so repetitions stay linear
+    target = _same if helper else getattr(build, method)
     if expand1:
         inner = target
 
@@ -61,6 +62,10 @@ def callback(
         return target(out)
 
     return shaped
+
+
+def _same(children: list) -> list:
+    return children
 
 
 def drive(t: Tables, tokens: list[Tok], start: str = "file") -> object:

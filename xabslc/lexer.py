@@ -101,12 +101,12 @@ def tokenize(text: str) -> list[Tok]:
     """All tokens of ``text`` (comments dropped, doc and initial comments kept)."""
     tokens: list[Tok] = []
     append = tokens.append
-    find, starts = text.find, text.startswith
+    starts = text.startswith
     fixed = _FIXED.get
-    pos = 0
-    for value in _TOKEN.findall(text):
-        # the match is blanks then `value`, so `value` first occurs right after the blanks
-        pos = find(value, pos)
+    # matched one at a time: a lexical error stops the work where it is
+    for match in _TOKEN.finditer(text):
+        value = match.group(1)
+        pos = match.start(1)
         kind = fixed(value)
         first = value[:1]
         if kind is not None:
@@ -119,7 +119,6 @@ def tokenize(text: str) -> list[Tok]:
             append(("NUMBER", value, pos))
         elif value:
             _other(value, pos, text, tokens)
-        pos += len(value)
     return tokens
 
 

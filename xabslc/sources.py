@@ -6,7 +6,9 @@ so one file reached through two spellings is read twice, as the original does.
 
 from __future__ import annotations
 
+import errno
 import os
+import stat
 
 from . import syntax as s
 from .diagnostics import Reporter
@@ -14,12 +16,26 @@ from .lexer import LexError, tokenize
 from .parser import SyntaxError_, leading_includes, parse_tokens
 
 EXTENSIONS = (".xabsl", ".yabsl")
+MAX_SOURCE_BYTES = 16 * 2**20  # one source file
 
 
 def read_text(path: str) -> str:
-    """Source bytes as text: latin-1 keeps every byte, so illegal ones reach the lexer."""
+    """Source bytes as text: latin-1 keeps every byte, so illegal ones reach the lexer.
+
+    Only a regular file of at most ``MAX_SOURCE_BYTES`` is read (a FIFO would block, a device
+    never ends); anything else is an OSError naming the reason.
+    """
+    info = os.stat(path)
+    if not stat.S_ISREG(info.st_mode):
+        kind = "a folder" if stat.S_ISDIR(info.st_mode) else "not a regular file"
+        raise OSError(errno.EINVAL, f"it is {kind}")
+    if info.st_size > MAX_SOURCE_BYTES:
+        raise OSError(errno.EFBIG, f"it is larger than {MAX_SOURCE_BYTES // 2**20} MB")
     with open(path, "rb") as f:
-        return f.read().decode("latin-1")
+        data = f.read(MAX_SOURCE_BYTES + 1)
+    if len(data) > MAX_SOURCE_BYTES:
+        raise OSError(errno.EFBIG, f"it is larger than {MAX_SOURCE_BYTES // 2**20} MB")
+    return data.decode("latin-1")
 
 
 def load(agents_path: str, reporter: Reporter) -> list[s.File]:

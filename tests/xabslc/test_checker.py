@@ -146,7 +146,7 @@ def test_namespace_mixing_kinds(tmp_path: Path) -> None:
     assert any("mixes symbols and basic behaviours" in m for m in errors(result))
 
 
-def test_long_chains_compile(tmp_path: Path) -> None:
+def test_chains_longer_than_the_engine_reads_are_too_deep(tmp_path: Path) -> None:
     long_sum = " + ".join(["counter"] * 3000)
     chain = "\n".join(f"else if (counter > {i}) goto s;" for i in range(2000))
     main = (
@@ -154,13 +154,14 @@ def test_long_chains_compile(tmp_path: Path) -> None:
         f"    decision {{ {chain} else stay; }}\n"
         f"    action {{ head.pan = {long_sum}; }}\n  }}\n}}\n"
     )
-    assert with_main(tmp_path, main).ok
+    result = with_main(tmp_path, main)
+    assert [(d.line, "too deep" in d.message) for d in result.errors] == [(2, True), (2004, True)]
 
 
 def test_absurdly_deep_expression_is_a_clean_error(tmp_path: Path) -> None:
     deep = "- " * 30000 + "1"
     result = with_main(tmp_path, state_program(f"head.pan = {deep};"))
-    assert result.ok or "nested too deeply" in result.errors[0].message
+    assert "too deep" in result.errors[0].message
 
 
 def test_files_that_parse_are_checked_beside_a_syntax_error(tmp_path: Path) -> None:

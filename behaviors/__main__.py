@@ -40,6 +40,7 @@ def _common(p: argparse.ArgumentParser) -> None:
     p.add_argument("--radio-loss", type=float, default=0.0, help="message loss 0..1 (default 0)")
     p.add_argument("--no-acoustic", action="store_true", help="no acoustic robot detection")
     p.add_argument("--json", action="store_true", help="also print the report as JSON")
+    p.add_argument("-q", "--quiet", action="store_true", help="no progress on standard error")
 
 
 def parser() -> argparse.ArgumentParser:
@@ -72,7 +73,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         load_behavior(ns.away)
         if ns.command == "match":
             spec = match_spec(ns, ns.seed, "--seed", video=ns.video, log=ns.log)
-            report = run_match(spec)
+            report = run_match(spec, out=None if ns.quiet else sys.stderr)
             print(format_report(report))
             if ns.video:
                 print(f"video written to {ns.video}")
@@ -82,7 +83,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                 print(json.dumps(report.to_dict()))
             return 0
         specs = [match_spec(ns, ns.first_seed + i, "--first-seed") for i in range(ns.matches)]
-        reports = run_tournament(specs, jobs=ns.jobs)
+        reports = run_tournament(specs, jobs=ns.jobs, out=None if ns.quiet else sys.stderr)
         print(format_tournament(reports))
         if ns.json:
             print(json.dumps([r.to_dict() for r in reports]))

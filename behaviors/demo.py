@@ -25,8 +25,7 @@ def main() -> int:
         "(red kicks off and attacks towards +x first) ...",
         flush=True,
     )
-    report = run_match(spec, progress=lambda t: print(f"  {t:5.0f} s simulated", end="\r"))
-    print(" " * 30, end="\r")
+    report = run_match(spec, out=sys.stderr)
     print(format_report(report))
     print(f"\nvideo written to {VIDEO} (labels under the robots: the role each one plays)")
     return 0

@@ -25,12 +25,15 @@ from typing import Any, TextIO
 from behaviors.agent import LAYERS, AgentOptions, SoccerAgent
 from behaviors.build import DEFAULT_BEHAVIOR, Behavior, BehaviorError, load_behavior
 from behaviors.platform_check import platform_problems
+from behaviors.progress import Progress
 from behaviors.stats import StatsRecorder, TeamStats
 from runtime import RuntimeEngineError
 from runtime.errors import MissingRegistrations
 from sim2d.config import MatchConfig, RadioConfig, RulesConfig
 from sim2d.match import Match
 from sim2d.outputs import LOG_EXTENSIONS, VIDEO_EXTENSIONS, check_output
+
+PROGRESS_EVERY = 1.0  # s of simulated time between progress updates
 
 
 @dataclass(frozen=True)
@@ -128,11 +131,11 @@ def build_agents(
     return agents
 
 
-def run_match(
-    spec: MatchSpec,
-    progress: Callable[[float], None] | None = None,
-) -> MatchReport:
-    """Play one match. Raises ``BehaviorError`` (compile errors) before kick-off."""
+def run_match(spec: MatchSpec, out: TextIO | None = None) -> MatchReport:
+    """Play one match, showing its progress on ``out`` (none by default).
+
+    Raises ``BehaviorError`` (compile errors) and ``ConfigError`` (output paths) before
+    kick-off."""
     if spec.log is not None:  # checked before kick-off: a bad path must not cost the match
         check_output(spec.log, "log", LOG_EXTENSIONS)
     if spec.video is not None:
@@ -151,12 +154,16 @@ def run_match(
     recorder = StatsRecorder(match, agents)
     wall0, cpu0 = time.perf_counter(), time.process_time()
     last_report = 0.0
-    while not match.finished:
-        match.step()
-        recorder.tick()
-        if progress is not None and match.time - last_report >= 5.0:
-            last_report = match.time
-            progress(match.time)
+    half = config.rules.half_duration
+    with Progress(spec.duration, "s played", "match", out) as progress:
+        while not match.finished:
+            match.step()
+            recorder.tick()
+            if out is not None and match.time - last_report >= PROGRESS_EVERY:
+                last_report = match.time
+                played = (match.game.half - 1) * half + match.game.half_played
+                progress.update(played, f"{match.time:.0f} s simulated")
+        progress.update(spec.duration, f"{match.time:.0f} s simulated")
     result = match.result()
     wall, cpu = time.perf_counter() - wall0, time.process_time() - cpu0
     profile = {layer: sum(a.profile[layer] for a in agents.values()) for layer in LAYERS}
@@ -206,60 +213,34 @@ def run_tournament(
     executor: Executor | None = None,
     out: TextIO | None = sys.stderr,
 ) -> list[MatchReport]:
-    """Play ``specs`` on ``executor`` (default: ``jobs`` processes) with a progress bar on
-    ``out``; the reports come back in the order of ``specs``."""
+    """Play ``specs`` on ``executor`` (default: ``jobs`` processes) with their progress on
+    ``out`` (None: silent); the reports come back in the order of ``specs``."""
     own = executor is None
     if executor is None:
         executor = InlineExecutor() if jobs <= 1 else ProcessPoolExecutor(max_workers=jobs)
     try:
         reports: list[MatchReport | None] = [None] * len(specs)
-        bar = ProgressBar(len(specs), out)
-        if isinstance(executor, InlineExecutor):  # one after the other, the bar moving on
-            for i, spec in enumerate(specs):
-                reports[i] = executor.submit(run_match, spec).result()
-                bar.advance()
-        else:
-            futures = {executor.submit(run_match, spec): i for i, spec in enumerate(specs)}
-            for future in as_completed(futures):
-                reports[futures[future]] = future.result()
-                bar.advance()
-        bar.close()
+        simulated = 0.0
+        with Progress(len(specs), "matches", "tournament", out) as progress:
+
+            def done(index: int, report: MatchReport) -> None:
+                nonlocal simulated
+                reports[index] = report
+                simulated += report.simulated
+                finished = sum(r is not None for r in reports)
+                progress.update(finished, f"{simulated:.0f} s simulated")
+
+            if isinstance(executor, InlineExecutor):  # one after the other, the bar moving on
+                for i, spec in enumerate(specs):
+                    done(i, executor.submit(run_match, spec).result())
+            else:
+                futures = {executor.submit(run_match, spec): i for i, spec in enumerate(specs)}
+                for future in as_completed(futures):
+                    done(futures[future], future.result())
     finally:
         if own:
             executor.shutdown(wait=True, cancel_futures=True)
     return [r for r in reports if r is not None]
-
-
-@dataclass
-class ProgressBar:
-    total: int
-    out: TextIO | None
-    done: int = 0
-    started: float = field(default_factory=time.perf_counter)
-
-    def __post_init__(self) -> None:
-        self._draw()
-
-    def advance(self) -> None:
-        self.done += 1
-        self._draw()
-
-    def _draw(self) -> None:
-        if self.out is None:
-            return
-        width = 30
-        filled = width * self.done // max(self.total, 1)
-        elapsed = time.perf_counter() - self.started
-        self.out.write(
-            f"\r[{'#' * filled}{'.' * (width - filled)}] {self.done}/{self.total} matches"
-            f"  {elapsed:5.0f} s"
-        )
-        self.out.flush()
-
-    def close(self) -> None:
-        if self.out is not None:
-            self.out.write("\n")
-            self.out.flush()
 
 
 # -- text -----------------------------------------------------------------------------------

@@ -62,7 +62,7 @@ def main() -> int:
     for mode, duration in (("geometric", ns.geometric), ("image", ns.image)):
         spec = MatchSpec(seed=ns.seed, duration=duration, perception=mode)
         base_sim, base_cpu = scripted_baseline(spec)
-        report = run_match(spec)
+        report = run_match(spec, out=sys.stderr)
         rows.append((mode, duration, report, base_sim / base_cpu))
         print(f"{mode}: {report.simulated:.0f} s simulated in {report.cpu:.0f} s", flush=True)
 

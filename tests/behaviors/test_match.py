@@ -78,4 +78,4 @@ def test_inline_executor_hands_errors_back_through_the_future() -> None:
 
 def test_bad_option_values_are_errors_without_traceback(capsys: pytest.CaptureFixture) -> None:
     assert main(["match", "--radio-loss", "1.5"]) == 2
-    assert "radio.loss" in capsys.readouterr().err
+    assert capsys.readouterr().err.startswith("error: --radio-loss: 1.5 is outside")

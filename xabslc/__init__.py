@@ -11,7 +11,7 @@ import sys
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
-from .diagnostics import Diagnostic, Reporter
+from .diagnostics import Diagnostic, Reporter, TooManyErrors
 from .model import Program
 from .syntax import File
 
@@ -69,8 +69,11 @@ def compile_file(
     # Long `a + b + ...` chains are checked by recursion (pure Python frames, cheap in 3.11).
     limit = sys.getrecursionlimit()
     sys.setrecursionlimit(max(limit, _RECURSION_LIMIT))
+    reporter = Reporter()
     try:
-        return _compile(os.fspath(path), write, lint, session, code or write is not None)
+        return _compile(os.fspath(path), write, lint, reporter, session, code or write is not None)
+    except TooManyErrors:
+        return CompileResult(None, None, reporter.diagnostics)
     except RecursionError:
         return _too_deep(os.fspath(path))
     finally:
@@ -83,17 +86,18 @@ def _compile(
     agents: str,
     write: str | os.PathLike[str] | None,
     lint: bool,
+    reporter: Reporter,
     session: Session | None,
     code: bool,
 ) -> CompileResult:
     from .checker import check
     from .codegen import generate
+    from .limits import check_limits
     from .lint import check_activation, lint_program
     from .platform import mark_platform
     from .session import Session
     from .sources import load
 
-    reporter = Reporter()
     session = session or Session()
     memo = session.bodies
     files = load(agents, reporter, session.read, session.parses)
@@ -105,6 +109,8 @@ def _compile(
     mark_platform(program, agents, reporter.texts)
     if not reporter.errors:
         check_activation(program, reporter)
+    if not reporter.errors:
+        check_limits(program, reporter)
     if reporter.errors:  # warnings about a broken program would only be noise
         return CompileResult(None, program, reporter.diagnostics)
     if lint:

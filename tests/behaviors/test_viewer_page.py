@@ -3,13 +3,13 @@ panels, follow a doc link, search. Headless chromium driven by Playwright."""
 
 from __future__ import annotations
 
-import sys
 import threading
 from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
 import pytest
+from viewer_logs import ROBOTS, browser_or_skip, handmade_log, logged_tree
 
 from behaviors.build import DEFAULT_BEHAVIOR, agents_file, load_behavior
 from behaviors.match import MatchSpec, run_match
@@ -18,9 +18,6 @@ from behaviors.viewer.loader import LogFollower, load
 from behaviors.viewer.page import write_standalone
 from behaviors.viewer.server import DOCS_URL, MatchSource, ViewerHTTPServer
 from sim2d.log import iter_log
-
-sys.path.insert(0, str(Path(__file__).parent))
-from viewer_logs import ROBOTS, browser_or_skip, handmade_log, logged_tree  # noqa: E402
 
 RED2 = ROBOTS.index("red2")
 

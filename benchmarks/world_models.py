@@ -1,20 +1,28 @@
 """World-model figures on seeded runs: MCI vs particle localisation, team ball, kidnap recovery.
 
-Percepts come from ``perception.geometric`` (the fast camera mode with its fitted noise model;
-``--perception image`` renders the images and runs the vision instead; ``geometric-lasting``
-keeps a slow share of the errors from frame to frame, as the image mode's errors last) on
-true poses of robots walking to random waypoints with noisy odometry; the world models'
-expected noise is read from the same noise model. Prints a table, then one JSON line.
+Percepts come from ``perception.geometric`` (the fast camera mode with its fitted noise model,
+whose errors last from frame to frame while the view changes little, as the image mode's do;
+``--perception geometric-fresh`` draws them afresh every frame; ``--perception image`` renders
+the images and runs the vision) on true poses of robots walking to random waypoints with noisy
+odometry; the world models' expected noise is read from the same noise model. The seeds run in
+parallel (``--jobs``) and are reported per block of four and pooled; the image mode runs on its
+own seeds beside them (``--image-seeds``, 0: none). ``--plots DIR`` also writes PNG figures
+(matplotlib, the ``plots`` extra). Prints tables, then one JSON line.
 
-    .venv/bin/python benchmarks/world_models.py [--seconds 40] [--seeds 4] [--first-seed 1]
-        [--kidnaps 5] [--perception geometric|geometric-lasting|image]
+    .venv/bin/python benchmarks/world_models.py [--seconds 40] [--seeds 16] [--first-seed 1]
+        [--image-seeds 4] [--kidnaps 5] [--jobs 2] [--plots DIR]
+        [--perception geometric|geometric-fresh|image]
+
+Quick look: ``--seeds 4 --image-seeds 0``.
 """
 
 from __future__ import annotations
 
 import argparse
+import importlib.util
 import json
 import math
+import multiprocessing
 import statistics
 import sys
 import time
@@ -44,6 +52,7 @@ from world import (  # noqa: E402
     TeamBallModel,
     WorldModel,
     WorldModelConfig,
+    played_ball,
 )
 from world.messages import BallMessage  # noqa: E402
 from world.odometry import odometry_delta  # noqa: E402
@@ -120,10 +129,31 @@ class Recording:
 
 
 CAMERAS = {
-    "geometric": GeometricPerception,
-    "geometric-lasting": partial(GeometricPerception, lasting_errors=True),  # errors that last
+    "geometric": GeometricPerception,  # errors that last while the view changes little
+    "geometric-fresh": partial(GeometricPerception, lasting_errors=False),
     "image": ImagePerception,
 }
+SETTLE_S = 2.0  # the first seconds of a run are not scored: the filters start
+BALL_KNOWN_M = 0.3  # a ball estimate this close to the truth counts as knowing where it is
+MCI_CLOSE_M = 0.1
+MCI_LOCKED_M = 0.5  # an MCI estimate this far off while percepts are seen is locked on a wrong pose
+
+
+@dataclass
+class Track:
+    """One robot's errors tick by tick (m; NaN: no estimate) and what it saw."""
+
+    mci: list[float]
+    pf: list[float]
+    own: list[float]  # own ball model (NaN while it is not valid)
+    team: list[float]  # the robot's team ball
+    played: list[float]  # the ball it plays (``world.played_ball``)
+    sees_ball: list[bool]
+    sees_field: list[bool]  # landmarks or line points
+
+    @classmethod
+    def empty(cls) -> Track:
+        return cls([], [], [], [], [], [], [])
 
 
 def record(seconds: float, seed: int, robots: int = 4, camera: str = "geometric") -> Recording:
@@ -163,6 +193,7 @@ def match(rec: Recording, noise: SensorNoise, timed: bool = True) -> dict:
     pending: list[list[tuple[int, BallMessage]]] = [[] for _ in range(robots)]
     out = {k: [] for k in ("mci_pos", "mci_th", "in_box", "pf_pos", "pf_th", "team", "team_m",
                            "avg", "team_m1", "team_m2", "team_m_plain")}  # fmt: skip
+    tracks = [Track.empty() for _ in range(robots)]
     single: dict[int, list[float]] = {i: [] for i in range(robots)}
     by_robot: dict[int, list[float]] = {i: [] for i in range(robots)}
     mci_time = pf_time = 0.0
@@ -182,6 +213,15 @@ def match(rec: Recording, noise: SensorNoise, timed: bool = True) -> dict:
             pf_time += time.perf_counter() - t1
             odo[i] = odometry
             mci_time += wm.last_localization_seconds
+            track = tracks[i]
+            track.mci.append(math.hypot(state.pose.x - p.x, state.pose.y - p.y))
+            track.pf.append(math.hypot(est.pose.x - p.x, est.pose.y - p.y))
+            track.sees_ball.append(percepts.ball is not None)
+            track.sees_field.append(bool(percepts.landmarks or percepts.line_points))
+            own_ball = state.ball
+            track.own.append(
+                math.dist(own_ball.field_position, truth_ball) if own_ball.valid else math.nan
+            )
             if t > 2.0:
                 out["mci_pos"].append(math.hypot(state.pose.x - p.x, state.pose.y - p.y))
                 out["mci_th"].append(angle_error(state.pose.theta, p.theta))
@@ -202,6 +242,9 @@ def match(rec: Recording, noise: SensorNoise, timed: bool = True) -> dict:
             if tb is not None:
                 errors.append(math.dist(tb.position, truth_ball))
                 by_robot[i].append(errors[-1])
+            tracks[i].team.append(errors[-1] if tb is not None else math.nan)
+            plays = played_ball(models[i].state.ball, tb)
+            tracks[i].played.append(math.nan if plays is None else math.dist(plays, truth_ball))
             for j in range(robots):
                 if j == i:
                     continue
@@ -239,6 +282,7 @@ def match(rec: Recording, noise: SensorNoise, timed: bool = True) -> dict:
     out["single_errors"] = single
     out["team_by_robot"] = {i: rmse(v) for i, v in by_robot.items()}
     out["resets"] = sum(wm.localizer.resets for wm in models)
+    out["tracks"] = tracks
     return out
 
 
@@ -349,34 +393,152 @@ def kidnap(trials: int, seed: int, noise: SensorNoise, camera: str = "geometric"
     return times
 
 
+@dataclass
+class SeedRun:
+    """What one seeded run gives: ``match``'s figures and the mirrored-belief team ball errors."""
+
+    seed: int
+    camera: str
+    figures: dict
+    carried: list[float]
+
+
+def run_seed(task: tuple[int, str, float, bool]) -> SeedRun:
+    """Record one seed's run and evaluate the world models on it (a worker process's job)."""
+    seed, camera, seconds, timed = task
+    noise = noise_from_perception()
+    rec = record(seconds, seed, camera=camera)
+    figures = match(rec, noise, timed=timed)
+    return SeedRun(seed, camera, figures, mirrored_beliefs(rec, noise, window=seconds / 4.5))
+
+
+def locked_seconds(track: Track) -> float:
+    """The longest stretch of MCI error above ``MCI_LOCKED_M``, counting the ticks in which
+    field features were seen (ticks without any neither count nor end the stretch)."""
+    longest = run = 0.0
+    for k, (error, seen) in enumerate(zip(track.mci, track.sees_field, strict=True)):
+        if k * DT <= SETTLE_S:
+            continue
+        if error <= MCI_LOCKED_M:
+            run = 0.0
+        elif seen:
+            run += DT
+            longest = max(longest, run)
+    return longest
+
+
+def share(hits: list[bool]) -> float:
+    return sum(hits) / len(hits) if hits else math.nan
+
+
+def summary(runs: list[SeedRun]) -> dict:
+    """The issue's figures over the runs' robots and scored ticks: team ball against the own
+    ball while the robot sees it, ball knowledge per robot (the lowest robot's share), MCI
+    closeness and the longest lock, both localisers' RMSE."""
+    team_sq = own_sq = 0.0
+    pairs = 0
+    known, known_own, close, locked = [], [], [], 0.0
+    mci, pf = [], []
+    for run in runs:
+        for track in run.figures["tracks"]:
+            scored = range(int(SETTLE_S / DT) + 1, len(track.mci))
+            for k in scored:
+                own, team = track.own[k], track.team[k]
+                if track.sees_ball[k] and not (math.isnan(own) or math.isnan(team)):
+                    team_sq, own_sq, pairs = team_sq + team * team, own_sq + own * own, pairs + 1
+            known.append(share([track.played[k] <= BALL_KNOWN_M for k in scored]))
+            known_own.append(share([track.own[k] <= BALL_KNOWN_M for k in scored]))
+            close += [track.mci[k] <= MCI_CLOSE_M for k in scored]
+            mci += [track.mci[k] for k in scored]
+            pf += [track.pf[k] for k in scored]
+            locked = max(locked, locked_seconds(track))
+    return {
+        "teamball_vs_own_ratio": math.sqrt(team_sq / own_sq) if own_sq else math.nan,
+        "ratio_ticks": pairs,
+        "ball_known_share": min(known),
+        "ball_known_share_own": min(known_own),
+        "ball_known_share_mean": statistics.mean(known),
+        "ball_known_share_own_mean": statistics.mean(known_own),
+        "mci_within_0_1m_share": share(close),
+        "mci_locked_s_max": locked,
+        "mci_pos_rmse_m": rmse(mci),
+        "pf_pos_rmse_m": rmse(pf),
+    }
+
+
+def blocks(runs: list[SeedRun], size: int = 4) -> list[list[SeedRun]]:
+    return [runs[i : i + size] for i in range(0, len(runs), size)]
+
+
+def print_summaries(title: str, rows: list[tuple[str, dict]]) -> None:
+    print(title)
+    print(f"  {'seeds':<10}{'team/own':>9}{'known':>7}{'own':>7}{'MCI<0.1m':>9}"
+          f"{'locked s':>9}{'MCI m':>8}{'PF m':>8}   (known: the lowest robot's share; "
+          f"targets team/own <= 0.75, block <= 0.9; known >= 0.95; MCI<0.1m >= 0.95; "
+          f"locked <= 2 s; MCI <= PF)")  # fmt: skip
+    for name, f in rows:
+        print(f"  {name:<10}{f['teamball_vs_own_ratio']:>9.3f}{f['ball_known_share']:>7.3f}"
+              f"{f['ball_known_share_own']:>7.3f}{f['mci_within_0_1m_share']:>9.3f}"
+              f"{f['mci_locked_s_max']:>9.2f}{f['mci_pos_rmse_m']:>8.3f}"
+              f"{f['pf_pos_rmse_m']:>8.3f}")  # fmt: skip
+
+
+def seed_range(runs: list[SeedRun]) -> str:
+    return f"{runs[0].seed}-{runs[-1].seed}" if len(runs) > 1 else str(runs[0].seed)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seconds", type=float, default=40.0)
-    parser.add_argument("--seeds", type=int, default=4, help="seeded runs, pooled")
+    parser.add_argument("--seeds", type=int, default=16, help="seeded runs, pooled")
     parser.add_argument("--first-seed", type=int, default=1, help="the seeds run from here")
+    parser.add_argument("--image-seeds", type=int, default=4, help="image-mode runs beside")
     parser.add_argument("--kidnaps", type=int, default=5)
+    parser.add_argument("--jobs", type=int, default=2, help="worker processes")
     parser.add_argument("--perception", choices=sorted(CAMERAS), default="geometric")
+    parser.add_argument("--plots", type=Path, metavar="DIR", help="write PNG figures here")
     args = parser.parse_args()
+    for name in ("seeds", "jobs"):
+        if getattr(args, name) < 1:
+            parser.error(f"--{name.replace('_', '-')} must be at least 1")
+    if args.image_seeds < 0 or args.kidnaps < 1 or not args.seconds > 4.5:
+        parser.error("--image-seeds must be >= 0, --kidnaps >= 1 and --seconds > 4.5")
+    if args.plots is not None:
+        if importlib.util.find_spec("matplotlib") is None:
+            parser.error("--plots needs matplotlib: pip install -e '.[plots]'")
+        if args.plots.exists() and not args.plots.is_dir():
+            parser.error(f"--plots {args.plots}: not a folder")
     noise = noise_from_perception()
     began = time.perf_counter()
+    seeds = range(args.first_seed, args.first_seed + args.seeds)
+    tasks = [(seed, args.perception, args.seconds, n == 0) for n, seed in enumerate(seeds)]
+    image_seeds = range(args.first_seed, args.first_seed + args.image_seeds)
+    if args.perception != "image":
+        tasks += [(seed, "image", args.seconds, False) for seed in image_seeds]
+    compared = "geometric-fresh" if args.perception != "geometric-fresh" else "geometric"
+    if args.plots is not None:  # the distributions compare the fast camera's two error models
+        tasks += [(seed, compared, args.seconds, False) for seed in seeds[:4]]
+    with multiprocessing.Pool(min(args.jobs, len(tasks))) as pool:
+        pending = pool.map_async(run_seed, tasks, chunksize=1)
+        recovery = kidnap(args.kidnaps, 1, noise, args.perception)
+        done = pending.get()
+    main_runs = [r for r in done if r.camera == args.perception]
+    image_runs = [r for r in done if r.camera == "image" and args.perception != "image"]
     pooled: dict[str, list] = {}
     singles, best_errors, carried, resets, ms, timed = [], [], [], 0, [], []
-    seeds = range(args.first_seed, args.first_seed + args.seeds)
-    for seed in seeds:
-        rec = record(args.seconds, seed, camera=args.perception)
-        run = match(rec, noise, timed=not timed)
+    for run in (r.figures for r in main_runs):
         for key in ("mci_pos", "mci_th", "in_box", "pf_pos", "pf_th", "team", "team_m", "avg",
                     "team_m1", "team_m2", "team_m_plain"):  # fmt: skip
             pooled.setdefault(key, []).extend(run[key])
         singles.append(run["single"])
         best_robot = min(run["single"], key=run["single"].get)  # the best robot of this run
         best_errors += run["single_errors"][best_robot]
-        carried += mirrored_beliefs(rec, noise, window=args.seconds / 4.5)
         resets += run["resets"]
         if "mci_ms" in run:
             timed.append((run["mci_ms"], run["pf_ms"]))
         ms.append((run["mci_ms_in_match"], run["pf_ms_in_match"]))
-    recovery = kidnap(args.kidnaps, 1, noise, args.perception)
+    for run in main_runs:
+        carried += run.carried
     r = {**pooled, "resets": resets}
     (r["mci_ms"], r["pf_ms"]), (r["mci_ms_in_match"], r["pf_ms_in_match"]) = (
         [statistics.mean(v) for v in zip(*rows, strict=True)] for rows in (timed, ms)
@@ -409,14 +571,15 @@ def main() -> None:
           f"match: MCI {r['mci_ms_in_match']:.3f}, PF {r['pf_ms_in_match']:.3f})")  # fmt: skip
     print(f"{'MCI / PF':<14}{fig['mci_pos_rmse_m'] / fig['pf_pos_rmse_m']:>12.2f}"
           f"{fig['mci_heading_rmse_deg'] / fig['pf_heading_rmse_deg']:>15.2f}"
-          f"{fig['mci_ms_per_update'] / fig['pf_ms_per_update']:>11.2f}")  # fmt: skip
+          f"{fig['mci_ms_per_update'] / fig['pf_ms_per_update']:>11.2f}   (target: position "
+          f"<= 1, ms <= 0.33)")  # fmt: skip
     print(f"team ball (every robot's own team ball; pooled over {args.seeds} seeds: "
           f"{len(r['avg'])} ticks with >= 2 robots seeing, {len(r['team'])} team balls; best "
           f"single: the best robot of each run; mirrored: each robot's messages mirrored in turn "
           f"for the whole run, the others' team balls)")  # fmt: skip
-    for n, run_singles in enumerate(singles, 1):
+    for run_singles, run in zip(singles, main_runs, strict=True):
         shown = "  ".join(f"#{i + 1} {v:.3f}" for i, v in sorted(run_singles.items()))
-        print(f"  run {n}, single robots RMSE m: {shown}")
+        print(f"  seed {run.seed:>2}, single robots RMSE m: {shown}")
     for name, key in (("team ball", "teamball_rmse_m"), ("best single", "best_single_rmse_m"),
                       ("plain average", "average_rmse_m"),
                       ("team ball, one mirrored", "teamball_rmse_mirrored_m")):  # fmt: skip
@@ -425,13 +588,97 @@ def main() -> None:
         print(f"  {name:<24}{rmse(r[key]):>8.3f} m   ({len(r[key])} of the mirrored team balls)")
     plain = rmse(r["team_m_plain"])
     print(f"  {'  variance rule only':<24}{plain:>8.3f} m   (baseline: no sender distrusted; "
-          f"ratio mirrored / baseline {fig['teamball_rmse_mirrored_m'] / plain:.2f})")  # fmt: skip
+          f"ratio mirrored / baseline {fig['teamball_rmse_mirrored_m'] / plain:.2f}; "
+          f"target mirrored <= 0.3 m)")  # fmt: skip
     print(f"  {'team ball, belief flip':<24}{rmse(carried):>8.3f} m   (instead each robot's own "
           "MCI belief mirrored once, in turn: its MCI must notice)")  # fmt: skip
     shown = ", ".join(f"{v:.2f}" for v in recovery)
     print(f"kidnap recovery s (error < 0.3 m for 1 s): {shown}; median {fig['recovery_s']:.2f}")
-    print(f"benchmark took {time.perf_counter() - began:.1f} s")
+    pooled_summary = summary(main_runs)
+    rows = [(seed_range(b), summary(b)) for b in blocks(main_runs)]
+    print_summaries(
+        f"the issue's figures, {args.perception} mode: team/own = team ball RMSE / own ball RMSE "
+        "while the robot sees the ball; known = share of time the played ball is within "
+        f"{BALL_KNOWN_M} m (own: the own model alone); locked = longest MCI error > "
+        f"{MCI_LOCKED_M} m while the field is seen",
+        [*rows, ("pooled", pooled_summary)],
+    )
+    fig.update({k: v for k, v in pooled_summary.items() if k not in fig})
+    fig["teamball_vs_own_ratio_block_max"] = max(f["teamball_vs_own_ratio"] for _, f in rows)
+    fig["blocks"] = {name: f for name, f in rows}
+    if image_runs:
+        image = summary(image_runs)
+        print_summaries(
+            "image mode (targets: team/own <= 0.8, known >= 0.9, MCI<0.1m >= 0.9)",
+            [(seed_range(image_runs), image)],
+        )
+        fig["image"] = image
+    if args.plots is not None:
+        by_mode = {args.perception: main_runs, "image": image_runs}
+        by_mode[compared] = [r for r in done if r.camera == compared]
+        written = write_plots(args.plots, main_runs[0], {k: v for k, v in by_mode.items() if v})
+        print("plots: " + ", ".join(str(p) for p in written))
+    fig["seconds"] = time.perf_counter() - began
+    print(f"benchmark took {fig['seconds']:.1f} s ({args.jobs} worker processes)")
     print(json.dumps(fig))
+
+
+def write_plots(folder: Path, run: SeedRun, by_mode: dict[str, list[SeedRun]]) -> list[Path]:
+    """Errors over time per robot of one run (ball out of sight shaded), and the error
+    distributions of every perception mode run."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    folder.mkdir(parents=True, exist_ok=True)
+    tracks: list[Track] = run.figures["tracks"]
+    fig, axes = plt.subplots(len(tracks), 1, figsize=(11, 2.3 * len(tracks)), sharex=True)
+    series = (("MCI", "mci", "tab:blue"), ("particle filter", "pf", "tab:cyan"),
+              ("own ball", "own", "tab:orange"), ("team ball", "team", "tab:red"))  # fmt: skip
+    for number, (ax, track) in enumerate(zip(axes, tracks, strict=True), 1):
+        t = np.arange(len(track.mci)) * DT
+        unseen = ~np.array(track.sees_ball)
+        ax.fill_between(t, 0, 1, where=unseen, step="mid", color="0.88", lw=0,
+                        transform=ax.get_xaxis_transform(), label="ball out of sight")  # fmt: skip
+        for label, key, colour in series:
+            ax.plot(t, np.maximum(getattr(track, key), 1e-3), lw=0.8, color=colour, label=label)
+        ax.set_yscale("log")
+        ax.set_ylim(3e-3, 3.0)
+        ax.set_ylabel(f"robot {number}\nerror m")
+        ax.axhline(BALL_KNOWN_M, color="0.5", lw=0.6, ls=":")
+    axes[0].legend(loc="upper right", ncol=5, fontsize=8, framealpha=0.9)
+    axes[-1].set_xlabel("time s")
+    fig.suptitle(f"world-model errors over time, {run.camera} mode, seed {run.seed} "
+                 f"(dotted: {BALL_KNOWN_M} m)")  # fmt: skip
+    fig.tight_layout()
+    over_time = folder / f"errors_over_time_seed{run.seed}.png"
+    fig.savefig(over_time, dpi=110)
+    plt.close(fig)
+
+    fig, axes = plt.subplots(1, 4, figsize=(14, 3.6), sharey=True)
+    for ax, (label, key, _) in zip(axes, series, strict=True):
+        for mode, runs in by_mode.items():
+            values = np.array([v for r in runs for tr in r.figures["tracks"]
+                               for v in getattr(tr, key)[int(SETTLE_S / DT) + 1 :]])  # fmt: skip
+            values = np.sort(values[np.isfinite(values)])
+            if len(values):
+                share_below = np.arange(1, len(values) + 1) / len(values)
+                seeds = seed_range(runs)
+                ax.plot(np.maximum(values, 1e-3), share_below, label=f"{mode} ({seeds})")
+        ax.set_xscale("log")
+        ax.set_xlim(3e-3, 3.0)
+        ax.set_title(label)
+        ax.set_xlabel("error m")
+        ax.grid(alpha=0.3)
+    axes[0].set_ylabel("share of ticks with a smaller error")
+    axes[0].legend(fontsize=8, loc="upper left")
+    fig.suptitle("error distributions per perception mode (all robots, scored ticks)")
+    fig.tight_layout()
+    distributions = folder / "error_distributions.png"
+    fig.savefig(distributions, dpi=110)
+    plt.close(fig)
+    return [over_time, distributions]
 
 
 if __name__ == "__main__":

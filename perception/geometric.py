@@ -91,7 +91,7 @@ class GeometricPerception:
         intrinsics: CameraIntrinsics | None = None,
         look: RobotLook | None = None,
         row_step: int = ROW_STEP,
-        lasting_errors: bool = False,
+        lasting_errors: bool = True,
     ) -> None:
         self.field = field or FieldGeometry()
         self.noise = noise or default_model()

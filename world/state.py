@@ -39,6 +39,20 @@ class WorldState:
         return self.ball.valid
 
 
+# seconds after the own camera last saw the ball during which the own ball model is the one played
+OWN_BALL_TRUSTED_S = 2.0
+
+
+def played_ball(own: BallEstimate, team: TeamBall | None) -> tuple[float, float] | None:
+    """The ball a robot plays (field x, y): its own model while the camera saw the ball in the
+    last ``OWN_BALL_TRUSTED_S``, else the team ball, else the own model while it is valid."""
+    if own.valid and own.seen_age < OWN_BALL_TRUSTED_S:
+        return own.field_position
+    if team is not None:
+        return team.position
+    return own.field_position if own.valid else None
+
+
 @dataclass(frozen=True)
 class WorldModelConfig:
     mci: MciConfig = field(default_factory=MciConfig)

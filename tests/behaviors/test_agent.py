@@ -149,8 +149,9 @@ def test_unknown_perception_mode_is_named() -> None:
 def test_the_fast_camera_comes_with_fresh_or_lasting_errors() -> None:
     from behaviors.sensors import make_camera
 
-    assert not make_camera("geometric", CONFIG, 0).lasting_errors
+    assert make_camera("geometric", CONFIG, 0).lasting_errors
     assert make_camera("geometric-lasting", CONFIG, 0).lasting_errors
+    assert not make_camera("geometric-fresh", CONFIG, 0).lasting_errors
 
 
 def test_a_robot_stops_pushing_an_opponent_before_the_referee_would_penalise_it() -> None:

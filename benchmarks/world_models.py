@@ -52,7 +52,7 @@ from world import (  # noqa: E402
     TeamBallModel,
     WorldModel,
     WorldModelConfig,
-    played_ball,
+    best_ball,
 )
 from world.messages import BallMessage  # noqa: E402
 from world.odometry import odometry_delta  # noqa: E402
@@ -147,7 +147,7 @@ class Track:
     pf: list[float]
     own: list[float]  # own ball model (NaN while it is not valid)
     team: list[float]  # the robot's team ball
-    played: list[float]  # the ball it plays (``world.played_ball``)
+    best: list[float]  # its best ball estimate (``world.best_ball``)
     sees_ball: list[bool]
     sees_field: list[bool]  # landmarks or line points
 
@@ -243,8 +243,8 @@ def match(rec: Recording, noise: SensorNoise, timed: bool = True) -> dict:
                 errors.append(math.dist(tb.position, truth_ball))
                 by_robot[i].append(errors[-1])
             tracks[i].team.append(errors[-1] if tb is not None else math.nan)
-            plays = played_ball(models[i].state.ball, tb)
-            tracks[i].played.append(math.nan if plays is None else math.dist(plays, truth_ball))
+            estimate = best_ball(models[i].state.ball, tb)
+            tracks[i].best.append(math.nan if estimate is None else math.dist(estimate, truth_ball))
             for j in range(robots):
                 if j == i:
                     continue
@@ -446,7 +446,7 @@ def summary(runs: list[SeedRun]) -> dict:
                 own, team = track.own[k], track.team[k]
                 if track.sees_ball[k] and not (math.isnan(own) or math.isnan(team)):
                     team_sq, own_sq, pairs = team_sq + team * team, own_sq + own * own, pairs + 1
-            known.append(share([track.played[k] <= BALL_KNOWN_M for k in scored]))
+            known.append(share([track.best[k] <= BALL_KNOWN_M for k in scored]))
             known_own.append(share([track.own[k] <= BALL_KNOWN_M for k in scored]))
             close += [track.mci[k] <= MCI_CLOSE_M for k in scored]
             mci += [track.mci[k] for k in scored]
@@ -598,7 +598,7 @@ def main() -> None:
     rows = [(seed_range(b), summary(b)) for b in blocks(main_runs)]
     print_summaries(
         f"the issue's figures, {args.perception} mode: team/own = team ball RMSE / own ball RMSE "
-        "while the robot sees the ball; known = share of time the played ball is within "
+        "while the robot sees the ball; known = share of time the best ball estimate is within "
         f"{BALL_KNOWN_M} m (own: the own model alone); locked = longest MCI error > "
         f"{MCI_LOCKED_M} m while the field is seen",
         [*rows, ("pooled", pooled_summary)],

@@ -12,7 +12,7 @@ from world.localization import (
 )
 from world.messages import BallMessage, TeammateMessage
 from world.odometry import odometry_delta
-from world.state import WorldModel, WorldModelConfig, WorldState, played_ball
+from world.state import WorldModel, WorldModelConfig, WorldState, best_ball
 from world.team_ball import TeamBall, TeamBallConfig, TeamBallModel
 from world.teammates import Teammate, TeammateConfig, TeammateTracker
 from world.validate import clean_percepts
@@ -41,6 +41,6 @@ __all__ = [
     "WorldState",
     "clean_percepts",
     "odometry_delta",
-    "played_ball",
+    "best_ball",
     "to_field",
 ]

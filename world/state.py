@@ -39,18 +39,13 @@ class WorldState:
         return self.ball.valid
 
 
-# seconds after the own camera last saw the ball during which the own ball model is the one played
-OWN_BALL_TRUSTED_S = 2.0
-
-
-def played_ball(own: BallEstimate, team: TeamBall | None) -> tuple[float, float] | None:
-    """The ball a robot plays (field x, y): its own model while the camera saw the ball in the
-    last ``OWN_BALL_TRUSTED_S``, else the team ball, else the own model while it is valid."""
-    if own.valid and own.seen_age < OWN_BALL_TRUSTED_S:
-        return own.field_position
+def best_ball(own: BallEstimate, team: TeamBall | None) -> tuple[float, float] | None:
+    """A robot's best ball estimate (field x, y): the team ball when there is one (it fuses
+    the own percepts with the teammates'), else where the own model has the ball (the last
+    known place, once it is no longer valid), None before the ball was ever seen."""
     if team is not None:
         return team.position
-    return own.field_position if own.valid else None
+    return own.field_position if math.isfinite(own.seen_age) else None
 
 
 @dataclass(frozen=True)

@@ -20,6 +20,10 @@ is the only one seeing the ball: the closer one wins. So the model remembers who
 the majority (the filter fed by the most senders, at least ``corroboration`` others): a sender
 whose net count of such disagreements reaches ``distrust_after`` has ``distrust_variance`` added
 to its messages, so its lone hypothesis loses on variance; agreeing again wins the trust back.
+A sender whose pose is a little off feeds the majority filter with a constant offset: its
+message counts as a disagreement too when it lies beyond ``disagree_gate`` (squared Mahalanobis
+distance by its own claimed covariance) while at least ``corroboration`` others feed that
+filter, so that once distrusted it no longer drags the steady filter towards its offset.
 """
 
 from __future__ import annotations
@@ -52,6 +56,9 @@ class TeamBallConfig:
     distrust_variance: float = 1.0  # m^2 added in x and y to a distrusted sender (0: never)
     agree_gate: float = 9.0  # squared Mahalanobis distance to the majority filter: agreeing
     sender_window: int = 10  # iterations a sender counts as feeding a filter after its message
+    # squared Mahalanobis distance (by the sender's claimed covariance) beyond which a message
+    # fed into the majority filter disagrees with it (0: only another filter disagrees)
+    disagree_gate: float = 16.0
 
 
 class BallFilter(RollingBall):
@@ -237,8 +244,12 @@ class TeamBallModel:
             count = self.disagreements.get(m.sender, 0)
             if f is not ref:
                 count += 1
-            elif ref.mahalanobis(m.position, m.covariance, m.age) <= cfg.agree_gate:
-                count -= 1
+            else:
+                d2 = ref.mahalanobis(m.position, m.covariance, m.age)
+                if d2 <= cfg.agree_gate:
+                    count -= 1
+                elif 0 < cfg.disagree_gate < d2 and others >= cfg.corroboration:
+                    count += 1
             self.disagreements[m.sender] = max(0, min(cfg.distrust_memory, count))
 
     def _best_filter(self) -> BallFilter | None:

@@ -159,7 +159,7 @@ def test_a_message_in_the_gate_but_far_by_its_covariance_does_not_agree() -> Non
             [msg(0.3, 0.0, 0.001), msg(0.3, 0.0, 0.001, 3), msg(-0.3, 0, 0.001, 4)], 1 / 30
         )
     assert len(model.filters) == 1  # its ball lies within the 1 m gate...
-    assert model.disagreements[4] == 5  # ...but 0.6 m away by 3 cm sigmas: no agreement
+    assert model.disagreements[4] >= 5  # ...but 0.6 m away by 3 cm sigmas: no agreement
 
 
 def rolling_ball_errors(config: TeamBallConfig, kick_at: int = 60) -> tuple[list[float], int]:
@@ -224,3 +224,27 @@ def test_two_agreeing_senders_win_back_their_trust_alone() -> None:
     for _ in range(10):
         lone.update([msg(-1.0, -1.0, sender=4)], 1 / 30)
     assert lone.distrusted(4)  # one sender alone never judges itself
+
+
+def offset_sender_errors(config: TeamBallConfig) -> tuple[list[float], TeamBallModel]:
+    """Robots 2 and 3 see a ball at rest with 5 cm noise; robot 4, whose pose is 0.25 m off,
+    sends it 0.25 m off with the same claimed certainty: the team ball's errors (after 2 s)."""
+    rng, ball = np.random.default_rng(11), np.array([1.0, -0.5])
+    model, errors = TeamBallModel(config), []
+    for k in range(180):
+        seen = [(s, ball + rng.normal(0.0, 0.05, 2)) for s in (2, 3, 4)]
+        team = model.update(
+            [msg(p[0] + (0.25 if s == 4 else 0.0), p[1], 0.0025, s) for s, p in seen], 1 / 30
+        )
+        assert team is not None
+        if k >= 60:
+            errors.append(math.dist(team.position, ball))
+    return errors, model
+
+
+def test_a_sender_with_a_constant_offset_does_not_drag_the_team_ball() -> None:
+    errors, model = offset_sender_errors(TeamBallConfig())
+    dragged, _ = offset_sender_errors(TeamBallConfig(disagree_gate=0.0))
+    assert model.distrusted(4) and not model.distrusted(2) and not model.distrusted(3)
+    assert rms(errors) < 0.04  # the two that agree
+    assert rms(dragged) > 0.07  # a third of the offset: one filter averages all three

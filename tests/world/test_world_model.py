@@ -17,7 +17,7 @@ from perception.percepts import (
 )
 from sim2d.controller import Pose2D
 from sim2d.field import FieldGeometry
-from world import PoseBox, WorldModel, clean_percepts
+from world import PoseBox, TeamBall, WorldModel, best_ball, clean_percepts
 from world.messages import BallMessage
 from world.synthetic import SyntheticCamera, Walker
 
@@ -108,3 +108,19 @@ def test_cleaning_checks_a_cameras_line_points_and_drops_impossible_ones() -> No
     bad = Percepts(time=0.0, line_points=line_points([1.0, math.nan, 99.0], [0.0, 1.0, 0.0]))
     cleaned, dropped = clean_percepts(bad, FieldGeometry())
     assert dropped == 2 and cleaned.line_points == [LinePoint(1.0, 0.0)]
+
+
+def test_the_best_ball_is_the_team_ball_then_the_own_models_last_place() -> None:
+    model = WorldModel(1, start=PoseBox(-0.1, 0.1, -0.1, 0.1, -0.05, 0.05))
+    never = model.update(Percepts(0.0), Pose2D())
+    assert best_ball(never.ball, None) is None  # never seen
+    seen = model.update(Percepts(0.1, ball=BallPercept(1.0, 0.0)), Pose2D())
+    own = seen.ball.field_position
+    assert best_ball(seen.ball, None) == own
+    team = TeamBall((2.0, 1.0), (0.01, 0.0, 0.01), 1, 5)
+    assert best_ball(seen.ball, team) == (2.0, 1.0)  # it fuses the own percepts too
+    state = seen
+    for k in range(40):  # 4 s unseen: the own model is no longer valid...
+        state = model.update(Percepts(0.2 + 0.1 * k), Pose2D(), dt=0.1)
+    assert not state.ball.valid
+    assert best_ball(state.ball, None) == state.ball.field_position  # ...but the last place

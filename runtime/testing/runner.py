@@ -17,7 +17,6 @@ from runtime.testing.spec import (
     Check,
     Comparison,
     Expectation,
-    Step,
     TestFileError,
     TestSpec,
     read_spec,
@@ -59,21 +58,11 @@ class TestResult:
         return not self.failures
 
 
-_COMPILED: dict[Path, tuple[str, Declarations]] = {}
-
-
-def _compiled(agents_file: Path) -> tuple[str, Declarations]:
-    key = agents_file.resolve()
-    if key not in _COMPILED:
-        _COMPILED[key] = compile_behaviour(agents_file)
-    return _COMPILED[key]
-
-
 def run_test(path: Path | str) -> TestResult:
     """Read, check and run the behaviour test at ``path`` (``TestFileError``: it cannot run)."""
     spec = read_spec(path)
     try:
-        code, decls = _compiled(spec.agents_file)
+        code, decls = compile_behaviour(spec.agents_file)
     except RuntimeEngineError as error:
         raise TestFileError(spec.path, 1, "agents", str(error)) from None
     scenario = Scenario(spec.robots, spec.synchronization_ticks, spec.priorities, spec.agent, [])
@@ -313,4 +302,4 @@ def _value(value: object) -> str:
     return str(Comparison("==", value)) if isinstance(value, bool | float | str) else str(value)
 
 
-__all__ = ["Failure", "Step", "TestResult", "holds", "run_test", "find_test_files"]
+__all__ = ["Failure", "TestResult", "find_test_files", "holds", "run_test"]

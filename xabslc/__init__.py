@@ -80,7 +80,7 @@ def _compile(agents: str, write: str | os.PathLike[str] | None, lint: bool) -> C
     files = load(agents, reporter)
     if reporter.errors:  # still check what parsed, leaving out errors about unknown names
         _note_left_out(files, reporter)
-        check(files, reporter, agents, complete=False)
+        check(files, reporter, agents, complete=False, elsewhere=_names_left_out(files, reporter))
         return CompileResult(None, None, reporter.diagnostics)
     program = check(files, reporter, agents)
     mark_platform(program, agents, reporter.texts)
@@ -109,6 +109,28 @@ def _note_left_out(parsed: list[File], reporter: Reporter) -> None:
         )
         first = next(d for d in found if d.file == file)
         found.insert(last + 1, Diagnostic("note", message, file, first.line, first.column))
+
+
+def _names_left_out(parsed: list[File], reporter: Reporter) -> frozenset[str] | None:
+    """Every name written in the files that were read but did not parse (parameters without
+    their `@`); None when a file could not be read."""
+    from .lexer import LexError, tokenize
+
+    if reporter.unread:
+        return None
+    parsed_paths = {f.path for f in parsed}
+    names: set[str] = set()
+    for path, text in reporter.texts.items():
+        if path in parsed_paths:
+            continue
+        try:
+            tokens = tokenize(text)
+        except LexError as err:
+            tokens = err.tokens or []
+        for kind, value, _ in tokens:
+            if kind == "IDENT":
+                names.add(value.lstrip("@"))
+    return frozenset(names)
 
 
 def _too_deep(agents: str) -> CompileResult:

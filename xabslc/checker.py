@@ -27,12 +27,20 @@ def title_of(header: str | None) -> str:
 
 
 class Checker:
-    def __init__(self, files: list[s.File], reporter: Reporter, complete: bool = True) -> None:
+    def __init__(
+        self,
+        files: list[s.File],
+        reporter: Reporter,
+        complete: bool = True,
+        elsewhere: frozenset[str] | None = None,
+    ) -> None:
         self.files = files
         self.r = reporter
         # False when some file did not parse: names it declares are then unknown, so errors
-        # about missing names could be wrong and are left out.
+        # about missing names could be wrong and are left out; ``elsewhere`` (when known) holds
+        # the names written in those files, and only errors about these are left out.
         self.complete = complete
+        self.elsewhere = elsewhere
         self.program = m.Program(title="")
         self.inputs: dict[str, m.Symbol] = {}
         self.outputs: dict[str, m.Symbol] = {}
@@ -87,8 +95,9 @@ class Checker:
         self.error(message, name.pos, hint, len(name.text))
 
     def missing(self, message: str, name: s.Name, hint: str | None = None) -> None:
-        """An unknown name: an error only when every source file parsed."""
-        if self.complete:
+        """An unknown name: an error unless a file that did not parse may declare it."""
+        known = self.elsewhere
+        if self.complete or (known is not None and not _written(name.text, known)):
             self.name_error(message, name, hint)
 
     # ---- the whole program ---------------------------------------------------------------
@@ -339,7 +348,21 @@ def _where(span: m.Span | None) -> str:
     return f"{span.file}:{span.line}" if span else "elsewhere"
 
 
+def _written(name: str, names: frozenset[str]) -> bool:
+    """True when ``name`` is among ``names``, or is an element's full name (``gait.fast``)
+    whose enumeration and element both are."""
+    bare = name.lstrip("@")
+    enum, _, element = bare.rpartition(".")
+    return bare in names or (enum in names and element in names)
+
+
 def check(
-    files: list[s.File], reporter: Reporter, agents_path: str, complete: bool = True
+    files: list[s.File],
+    reporter: Reporter,
+    agents_path: str,
+    complete: bool = True,
+    elsewhere: frozenset[str] | None = None,
 ) -> m.Program:
-    return Checker(files, reporter, complete).run(agents_path)
+    """Check the parsed ``files``; with ``complete`` false some file did not parse, and
+    ``elsewhere`` (None: unknown) holds the names written in the files that did not."""
+    return Checker(files, reporter, complete, elsewhere).run(agents_path)

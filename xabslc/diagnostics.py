@@ -81,6 +81,7 @@ class Reporter:
         self._texts: dict[str, str] = {}
         self._lines: dict[str, list[str]] = {}
         self._tables: dict[str, LineTable] = {}
+        self.unread: set[str] = set()  # source files that could not be read
 
     def add_source(self, path: str, text: str) -> None:
         self._texts[path] = text

@@ -38,6 +38,7 @@ def load(agents_path: str, reporter: Reporter) -> list[s.File]:
             text = read_text(path)
         except (OSError, ValueError) as err:  # ValueError: a NUL byte in the path
             reason = getattr(err, "strerror", None) or str(err)
+            reporter.unread.add(path)
             if parent is None:
                 reporter.report("error", f"cannot read `{path}`: {reason}", path, 1, 1)
             else:

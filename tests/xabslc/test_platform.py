@@ -95,3 +95,29 @@ def test_a_syntax_error_leaves_the_other_files_checked_and_says_so(tmp_path: Pat
     assert shown[1][:2] == ("mine.xabsl", "note")
     assert "checked without this file's declarations" in shown[1][2]
     assert ("main.xabsl", "error", "no state `gone` in option `main`") in shown
+
+
+def test_names_the_broken_file_may_declare_are_left_out_others_are_reported(
+    tmp_path: Path,
+) -> None:
+    agents = _team(tmp_path, "platform")
+    (agents.parent / "mine.xabsl").write_text(
+        'namespace mine("Mine") {\n  bool internal my.flag\n  float internal my.count;\n}\n'
+    )
+    action = "action { my.flag = true; my.count = 1; your.count = 2; stnd(); }"
+    (agents.parent / "main.xabsl").write_text(MAIN.replace("action { stand(); }", action, 1))
+    messages = [d.message for d in compile_file(agents).errors]
+    assert "no option or basic behaviour `stnd`" in messages  # a typo, not in the broken file
+    assert any("`your.count`" in m for m in messages)
+    assert not any("my.flag" in m or "my.count" in m for m in messages)  # in mine.xabsl
+
+
+def test_an_unreadable_include_leaves_out_every_unknown_name(tmp_path: Path) -> None:
+    agents = _team(tmp_path, "platform")
+    text = agents.read_text().replace('include "mine.xabsl";', 'include "gone.xabsl";')
+    agents.write_text(text)
+    main = MAIN.replace("action { stand(); }", "action { whatever(); }", 1)
+    (agents.parent / "main.xabsl").write_text(main)
+    messages = [d.message for d in compile_file(agents).errors]
+    assert any("cannot read included file `gone.xabsl`" in m for m in messages)
+    assert not any("whatever" in m for m in messages)

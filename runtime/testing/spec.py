@@ -17,6 +17,7 @@ from typing import Any
 from runtime.errors import LoadError
 
 DEFAULT_TICK_MS = 100
+MAX_TICKS = 100_000  # a test longer than this (2.8 hours at 100 ms) is a mistake
 _DURATION = re.compile(r"^\s*(\d+(?:\.\d*)?)\s*(ms|s)\s*$")
 _COMPARISON = re.compile(r"^\s*(<=|>=|==|!=|<|>)\s*(-?\d+(?:\.\d*)?)\s*$")
 _STEP_HEADER = re.compile(r"^[ \t]*\[\[\s*step\s*\]\]", re.MULTILINE)
@@ -263,6 +264,10 @@ class _Reader:
                 )
             spec.steps.append(step)
             first_tick += step.ticks
+            if first_tick > MAX_TICKS:
+                raise self.fail(
+                    line, f"step {index + 1}.for", f"a test runs {MAX_TICKS} ticks at most"
+                )
         return spec
 
     def integer(self, data: dict[str, Any], key: str, default: int, minimum: int) -> int:

@@ -171,6 +171,8 @@ path = "play.line_up"
         ('[[step]]\n[[step.expect]]\nrobot = 3\npath = "play"\n', 5, "expect.robot"),
         ("[[step]]\n[[step.expect]]\nalways = true\n", 5, "nothing to check"),
         ("[[step]]\npriorities = [1]\n", 4, "step 1.priorities: 2 integers"),
+        ('[[step]]\nfor = "3 h"\n', 4, "not a duration"),
+        ('[[step]]\nfor = "20000 s"\n', 4, "100000 ticks at most"),
         ('[[step]]\n[[step.expect]]\nnever = true\nat = 0\npath = "play"\n', 5, "expect.at"),
         ("[[step]\n", 4, "not TOML"),
         ("", 1, "at least one [[step]]"),

@@ -32,6 +32,7 @@ def test_the_compiler_numbers_decision_leaves_as_the_engine_does() -> None:
         for state in option.states:
             engine_state = next(s for s in engine_option.states if s.name == state.name)
             leaves = [leaf.target for leaf in state_leaves(option, state)]
+            assert engine_state.decision is not None
             assert leaves == _engine_leaves(engine_state.decision), (option.name, state.name)
 
 

@@ -7,6 +7,8 @@ import io
 from contextlib import redirect_stdout
 from pathlib import Path
 
+import pytest
+
 from xabslc import compile_file
 from xabslc.docs.site import build
 from xabslc.platform_doc import main
@@ -22,7 +24,7 @@ def _generated() -> str:
     return out.getvalue()
 
 
-def test_docs_platform_md_is_up_to_date(monkeypatch) -> None:
+def test_docs_platform_md_is_up_to_date(monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.chdir(ROOT)
     written = (ROOT / "docs" / "platform.md").read_text(encoding="utf-8")
     assert written == _generated(), (

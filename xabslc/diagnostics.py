@@ -99,6 +99,7 @@ class Reporter:
         self.error_count = 0
         self._texts: dict[str, str] = {}
         self._tables: dict[str, LineTable] = {}
+        self.unread: set[str] = set()  # source files that could not be read
 
     def add_source(self, path: str, text: str, lines: LineTable | None = None) -> None:
         """A file's text, and its line table if already made (an editor keeps them)."""

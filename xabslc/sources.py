@@ -100,6 +100,7 @@ def load(
             text = read(path)
         except (OSError, ValueError) as err:  # ValueError: a NUL byte in the path
             reason = getattr(err, "strerror", None) or str(err)
+            reporter.unread.add(path)
             if parent is None:
                 reporter.report("error", f"cannot read `{path}`: {reason}", path, 1, 1)
             else:

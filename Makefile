@@ -28,4 +28,4 @@ format: $(STAMP)
 	$(VENV)/bin/ruff check --fix .
 
 clean:
-	rm -rf $(VENV) build *.egg-info out perception/_percept_glue.*.so
+	rm -rf $(VENV) build *.egg-info out perception/geometric/_percept_glue.*.so

@@ -44,7 +44,6 @@ from perception.fitting.evaluate import (  # noqa: E402
     random_frame,
     random_walk,
 )
-from perception.geometric import fast_camera  # noqa: E402
 from perception.geometric.fast_camera import GeometricPerception  # noqa: E402
 from perception.geometric.noise import default_model  # noqa: E402
 from perception.image.pipeline import ImagePerception  # noqa: E402
@@ -243,10 +242,6 @@ def print_times(fig: dict, frames: int) -> None:
     print("geometric_speedup is the last row's ratio (medians): in a match, too, other work runs")
     print("between two frames of one camera and evicts the geometric mode's code and data from")
     print("the caches (benchmarks/match_speed.py measures the camera frames inside matches)")
-    steps = (
-        "in C (perception.geometric._percept_glue)" if fast_camera._percept_glue else "in Python"
-    )
-    print(f"the geometric frame's steps around its kernel ran {steps}")
     print()
 
 

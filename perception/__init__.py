@@ -4,7 +4,9 @@ Three camera modes give the same percepts; ``make_camera(mode, config, seed)`` m
 
 - ``geometric`` (the default of matches): ``geometric.fast_camera.GeometricPerception``, the
   percepts straight from what the camera sees (``visibility``) with errors drawn from a
-  model fitted to the image mode. Its ``perceive`` makes the ``BallPercept``.
+  model fitted to the image mode, all in one kernel call (``geometric/frame.py``); its
+  percepts, the ``BallPercept`` first, are made of what that wrote in
+  ``geometric/percept_glue.c`` (``add_object``).
 - ``geometric-lasting``: the same, with errors that last from frame to frame
   (``lasting_errors=True``), as the image mode's do.
 - ``image``: ``image.pipeline.ImagePerception`` renders the pixels and finds the percepts in

@@ -68,14 +68,3 @@ def unpack(flat: np.ndarray, i: int) -> np.ndarray:
     """Table i of ``pack``'s array, as a (rows, columns) view."""
     at, rows, cols = int(flat[3 * i]), int(flat[3 * i + 1]), int(flat[3 * i + 2])
     return flat[at : at + rows * cols].reshape((rows, cols))
-
-
-@kernel
-def put_rows(out: np.ndarray, at: int, a: np.ndarray, rows: int, cols: int) -> int:
-    """Copy ``a[:rows, :cols]`` row by row into flat ``out`` from index ``at``; returns the
-    index after it."""
-    for i in range(rows):
-        for j in range(cols):
-            out[at] = a[i, j]
-            at += 1
-    return at

@@ -20,19 +20,49 @@ import numpy as np
 
 from perception.geometric.noise import KINDS
 from perception.jit import kernel, wrap_angle
-from perception.kernel_tools import set_row
 
 # noise model kinds: rows of ``NoiseModel.matrix``
-ROBOT, CROSSING, LINE_POINT = (KINDS.index(k) for k in ("robot", "crossing", "line_point"))
+ROBOT_KIND, CROSSING_KIND, LINE_POINT_KIND = (
+    KINDS.index(k) for k in ("robot", "crossing", "line_point")
+)
 DETECT, BIAS, SIGMA, BEARING_SIGMA = range(4)
-# ``memory``: row 0 holds the frame's view (camera x, y, heading = theta + pan, tilt); each
-# later row a feature's slow error parts (distance, bearing) and the view they were drawn in
-VIEW_X, VIEW_Y, VIEW_HEADING, VIEW_TILT, SLOW_D, SLOW_B = range(6)
-MEMORY_COLUMNS = 6
-# ``add_noise``'s ``recall``: the objects' slow share of error variance and the view change
-# over which it is forgotten, the same for the lines' shared errors, the memory row of
-# object row 0
-OBJECT_SLOW, OBJECT_CHANGE, LINE_SLOW, LINE_CHANGE, FIRST_OBJECT_ROW = range(5)
+# ``memory``: record 0 holds the frame's view (camera x, y, heading = theta + pan, tilt);
+# each later one a feature's slow error parts (distance, bearing; N(0, 1) each) and the view
+# they were drawn in
+MEMORY = np.dtype(
+    [(name, np.float64) for name in ("x", "y", "heading", "tilt", "slow_distance", "slow_bearing")]
+)
+# ``add_noise``'s settings: the model's rate of spurious crossings, the crossing row of the
+# first spurious kind, room for line points, the share of line points' errors common to a
+# line; how errors last: the objects' slow share of error variance and the view change over
+# which it is forgotten, the same for the lines' shared errors, the memory record of object
+# row 0; the shape of the noise model's matrix
+NOISE_SETTINGS = np.dtype(
+    [
+        (name, np.float64)
+        for name in (
+            "crossing_rate",
+            "spurious_code",
+            "point_room",
+            "line_shared",
+            "object_slow",
+            "object_change",
+            "line_slow",
+            "line_change",
+            "first_object_row",
+            "matrix_kinds",
+            "matrix_bins",
+            "matrix_columns",
+        )  # fmt: skip
+    ]
+)
+# what ``add_noise`` writes: the objects (their row, as ``fast_view.FastView`` numbers them)
+# and the crossings (their row among the field's crossings, or a spurious kind's); the C
+# steps read them by these names
+OBJECT = np.dtype(
+    [(name, np.float64) for name in ("row", "distance", "bearing", "cut", "foot_in_image")]
+)
+CROSSING = np.dtype([(name, np.float64) for name in ("x", "y", "kind")])
 MAX_SPURIOUS = 20  # spurious crossings in one frame at the most
 SPURIOUS_KINDS = ("L", "T", "X")
 
@@ -139,18 +169,17 @@ def recalled(memory: np.ndarray, row: int, change: float, state: np.ndarray) -> 
     view = memory[0]
     last = memory[row]
     c = (
-        abs(wrap_angle(view[VIEW_HEADING] - last[VIEW_HEADING]))
-        + abs(view[VIEW_TILT] - last[VIEW_TILT])
-        + math.hypot(view[VIEW_X] - last[VIEW_X], view[VIEW_Y] - last[VIEW_Y])
+        abs(wrap_angle(view.heading - last.heading))
+        + abs(view.tilt - last.tilt)
+        + math.hypot(view.x - last.x, view.y - last.y)
     )
     zd, zb = normal(state), normal(state)
     if change > 0.0 and not math.isnan(c):  # (nan: never drawn)
         rho = math.exp(-c / change)
         fresh = math.sqrt(1.0 - rho * rho)
-        zd, zb = rho * last[SLOW_D] + fresh * zd, rho * last[SLOW_B] + fresh * zb
-    for j in range(SLOW_D):
-        last[j] = view[j]
-    last[SLOW_D], last[SLOW_B] = zd, zb
+        zd, zb = rho * last.slow_distance + fresh * zd, rho * last.slow_bearing + fresh * zb
+    last.x, last.y, last.heading, last.tilt = view.x, view.y, view.heading, view.tilt
+    last.slow_distance, last.slow_bearing = zd, zb
     return zd, zb
 
 
@@ -180,47 +209,49 @@ def measured(
 def add_noise(
     n_obj: int, objects: np.ndarray, object_kinds: np.ndarray, n_cross: int,
     crossings: np.ndarray, n_pts: int, points: np.ndarray, matrix: np.ndarray,
-    edges: np.ndarray, crossing_rate: float, spurious_code: int, line_shared: float,
-    recall: np.ndarray, state: np.ndarray, memory: np.ndarray, objects_out: np.ndarray,
-    crossings_out: np.ndarray, points_out: np.ndarray,
+    edges: np.ndarray, settings: np.ndarray, state: np.ndarray, memory: np.ndarray,
+    objects_out: np.ndarray, crossings_out: np.ndarray, points_out: np.ndarray,
 ) -> tuple[int, int, int]:  # fmt: skip
     """The percepts of a fast view's arrays (``FastView.look_at``) with the model's errors.
 
     ``object_kinds`` gives the noise kind of each object row (rows past its end are robots;
-    floats: it travels in a float table). ``recall`` holds the slow shares of the objects'
-    and the lines' errors and the view changes that forget them (``OBJECT_SLOW`` ...) and
-    the ``memory`` row of object row 0; the lines' rows come first, from row 1.
-    Writes objects as row, distance, bearing, cut, foot in image; crossings as body x, y and
-    their row among the field's crossings, or ``spurious_code + i`` for a spurious one of
-    ``SPURIOUS_KINDS[i]``; line points (``points`` columns: x, y and the line each is on)
-    as x, y columns. Returns the three counts.
+    floats: it travels in a float table). ``settings`` is a ``NOISE_SETTINGS`` record;
+    ``memory`` (``MEMORY`` records) holds the lines' slow errors from record 1, then the
+    objects'. Writes ``OBJECT`` and ``CROSSING`` records (a spurious crossing of
+    ``SPURIOUS_KINDS[i]`` has the kind ``spurious_code + i``) and line points (``points``
+    columns: x, y and the line each is on) as x, y columns. Returns the three counts.
     """
+    s = settings[0]
     m_obj = np.int64(0)  # (not a literal: see perception.kernel_tools)
     for i in range(n_obj):
         row = int(objects[i, 0])
-        kind = int(object_kinds[row]) if row < len(object_kinds) else ROBOT
+        kind = int(object_kinds[row]) if row < len(object_kinds) else ROBOT_KIND
         seen, d, b = measured(
             objects[i, 1], objects[i, 2], matrix[kind], edges, state, memory,
-            int(recall[FIRST_OBJECT_ROW]) + row, recall[OBJECT_SLOW], recall[OBJECT_CHANGE],
+            int(s.first_object_row) + row, s.object_slow, s.object_change,
         )  # fmt: skip
         if seen:
-            set_row(objects_out, m_obj, (objects[i, 0], d, b, objects[i, 3], objects[i, 4]))
+            o = objects_out[m_obj]
+            o.row, o.distance, o.bearing = objects[i, 0], d, b
+            o.cut, o.foot_in_image = objects[i, 3], objects[i, 4]
             m_obj += 1
     m_cross = np.int64(0)
     for i in range(n_cross):
         x, y = crossings[i, 0], crossings[i, 1]
-        seen, d, b = measured(x, y, matrix[CROSSING], edges, state, memory, 0, 0.0, 0.0)
+        seen, d, b = measured(x, y, matrix[CROSSING_KIND], edges, state, memory, 0, 0.0, 0.0)
         if seen:
-            set_row(crossings_out, m_cross, (d * math.cos(b), d * math.sin(b), crossings[i, 2]))
+            c = crossings_out[m_cross]
+            c.x, c.y, c.kind = d * math.cos(b), d * math.sin(b), crossings[i, 2]
             m_cross += 1
     m_pts = _line_points(
-        n_pts, points, matrix[LINE_POINT], edges, line_shared, recall[LINE_SLOW],
-        recall[LINE_CHANGE], state, memory, points_out,
+        n_pts, points, matrix[LINE_POINT_KIND], edges, s.line_shared, s.line_slow, s.line_change,
+        state, memory, points_out,
     )  # fmt: skip
-    if crossing_rate > 0 and m_pts:
+    if s.crossing_rate > 0 and m_pts:
         m_cross = _spurious(
-            crossing_rate, spurious_code, m_pts, points_out, state, crossings_out, m_cross
-        )
+            s.crossing_rate, int(s.spurious_code), m_pts, points_out, state, crossings_out,
+            m_cross,
+        )  # fmt: skip
     return m_obj, m_cross, m_pts
 
 
@@ -279,6 +310,7 @@ def _spurious(
     for _ in range(count):
         at = min(int(uniform(state) * n_pts), n_pts - 1)
         kind = min(int(uniform(state) * 3), 2)
-        set_row(out, m, (points[0, at], points[1, at], float(code + kind)))
+        c = out[m]
+        c.x, c.y, c.kind = points[0, at], points[1, at], float(code + kind)
         m += 1
     return m

@@ -1,41 +1,142 @@
-"""The geometric kernel as a C function, for ``perception.geometric._percept_glue`` to call.
+"""The geometric frame's steps around its kernel, in C (``percept_glue.c``), and what they get.
 
-numba's dispatcher checks the type of every argument on each call: 4 us of a frame between
-image frames, when its tables are out of the caches. ``ADDRESS`` is a C entry point of
-``perception.geometric.fast_camera._percepts`` that takes raw pointers instead: the frame's
-numbers, the packed tables, the random state, the errors' memory and the output array, each with its
-length, and an array of three counts it writes back. It is compiled (or loaded from numba's
-cache) when this module is imported: ``perception.geometric.fast_camera`` imports it with its first
-camera.
+A geometric frame is one compiled kernel call (``frame.frame_percepts``, about 13 us) wrapped
+in steps that read some thirty numbers off the ``SensorFrame`` and make a handful of percept
+objects. Run by the Python interpreter those steps took 23 us a frame between image frames,
+numba's dispatch 4 us more; the C module ``perception.geometric._percept_glue`` runs them
+without bytecode: it reads the numbers with the C API, calls the kernel through the address
+of its C entry point (``ENTRY``, which takes raw pointers) and makes the percepts by writing
+their slots, without running their ``__init__``.
+
+The C source knows no layout. ``prepare`` hands it, once a camera, everything it needs:
+the entry point's address and the kernel's arrays; how to read a frame into the ``FRAME``
+and ``ROBOT`` records (``fast_view.FRAME_SOURCES``: each field's place in its record and the
+attributes it is read from); where the ``OBJECT`` and ``CROSSING`` records the kernel writes
+keep each field; the percept classes, whose slots it finds by name; and each object row's
+landmark and each crossing row's kind. ``perceive(frame, camera)`` then gives the frame's
+``Percepts``; None when the kernel refuses the camera (the caller raises the camera's
+error); or, when the robot records have no room for the frame's robots, how many there are.
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
+import numpy as np
 from numba import carray, cfunc, types
 
-from perception.geometric.errors import MEMORY_COLUMNS
-from perception.geometric.fast_camera import _percepts
+try:
+    from perception.geometric import _percept_glue
+except ImportError as missing:  # a broken install: setup.py builds it or fails
+    raise ImportError(
+        "perception.geometric._percept_glue was not built: the geometric mode needs a C "
+        "compiler and Python's headers when the project is installed (pip install -e .)"
+    ) from missing
+from perception.geometric.errors import CROSSING, MEMORY, NOISE_SETTINGS, OBJECT
+from perception.geometric.frame import frame_percepts
+from perception.percepts import (
+    BallPercept,
+    LandmarkPercept,
+    LineCrossing,
+    LinePoints,
+    Percepts,
+    RobotPercept,
+)
+from perception.visibility.fast_view import (
+    FRAME,
+    FRAME_SOURCES,
+    ROBOT,
+    ROBOT_SOURCES,
+    ROBOTS_SOURCE,
+    TEAM_SOURCE,
+    TIME_SOURCE,
+    VIEW_SETTINGS,
+)
 
-_F64, _I64 = types.CPointer(types.float64), types.int64
-SIGNATURE = types.void(
-    _F64, _I64, _F64, _I64, types.CPointer(types.uint64), _F64, _I64, _F64, _I64,
-    types.CPointer(_I64),
+Path = tuple[str | int, ...]
+
+# ``frame_percepts``'s arguments in order; the C steps fill the frame's and the robots'
+# records and read the outputs
+ARGUMENTS = (
+    "frame", "robots", "view_settings", "tables", "settings", "state", "memory", "objects",
+    "crossings", "points",
 )  # fmt: skip
-RANDOM_WORDS = 4  # ``view_noise.random_state``
+ROLES = {
+    name: ARGUMENTS.index(name) for name in ("frame", "robots", "objects", "crossings", "points")
+}
 
 
-@cfunc(SIGNATURE, cache=True, error_model="numpy")
-def _entry(frame, n_frame, tables, n_tables, state, memory, n_memory, out, n_out, counts):
-    # (argument types: SIGNATURE)
-    n_obj, n_cross, n_pts = _percepts(
-        carray(frame, (n_frame,)),
-        carray(tables, (n_tables,)),
-        carray(state, (RANDOM_WORDS,)),
-        carray(memory, (n_memory // MEMORY_COLUMNS, MEMORY_COLUMNS)),
-        carray(out, (n_out,)),
+@cfunc(
+    types.void(
+        types.CPointer(types.voidptr), types.CPointer(types.int64), types.CPointer(types.int64)
+    ),
+    cache=True,
+    error_model="numpy",
+)
+def _entry(arrays, counts, written):
+    # ``arrays[i]``: the data of argument i of ``ARGUMENTS`` (``counts[i]`` records, floats
+    # or, for the points, the room of each of its two rows); ``written``: the three counts
+    n_obj, n_cross, n_pts = frame_percepts(
+        carray(arrays[0], (counts[0],), FRAME),
+        carray(arrays[1], (counts[1],), ROBOT),
+        carray(arrays[2], (counts[2],), VIEW_SETTINGS),
+        carray(arrays[3], (counts[3],), np.float64),
+        carray(arrays[4], (counts[4],), NOISE_SETTINGS),
+        carray(arrays[5], (counts[5],), np.uint64),
+        carray(arrays[6], (counts[6],), MEMORY),
+        carray(arrays[7], (counts[7],), OBJECT),
+        carray(arrays[8], (counts[8],), CROSSING),
+        carray(arrays[9], (2, counts[9]), np.float64),
     )
-    written = carray(counts, (3,))
-    written[0], written[1], written[2] = n_obj, n_cross, n_pts
+    out = carray(written, (3,))
+    out[0], out[1], out[2] = n_obj, n_cross, n_pts
 
 
-ADDRESS: int = _entry.address  # the C function pointer
+ENTRY: int = _entry.address  # the C function pointer
+
+
+def reader(dtype: np.dtype, sources: dict[str, Path]) -> tuple[int, tuple[tuple[int, Path], ...]]:
+    """How the C steps fill records of ``dtype``: their length in float64 numbers, and each
+    field's place in them with the path it is read from."""
+    return dtype.itemsize // 8, tuple(
+        (dtype.fields[name][1] // 8, path) for name, path in sources.items()
+    )
+
+
+def places(dtype: np.dtype) -> tuple[int, dict[str, int]]:
+    """Where the C steps find each field of a ``dtype`` record: its length in float64
+    numbers, and each field's place."""
+    return dtype.itemsize // 8, {name: field[1] // 8 for name, field in dtype.fields.items()}
+
+
+LAYOUT = (
+    ROLES,
+    reader(FRAME, FRAME_SOURCES),
+    ROBOTS_SOURCE,
+    reader(ROBOT, ROBOT_SOURCES),
+    TEAM_SOURCE,
+    TIME_SOURCE,
+    places(OBJECT),
+    places(CROSSING),
+)
+PERCEPT_CLASSES = (BallPercept, LandmarkPercept, RobotPercept, LineCrossing, LinePoints, Percepts)
+
+perceive = _percept_glue.perceive
+
+
+def prepare(
+    arrays: Sequence[np.ndarray],
+    landmarks: Sequence[tuple[str, str] | None],
+    first_robot: int,
+    crossing_kinds: Sequence[str],
+) -> object:
+    """A camera for ``perceive``: the kernel's arrays (``ARGUMENTS``: the point rows one
+    (2, n) array), the landmark (name, kind) of each object row before ``first_robot``
+    (row 0, the ball, has None) and the kind of each crossing row."""
+    if len(arrays) != len(ARGUMENTS):
+        raise ValueError(f"arrays: {len(arrays)} given, the kernel takes {', '.join(ARGUMENTS)}")
+    counted = tuple((a, a.shape[-1] if a.ndim == 2 else len(a)) for a in arrays)
+    return _percept_glue.prepare(
+        ENTRY, counted, LAYOUT, PERCEPT_CLASSES,
+        (tuple(landmarks), first_robot, tuple(crossing_kinds)),
+    )  # fmt: skip

@@ -1,146 +1,215 @@
-/* perception._percept_glue: the geometric mode's frame, from SensorFrame to Percepts, in C.
+/* perception.geometric._percept_glue: the geometric mode's frame, from SensorFrame to Percepts.
  *
- * Why C: a geometric frame is a compiled kernel of about 13 us wrapped in Python that reads
- * some thirty numbers off the SensorFrame and makes a handful of percept objects. Measured
- * between image frames (caches cold, as in a match), the Python around the kernel took 23 us of
- * the frame's 44, numba's dispatch 4 us more. Here the same steps run without bytecode: the
- * numbers are read with the C API, the kernel is called through the address of its C entry
- * point (perception.kernel_entry), and the percepts are made by writing their slots, without
- * running their __init__ bytecode. perception.geometric keeps the same steps in Python as
- * the reference, and uses them when this module was not built; tests check that both give
- * equal percepts.
+ * Why C, and what Python hands over: see perception/geometric/glue.py. This file knows no
+ * layout: the records the kernel reads and writes, the attributes a frame's numbers are read
+ * from and the percept classes all come from glue.prepare, once a camera.
  *
- * prepare(address, numbers, tables, state, memory, out, context) checks a camera's arrays and
- * percept classes once and returns them as a capsule; perceive(frame, capsule) returns the
- * frame's Percepts; None when the kernel refuses the camera (the caller raises the camera's
- * error); or, when `numbers` has no room for the frame's robots, the number of robots to make
- * room for (prepare again with larger arrays). `context` is (landmarks, first_robot,
- * crossing_kinds, ball, landmark, robot, crossing, line_points, percepts): the landmark
- * (name, kind) of each object row (row 0, the ball, has None), the first robot row, the kind
- * of each crossing row, then each percept class as a (class, field names) pair, the names in
- * the order perceive gives the values. Each field must be a plain slot (a member descriptor).
+ * prepare(entry, arrays, layout, classes, names) checks what it is given and returns a
+ * camera (a capsule):
+ *   entry    the kernel's C entry point: void (void **arrays, int64 *counts, int64 *written)
+ *   arrays   ((array, count), ...): each kernel argument and the count the kernel gets with it
+ *   layout   (roles, frame reader, robots path, robot reader, team path, time path,
+ *            object places, crossing places): roles {"frame", "robots", "objects",
+ *            "crossings", "points"} -> index in arrays; a reader (record length, ((place,
+ *            path), ...)) fills records of float64 numbers, a path of attribute names and
+ *            item numbers reading each from the frame (or robot); places (record length,
+ *            {field: place}) say where the kernel's output records keep each field
+ *   classes  (BallPercept, LandmarkPercept, RobotPercept, LineCrossing, LinePoints,
+ *            Percepts): slotted classes, their slots found here by name
+ *   names    (landmarks, first robot row, crossing kinds): the (name, kind) of each object
+ *            row before the first robot (row 0, the ball: None), the kind of each crossing
+ * perceive(frame, camera) returns the frame's Percepts; None when the kernel refuses the
+ * camera; or, when the robot records have no room for the frame's robots, their number.
  */
 #define PY_SSIZE_T_CLEAN
 #include <Python.h>
 #include <structmember.h>
 
-/* perception.fast_view.FrameNumbers: pose x, y, theta, camera height, pan, tilt, ball x, y,
- * then x, y, penalized of each robot */
-#define FIRST_ROBOT_NUMBER 8
-#define ROBOT_NUMBERS 3
-#define OBJECT_COLUMNS 5   /* row, distance, bearing, cut, foot in image */
-#define CROSSING_COLUMNS 3 /* x, y, kind row */
-#define PERCEPT_CLASSES 6  /* ball, landmark, robot, crossing, line points, percepts */
+typedef void (*kernel_fn)(void **, long long *, long long *);
 
-/* perception.kernel_entry: frame, its length, tables, their length, random state, the errors'
- * memory, its length, out, its length, and the three counts written back */
-typedef void (*kernel_fn)(double *, long long, double *, long long, unsigned long long *,
-                          double *, long long, double *, long long, long long *);
+/* One field of a record the frame is read into: its place (in float64 numbers) and the path
+ * (a tuple of attribute names and item numbers) it is read from, with its name for errors */
+typedef struct {
+    Py_ssize_t place;
+    PyObject *path;  /* held */
+    PyObject *label; /* "pose.x", held */
+} Source;
 
-static PyObject *s_pose, *s_head, *s_ball, *s_robots, *s_x, *s_y, *s_theta, *s_camera_height,
-    *s_pan, *s_tilt, *s_penalized, *s_id, *s_team, *s_time;
+typedef struct {
+    Py_ssize_t length; /* of a record, in float64 numbers */
+    Py_ssize_t n;
+    Source *sources;
+} Reader;
 
-/* One number of the frame into *dst; a TypeError names the field when it is no number. */
-static int read_number(PyObject *value, double *dst, const char *field, Py_ssize_t robot) {
-    double d = PyFloat_AsDouble(value);
-    if (d == -1.0 && PyErr_Occurred()) {
-        PyErr_Clear();
-        if (robot < 0)
-            PyErr_Format(PyExc_TypeError, "frame.%s: %R is no number", field, value);
-        else
-            PyErr_Format(PyExc_TypeError, "frame.robots[%zd].%s: %R is no number", robot, field,
-                         value);
-        return -1;
+/* A percept class and where the slots it is made with lie in an instance */
+#define MAX_SLOTS 8
+typedef struct {
+    PyTypeObject *type; /* held */
+    Py_ssize_t n;
+    Py_ssize_t offsets[MAX_SLOTS];
+} Class;
+
+/* The slots each percept class is made with, in the order this file gives their values */
+enum { BALL, LANDMARK, ROBOT, CROSSING, LINE_POINTS, PERCEPTS, N_CLASSES };
+static const char *const SLOTS[N_CLASSES][MAX_SLOTS] = {
+    {"distance", "bearing", "distance_from_size", "distance_from_geometry"},
+    {"name", "kind", "distance", "bearing", "distance_reliable"},
+    {"team", "distance", "bearing"},
+    {"x", "y", "kind"},
+    {"xs", "ys"},
+    {"time", "ball", "landmarks", "line_points", "crossings", "robots", "acoustic"},
+};
+
+enum { FRAME_ARRAY, ROBOTS_ARRAY, OBJECTS_ARRAY, CROSSINGS_ARRAY, POINTS_ARRAY, N_ROLES };
+static const char *const ROLES[N_ROLES] = {"frame", "robots", "objects", "crossings", "points"};
+
+/* What prepare() checked once */
+typedef struct {
+    kernel_fn kernel;
+    Py_ssize_t n_arrays;
+    PyObject **held;       /* the arrays */
+    void **data;           /* their data */
+    long long *counts;     /* the kernel's counts (the robots' is set each frame) */
+    Py_ssize_t *bytes;     /* each array's size */
+    Py_ssize_t role[N_ROLES];
+    Reader frame, robot;
+    PyObject *robots_path, *team_path, *time_path;    /* held */
+    PyObject *robots_label, *team_label, *time_label; /* "robots" ..., held */
+    Py_ssize_t object_length, object_row, object_distance, object_bearing, object_cut,
+        object_foot;
+    Py_ssize_t crossing_length, crossing_x, crossing_y, crossing_kind;
+    PyObject *landmarks, *crossing_kinds; /* tuples, held */
+    Py_ssize_t first_robot;
+    Class classes[N_CLASSES];
+} Camera;
+
+static const char *CAMERA = "perception.geometric._percept_glue.Camera";
+
+static void release_reader(Reader *r) {
+    for (Py_ssize_t i = 0; i < r->n; i++) {
+        Py_XDECREF(r->sources[i].path);
+        Py_XDECREF(r->sources[i].label);
     }
-    *dst = d;
+    PyMem_Free(r->sources);
+}
+
+static void release_camera(PyObject *capsule) {
+    Camera *c = PyCapsule_GetPointer(capsule, CAMERA);
+    if (c == NULL)
+        return;
+    for (Py_ssize_t i = 0; i < c->n_arrays; i++)
+        Py_XDECREF(c->held[i]);
+    PyMem_Free(c->held);
+    PyMem_Free(c->data);
+    PyMem_Free(c->counts);
+    PyMem_Free(c->bytes);
+    release_reader(&c->frame);
+    release_reader(&c->robot);
+    Py_XDECREF(c->robots_path);
+    Py_XDECREF(c->team_path);
+    Py_XDECREF(c->time_path);
+    Py_XDECREF(c->robots_label);
+    Py_XDECREF(c->team_label);
+    Py_XDECREF(c->time_label);
+    Py_XDECREF(c->landmarks);
+    Py_XDECREF(c->crossing_kinds);
+    for (int i = 0; i < N_CLASSES; i++)
+        Py_XDECREF(c->classes[i].type);
+    PyMem_Free(c);
+}
+
+/* -- reading a frame ------------------------------------------------------------------------ */
+
+/* The value `path` names from `obj` on, a new reference; on failure a TypeError naming
+ * `prefix` + `label` (the frame's field at fault) */
+static PyObject *follow(PyObject *obj, PyObject *path, const char *prefix, PyObject *label) {
+    Py_INCREF(obj);
+    for (Py_ssize_t i = 0; i < PyTuple_GET_SIZE(path); i++) {
+        PyObject *step = PyTuple_GET_ITEM(path, i), *next;
+        next = PyLong_Check(step) ? PyObject_GetItem(obj, step) : PyObject_GetAttr(obj, step);
+        if (next == NULL) {
+            PyObject *type, *value, *trace;
+            PyErr_Fetch(&type, &value, &trace);
+            PyErr_Format(PyExc_TypeError, "%s%U: cannot read it from %R (%S)", prefix, label, obj,
+                         value ? value : Py_None);
+            Py_XDECREF(type);
+            Py_XDECREF(value);
+            Py_XDECREF(trace);
+            Py_DECREF(obj);
+            return NULL;
+        }
+        Py_DECREF(obj);
+        obj = next;
+    }
+    return obj;
+}
+
+/* One record of `reader` at `record`, read from `obj`; -1 with a TypeError naming the field */
+static int read_record(const Reader *reader, PyObject *obj, double *record, const char *prefix) {
+    for (Py_ssize_t i = 0; i < reader->n; i++) {
+        const Source *s = &reader->sources[i];
+        PyObject *value = follow(obj, s->path, prefix, s->label);
+        if (value == NULL)
+            return -1;
+        double d = PyFloat_AsDouble(value);
+        if (d == -1.0 && PyErr_Occurred()) {
+            PyErr_Clear();
+            PyErr_Format(PyExc_TypeError, "%s%U: %R is no number", prefix, s->label, value);
+            Py_DECREF(value);
+            return -1;
+        }
+        Py_DECREF(value);
+        record[s->place] = d;
+    }
     return 0;
 }
 
-static int read_attr(PyObject *obj, PyObject *name, double *dst, const char *field,
-                     Py_ssize_t robot) {
-    PyObject *value = PyObject_GetAttr(obj, name);
-    if (value == NULL)
+/* The frame's and its robots' records into the kernel's arrays: the robots' count; -2 and
+ * *needed when their array has no room; -1 with an exception set */
+static Py_ssize_t read_frame(Camera *c, PyObject *frame, Py_ssize_t *needed) {
+    if (read_record(&c->frame, frame, c->data[c->role[FRAME_ARRAY]], "frame.") < 0)
         return -1;
-    int status = read_number(value, dst, field, robot);
-    Py_DECREF(value);
-    return status;
-}
-
-/* FrameNumbers of `frame` into buf: their count; minus it when buf has room for fewer; -1
- * with an exception set. */
-static Py_ssize_t frame_numbers(PyObject *frame, double *buf, Py_ssize_t room) {
-    PyObject *pose = NULL, *head = NULL, *ball = NULL, *ball_xy = NULL, *robots = NULL, *seq = NULL;
-    Py_ssize_t count = -1;
-    if ((pose = PyObject_GetAttr(frame, s_pose)) == NULL ||
-        (head = PyObject_GetAttr(frame, s_head)) == NULL ||
-        (ball = PyObject_GetAttr(frame, s_ball)) == NULL ||
-        (robots = PyObject_GetAttr(frame, s_robots)) == NULL ||
-        (seq = PySequence_Fast(robots, "frame.robots: not a sequence")) == NULL)
-        goto done;
-    Py_ssize_t n_robots = PySequence_Fast_GET_SIZE(seq);
-    Py_ssize_t needed = FIRST_ROBOT_NUMBER + ROBOT_NUMBERS * n_robots;
-    if (needed > room) {
-        count = -needed;
-        goto done;
+    PyObject *robots = follow(frame, c->robots_path, "frame.", c->robots_label);
+    if (robots == NULL)
+        return -1;
+    PyObject *seq = PySequence_Fast(robots, "");
+    if (seq == NULL)
+        PyErr_Format(PyExc_TypeError, "frame.%U: %R is not a sequence", c->robots_label, robots);
+    Py_DECREF(robots);
+    if (seq == NULL)
+        return -1;
+    Py_ssize_t n = PySequence_Fast_GET_SIZE(seq), at = c->role[ROBOTS_ARRAY];
+    if ((n * c->robot.length) * 8 > c->bytes[at]) {
+        Py_DECREF(seq);
+        *needed = n;
+        return -2;
     }
-    if (read_attr(pose, s_x, buf, "pose.x", -1) || read_attr(pose, s_y, buf + 1, "pose.y", -1) ||
-        read_attr(pose, s_theta, buf + 2, "pose.theta", -1) ||
-        read_attr(head, s_camera_height, buf + 3, "head.camera_height", -1) ||
-        read_attr(head, s_pan, buf + 4, "head.pan", -1) ||
-        read_attr(head, s_tilt, buf + 5, "head.tilt", -1))
-        goto done;
-    if ((ball_xy = PySequence_Fast(ball, "frame.ball: no (x, y) sequence")) == NULL)
-        goto done;
-    if (PySequence_Fast_GET_SIZE(ball_xy) != 2) {
-        PyErr_Format(PyExc_TypeError, "frame.ball: %R is no (x, y) pair", ball);
-        goto done;
-    }
-    if (read_number(PySequence_Fast_GET_ITEM(ball_xy, 0), buf + 6, "ball[0]", -1) ||
-        read_number(PySequence_Fast_GET_ITEM(ball_xy, 1), buf + 7, "ball[1]", -1))
-        goto done;
+    double *records = c->data[at];
     PyObject **items = PySequence_Fast_ITEMS(seq);
-    for (Py_ssize_t j = 0; j < n_robots; j++) {
-        double *at = buf + FIRST_ROBOT_NUMBER + ROBOT_NUMBERS * j;
-        PyObject *robot_pose = PyObject_GetAttr(items[j], s_pose);
-        if (robot_pose == NULL)
-            goto done;
-        int bad = read_attr(robot_pose, s_x, at, "pose.x", j) ||
-                  read_attr(robot_pose, s_y, at + 1, "pose.y", j);
-        Py_DECREF(robot_pose);
-        if (bad || read_attr(items[j], s_penalized, at + 2, "penalized", j))
-            goto done;
+    char prefix[48];
+    for (Py_ssize_t j = 0; j < n; j++) {
+        PyOS_snprintf(prefix, sizeof prefix, "frame.robots[%zd].", j);
+        if (read_record(&c->robot, items[j], records + j * c->robot.length, prefix) < 0) {
+            Py_DECREF(seq);
+            return -1;
+        }
     }
-    count = needed;
-done:
-    Py_XDECREF(pose);
-    Py_XDECREF(head);
-    Py_XDECREF(ball);
-    Py_XDECREF(ball_xy);
-    Py_XDECREF(robots);
-    Py_XDECREF(seq);
-    return count;
+    Py_DECREF(seq);
+    return n;
 }
 
-#define MAX_FIELDS 7
+/* -- making the percepts -------------------------------------------------------------------- */
 
-/* A percept class and where its fields' slots lie in an instance */
-typedef struct {
-    PyTypeObject *type;
-    Py_ssize_t n_fields;
-    Py_ssize_t offsets[MAX_FIELDS];
-} Class;
-
-/* An instance of a slotted class with its fields set to `values`, without its __init__ */
+/* An instance of a slotted class with its slots set to `values`, without its __init__ */
 static PyObject *make(const Class *cls, PyObject *const *values) {
     PyObject *obj = cls->type->tp_alloc(cls->type, 0); /* slots start out NULL */
     if (obj == NULL)
         return NULL;
-    for (Py_ssize_t i = 0; i < cls->n_fields; i++)
+    for (Py_ssize_t i = 0; i < cls->n; i++)
         *(PyObject **)((char *)obj + cls->offsets[i]) = Py_NewRef(values[i]);
     return obj;
 }
 
-/* make(), then the new object appended to `list` */
 static int append_new(PyObject *list, const Class *cls, PyObject *const *values) {
     PyObject *obj = make(cls, values);
     if (obj == NULL)
@@ -150,204 +219,54 @@ static int append_new(PyObject *list, const Class *cls, PyObject *const *values)
     return status;
 }
 
-enum { BALL, LANDMARK, ROBOT, CROSSING, LINE_POINTS, PERCEPTS };
-static const Py_ssize_t FIELDS[PERCEPT_CLASSES] = {4, 5, 3, 3, 2, 7};
-
-/* A numpy array (held) and its data */
-typedef struct {
-    PyObject *array;
-    void *data;
-    Py_ssize_t length; /* in 8-byte items */
-} Array;
-
-/* What prepare() checked once: the kernel, its arrays, and how to make the percepts */
-typedef struct {
-    kernel_fn kernel;
-    Array numbers, tables, state, memory, out;
-    PyObject *landmarks, *crossing_kinds; /* tuples, held */
-    Py_ssize_t first_robot;
-    Class classes[PERCEPT_CLASSES]; /* types held */
-} Camera;
-
-static const char *CAMERA = "perception._percept_glue.Camera";
-
-static void release_camera(PyObject *capsule) {
-    Camera *camera = PyCapsule_GetPointer(capsule, CAMERA);
-    if (camera == NULL)
-        return;
-    Py_XDECREF(camera->numbers.array);
-    Py_XDECREF(camera->tables.array);
-    Py_XDECREF(camera->state.array);
-    Py_XDECREF(camera->memory.array);
-    Py_XDECREF(camera->out.array);
-    Py_XDECREF(camera->landmarks);
-    Py_XDECREF(camera->crossing_kinds);
-    for (int i = 0; i < PERCEPT_CLASSES; i++)
-        Py_XDECREF(camera->classes[i].type);
-    PyMem_Free(camera);
-}
-
-/* `array` held in *a if it is a C-contiguous array of 8-byte items (writable when asked) */
-static int hold_array(PyObject *array, Array *a, int writable, const char *name) {
-    Py_buffer view;
-    if (PyObject_GetBuffer(array, &view, PyBUF_C_CONTIGUOUS | (writable ? PyBUF_WRITABLE : 0)) < 0)
-        return -1;
-    int ok = view.itemsize == 8 && view.len % 8 == 0;
-    a->data = view.buf;
-    a->length = view.len / 8;
-    PyBuffer_Release(&view);
-    if (!ok) {
-        PyErr_Format(PyExc_TypeError, "%s: need an array of 8-byte numbers", name);
-        return -1;
-    }
-    a->array = Py_NewRef(array);
-    return 0;
-}
-
-/* Class i of the context: the type, and the slot offset of each named field */
-static int hold_class(PyObject *pair, int i, Class *cls) {
-    if (!PyTuple_Check(pair) || PyTuple_GET_SIZE(pair) != 2 ||
-        !PyType_Check(PyTuple_GET_ITEM(pair, 0)) || !PyTuple_Check(PyTuple_GET_ITEM(pair, 1)) ||
-        PyTuple_GET_SIZE(PyTuple_GET_ITEM(pair, 1)) != FIELDS[i]) {
-        PyErr_Format(PyExc_TypeError, "context: percept class %d as (class, %zd field names)", i,
-                     FIELDS[i]);
-        return -1;
-    }
-    PyTypeObject *type = (PyTypeObject *)PyTuple_GET_ITEM(pair, 0);
-    PyObject *names = PyTuple_GET_ITEM(pair, 1);
-    cls->n_fields = FIELDS[i];
-    for (Py_ssize_t j = 0; j < cls->n_fields; j++) {
-        PyObject *name = PyTuple_GET_ITEM(names, j);
-        PyObject *descr = PyDict_GetItemWithError(type->tp_dict, name); /* borrowed */
-        /* a slot of this very class (another's may lie beyond its instances' end) */
-        if (descr == NULL || !PyObject_TypeCheck(descr, &PyMemberDescr_Type) ||
-            ((PyMemberDescrObject *)descr)->d_common.d_type != type ||
-            ((PyMemberDescrObject *)descr)->d_member->type != T_OBJECT_EX) {
-            if (!PyErr_Occurred())
-                PyErr_Format(PyExc_TypeError, "%s.%S: not a slot", type->tp_name, name);
-            return -1;
-        }
-        cls->offsets[j] = ((PyMemberDescrObject *)descr)->d_member->offset;
-    }
-    cls->type = (PyTypeObject *)Py_NewRef(type);
-    return 0;
-}
-
-static PyObject *prepare(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
-    (void)self;
-    if (nargs != 7) {
-        PyErr_SetString(PyExc_TypeError,
-                        "prepare(address, numbers, tables, state, memory, out, context)");
-        return NULL;
-    }
-    Camera *camera = PyMem_Calloc(1, sizeof(Camera));
-    if (camera == NULL)
-        return PyErr_NoMemory();
-    PyObject *capsule = PyCapsule_New(camera, CAMERA, release_camera);
-    if (capsule == NULL) {
-        PyMem_Free(camera);
-        return NULL;
-    }
-    PyObject *context = args[6];
-    camera->kernel = (kernel_fn)PyLong_AsVoidPtr(args[0]);
-    if (camera->kernel == NULL) {
-        if (!PyErr_Occurred())
-            PyErr_SetString(PyExc_ValueError, "address: the kernel's entry point, not 0");
-        goto fail;
-    }
-    if (hold_array(args[1], &camera->numbers, 1, "numbers") < 0 ||
-        hold_array(args[2], &camera->tables, 0, "tables") < 0 ||
-        hold_array(args[3], &camera->state, 1, "state") < 0 ||
-        hold_array(args[4], &camera->memory, 1, "memory") < 0 ||
-        hold_array(args[5], &camera->out, 1, "out") < 0)
-        goto fail;
-    if (camera->state.length != 4) {
-        PyErr_SetString(PyExc_ValueError, "state: need four 64-bit words");
-        goto fail;
-    }
-    if (!PyTuple_Check(context) || PyTuple_GET_SIZE(context) != 3 + PERCEPT_CLASSES) {
-        PyErr_SetString(PyExc_TypeError, "context: not a tuple of 9");
-        goto fail;
-    }
-    camera->first_robot = PyLong_AsSsize_t(PyTuple_GET_ITEM(context, 1));
-    if (camera->first_robot == -1 && PyErr_Occurred())
-        goto fail;
-    PyObject *kinds = PyTuple_GET_ITEM(context, 2);
-    /* a tuple of its own: the caller's list may change later */
-    if ((camera->landmarks = PySequence_Tuple(PyTuple_GET_ITEM(context, 0))) == NULL)
-        goto fail;
-    if (camera->first_robot < 1 || PyTuple_GET_SIZE(camera->landmarks) != camera->first_robot ||
-        !PyTuple_Check(kinds)) {
-        PyErr_SetString(PyExc_TypeError,
-                        "context: first_robot landmarks and a tuple of crossing kinds");
-        goto fail;
-    }
-    for (Py_ssize_t row = 1; row < camera->first_robot; row++) {
-        PyObject *mark = PyTuple_GET_ITEM(camera->landmarks, row);
-        if (!PyTuple_Check(mark) || PyTuple_GET_SIZE(mark) != 2) {
-            PyErr_Format(PyExc_TypeError, "context: landmark row %zd has no (name, kind)", row);
-            goto fail;
-        }
-    }
-    camera->crossing_kinds = Py_NewRef(kinds);
-    for (int i = 0; i < PERCEPT_CLASSES; i++)
-        if (hold_class(PyTuple_GET_ITEM(context, 3 + i), i, &camera->classes[i]) < 0)
-            goto fail;
-    return capsule;
-fail:
-    Py_DECREF(capsule);
-    return NULL;
-}
-
 /* The team of robot j of the frame, a new reference */
-static PyObject *team_of(PyObject *frame, Py_ssize_t j) {
-    PyObject *robots = PyObject_GetAttr(frame, s_robots);
+static PyObject *team_of(const Camera *c, PyObject *frame, Py_ssize_t j) {
+    PyObject *robots = follow(frame, c->robots_path, "frame.", c->robots_label);
     if (robots == NULL)
         return NULL;
     PyObject *robot = PySequence_GetItem(robots, j);
     Py_DECREF(robots);
     if (robot == NULL)
         return NULL;
-    PyObject *id = PyObject_GetAttr(robot, s_id);
+    PyObject *team = follow(robot, c->team_path, "a robot's ", c->team_label);
     Py_DECREF(robot);
-    if (id == NULL)
-        return NULL;
-    PyObject *team = PyObject_GetAttr(id, s_team);
-    Py_DECREF(id);
     return team;
 }
 
-/* One object row (row, distance, bearing, cut, foot) as its percept */
-static int add_object(PyObject *frame, const Camera *camera, const double *o, PyObject **ball,
+/* One OBJECT record as its percept */
+static int add_object(const Camera *c, PyObject *frame, const double *o, PyObject **ball,
                       PyObject *landmarks, PyObject *robots) {
-    double row_value = o[0];
+    double row_value = o[c->object_row];
     if (!(row_value >= 0 && row_value < (double)PY_SSIZE_T_MAX)) {
         PyErr_SetString(PyExc_ValueError, "object row out of range");
         return -1;
     }
     Py_ssize_t row = (Py_ssize_t)row_value;
-    PyObject *distance = PyFloat_FromDouble(o[1]), *bearing = PyFloat_FromDouble(o[2]);
+    PyObject *distance = PyFloat_FromDouble(o[c->object_distance]);
+    PyObject *bearing = PyFloat_FromDouble(o[c->object_bearing]);
     int status = -1;
     if (distance == NULL || bearing == NULL)
         goto done;
     if (row == 0) { /* BallPercept(d, b, None if cut else d, d) */
-        PyObject *values[4] = {distance, bearing, o[3] != 0.0 ? Py_None : distance, distance};
-        PyObject *made = make(&camera->classes[BALL], values);
+        PyObject *size = o[c->object_cut] != 0.0 ? Py_None : distance;
+        PyObject *values[4] = {distance, bearing, size, distance};
+        PyObject *made = make(&c->classes[BALL], values);
         if (made != NULL) {
             Py_DECREF(*ball);
             *ball = made;
             status = 0;
         }
-    } else if (row < camera->first_robot) { /* LandmarkPercept(name, kind, d, b, foot > 0) */
-        PyObject *mark = PyTuple_GET_ITEM(camera->landmarks, row); /* checked by prepare() */
+    } else if (row < c->first_robot) { /* LandmarkPercept(name, kind, d, b, foot in image) */
+        PyObject *mark = PyTuple_GET_ITEM(c->landmarks, row); /* checked by prepare() */
+        PyObject *reliable = o[c->object_foot] > 0 ? Py_True : Py_False;
         PyObject *values[5] = {PyTuple_GET_ITEM(mark, 0), PyTuple_GET_ITEM(mark, 1), distance,
-                               bearing, o[4] > 0 ? Py_True : Py_False};
-        status = append_new(landmarks, &camera->classes[LANDMARK], values);
+                               bearing, reliable};
+        status = append_new(landmarks, &c->classes[LANDMARK], values);
     } else { /* RobotPercept(team, d, b) */
-        PyObject *team = team_of(frame, row - camera->first_robot);
+        PyObject *team = team_of(c, frame, row - c->first_robot);
         if (team != NULL) {
             PyObject *values[3] = {team, distance, bearing};
-            status = append_new(robots, &camera->classes[ROBOT], values);
+            status = append_new(robots, &c->classes[ROBOT], values);
             Py_DECREF(team);
         }
     }
@@ -357,26 +276,24 @@ done:
     return status;
 }
 
-static int add_crossing(const Camera *camera, const double *c, PyObject *crossings) {
-    double kind_value = c[2];
-    Py_ssize_t n_kinds = PyTuple_GET_SIZE(camera->crossing_kinds);
-    if (!(kind_value >= 0 && kind_value < (double)n_kinds)) {
+/* One CROSSING record as a LineCrossing */
+static int add_crossing(const Camera *c, const double *r, PyObject *crossings) {
+    double kind_value = r[c->crossing_kind];
+    if (!(kind_value >= 0 && kind_value < (double)PyTuple_GET_SIZE(c->crossing_kinds))) {
         PyErr_SetString(PyExc_ValueError, "crossing kind row out of range");
         return -1;
     }
-    PyObject *x = PyFloat_FromDouble(c[0]), *y = PyFloat_FromDouble(c[1]);
+    PyObject *x = PyFloat_FromDouble(r[c->crossing_x]), *y = PyFloat_FromDouble(r[c->crossing_y]);
     int status = -1;
     if (x != NULL && y != NULL) {
-        PyObject *kind = PyTuple_GET_ITEM(camera->crossing_kinds, (Py_ssize_t)kind_value);
-        PyObject *values[3] = {x, y, kind};
-        status = append_new(crossings, &camera->classes[CROSSING], values);
+        PyObject *values[3] = {x, y, PyTuple_GET_ITEM(c->crossing_kinds, (Py_ssize_t)kind_value)};
+        status = append_new(crossings, &c->classes[CROSSING], values);
     }
     Py_XDECREF(x);
     Py_XDECREF(y);
     return status;
 }
 
-/* A list of n floats from values */
 static PyObject *float_list(const double *values, Py_ssize_t n) {
     PyObject *list = PyList_New(n);
     if (list == NULL)
@@ -392,36 +309,37 @@ static PyObject *float_list(const double *values, Py_ssize_t n) {
     return list;
 }
 
-/* The kernel's output (perception.geometric._percepts) as a Percepts */
-static PyObject *build(PyObject *frame, const Camera *camera, const double *out,
-                       const long long *counts) {
+/* What the kernel wrote, as a Percepts */
+static PyObject *build(const Camera *c, PyObject *frame, const long long *written) {
     PyObject *ball = Py_NewRef(Py_None), *landmarks = PyList_New(0), *robots = PyList_New(0),
              *crossings = PyList_New(0), *acoustic = PyList_New(0), *points = NULL, *xs = NULL,
              *ys = NULL, *time = NULL, *result = NULL;
     if (landmarks == NULL || robots == NULL || crossings == NULL || acoustic == NULL)
         goto done;
-    const double *at = out;
-    for (long long i = 0; i < counts[0]; i++, at += OBJECT_COLUMNS)
-        if (add_object(frame, camera, at, &ball, landmarks, robots) < 0)
+    const double *objects = c->data[c->role[OBJECTS_ARRAY]];
+    for (long long i = 0; i < written[0]; i++)
+        if (add_object(c, frame, objects + i * c->object_length, &ball, landmarks, robots) < 0)
             goto done;
-    for (long long i = 0; i < counts[1]; i++, at += CROSSING_COLUMNS)
-        if (add_crossing(camera, at, crossings) < 0)
+    const double *found = c->data[c->role[CROSSINGS_ARRAY]];
+    for (long long i = 0; i < written[1]; i++)
+        if (add_crossing(c, found + i * c->crossing_length, crossings) < 0)
             goto done;
-    Py_ssize_t n_points = (Py_ssize_t)counts[2];
-    if (n_points) { /* LinePoints(xs, ys): the x of every point, then the y */
-        xs = float_list(at, n_points);
-        ys = xs == NULL ? NULL : float_list(at + n_points, n_points);
+    Py_ssize_t n_points = (Py_ssize_t)written[2], at = c->role[POINTS_ARRAY];
+    if (n_points) { /* LinePoints(xs, ys) of the point rows x, y */
+        const double *rows = c->data[at];
+        xs = float_list(rows, n_points);
+        ys = xs == NULL ? NULL : float_list(rows + c->counts[at], n_points);
         if (ys == NULL)
             goto done;
         PyObject *values[2] = {xs, ys};
-        points = make(&camera->classes[LINE_POINTS], values);
+        points = make(&c->classes[LINE_POINTS], values);
     } else {
         points = PyList_New(0);
     }
-    if (points == NULL || (time = PyObject_GetAttr(frame, s_time)) == NULL)
+    if (points == NULL || (time = follow(frame, c->time_path, "frame.", c->time_label)) == NULL)
         goto done;
     PyObject *values[7] = {time, ball, landmarks, points, crossings, robots, acoustic};
-    result = make(&camera->classes[PERCEPTS], values);
+    result = make(&c->classes[PERCEPTS], values);
 done:
     Py_XDECREF(ball);
     Py_XDECREF(landmarks);
@@ -442,59 +360,319 @@ static PyObject *perceive(PyObject *self, PyObject *const *args, Py_ssize_t narg
         return NULL;
     }
     PyObject *frame = args[0];
-    const Camera *camera = PyCapsule_GetPointer(args[1], CAMERA);
-    if (camera == NULL)
+    Camera *c = PyCapsule_GetPointer(args[1], CAMERA);
+    if (c == NULL)
         return NULL;
-    double *numbers = camera->numbers.data;
-    Py_ssize_t count = frame_numbers(frame, numbers, camera->numbers.length);
-    if (count == -1)
+    Py_ssize_t needed = 0, n_robots = read_frame(c, frame, &needed);
+    if (n_robots == -1)
         return NULL;
-    if (count < 0) /* room for more robots first */
-        return PyLong_FromSsize_t((-count - FIRST_ROBOT_NUMBER) / ROBOT_NUMBERS);
-    long long counts[3];
-    double *out = camera->out.data;
-    camera->kernel(numbers, count, camera->tables.data, camera->tables.length,
-                   camera->state.data, camera->memory.data, camera->memory.length, out,
-                   camera->out.length, counts);
-    if (counts[0] == -1)
+    if (n_robots == -2) /* room for more robots first */
+        return PyLong_FromSsize_t(needed);
+    c->counts[c->role[ROBOTS_ARRAY]] = n_robots;
+    long long written[3] = {0, 0, 0};
+    c->kernel(c->data, c->counts, written);
+    if (written[0] == -1)
         Py_RETURN_NONE;
-    if (counts[0] < 0 || counts[1] < 0 || counts[2] < 0 ||
-        counts[0] * OBJECT_COLUMNS + counts[1] * CROSSING_COLUMNS + counts[2] * 2 >
-            camera->out.length) {
+    Py_ssize_t objects = c->role[OBJECTS_ARRAY], found = c->role[CROSSINGS_ARRAY];
+    Py_ssize_t points = c->role[POINTS_ARRAY];
+    if (written[0] < 0 || written[1] < 0 || written[2] < 0 ||
+        written[0] * c->object_length * 8 > c->bytes[objects] ||
+        written[1] * c->crossing_length * 8 > c->bytes[found] || written[2] > c->counts[points]) {
         PyErr_SetString(PyExc_RuntimeError, "the kernel's counts run past its output");
         return NULL;
     }
-    return build(frame, camera, out, counts);
+    return build(c, frame, written);
+}
+
+/* -- prepare -------------------------------------------------------------------------------- */
+
+static int fail(PyObject *error, const char *message) {
+    PyErr_SetString(error, message);
+    return -1;
+}
+
+/* `obj` as a path: a tuple of strings and integers, held */
+static int hold_path(PyObject *obj, PyObject **dst, const char *what) {
+    if (!PyTuple_Check(obj) || PyTuple_GET_SIZE(obj) == 0) {
+        PyErr_Format(PyExc_TypeError, "layout: %s is no path (a tuple of names and items)", what);
+        return -1;
+    }
+    for (Py_ssize_t i = 0; i < PyTuple_GET_SIZE(obj); i++) {
+        PyObject *step = PyTuple_GET_ITEM(obj, i);
+        if (!PyUnicode_Check(step) && !PyLong_Check(step)) {
+            PyErr_Format(PyExc_TypeError, "layout: %s step %R is no name or item", what, step);
+            return -1;
+        }
+    }
+    *dst = Py_NewRef(obj);
+    return 0;
+}
+
+/* "pose.x", "ball[0]" for a path */
+static PyObject *label_of(PyObject *path) {
+    PyObject *label = PyUnicode_FromString("");
+    for (Py_ssize_t i = 0; label != NULL && i < PyTuple_GET_SIZE(path); i++) {
+        PyObject *step = PyTuple_GET_ITEM(path, i), *next;
+        if (PyLong_Check(step))
+            next = PyUnicode_FromFormat("%U[%S]", label, step);
+        else
+            next = PyUnicode_FromFormat(i ? "%U.%U" : "%U%U", label, step);
+        Py_DECREF(label);
+        label = next;
+    }
+    return label;
+}
+
+/* A reader (record length, ((place, path), ...)) */
+static int hold_reader(PyObject *obj, Reader *r, const char *what) {
+    if (!PyTuple_Check(obj) || PyTuple_GET_SIZE(obj) != 2 ||
+        !PyTuple_Check(PyTuple_GET_ITEM(obj, 1))) {
+        PyErr_Format(PyExc_TypeError, "layout: %s reader as (length, ((place, path), ...))", what);
+        return -1;
+    }
+    r->length = PyLong_AsSsize_t(PyTuple_GET_ITEM(obj, 0));
+    if (r->length == -1 && PyErr_Occurred())
+        return -1;
+    PyObject *sources = PyTuple_GET_ITEM(obj, 1);
+    Py_ssize_t n = PyTuple_GET_SIZE(sources);
+    if ((r->sources = PyMem_Calloc(n ? n : 1, sizeof(Source))) == NULL) {
+        PyErr_NoMemory();
+        return -1;
+    }
+    for (Py_ssize_t i = 0; i < n; i++) {
+        PyObject *pair = PyTuple_GET_ITEM(sources, i);
+        if (!PyTuple_Check(pair) || PyTuple_GET_SIZE(pair) != 2) {
+            PyErr_Format(PyExc_TypeError, "layout: %s source %zd as (place, path)", what, i);
+            return -1;
+        }
+        Source *s = &r->sources[i];
+        s->place = PyLong_AsSsize_t(PyTuple_GET_ITEM(pair, 0));
+        if (s->place == -1 && PyErr_Occurred())
+            return -1;
+        r->n = i + 1; /* (released from here on) */
+        if (s->place < 0 || s->place >= r->length) {
+            PyErr_Format(PyExc_ValueError, "layout: %s place %zd outside its record", what,
+                         s->place);
+            return -1;
+        }
+        if (hold_path(PyTuple_GET_ITEM(pair, 1), &s->path, what) < 0 ||
+            (s->label = label_of(s->path)) == NULL)
+            return -1;
+    }
+    return 0;
+}
+
+/* The place of field `name` in a places pair (record length, {field: place}) */
+static int place_of(PyObject *places, const char *name, Py_ssize_t *dst, Py_ssize_t *length) {
+    if (!PyTuple_Check(places) || PyTuple_GET_SIZE(places) != 2 ||
+        !PyDict_Check(PyTuple_GET_ITEM(places, 1)))
+        return fail(PyExc_TypeError, "layout: places as (length, {field: place})");
+    *length = PyLong_AsSsize_t(PyTuple_GET_ITEM(places, 0));
+    if (*length == -1 && PyErr_Occurred())
+        return -1;
+    PyObject *value = PyDict_GetItemString(PyTuple_GET_ITEM(places, 1), name); /* borrowed */
+    if (value == NULL) {
+        PyErr_Format(PyExc_TypeError, "layout: the kernel's records have no field %s", name);
+        return -1;
+    }
+    *dst = PyLong_AsSsize_t(value);
+    if (*dst == -1 && PyErr_Occurred())
+        return -1;
+    if (*dst < 0 || *dst >= *length) {
+        PyErr_Format(PyExc_ValueError, "layout: field %s outside its record", name);
+        return -1;
+    }
+    return 0;
+}
+
+/* Class i: the type, and the offset of each slot it is made with (SLOTS[i]); the class may
+ * have no other slot, which would stay unset */
+static int hold_class(PyObject *type_obj, int i, Class *cls) {
+    if (!PyType_Check(type_obj)) {
+        PyErr_Format(PyExc_TypeError, "classes: %R is no class", type_obj);
+        return -1;
+    }
+    PyTypeObject *type = (PyTypeObject *)type_obj;
+    Py_ssize_t own = 0, pos = 0;
+    PyObject *key, *descr;
+    while (PyDict_Next(type->tp_dict, &pos, &key, &descr))
+        if (PyObject_TypeCheck(descr, &PyMemberDescr_Type) &&
+            ((PyMemberDescrObject *)descr)->d_common.d_type == type)
+            own++;
+    cls->n = 0;
+    for (int j = 0; j < MAX_SLOTS && SLOTS[i][j] != NULL; j++) {
+        descr = PyDict_GetItemString(type->tp_dict, SLOTS[i][j]); /* borrowed */
+        /* a slot of this very class (another's may lie beyond its instances' end) */
+        if (descr == NULL || !PyObject_TypeCheck(descr, &PyMemberDescr_Type) ||
+            ((PyMemberDescrObject *)descr)->d_common.d_type != type ||
+            ((PyMemberDescrObject *)descr)->d_member->type != T_OBJECT_EX) {
+            PyErr_Format(PyExc_TypeError, "%s.%s: not a slot", type->tp_name, SLOTS[i][j]);
+            return -1;
+        }
+        cls->offsets[cls->n++] = ((PyMemberDescrObject *)descr)->d_member->offset;
+    }
+    if (own != cls->n) {
+        PyErr_Format(PyExc_TypeError, "%s: %zd slots, but percepts are made with %zd",
+                     type->tp_name, own, cls->n);
+        return -1;
+    }
+    cls->type = (PyTypeObject *)Py_NewRef(type);
+    return 0;
+}
+
+static int hold_arrays(Camera *c, PyObject *arrays) {
+    if (!PyTuple_Check(arrays))
+        return fail(PyExc_TypeError, "arrays: a tuple of (array, count)");
+    Py_ssize_t n = c->n_arrays = PyTuple_GET_SIZE(arrays);
+    c->held = PyMem_Calloc(n ? n : 1, sizeof(PyObject *));
+    c->data = PyMem_Calloc(n ? n : 1, sizeof(void *));
+    c->counts = PyMem_Calloc(n ? n : 1, sizeof(long long));
+    c->bytes = PyMem_Calloc(n ? n : 1, sizeof(Py_ssize_t));
+    if (c->held == NULL || c->data == NULL || c->counts == NULL || c->bytes == NULL) {
+        PyErr_NoMemory();
+        return -1;
+    }
+    for (Py_ssize_t i = 0; i < n; i++) {
+        PyObject *pair = PyTuple_GET_ITEM(arrays, i);
+        if (!PyTuple_Check(pair) || PyTuple_GET_SIZE(pair) != 2) {
+            PyErr_Format(PyExc_TypeError, "arrays: argument %zd as (array, count)", i);
+            return -1;
+        }
+        Py_buffer view;
+        PyObject *array = PyTuple_GET_ITEM(pair, 0);
+        if (PyObject_GetBuffer(array, &view, PyBUF_C_CONTIGUOUS | PyBUF_WRITABLE) < 0)
+            return -1;
+        c->data[i] = view.buf;
+        c->bytes[i] = view.len;
+        PyBuffer_Release(&view);
+        c->held[i] = Py_NewRef(array);
+        c->counts[i] = PyLong_AsLongLong(PyTuple_GET_ITEM(pair, 1));
+        if (c->counts[i] == -1 && PyErr_Occurred())
+            return -1;
+    }
+    return 0;
+}
+
+static int hold_layout(Camera *c, PyObject *layout) {
+    if (!PyTuple_Check(layout) || PyTuple_GET_SIZE(layout) != 8 ||
+        !PyDict_Check(PyTuple_GET_ITEM(layout, 0)))
+        return fail(PyExc_TypeError, "layout: (roles, frame reader, robots path, robot reader, "
+                                     "team path, time path, object places, crossing places)");
+    PyObject *roles = PyTuple_GET_ITEM(layout, 0);
+    for (int r = 0; r < N_ROLES; r++) {
+        PyObject *at = PyDict_GetItemString(roles, ROLES[r]); /* borrowed */
+        c->role[r] = at == NULL ? -1 : PyLong_AsSsize_t(at);
+        if (c->role[r] == -1 && PyErr_Occurred())
+            return -1;
+        if (c->role[r] < 0 || c->role[r] >= c->n_arrays) {
+            PyErr_Format(PyExc_ValueError, "layout: no array has the role %s", ROLES[r]);
+            return -1;
+        }
+    }
+    Py_ssize_t object_length, crossing_length;
+    if (hold_reader(PyTuple_GET_ITEM(layout, 1), &c->frame, "frame") < 0 ||
+        hold_path(PyTuple_GET_ITEM(layout, 2), &c->robots_path, "the robots") < 0 ||
+        hold_reader(PyTuple_GET_ITEM(layout, 3), &c->robot, "robot") < 0 ||
+        hold_path(PyTuple_GET_ITEM(layout, 4), &c->team_path, "a robot's team") < 0 ||
+        hold_path(PyTuple_GET_ITEM(layout, 5), &c->time_path, "the time") < 0 ||
+        (c->robots_label = label_of(c->robots_path)) == NULL ||
+        (c->team_label = label_of(c->team_path)) == NULL ||
+        (c->time_label = label_of(c->time_path)) == NULL)
+        return -1;
+    PyObject *objects = PyTuple_GET_ITEM(layout, 6), *crossings = PyTuple_GET_ITEM(layout, 7);
+    if (place_of(objects, "row", &c->object_row, &object_length) < 0 ||
+        place_of(objects, "distance", &c->object_distance, &object_length) < 0 ||
+        place_of(objects, "bearing", &c->object_bearing, &object_length) < 0 ||
+        place_of(objects, "cut", &c->object_cut, &object_length) < 0 ||
+        place_of(objects, "foot_in_image", &c->object_foot, &object_length) < 0 ||
+        place_of(crossings, "x", &c->crossing_x, &crossing_length) < 0 ||
+        place_of(crossings, "y", &c->crossing_y, &crossing_length) < 0 ||
+        place_of(crossings, "kind", &c->crossing_kind, &crossing_length) < 0)
+        return -1;
+    c->object_length = object_length;
+    c->crossing_length = crossing_length;
+    if (c->bytes[c->role[FRAME_ARRAY]] < c->frame.length * 8)
+        return fail(PyExc_ValueError, "arrays: the frame's has no room for its record");
+    Py_ssize_t points = c->role[POINTS_ARRAY];
+    if (c->counts[points] < 0 || c->bytes[points] < 2 * 8 * c->counts[points])
+        return fail(PyExc_ValueError, "arrays: the points' has no room for two rows");
+    return 0;
+}
+
+static int hold_names(Camera *c, PyObject *names) {
+    if (!PyTuple_Check(names) || PyTuple_GET_SIZE(names) != 3)
+        return fail(PyExc_TypeError, "names: (landmarks, first robot row, crossing kinds)");
+    c->first_robot = PyLong_AsSsize_t(PyTuple_GET_ITEM(names, 1));
+    if (c->first_robot == -1 && PyErr_Occurred())
+        return -1;
+    PyObject *kinds = PyTuple_GET_ITEM(names, 2);
+    /* a tuple of its own: the caller's list may change later */
+    if ((c->landmarks = PySequence_Tuple(PyTuple_GET_ITEM(names, 0))) == NULL)
+        return -1;
+    if (c->first_robot < 1 || PyTuple_GET_SIZE(c->landmarks) != c->first_robot ||
+        !PyTuple_Check(kinds))
+        return fail(PyExc_TypeError, "names: first_robot landmarks and a tuple of kinds");
+    for (Py_ssize_t row = 1; row < c->first_robot; row++) {
+        PyObject *mark = PyTuple_GET_ITEM(c->landmarks, row);
+        if (!PyTuple_Check(mark) || PyTuple_GET_SIZE(mark) != 2) {
+            PyErr_Format(PyExc_TypeError, "names: landmark row %zd has no (name, kind)", row);
+            return -1;
+        }
+    }
+    c->crossing_kinds = Py_NewRef(kinds);
+    return 0;
+}
+
+static PyObject *prepare(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
+    (void)self;
+    if (nargs != 5) {
+        PyErr_SetString(PyExc_TypeError, "prepare(entry, arrays, layout, classes, names)");
+        return NULL;
+    }
+    Camera *c = PyMem_Calloc(1, sizeof(Camera));
+    if (c == NULL)
+        return PyErr_NoMemory();
+    PyObject *capsule = PyCapsule_New(c, CAMERA, release_camera);
+    if (capsule == NULL) {
+        PyMem_Free(c);
+        return NULL;
+    }
+    c->kernel = (kernel_fn)PyLong_AsVoidPtr(args[0]);
+    if (c->kernel == NULL) {
+        if (!PyErr_Occurred())
+            PyErr_SetString(PyExc_ValueError, "entry: the kernel's entry point, not 0");
+        goto error;
+    }
+    PyObject *classes = args[3];
+    if (hold_arrays(c, args[1]) < 0 || hold_layout(c, args[2]) < 0 || hold_names(c, args[4]) < 0)
+        goto error;
+    if (!PyTuple_Check(classes) || PyTuple_GET_SIZE(classes) != N_CLASSES) {
+        PyErr_SetString(PyExc_TypeError, "classes: the six percept classes");
+        goto error;
+    }
+    for (int i = 0; i < N_CLASSES; i++)
+        if (hold_class(PyTuple_GET_ITEM(classes, i), i, &c->classes[i]) < 0)
+            goto error;
+    return capsule;
+error:
+    Py_DECREF(capsule);
+    return NULL;
 }
 
 static PyMethodDef methods[] = {
     {"prepare", (PyCFunction)(void (*)(void))prepare, METH_FASTCALL,
-     "prepare(address, numbers, tables, state, memory, out, context) -> camera"},
+     "prepare(entry, arrays, layout, classes, names) -> camera (see perception/geometric/glue.py)"},
     {"perceive", (PyCFunction)(void (*)(void))perceive, METH_FASTCALL,
-     "perceive(frame, camera) -> Percepts, None or a robot count: see the source"},
+     "perceive(frame, camera) -> Percepts, None or a robot count"},
     {NULL, NULL, 0, NULL},
 };
 
 static struct PyModuleDef module = {
     .m_base = PyModuleDef_HEAD_INIT,
     .m_name = "_percept_glue",
-    .m_doc = "The geometric mode's frame in C (see perception/percept_glue.c).",
+    .m_doc = "The geometric mode's frame in C (see perception/geometric/glue.py).",
     .m_size = -1,
     .m_methods = methods,
 };
 
-PyMODINIT_FUNC PyInit__percept_glue(void) {
-    struct {
-        PyObject **name;
-        const char *text;
-    } names[] = {
-        {&s_pose, "pose"}, {&s_head, "head"}, {&s_ball, "ball"}, {&s_robots, "robots"},
-        {&s_x, "x"}, {&s_y, "y"}, {&s_theta, "theta"}, {&s_camera_height, "camera_height"},
-        {&s_pan, "pan"}, {&s_tilt, "tilt"}, {&s_penalized, "penalized"}, {&s_id, "id"},
-        {&s_team, "team"}, {&s_time, "time"},
-    };
-    for (size_t i = 0; i < sizeof names / sizeof names[0]; i++)
-        if ((*names[i].name = PyUnicode_InternFromString(names[i].text)) == NULL)
-            return NULL;
-    return PyModule_Create(&module);
-}
+PyMODINIT_FUNC PyInit__percept_glue(void) { return PyModule_Create(&module); }

@@ -12,7 +12,6 @@ visibility as ``Scene`` in one compiled kernel a frame (``look``): the objects o
 from __future__ import annotations
 
 import math
-import struct
 from dataclasses import dataclass
 from typing import NamedTuple
 
@@ -34,13 +33,58 @@ from perception.visibility.view_objects import (
 from sim2d.controller import SensorFrame
 from sim2d.field import FieldGeometry
 
-# ``look``'s numbers: the camera, how robots and the ball look, the centre circle, the scan
-FX, FY, CX, CY, WIDTH, HEIGHT = range(6)
-RADIUS, ROBOT_TOP, JERSEY_BOTTOM, JERSEY_TOP, BALL_RADIUS = range(6, 11)
-CIRCLE_X, CIRCLE_Y, CIRCLE_R = range(11, 14)
-ROW_STEP, MIN_WIDTH_PX, LINE_WIDTH = range(14, 17)
+# What ``look`` reads of a ``SensorFrame``: one ``FRAME`` record, then a ``ROBOT`` record per
+# robot; each field read from the attributes (a number: the item) its path names. This is
+# the one definition of the layout: ``FrameRecords`` reads a frame by it, and so do the
+# geometric mode's C steps (perception/geometric/percept_glue.c), to which it is handed.
+FRAME_SOURCES: dict[str, tuple[str | int, ...]] = {
+    "x": ("pose", "x"),
+    "y": ("pose", "y"),
+    "theta": ("pose", "theta"),
+    "camera_height": ("head", "camera_height"),
+    "pan": ("head", "pan"),
+    "tilt": ("head", "tilt"),
+    "ball_x": ("ball", 0),
+    "ball_y": ("ball", 1),
+}
+ROBOT_SOURCES: dict[str, tuple[str | int, ...]] = {
+    "x": ("pose", "x"),
+    "y": ("pose", "y"),
+    "penalized": ("penalized",),
+}
+ROBOTS_SOURCE = ("robots",)  # the frame's robots
+TEAM_SOURCE = ("id", "team")  # a robot's team
+TIME_SOURCE = ("time",)  # the frame's time
+FRAME = np.dtype([(name, np.float64) for name in FRAME_SOURCES])
+ROBOT = np.dtype([(name, np.float64) for name in ROBOT_SOURCES])
+# ``look``'s settings: the camera (pixels), how robots and the ball look and the centre
+# circle (metres), the scan (``ScanGrid``)
+VIEW_SETTINGS = np.dtype(
+    [
+        (name, np.float64)
+        for name in (
+            "fx",
+            "fy",
+            "cx",
+            "cy",
+            "width",
+            "height",
+            "robot_radius",
+            "robot_top",
+            "jersey_bottom",
+            "jersey_top",
+            "ball_radius",
+            "circle_x",
+            "circle_y",
+            "circle_radius",
+            "row_step_px",
+            "min_width_px",
+            "line_width",
+        )  # fmt: skip
+    ]
+)
 # ``FastView.tables`` in order, as ``kernel_tools.pack`` numbers them
-NUMBERS, LANDMARKS, GOAL_POSTS, CROSSINGS, SEGMENTS, COLUMNS = range(6)
+LANDMARKS, GOAL_POSTS, CROSSINGS, SEGMENTS, COLUMNS = range(5)
 
 
 class Sighting(NamedTuple):
@@ -55,7 +99,7 @@ class Sighting(NamedTuple):
 
 
 @dataclass
-class FrameView:
+class VisibleFeatures:
     """Everything the geometric mode turns into percepts, all in the body frame."""
 
     objects: list[Sighting]
@@ -64,29 +108,31 @@ class FrameView:
     line_y: list[float]
 
 
-# ``FrameNumbers``: the robot's pose, its camera, the ball, then each robot's x, y, penalized
-PX, PY, THETA, CAMERA_H, PAN, TILT, BALL_X, BALL_Y, FIRST_ROBOT_NUMBER = range(9)
+def read_source(obj: object, path: tuple[str | int, ...]) -> object:
+    """The value a ``FRAME_SOURCES`` path names, from ``obj`` on."""
+    for step in path:
+        obj = obj[step] if isinstance(step, int) else getattr(obj, step)  # type: ignore[index]
+    return obj
 
 
-class FrameNumbers:
-    """``frame_numbers(frame)``: ``look``'s frame argument, one float array (one kernel
-    argument). One ``struct`` call writes the numbers into an array kept for their count,
-    half a microsecond less than a new ``np.array``: the array holds until the next call."""
+class FrameRecords:
+    """``frame_records(frame)``: ``look``'s frame arguments, a ``FRAME`` record and the
+    robots' ``ROBOT`` records (arrays kept for the robots' count: they hold until the next
+    call)."""
 
     def __init__(self) -> None:
-        self._layouts: dict[int, tuple[struct.Struct, np.ndarray]] = {}
+        self._frame = np.empty(1, FRAME)
+        self._robots: dict[int, np.ndarray] = {}
 
-    def __call__(self, frame: SensorFrame) -> np.ndarray:
-        pose, head = frame.pose, frame.head
-        flat = [pose.x, pose.y, pose.theta, head.camera_height, head.pan, head.tilt, *frame.ball]
-        for r in frame.robots:
-            pose = r.pose
-            flat += (pose.x, pose.y, r.penalized)
-        layout = self._layouts.get(len(flat))
-        if layout is None:
-            layout = self._layouts[len(flat)] = struct.Struct(f"{len(flat)}d"), np.empty(len(flat))
-        layout[0].pack_into(layout[1], 0, *flat)
-        return layout[1]
+    def __call__(self, frame: SensorFrame) -> tuple[np.ndarray, np.ndarray]:
+        self._frame[0] = tuple(read_source(frame, p) for p in FRAME_SOURCES.values())
+        each = read_source(frame, ROBOTS_SOURCE)
+        robots = self._robots.get(len(each))  # type: ignore[arg-type]
+        if robots is None:
+            robots = self._robots[len(each)] = np.empty(len(each), ROBOT)  # type: ignore[arg-type]
+        for i, robot in enumerate(each):  # type: ignore[arg-type]
+            robots[i] = tuple(read_source(robot, p) for p in ROBOT_SOURCES.values())
+        return self._frame, robots
 
 
 @kernel
@@ -113,10 +159,10 @@ class FastView:
     """``view(frame)``: the visible features of one camera frame (``Scene`` semantics).
 
     ``look_at(frame)`` is the same without Python objects: it fills ``objects``,
-    ``crossings`` and ``points`` and returns their counts (``Seen``); ``frame_numbers(frame)``
-    (``FrameNumbers``) and ``tables`` are the kernel ``look``'s arguments, for callers that
-    compile it into their own kernel. An object row is 0 for the ball, ``1 + i`` for landmark
-    i of ``landmarks`` and ``first_robot + j`` for robot j of ``frame.robots``.
+    ``crossings`` and ``points`` and returns their counts (``Seen``); ``frame_records(frame)``
+    (``FrameRecords``), ``settings`` and ``tables`` are the kernel ``look``'s arguments, for
+    callers that compile it into their own kernel. An object row is 0 for the ball, ``1 + i``
+    for landmark i of ``landmarks`` and ``first_robot + j`` for robot j of ``frame.robots``.
     """
 
     def __init__(self, field: FieldGeometry, k: CameraIntrinsics, look: RobotLook, grid: ScanGrid):
@@ -136,11 +182,14 @@ class FastView:
         self._segments = np.array([(*a, b[0] - a[0], b[1] - a[1]) for a, b in field.lines])
         self.line_count = len(self._segments) + 1  # a line point's line: a segment, the circle
         (ccx, ccy), radius = field.circles[0]
-        numbers = (
-            k.fx, k.fy, k.cx, k.cy, k.width, k.height,
-            look.radius, look.height, look.jersey_bottom, look.jersey_top, field.ball_radius,
-            ccx, ccy, radius,
-            grid.row_step, grid.min_width_px, field.line_width,
+        self.settings = np.array(
+            [(
+                k.fx, k.fy, k.cx, k.cy, k.width, k.height,
+                look.radius, look.height, look.jersey_bottom, look.jersey_top, field.ball_radius,
+                ccx, ccy, radius,
+                grid.row_step, grid.min_width_px, field.line_width,
+            )],
+            dtype=VIEW_SETTINGS,
         )  # fmt: skip
         columns = np.sort(np.asarray(grid.columns, dtype=float))
         # each straight line meets a scan line at most once, the circle twice
@@ -148,25 +197,25 @@ class FastView:
         self.points = np.empty((3, (len(self._segments) + 2) * per_line))
         self.crossings = np.empty((len(self._crossings), 3))
         self.objects = np.empty((self.first_robot + 16, 5))
-        self.frame_numbers = FrameNumbers()
-        # ``look``'s arguments after the frame's, in order
-        self.tables = (
-            np.array(numbers, dtype=float), self._landmarks, self._goal_posts, self._crossings,
-            self._segments, columns,
-        )  # fmt: skip
+        self.frame_records = FrameRecords()
+        # ``look``'s tables, after the frame's records and ``settings``, in order
+        self.tables = (self._landmarks, self._goal_posts, self._crossings, self._segments, columns)
 
     def look_at(self, frame: SensorFrame) -> Seen:
         """Fill ``objects``, ``crossings`` and ``points`` with what ``frame`` shows."""
-        numbers = self.frame_numbers(frame)
-        rows = self.first_robot + (len(numbers) - FIRST_ROBOT_NUMBER) // 3
+        record, robots = self.frame_records(frame)
+        rows = self.first_robot + len(robots)
         if len(self.objects) < rows:
             self.objects = np.empty((rows, 5))
-        seen = Seen(*look(numbers, *self.tables, self.objects, self.crossings, self.points))
+        seen = Seen(
+            *look(record, robots, self.settings, *self.tables, self.objects, self.crossings,
+                  self.points)
+        )  # fmt: skip
         if seen.objects < 0:
             camera_error(frame, self.k)
         return seen
 
-    def view(self, frame: SensorFrame) -> FrameView:
+    def view(self, frame: SensorFrame) -> VisibleFeatures:
         seen = self.look_at(frame)
         objects = []
         for row, x, y, cut, foot in self.objects[: seen.objects].tolist():
@@ -183,30 +232,29 @@ class FastView:
             for x, y, i in self.crossings[: seen.crossings].tolist()
         ]
         xs, ys = self.points[:2, : seen.points].tolist()
-        return FrameView(objects, crossings, xs, ys)
+        return VisibleFeatures(objects, crossings, xs, ys)
 
 
 @kernel
 def look(
-    frame: np.ndarray, numbers: np.ndarray, landmarks: np.ndarray, goal_posts: np.ndarray,
-    crossings: np.ndarray, segments: np.ndarray, columns: np.ndarray,
+    frame: np.ndarray, robots: np.ndarray, settings: np.ndarray, landmarks: np.ndarray,
+    goal_posts: np.ndarray, crossings: np.ndarray, segments: np.ndarray, columns: np.ndarray,
     objects_out: np.ndarray, crossings_out: np.ndarray, points_out: np.ndarray,
 ) -> tuple[int, int, int]:  # fmt: skip
-    """One frame's view (see ``FastView``) of ``FrameNumbers``: the robot's pose, its
-    camera, the ball and every robot (the robot itself among them); ``numbers`` as ``FX``
-    and the other indices above say. Returns the counts of objects, crossings and points,
-    or -1 objects for a camera ``camera_ok`` refuses."""
-    px, py, theta, h = frame[PX], frame[PY], frame[THETA], frame[CAMERA_H]
-    pan, tilt, bx, by = frame[PAN], frame[TILT], frame[BALL_X], frame[BALL_Y]
+    """One frame's view (see ``FastView``) of its ``FRAME`` record (the robot's pose, its
+    camera, the ball) and ``ROBOT`` records (every robot, the robot itself among them);
+    ``settings`` a ``VIEW_SETTINGS`` record. Returns the counts of objects, crossings and
+    points, or -1 objects for a camera ``camera_ok`` refuses."""
+    f, p = frame[0], settings[0]
+    px, py, theta, h = f.x, f.y, f.theta, f.camera_height
+    pan, tilt, bx, by = f.pan, f.tilt, f.ball_x, f.ball_y
     if not camera_ok(h, pan, tilt):
         return -1, 0, 0
-    robots = frame[FIRST_ROBOT_NUMBER:]
     fr = camera_pose(px, py, theta, h, pan, tilt)
-    p = numbers
-    k = Lens(p[FX], p[FY], p[CX], p[CY], p[WIDTH], p[HEIGHT])
-    radius, top, rb = p[RADIUS], p[ROBOT_TOP], p[BALL_RADIUS]
+    k = Lens(p.fx, p.fy, p.cx, p.cy, p.width, p.height)
+    radius, top, rb = p.robot_radius, p.robot_top, p.ball_radius
     # the other robots on the field: the object rows after the landmarks
-    first, n_robots = 1 + len(landmarks), len(robots) // 3
+    first, n_robots = 1 + len(landmarks), len(robots)
     items = np.empty((first + n_robots, 7))
     set_row(items, np.int64(0), (bx, by, 0.0, 2 * rb, rb, rb, 0.0))  # the ball
     for i in range(len(landmarks)):
@@ -216,13 +264,13 @@ def look(
     everyone = np.empty((n_robots, 2))
     near = np.empty((n_robots, 2))
     n_others = n_near = np.int64(0)  # (not literals: see perception.kernel_tools)
-    jersey = p[JERSEY_BOTTOM]
+    jersey = p.jersey_bottom
     for j in range(n_robots):
-        x, y, penalized = robots[3 * j], robots[3 * j + 1], robots[3 * j + 2]
+        x, y, penalized = robots[j].x, robots[j].y, robots[j].penalized
         ex, ey = x - px, y - py
         if penalized or ex * ex + ey * ey <= 1e-12:
             continue
-        set_row(items, first + n_others, (x, y, jersey, p[JERSEY_TOP], radius, jersey, 0.0))
+        set_row(items, first + n_others, (x, y, jersey, p.jersey_top, radius, jersey, 0.0))
         which[n_others] = j
         set_row(everyone, n_others, (fr.c * ex + fr.s * ey, -fr.s * ex + fr.c * ey))
         if reaches_image(fr, k, x, y, radius, top):
@@ -239,6 +287,7 @@ def look(
             objects_out[i, ROW] = first + which[row - first]
     sh = shadows(near[:n_near], h, pan, radius, top)
     n_cross = visible_crossings(fr, k, sh, crossings, crossings_out)
-    sc = scan(fr, k, columns, p[ROW_STEP], p[MIN_WIDTH_PX], p[LINE_WIDTH])
-    n_pts = line_points(fr, k, sc, sh, segments, p[CIRCLE_X : CIRCLE_R + 1], points_out)
+    sc = scan(fr, k, columns, p.row_step_px, p.min_width_px, p.line_width)
+    circle = np.array((p.circle_x, p.circle_y, p.circle_radius))
+    n_pts = line_points(fr, k, sc, sh, segments, circle, points_out)
     return n_obj, n_cross, n_pts

@@ -1,8 +1,8 @@
-"""kernel_tools.pack and put_rows: many tables in one kernel argument, outputs in one array."""
+"""kernel_tools.pack: many tables in one kernel argument."""
 
 import numpy as np
 
-from perception.kernel_tools import pack, put_rows, unpack
+from perception.kernel_tools import pack, unpack
 
 
 def test_packed_tables_come_back_with_their_shapes():
@@ -12,11 +12,3 @@ def test_packed_tables_come_back_with_their_shapes():
     np.testing.assert_array_equal(unpack(flat, np.int64(0)), tables[0])
     np.testing.assert_array_equal(unpack(flat, np.int64(1)), [[1.5, 2.5]])
     np.testing.assert_array_equal(unpack(flat, np.int64(2)), [[7.0]])
-
-
-def test_rows_are_copied_one_after_another():
-    out = np.zeros(8)
-    a = np.arange(9.0).reshape(3, 3)
-    at = put_rows(out, np.int64(1), a, np.int64(2), np.int64(2))
-    assert at == 5
-    np.testing.assert_array_equal(out, [0, 0, 1, 3, 4, 0, 0, 0])

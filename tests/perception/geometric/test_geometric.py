@@ -6,7 +6,6 @@ import pytest
 
 from perception.camera import CameraError
 from perception.fitting.evaluate import random_frame, shared_error_share
-from perception.geometric import fast_camera
 from perception.geometric.fast_camera import GeometricPerception
 from perception.geometric.noise import KindErrors, NoiseModel, Persistence, default_errors
 from perception.percepts import Percepts
@@ -215,10 +214,14 @@ def test_small_turns_agree_with_the_library():
 
 
 def test_the_noise_kinds_are_the_models():
-    from perception.geometric.errors import CROSSING, LINE_POINT, ROBOT
+    from perception.geometric.errors import CROSSING_KIND, LINE_POINT_KIND, ROBOT_KIND
     from perception.geometric.noise import KINDS
 
-    assert (KINDS[ROBOT], KINDS[CROSSING], KINDS[LINE_POINT]) == ("robot", "crossing", "line_point")
+    assert (KINDS[ROBOT_KIND], KINDS[CROSSING_KIND], KINDS[LINE_POINT_KIND]) == (
+        "robot",
+        "crossing",
+        "line_point",
+    )
 
 
 def test_a_crowded_frame_gives_the_percepts_of_a_perceiver_made_for_it(frame):
@@ -242,11 +245,3 @@ def test_an_impossible_camera_is_named_and_draws_no_noise(frame):
     with pytest.raises(CameraError, match="camera_height"):
         geo.perceive(bad)
     assert geo.perceive(good) == GeometricPerception(seed=4).perceive(good)
-
-
-def test_without_the_c_module_the_python_steps_run(monkeypatch):
-    monkeypatch.setattr(fast_camera, "_percept_glue", None)  # as when no compiler built it
-    geo, reference = GeometricPerception(seed=3), GeometricPerception(seed=3)
-    frames = [random_frame(np.random.default_rng(i)) for i in range(30)]
-    assert [geo.perceive(f) for f in frames] == [reference.perceive_in_python(f) for f in frames]
-    assert geo._glue_camera is None

@@ -1,4 +1,5 @@
-"""The geometric frame's C steps (perception/geometric/percept_glue.c) against the Python ones."""
+"""The geometric frame's C steps (perception/geometric/percept_glue.c): what they are handed
+(perception/geometric/glue.py) and what they make of it."""
 
 import dataclasses
 import math
@@ -9,15 +10,10 @@ import numpy as np
 import pytest
 
 from perception.fitting.evaluate import random_frame
-from perception.geometric.fast_camera import PERCEPT_FIELDS, GeometricPerception
-from perception.geometric.glue import ADDRESS
+from perception.geometric import _percept_glue, glue
+from perception.geometric.fast_camera import GeometricPerception
 from perception.percepts import BallPercept, LandmarkPercept, Percepts
 from sim2d.controller import Pose2D, RobotId, RobotTruth, SensorFrame
-
-glue = pytest.importorskip(
-    "perception.geometric._percept_glue",
-    reason="perception.geometric._percept_glue was not built (no C compiler)",
-)
 
 
 def crowded(frame: SensorFrame, n: int, rng: np.random.Generator) -> SensorFrame:
@@ -33,21 +29,13 @@ def crowded(frame: SensorFrame, n: int, rng: np.random.Generator) -> SensorFrame
     return dataclasses.replace(frame, robots=frame.robots + extra)
 
 
-@pytest.mark.parametrize("lasting", [False, True])
-def test_c_steps_give_the_python_steps_percepts_and_random_stream(lasting):
+def test_frames_with_more_robots_than_room_give_a_perceiver_made_for_them():
     rng = np.random.default_rng(11)
-    frames = [random_frame(rng) for _ in range(400)]
-    frames += [crowded(random_frame(rng), n, rng) for n in (2, 13, 30, 5)]  # beyond 16 robots
-    c_steps = GeometricPerception(seed=4, lasting_errors=lasting)
-    python_steps = GeometricPerception(seed=4, lasting_errors=lasting)
-    for frame in frames:
-        made, reference = c_steps.perceive(frame), python_steps.perceive_in_python(frame)
-        assert made == reference
-        assert type(made.line_points) is type(reference.line_points)
-        assert [type(m) for m in made.landmarks] == [type(m) for m in reference.landmarks]
-    assert np.array_equal(c_steps._state, python_steps._state)
-    assert np.array_equal(c_steps._memory, python_steps._memory, equal_nan=True)
-    assert sum(len(p.robots) for p in map(c_steps.perceive, frames[-4:])) > 0
+    frames = [crowded(random_frame(rng), n, rng) for n in (2, 13, 30, 5)]  # beyond 16 robots
+    growing, made_for_them = GeometricPerception(seed=4), GeometricPerception(seed=4)
+    made_for_them._grow(40)
+    assert [growing.perceive(f) for f in frames] == [made_for_them.perceive(f) for f in frames]
+    assert sum(len(p.robots) for p in map(growing.perceive, frames)) > 0
 
 
 def test_percepts_made_in_c_are_ordinary_objects():
@@ -105,23 +93,28 @@ def test_a_bad_frame_value_is_named(change, field):
         GeometricPerception().perceive(frame)
 
 
-def test_nan_numbers_reach_the_kernel_as_in_python():
+def test_a_ball_at_nan_is_not_seen_and_breaks_nothing():
     frame = random_frame(np.random.default_rng(2))
-    frame = dataclasses.replace(frame, ball=(math.nan, 0.0))
-    a, b = GeometricPerception(seed=3), GeometricPerception(seed=3)
-    assert a.perceive(frame) == b.perceive_in_python(frame)
+    lost = dataclasses.replace(frame, ball=(math.nan, 0.0))
+    geo = GeometricPerception(seed=3)
+    assert geo.perceive(lost).ball is None
+    assert geo.perceive(frame).time == frame.time
 
 
 def test_prepare_refuses_what_it_cannot_use():
     geo = GeometricPerception()
-    arrays = (geo._numbers, geo._tables, geo._state, geo._memory, geo._out)
-    context = (geo._marks, geo._first_robot, geo._crossing_kinds)
+    arrays = (
+        geo._frame, geo._robots, geo.view.settings, geo._tables, geo._settings, geo._state,
+        geo._memory, geo._objects, geo._crossings, geo._points,
+    )  # fmt: skip
+    names = (tuple(geo._marks), geo.view.first_robot, geo._crossing_kinds)
+    counted = tuple((a, a.shape[-1] if a.ndim == 2 else len(a)) for a in arrays)
+    classes, layout = glue.PERCEPT_CLASSES, glue.LAYOUT
 
-    def fields(cls):
-        return cls, tuple(f.name for f in dataclasses.fields(cls))
+    def prepare(entry=glue.ENTRY, arrays=counted, layout=layout, classes=classes, names=names):
+        return _percept_glue.prepare(entry, arrays, layout, classes, names)
 
-    percept_classes = PERCEPT_FIELDS
-    assert glue.prepare(ADDRESS, *arrays, (*context, *percept_classes)) is not None
+    assert prepare() is not None
 
     @dataclasses.dataclass
     class NoSlots:
@@ -130,38 +123,45 @@ def test_prepare_refuses_what_it_cannot_use():
         distance_from_size: float
         distance_from_geometry: float
 
+    @dataclasses.dataclass(slots=True)
+    class OneMore:  # a slot the C steps would leave unset
+        distance: float
+        bearing: float
+        distance_from_size: float
+        distance_from_geometry: float
+        colour: str
+
     class Borrowed:  # another class's slots, which may lie beyond this one's instances
         __slots__ = ()
         distance = Percepts.__dict__["time"]
         bearing = distance_from_size = distance_from_geometry = distance
 
+    objects, fields = layout[6]
+    no_bearing = (objects, {k: v for k, v in fields.items() if k != "bearing"})
     bad = [
-        ((0, *arrays, (*context, *percept_classes)), ValueError, "address"),
-        ((ADDRESS, "numbers", *arrays[1:], (*context, *percept_classes)), TypeError, "bytes-like"),
-        ((ADDRESS, *arrays[:2], np.zeros(3, np.uint64), *arrays[3:], (*context, *percept_classes)),
-         ValueError, "state"),
-        ((ADDRESS, np.zeros(4, np.int32), *arrays[1:], (*context, *percept_classes)),
-         TypeError, "numbers"),
-        ((ADDRESS, *arrays, context), TypeError, "context"),
-        ((ADDRESS, *arrays, (*context, fields(NoSlots), *percept_classes[1:])), TypeError,
-         "not a slot"),
-        ((ADDRESS, *arrays, (geo._marks[:3], *context[1:], *percept_classes)), TypeError,
-         "landmarks"),
-        ((ADDRESS, *arrays, (*context, (BallPercept, ("distance",)), *percept_classes[1:])),
-         TypeError, "field names"),
-        ((ADDRESS, *arrays, (*context, (Borrowed, PERCEPT_FIELDS[0][1]), *percept_classes[1:])),
-         TypeError, "not a slot"),
-    ]  # fmt: skip
-    for args, error, match in bad:
+        (dict(entry=0), ValueError, "entry"),
+        (dict(arrays=(("frame", 1), *counted[1:])), TypeError, "bytes-like"),
+        (dict(arrays=counted[:-1]), ValueError, "role points"),
+        (dict(layout=layout[:7]), TypeError, "layout"),
+        (dict(layout=(*layout[:6], no_bearing, layout[7])), TypeError, "no field bearing"),
+        (dict(layout=(layout[0], (9, ((0, "pose.x"),)), *layout[2:])), TypeError, "no path"),
+        (dict(classes=(NoSlots, *classes[1:])), TypeError, "not a slot"),
+        (dict(classes=(OneMore, *classes[1:])), TypeError, "5 slots"),
+        (dict(classes=(Borrowed, *classes[1:])), TypeError, "not a slot"),
+        (dict(classes=classes[:5]), TypeError, "six percept classes"),
+        (dict(names=(names[0][:3], *names[1:])), TypeError, "landmarks"),
+    ]
+    for change, error, match in bad:
         with pytest.raises(error, match=match):
-            glue.prepare(*args)
+            prepare(**change)
     with pytest.raises(ValueError):
-        glue.perceive(random_frame(np.random.default_rng(0)), "not a camera")
-    short = glue.prepare(ADDRESS, *arrays[:4], np.empty(4), (*context, *percept_classes))
+        _percept_glue.perceive(random_frame(np.random.default_rng(0)), "not a camera")
+    no_room = (*counted[:7], (geo._objects[:0], 0), *counted[8:])
+    short = prepare(arrays=no_room)
     frames = [random_frame(np.random.default_rng(i)) for i in range(20)]
     with pytest.raises(RuntimeError, match="past its output"):  # the kernel writes nothing
         for frame in frames:
-            glue.perceive(frame, short)
+            _percept_glue.perceive(frame, short)
 
 
 def test_a_prepared_camera_keeps_its_own_landmark_names():

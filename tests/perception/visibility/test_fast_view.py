@@ -10,7 +10,14 @@ import pytest
 from perception.camera import CameraError, CameraIntrinsics
 from perception.fitting.evaluate import random_frame
 from perception.image.scanlines import ROW_STEP
-from perception.visibility.fast_view import FastView, FrameNumbers
+from perception.visibility.fast_view import (
+    FRAME,
+    FRAME_SOURCES,
+    ROBOT,
+    ROBOT_SOURCES,
+    FastView,
+    FrameRecords,
+)
 from perception.visibility.scene import LANDMARK_KINDS, RobotLook, Scene
 from perception.visibility.view_lines import ScanGrid
 from sim2d.controller import HeadState, SensorFrame
@@ -137,15 +144,15 @@ def test_centre_circle_points_lie_on_the_circle(frame):
     assert sum(on_circle) >= 10
 
 
-def test_a_frame_is_one_array_of_pose_camera_ball_and_robots(frame):
+def test_a_frame_is_read_into_its_records_by_their_sources(frame):
     f = frame(others=(("blue", 1, 1.0, 0.3),))
-    numbers = FrameNumbers()
+    records = FrameRecords()
+    record, robots = records(f)
+    assert record.dtype == FRAME and robots.dtype == ROBOT
     head = f.head
-    assert numbers(f).dtype == np.float64
-    assert numbers(f).tolist() == [
+    assert record[0].tolist() == (
         f.pose.x, f.pose.y, f.pose.theta, head.camera_height, head.pan, head.tilt, *f.ball,
-        0.0, 0.0, 0.0, 1.0, 0.3, 0.0,
-    ]  # fmt: skip
-    alone = frame()
-    assert numbers(alone).tolist()[-3:] == [0.0, 0.0, 0.0]
-    assert numbers(f).tolist()[-3:] == [1.0, 0.3, 0.0]
+    )  # fmt: skip
+    assert robots.tolist() == [(0.0, 0.0, 0.0), (1.0, 0.3, 0.0)]
+    assert records(frame())[1].tolist() == [(0.0, 0.0, 0.0)]
+    assert list(FRAME.names) == list(FRAME_SOURCES) and list(ROBOT.names) == list(ROBOT_SOURCES)

@@ -84,7 +84,7 @@ def fit(frames: int = 1500, seed: int = 0) -> NoiseModel:
         if columns is None:  # the columns the image mode looks for lines on
             step = perception.vision.scan_step
             columns = np.arange(step // 2, scene.camera.intrinsics.width, step) + 0.5
-        cand = scene.line_points(columns, LINE_MIN_WIDTH_PX, rows=scene.scan_rows(ROW_STEP))
+        cand = scene.line_points(columns, LINE_MIN_WIDTH_PX, ROW_STEP)
         candidates += np.bincount(
             np.searchsorted(edges, np.hypot(cand[:, 0], cand[:, 1])), minlength=n_bins
         )[:n_bins]

@@ -212,7 +212,9 @@ def add_noise(
     edges: np.ndarray, settings: np.ndarray, state: np.ndarray, memory: np.ndarray,
     objects_out: np.ndarray, crossings_out: np.ndarray, points_out: np.ndarray,
 ) -> tuple[int, int, int]:  # fmt: skip
-    """The percepts of a fast view's arrays (``FastView.look_at``) with the model's errors.
+    """The percepts of a fast view's arrays (``FastView.look_at``: ``objects`` are its
+    ``SIGHTING`` records, of which those hidden or not found by their edges are not seen)
+    with the model's errors.
 
     ``object_kinds`` gives the noise kind of each object row (rows past its end are robots;
     floats: it travels in a float table). ``settings`` is a ``NOISE_SETTINGS`` record;
@@ -224,16 +226,19 @@ def add_noise(
     s = settings[0]
     m_obj = np.int64(0)  # (not a literal: see perception.kernel_tools)
     for i in range(n_obj):
-        row = int(objects[i, 0])
+        sighting = objects[i]
+        if sighting.hidden or not sighting.edges_seen:
+            continue  # the image mode cannot find it
+        row = int(sighting.row)
         kind = int(object_kinds[row]) if row < len(object_kinds) else ROBOT_KIND
         seen, d, b = measured(
-            objects[i, 1], objects[i, 2], matrix[kind], edges, state, memory,
+            sighting.x, sighting.y, matrix[kind], edges, state, memory,
             int(s.first_object_row) + row, s.object_slow, s.object_change,
         )  # fmt: skip
         if seen:
             o = objects_out[m_obj]
-            o.row, o.distance, o.bearing = objects[i, 0], d, b
-            o.cut, o.foot_in_image = objects[i, 3], objects[i, 4]
+            o.row, o.distance, o.bearing = sighting.row, d, b
+            o.cut, o.foot_in_image = sighting.cut, sighting.foot_in_image
             m_obj += 1
     m_cross = np.int64(0)
     for i in range(n_cross):

@@ -25,7 +25,7 @@ from perception.visibility.fast_view import (
     FastView,
     camera_error,
 )
-from perception.visibility.scene import RobotLook
+from perception.visibility.features import RobotLook
 from perception.visibility.view_lines import ScanGrid
 from sim2d.controller import SensorFrame
 from sim2d.field import FieldGeometry

@@ -15,6 +15,7 @@ from perception.visibility.fast_view import (
     SEGMENTS,
     look,
 )
+from perception.visibility.view_objects import SIGHTING
 
 # ``frame_percepts``'s tables after the view's (``fast_view.COLUMNS`` and on)
 OBJECT_KINDS, MATRIX, EDGES = range(5, 8)
@@ -39,7 +40,7 @@ def frame_percepts(
         (int(s.matrix_kinds), int(s.matrix_bins), int(s.matrix_columns))
     )
     landmarks, crossings = unpack(tables, t + LANDMARKS), unpack(tables, t + CROSSINGS)
-    objects = np.empty((1 + len(landmarks) + len(robots), 5))
+    objects = np.empty(1 + len(landmarks) + len(robots), SIGHTING)
     seen_crossings = np.empty((len(crossings), 3))
     points = np.empty((3, int(s.point_room)))
     goal_posts, segments = unpack(tables, t + GOAL_POSTS), unpack(tables, t + SEGMENTS)

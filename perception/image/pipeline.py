@@ -17,7 +17,8 @@ from perception.image.detect.stripes import ray_map
 from perception.image.render import Lighting, Renderer, SensorModel
 from perception.image.scanlines import ScanLines, scan_lines
 from perception.percepts import Percepts
-from perception.visibility.scene import RobotLook, Scene
+from perception.visibility.features import RobotLook
+from perception.visibility.scene import Scene
 from sim2d.controller import SensorFrame
 from sim2d.field import FieldGeometry
 

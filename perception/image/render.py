@@ -28,7 +28,8 @@ from perception.image.render_kernels import (
     sky_quad,
     stripe_quads,
 )
-from perception.visibility.scene import RobotLook, Scene
+from perception.visibility.features import RobotLook
+from perception.visibility.scene import Scene
 from sim2d.field import FieldGeometry
 
 __all__ = ["LIMIT", "Lighting", "Renderer", "SensorModel"]

@@ -29,15 +29,17 @@ class CameraPose(NamedTuple):
     h: float  # camera height
     pan: float
     tilt: float
+    roll: float
     axes: np.ndarray  # (3, 3) camera right, down, forward rows applied to field offsets
     rows: np.ndarray  # (3, 3) camera right, down, forward axes in the body frame
 
 
 @kernel
 def camera_pose(
-    px: float, py: float, theta: float, h: float, pan: float, tilt: float
+    px: float, py: float, theta: float, h: float, pan: float, tilt: float, roll: float
 ) -> CameraPose:
-    """The frame of a camera at height h, panned and tilted, on a robot at (px, py, theta).
+    """The frame of a camera at height h, panned, tilted and rolled (as
+    ``perception.camera.Camera``), on a robot at (px, py, theta).
 
     A field point (X, Y, Z) has camera coordinate ``axes[i] . (X - px, Y - py, Z - h)``.
     """
@@ -49,13 +51,18 @@ def camera_pose(
             (ct * cp, ct * sp, -st),  # forward
         )
     )
+    if roll != 0.0:
+        cr, sr = math.cos(roll), math.sin(roll)
+        for j in range(3):
+            right, down = rows[0, j], rows[1, j]
+            rows[0, j], rows[1, j] = cr * right - sr * down, sr * right + cr * down
     c, s = math.cos(theta), math.sin(theta)
     axes = np.empty((3, 3))
     for i in range(3):
         axes[i, 0] = rows[i, 0] * c - rows[i, 1] * s
         axes[i, 1] = rows[i, 0] * s + rows[i, 1] * c
         axes[i, 2] = rows[i, 2]
-    return CameraPose(px, py, c, s, h, pan, tilt, axes, rows)
+    return CameraPose(px, py, c, s, h, pan, tilt, roll, axes, rows)
 
 
 @kernel

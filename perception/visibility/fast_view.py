@@ -1,12 +1,10 @@
-"""The geometric mode's look at one frame: what is in view and where, in the body frame.
-
-``Scene`` models a whole camera image for the renderer. The geometric mode needs less: which
-objects, crossings and line points the image mode could find. This computes the same
-visibility as ``Scene`` in one compiled kernel a frame (``look``): the objects one by one
-(``perception.visibility.view_objects``), each field line clipped to the camera's view analytically
-(``perception.visibility.view_lines``), and robots' shadows cut out as intervals
-(``perception.visibility.shadows``). The field's tables become arrays once, in ``FastView``.
-``tests/perception/test_fast_view.py`` checks it against ``Scene``.
+"""What one camera sees, in one compiled kernel call a frame (``look``; ``look_from`` for any
+camera pose): the ball, landmarks and robots reaching into the image with their image boxes
+and occlusion (``view_objects``), the line crossings clear of the border and of robots, and
+where the scan lines cross the field lines (``view_lines``: each line clipped to the view
+analytically, robots' shadows cut out as intervals, ``shadows``). The geometric mode's frames
+call it (``perception.geometric.frame``), and so does ``scene.Scene`` for the renderer and
+the evaluation. The field's tables become arrays once, in ``FastView``.
 """
 
 from __future__ import annotations
@@ -20,12 +18,17 @@ import numpy as np
 from perception.camera import MAX_CAMERA_HEIGHT, Camera, CameraIntrinsics
 from perception.jit import kernel
 from perception.kernel_tools import set_row
-from perception.visibility.camera_pose import Lens, camera_pose
-from perception.visibility.scene import LANDMARK_KINDS, RobotLook, _object_extents, field_features
+from perception.visibility.camera_pose import CameraPose, Lens, camera_pose
+from perception.visibility.features import (
+    LANDMARK_KINDS,
+    RobotLook,
+    field_features,
+    object_extents,
+)
 from perception.visibility.shadows import shadows
 from perception.visibility.view_lines import ScanGrid, line_points, scan
 from perception.visibility.view_objects import (
-    ROW,
+    SIGHTING,
     reaches_image,
     visible_crossings,
     visible_objects,
@@ -156,7 +159,8 @@ class Seen(NamedTuple):
 
 
 class FastView:
-    """``view(frame)``: the visible features of one camera frame (``Scene`` semantics).
+    """``view(frame)``: what the geometric mode turns into percepts of one camera frame (the
+    objects not hidden and, where the image mode needs them, with both edges in the image).
 
     ``look_at(frame)`` is the same without Python objects: it fills ``objects``,
     ``crossings`` and ``points`` and returns their counts (``Seen``); ``frame_records(frame)``
@@ -171,7 +175,7 @@ class FastView:
         marks = feats.landmarks
         self.landmarks = [(m.kind, m.name) for m in marks]
         self.first_robot = 1 + len(marks)
-        half, z0, z1 = _object_extents(field, look, [m.kind for m in marks])
+        half, z0, z1 = object_extents(field, look, [m.kind for m in marks])
         self._landmarks = np.column_stack(
             [feats.landmark_xy, z0, z1, half, feats.landmark_mid,
              [m.kind in LANDMARK_KINDS for m in marks]]
@@ -196,7 +200,7 @@ class FastView:
         per_line = len(columns) + k.height // grid.row_step + 2
         self.points = np.empty((3, (len(self._segments) + 2) * per_line))
         self.crossings = np.empty((len(self._crossings), 3))
-        self.objects = np.empty((self.first_robot + 16, 5))
+        self.objects = np.empty(self.first_robot + 16, SIGHTING)
         self.frame_records = FrameRecords()
         # ``look``'s tables, after the frame's records and ``settings``, in order
         self.tables = (self._landmarks, self._goal_posts, self._crossings, self._segments, columns)
@@ -206,7 +210,7 @@ class FastView:
         record, robots = self.frame_records(frame)
         rows = self.first_robot + len(robots)
         if len(self.objects) < rows:
-            self.objects = np.empty((rows, 5))
+            self.objects = np.empty(rows, SIGHTING)
         seen = Seen(
             *look(record, robots, self.settings, *self.tables, self.objects, self.crossings,
                   self.points)
@@ -218,8 +222,10 @@ class FastView:
     def view(self, frame: SensorFrame) -> VisibleFeatures:
         seen = self.look_at(frame)
         objects = []
-        for row, x, y, cut, foot in self.objects[: seen.objects].tolist():
-            row = int(row)
+        for s in self.objects[: seen.objects]:
+            if s["hidden"] or not s["edges_seen"]:
+                continue
+            row, x, y, cut, foot = int(s["row"]), s["x"], s["y"], s["cut"], s["foot_in_image"]
             if row == 0:
                 kind, name = "ball", "ball"
             elif row < self.first_robot:
@@ -245,12 +251,27 @@ def look(
     camera, the ball) and ``ROBOT`` records (every robot, the robot itself among them);
     ``settings`` a ``VIEW_SETTINGS`` record. Returns the counts of objects, crossings and
     points, or -1 objects for a camera ``camera_ok`` refuses."""
-    f, p = frame[0], settings[0]
-    px, py, theta, h = f.x, f.y, f.theta, f.camera_height
-    pan, tilt, bx, by = f.pan, f.tilt, f.ball_x, f.ball_y
-    if not camera_ok(h, pan, tilt):
+    f = frame[0]
+    if not camera_ok(f.camera_height, f.pan, f.tilt):
         return -1, 0, 0
-    fr = camera_pose(px, py, theta, h, pan, tilt)
+    fr = camera_pose(f.x, f.y, f.theta, f.camera_height, f.pan, f.tilt, 0.0)
+    return look_from(
+        fr, f.ball_x, f.ball_y, robots, settings, landmarks, goal_posts, crossings, segments,
+        columns, objects_out, crossings_out, points_out,
+    )  # fmt: skip
+
+
+@kernel
+def look_from(
+    fr: CameraPose, bx: float, by: float, robots: np.ndarray, settings: np.ndarray,
+    landmarks: np.ndarray, goal_posts: np.ndarray, crossings: np.ndarray, segments: np.ndarray,
+    columns: np.ndarray, objects_out: np.ndarray, crossings_out: np.ndarray,
+    points_out: np.ndarray,
+) -> tuple[int, int, int]:  # fmt: skip
+    """``look`` from a camera pose (any camera: ``perception.camera.Camera``'s roll too),
+    the ball at (bx, by)."""
+    p = settings[0]
+    px, py, h, pan = fr.px, fr.py, fr.h, fr.pan
     k = Lens(p.fx, p.fy, p.cx, p.cy, p.width, p.height)
     radius, top, rb = p.robot_radius, p.robot_top, p.ball_radius
     # the other robots on the field: the object rows after the landmarks
@@ -282,9 +303,9 @@ def look(
     sh = shadows(everyone[:n_others], h, pan, radius, top)
     n_obj = visible_objects(fr, k, sh, items[: first + n_others], goal_posts, objects_out)
     for i in range(n_obj):
-        row = int(objects_out[i, ROW])
+        row = int(objects_out[i].row)
         if row >= first:
-            objects_out[i, ROW] = first + which[row - first]
+            objects_out[i].row = first + which[row - first]
     sh = shadows(near[:n_near], h, pan, radius, top)
     n_cross = visible_crossings(fr, k, sh, crossings, crossings_out)
     sc = scan(fr, k, columns, p.row_step_px, p.min_width_px, p.line_width)

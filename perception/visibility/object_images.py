@@ -1,12 +1,10 @@
 """Where the ball, landmarks and robots appear in the image: boxes from two points each.
 
 An object is known by the camera coordinates of its lowest and highest coloured points on its
-axis and its half width; the ball is a sphere seen as a circle. Shared by ``Scene`` (which the
-renderer draws) and the geometric mode's ``FastView``, so both see the same boxes: the
-arithmetic is written once, as kernels of plain numbers (``image_box``, ``box_in_view``,
-``box_is_cut``, ``goal_span``).
-``farthest_first`` orders a table of objects as a painter draws them; ``occlusion_rows``
-says which rows' occlusion hides an object (a goal's: its posts').
+axis and its half width; the ball is a sphere seen as a circle: kernels of plain numbers
+(``image_box``, ``box_in_view``, ``box_is_cut``, ``goal_span``) for ``view_objects``.
+``farthest_first`` orders objects as a painter draws them; ``occlusion_rows`` says which
+rows' occlusion hides an object (a goal's: its posts').
 """
 
 from __future__ import annotations
@@ -82,14 +80,14 @@ def box_is_cut(u0: float, v0: float, u1: float, v1: float, width: float, height:
 
 
 @kernel
-def farthest_first(rows: np.ndarray, depth: np.ndarray, n: int) -> None:
-    """Order ``rows[:n]`` by decreasing ``depth[:n]`` (both in place), ties in their order
-    (an insertion sort: a frame has a dozen objects, and numba's sorts take seconds to
+def farthest_first(depth: np.ndarray, n: int) -> np.ndarray:
+    """The order of ``depth[:n]``'s entries by decreasing depth, ties in their order (an
+    insertion sort: a frame has a dozen objects, and numba's sorts take seconds to
     compile)."""
+    order = np.arange(n)
     for i in range(1, n):
         j = i
-        while j > 0 and depth[j - 1] < depth[j]:
-            depth[j - 1], depth[j] = depth[j], depth[j - 1]
-            for c in range(rows.shape[1]):
-                rows[j - 1, c], rows[j, c] = rows[j, c], rows[j - 1, c]
+        while j > 0 and depth[order[j - 1]] < depth[order[j]]:
+            order[j - 1], order[j] = order[j], order[j - 1]
             j -= 1
+    return order

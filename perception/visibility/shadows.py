@@ -73,7 +73,7 @@ def hidden_by(
 ) -> bool:
     """Whether body point (x, y, z) hides behind one of ``robots`` (body x, y in the first
     two columns), cylinders of ``radius`` and height ``top``, from a camera at height h. The
-    one occlusion test of the package: the renderer, ``Scene`` and the fast view use it."""
+    one occlusion test of the package."""
     dist = math.sqrt(x * x + y * y)  # (hypot costs three times as much)
     if dist < 1e-9:
         return False
@@ -87,17 +87,6 @@ def hidden_by(
 def hidden(sh: Shadows, x: float, y: float, z: float) -> bool:
     """Whether body point (x, y, z) hides behind a nearer robot's cylinder."""
     return hidden_by(sh.occluders, x, y, z, sh.h, sh.radius, sh.top)
-
-
-@kernel
-def points_hidden(
-    robots: np.ndarray, xy: np.ndarray, z: np.ndarray, h: float, radius: float, top: float
-) -> np.ndarray:
-    """``hidden_by`` of each body point (N, 2) at its height in ``z`` (N)."""
-    out = np.empty(len(xy), dtype=np.bool_)
-    for i in range(len(xy)):
-        out[i] = hidden_by(robots, xy[i, 0], xy[i, 1], z[i], h, radius, top)
-    return out
 
 
 @kernel

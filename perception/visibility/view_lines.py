@@ -64,7 +64,7 @@ def scan(
     if min_width_px > 0:
         reach2 = k.fy * h * line_width / min_width_px - h * h
     rows_v0 = math.nan
-    if abs(fr.tilt) < math.pi / 2 - 1e-6:  # scan rows start below the horizon (no roll)
+    if fr.roll == 0.0 and abs(fr.tilt) < math.pi / 2 - 1e-6:  # rows start below the horizon
         hv = k.cy - k.fy * math.tan(fr.tilt)
         rows_v0 = max(math.ceil(hv), 0) + row_step // 2 + 0.5
     return Scan(columns, rows_v0, row_step, reach2)

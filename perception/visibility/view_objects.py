@@ -26,9 +26,34 @@ from perception.visibility.shadows import Shadows, hidden
 
 CROSSING_MARGIN = 4.0  # px: a crossing nearer the border than this is not recognised
 
-# columns of an object table row and of the objects' output rows
+# columns of an object table row
 X, Y, Z_BOTTOM, Z_TOP, HALF, MID, BOTH_SIDES = range(7)
-ROW, BODY_X, BODY_Y, CUT, FOOT_IN_IMAGE = range(5)
+# What the camera sees of the ball, a landmark or a robot: its row (of the object table), the
+# body x, y of its foot, its image box, reference pixel (the ball's centre, else the image of
+# its foot) and apparent half width, and flags: cut by the image border, hidden behind a
+# nearer robot, found by its edges (both sides in the image where the image mode needs them:
+# goals, posts and beacons), its foot in the image (a distance from it is sound)
+SIGHTING = np.dtype(
+    [
+        (name, np.float64)
+        for name in (
+            "row",
+            "x",
+            "y",
+            "u0",
+            "v0",
+            "u1",
+            "v1",
+            "u",
+            "v",
+            "size",
+            "cut",
+            "hidden",
+            "edges_seen",
+            "foot_in_image",
+        )  # fmt: skip
+    ]
+)
 
 
 @kernel
@@ -36,10 +61,10 @@ def visible_objects(
     fr: CameraPose, k: Lens, sh: Shadows, items: np.ndarray, goal_posts: np.ndarray,
     out: np.ndarray,
 ) -> int:  # fmt: skip
-    """Write into ``out`` the objects of ``items`` that reach into the image and hide behind
-    no robot of ``sh``, farthest first (as ``Scene``): row, body x, y, cut, foot in image;
-    returns how many. ``goal_posts`` rows are (goal, left post, right post) item rows (as
-    floats: it travels in a float table)."""
+    """Write into ``out`` (``SIGHTING`` records) the objects of ``items`` in front of the
+    camera that reach into the image, farthest first (the order a painter draws them), each
+    flagged hidden when behind a robot of ``sh``; returns how many. ``goal_posts`` rows are
+    (goal, left post, right post) item rows (as floats: it travels in a float table)."""
     n = len(items)
     boxes = np.full((n, 8), np.nan)  # u0, v0, u1, v1, u, v, size, depth; nan: not imaged
     ax, dx, gx = fr.axes[0], fr.axes[1], fr.axes[2]
@@ -63,23 +88,27 @@ def visible_objects(
             boxes[g, 0], boxes[g, 2], boxes[g, 6] = goal_span(
                 boxes[left, 0], boxes[left, 2], boxes[right, 0], boxes[right, 2]
             )
+    seen = np.empty(n, SIGHTING)
     depth = np.empty(n)
     m = np.int64(0)  # (not a literal: see perception.kernel_tools)
     for i in range(n):
         u0, v0, u1, v1, size = boxes[i, 0], boxes[i, 1], boxes[i, 2], boxes[i, 3], boxes[i, 6]
         if np.isnan(u0) or not box_in_view(u0, v0, u1, v1, size, k.width, k.height):
             continue
-        if items[i, BOTH_SIDES] and (u0 < 0 or u1 > k.width):
-            continue
-        bx, by = to_body(items[i, X] - fr.px, items[i, Y] - fr.py, fr.c, fr.s)
-        if _hidden(fr, sh, items, goal_posts, i):
-            continue
-        out[m, ROW], out[m, BODY_X], out[m, BODY_Y] = i, bx, by
-        out[m, CUT] = box_is_cut(u0, v0, u1, v1, k.width, k.height)
-        out[m, FOOT_IN_IMAGE] = v1 <= k.height
+        s = seen[m]
+        s.row = i
+        s.x, s.y = to_body(items[i, X] - fr.px, items[i, Y] - fr.py, fr.c, fr.s)
+        s.u0, s.v0, s.u1, s.v1 = u0, v0, u1, v1
+        s.u, s.v, s.size = boxes[i, 4], boxes[i, 5], size
+        s.cut = box_is_cut(u0, v0, u1, v1, k.width, k.height)
+        s.hidden = _hidden(fr, sh, items, goal_posts, i)
+        s.edges_seen = not (items[i, BOTH_SIDES] and (u0 < 0 or u1 > k.width))
+        s.foot_in_image = v1 <= k.height
         depth[m] = boxes[i, 7]
         m += 1
-    farthest_first(out, depth, m)
+    order = farthest_first(depth, m)
+    for i in range(m):
+        out[i] = seen[order[i]]
     return m
 
 

@@ -18,11 +18,9 @@ def test_bisection_is_pythons():
     assert bisect_left(a[:0], 1.0) == bisect_right(a[:0], 1.0) == 0
 
 
-def test_rows_are_set_and_sorted_farthest_first_keeping_ties_in_order():
+def test_rows_are_set_and_ordered_farthest_first_keeping_ties_in_order():
     rows = np.zeros((5, 2))
     for i, (key, tag) in enumerate([(1.0, 0.0), (3.0, 1.0), (1.0, 2.0), (2.0, 3.0), (9.0, 4.0)]):
         set_row(rows, np.int64(i), (key, tag))
-    depth = rows[:, 0].copy()
-    farthest_first(rows, depth, np.int64(4))  # the last row is not among the first four
-    assert rows[:, 1].tolist() == [1.0, 3.0, 0.0, 2.0, 4.0]
-    assert depth.tolist() == [3.0, 2.0, 1.0, 1.0, 9.0]
+    order = farthest_first(rows[:, 0].copy(), np.int64(4))  # the last is not among the four
+    assert rows[order, 1].tolist() == [1.0, 3.0, 0.0, 2.0]

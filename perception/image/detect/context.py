@@ -12,7 +12,7 @@ from perception.image.colors import ColorClass
 from perception.image.colortable import ColorTable
 from perception.image.detect.components import blob_table
 from perception.image.scanlines import ScanLines
-from perception.visibility.scene import RobotLook
+from perception.visibility.features import RobotLook
 from sim2d.field import FieldGeometry
 
 

@@ -1,4 +1,4 @@
-"""The geometric mode's fast view finds exactly what the full scene model finds."""
+"""The fast view: what a camera sees, in one compiled call a frame."""
 
 from __future__ import annotations
 
@@ -18,7 +18,7 @@ from perception.visibility.fast_view import (
     FastView,
     FrameRecords,
 )
-from perception.visibility.scene import LANDMARK_KINDS, RobotLook, Scene
+from perception.visibility.features import RobotLook
 from perception.visibility.view_lines import ScanGrid
 from sim2d.controller import HeadState, SensorFrame
 from sim2d.field import FieldGeometry
@@ -34,78 +34,60 @@ def fast_view(step: int = 4, look: RobotLook | None = None) -> tuple[FastView, n
     return view, columns
 
 
-def unmatched(a: np.ndarray, b: np.ndarray, tol: float = 0.003) -> int:
-    """How many points of a have no point of b within ``tol`` metres."""
-    if not len(a) or not len(b):
-        return len(a)
-    gap = np.hypot(a[:, None, 0] - b[None, :, 0], a[:, None, 1] - b[None, :, 1])
-    return int((gap.min(axis=1) > tol).sum())
+def on_field_lines(xy: np.ndarray, field: FieldGeometry, tol: float = 1e-6) -> np.ndarray:
+    """Which field points (N, 2) lie on a straight field line or on the centre circle."""
+    near = np.zeros(len(xy), dtype=bool)
+    for a, b in field.lines:
+        a, b = np.asarray(a, float), np.asarray(b, float)
+        t = np.clip(((xy - a) @ (b - a)) / ((b - a) @ (b - a)), 0.0, 1.0)
+        near |= np.hypot(*(xy - (a + t[:, None] * (b - a))).T) < tol
+    (cx, cy), radius = field.circles[0]
+    return near | (np.abs(np.hypot(xy[:, 0] - cx, xy[:, 1] - cy) - radius) < tol)
 
 
-def expected(frame: SensorFrame, columns: np.ndarray, look: RobotLook | None = None):
-    scene = Scene(frame, look=look)
-    objects = [
-        (o.kind, o.name, round(o.x, 9), round(o.y, 9), o.cut, o.box[3] <= K.height)
-        for o in scene.objects()
-        if not o.occluded
-        and (o.kind not in LANDMARK_KINDS or (o.box[0] >= 0 and o.box[2] <= K.width))
-    ]
-    crossings = sorted((round(x, 9), round(y, 9)) for x, y in scene.crossing_table()[0].tolist())
-    lines = scene.line_points(columns, MIN_WIDTH, True, scene.scan_rows(ROW_STEP))
-    return objects, crossings, lines
-
-
-def found(view: FastView, frame: SensorFrame):
-    v = view.view(frame)
-    objects = [
-        (o.kind, o.name, round(o.x, 9), round(o.y, 9), o.cut, o.foot_in_image) for o in v.objects
-    ]
-    crossings = sorted((round(x, 9), round(y, 9)) for x, y, _ in v.crossings)
-    return objects, crossings, np.column_stack([v.line_x, v.line_y]).reshape(-1, 2)
-
-
-def assert_same_view(view: FastView, frame: SensorFrame, columns, look=None) -> tuple[int, int]:
-    """Objects and crossings exactly as the scene model has them; line points at the same
-    places (the scene's centre circle is a polygon, the fast view's a circle, less than a
-    millimetre apart, which near-tangent scan lines can move by more along the line).
-    Returns (points, points without a partner) for the caller to bound."""
-    objects, crossings, lines = found(view, frame)
-    want_objects, want_crossings, want_lines = expected(frame, columns, look)
-    assert objects == want_objects
-    assert crossings == want_crossings
-    return len(want_lines), unmatched(want_lines, lines) + unmatched(lines, want_lines)
+def field_points(f: SensorFrame, xs, ys) -> np.ndarray:
+    c, s = math.cos(f.pose.theta), math.sin(f.pose.theta)
+    x, y = np.asarray(xs), np.asarray(ys)
+    return np.column_stack([f.pose.x + c * x - s * y, f.pose.y + s * x + c * y])
 
 
 @pytest.mark.parametrize("step", [4, 16])
-def test_random_frames_match_the_scene_model(step):
-    view, columns = fast_view(step)
+def test_random_frames_give_line_points_on_the_field_lines(step):
+    view, _ = fast_view(step)
     rng = np.random.default_rng(11)
-    points = strays = 0
-    for _ in range(300):
-        n, odd = assert_same_view(view, random_frame(rng), columns)
-        points, strays = points + n, strays + odd
-    assert points > 300 * (60 if step == 4 else 15)  # the frames do show lines
-    assert strays <= 0.01 * points
+    points = 0
+    for _ in range(200):
+        f = random_frame(rng)
+        v = view.view(f)
+        xy = field_points(f, v.line_x, v.line_y)
+        assert on_field_lines(xy, FieldGeometry()).all()
+        points += len(xy)
+    assert points > 200 * (60 if step == 4 else 15)  # the frames do show lines
 
 
 def test_axis_aligned_view_with_lines_parallel_to_the_image_sides(frame):
     """theta = pan = 0: field lines run exactly parallel to frustum planes (zero divisors)."""
-    view, columns = fast_view()
+    view, _ = fast_view()
     for x, y in ((-2.0, 0.0), (0.0, 0.0), (1.5, -1.0), (-2.7, 1.2)):
         for tilt in (0.0, 0.3):
             f = frame(x=x, y=y, theta=0.0, pan=0.0, tilt=tilt, ball=(x + 1.0, y))
-            n, strays = assert_same_view(view, f, columns)
-            assert strays <= max(2, 0.02 * n)
+            v = view.view(f)
+            xy = field_points(f, v.line_x, v.line_y)
+            assert np.isfinite(xy).all() and on_field_lines(xy, FieldGeometry()).all()
+            assert len(xy) > 0 or tilt == 0.0
 
 
 def test_a_camera_above_the_robots_sees_over_them(frame):
     """With the camera higher than a robot, rays may pass over it: points are tested one by one."""
-    low = RobotLook(height=0.15)
-    view, columns = fast_view(look=low)
-    others = (("blue", 1, 0.8, 0.0), ("red", 3, 1.6, 0.3))
+    others = (("blue", 1, -0.6, 0.0), ("red", 3, -0.4, 0.3))  # just ahead
     f = frame(x=-1.0, tilt=0.2, height=0.25, others=others)
-    n, strays = assert_same_view(view, f, columns, low)
-    assert n > 20 and strays <= 2
+    alone = frame(x=-1.0, tilt=0.2, height=0.25)
+    seen = {}
+    for name, look in (("low", RobotLook(height=0.15)), ("tall", RobotLook())):
+        view, _ = fast_view(look=look)
+        seen[name] = len(view.view(f).line_x)
+    everything = len(fast_view()[0].view(alone).line_x)
+    assert seen["tall"] < seen["low"] <= everything
 
 
 def test_robots_in_front_hide_lines_and_crossings(frame):

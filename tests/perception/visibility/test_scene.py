@@ -4,7 +4,8 @@ import numpy as np
 
 from perception.camera import Camera
 from perception.geometric.fast_camera import GeometricPerception
-from perception.visibility.scene import Scene, field_features
+from perception.visibility.features import field_features
+from perception.visibility.scene import Scene
 from sim2d.field import FieldGeometry
 
 
@@ -64,20 +65,28 @@ def test_objects_come_farthest_first(frame):
     assert names[-1] == "blue" and names.index("yellow_goal") < names.index("ball")
 
 
-def _distance_to_segments(p: np.ndarray, segs: np.ndarray) -> np.ndarray:
-    a, b = segs[:, 0], segs[:, 1]
-    ab = b - a
-    t = np.clip(((p[:, None] - a) * ab).sum(-1) / (ab * ab).sum(-1), 0, 1)
-    closest = a + t[..., None] * ab
-    return np.linalg.norm(p[:, None] - closest, axis=-1).min(axis=1)
-
-
 def test_line_points_lie_on_field_lines(frame):
     scene = Scene(frame(x=-0.5, tilt=0.3), camera=Camera(0.22, tilt=0.3))
     pts = scene.line_points(np.arange(2.0, 208, 4.0))
     assert len(pts) > 10
-    field_pts = pts + (-0.5, 0.0)
-    assert _distance_to_segments(field_pts, scene.features.segments).max() < 1e-6
+    field = FieldGeometry()
+    straight = np.zeros(len(pts), dtype=bool)
+    for a, b in field.lines:
+        a, b = np.asarray(a) + (0.5, 0.0), np.asarray(b) + (0.5, 0.0)  # in the body frame
+        t = np.clip(((pts - a) @ (b - a)) / ((b - a) @ (b - a)), 0.0, 1.0)
+        straight |= np.hypot(*(pts - (a + t[:, None] * (b - a))).T) < 1e-6
+    (cx, cy), radius = field.circles[0]
+    circle = np.abs(np.hypot(pts[:, 0] - cx - 0.5, pts[:, 1] - cy) - radius) < 1e-6
+    assert (straight | circle).all() and circle.any()
+
+
+def test_scan_rows_add_line_points_and_a_rolled_camera_has_none(frame):
+    f = frame(x=-0.5, tilt=0.3)
+    cols = np.arange(2.0, 208, 16.0)
+    scene = Scene(f)
+    assert len(scene.line_points(cols, row_step=6)) > len(scene.line_points(cols))
+    rolled = Scene(f, camera=Camera(0.22, tilt=0.3, roll=0.2))
+    assert len(rolled.line_points(cols, row_step=6)) == len(rolled.line_points(cols))
 
 
 def test_thin_far_lines_are_dropped(frame):
@@ -86,30 +95,3 @@ def test_thin_far_lines_are_dropped(frame):
     near = scene.line_points(cols, min_width_px=1.0)
     assert 0 < len(near) < len(scene.line_points(cols))
     assert np.hypot(near[:, 0], near[:, 1]).max() < 2.5
-
-
-def test_segments_in_view_keep_every_segment_the_image_shows(frame):
-    from perception.visibility.scene import scan_planes
-    from sim2d.geometry import to_body
-
-    rng = np.random.default_rng(5)
-    for _ in range(20):
-        f = frame(
-            x=float(rng.uniform(-3, 3)),
-            y=float(rng.uniform(-2, 2)),
-            theta=float(rng.uniform(-3, 3)),
-            tilt=float(rng.uniform(-0.1, 0.5)),
-        )
-        scene = Scene(f)
-        k = scene.camera.intrinsics
-        seen = set(scene.segments_in_view().tolist())
-        # every segment with a sample point inside the image is kept
-        for i, (a, b) in enumerate(scene.features.segments):
-            for t in np.linspace(0, 1, 21):
-                x, y = to_body((f.pose.x, f.pose.y, f.pose.theta), *(a + t * (b - a)))
-                uv = scene.camera.project_point((float(x), float(y), 0.0))
-                if uv is not None and 0 <= uv[0] <= k.width and 0 <= uv[1] <= k.height:
-                    assert i in seen
-        cols = np.arange(2, k.width, 4) + 0.5
-        pts = scene.line_points(cols, 0.0, False, scene.scan_rows(6), scan_planes(k, cols, None))
-        assert len(pts) == 0 or np.isfinite(pts).all()

@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from perception.jit import kernel
 from sim2d.controller import HeadState
 
 ERS7_WIDTH = 208
@@ -62,6 +63,19 @@ class CameraIntrinsics:
 ERS7 = CameraIntrinsics()
 MAX_CAMERA_HEIGHT = 3.0
 NEAR = 0.01  # metres in front of the lens; points nearer are clipped
+
+
+@kernel
+def pinhole(focal: float, centre: float, offset: float, depth: float) -> float:
+    """The pinhole projection along one image axis: the image coordinate (pixels) of a point
+    ``offset`` right of (or below) the optical axis at ``depth`` in front of the lens, for a
+    focal length and image centre in pixels (``CameraIntrinsics.fx`` and ``cx``, or ``fy``
+    and ``cy``). Compiled for kernels; ``_pinhole``, the same function uncompiled, for
+    arrays and single points here."""
+    return centre + focal * offset / depth
+
+
+_pinhole = getattr(pinhole, "py_func", pinhole)
 
 
 @dataclass(frozen=True)
@@ -116,7 +130,7 @@ class Camera:
         front = c[:, 2] > NEAR
         z = np.where(front, c[:, 2], 1.0)
         k = self.intrinsics
-        uv = np.stack([k.cx + k.fx * c[:, 0] / z, k.cy + k.fy * c[:, 1] / z], axis=1)
+        uv = np.stack([_pinhole(k.fx, k.cx, c[:, 0], z), _pinhole(k.fy, k.cy, c[:, 1], z)], axis=1)
         return uv, front
 
     def project_point(self, point: tuple[float, float, float]) -> tuple[float, float] | None:
@@ -128,8 +142,8 @@ class Camera:
             return None
         k = self.intrinsics
         return (
-            k.cx + k.fx * (r0 * x + r1 * y + r2 * z) / depth,
-            k.cy + k.fy * (d0 * x + d1 * y + d2 * z) / depth,
+            _pinhole(k.fx, k.cx, r0 * x + r1 * y + r2 * z, depth),
+            _pinhole(k.fy, k.cy, d0 * x + d1 * y + d2 * z, depth),
         )
 
     def ray_point(self, u: float, v: float) -> tuple[float, float, float]:
@@ -151,8 +165,8 @@ class Camera:
             cut = ca + t * (cb - ca)
             ca, cb = (cut, cb) if ca[2] <= NEAR else (ca, cut)
         k = self.intrinsics
-        pa = (float(k.cx + k.fx * ca[0] / ca[2]), float(k.cy + k.fy * ca[1] / ca[2]))
-        pb = (float(k.cx + k.fx * cb[0] / cb[2]), float(k.cy + k.fy * cb[1] / cb[2]))
+        pa = (float(_pinhole(k.fx, k.cx, ca[0], ca[2])), float(_pinhole(k.fy, k.cy, ca[1], ca[2])))
+        pb = (float(_pinhole(k.fx, k.cx, cb[0], cb[2])), float(_pinhole(k.fy, k.cy, cb[1], cb[2])))
         return clip_segment(pa, pb, k.width, k.height)
 
     # -- horizon and back-projection ----------------------------------------------------------
@@ -181,7 +195,7 @@ class Camera:
         k = self.intrinsics
         if cf[2] <= 1e-9:
             return None
-        uf = (k.cx + k.fx * cf[0] / cf[2], k.cy + k.fy * cf[1] / cf[2])
+        uf = (_pinhole(k.fx, k.cx, cf[0], cf[2]), _pinhole(k.fy, k.cy, cf[1], cf[2]))
         # direction of the horizon in the image: image of the side direction at the same depth
         du = k.fx * (cs[0] * cf[2] - cf[0] * cs[2])
         dv = k.fy * (cs[1] * cf[2] - cf[1] * cs[2])

@@ -14,7 +14,7 @@ import math
 
 import numpy as np
 
-from perception.camera import NEAR
+from perception.camera import NEAR, pinhole
 from perception.jit import kernel
 
 SHIFT = 4  # fractional bits of OpenCV's sub-pixel drawing
@@ -194,8 +194,8 @@ def _polygon_pixels(quad: np.ndarray, k: np.ndarray, out: np.ndarray) -> int:
         return 0
     for j in range(n):
         x, y, z = poly[j, 0], poly[j, 1], poly[j, 2]
-        out[j, 0] = _fixed((cx + fx * x / z) * SCALE)
-        out[j, 1] = _fixed((cy + fy * y / z) * SCALE)
+        out[j, 0] = _fixed(pinhole(fx, cx, x, z) * SCALE)
+        out[j, 1] = _fixed(pinhole(fy, cy, y, z) * SCALE)
     return n
 
 

@@ -13,7 +13,7 @@ import math
 
 import numpy as np
 
-from perception.camera import NEAR
+from perception.camera import NEAR, pinhole
 from perception.jit import kernel
 
 
@@ -37,11 +37,11 @@ def image_box(
     depth = zb if zb < zt else zt
     if ball:  # a sphere: its centre and the box of its circle
         x, y, z = (xb + xt) / 2, (yb + yt) / 2, (zb + zt) / 2
-        u, v = cx + fx * x / z, cy + fy * y / z
+        u, v = pinhole(fx, cx, x, z), pinhole(fy, cy, y, z)
         size = fx * half / math.sqrt(max(z * z - half * half, NEAR * NEAR))
         return u - size, v - size, u + size, v + size, u, v, size, depth
-    ub, vb = cx + fx * xb / zb, cy + fy * yb / zb
-    ut, vt = cx + fx * xt / zt, cy + fy * yt / zt
+    ub, vb = pinhole(fx, cx, xb, zb), pinhole(fy, cy, yb, zb)
+    ut, vt = pinhole(fx, cx, xt, zt), pinhole(fy, cy, yt, zt)
     size = fx * half / depth
     return min(ub, ut) - size, min(vb, vt), max(ub, ut) + size, max(vb, vt), ub, vb, size, depth
 

@@ -15,7 +15,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from perception.camera import NEAR
+from perception.camera import NEAR, pinhole
 from perception.jit import kernel
 from perception.kernel_tools import bisect_left, bisect_right
 from perception.visibility.camera_pose import CameraPose, Lens, to_body
@@ -232,8 +232,8 @@ def _circle_points(
         x, y = ox + a * r, oy + b * r
         z = forward[0] * x + forward[1] * y - forward[2] * h
         zmin, zmax = min(zmin, z), max(zmax, z)
-        u = cx + fx * (right[0] * x + right[1] * y - right[2] * h) / z
-        v = cy + fy * (down[0] * x + down[1] * y - down[2] * h) / z
+        u = pinhole(fx, cx, right[0] * x + right[1] * y - right[2] * h, z)
+        v = pinhole(fy, cy, down[0] * x + down[1] * y - down[2] * h, z)
         cu0, cu1, cv0, cv1 = min(cu0, u), max(cu1, u), min(cv0, v), max(cv1, v)
     if zmin > NEAR:
         umin, umax = max(cu0, 0.0), min(cu1, width)
@@ -298,7 +298,7 @@ def _circle_side(
             z = F0 * x + F1 * y - F2 * h
             if z <= NEAR or x * x + y * y > reach2:
                 continue
-            inside = 0 <= c_in + f_in * (C0 * x + C1 * y - C2 * h) / z < size_in
+            inside = 0 <= pinhole(f_in, c_in, C0 * x + C1 * y - C2 * h, z) < size_in
             if inside and not (len(sh.occluders) and shadowed(sh, x, y)):
                 out[0, n], out[1, n], out[2, n] = x, y, line_id
                 n += 1

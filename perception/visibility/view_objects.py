@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from perception.camera import NEAR
+from perception.camera import NEAR, pinhole
 from perception.jit import kernel
 from perception.kernel_tools import set_row
 from perception.visibility.camera_pose import CameraPose, Lens, to_body
@@ -138,7 +138,10 @@ def reaches_image(fr: CameraPose, k: Lens, qx: float, qy: float, radius: float, 
         if depth <= radius + NEAR:
             return depth >= -radius  # too near to bound: kept, unless wholly behind the camera
         grow = 2 + 1.5 * max(k.fx, k.fy) * radius / (depth - radius)
-        u, v = k.cx + k.fx * (r0 + ax[2] * z) / depth, k.cy + k.fy * (d0 + dx[2] * z) / depth
+        u, v = (
+            pinhole(k.fx, k.cx, r0 + ax[2] * z, depth),
+            pinhole(k.fy, k.cy, d0 + dx[2] * z, depth),
+        )
         umin, umax = min(umin, u - grow), max(umax, u + grow)
         vmin, vmax = min(vmin, v - grow), max(vmax, v + grow)
     return umax >= 0 and umin <= k.width and vmax >= 0 and vmin <= k.height
@@ -158,10 +161,10 @@ def visible_crossings(
         z = gx[0] * ex + gx[1] * ey - gx[2] * h
         if z <= NEAR:
             continue
-        u = k.cx + k.fx * (ax[0] * ex + ax[1] * ey - ax[2] * h) / z
+        u = pinhole(k.fx, k.cx, ax[0] * ex + ax[1] * ey - ax[2] * h, z)
         if u < margin or u > k.width - margin:
             continue
-        v = k.cy + k.fy * (dx[0] * ex + dx[1] * ey - dx[2] * h) / z
+        v = pinhole(k.fy, k.cy, dx[0] * ex + dx[1] * ey - dx[2] * h, z)
         if v < margin or v > k.height - margin:
             continue
         bx, by = to_body(ex, ey, fr.c, fr.s)

@@ -4,9 +4,10 @@ Three camera modes give the same percepts; ``make_camera(mode, config, seed)`` m
 
 - ``geometric`` (the default of matches): ``geometric.fast_camera.GeometricPerception``, the
   percepts straight from what the camera sees (``visibility``) with errors drawn from a
-  model fitted to the image mode, errors that last while the view changes little, as the
-  image mode's do. Its ``perceive`` makes the ``BallPercept``. ``geometric-lasting`` is
-  another name of it.
+  model fitted to the image mode, all in one kernel call (``geometric/frame.py``); its
+  percepts, the ``BallPercept`` first, are made of what that wrote in
+  ``geometric/percept_glue.c`` (``add_object``). Its errors last while the view changes
+  little, as the image mode's do; ``geometric-lasting`` is another name of it.
 - ``geometric-fresh``: the same with errors drawn afresh every frame
   (``lasting_errors=False``).
 - ``image``: ``image.pipeline.ImagePerception`` renders the pixels and finds the percepts in

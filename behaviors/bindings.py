@@ -10,6 +10,7 @@ agent turns into a command after the cycle. Nothing here knows the simulator or 
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from functools import partial
 from operator import attrgetter
@@ -137,23 +138,23 @@ def register(host: Host, inputs: Inputs, requests: Requests) -> None:
     )
     host.input("distance_to", float, distance_to, params={"x": float, "y": float})
 
-    def setter(attr: str):  # noqa: ANN202
+    def setter(attr: str) -> Callable[[Any], None]:
         return lambda value: setattr(requests, attr, bool(value))
 
-    def getter(attr: str):  # noqa: ANN202
+    def getter(attr: str) -> Callable[[], bool]:
         return lambda: getattr(requests, attr)
 
     host.output("pass.intent", bool, setter=setter("pass_intent"), getter=getter("pass_intent"))
     host.output("sound.request", bool, setter=setter("sound"), getter=getter("sound"))
 
-    def motion(name: str):  # noqa: ANN202
+    def motion(name: str) -> Callable[..., None]:
         def run(*args: Any) -> None:
             requests.motion = (name, args)
             requests.behaviors.append(name)
 
         return run
 
-    def head(name: str):  # noqa: ANN202
+    def head(name: str) -> Callable[..., None]:
         def run(*args: Any) -> None:
             requests.head = (name, args)
             requests.behaviors.append(name)
@@ -162,7 +163,8 @@ def register(host: Host, inputs: Inputs, requests: Requests) -> None:
 
     host.behavior("walk_to", motion("walk_to"), params={"x": float, "y": float, "rotation": float})
     host.behavior("approach_ball", motion("approach_ball"), params={"aim.x": float, "aim.y": float})
-    host.behavior("kick", motion("kick"), params={"kind": "kick_kind", "strength": float})
+    kick_params: dict[str, type | str] = {"kind": "kick_kind", "strength": float}
+    host.behavior("kick", motion("kick"), params=kick_params)
     host.behavior("kick_to", motion("kick_to"), params={"x": float, "y": float, "speed": float})
     host.behavior("intercept_ball", motion("intercept_ball"))
     host.behavior("turn", motion("turn"), params={"speed": float})

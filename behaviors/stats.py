@@ -125,7 +125,7 @@ class StatsRecorder:
         goal_x = sign * geo.half_length
         t = (goal_x - now[0]) / vx
         y = now[1] + vy * t
-        return abs(y) <= geo.goal_width / 2 + geo.ball_radius
+        return bool(abs(y) <= geo.goal_width / 2 + geo.ball_radius)
 
     def result(self, score: dict[str, int]) -> dict[str, TeamStats]:
         total = max(self.playing_time, 1e-9)

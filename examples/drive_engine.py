@@ -87,6 +87,7 @@ def compile_sources() -> str:
         result = compile_file(Path(folder) / "agents.xabsl")
         if not result.ok:
             raise SystemExit("\n".join(str(d) for d in result.errors))
+        assert result.code is not None  # compiled without errors
         return result.code
 
 
@@ -118,6 +119,7 @@ def main() -> None:
         engine.set_input("ball.distance", distance)
         print(f"t = {now} ms (ball seen: {seen}, distance: {distance:.0f} mm)")
         activation = engine.execute(now)
+        assert activation is not None  # tracing is on
         print("  " + activation.pretty().replace("\n", "\n  "))
         print(f"  outputs: {engine.outputs}\n")
 

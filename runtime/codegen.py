@@ -11,6 +11,7 @@ of Python's compiler.
 from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
+from typing import Any
 
 from runtime.graph import (
     ActionDone,
@@ -43,7 +44,7 @@ from runtime.graph import (
     Type,
 )
 from runtime.host import Host, Param, default_value
-from runtime.linker import Tables
+from runtime.linker import InputSlot, Slot, Tables
 
 HOIST_EXPR = 24  # expression nesting that moves a sub-expression into a helper function
 HOIST_STMT = 12  # decision nesting that moves a sub-tree into a helper function
@@ -71,6 +72,7 @@ class Generated:
     def traced_source(self) -> str:
         """The traced functions T<i>, generated on first request."""
         if self._traced is None:
+            assert self.generator is not None  # kept until the traced source is made
             self._traced = self.generator.run(traced=True)
         return self._traced
 
@@ -119,7 +121,7 @@ class _Generator:
                 if decl.type.kind is Kind.ENUM and decl.type.enum not in tables.enums:
                     self.t.problem(
                         "enum",
-                        decl.type.enum,
+                        decl.type.enumeration,
                         f"enumeration {decl.type.enum}: type of parameter {decl.name} of "
                         f"option {option.name}, not registered",
                     )
@@ -158,9 +160,11 @@ class _Generator:
             coop = self.coop_of.get((i, s))
             if coop is not None and state.coop == "c":
                 out.append(f"        C{coop}.update_conflict()")
-            self.decision(state.decision, ctx, names, "        ")
+            decision = state.decision
+            assert decision is not None  # the reader gives every state its decision
+            self.decision(decision, ctx, names, "        ")
             keyword = "if"  # only the check of the decided state runs
-            for target in sorted(self.targets(state.decision, names)):
+            for target in sorted(self.targets(decision, names)):
                 target_coop = self.coop_of.get((i, target))
                 if target_coop is None:
                     continue
@@ -269,7 +273,9 @@ class _Generator:
             if slot.store is not None:
                 out.append(f"{indent}OV[{slot.store}] = {value}")
             elif slot.type.kind is Kind.ENUM:
-                out.append(f"{indent}S{slot.index}(EN{self.t.enum_index[slot.type.enum]}[{value}])")
+                out.append(
+                    f"{indent}S{slot.index}(EN{self.t.enum_index[slot.type.enumeration]}[{value}])"
+                )
             else:
                 out.append(f"{indent}S{slot.index}({value})")
             return
@@ -378,6 +384,7 @@ class _Generator:
         if isinstance(e, EnumValue):
             owner = self.t.elements.get(e.element)
             return owner[0] if owner else None
+        slot: InputSlot | Slot | Param | None
         if isinstance(e, InputRef):
             slot = self.t.inputs.get(e.name)
         elif isinstance(e, SymbolRef):
@@ -479,7 +486,7 @@ class _Generator:
                 if slot.store is not None:
                     return f"OV[{slot.store}]"
                 if kind is Kind.ENUM:
-                    return f"EV{self.t.enum_index[slot.type.enum]}[G{slot.index}()]"
+                    return f"EV{self.t.enum_index[slot.type.enumeration]}[G{slot.index}()]"
                 return f"G{slot.index}()"
             case ParamRef(kind=kind, name=name, line=line):
                 params = self.option_params[ctx.option]
@@ -569,11 +576,11 @@ class _Generator:
         if ctx.traced and slot.params:
             call = f"_ic({slot.index}, F{slot.index}, {args})"
         if slot.type.kind is Kind.ENUM:
-            return f"EV{self.t.enum_index[slot.type.enum]}[{call}]"
+            return f"EV{self.t.enum_index[slot.type.enumeration]}[{call}]"
         return call
 
 
-def _children(node: object) -> list:
+def _children(node: object) -> list[Any]:
     """The sub-expressions, arguments and sub-statements of a node."""
     found = [getattr(node, n, None) for n in ("left", "right", "operand", "condition")]
     found += [getattr(node, n, None) for n in ("then", "otherwise", "value")]
@@ -582,7 +589,7 @@ def _children(node: object) -> list:
     return [c for c in found if c is not None]
 
 
-def _uses_state_time(roots: list) -> bool:
+def _uses_state_time(roots: list[Any]) -> bool:
     pending = list(roots)
     while pending:
         node = pending.pop()

@@ -19,6 +19,7 @@ import zlib
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from functools import lru_cache
+from typing import Any
 
 from runtime.errors import MessageError
 
@@ -35,7 +36,7 @@ class TeamMessage:
     in_option: tuple[int, ...] = ()
     priority: int = 0
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[Any, Any]:
         return {
             "executing": list(self.executing),
             "entering": list(self.entering),
@@ -44,7 +45,7 @@ class TeamMessage:
         }
 
     @classmethod
-    def from_json(cls, data: dict) -> TeamMessage:
+    def from_json(cls, data: dict[Any, Any]) -> TeamMessage:
         return cls(
             tuple(data["executing"]),
             tuple(data["entering"]),
@@ -95,7 +96,7 @@ class CoopState:
         self.index, self.option, self.state, self.state_index = index, option, state, state_index
         self.kind, self.number = kind, number
         self.team = team
-        self.record = None  # the option's run-time record, set by the engine
+        self.record: Any = None  # the option's run-time record (an OptionRecord), set by the engine
         self.flag = False
         self.counter = 0
         self.executing = self.entering = self.in_option = 0

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 from runtime.errors import LoadError
 from runtime.graph import BOOLEAN, DECIMAL, Type, enum_type
@@ -30,7 +31,7 @@ class Declarations:
     behaviors: dict[str, tuple[Param, ...]] = field(default_factory=dict)
 
 
-def _type(model_type: object) -> Type:
+def _type(model_type: Any) -> Type:  # an xabslc.model.Type
     kind = model_type.kind.name  # DECIMAL / BOOLEAN / ENUM
     if kind == "DECIMAL":
         return DECIMAL

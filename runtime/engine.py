@@ -62,7 +62,7 @@ class BehaviorRecord:
         self.t0 = 0.0
 
 
-class EnumValues(dict):
+class EnumValues(dict[Any, int]):
     """Element name (or integer value) to integer value, with a clear error for anything else."""
 
     def __init__(self, enum: str, values: dict[str, int]) -> None:
@@ -143,28 +143,29 @@ class Engine:
                 ns[f"F{slot.index}"] = symbol.function
             else:
                 initial = symbol.initial
+                assert slot.store is not None  # a variable has a place
                 self._inputs[slot.store] = (
                     default_value(slot.type, enums)
                     if initial is None
                     else self._internal(slot.type, initial, f"input symbol {slot.name}")
                 )
         self._store = [None] * tables.stored_values
-        for slot in tables.slots.values():
-            if slot.store is not None:
-                initial = slot.initial
-                self._store[slot.store] = (
-                    default_value(slot.type, enums)
+        for stored in tables.slots.values():
+            if stored.store is not None:
+                initial = stored.initial
+                self._store[stored.store] = (
+                    default_value(stored.type, enums)
                     if initial is None
-                    else self._internal(slot.type, initial, f"output symbol {slot.name}")
+                    else self._internal(stored.type, initial, f"output symbol {stored.name}")
                 )
             else:
-                output = self.host.outputs[slot.name]
-                ns[f"S{slot.index}"], ns[f"G{slot.index}"] = output.setter, output.getter
+                output = self.host.outputs[stored.name]
+                ns[f"S{stored.index}"], ns[f"G{stored.index}"] = output.setter, output.getter
         self._behavior_records = {}
         for name, k in tables.behaviors.items():
-            record = BehaviorRecord()
-            self._behavior_records[name] = record
-            ns[f"B{k}"], ns[f"BF{k}"] = record, self.host.behaviors[name].function
+            behavior = BehaviorRecord()
+            self._behavior_records[name] = behavior
+            ns[f"B{k}"], ns[f"BF{k}"] = behavior, self.host.behaviors[name].function
         self._coop = []
         for info in gen.coop:
             option = graph.options[info.option]
@@ -181,14 +182,14 @@ class Engine:
             self._coop.append(coop)
             ns[f"C{info.index}"] = coop
         self.fingerprint = fingerprint(self._coop)
-        self._trace: list[tuple] = []
-        self._calls: list[tuple] = []
+        self._trace: list[tuple[Any, ...]] = []
+        self._calls: list[tuple[Any, ...]] = []
         ns.update(IV=self._inputs, OV=self._store, TR=self._trace)
         ns.update(_mod=self._modulo, _div=_divide, _perm=_permute, _done=_done)
         ns.update(_twice=self._twice, _ic=self._input_call)
         return ns
 
-    def _input_call(self, k: int, function: Callable[..., Any], args: tuple) -> Any:
+    def _input_call(self, k: int, function: Callable[..., Any], args: tuple[Any, ...]) -> Any:
         value = function(*args)
         self._calls.append((k, args, value))
         return value
@@ -222,7 +223,7 @@ class Engine:
             if not _is_bool(value):
                 raise RegistrationError(f"{what}: expected a boolean, got {value!r}")
             return bool(value)
-        values = self._enum_values[type_.enum]
+        values = self._enum_values[type_.enumeration]
         if value not in values or isinstance(value, bool):
             raise RegistrationError(
                 f"{what}: {value!r} is not an element of enumeration {type_.enum}"
@@ -281,6 +282,7 @@ class Engine:
             how = "not registered" if slot is None else "registered as a function"
             raise RegistrationError(f"input symbol {name} is {how}, not a variable")
         kind = type(value)
+        assert slot.store is not None  # a variable has a place
         if (kind is float and slot.type.kind is Kind.DECIMAL) or (
             kind is bool and slot.type.kind is Kind.BOOLEAN
         ):
@@ -294,8 +296,10 @@ class Engine:
         if slot is None or slot.params:
             how = "not registered" if slot is None else "has parameters"
             raise RegistrationError(f"input symbol {name} {how}")
-        if slot.function:
-            return self._host_form(slot.type, self.host.inputs[name].function())
+        function = self.host.inputs[name].function
+        if slot.function and function is not None:
+            return self._host_form(slot.type, function())
+        assert slot.store is not None  # a variable has a place
         return self._host_form(slot.type, self._inputs[slot.store])
 
     @property
@@ -318,7 +322,9 @@ class Engine:
 
     def _slot_value(self, slot: Any) -> Any:
         if slot.store is None:
-            return self.host.outputs[slot.name].getter()
+            getter = self.host.outputs[slot.name].getter
+            assert getter is not None  # outputs without a place have a getter
+            return getter()
         return self._host_form(slot.type, self._store[slot.store])
 
     def execute(
@@ -348,7 +354,8 @@ class Engine:
         if not self._tracing:
             self._root(now, self._cycle)
             return None
-        trace, calls = [], []
+        trace: list[tuple[Any, ...]] = []
+        calls: list[tuple[Any, ...]] = []
         self._ns["TR"], self._calls = trace, calls
         self._root_traced(now, self._cycle, 0)
         view = self._view
@@ -395,8 +402,8 @@ class Engine:
         """Mark every option and basic behaviour inactive: the next cycle starts afresh."""
         for record in self._records:
             record.stamp = record.prev = INACTIVE
-        for record in self._behavior_records.values():
-            record.stamp = INACTIVE
+        for behavior in self._behavior_records.values():
+            behavior.stamp = INACTIVE
 
     def reload(self, code: str | bytes | Graph, source: str = "<code>") -> None:
         """Swap in new code, keeping each active option's state where both still exist."""
@@ -451,26 +458,40 @@ class Engine:
         for name, slot in self._tables.slots.items():
             if slot.store is not None and name in old_values and old_types[name] == slot.type:
                 self._store[slot.store] = old_values[name]
-        for name, slot in self._tables.inputs.items():
-            if slot.store is not None and name in old_inputs:
-                self._inputs[slot.store] = old_inputs[name]
+        for name, input_slot in self._tables.inputs.items():
+            if input_slot.store is not None and name in old_inputs:
+                self._inputs[input_slot.store] = old_inputs[name]
         for coop in self._coop:
-            old = old_coop.get((coop.option, coop.state))
-            if old is not None:
-                coop.flag, coop.counter, coop.conflict = old.flag, old.counter, old.conflict
+            before = old_coop.get((coop.option, coop.state))
+            if before is not None:
+                coop.flag, coop.counter, coop.conflict = (
+                    before.flag,
+                    before.counter,
+                    before.conflict,
+                )
         self.select_agent(agent if agent in self.agents else self.agents[0])
 
 
 class _View:
     """The names behind the indices of one loaded program, for building activation trees."""
 
-    def __init__(self, graph: Graph, gen: Generated, host: Host, tables: Tables, values, names):
+    def __init__(
+        self,
+        graph: Graph,
+        gen: Generated,
+        host: Host,
+        tables: Tables,
+        values: dict[str, EnumValues],
+        names: dict[str, dict[int, str]],
+    ) -> None:
         self.graph, self.gen = graph, gen
         self.behaviors = list(host.behaviors.values())
         self.inputs = list(tables.inputs.values())
         self.enum_values, self.enum_names = values, names
 
-    def entries(self, trace: list[tuple], calls: list[tuple]) -> tuple[list, list]:
+    def entries(
+        self, trace: list[tuple[Any, ...]], calls: list[tuple[Any, ...]]
+    ) -> tuple[list[Any], list[Any]]:
         """Activation entries from the raw tuples the generated code recorded."""
         graph, gen, behaviors = self.graph, self.gen, self.behaviors
         tree: list[OptionEntry | BehaviorEntry] = []
@@ -518,7 +539,7 @@ class _View:
         return tree, shown_calls
 
 
-def host_form(values: dict, names: dict, type_: Type, value: Any) -> Any:
+def host_form(values: dict[Any, Any], names: dict[Any, Any], type_: Type, value: Any) -> Any:
     """Engine form to host form: decimals as floats, enumerated values as element names."""
     if type_.kind is Kind.DECIMAL:
         return float(value)
@@ -547,7 +568,7 @@ def _divide(divisor: float, dividend: float) -> float:
     return dividend / (divisor or 1e-07)
 
 
-def _permute(values: tuple, positions: tuple) -> tuple:
+def _permute(values: tuple[Any, ...], positions: tuple[Any, ...]) -> tuple[Any, ...]:
     """Arguments evaluated in assignment order, handed over in declaration order."""
     return tuple(values[p] for p in positions)
 

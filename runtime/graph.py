@@ -27,6 +27,13 @@ class Type:
     def __str__(self) -> str:
         return f"enumerated ({self.enum})" if self.kind is Kind.ENUM else self.kind.value
 
+    @property
+    def enumeration(self) -> str:
+        """The enumeration's name (a type of kind ENUM has one)."""
+        if self.enum is None:
+            raise ValueError(f"type {self} names no enumeration")
+        return self.enum
+
 
 DECIMAL = Type(Kind.DECIMAL)
 BOOLEAN = Type(Kind.BOOLEAN)

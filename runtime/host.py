@@ -19,13 +19,14 @@ from __future__ import annotations
 
 from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, TypeVar, overload
 
 from runtime.errors import RegistrationError
 from runtime.graph import BOOLEAN, DECIMAL, Kind, Type, enum_type
 
 TypeSpec = Type | type | str  # Type, ``float``, ``bool`` or an enumeration name
 ParamSpec = Mapping[str, TypeSpec] | Iterable[tuple[str, TypeSpec]]
+Function = TypeVar("Function", bound=Callable[..., Any])
 
 
 def as_type(spec: TypeSpec, what: str) -> Type:
@@ -156,6 +157,14 @@ class Host:
             name, as_type(type, f"output {name}"), initial, setter, getter
         )
 
+    @overload
+    def behavior(
+        self, name: str, function: None = None, *, params: ParamSpec = ()
+    ) -> Callable[[Function], Function]: ...
+
+    @overload
+    def behavior(self, name: str, function: Function, *, params: ParamSpec = ()) -> Function: ...
+
     def behavior(
         self, name: str, function: Callable[..., Any] | None = None, *, params: ParamSpec = ()
     ) -> Any:
@@ -185,5 +194,5 @@ def default_value(type_: Type, enumerations: Mapping[str, Enumeration]) -> Any:
         return 0.0
     if type_.kind is Kind.BOOLEAN:
         return False
-    values = enumerations[type_.enum].values
+    values = enumerations[type_.enumeration].values
     return 0 if 0 in values.values() else next(iter(values.values()))

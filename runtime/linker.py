@@ -75,12 +75,13 @@ def link_tables(graph: Graph, host: Host) -> Tables:
     for element, names in owners.items():
         if len(names) > 1:
             del tables.elements[element]  # ambiguous without context; resolved per enumeration
-    for decl in graph.internals:
-        if not _enum_known(tables, enums, decl.type, f"used by internal symbol {decl.name}"):
+    for internal in graph.internals:
+        user = f"used by internal symbol {internal.name}"
+        if not _enum_known(tables, enums, internal.type, user):
             continue
-        initial = default_value(decl.type, enums)
-        tables.slots[decl.name] = Slot(
-            decl.name, decl.type, True, len(tables.slots), tables.stored_values, initial
+        initial = default_value(internal.type, enums)
+        tables.slots[internal.name] = Slot(
+            internal.name, internal.type, True, len(tables.slots), tables.stored_values, initial
         )
         tables.stored_values += 1
     for output in host.outputs.values():
@@ -116,6 +117,8 @@ def link_tables(graph: Graph, host: Host) -> Tables:
 def _enum_known(tables: Tables, enums: dict[str, Enumeration], type_: Type, user: str) -> bool:
     """False (and the problem noted) when ``type_`` is an enumeration nobody registered."""
     if type_.kind is Kind.ENUM and type_.enum not in enums:
-        tables.problem("enum", type_.enum, f"enumeration {type_.enum}: {user}, not registered")
+        tables.problem(
+            "enum", type_.enumeration, f"enumeration {type_.enum}: {user}, not registered"
+        )
         return False
     return True

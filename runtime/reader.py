@@ -14,6 +14,7 @@ import re
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any, cast
 
 from runtime.errors import CodeError
 from runtime.graph import (
@@ -68,11 +69,11 @@ _COMPARE = {"=": "==", "n": "!=", "<": "<", "l": "<=", ">": ">", "g": ">="}
 class _Frame:
     """A node whose children are still being read."""
 
-    build: Callable[[list], object]
-    kinds: list  # child contexts in order (fixed arity), or None for argument lists
-    children: list
+    build: Callable[[list[Any]], Any] | None  # set right after for argument lists
+    kinds: list[Any] | None  # child contexts in order (fixed arity), or None for argument lists
+    children: list[Any]
     arg_count: int = 0
-    arg_heads: list | None = None  # (type, name, line) of each argument read so far
+    arg_heads: list[Any] | None = None  # (type, name, line) of each argument read so far
 
 
 def read_code(text: str | bytes, source: str = "<code>", max_depth: int = MAX_DEPTH) -> Graph:
@@ -81,7 +82,7 @@ def read_code(text: str | bytes, source: str = "<code>", max_depth: int = MAX_DE
         try:
             text = bytes(text).decode("utf-8")
         except UnicodeDecodeError as error:
-            line = bytes(text).count(b"\n", 0, error.start) + 1
+            line = bytes(cast(bytes, text)).count(b"\n", 0, error.start) + 1
             raise CodeError(source, line, None, "the code is not UTF-8 text") from None
     if not isinstance(text, str):
         raise TypeError(f"intermediate code is text, not {type(text).__name__}")
@@ -228,10 +229,11 @@ class _Reader:
             state.target = flag == "1"
             for _ in range(self.count(f"the number of actions of {where}")):
                 state.actions.append(self.action(where))
-            state.decision = self.tree(_STATEMENT)
+            state.decision = cast(Statement, self.tree(_STATEMENT))
             self.check_targets(option, state)
 
     def check_targets(self, option: Option, state: State) -> None:
+        assert state.decision is not None  # read just before
         pending: list[Statement] = [state.decision]
         while pending:
             node = pending.pop()
@@ -254,13 +256,13 @@ class _Reader:
         if kind is None:
             raise self.fail(f"expected an action (d, b, e, o or a) of {where}")
         symbol, _ = self.name("the symbol of an assignment")
-        return Assignment(kind, symbol, self.tree(kind), line)
+        return Assignment(kind, symbol, cast(Expr, self.tree(kind)), line)
 
     def args(self, what: str) -> tuple[Arg, ...]:
         result = []
         for _ in range(self.count(f"the argument count of {what}")):
             type_, name, line = self.typed(f"an argument of {what}")
-            result.append(Arg(type_, name, self.tree(type_.kind), line))
+            result.append(Arg(type_, name, cast(Expr, self.tree(type_.kind)), line))
         return tuple(result)
 
     # ------------------------------------------------------------ expressions and decisions
@@ -284,9 +286,10 @@ class _Reader:
                 if context is not None:
                     break
                 stack.pop()
+                assert top.build is not None  # every frame is given its builder
                 done = top.build(top.children)
                 if not stack:
-                    return done
+                    return cast(Expr | Statement, done)
                 stack[-1].children.append(done)
 
     def has_more(self, frame: _Frame) -> bool:
@@ -300,6 +303,7 @@ class _Reader:
         if frame.kinds is not None:
             return frame.kinds[len(frame.children)]
         type_, name, line = self.typed("an argument of an input symbol")
+        assert frame.arg_heads is not None  # argument lists collect their heads
         frame.arg_heads.append((type_, name, line))
         return type_.kind
 

@@ -34,7 +34,7 @@ class Scenario:
     synchronization_ticks: int
     priorities: list[int]
     agent: str | None
-    ticks: list[dict]
+    ticks: list[dict[Any, Any]]
 
     @classmethod
     def read(cls, path: Path) -> Scenario:
@@ -87,7 +87,7 @@ class _Table:
 def _same(actual: Any, wanted: Any) -> bool:
     if isinstance(actual, bool) or isinstance(wanted, bool):
         return actual is wanted
-    return actual == wanted
+    return bool(actual == wanted)
 
 
 def _default(type_: Type, enumerations: dict[str, list[str]]) -> Any:
@@ -98,7 +98,7 @@ def _default(type_: Type, enumerations: dict[str, list[str]]) -> Any:
     return enumerations[type_.enum][0] if type_.enum in enumerations else None
 
 
-def _host(decls: Declarations, code_enums: dict[str, list[str]]) -> tuple[Host, dict]:
+def _host(decls: Declarations, code_enums: dict[str, list[str]]) -> tuple[Host, dict[Any, Any]]:
     host = Host()
     for name, elements in decls.enumerations.items():
         host.enumeration(name, elements)
@@ -128,7 +128,7 @@ def _ignore(*args: Any) -> None:
     """Basic behaviours of a replay do nothing; the trace shows their calls."""
 
 
-def replay(case: Path | str) -> tuple[dict, Iterator[TickRecord]]:
+def replay(case: Path | str) -> tuple[dict[Any, Any], Iterator[TickRecord]]:
     """Header and tick records of a run case, produced lazily tick by tick."""
     case = Path(case)
     scenario = Scenario.read(case / "scenario.json")
@@ -149,7 +149,7 @@ def replay(case: Path | str) -> tuple[dict, Iterator[TickRecord]]:
     return header, _ticks(scenario, robots, decls)
 
 
-def _ticks(scenario: Scenario, robots: list, decls: Declarations) -> Iterator[TickRecord]:
+def _ticks(scenario: Scenario, robots: list[Any], decls: Declarations) -> Iterator[TickRecord]:
     size = scenario.team_size
     previous: list[TeamMessage | None] = [None] * size
     inputs = {d.name: d for d in decls.inputs}

@@ -25,7 +25,7 @@ class OptionEntry:
     state_time: int
     option_time: int
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[Any, Any]:
         return {
             "depth": self.depth,
             "option": self.option,
@@ -44,7 +44,7 @@ class BehaviorEntry:
     params: dict[str, Value]
     time: int  # ms since the basic behaviour became active
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[Any, Any]:
         return {"depth": self.depth, "behavior": self.behavior, "params": self.params}
 
 
@@ -54,7 +54,7 @@ class InputCall:
     args: dict[str, Value]
     value: Value
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[Any, Any]:
         return {"symbol": self.symbol, "args": self.args, "value": self.value}
 
 
@@ -69,7 +69,7 @@ class Activation:
         tree: list[OptionEntry | BehaviorEntry] | None = None,
         input_calls: list[InputCall] | None = None,
         *,
-        loader: Callable[[], tuple[list, list]] | None = None,
+        loader: Callable[[], tuple[list[Any], list[Any]]] | None = None,
     ) -> None:
         self._tree, self._calls, self._loader = tree, input_calls, loader
         if loader is None:
@@ -83,11 +83,13 @@ class Activation:
     @property
     def tree(self) -> list[OptionEntry | BehaviorEntry]:
         self._load()
+        assert self._tree is not None  # loaded
         return self._tree
 
     @property
     def input_calls(self) -> list[InputCall]:
         self._load()
+        assert self._calls is not None  # loaded
         return self._calls
 
     def __eq__(self, other: object) -> bool:
@@ -141,7 +143,7 @@ class TickRecord:
     internal: dict[str, Value]
     message: dict[str, Any]
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[Any, Any]:
         return {
             "type": "tick",
             "tick": self.tick,
@@ -160,7 +162,7 @@ class TickRecord:
         }
 
     @classmethod
-    def from_json(cls, data: dict) -> TickRecord:
+    def from_json(cls, data: dict[Any, Any]) -> TickRecord:
         times = iter(b["time"] for b in data.get("behaviors", []))
         tree: list[OptionEntry | BehaviorEntry] = []
         for e in data["tree"]:
@@ -193,7 +195,7 @@ class TickRecord:
 
 def trace_header(
     case: str, engine: Any, team_size: int, synchronization_ticks: int, priorities: list[int]
-) -> dict:
+) -> dict[Any, Any]:
     """The first line of a trace file; ``engine`` gives the cooperative state table."""
     return {
         "type": "header",
@@ -218,7 +220,7 @@ def trace_header(
 class TraceWriter:
     """Append tick records to a JSON-lines trace file as a run goes on."""
 
-    def __init__(self, path: Path | str, header: dict) -> None:
+    def __init__(self, path: Path | str, header: dict[Any, Any]) -> None:
         self.file = open(path, "w", encoding="utf-8")  # noqa: SIM115 - closed by close()
         self.file.write(json.dumps(header) + "\n")
 
@@ -235,16 +237,16 @@ class TraceWriter:
         self.close()
 
 
-def write_trace(path: Path | str, header: dict, records: Iterable[TickRecord]) -> None:
+def write_trace(path: Path | str, header: dict[Any, Any], records: Iterable[TickRecord]) -> None:
     with open(path, "w", encoding="utf-8") as out:
         out.write(json.dumps(header) + "\n")
         for record in records:
             out.write(json.dumps(record.to_json()) + "\n")
 
 
-def read_trace(path: Path | str) -> tuple[dict, list[TickRecord]]:
+def read_trace(path: Path | str) -> tuple[dict[Any, Any], list[TickRecord]]:
     """Read a trace file back: its header and its tick records."""
-    header: dict | None = None
+    header: dict[Any, Any] | None = None
     records = []
     with open(path, encoding="utf-8") as lines:
         for number, line in enumerate(lines, start=1):

@@ -9,6 +9,7 @@ import sys
 import time
 from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
 from sim2d.config import ConfigError, MatchConfig, RulesConfig
 from sim2d.log import LogError, LoggedMatch, read_log
@@ -65,7 +66,7 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 
 def _play(ns: argparse.Namespace) -> int:
-    rules: dict = {}
+    rules: dict[Any, Any] = {}
     if ns.halves is not None:
         rules["halves"] = ns.halves
     if ns.half_duration is not None:

@@ -130,7 +130,8 @@ class MatchConfig:
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> MatchConfig:
         """Build from nested dictionaries (as in a match log); unknown keys are errors."""
-        return _build(cls, data, "")
+        config: MatchConfig = _build(cls, data, "")
+        return config
 
     def replace(self, **sections: Any) -> MatchConfig:
         """A copy with sections replaced: ``cfg.replace(rules=RulesConfig(halves=1))``."""

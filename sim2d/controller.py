@@ -9,7 +9,7 @@ behaviour and world models must never read it directly.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Protocol
+from typing import Any, Protocol
 
 
 @dataclass(frozen=True)
@@ -110,7 +110,7 @@ class Command:
     kick: Kick | None = None
     sound: bool = False  # emit the own acoustic code
     message: bytes | None = None
-    overlay: dict = field(default_factory=dict)  # drawing hints, keys in sim2d.render
+    overlay: dict[Any, Any] = field(default_factory=dict)  # drawing hints, keys in sim2d.render
 
 
 class Controller(Protocol):

@@ -42,6 +42,10 @@ __all__ = ["Match", "MatchResult", "CommandError", "check_command", "rerun", "ro
 
 MAX_LOGGED_ERRORS = 10  # per robot; later errors are only counted
 LOG = logging.getLogger("sim2d")
+# controllers by robot key ("red2") or RobotId
+Controllers = (
+    Mapping[str, Controller] | Mapping[RobotId, Controller] | Mapping[str | RobotId, Controller]
+)
 
 
 @dataclass
@@ -67,7 +71,7 @@ class Match:
         self,
         config: MatchConfig | None = None,
         seed: int = 0,
-        controllers: Mapping[str | RobotId, Controller] | None = None,
+        controllers: Controllers | None = None,
     ) -> None:
         self.config = config = config if config is not None else MatchConfig()
         if isinstance(seed, bool) or not isinstance(seed, int):
@@ -90,18 +94,18 @@ class Match:
                 known = ", ".join(self.controllers)
                 raise KeyError(f"controllers: no robot {name!r} in this match (robots: {known})")
             self.controllers[name] = controller
-        self._active = [
-            (i, self.controllers[r.key])
+        self._active: list[tuple[int, Controller]] = [
+            (i, active)
             for i, r in enumerate(self.robots)
-            if self.controllers[r.key] is not None
+            if (active := self.controllers[r.key]) is not None
         ]
-        self._truth_cache: list[tuple | None] = [None] * len(self.robots)
+        self._truth_cache: list[tuple[Any, ...] | None] = [None] * len(self.robots)
         self.radio = Radio(config.radio, [r.id for r in self.robots], seed)
         self.log = MatchLog()
         self.events: list[dict[str, Any]] = []
         self.errors: dict[str, int] = {}
         self.sounds: list[SoundEmission] = []
-        self.overlays: dict[str, dict] = {}
+        self.overlays: dict[str, dict[Any, Any]] = {}
         self.tick = 0
         self.time = 0.0
         self.profile = {
@@ -305,7 +309,7 @@ class Match:
         dt = self.dt
         can_walk, can_kick = game.can_walk, game.can_kick
         physics = self.physics
-        overlays: dict[str, dict] = {}
+        overlays: dict[str, dict[Any, Any]] = {}
         outgoing: list[tuple[int, bytes]] = []
         for robot, command in zip(self.robots, commands, strict=True):
             penalized = robot.penalized  # off the field: head, sound and radio still work
@@ -381,12 +385,12 @@ def _build(cls: type, **fields: Any) -> Any:
     Only for the plain data classes of :mod:`sim2d.controller`: no ``__post_init__``, no slots,
     and every field given.
     """
-    obj = object.__new__(cls)
+    obj: Any = object.__new__(cls)
     obj.__dict__.update(fields)
     return obj
 
 
-def rerun(logged: LoggedMatch, controllers: Mapping[str | RobotId, Controller]) -> MatchResult:
+def rerun(logged: LoggedMatch, controllers: Controllers) -> MatchResult:
     """Play a logged match again from its seed and configuration, as far as the log went.
 
     With the same controllers the new log equals the old one byte for byte.

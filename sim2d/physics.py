@@ -17,11 +17,13 @@ import pymunk
 from sim2d.config import MatchConfig
 
 try:  # pymunk's property wrappers cost ~2 us an access; hot paths call Chipmunk directly
-    from pymunk._chipmunk import lib as cp
+    from pymunk._chipmunk import lib as cp  # type: ignore[import-not-found]
 except ImportError:  # pragma: no cover - older pymunk
-    from pymunk._chipmunk_cffi import lib as cp  # type: ignore[no-redef]
+    from pymunk._chipmunk_cffi import lib as cp
 
 ROBOT, BALL, WALL = 1, 2, 3
+
+__all__ = ["BALL", "ROBOT", "WALL", "Physics", "RobotBody", "cp"]
 
 
 @dataclass

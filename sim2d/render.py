@@ -122,7 +122,13 @@ class Renderer:
         return img
 
     def _box(
-        self, img: np.ndarray, x: float, y: float, theta: float, color: tuple, filled: bool
+        self,
+        img: np.ndarray,
+        x: float,
+        y: float,
+        theta: float,
+        color: tuple[Any, ...],
+        filled: bool,
     ) -> None:
         rc = self.config.robot
         c, sn = math.cos(theta), math.sin(theta)
@@ -138,12 +144,14 @@ class Renderer:
         else:
             cv2.polylines(img, [pts], True, color, 1, cv2.LINE_AA)
 
-    def _overlay(self, img: np.ndarray, overlay: Any, color: tuple, x: float, y: float) -> None:
+    def _overlay(
+        self, img: np.ndarray, overlay: Any, color: tuple[Any, ...], x: float, y: float
+    ) -> None:
         if not isinstance(overlay, dict):
             return
         s = self.scale
         pose = overlay.get("pose")
-        if _is_point(pose, 3):
+        if pose is not None and _is_point(pose, 3):
             self._box(img, pose[0], pose[1], pose[2], color, filled=False)
         balls = overlay.get("balls", [])
         if _is_point(overlay.get("ball"), 2):
@@ -198,7 +206,7 @@ def write_video(images: Iterable[np.ndarray], path: str | Path, fps: float) -> i
     for image in images:
         if writer is None:
             h, w = image.shape[:2]
-            writer = cv2.VideoWriter(str(path), cv2.VideoWriter_fourcc(*"mp4v"), fps, (w, h))
+            writer = cv2.VideoWriter(str(path), cv2.VideoWriter.fourcc(*"mp4v"), fps, (w, h))
             if not writer.isOpened():
                 raise RenderError(f"{path}: cannot open the MP4 writer")
         writer.write(image)

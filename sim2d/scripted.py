@@ -13,7 +13,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
-from sim2d.controller import Command, Kick, Observation
+from sim2d.controller import Command, Controller, Kick, Observation
 from sim2d.geometry import bearing_from, to_body, wrap_angle
 
 if TYPE_CHECKING:
@@ -119,13 +119,14 @@ def scripted_settings(controllers: Mapping[str, object | None]) -> dict[str, Any
     out: dict[str, Any] = {}
     for key, controller in controllers.items():
         if type(controller) in SCRIPTS.values():
-            out[key] = {"class": type(controller).__name__, **dataclasses.asdict(controller)}
+            settings = dataclasses.asdict(controller)  # type: ignore[call-overload]
+            out[key] = {"class": type(controller).__name__, **settings}
     return out
 
 
-def scripted_from_settings(settings: Mapping[str, Any]) -> dict[str, object]:
+def scripted_from_settings(settings: Mapping[str, Any]) -> dict[str, Controller]:
     """Rebuild scripted controllers from :func:`scripted_settings` (registered names only)."""
-    out: dict[str, object] = {}
+    out: dict[str, Controller] = {}
     for key, entry in settings.items():
         if not isinstance(entry, dict) or entry.get("class") not in SCRIPTS:
             raise ValueError(f"scripted.{key}: not a known scripted controller")

@@ -98,7 +98,7 @@ class SyntheticCamera:
                 d, b = rng.uniform(0.2, self.line_range), pan + rng.uniform(-0.4, 0.4)
             d = max(0.05, d + rng.normal(0.0, nz.line_distance(d)))
             b += rng.normal(0.0, nz.line_bearing)
-            out.line_points.append(LinePoint(d * math.cos(b), d * math.sin(b)))
+            out.line_points.append(LinePoint(d * math.cos(b), d * math.sin(b)))  # type: ignore[attr-defined]
         return out
 
 

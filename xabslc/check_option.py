@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, cast
 
 from . import model as m
 from . import syntax as s
@@ -33,21 +33,20 @@ def start(e: s.Exp) -> s.Pos:
 def end(e: s.Exp) -> s.Pos:
     """The offset just after an expression's last token (closing parentheses left out)."""
     while True:
-        t = type(e)
-        if t is s.Binary:
+        if type(e) is s.Binary:
             e = e.right
-        elif t is s.Cond:
+        elif type(e) is s.Cond:
             e = e.else_
-        elif t is s.Unary:
+        elif type(e) is s.Unary:
             e = e.operand
-        elif t is s.Ref:
+        elif type(e) is s.Ref:
             return e.pos + len(e.name.text)
-        elif t is s.Num:
+        elif type(e) is s.Num:
             return e.pos + len(e.text)
-        elif t is s.Bool:
+        elif type(e) is s.Bool:
             return e.pos + (4 if e.value else 5)
         else:
-            return e.pos + len(e.word)
+            return e.pos + len(cast(s.Prim, e).word)
 
 
 def _shown(e: m.Expression, limit: int = 60) -> str:
@@ -192,7 +191,7 @@ class OptionChecker:
             elif name.startswith("@"):
                 hint = "option parameters are set by the caller"
             else:
-                hint = did_you_mean(name, [*c.outputs, *c.internals])
+                hint = did_you_mean(name, [*c.outputs, *c.internals])  # type: ignore[assignment]
             known = name in c.inputs or name in c.program.constants or name.startswith("@")
             report = c.name_error if known else c.missing  # known: a real error in any case
             report(f"no matching symbol: no output or internal symbol `{name}`", a.target, hint)
@@ -236,9 +235,9 @@ class OptionChecker:
         self, args: list[s.Arg], params: list[m.Parameter], owner: str
     ) -> list[m.Argument] | None:
         by_name: dict[str, m.Parameter] = {}
-        for p in params:
-            by_name[p.short] = p
-            by_name[p.name] = p
+        for param in params:
+            by_name[param.short] = param
+            by_name[param.name] = param
         out: list[m.Argument] = []
         ok = True
         given: set[str] = set()
@@ -290,23 +289,22 @@ class OptionChecker:
 
     def exp(self, e: s.Exp, enum: str | None) -> m.Expression | None:
         """Check an expression; ``enum`` names the enumeration context (LANGUAGE.md 8.4)."""
-        t = type(e)
-        if t is s.Ref:
+        if type(e) is s.Ref:
             return self.ref(e, enum)
-        if t is s.Binary:
+        if type(e) is s.Binary:
             return self.binary(e)
-        if t is s.Num:
+        if type(e) is s.Num:
             if math.isinf(float(e.text)):
                 self.error("number is too large", e.pos, length=len(e.text))
                 return None
             return m.Number(e.text, e.text)
-        if t is s.Bool:
+        if type(e) is s.Bool:
             return m.BooleanValue(e.value)
-        if t is s.Prim:
+        if type(e) is s.Prim:
             return m.Query(e.word, _QUERY_TYPES[e.word], self.c.span(e.pos))
-        if t is s.Unary:
+        if type(e) is s.Unary:
             return self.unary(e)
-        return self.conditional(e, enum)
+        return self.conditional(cast(s.Cond, e), enum)
 
     def unary(self, e: s.Unary) -> m.Expression | None:
         if e.op == "!":
@@ -404,7 +402,7 @@ class OptionChecker:
             if e.args is not None:
                 c.name_error(f"`{name}` takes no arguments", e.name)
                 return None
-            return m.EnumValue(value, c.enum_type(enum))
+            return m.EnumValue(value, c.enum_type(cast(str, enum)))
         if not hits:
             c.missing(f"no matching symbol `{name}`", e.name, self.unknown_hint(name, enum))
             for arg in e.args or []:

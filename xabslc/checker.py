@@ -136,14 +136,14 @@ class Checker:
             self.file = f.path
             if decl.name.text in p.options:
                 self._option_body(decl, p.options[decl.name.text])
-        for agent in p.agents:
-            if agent.root not in p.options and self.complete:
+        for checked in p.agents:
+            if checked.root not in p.options and self.complete:
                 self.r.at_span(
                     "error",
-                    f"no option `{agent.root}` for agent `{agent.name}`",
-                    agent.span,
-                    did_you_mean(agent.root, p.options),
-                    len(agent.root),
+                    f"no option `{checked.root}` for agent `{checked.name}`",
+                    checked.span,
+                    did_you_mean(checked.root, p.options),
+                    len(checked.root),
                 )
         if agents_file is None and self.files and self.complete:
             self.file = agents_path

@@ -8,6 +8,10 @@ from __future__ import annotations
 import argparse
 import os
 import sys
+from typing import TYPE_CHECKING, NoReturn
+
+if TYPE_CHECKING:
+    from .model import Program
 
 USAGE_EXAMPLES = """\
 examples:
@@ -19,7 +23,7 @@ examples:
 
 
 class _Parser(argparse.ArgumentParser):
-    def error(self, message: str) -> None:  # misuse: exit status 2, short message
+    def error(self, message: str) -> NoReturn:  # misuse: exit status 2, short message
         self.print_usage(sys.stderr)
         print(f"xabslc: error: {message}", file=sys.stderr)
         sys.exit(2)
@@ -98,11 +102,12 @@ def _run(argv: list[str] | None) -> int:
     if not result.ok:
         return 1
     if args.doc:
+        assert result.model is not None  # a compile without errors has its model
         return _doc(result.model, args.doc)
     return 0
 
 
-def _doc(model: object, folder: str) -> int:
+def _doc(model: Program, folder: str) -> int:
     from pathlib import Path
 
     try:

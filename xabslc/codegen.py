@@ -10,7 +10,7 @@ def _order(name: str) -> str:
     return name.lower()
 
 
-def _param_line(p: m.Parameter | m.Argument, name: str) -> str:
+def _param_line(p: m.Parameter | m.Argument | m.Symbol, name: str) -> str:
     t = p.type
     if t.kind is m.Kind.ENUM:
         return f"e {t.enum} {name}"
@@ -24,20 +24,19 @@ class _Writer:
 
     def exp(self, e: m.Expression) -> None:
         out = self.out
-        t = type(e)
-        if t is m.SymbolRef:
+        if type(e) is m.SymbolRef:
             if e.kind is m.SymbolKind.INPUT:
                 out(f"i {e.name}")
                 self.arguments(e.arguments or [])
             else:
                 out(f"o {e.name}")
-        elif t is m.Number:
+        elif type(e) is m.Number:
             out(f"v {literal_text(e.literal)}")
-        elif t is m.Logic:
+        elif type(e) is m.Logic:
             out(f"{'&' if e.op == '&&' else '|'} {len(e.operands)}")
             for o in e.operands:
                 self.exp(o)
-        elif t is m.Binary:
+        elif type(e) is m.Binary:
             if e.left.type.kind is m.Kind.ENUM:
                 if e.op == "!=":
                     out("!")
@@ -46,24 +45,24 @@ class _Writer:
                 out(_BINARY[e.op])
             self.exp(e.left)
             self.exp(e.right)
-        elif t is m.ParameterRef:
+        elif type(e) is m.ParameterRef:
             out(f"p {e.name}")
-        elif t is m.ConstantRef:
+        elif type(e) is m.ConstantRef:
             out(f"c {e.text}")
-        elif t is m.EnumValue:
+        elif type(e) is m.EnumValue:
             out(f"v {e.value} ")
-        elif t is m.BooleanValue:
+        elif type(e) is m.BooleanValue:
             out("v true" if e.value else "v false")
-        elif t is m.Query:
+        elif type(e) is m.Query:
             out(_QUERY[e.word])
-        elif t is m.Unary:
+        elif type(e) is m.Unary:
             if e.op == "!":
                 out("!")
             else:
                 out("-")
                 out("v 0")
             self.exp(e.operand)
-        elif t is m.Conditional:
+        elif type(e) is m.Conditional:
             out("q")
             self.exp(e.condition)
             self.exp(e.then)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable
 from dataclasses import asdict, dataclass
+from typing import Any
 
 from .lexer import LineTable
 from .model import Span
@@ -39,7 +40,7 @@ class Diagnostic:
             lines.append(f"  hint: {self.hint}")
         return "\n".join(lines)
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[Any, Any]:
         data = asdict(self)
         data.pop("length")
         data["end_column"] = self.column + self.length

@@ -10,23 +10,24 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 from .lexer import Tok
 
 
 @dataclass
 class Tables:
-    actions: list[dict[str, object]]  # state -> terminal -> next state (int) or reduction
+    actions: list[dict[str, Any]]  # state -> terminal -> next state (int) or Reduction
     gotos: list[dict[str, int]]  # state -> rule name -> next state
     start: dict[str, int]  # start symbol -> state
     end: dict[str, int]
-    units: dict[tuple[int, int, str], int]  # memo of unit-reduction chains
+    units: dict[tuple[int, int, str], int]  # memo: (state below, state, lookahead) -> state
     after: dict[tuple[int, str, str], int]  # memo: (state below, rule, lookahead) -> state
 
 
 def callback(
-    build: object, method: str, shape: list | None, expand1: bool, helper: bool
-) -> Callable[[list], object]:
+    build: object, method: str, shape: list[Any] | None, expand1: bool, helper: bool
+) -> Callable[[list[Any]], object]:
     """How one rule turns its children into a value (lark's tree-shaping rules).
 
     ``shape`` says where absent optionals get ``None`` and which children are repetition
@@ -37,15 +38,15 @@ def callback(
     if expand1:
         inner = target
 
-        def target(c: list) -> object:
+        def target(c: list[Any]) -> object:
             return c[0] if len(c) == 1 else inner(c)
 
     if shape is None:
         return target
     positions, trailing = shape
 
-    def shaped(children: list) -> object:
-        out: list = []
+    def shaped(children: list[Any]) -> object:
+        out: list[Any] = []
         for (nones, inline), child in zip(positions, children, strict=True):
             if nones:
                 out.extend([None] * nones)
@@ -69,7 +70,7 @@ def drive(t: Tables, tokens: list[Tok], start: str = "file") -> object:
     end = t.end[start]
     state = t.start[start]
     states = [state]
-    values: list = []
+    values: list[Any] = []
     append, push = states.append, values.append
     for index, token in enumerate([*tokens, _END]):
         kind = token[0]
@@ -99,11 +100,12 @@ def drive(t: Tables, tokens: list[Tok], start: str = "file") -> object:
             else:
                 children = []
             push(callback(children))
-            key = (states[-1], origin, kind)  # goto, then any unit reductions, in one step
-            state = after.get(key)
-            if state is None:
+            goto = (states[-1], origin, kind)  # goto, then any unit reductions, in one step
+            reached = after.get(goto)
+            if reached is None:
                 below = states[-1]
-                state = after[key] = _unit_chain(t, below, gotos[below][origin], kind)
+                reached = after[goto] = _unit_chain(t, below, gotos[below][origin], kind)
+            state = reached
             append(state)
     raise AssertionError("unreachable: $END ends the loop")  # pragma: no cover
 
@@ -120,7 +122,7 @@ def _unit_chain(t: Tables, below: int, top: int, kind: str) -> int:
         top = t.gotos[below][act[2]]
 
 
-def build_tables(data: dict, build: object) -> Tables:
+def build_tables(data: dict[Any, Any], build: object) -> Tables:
     """The stored tables (see tables.py) with ``build``'s rule methods attached."""
     reductions = []
     for origin, method, size, unit, shape, expand1 in data["rules"]:
@@ -128,7 +130,7 @@ def build_tables(data: dict, build: object) -> Tables:
         call = None if unit else callback(build, method, shape, expand1, helper)
         reductions.append((size, call, origin))
     count = 1 + max(int(k) for k in (*data["actions"], *data["gotos"]))
-    actions: list[dict[str, object]] = [{} for _ in range(count)]
+    actions: list[dict[str, Any]] = [{} for _ in range(count)]
     gotos: list[dict[str, int]] = [{} for _ in range(count)]
     for state, row in data["actions"].items():
         actions[int(state)] = {

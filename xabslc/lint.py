@@ -93,18 +93,17 @@ def walk(e: m.Expression) -> Iterator[m.Expression]:
     while stack:
         node = stack.pop()
         yield node
-        t = type(node)
-        if t is m.SymbolRef:
+        if type(node) is m.SymbolRef:
             if node.arguments:
                 stack.extend(a.value for a in reversed(node.arguments))
-        elif t is m.Binary:
+        elif type(node) is m.Binary:
             stack.append(node.right)
             stack.append(node.left)
-        elif t is m.Logic:
+        elif type(node) is m.Logic:
             stack.extend(reversed(node.operands))
-        elif t is m.Unary:
+        elif type(node) is m.Unary:
             stack.append(node.operand)
-        elif t is m.Conditional:
+        elif type(node) is m.Conditional:
             stack.extend((node.else_, node.then, node.condition))
 
 
@@ -146,25 +145,24 @@ class _Uses:
         names, parameters = self.names, self.parameters
         while stack:
             node = stack.pop()
-            t = type(node)
-            if t is m.SymbolRef:
+            if type(node) is m.SymbolRef:
                 names.add(node.name)
                 if node.arguments:
                     stack.extend(a.value for a in node.arguments)
-            elif t is m.Binary:
+            elif type(node) is m.Binary:
                 stack.append(node.left)
                 stack.append(node.right)
-            elif t is m.Logic:
+            elif type(node) is m.Logic:
                 stack.extend(node.operands)
-            elif t is m.ConstantRef:
+            elif type(node) is m.ConstantRef:
                 names.add(node.name)
-            elif t is m.ParameterRef:
+            elif type(node) is m.ParameterRef:
                 parameters.add(node.name)
-            elif t is m.Unary:
+            elif type(node) is m.Unary:
                 stack.append(node.operand)
-            elif t is m.Conditional:
+            elif type(node) is m.Conditional:
                 stack.extend((node.condition, node.then, node.else_))
-            elif t is m.Query and node.word == "conflict":
+            elif type(node) is m.Query and node.word == "conflict":
                 self.conflicts.append(node)
         return self
 

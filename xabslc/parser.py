@@ -9,6 +9,7 @@ start-up and parsing fast.
 from __future__ import annotations
 
 from functools import cache
+from typing import Any, cast
 
 from . import syntax as s
 from .lalr import Stuck, Tables, build_tables, drive
@@ -39,29 +40,29 @@ _Common = tuple["s.Tree | None", "list[s.ActionItem] | None"]
 class _Build:
     """Rule callbacks: children are tokens, syntax objects or None for absent optionals."""
 
-    def file(self, c: list) -> list:
+    def file(self, c: list[Any]) -> list[Any]:
         return c  # [header, *includes, body]
 
-    def agents(self, c: list) -> list[s.AgentDecl]:
+    def agents(self, c: list[Any]) -> list[s.AgentDecl]:
         return c
 
-    def include(self, c: list) -> s.Include:
+    def include(self, c: list[Any]) -> s.Include:
         return s.Include(c[1][1], _pos(c[1]))
 
-    def namespace(self, c: list) -> s.NamespaceDecl:
+    def namespace(self, c: list[Any]) -> s.NamespaceDecl:
         return s.NamespaceDecl(_name(c[2]), c[4][1], c[7:-1], _doc(c[0]))
 
-    def const_decl(self, c: list) -> s.ConstDecl:
+    def const_decl(self, c: list[Any]) -> s.ConstDecl:
         doc, _float, _const, name, _eq, minus, number, measure, _semi = c
         return s.ConstDecl(_name(name), number[1], minus is not None, _text(measure), _doc(doc))
 
-    def symbol_decl(self, c: list) -> s.SymbolDecl:
+    def symbol_decl(self, c: list[Any]) -> s.SymbolDecl:
         doc, (kind, type_, pos), name, range_, measure, params, _semi = c
         return s.SymbolDecl(
             _name(name), kind, type_, _text(range_), _text(measure), params, _doc(doc), pos
         )
 
-    def symbol_head(self, c: list) -> tuple[str, s.TypeRef, s.Pos]:
+    def symbol_head(self, c: list[Any]) -> tuple[str, s.TypeRef, s.Pos]:
         first = c[0][0]
         if first == "FLOAT":
             return (c[1][0], s.TypeRef("float"), _pos(c[0]))
@@ -71,129 +72,129 @@ class _Build:
             return (c[2][0], s.TypeRef("enum", _name(c[1])), _pos(c[0]))
         return (c[0][0], s.TypeRef("float"), c[0][1])  # c[0] is (kind, pos) from `kind`
 
-    def kind(self, c: list) -> tuple[str, s.Pos]:
+    def kind(self, c: list[Any]) -> tuple[str, s.Pos]:
         return (c[0][1], _pos(c[0]))
 
-    def sym_params(self, c: list) -> list[s.ParamDecl]:
+    def sym_params(self, c: list[Any]) -> list[s.ParamDecl]:
         return c[1:-1]
 
-    def enum_decl(self, c: list) -> s.EnumDecl:
+    def enum_decl(self, c: list[Any]) -> s.EnumDecl:
         doc, _enum, name, internal = c[:4]
         values = [_name(t) for t in c[5:-2] if t[0] == "IDENT"]
         return s.EnumDecl(_name(name), internal is not None, values, _doc(doc))
 
-    def behavior_decl(self, c: list) -> s.BehaviorDecl:
+    def behavior_decl(self, c: list[Any]) -> s.BehaviorDecl:
         return s.BehaviorDecl(_name(c[2]), c[4:-1], _doc(c[0]))
 
-    def param_decl(self, c: list) -> s.ParamDecl:
+    def param_decl(self, c: list[Any]) -> s.ParamDecl:
         doc, type_, name, range_, measure, _semi = c
         return s.ParamDecl(
             _name(name), type_ or s.TypeRef("float"), _text(range_), _text(measure), _doc(doc)
         )
 
-    def param_type(self, c: list) -> s.TypeRef:
+    def param_type(self, c: list[Any]) -> s.TypeRef:
         if c[0][0] == "ENUM":
             return s.TypeRef("enum", _name(c[1]))
         return s.TypeRef("float" if c[0][0] == "FLOAT" else "bool")
 
-    def agent(self, c: list) -> s.AgentDecl:
+    def agent(self, c: list[Any]) -> s.AgentDecl:
         return s.AgentDecl(_name(c[2]), c[4][1], _name(c[6]), _doc(c[0]))
 
-    def option(self, c: list) -> s.OptionDecl:
+    def option(self, c: list[Any]) -> s.OptionDecl:
         doc, _opt, name, _lb = c[:4]
         params = [x for x in c[4:-1] if isinstance(x, s.ParamDecl)]
         states = [x for x in c[4:-1] if isinstance(x, s.StateDecl)]
         common = next((x for x in c[4:-1] if isinstance(x, tuple)), (None, None))
         return s.OptionDecl(_name(name), params, common[0], common[1], states, _doc(doc))
 
-    def common(self, c: list) -> _Common:
+    def common(self, c: list[Any]) -> _Common:
         return (c[3], c[7] if len(c) > 7 else None)
 
-    def common_action_only(self, c: list) -> _Common:
+    def common_action_only(self, c: list[Any]) -> _Common:
         return (None, c[2])
 
-    def state(self, c: list) -> s.StateDecl:
+    def state(self, c: list[Any]) -> s.StateDecl:
         initial, target, _state, name, coop, _lb, decision, _action, actions, _rb = c
         kind, number = coop if coop else (None, None)
         return s.StateDecl(
             _name(name), initial is not None, target is not None, kind, number, decision, actions
         )
 
-    def coop(self, c: list) -> tuple[str, str | None]:
+    def coop(self, c: list[Any]) -> tuple[str, str | None]:
         return (c[0][1], _text(c[1]) if len(c) > 1 else None)
 
-    def decision(self, c: list) -> s.Decision:
+    def decision(self, c: list[Any]) -> s.Decision:
         return s.Decision(c[2], False, _pos(c[0]))
 
-    def decision_else(self, c: list) -> s.Decision:
+    def decision_else(self, c: list[Any]) -> s.Decision:
         return s.Decision(c[4], True, _pos(c[0]), _doc(c[2]))
 
-    def braced(self, c: list) -> s.Tree:
-        return c[1]
+    def braced(self, c: list[Any]) -> s.Tree:
+        return cast(s.Tree, c[1])
 
-    def if_(self, c: list) -> s.IfTree:
+    def if_(self, c: list[Any]) -> s.IfTree:
         doc, if_, _lp, cond, _rp, then, else_doc, _else, else_ = c
         return s.IfTree(cond, then, else_, _pos(if_), _doc(doc), _doc(else_doc))
 
-    def cif(self, c: list) -> s.IfTree:
+    def cif(self, c: list[Any]) -> s.IfTree:
         doc, if_, _lp, cond, _rp, then = c
         return s.IfTree(cond, then, None, _pos(if_), _doc(doc))
 
-    def transition(self, c: list) -> s.Goto:
+    def transition(self, c: list[Any]) -> s.Goto:
         if c[0][0] == "GOTO":
             return s.Goto(_name(c[1]), _pos(c[0]))
         return s.Goto(None, _pos(c[0]))
 
-    def action_body(self, c: list) -> list[s.ActionItem]:
+    def action_body(self, c: list[Any]) -> list[s.ActionItem]:
         return c[1:-1]
 
-    def assignment(self, c: list) -> s.Assign:
+    def assignment(self, c: list[Any]) -> s.Assign:
         return s.Assign(_name(c[0]), c[2])
 
-    def call(self, c: list) -> s.CallItem:
+    def call(self, c: list[Any]) -> s.CallItem:
         name, kind, _lp, args, _rp, _semi = c
         return s.CallItem(_name(name), kind, args or [])
 
-    def call_kind(self, c: list) -> str:
-        return c[0][1]
+    def call_kind(self, c: list[Any]) -> str:
+        return str(c[0][1])
 
-    def arguments(self, c: list) -> list[s.Arg]:
+    def arguments(self, c: list[Any]) -> list[s.Arg]:
         return c[::2]
 
-    def argument(self, c: list) -> s.Arg:
+    def argument(self, c: list[Any]) -> s.Arg:
         return s.Arg(_name(c[0]), c[2])
 
-    def conditional(self, c: list) -> s.Cond:
+    def conditional(self, c: list[Any]) -> s.Cond:
         return s.Cond(c[0], c[2], c[4], _pos(c[1]))
 
-    def logic(self, c: list) -> s.Binary:
+    def logic(self, c: list[Any]) -> s.Binary:
         return s.Binary(c[1][1], c[0], c[2], _pos(c[1]))
 
-    def binary(self, c: list) -> s.Binary:
+    def binary(self, c: list[Any]) -> s.Binary:
         return s.Binary(c[1][1], c[0], c[2], _pos(c[1]))
 
-    def unary(self, c: list) -> s.Unary:
+    def unary(self, c: list[Any]) -> s.Unary:
         return s.Unary(c[0][1], c[1], _pos(c[0]))
 
-    def number(self, c: list) -> s.Num:
+    def number(self, c: list[Any]) -> s.Num:
         t = c[0]
         return s.Num(t[1], t[2])
 
-    def boolean(self, c: list) -> s.Bool:
+    def boolean(self, c: list[Any]) -> s.Bool:
         return s.Bool(c[0][0] == "TRUE", _pos(c[0]))
 
-    def name(self, c: list) -> s.Ref:
+    def name(self, c: list[Any]) -> s.Ref:
         t = c[0]
         return s.Ref(s.Name(t[1], t[2]), None, t[2])
 
-    def function(self, c: list) -> s.Ref:
+    def function(self, c: list[Any]) -> s.Ref:
         return s.Ref(_name(c[0]), c[2] or [], _pos(c[0]))
 
-    def primitive(self, c: list) -> s.Prim:
+    def primitive(self, c: list[Any]) -> s.Prim:
         return s.Prim(c[0][1], _pos(c[0]))
 
-    def paren(self, c: list) -> s.Exp:
-        return c[1]
+    def paren(self, c: list[Any]) -> s.Exp:
+        return cast(s.Exp, c[1])
 
 
 @cache
@@ -205,7 +206,7 @@ def _tables() -> Tables:
 def parse_tokens(tokens: list[Tok], path: str, text: str) -> s.File:
     """Parse a file's tokens; raises :class:`SyntaxError_` at the first token not accepted."""
     try:
-        header, *includes, body = drive(_tables(), tokens)
+        header, *includes, body = cast(list[Any], drive(_tables(), tokens))
     except Stuck as stuck:
         error = describe(_tables(), stuck, tokens, text)
         error.later = resume(_tables(), tokens, stuck.index, text)

@@ -70,7 +70,7 @@ def describe(t: Tables, stuck: Stuck, tokens: list[Tok], text: str) -> SyntaxErr
     elif kind in ("LT", "LE", "GT", "GE", "EQ", "NE"):
         hint = "comparisons do not chain: write `a < b && b < c`"
     else:
-        hint = _expect(expected)
+        hint = _expect(expected)  # type: ignore[assignment]  # no hint when too many
     return SyntaxError_(message, line, column, hint, length)
 
 

@@ -146,7 +146,7 @@ def build(text: str) -> dict[str, Any]:
 
 
 def _canonical_numbers(
-    start: dict[str, int], actions: dict[int, dict], gotos: dict[int, dict[str, int]]
+    start: dict[str, int], actions: dict[int, dict[Any, Any]], gotos: dict[int, dict[str, int]]
 ) -> tuple[dict[int, int], dict[int, int]]:
     """New numbers for lark's states and rules that do not depend on the run.
 
@@ -203,7 +203,7 @@ def load() -> dict[str, Any]:
     try:
         stored = json.loads(_read(STORED))
         if stored.get("grammar") == grammar_hash(text):
-            return stored
+            return dict(stored)
     except (OSError, ValueError):
         pass
     return build(text)

@@ -12,8 +12,10 @@ conservative box holding D intersected with the constraint (None when that is em
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import lru_cache
+from typing import Any
 
 from perception.percepts import LandmarkPercept, Percepts
 from sim2d.field import FieldGeometry
@@ -216,17 +218,17 @@ class PolarConstraint:
         k0, k1 = n0 / (d1 if n0 >= 0.0 else d0), n1 / (d0 if n1 >= 0.0 else d1)
         narrowed = not (k0 <= c0 and c1 <= k1)
         if narrowed:
-            got = restrict_cos(a0, a1, k0, k1)
-            if got is None:
+            arc = restrict_cos(a0, a1, k0, k1)
+            if arc is None:
                 return None
-            a0, a1 = got
+            a0, a1 = arc
         n0, n1 = hy0 - y1, hy1 - y0
         k0, k1 = n0 / (d1 if n0 >= 0.0 else d0), n1 / (d0 if n1 >= 0.0 else d1)
         if narrowed or not (k0 <= s0 and s1 <= k1):  # (s0, s1: the sines before narrowing)
-            got = restrict_sin(a0, a1, k0, k1)
-            if got is None:
+            arc = restrict_sin(a0, a1, k0, k1)
+            if arc is None:
                 return None
-            a0, a1 = got
+            a0, a1 = arc
         # the narrowed direction lies in [t0 + b0, t1 + b1]: same unwrapped frame as theta
         g0, g1 = a0 - self.b1, a1 - self.b0
         if t1 - t0 >= TAU:  # the whole circle: narrowed in a frame of its own
@@ -300,7 +302,7 @@ def _crossings(field: FieldGeometry) -> dict[str, tuple[tuple[float, float], ...
     return {k: tuple(v) for k, v in found.items()}
 
 
-def _spread(items: list, limit: int) -> list:
+def _spread(items: Sequence[Any], limit: int) -> Sequence[Any]:
     """At most ``limit`` items, evenly spread over the list."""
     if len(items) <= limit:
         return items

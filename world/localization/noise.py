@@ -84,7 +84,7 @@ class SensorNoise:
         object.__setattr__(self, "_landmark", landmark)
 
     def _table(self, kind: str) -> ErrorTable | None:
-        return self._by_kind.get(kind)  # type: ignore[attr-defined]
+        return self._by_kind.get(kind)  # type: ignore[attr-defined, no-any-return]
 
     def widths(self, kind: str, distance: float) -> tuple[float, float, float]:
         """For a percept of ``kind`` seen at ``distance``: the bias-corrected distance and the
@@ -115,13 +115,13 @@ class SensorNoise:
         if table is not None:
             return max(self.distance_floor, table.row(distance)[1] * distance)
         a, rel, _ = self._linear.get(kind, self._landmark)  # type: ignore[attr-defined]
-        return a + rel * distance
+        return float(a + rel * distance)
 
     def bearing_sigma(self, kind: str, distance: float) -> float:
         table = self._table(kind)
         if table is not None:
             return max(self.bearing_floor, table.row(distance)[2])
-        return self._linear.get(kind, self._landmark)[2]  # type: ignore[attr-defined]
+        return self._linear.get(kind, self._landmark)[2]  # type: ignore[attr-defined, no-any-return]
 
     def landmark_distance(self, d: float) -> float:
         return self.landmark_distance_abs + self.landmark_distance_rel * d

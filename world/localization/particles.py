@@ -43,7 +43,9 @@ class ParticleEstimate:
 
 
 def _wrap(a: np.ndarray) -> np.ndarray:
-    return (a + np.pi) % (2 * np.pi) - np.pi
+    """sim2d.geometry.wrap_angle on arrays of angles."""
+    wrapped: np.ndarray = (a + np.pi) % (2 * np.pi) - np.pi
+    return wrapped
 
 
 class ParticleLocalizer:
@@ -126,7 +128,7 @@ class ParticleLocalizer:
             dist = [math.hypot(x, y) for x, y in raw]
             fixed = [noise.correct("line_point", r) / r for r in dist]
             pts = np.array([(x * f, y * f) for (x, y), f in zip(raw, fixed, strict=True)])
-            sd = np.array(
+            spread = np.array(
                 [
                     math.hypot(
                         noise.distance_sigma("line_point", r),
@@ -146,7 +148,7 @@ class ParticleLocalizer:
             near = np.sqrt(gx * gx + gy * gy).min(axis=2)
             for cx, cy, r in self._circles:
                 near = np.minimum(near, np.abs(np.hypot(fx - cx, fy - cy) - r))
-            total += np.maximum(-0.5 * (near / sd) ** 2, floor).sum(axis=1)
+            total += np.maximum(-0.5 * (near / spread) ** 2, floor).sum(axis=1)
             used = True
         return total if used else None
 

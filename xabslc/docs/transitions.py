@@ -71,7 +71,8 @@ def edges(option: Option, state: State) -> list[Edge]:
             target = state.name if node.stay else node.state
             found.setdefault((target, common), []).append(path)
 
-    chain, before = option.common_decision, []
+    chain = option.common_decision
+    before: list[tuple[Expression, bool]] = []
     while chain is not None:
         walk(chain.then, [*before, (chain.condition, True)], True)
         before.append((chain.condition, False))

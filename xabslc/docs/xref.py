@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Iterator
 from dataclasses import dataclass, field
+from typing import Any
 
 from ..model import (
     Assignment,
@@ -47,13 +48,14 @@ class CrossReference:
         xref = cls()
         for option in program.options.values():
             xref._add_option(option)
-        for table in (
+        tables: tuple[dict[Any, list[Place]], ...] = (
             xref.callers,
             xref.behavior_callers,
             xref.users,
             xref.constant_users,
             xref.enum_users,
-        ):
+        )
+        for table in tables:
             for key, places in table.items():
                 table[key] = sorted(set(places), key=lambda p: (p.option, p.state or ""))
         for agent in program.agents:

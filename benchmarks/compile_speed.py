@@ -3,9 +3,12 @@
 Prints a table and, as the last line, JSON with the keys lines, seconds, lines_per_s, peak_mib
 (seconds: best wall-clock time of three runs; the table also shows CPU time, which depends less
 on what else the machine runs). Baselines measured in the same run: the interpreter start-up
-alone and lark's own lexer-plus-LALR parse of the same files (a parse tree, no checks); the
-original compiler's quoted speed (about 2,000 lines/s: 9,400 lines in 4 to 5 s) is listed for
-reference. The corpus is dense code: every line holds code, no comment or blank lines.
+alone; lark's own lexer-plus-LALR parse of the same files (a parse tree, no checks); and the
+project's parse (its lexer, stored tables and driver) against lark's public API doing the same
+job (LALR with the project's lexer as a custom lexer and the rule methods as an embedded
+transformer), both in process and by CPU time. The original compiler's quoted speed (about
+2,000 lines/s: 9,400 lines in 4 to 5 s) is listed for reference. The corpus is dense code:
+every line holds code, no comment or blank lines.
 """
 
 from __future__ import annotations
@@ -16,6 +19,7 @@ import subprocess
 import sys
 import tempfile
 import time
+from collections.abc import Iterator
 from pathlib import Path
 
 OPTIONS = 120
@@ -24,7 +28,7 @@ TARGET_LINES_PER_S = 20_000
 ORIGINAL_LINES_PER_S = 2_000
 
 
-def _symbols(n: int) -> str:
+def _symbols(n: int) -> tuple[str, str]:
     lines = ['namespace bench_symbols("Benchmark symbols") {']
     lines.append("  enum mode { idle, walk, run, jump };")
     lines.append("  enum phase internal { one, two, three };")
@@ -120,6 +124,52 @@ def _lark_parse_seconds(folder: Path) -> float:
     return time.perf_counter() - start
 
 
+def _parse_cpu_seconds(folder: Path) -> tuple[float, float]:
+    """CPU seconds to parse every file into syntax objects: with the stored tables and the
+    driver, and with lark's public API fed the same tokens (best of three each)."""
+    from lark import Lark, Token
+    from lark.lexer import Lexer
+
+    from xabslc import parser as xparser
+    from xabslc.lexer import tokenize
+    from xabslc.tables import GRAMMAR, STARTS
+
+    class Tok(Token):  # the rule methods read tokens as (kind, text, offset) tuples
+        __slots__ = ()
+
+        def __getitem__(self, i: int) -> object:  # type: ignore[override]
+            return (self.type, self.value, self.start_pos)[i]
+
+    class Given(Lexer):  # the project's tokens, handed to lark as they are
+        def __init__(self, conf: object) -> None:
+            pass
+
+        def lex(self, data: list[tuple[str, str, int]]) -> Iterator[Token]:  # type: ignore[override]
+            for kind, value, pos in data:
+                yield Tok(kind, value, pos)
+
+    public = Lark(
+        Path(GRAMMAR).read_text(),
+        start=list(STARTS),
+        parser="lalr",
+        lexer=Given,
+        maybe_placeholders=True,
+        transformer=xparser._Build(),
+    )
+    texts = [p.read_text() for p in sorted(folder.rglob("*.xabsl"))]
+    xparser.parse_text(texts[0], "warm-up")
+    driver = lark = float("inf")
+    for _ in range(3):
+        start = time.process_time()
+        ours = [xparser.parse_text(t, "x") for t in texts]
+        middle = time.process_time()
+        theirs = [public.parse(tokenize(t), start="file") for t in texts]
+        driver, lark = min(driver, middle - start), min(lark, time.process_time() - middle)
+    if len(ours) != len(theirs):  # pragma: no cover
+        sys.exit("lark's public API parsed a different number of files")
+    return driver, lark
+
+
 def _plain_grammar() -> str:
     """The project grammar with lark's own terminals instead of the hand-written lexer."""
     from xabslc.lexer import KEYWORDS, PUNCTUATION
@@ -149,12 +199,15 @@ def main() -> None:
         command = [sys.executable, "-m", "xabslc", agents.name, "-i", "out.dat"]
         seconds, cpu = _best(command, folder)
         lark_seconds = _lark_parse_seconds(folder)
+        driver_cpu, public_cpu = _parse_cpu_seconds(folder)
     peak_mib = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024
     rate = lines / seconds
     rows = [
         ("xabslc command line (best of 3)", seconds, cpu, rate),
         ("python start-up alone", startup, startup_cpu, None),
         ("lark lexer + LALR parse tree only", lark_seconds, None, lines / lark_seconds),
+        ("parse: stored tables + driver", None, driver_cpu, lines / driver_cpu),
+        ("parse: lark public API + transformer", None, public_cpu, lines / public_cpu),
         ("original compiler (quoted)", lines / ORIGINAL_LINES_PER_S, None, ORIGINAL_LINES_PER_S),
     ]
     print(f"corpus: {lines} lines, {OPTIONS} options, {OPTIONS * STATES} states")
@@ -162,9 +215,13 @@ def main() -> None:
     for label, secs, cpu_s, lps in rows:
         ratio = f"{lps / ORIGINAL_LINES_PER_S:.1f}x" if lps else ""
         cpu_text = f"{cpu_s:7.3f}" if cpu_s is not None else " " * 7
+        secs_text = f"{secs:8.3f}" if secs is not None else " " * 8
         lps_text = f"{lps:10.0f}" if lps else " " * 10
-        print(f"{label:<36} {secs:8.3f} {cpu_text} {lps_text} {ratio:>12}")
+        print(f"{label:<36} {secs_text} {cpu_text} {lps_text} {ratio:>12}")
     print(f"xabslc vs lark parse alone: {seconds / lark_seconds:.2f} of its time")
+    print(
+        f"parse with lark's public API: {public_cpu / driver_cpu:.2f} times the driver's CPU time"
+    )
     verdict = "meets" if rate >= TARGET_LINES_PER_S else "MISSES"
     print(
         f"target {TARGET_LINES_PER_S} lines/s: {verdict} (by CPU time: "

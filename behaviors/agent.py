@@ -29,12 +29,13 @@ from behaviors.options import AgentOptions
 from behaviors.passing import choose_pass
 from behaviors.sensors import Camera, make_camera
 from behaviors.situation import situation_at
+from behaviors.sound import Sound
 from behaviors.team import TeamView
-from perception.percepts import AcousticDetection, Percepts
+from perception.percepts import Percepts
 from runtime import Engine, Host, encode_message
 from runtime.coop import TeamMessage as CoopMessage
 from sim2d.config import MatchConfig
-from sim2d.controller import Command, Observation, Pose2D, SensorFrame
+from sim2d.controller import Command, Observation, Pose2D
 from sim2d.game import start_pose as sim2d_start_pose
 from world import BallMessage, PoseBox, TeammateMessage, WorldModel, WorldState
 
@@ -80,16 +81,7 @@ class SoccerAgent:
         self._supporter_index = roles.get(("field_player", "supporter"))
         self._role_names = {s.index: s.state for s in self.engine.coop_states}
         self.camera = camera or make_camera(opts.perception, self.config, seed, match_seed)
-        self.acoustic = None
-        if opts.acoustic:
-            from perception.acoustic import AcousticDetector
-            from sim2d.controller import RobotId
-
-            self.acoustic = AcousticDetector(
-                RobotId(team, number),
-                range(1, self.config.robots_per_team + 1),
-                field=self.config.field,
-            )
+        self.sound = Sound(team, number, self.config, opts)
         self.world: WorldModel | None = None
         self.state: WorldState | None = None
         self.view = TeamView(number, opts.message_max_age, opts.goalie_number)
@@ -98,9 +90,6 @@ class SoccerAgent:
         self.frame = TeamFrame(1)
         self.half = 0
         self.last_sent = -math.inf  # s, the last team message
-        self.last_sound = -math.inf  # s, the last acoustic emission
-        self._sound_requested = False  # in the last cycle
-        self._heard: set[tuple[int, float]] = set()
         self.pass_target = 0
         self.open_for_pass = True  # no opponent seen close by (told to teammates)
         self.role = ""  # the capacity state executed in the last cycle ("" when none)
@@ -160,8 +149,8 @@ class SoccerAgent:
             self.lost_frames += 1
             percepts = Percepts(time=obs.time)
         self.camera_seconds += wallclock.perf_counter() - began
-        if self.acoustic is not None:
-            percepts.acoustic = self._listen(obs.sensors)
+        if self.sound.on:
+            percepts.acoustic = self.sound.listen(obs.sensors)
         return percepts
 
     def _believe(self, obs: Observation, percepts: Percepts) -> WorldState:
@@ -230,14 +219,7 @@ class SoccerAgent:
             obs.time, obs.odometry, state, ball_body, percepts.robots, self.team, opts
         )
         command = self.motion.at_cycle(req, situation)
-        if (
-            req.sound
-            and not self._sound_requested
-            and obs.time - self.last_sound > opts.sound_interval
-        ):
-            command.sound = self.acoustic is not None
-            self.last_sound = obs.time
-        self._sound_requested = req.sound
+        command.sound = self.sound.emit(req.sound, obs.time)
         coop = self.engine.message  # built once a cycle: roles, statistics and the radio
         executing = self._executing = coop.executing
         self.role = next((self._role_names[i] for i in executing), "")
@@ -264,19 +246,6 @@ class SoccerAgent:
         box = PoseBox(x - dp, x + dp, y - dp, y + dp, theta - dh, theta + dh)
         self.world = WorldModel(self.number, self.config.field, start=box)
         self._last_ball = (0.0, 0.0)  # the ball waits on the centre spot for the kick-off
-
-    def _listen(self, frame: SensorFrame) -> list[AcousticDetection]:
-        """Acoustic detections, computed once per new teammate emission."""
-        new = {
-            (s.sender.number, s.start_time)
-            for s in frame.sounds
-            if s.sender.team == self.team and s.sender.number != self.number
-        }
-        if not new - self._heard:
-            return []
-        self._heard = new
-        assert self.acoustic is not None
-        return self.acoustic.detect(frame)
 
     def _is_supporter(self, mate: SoccerMessage) -> bool:
         if self._supporter_index is None:

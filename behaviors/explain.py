@@ -225,17 +225,17 @@ def format_state(state: RobotBehaviour, recent: int = RECENT_TRANSITIONS) -> str
     lines += [f"  {inputs[k]} = {_show(state.inputs.get(k))}" for k in state.read] or ["  none"]
     names = tables.get("input_params", {})
     for k, args, value in state.calls:
-        shown = ", ".join(
+        arguments = ", ".join(
             f"{n}={_show(a)}" for n, a in zip(names.get(str(k), []), args, strict=False)
         )
-        lines.append(f"  {inputs[k]}({shown}) = {_show(value)}")
-    for title, key, values in (
+        lines.append(f"  {inputs[k]}({arguments}) = {_show(value)}")
+    for title, key, by_index in (
         ("output symbols", "outputs", state.outputs),
         ("internal symbols", "internals", state.internals),
     ):
         if tables.get(key):
             lines += ["", title]
-            lines += [f"  {name} = {_show(values.get(i))}" for i, name in enumerate(tables[key])]
+            lines += [f"  {name} = {_show(by_index.get(i))}" for i, name in enumerate(tables[key])]
     lines += _coop_lines(state)
     lines += ["", "last transitions"]
     shown = list(state.transitions)[-recent:]

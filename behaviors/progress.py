@@ -13,7 +13,7 @@ from __future__ import annotations
 import sys
 import time
 from types import TracebackType
-from typing import TextIO
+from typing import Any, TextIO
 
 from tqdm import tqdm
 
@@ -30,7 +30,7 @@ class Progress:
         self.done = 0.0
         self.started = time.perf_counter()
         self._next_line = 1
-        self._bar: tqdm | None = None
+        self._bar: tqdm[Any] | None = None
         if out is not None and _is_terminal(out):
             self._bar = tqdm(
                 total=total,

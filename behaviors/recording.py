@@ -16,6 +16,7 @@ from typing import Any
 
 from behaviors.sources import BranchSource, Key
 from runtime import Activation, Engine, TeamMessage
+from runtime.graph import Type
 
 FORMAT = "xabsl-behaviour"
 VERSION = 1
@@ -72,11 +73,11 @@ class BehaviourRecorder:
         inputs = engine.input_names
         symbols = engine.host.inputs
         # per input number: None, or the type to bring an engine-form value into host form
-        self._enum_inputs = [
+        self._enum_inputs: list[Type | None] = [
             symbols[n].type if symbols[n].type.enum is not None else None for n in inputs
         ]
         index = {name: i for i, name in enumerate(inputs)}
-        self._branch_states = []  # per branch: (state index, target index)
+        self._branch_states: list[tuple[int, int]] = []  # per branch: (state index, target index)
         for branch in engine.branches:
             option = next(o for o in graph.options if o.name == branch.option)
             names = [st.name for st in option.states]
@@ -105,7 +106,7 @@ class BehaviourRecorder:
         self._times: list[int] = []
         self._time = 0.0  # of the previous cycle, s
         self._raw_params: list[Any] | None = None
-        self._raw_reads: list[tuple] | None = None
+        self._raw_reads: list[tuple[Any, ...]] | None = None
         self._read: list[int] = []
         self._inputs: dict[int, Any] = {}
         self._outputs: list[Any] = []
@@ -159,8 +160,8 @@ class BehaviourRecorder:
         if self._last.get(field, _MISSING) != value:
             out[field] = self._last[field] = value
 
-    def _tree_fields(self, trace: list[tuple], time: float, out: dict[str, Any]) -> None:
-        shape = []
+    def _tree_fields(self, trace: list[tuple[Any, ...]], time: float, out: dict[str, Any]) -> None:
+        shape: list[tuple[int, ...]] = []
         times: list[int] = []
         params: list[Any] = []
         fired: list[int] = []
@@ -234,7 +235,7 @@ class BehaviourRecorder:
         name, params = self._behaviors[~k]
         return {"depth": depth, "behavior": name, "params": params}
 
-    def _input_fields(self, reads: list[tuple], out: dict[str, Any]) -> None:
+    def _input_fields(self, reads: list[tuple[Any, ...]], out: dict[str, Any]) -> None:
         read: dict[int, Any] = {}
         for k, value in reads:
             if k not in read:
@@ -246,8 +247,9 @@ class BehaviourRecorder:
         enums = self._enum_inputs
         changed = {}
         for k, value in read.items():
-            if enums[k] is not None:
-                value = self.engine.host_value(enums[k], value)
+            enum_type = enums[k]
+            if enum_type is not None:
+                value = self.engine.host_value(enum_type, value)
             else:
                 value = plain_value(value)
             if known.get(k, _MISSING) != value or type(known[k]) is not type(value):

@@ -13,6 +13,7 @@ of Python's compiler.
 from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
+from typing import Any
 
 from runtime.graph import (
     ActionDone,
@@ -45,7 +46,7 @@ from runtime.graph import (
     Type,
 )
 from runtime.host import Host, Param, default_value
-from runtime.linker import Tables
+from runtime.linker import InputSlot, Slot, Tables
 
 HOIST_EXPR = 24  # expression nesting that moves a sub-expression into a helper function
 HOIST_STMT = 12  # decision nesting that moves a sub-tree into a helper function
@@ -92,12 +93,14 @@ class Generated:
     def traced_source(self) -> str:
         """The traced functions T<i>, generated on first request."""
         if self._traced is None:
+            assert self.generator is not None  # kept until the traced source is made
             self._traced = self.generator.run(traced=True)
         return self._traced
 
     def explained_source(self) -> str:
         """The explained functions E<i>, generated on first request."""
         if self._explained is None:
+            assert self.generator is not None  # kept until the explained source is made
             self._explained = self.generator.run(traced=True, explained=True)
         return self._explained
 
@@ -147,6 +150,7 @@ class _Generator:
             names = {st.name: k for k, st in enumerate(option.states)}
             for s, state in enumerate(option.states):
                 self.first_branch[(i, s)] = len(self.branches)
+                assert state.decision is not None  # the reader gives every state its decision
                 for leaf, node in enumerate(_leaves(state.decision)):
                     self.branches.append(
                         Branch(option.name, state.name, leaf, node.state, node.line)
@@ -161,7 +165,7 @@ class _Generator:
                 if decl.type.kind is Kind.ENUM and decl.type.enum not in tables.enums:
                     self.t.problem(
                         "enum",
-                        decl.type.enum,
+                        decl.type.enumeration,
                         f"enumeration {decl.type.enum}: type of parameter {decl.name} of "
                         f"option {option.name}, not registered",
                     )
@@ -212,11 +216,13 @@ class _Generator:
             if coop is not None and state.coop == "c":
                 out.append(f"        C{coop}.update_conflict()")
             self.next_branch = self.first_branch[(i, s)]
-            self.decision(state.decision, ctx, names, "        ")
+            decision = state.decision
+            assert decision is not None  # the reader gives every state its decision
+            self.decision(decision, ctx, names, "        ")
             if ctx.explained:
                 out.append("        n = BN[b_]")
             keyword = "if"  # only the check of the decided state runs
-            for target in sorted(self.targets(state.decision, names)):
+            for target in sorted(self.targets(decision, names)):
                 target_coop = self.coop_of.get((i, target))
                 if target_coop is None:
                     continue
@@ -342,7 +348,9 @@ class _Generator:
             if slot.store is not None:
                 out.append(f"{indent}OV[{slot.store}] = {value}")
             elif slot.type.kind is Kind.ENUM:
-                out.append(f"{indent}S{slot.index}(EN{self.t.enum_index[slot.type.enum]}[{value}])")
+                out.append(
+                    f"{indent}S{slot.index}(EN{self.t.enum_index[slot.type.enumeration]}[{value}])"
+                )
             else:
                 out.append(f"{indent}S{slot.index}({value})")
             return
@@ -451,6 +459,7 @@ class _Generator:
         if isinstance(e, EnumValue):
             owner = self.t.elements.get(e.element)
             return owner[0] if owner else None
+        slot: InputSlot | Slot | Param | None
         if isinstance(e, InputRef):
             slot = self.t.inputs.get(e.name)
         elif isinstance(e, SymbolRef):
@@ -552,7 +561,7 @@ class _Generator:
                 if slot.store is not None:
                     return f"OV[{slot.store}]"
                 if kind is Kind.ENUM:
-                    return f"EV{self.t.enum_index[slot.type.enum]}[G{slot.index}()]"
+                    return f"EV{self.t.enum_index[slot.type.enumeration]}[G{slot.index}()]"
                 return f"G{slot.index}()"
             case ParamRef(kind=kind, name=name, line=line):
                 params = self.option_params[ctx.option]
@@ -646,7 +655,7 @@ class _Generator:
         elif ctx.explained:
             call = f"_rd({slot.index}, {call})"
         if slot.type.kind is Kind.ENUM:
-            return f"EV{self.t.enum_index[slot.type.enum]}[{call}]"
+            return f"EV{self.t.enum_index[slot.type.enumeration]}[{call}]"
         return call
 
 
@@ -663,7 +672,7 @@ def _leaves(statement: Statement) -> list[Transition]:
     return found
 
 
-def _children(node: object) -> list:
+def _children(node: object) -> list[Any]:
     """The sub-expressions, arguments and sub-statements of a node."""
     found = [getattr(node, n, None) for n in ("left", "right", "operand", "condition")]
     found += [getattr(node, n, None) for n in ("then", "otherwise", "value")]
@@ -672,7 +681,7 @@ def _children(node: object) -> list:
     return [c for c in found if c is not None]
 
 
-def _uses_state_time(roots: list) -> bool:
+def _uses_state_time(roots: list[Any]) -> bool:
     pending = list(roots)
     while pending:
         node = pending.pop()

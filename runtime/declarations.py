@@ -32,7 +32,7 @@ class Declarations:
     behaviors: dict[str, tuple[Param, ...]] = field(default_factory=dict)
 
 
-def _type(model_type: object) -> Type:
+def _type(model_type: Any) -> Type:  # an xabslc.model.Type
     kind = model_type.kind.name  # DECIMAL / BOOLEAN / ENUM
     if kind == "DECIMAL":
         return DECIMAL

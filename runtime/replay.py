@@ -38,7 +38,7 @@ class Scenario:
     synchronization_ticks: int
     priorities: list[int]
     agent: str | None
-    ticks: list[dict]
+    ticks: list[dict[Any, Any]]
 
     @classmethod
     def read(cls, path: Path) -> Scenario:
@@ -103,7 +103,7 @@ class _Table:
 def _same(actual: Any, wanted: Any) -> bool:
     if isinstance(actual, bool) or isinstance(wanted, bool):
         return actual is wanted
-    return actual == wanted
+    return bool(actual == wanted)
 
 
 def _default(type_: Type, enumerations: dict[str, list[str]]) -> Any:
@@ -114,7 +114,7 @@ def _default(type_: Type, enumerations: dict[str, list[str]]) -> Any:
     return enumerations[type_.enum][0] if type_.enum in enumerations else None
 
 
-def _host(decls: Declarations, code_enums: dict[str, list[str]]) -> tuple[Host, dict]:
+def _host(decls: Declarations, code_enums: dict[str, list[str]]) -> tuple[Host, dict[Any, Any]]:
     host = Host()
     for name, elements in decls.enumerations.items():
         host.enumeration(name, elements)
@@ -157,7 +157,9 @@ def _ignore(*args: Any) -> None:
     """Basic behaviours of a replay do nothing; the trace shows their calls."""
 
 
-def replay(case: Path | str, explaining: bool = False) -> tuple[dict, Iterator[TickRecord]]:
+def replay(
+    case: Path | str, explaining: bool = False
+) -> tuple[dict[Any, Any], Iterator[TickRecord]]:
     """Header and tick records of a run case, produced lazily tick by tick (``explaining``:
     by explaining engines, whose activations also say which branches fired)."""
     case = Path(case)
@@ -175,7 +177,7 @@ def replay(case: Path | str, explaining: bool = False) -> tuple[dict, Iterator[T
 
 def team(
     code: str | Graph, decls: Declarations, scenario: Scenario, explaining: bool = False
-) -> list:
+) -> list[Any]:
     """One traced engine (with its parameterised inputs' tables) per robot of ``scenario``;
     ``explaining`` records the decision branches taken as well."""
     robots = []
@@ -190,7 +192,7 @@ def team(
     return robots
 
 
-def run_ticks(scenario: Scenario, robots: list, decls: Declarations) -> Iterator[TickRecord]:
+def run_ticks(scenario: Scenario, robots: list[Any], decls: Declarations) -> Iterator[TickRecord]:
     """The team loop of ENGINE.md section 5 over ``scenario.ticks``, one record per robot per
     tick. The tick list is read as the run goes, so a tick not yet run may still be changed."""
     size = scenario.team_size
@@ -266,7 +268,7 @@ def first_difference(expected: Any, actual: Any, path: str = "") -> str | None:
     return f"{path}: expected {expected!r}, got {actual!r}".lstrip(".")
 
 
-def _without_name(header: dict) -> dict:
+def _without_name(header: dict[str, Any]) -> dict[str, Any]:
     return {key: value for key, value in header.items() if key != "case"}
 
 

@@ -31,7 +31,7 @@ class OptionEntry:
     # explaining; not part of the trace line
     branch: int | None = field(default=None, compare=False)
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[Any, Any]:
         return {
             "depth": self.depth,
             "option": self.option,
@@ -50,7 +50,7 @@ class BehaviorEntry:
     params: dict[str, Value]
     time: int  # ms since the basic behaviour became active
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[Any, Any]:
         return {"depth": self.depth, "behavior": self.behavior, "params": self.params}
 
 
@@ -60,7 +60,7 @@ class InputCall:
     args: dict[str, Value]
     value: Value
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[Any, Any]:
         return {"symbol": self.symbol, "args": self.args, "value": self.value}
 
 
@@ -93,8 +93,12 @@ class Activation:
         tree: list[OptionEntry | BehaviorEntry] | None = None,
         input_calls: list[InputCall] | None = None,
         *,
-        loader: Callable[[], tuple[list, list, list]] | None = None,
-        raw: tuple[list[tuple], list[tuple], list[tuple]] = ([], [], []),
+        loader: Callable[[], tuple[list[Any], list[Any], list[Any]]] | None = None,
+        raw: tuple[list[tuple[Any, ...]], list[tuple[Any, ...]], list[tuple[Any, ...]]] = (
+            [],
+            [],
+            [],
+        ),
     ) -> None:
         self.raw = raw
         self._tree, self._calls, self._loader = tree, input_calls, loader
@@ -110,11 +114,13 @@ class Activation:
     @property
     def tree(self) -> list[OptionEntry | BehaviorEntry]:
         self._load()
+        assert self._tree is not None  # loaded
         return self._tree
 
     @property
     def input_calls(self) -> list[InputCall]:
         self._load()
+        assert self._calls is not None  # loaded
         return self._calls
 
     @property
@@ -122,6 +128,7 @@ class Activation:
         """Input symbols without parameters read, in reading order (explaining engines only;
         those with parameters are in ``input_calls``)."""
         self._load()
+        assert self._reads is not None  # loaded just before
         return self._reads
 
     def __eq__(self, other: object) -> bool:
@@ -175,7 +182,7 @@ class TickRecord:
     internal: dict[str, Value]
     message: dict[str, Any]
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[Any, Any]:
         return {
             "type": "tick",
             "tick": self.tick,
@@ -194,7 +201,7 @@ class TickRecord:
         }
 
     @classmethod
-    def from_json(cls, data: dict) -> TickRecord:
+    def from_json(cls, data: dict[Any, Any]) -> TickRecord:
         times = iter(b["time"] for b in data.get("behaviors", []))
         tree: list[OptionEntry | BehaviorEntry] = []
         for e in data["tree"]:
@@ -227,7 +234,7 @@ class TickRecord:
 
 def trace_header(
     case: str, engine: Any, team_size: int, synchronization_ticks: int, priorities: list[int]
-) -> dict:
+) -> dict[Any, Any]:
     """The first line of a trace file; ``engine`` gives the cooperative state table."""
     return {
         "type": "header",
@@ -252,7 +259,7 @@ def trace_header(
 class TraceWriter:
     """Append tick records to a JSON-lines trace file as a run goes on."""
 
-    def __init__(self, path: Path | str, header: dict) -> None:
+    def __init__(self, path: Path | str, header: dict[Any, Any]) -> None:
         self.file = open(path, "w", encoding="utf-8")  # noqa: SIM115 - closed by close()
         self.file.write(json.dumps(header) + "\n")
 
@@ -269,7 +276,7 @@ class TraceWriter:
         self.close()
 
 
-def write_trace(path: Path | str, header: dict, records: Iterable[TickRecord]) -> None:
+def write_trace(path: Path | str, header: dict[Any, Any], records: Iterable[TickRecord]) -> None:
     with open(path, "w", encoding="utf-8") as out:
         out.write(json.dumps(header) + "\n")
         for record in records:
@@ -280,7 +287,7 @@ class TraceError(LoadError, ValueError):
     """A trace file that cannot be read: names the file and line."""
 
 
-def trace_lines(path: Path | str) -> list[tuple[int, dict]]:
+def trace_lines(path: Path | str) -> list[tuple[int, dict[str, Any]]]:
     """The JSON objects of a trace file with their line numbers, the header first; TraceError
     for a file that is not one (too large, not UTF-8, a line that is not a JSON object)."""
     try:
@@ -305,7 +312,7 @@ def trace_lines(path: Path | str) -> list[tuple[int, dict]]:
     return lines
 
 
-def read_trace(path: Path | str) -> tuple[dict, list[TickRecord]]:
+def read_trace(path: Path | str) -> tuple[dict[str, Any], list[TickRecord]]:
     """Read a trace file back: its header and its tick records."""
     (_, header), *ticks = trace_lines(path)
     records = []

@@ -8,6 +8,7 @@ import os
 import sys
 import time
 from collections.abc import Sequence
+from typing import Any
 
 from sim2d.config import ConfigError, MatchConfig, RulesConfig
 from sim2d.log import LogError, LoggedMatch, MatchLog, log_lines, parse_log, read_log
@@ -67,7 +68,7 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 
 def _play(ns: argparse.Namespace) -> int:
-    rules: dict = {}
+    rules: dict[Any, Any] = {}
     if ns.halves is not None:
         rules["halves"] = ns.halves
     if ns.half_duration is not None:

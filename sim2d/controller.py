@@ -110,7 +110,7 @@ class Command:
     kick: Kick | None = None
     sound: bool = False  # emit the own acoustic code
     message: bytes | None = None
-    overlay: dict = field(default_factory=dict)  # drawing hints, keys in sim2d.render
+    overlay: dict[Any, Any] = field(default_factory=dict)  # drawing hints, keys in sim2d.render
     # the controller's own data for the match log (a JSON-ready mapping), written unchanged
     # as a "record" line; sim2d does not read it
     record: dict[str, Any] | None = None

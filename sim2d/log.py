@@ -90,7 +90,7 @@ class MatchLog:
             self._raw = open(self.path, "wb")  # noqa: SIM115 - closed by close()
         except OSError as exc:
             raise LogError(f"{self.path}: cannot write the match log ({exc.strerror})") from None
-        binary: IO[bytes] = self._raw
+        binary: IO[bytes] | gzip.GzipFile = self._raw
         if self.path.name.endswith(".gz"):
             binary = gzip.GzipFile(filename="", mode="wb", fileobj=self._raw, mtime=0)
         self._out = io.TextIOWrapper(binary, encoding="utf-8", newline="\n")
@@ -238,7 +238,7 @@ def log_lines(source: str | os.PathLike[str]) -> Iterator[tuple[int, str]]:
 
 def _lines(raw: IO[bytes], name: str) -> Iterator[tuple[int, str]]:
     with raw:
-        binary: IO[bytes] = raw
+        binary: IO[bytes] | gzip.GzipFile = raw
         if raw.read(2) == _GZIP_MAGIC:
             raw.seek(0)
             binary = gzip.GzipFile(fileobj=raw, mode="rb")

@@ -42,6 +42,10 @@ __all__ = ["Match", "MatchResult", "CommandError", "check_command", "rerun", "ro
 
 MAX_LOGGED_ERRORS = 10  # per robot; later errors are only counted
 LOG = logging.getLogger("sim2d")
+# controllers by robot key ("red2") or RobotId
+Controllers = (
+    Mapping[str, Controller] | Mapping[RobotId, Controller] | Mapping[str | RobotId, Controller]
+)
 
 
 @dataclass
@@ -67,7 +71,7 @@ class Match:
         self,
         config: MatchConfig | None = None,
         seed: int = 0,
-        controllers: Mapping[str | RobotId, Controller] | None = None,
+        controllers: Controllers | None = None,
         log: MatchLog | None = None,
     ) -> None:
         """``log`` receives the lines (default: an in-memory :class:`MatchLog`); a file log
@@ -92,18 +96,18 @@ class Match:
                 known = ", ".join(self.controllers)
                 raise KeyError(f"controllers: no robot {name!r} in this match (robots: {known})")
             self.controllers[name] = controller
-        self._active = [
-            (i, self.controllers[r.key])
+        self._active: list[tuple[int, Controller]] = [
+            (i, active)
             for i, r in enumerate(self.robots)
-            if self.controllers[r.key] is not None
+            if (active := self.controllers[r.key]) is not None
         ]
-        self._truth_cache: list[tuple | None] = [None] * len(self.robots)
+        self._truth_cache: list[tuple[Any, ...] | None] = [None] * len(self.robots)
         self.radio = Radio(config.radio, [r.id for r in self.robots], seed)
         self.log = log if log is not None else MatchLog()
         self.events: list[dict[str, Any]] = []
         self.errors: dict[str, int] = {}
         self.sounds: list[SoundEmission] = []
-        self.overlays: dict[str, dict] = {}
+        self.overlays: dict[str, dict[Any, Any]] = {}
         self.tick = 0
         self.time = 0.0
         self.profile = {
@@ -273,7 +277,7 @@ class Match:
                 self._controller_error(robot.key, exc)
                 command = None
             else:
-                if command.record:
+                if command is not None and command.record:
                     self._log_record(robot.key, tick, now, command.record)
             commands[i] = command
         return commands
@@ -313,7 +317,7 @@ class Match:
         dt = self.dt
         can_walk, can_kick = game.can_walk, game.can_kick
         physics = self.physics
-        overlays: dict[str, dict] = {}
+        overlays: dict[str, dict[Any, Any]] = {}
         outgoing: list[tuple[int, bytes]] = []
         for robot, command in zip(self.robots, commands, strict=True):
             penalized = robot.penalized  # off the field: head, sound and radio still work
@@ -356,7 +360,7 @@ class Match:
         self.events.append(record)
         self.log.add(record)
 
-    def _log_record(self, key: str, tick: int, now: float, data: dict) -> None:
+    def _log_record(self, key: str, tick: int, now: float, data: dict[str, Any]) -> None:
         """A controller's own record, as it gave it (only checked to be JSON)."""
         try:
             line = dumps(
@@ -402,12 +406,12 @@ def _build(cls: type, **fields: Any) -> Any:
     Only for the plain data classes of :mod:`sim2d.controller`: no ``__post_init__``, no slots,
     and every field given.
     """
-    obj = object.__new__(cls)
+    obj: Any = object.__new__(cls)
     obj.__dict__.update(fields)
     return obj
 
 
-def rerun(logged: LoggedMatch, controllers: Mapping[str | RobotId, Controller]) -> MatchResult:
+def rerun(logged: LoggedMatch, controllers: Controllers) -> MatchResult:
     """Play a logged match again from its seed and configuration, as far as the log went.
 
     With the same controllers the new log equals the old one byte for byte.

@@ -32,6 +32,7 @@ from runtime import RuntimeEngineError
 from sim2d.config import MatchConfig, RadioConfig, RulesConfig
 from sim2d.log import MatchLog, parse_log, read_log
 from sim2d.match import Match
+from sim2d.render import check_video_path, render_log
 
 
 @dataclass(frozen=True)
@@ -50,7 +51,7 @@ class MatchSpec:
     video: str | None = None
     log: str | None = None  # .jsonl or .jsonl.gz, streamed while the match is played
     behaviour_log: bool = True  # with a log: every robot's behaviour records in it
-    video_every: int = 3  # draw every n-th log frame (the log holds 10 frames per second)
+    video_every: int = 1  # draw every n-th log frame (the log holds 10 frames per second)
     rules: tuple[
         tuple[str, Any], ...
     ] = ()  # further RulesConfig settings, e.g. (("set_duration", 1.0),)
@@ -151,10 +152,12 @@ def run_match(
         cognition_hz=spec.cognition_hz,
         overlay=spec.video is not None or spec.log is not None,
     )
+    if spec.video is not None:
+        check_video_path(spec.video)  # before kick-off
     record = spec.log is not None and spec.behaviour_log
     agents = build_agents(config, {red: home, blue: away}, spec.seed, options, record)
     log = MatchLog(spec.log) if spec.log is not None else MatchLog()  # checked before kick-off
-    match = Match(config, spec.seed, agents, log)
+    match = Match(config, spec.seed, agents, log, {red: home.name, blue: away.name})
     recorder = StatsRecorder(match, agents)
     wall0, cpu0 = time.perf_counter(), time.process_time()
     last_report = 0.0
@@ -176,8 +179,6 @@ def run_match(
     profile["log"] = result.profile.get("log", 0.0)
     profile["camera"] = sum(a.camera_seconds for a in agents.values())  # part of perception
     if spec.video is not None:
-        from sim2d.render import render_log
-
         Path(spec.video).parent.mkdir(parents=True, exist_ok=True)
         logged = read_log(spec.log) if spec.log else parse_log(log.text(), "<match>")
         render_log(logged, spec.video, None, spec.video_every)

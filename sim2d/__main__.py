@@ -12,7 +12,7 @@ from collections.abc import Sequence
 from sim2d.config import ConfigError, MatchConfig, RulesConfig
 from sim2d.log import LogError, LoggedMatch, MatchLog, log_lines, parse_log, read_log
 from sim2d.match import Match, rerun
-from sim2d.render import RenderError, render_log
+from sim2d.render import RenderError, check_video_path, render_log
 from sim2d.scripted import chase_team, scripted_from_settings
 
 
@@ -75,6 +75,8 @@ def _play(ns: argparse.Namespace) -> int:
         raise ConfigError("--every", f"{ns.every} must be at least 1")
     config = MatchConfig(rules=dataclasses.replace(RulesConfig(), **rules))
     controllers = chase_team(config)
+    if ns.video:
+        check_video_path(ns.video)  # before kick-off
     log = MatchLog(ns.log) if ns.log else MatchLog()  # a file is checked before kick-off
     start = time.perf_counter()
     match = Match(config, ns.seed, controllers, log)

@@ -357,6 +357,9 @@ def _check_header(record: dict[str, Any], where: str) -> None:
         for key, value in controllers.items()
     ):
         raise LogError(f"{where}: header.controllers must map robot keys to class names")
+    names = record.get("team_names", {})
+    if not isinstance(names, dict) or not all(isinstance(v, str) for v in names.values()):
+        raise LogError(f"{where}: header.team_names must map team colours to names")
     scripted = record.get("scripted", {})
     if not isinstance(scripted, dict) or not all(
         key in robots and isinstance(value, dict) for key, value in scripted.items()

@@ -68,9 +68,11 @@ class Match:
         seed: int = 0,
         controllers: Mapping[str | RobotId, Controller] | None = None,
         log: MatchLog | None = None,
+        team_names: Mapping[str, str] | None = None,
     ) -> None:
         """``log`` receives the lines (default: an in-memory :class:`MatchLog`); a file log
-        is closed by :meth:`close`."""
+        is closed by :meth:`close`. ``team_names`` (team colour -> name) go into the log's
+        header for pictures and viewers."""
         self.config = config = config if config is not None else MatchConfig()
         if isinstance(seed, bool) or not isinstance(seed, int):
             raise ConfigError("seed", f"{seed!r} must be a whole number")
@@ -113,21 +115,21 @@ class Match:
             "log": 0.0,
         }
         self._log_every = max(1, round(config.timing.cognition_hz / config.timing.log_rate_hz))
-        self.log.add(
-            {
-                "type": "header",
-                "format": FORMAT,
-                "version": VERSION,
-                "seed": seed,
-                "config": config.to_dict(),
-                "robots": list(self.by_key),
-                "controllers": {
-                    k: type(c).__name__ if c is not None else None
-                    for k, c in self.controllers.items()
-                },
-                "scripted": scripted_settings(self.controllers),
-            }
-        )
+        header = {
+            "type": "header",
+            "format": FORMAT,
+            "version": VERSION,
+            "seed": seed,
+            "config": config.to_dict(),
+            "robots": list(self.by_key),
+            "controllers": {
+                k: type(c).__name__ if c is not None else None for k, c in self.controllers.items()
+            },
+            "scripted": scripted_settings(self.controllers),
+        }
+        if team_names:
+            header["team_names"] = {str(k): str(v) for k, v in team_names.items()}
+        self.log.add(header)
         self.game = Game(config, self.physics, self.robots, self._emit)
         self.game.start(0.0)
         self._log_frame()

@@ -7,9 +7,17 @@ import pytest
 
 from sim2d.__main__ import main
 from sim2d.config import MatchConfig
+from sim2d.labels import place_labels
 from sim2d.log import parse_log
 from sim2d.match import Match
-from sim2d.render import Renderer, RenderError, render_log, write_video
+from sim2d.render import (
+    CAPTION_SECONDS,
+    Renderer,
+    RenderError,
+    captioned_frames,
+    render_log,
+    write_video,
+)
 
 
 def short_log(sim) -> str:
@@ -104,3 +112,53 @@ def test_replay_verify_only_builds_registered_scripts(tmp_path, capsys) -> None:
     capsys.readouterr()
     assert main(["replay", str(log), "--verify"]) == 2
     assert "not a known scripted controller" in capsys.readouterr().err
+
+
+def test_mp4_is_h264_at_the_log_rate(sim, tmp_path) -> None:
+    import av
+
+    logged = parse_log(short_log(sim))
+    path = tmp_path / "m.mp4"
+    assert render_log(logged, path, scale=30) == len(logged.frames)
+    with av.open(str(path)) as container:
+        stream = container.streams.video[0]
+        assert stream.codec_context.name == "h264"
+        assert stream.codec_context.pix_fmt == "yuv420p"  # what browsers decode
+        assert stream.average_rate == 10  # one frame a log frame
+        assert stream.frames == len(logged.frames)
+
+
+def test_labels_of_bunched_robots_do_not_overlap(sim) -> None:
+    cfg = MatchConfig()
+    logged = parse_log(short_log(sim))
+    renderer = Renderer(cfg, logged.robots, scale=60)
+    anchors = [renderer.px(0.1 * i, 0.05 * (i % 3)) for i in range(8)]  # a crowd of eight
+    sizes = [(70, 16)] * 8
+    boxes = place_labels(anchors, sizes, clearance=10)
+    for i, a in enumerate(boxes):
+        assert a.right - a.left == 70 and a.bottom - a.top == 16
+        for b in boxes[i + 1 :]:
+            assert not a.meets(b)
+
+
+def test_a_caption_shows_for_a_few_seconds_then_clears(sim) -> None:
+    logged = parse_log(short_log(sim))
+    goal = {"type": "event", "tick": 3, "time": 0.1, "kind": "goal", "team": "red"}
+    logged.events.insert(0, goal)
+    frames = [logged.frames[0]] + [
+        dict(logged.frames[-1], tick=3 * k, time=0.1 * k) for k in range(1, 80)
+    ]
+    logged.frames = frames
+    shown = {round(frame["time"], 1): caption for frame, caption in captioned_frames(logged)}
+    assert shown[0.0] == "" and shown[0.1] == "goal red" and shown[4.0] == "goal red"
+    assert shown[4.2] == "" and shown[7.9] == ""
+    assert CAPTION_SECONDS == 4.0
+
+
+def test_team_names_from_the_header_are_drawn(sim) -> None:
+    cfg = MatchConfig()
+    logged = parse_log(short_log(sim))
+    plain = Renderer(cfg, logged.robots, scale=60).draw(logged.frames[-1])
+    named = Renderer(cfg, logged.robots, 60, {"red": "soccer", "blue": "chase"})
+    assert (named.draw(logged.frames[-1])[:30] != plain[:30]).any()  # the band differs
+    assert (named.draw(logged.frames[-1])[30:] == plain[30:]).all()  # the field does not

@@ -110,6 +110,8 @@ class BehaviourRecorder:
         self._inputs: dict[int, Any] = {}
         self._outputs: list[Any] = []
         self._internals: list[Any] = []
+        self._coop_states = engine.coop_states
+        self._has_internals = bool(engine.internals)
         self._last: dict[str, Any] = {}  # fields left out while they stay the same
         self.cycles = 0
 
@@ -141,7 +143,7 @@ class BehaviourRecorder:
         coop = [
             _lists(sent),
             {str(k): _lists(m) for k, m in sorted(received.items())},
-            [[c.executing, c.entering, c.in_option] for c in engine.coop_states],
+            [[c.executing, c.entering, c.in_option] for c in self._coop_states],
         ]
         if coop != self._last.get("coop"):
             self._last["coop"] = coop
@@ -257,10 +259,10 @@ class BehaviourRecorder:
 
     def _output_fields(self, out: dict[str, Any]) -> None:
         engine = self.engine
-        for field, values, last in (
-            ("outputs", engine.outputs, self._outputs),
-            ("internals", engine.internals, self._internals),
-        ):
+        fields = [("outputs", engine.outputs, self._outputs)]
+        if self._has_internals:
+            fields.append(("internals", engine.internals, self._internals))
+        for field, values, last in fields:
             now = [plain_value(v) for v in values.values()]
             if now == last:
                 continue

@@ -213,7 +213,13 @@ def format_state(state: RobotBehaviour, recent: int = RECENT_TRANSITIONS) -> str
             state_time, option_time = next(times, 0), next(times, 0)
             target = " [target]" if node.get("target") else ""
             branch = next(branches, -1)
-            why = f"  {because(table[branch])}" if 0 <= branch < len(table) else ""
+            why = ""
+            if 0 <= branch < len(table):
+                fired = table[branch]
+                wanted = fired.get("to")
+                why = f"  {because(fired)}"
+                if wanted != node["state"]:
+                    why = f"  wanted {wanted}, not allowed yet, {because(fired)}"
             lines.append(
                 f"{pad}{node['option']}{values} -> {node['state']}{target}"
                 f"  (state {state_time} ms, option {option_time} ms){why}"
@@ -238,15 +244,32 @@ def format_state(state: RobotBehaviour, recent: int = RECENT_TRANSITIONS) -> str
             lines += [f"  {name} = {_show(values.get(i))}" for i, name in enumerate(tables[key])]
     lines += _coop_lines(state)
     lines += ["", "last transitions"]
-    shown = list(state.transitions)[-recent:]
-    for t in shown:
+    shown = _runs(list(state.transitions))[-recent:] if recent else []
+    for t, count, last in shown:
         blocked = f" (wanted {t.blocked}, not allowed yet)" if t.blocked else ""
+        again = f"-{last:.2f} s, {count} cycles" if count > 1 else " s"
         lines.append(
-            f"  {t.time:8.2f} s  {t.option}: {t.source} -> {t.target}{blocked}  {because(t.branch)}"
+            f"  {t.time:8.2f}{again}  {t.option}: {t.source} -> {t.target}{blocked}  "
+            f"{because(t.branch)}"
         )
     if not shown:
         lines.append("  none yet")
     return "\n".join(lines)
+
+
+def _runs(transitions: list[Transition]) -> list[tuple[Transition, int, float]]:
+    """Transitions with the same change one cycle after another (a state wanted but not
+    allowed yet, cycle after cycle) as one: (first, how many, time of the last)."""
+    runs: list[tuple[Transition, int, float]] = []
+    for t in transitions:
+        if runs:
+            first, count, last = runs[-1]
+            same = (first.option, first.source, first.target, first.blocked, first.branch)
+            if same == (t.option, t.source, t.target, t.blocked, t.branch) and t.blocked:
+                runs[-1] = (first, count + 1, t.time)
+                continue
+        runs.append((t, 1, t.time))
+    return runs
 
 
 def _coop_lines(state: RobotBehaviour) -> list[str]:

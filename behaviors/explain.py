@@ -235,24 +235,25 @@ def format_state(state: RobotBehaviour, recent: int = RECENT_TRANSITIONS) -> str
             f"{n}={_show(a)}" for n, a in zip(names.get(str(k), []), args, strict=False)
         )
         lines.append(f"  {inputs[k]}({shown}) = {_show(value)}")
-    for title, key, values in (
+    symbols: list[tuple[str, str, dict[int, Any]]] = [
         ("output symbols", "outputs", state.outputs),
         ("internal symbols", "internals", state.internals),
-    ):
+    ]
+    for title, key, known in symbols:
         if tables.get(key):
             lines += ["", title]
-            lines += [f"  {name} = {_show(values.get(i))}" for i, name in enumerate(tables[key])]
+            lines += [f"  {name} = {_show(known.get(i))}" for i, name in enumerate(tables[key])]
     lines += _coop_lines(state)
     lines += ["", "last transitions"]
-    shown = _runs(list(state.transitions))[-recent:] if recent else []
-    for t, count, last in shown:
+    runs = _runs(list(state.transitions))[-recent:] if recent else []
+    for t, count, last in runs:
         blocked = f" (wanted {t.blocked}, not allowed yet)" if t.blocked else ""
         again = f"-{last:.2f} s, {count} cycles" if count > 1 else " s"
         lines.append(
             f"  {t.time:8.2f}{again}  {t.option}: {t.source} -> {t.target}{blocked}  "
             f"{because(t.branch)}"
         )
-    if not shown:
+    if not runs:
         lines.append("  none yet")
     return "\n".join(lines)
 

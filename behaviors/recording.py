@@ -105,7 +105,7 @@ class BehaviourRecorder:
         self._times: list[int] = []
         self._time = 0.0  # of the previous cycle, s
         self._raw_params: list[Any] | None = None
-        self._raw_reads: list[tuple] | None = None
+        self._raw_reads: list[tuple[Any, ...]] | None = None
         self._read: list[int] = []
         self._inputs: dict[int, Any] = {}
         self._outputs: list[Any] = []
@@ -161,8 +161,8 @@ class BehaviourRecorder:
         if self._last.get(field, _MISSING) != value:
             out[field] = self._last[field] = value
 
-    def _tree_fields(self, trace: list[tuple], time: float, out: dict[str, Any]) -> None:
-        shape = []
+    def _tree_fields(self, trace: list[tuple[Any, ...]], time: float, out: dict[str, Any]) -> None:
+        shape: list[tuple[int, ...]] = []
         times: list[int] = []
         params: list[Any] = []
         fired: list[int] = []
@@ -236,7 +236,7 @@ class BehaviourRecorder:
         name, params = self._behaviors[~k]
         return {"depth": depth, "behavior": name, "params": params}
 
-    def _input_fields(self, reads: list[tuple], out: dict[str, Any]) -> None:
+    def _input_fields(self, reads: list[tuple[Any, ...]], out: dict[str, Any]) -> None:
         read: dict[int, Any] = {}
         for k, value in reads:
             if k not in read:
@@ -248,8 +248,9 @@ class BehaviourRecorder:
         enums = self._enum_inputs
         changed = {}
         for k, value in read.items():
-            if enums[k] is not None:
-                value = self.engine.host_value(enums[k], value)
+            enum = enums[k]
+            if enum is not None:
+                value = self.engine.host_value(enum, value)
             else:
                 value = plain_value(value)
             if known.get(k, _MISSING) != value or type(known[k]) is not type(value):

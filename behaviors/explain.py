@@ -71,47 +71,203 @@ class RobotBehaviour:
     def _apply(self, time: float, data: dict[str, Any]) -> None:
         if "behaviour" in data:
             tables = data["behaviour"]
-            if tables.get("format") != FORMAT or tables.get("version") != 1:
-                raise ValueError(f"behaviour tables of format {tables.get('format')!r}")
+            if not isinstance(tables, dict) or tables.get("format") != FORMAT:
+                raise ValueError("behaviour: not xabsl-behaviour tables")
+            if tables.get("version") != 1:
+                raise ValueError(f"behaviour: unsupported version {tables.get('version')!r}")
+            _check_tables(tables)
             self.tables = tables
         if not self.tables:
             raise ValueError("a cycle before the robot's behaviour tables")
+        tables = self.tables
+        inputs, branches = len(tables["inputs"]), len(tables["branches"])
         elapsed = round(1000 * (time - self.time)) if self.cycles else 0
         self.cycles += 1
         self.time = time
         tree = data["tree"]
         if isinstance(tree, dict):
-            self.trees[int(tree["id"])] = list(tree["nodes"])
+            nodes = tree["nodes"]
+            if not isinstance(nodes, list) or not all(_node_ok(n) for n in nodes):
+                raise ValueError("tree.nodes: not a list of option and behaviour nodes")
+            self.trees[_index(tree["id"], 1 << 31, "tree.id")] = nodes
             tree = tree["id"]
-        self.tree = self.trees[int(tree)]
-        self.times = list(data["times"]) if "times" in data else [t + elapsed for t in self.times]
-        self.params = list(data.get("params", self.params))
-        self.branches = list(data.get("branches", self.branches))
-        self.read = [int(k) for k in data.get("read", self.read)]
-        self.inputs.update({int(k): v for k, v in data.get("inputs", {}).items()})
-        self.calls = list(data.get("calls", self.calls))
-        self.outputs.update({int(k): v for k, v in data.get("outputs", {}).items()})
-        self.internals.update({int(k): v for k, v in data.get("internals", {}).items()})
+        self.tree = self.trees[_index(tree, 1 << 31, "tree")]
+        if "times" in data:
+            self.times = _indices(data["times"], 1 << 62, "times")
+        else:
+            self.times = [t + elapsed for t in self.times]
+        params = data.get("params", self.params)
+        if not isinstance(params, list) or not all(_value_ok(v) for v in params):
+            raise ValueError("params: not a list of values")
+        self.params = params
+        self.branches = _indices(data.get("branches", self.branches), branches, "branches")
+        self.read = _indices(data.get("read", self.read), inputs, "read")
+        self.inputs.update(_values(data.get("inputs", {}), inputs, "inputs"))
+        calls = data.get("calls", self.calls)
+        if not isinstance(calls, list) or not all(
+            isinstance(c, list)
+            and len(c) == 3
+            and isinstance(c[1], list)
+            and all(_value_ok(a) for a in c[1])
+            and _value_ok(c[2])
+            for c in calls
+        ):
+            raise ValueError("calls: not a list of [input, arguments, value]")
+        _indices([c[0] for c in calls], inputs, "calls")
+        self.calls = calls
+        self.outputs.update(_values(data.get("outputs", {}), len(tables["outputs"]), "outputs"))
+        internals = len(tables["internals"])
+        self.internals.update(_values(data.get("internals", {}), internals, "internals"))
         if "coop" in data:
-            self.coop = dict(data["coop"])
-        self.priority = data.get("priority")
-        self.priorities = dict(data.get("priorities", {}))
-        table = self.tables["branches"]
+            self.coop = _coop(data["coop"], len(tables["coop"]))
+        priority = data.get("priority")
+        if priority is not None and not _whole(priority):
+            raise ValueError("priority: not a whole number")
+        self.priority = priority
+        priorities = data.get("priorities", {})
+        if not isinstance(priorities, dict) or not all(_whole(v) for v in priorities.values()):
+            raise ValueError("priorities: not a mapping of teammates to whole numbers")
+        self.priorities = priorities
+        table = tables["branches"]
         for change in data.get("transitions", []):
+            names = [change["option"], change["from"], change["to"]]
+            blocked = change.get("blocked")
+            if not all(_name_ok(n) for n in names) or not (blocked is None or _name_ok(blocked)):
+                raise ValueError("transitions: option, from, to and blocked must be names")
             self.transitions.append(
                 Transition(
                     time,
-                    str(change["option"]),
-                    str(change["from"]),
-                    str(change["to"]),
-                    table[int(change["branch"])],
-                    change.get("blocked"),
+                    names[0],
+                    names[1],
+                    names[2],
+                    table[_index(change["branch"], branches, "transitions.branch")],
+                    blocked,
                 )
             )
 
     def states(self) -> set[tuple[str, str]]:
         """(option, state) of every option in the current tree."""
         return {(n["option"], n["state"]) for n in self.tree if "option" in n}
+
+
+# -- checks of untrusted records (names are printed: printable text only) ----------------------
+
+
+def _whole(value: Any) -> bool:
+    return isinstance(value, int) and not isinstance(value, bool)
+
+
+def _name_ok(value: Any) -> bool:
+    return isinstance(value, str) and value.isprintable() and len(value) <= 200
+
+
+def _value_ok(value: Any) -> bool:
+    if isinstance(value, str):
+        return _name_ok(value)
+    return value is None or isinstance(value, bool | int | float)
+
+
+def _index(value: Any, count: int, what: str) -> int:
+    if not _whole(value) or not 0 <= value < count:
+        raise ValueError(f"{what}: {value!r} is not an index below {count}")
+    return int(value)
+
+
+def _indices(values: Any, count: int, what: str) -> list[int]:
+    if not isinstance(values, list):
+        raise ValueError(f"{what}: not a list")
+    return [_index(v, count, what) for v in values]
+
+
+def _values(values: Any, count: int, what: str) -> dict[int, Any]:
+    if not isinstance(values, dict) or not all(_value_ok(v) for v in values.values()):
+        raise ValueError(f"{what}: not a mapping of indices to values")
+    return {_index(int(k), count, what): v for k, v in values.items()}
+
+
+def _node_ok(node: Any) -> bool:
+    if not isinstance(node, dict) or not _whole(node.get("depth")) or node["depth"] < 0:
+        return False
+    params = node.get("params")
+    if not isinstance(params, list) or not all(_name_ok(p) for p in params):
+        return False
+    if "option" in node:
+        return (
+            _name_ok(node["option"])
+            and _name_ok(node.get("state"))
+            and isinstance(node.get("target"), bool)
+        )
+    return _name_ok(node.get("behavior"))
+
+
+def _message_ok(message: Any, count: int) -> bool:
+    return (
+        isinstance(message, list)
+        and len(message) == 3
+        and all(
+            isinstance(m, list) and all(_whole(i) and 0 <= i < count for i in m) for m in message
+        )
+    )
+
+
+def _coop(coop: Any, count: int) -> dict[str, Any]:
+    if (
+        not isinstance(coop, dict)
+        or not _message_ok(coop.get("sent"), count)
+        or not isinstance(coop.get("received"), dict)
+        or not all(_message_ok(m, count) for m in coop["received"].values())
+        or not isinstance(coop.get("engine"), list)
+        or not all(
+            isinstance(c, list) and len(c) == 3 and all(_whole(n) for n in c)
+            for c in coop["engine"]
+        )
+    ):
+        raise ValueError("coop: not {sent, received, engine} of cooperative state indices")
+    return coop
+
+
+def _check_tables(tables: dict[str, Any]) -> None:
+    for key in ("inputs", "outputs", "internals"):
+        names = tables.get(key)
+        if not isinstance(names, list) or not all(_name_ok(n) for n in names):
+            raise ValueError(f"behaviour.{key}: not a list of names")
+    if not _name_ok(tables.get("team")) or not _name_ok(tables.get("agent")):
+        raise ValueError("behaviour.team and behaviour.agent must be names")
+    params = tables.get("input_params", {})
+    if not isinstance(params, dict) or not all(
+        isinstance(v, list) and all(_name_ok(n) for n in v) for v in params.values()
+    ):
+        raise ValueError("behaviour.input_params: not a mapping of inputs to parameter names")
+    coop = tables.get("coop")
+    if not isinstance(coop, list) or not all(
+        isinstance(c, dict)
+        and all(_name_ok(c.get(k)) for k in ("option", "state", "kind"))
+        and _whole(c.get("number"))
+        for c in coop
+    ):
+        raise ValueError("behaviour.coop: not a list of cooperative states")
+    branches = tables.get("branches")
+    if not isinstance(branches, list) or not all(_branch_ok(b) for b in branches):
+        raise ValueError("behaviour.branches: not a list of branches")
+
+
+def _branch_ok(branch: Any) -> bool:
+    return (
+        isinstance(branch, dict)
+        and all(_name_ok(branch.get(k)) for k in ("option", "state", "to"))
+        and (branch.get("file") is None or _name_ok(branch["file"]))
+        and _whole(branch.get("line"))
+        and isinstance(branch.get("path"), list)
+        and all(
+            isinstance(step, list)
+            and len(step) == 3
+            and isinstance(step[0], str)
+            and step[0].isprintable()
+            and isinstance(step[1], bool)
+            and _whole(step[2])
+            for step in branch["path"]
+        )
+    )
 
 
 def behaviour_records(path: str) -> Iterator[tuple[str, float, dict[str, Any], str]]:

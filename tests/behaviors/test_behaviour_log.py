@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import gzip
 import json
+import random
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -231,3 +232,42 @@ def test_tournament_log_dir_writes_one_log_per_match_with_behaviour(tmp_path, ca
     capsys.readouterr()
     assert main([*args, "--log-dir", str(tmp_path / "missing")]) == 2
     assert "--log-dir" in capsys.readouterr().err
+
+
+HOSTILE = [-1, 10**9, "x\x1b[31m", [], {}, None, True, 1.5, "", [[1, 2, 3]], {"0": "\x00"}]
+
+
+def mutate(data: Any, rng: random.Random) -> Any:
+    """``data`` with one value somewhere inside replaced by a hostile one."""
+    if isinstance(data, dict) and data and rng.random() < 0.8:
+        key = rng.choice(sorted(data))
+        return {**data, key: mutate(data[key], rng)}
+    if isinstance(data, list) and data and rng.random() < 0.8:
+        i = rng.randrange(len(data))
+        return [*data[:i], mutate(data[i], rng), *data[i + 1 :]]
+    return rng.choice(HOSTILE)
+
+
+def test_hostile_behaviour_records_give_one_line_never_a_traceback(played, tmp_path, capsys):
+    log, _ = played
+    lines = log.read_text().splitlines()[:400]
+    records = [i for i, line in enumerate(lines) if '"type":"record"' in line]
+    rng = random.Random(16)
+    statuses: list[int] = []
+    for trial in range(30):
+        changed = list(lines)
+        i = rng.choice(records[:40] if trial % 2 else records)  # the tables, or any cycle
+        record = json.loads(changed[i])
+        record["data"] = mutate(record["data"], rng)
+        changed[i] = json.dumps(record)
+        path = tmp_path / f"hostile{trial}.jsonl"
+        path.write_text("\n".join(changed) + "\n")
+        for args in (["--robot", record["robot"], "--time", "99"], ["--find", "play_soccer"]):
+            status = main(["explain", str(path), *args])
+            out, err = capsys.readouterr()
+            statuses.append(status)
+            assert status in (0, 2)
+            if status == 2:
+                assert err.startswith("error: ") and err.count("\n") == 1
+            assert "\x1b" not in out and "\x00" not in out
+    assert statuses.count(2) >= 10  # most mutants are caught, some are harmless

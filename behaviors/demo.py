@@ -18,14 +18,14 @@ VIDEO = Path("out") / "demo.mp4"
 
 def main() -> int:
     warnings.filterwarnings("ignore", category=RuntimeWarning)  # numpy noise from perception
+    VIDEO.parent.mkdir(parents=True, exist_ok=True)
     spec = MatchSpec(seed=1, duration=240.0, halves=2, radio_loss=0.1, video=str(VIDEO))
     print(
         "Demo: the XABSL team of behaviors/soccer against itself, 2 x 2 minutes, seed 1 "
         "(red kicks off and attacks towards +x first) ...",
         flush=True,
     )
-    report = run_match(spec, progress=lambda t: print(f"  {t:5.0f} s simulated", end="\r"))
-    print(" " * 30, end="\r")
+    report = run_match(spec, out=sys.stderr)
     print(format_report(report))
     print(f"\nvideo written to {VIDEO} (labels under the robots: the role each one plays)")
     return 0

@@ -1,6 +1,6 @@
 """World models: what one robot believes (GermanTeam 2008 ball, team ball, localisation)."""
 
-from world.ball import BallConfig, BallEstimate, BallModel
+from world.ball import BallEstimate, BallModel, BallModelConfig
 from world.frames import PoseUncertainty, to_field
 from world.localization import (
     ConstraintLocalizer,
@@ -12,13 +12,13 @@ from world.localization import (
 )
 from world.messages import BallMessage, TeammateMessage
 from world.odometry import odometry_delta
-from world.state import WorldModel, WorldModelConfig, WorldState
+from world.state import WorldModel, WorldModelConfig, WorldState, best_ball
 from world.team_ball import TeamBall, TeamBallConfig, TeamBallModel
 from world.teammates import Teammate, TeammateConfig, TeammateTracker
 from world.validate import clean_percepts
 
 __all__ = [
-    "BallConfig",
+    "BallModelConfig",
     "BallEstimate",
     "BallMessage",
     "BallModel",
@@ -41,5 +41,6 @@ __all__ = [
     "WorldState",
     "clean_percepts",
     "odometry_delta",
+    "best_ball",
     "to_field",
 ]

@@ -10,7 +10,7 @@ from dataclasses import dataclass, field
 from perception.percepts import BallPercept, Percepts
 from sim2d.controller import Pose2D
 from sim2d.field import FieldGeometry
-from world.ball import BallConfig, BallEstimate, BallModel
+from world.ball import BallEstimate, BallModel, BallModelConfig
 from world.frames import PoseUncertainty, field_point
 from world.localization.box import Box, PoseBox, half_widths
 from world.localization.mci import ConstraintLocalizer, MciConfig
@@ -39,10 +39,19 @@ class WorldState:
         return self.ball.valid
 
 
+def best_ball(own: BallEstimate, team: TeamBall | None) -> tuple[float, float] | None:
+    """A robot's best ball estimate (field x, y): the team ball when there is one (it fuses
+    the own percepts with the teammates'), else where the own model has the ball (the last
+    known place, once it is no longer valid), None before the ball was ever seen."""
+    if team is not None:
+        return team.position
+    return own.field_position if math.isfinite(own.seen_age) else None
+
+
 @dataclass(frozen=True)
 class WorldModelConfig:
     mci: MciConfig = field(default_factory=MciConfig)
-    ball: BallConfig = field(default_factory=BallConfig)
+    ball: BallModelConfig = field(default_factory=BallModelConfig)
     team_ball: TeamBallConfig = field(default_factory=TeamBallConfig)
     teammates: TeammateConfig = field(default_factory=TeammateConfig)
     share_own_ball: bool = True  # the own ball percepts join the team ball's measurements

@@ -162,3 +162,15 @@ def test_team_names_from_the_header_are_drawn(sim) -> None:
     named = Renderer(cfg, logged.robots, 60, {"red": "soccer", "blue": "chase"})
     assert (named.draw(logged.frames[-1])[:30] != plain[:30]).any()  # the band differs
     assert (named.draw(logged.frames[-1])[30:] == plain[30:]).all()  # the field does not
+
+
+def test_without_pyav_an_mp4_is_refused_before_the_match_with_the_extra_to_install(
+    tmp_path, capsys, monkeypatch
+) -> None:
+    import sys
+
+    monkeypatch.setitem(sys.modules, "av", None)  # as if PyAV were not installed
+    assert main(["--duration", "1", "--video", str(tmp_path / "m.mp4")]) == 2
+    captured = capsys.readouterr()
+    assert "pip install 'xabsl-soccer[video]'" in captured.err
+    assert "simulated" not in captured.out  # nothing was played

@@ -36,6 +36,7 @@ from sim2d.config import MatchConfig, RadioConfig, RulesConfig
 from sim2d.log import MatchLog, parse_log, read_log
 from sim2d.match import Match
 from sim2d.outputs import LOG_EXTENSIONS, VIDEO_EXTENSIONS, check_output
+from sim2d.render import check_video_path, render_log
 
 PROGRESS_EVERY = 1.0  # s of simulated time between progress updates
 
@@ -56,7 +57,7 @@ class MatchSpec:
     video: str | None = None
     log: str | None = None  # .jsonl or .jsonl.gz, streamed while the match is played
     behaviour_log: bool = True  # with a log: every robot's behaviour records in it
-    video_every: int = 3  # draw every n-th log frame (the log holds 10 frames per second)
+    video_every: int = 1  # draw every n-th log frame (the log holds 10 frames per second)
     rules: tuple[
         tuple[str, Any], ...
     ] = ()  # further RulesConfig settings, e.g. (("set_duration", 1.0),)
@@ -156,6 +157,7 @@ def run_match(spec: MatchSpec, out: TextIO | None = None) -> MatchReport:
         check_output(spec.log, "log", LOG_EXTENSIONS)
     if spec.video is not None:
         check_output(spec.video, "video", VIDEO_EXTENSIONS)
+        check_video_path(spec.video)  # and PyAV for MP4
     home, away = load_behavior(spec.home), load_behavior(spec.away)
     config = spec.config()
     red, blue = config.teams
@@ -168,7 +170,7 @@ def run_match(spec: MatchSpec, out: TextIO | None = None) -> MatchReport:
     record = spec.log is not None and spec.behaviour_log
     agents = build_agents(config, {red: home, blue: away}, spec.seed, options, record)
     log = MatchLog(spec.log) if spec.log is not None else MatchLog()  # checked before kick-off
-    match = Match(config, spec.seed, agents, log)
+    match = Match(config, spec.seed, agents, log, {red: home.name, blue: away.name})
     recorder = StatsRecorder(match, agents)
     wall0, cpu0 = time.perf_counter(), time.process_time()
     last_report = 0.0
@@ -194,8 +196,6 @@ def run_match(spec: MatchSpec, out: TextIO | None = None) -> MatchReport:
     profile["log"] = result.profile.get("log", 0.0)
     profile["camera"] = sum(a.camera_seconds for a in agents.values())  # part of perception
     if spec.video is not None:
-        from sim2d.render import render_log
-
         logged = read_log(spec.log) if spec.log else parse_log(log.text(), "<match>")
         render_log(logged, spec.video, None, spec.video_every)
     return MatchReport(

@@ -14,7 +14,7 @@ from sim2d.config import ConfigError, MatchConfig, RulesConfig
 from sim2d.log import LogError, LoggedMatch, MatchLog, log_lines, parse_log, read_log
 from sim2d.match import Match, rerun
 from sim2d.outputs import LOG_EXTENSIONS, VIDEO_EXTENSIONS, check_output
-from sim2d.render import RenderError, render_log
+from sim2d.render import RenderError, check_video_path, render_log
 from sim2d.scripted import chase_team, scripted_from_settings
 
 
@@ -81,6 +81,7 @@ def _play(ns: argparse.Namespace) -> int:
         check_output(ns.log, "--log", LOG_EXTENSIONS)
     if ns.video:
         check_output(ns.video, "--video", VIDEO_EXTENSIONS)
+        check_video_path(ns.video)  # and PyAV for MP4
     _scale(ns.scale)
     config = MatchConfig(rules=dataclasses.replace(RulesConfig(), **rules))
     controllers = chase_team(config)

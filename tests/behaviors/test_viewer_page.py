@@ -3,6 +3,9 @@ panels, follow a doc link, search. Headless chromium driven by Playwright."""
 
 from __future__ import annotations
 
+import os
+import signal
+import subprocess
 import sys
 import threading
 from collections.abc import Iterator
@@ -23,6 +26,7 @@ sys.path.insert(0, str(Path(__file__).parent))
 from viewer_logs import ROBOTS, browser_or_skip, handmade_log, logged_tree  # noqa: E402
 
 RED2 = ROBOTS.index("red2")
+ROOT = Path(__file__).resolve().parents[2]
 
 
 @pytest.fixture(scope="module")
@@ -315,3 +319,31 @@ def test_a_played_match_shows_each_robots_tree_at_a_logged_moment(
         assert page.locator("#team tbody tr").count() == 4
     finally:
         server.shutdown()
+
+
+def test_match_view_shows_the_match_as_it_is_played_until_ctrl_c(page: Any, tmp_path: Path) -> None:
+    log = tmp_path / "m.jsonl"
+    command = [sys.executable, "-m", "behaviors", "match", "--view", "--no-browser",
+               "--duration", "2", "--halves", "1", "--log", str(log)]  # fmt: skip
+    env = {**os.environ, "XABSL_SOCCER_CACHE": str(tmp_path / "cache")}
+    match = subprocess.Popen(
+        command, stdout=subprocess.PIPE, text=True, env=env, cwd=ROOT,
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),  # as in a terminal
+    )  # fmt: skip
+    try:
+        assert match.stdout is not None
+        first = match.stdout.readline()
+        assert first.startswith("watching the match at http://127.0.0.1:"), first
+        open_page(page, first.split()[4])
+        page.wait_for_function("document.getElementById('live').hidden", timeout=240_000)
+        assert page.locator("#score").inner_text() == (
+            f"red (soccer) {load(log)['end']['score']['red']} : "
+            f"{load(log)['end']['score']['blue']} (soccer) blue"
+        )
+        while "the match is over" not in match.stdout.readline():
+            pass
+        match.send_signal(signal.SIGINT)
+        assert match.wait(timeout=30) == 0
+    finally:
+        match.kill()
+        match.wait()

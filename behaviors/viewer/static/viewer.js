@@ -12,8 +12,8 @@ const TEAM_COLORS = { red: "#d7263d", blue: "#1b6fd8", yellow: "#e6b800", skyblu
 const PALETTE = ["#d7263d", "#1b6fd8", "#2a9d4b", "#f08c00", "#7b3fb5", "#00897b"];
 const STATE_COLORS = { INITIAL: "#b0bec5", READY: "#64b5f6", SET: "#ffd54f", PLAYING: "#66bb6a",
   FINISHED: "#455a64" };
-const ROLE_PALETTE = ["#e57373", "#64b5f6", "#81c784", "#ffb74d", "#ba68c8", "#4db6ac",
-  "#f06292", "#a1887f", "#90a4ae", "#dce775"];
+const ROLE_PALETTE = ["#e6194b", "#3cb44b", "#4363d8", "#f58231", "#911eb4", "#42d4f4",
+  "#f032e6", "#9a6324", "#808000", "#000075"];
 const MARK_STYLE = { goal: ["#c79100", 1.0], kick: ["#607d8b", 0.45], penalty: ["#c62828", 0.8],
   unpenalized: ["#2e7d32", 0.6], ball_out: ["#1565c0", 0.6], ball_stuck: ["#6d4c41", 0.6] };
 
@@ -481,11 +481,13 @@ function drawEstimates(ctx, tf, frame, poses) {
       ctx.beginPath();
       ctx.arc(bx, by, radius, 0, 2 * Math.PI);
       ctx.stroke();
-      ctx.fillStyle = color;
-      ctx.font = "10px system-ui, sans-serif";
-      ctx.textAlign = "left";
-      ctx.textBaseline = "bottom";
-      ctx.fillText(String(robot.number), bx + radius, by - radius / 2);
+      if (r === view.selected) {  // the others' rings go unnamed: no numbers piled up
+        ctx.fillStyle = color;
+        ctx.font = "bold 11px system-ui, sans-serif";
+        ctx.textAlign = "left";
+        ctx.textBaseline = "bottom";
+        ctx.fillText(String(robot.number), bx + radius, by - radius / 2);
+      }
     }
   });
 }

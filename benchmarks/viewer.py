@@ -90,7 +90,10 @@ def measure(
     write_standalone(page_file, chunks)
     server = ViewerHTTPServer(source, None)
     server.start()
-    served, opened, fps, draw = [], [], [], []
+    served: list[float] = []
+    opened: list[float] = []
+    fps: list[float] = []
+    draw: list[float] = []
     try:
         for _ in range(repeat):
             for url, into in ((server.url, served), (page_file.as_uri(), opened)):
@@ -145,7 +148,7 @@ def main(argv: list[str] | None = None) -> int:
         for behaviour, log in logs.items():
             print(f"playing seed {ns.seed} ({ns.duration:.0f} s), behaviour log {behaviour} ...",
                   file=sys.stderr, flush=True)  # fmt: skip
-            spec = MatchSpec(**base, log=str(log), behaviour_log=behaviour)  # type: ignore[arg-type]
+            spec = MatchSpec(**base, log=str(log), behaviour_log=behaviour)
             cpu[behaviour] = play(spec)
         times.write_text(json.dumps({"with": cpu[True], "without": cpu[False], "spec": base}))
     figures = {}

@@ -166,9 +166,8 @@ function addCycle(b, robot, record, data) {
   if (Array.isArray(data.read)) b.read.push([k, data.read]);
   for (const column of ["inputs", "outputs", "internals"]) {
     if (!isObject(data[column])) continue;
-    for (const [index, value] of Object.entries(data[column])) {
-      if (/^[0-9]+$/.test(index)) (b[column][index] ||= []).push([k, value]);
-    }
+    const changes = b[column];
+    for (const index in data[column]) (changes[index] ||= []).push([k, data[column][index]]);
   }
   if (Array.isArray(data.calls)) b.calls.push([k, data.calls]);
   if (isObject(data.coop)) {
@@ -176,11 +175,14 @@ function addCycle(b, robot, record, data) {
     setRole(robot, record.time, roleOf(b, data.coop));
   }
   // priorities: in the cycles where this robot or a teammate enters a cooperative state
-  const priorities = { own: data.priority, received: isObject(data.priorities) ? data.priorities : {} };
-  const key = JSON.stringify(priorities);
-  if (key !== b.priorityKey) {
-    b.priorityKey = key;
-    b.priorities.push([k, priorities]);
+  const entering = data.priority !== undefined || data.priorities !== undefined;
+  if (entering || b.priorityKey) {
+    const priorities = { own: data.priority, received: isObject(data.priorities) ? data.priorities : {} };
+    const key = entering ? JSON.stringify(priorities) : "";
+    if (key !== b.priorityKey) {
+      b.priorityKey = key;
+      b.priorities.push([k, priorities]);
+    }
   }
 }
 
@@ -254,7 +256,7 @@ const view = {
   time: 0, playing: false, speed: 1, selected: -1, dirty: true, lastFrame: null,
   showPose: [], showBall: [], labels: true, following: false,
   labelBoxes: [], robotsDrawn: [], draws: 0, drawMs: 0, results: [], resultIndex: -1,
-  timings: {},  // ms: parse (the page file's data), decode (all chunks so far)
+  timings: {},  // ms: parse (the page file's data), fetch (the served data), decode
   panelKey: "",
 };
 
@@ -1312,9 +1314,12 @@ function startViewer() {
 }
 
 async function fetchData(next) {
+  const t0 = performance.now();
   const response = await fetch(`data?from=${next}`, { cache: "no-store" });
   if (!response.ok) throw new Error(`the viewer server answered ${response.status}`);
-  return response.json();
+  const reply = await response.json();
+  view.timings.fetch = (view.timings.fetch || 0) + performance.now() - t0;
+  return reply;
 }
 
 // Take what the server has from chunk `next` on; while the match is played, ask again.

@@ -26,10 +26,10 @@ import json
 import os
 import zlib
 from collections.abc import Iterable, Iterator
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from behaviors.explain import RobotBehaviour
 from behaviors.viewer.docs import DocSite
 from sim2d.config import ConfigError, MatchConfig
 from sim2d.log import LogError, check_records, log_lines
@@ -39,6 +39,9 @@ GZIP_MAGIC = b"\x1f\x8b"
 _MARKED_EVENTS = ("state", "goal", "kick", "ball_out", "ball_stuck", "penalty", "unpenalized")
 
 Chunk = dict[str, Any]
+Name = tuple[str, str, str]  # "option", option, state or "behavior", name, ""
+BEHAVIOUR_FORMAT = "xabsl-behaviour"
+BEHAVIOUR_VERSIONS = (1,)
 
 
 def _number(value: Any) -> bool:
@@ -81,24 +84,109 @@ def _team_of(key: str, teams: list[str]) -> tuple[int, int]:
     return -1, 0
 
 
-def _names(data: dict[str, Any]) -> list[tuple[str, str, str]]:
-    """(kind, option or behaviour, state) of what a checked cycle record names, for links."""
-    names = []
-    tables = data.get("behaviour")
-    if isinstance(tables, dict):
-        for c in tables.get("coop", []):
-            names.append(("option", c["option"], c["state"]))
-        for b in tables.get("branches", []):
-            names += [("option", b["option"], b["state"]), ("option", b["option"], b["to"])]
-    tree = data.get("tree")
-    if isinstance(tree, dict):
-        for node in tree["nodes"]:
-            if "option" in node:
-                names.append(("option", node["option"], node["state"]))
-            else:
-                names.append(("behavior", node["behavior"], ""))
-    for t in data.get("transitions", []):
-        names += [("option", t["option"], t["from"]), ("option", t["option"], t["to"])]
+@dataclass
+class RobotIndex:
+    """What the page needs of one robot's behaviour records before it reads them: the trees
+    (for the search), when the tree changed, its cooperative state when it changed (for the
+    team panel and the roles). Checks each record as far as the page relies on it."""
+
+    tables: dict[str, Any] | None = None
+    tree: int | None = None
+    trees: set[int] = field(default_factory=set)
+    role: str | None = None
+    out: Chunk = field(default_factory=dict)
+
+    def take(self) -> Chunk:
+        chunk, self.out = self.out, {}
+        return chunk
+
+    def add(self, time: float, data: dict[str, Any], line: str, where: str) -> list[Name]:
+        """One cycle record; returns the names it brings (for the doc links)."""
+        names: list[Name] = []
+        if "behaviour" in data:
+            names += self._tables(data["behaviour"], where)
+        if self.tables is None:
+            raise LogError(f"{where}: a behaviour cycle before the robot's behaviour tables")
+        self.out.setdefault("records", []).append(line.strip())
+        tree = data.get("tree")
+        if isinstance(tree, dict):
+            new, nodes = tree.get("id"), tree.get("nodes")
+            if isinstance(new, int):
+                names += _nodes(nodes, where)
+                self.trees.add(new)
+                self.out.setdefault("trees", []).append([new, nodes])
+            tree = new
+        if not isinstance(tree, int) or tree not in self.trees:
+            raise LogError(f"{where}: cycle.tree names tree {tree!r}, which this robot has not had")
+        if tree != self.tree:
+            self.tree = tree
+            self.out.setdefault("shape", []).append([time, tree])
+        transitions = data.get("transitions", [])
+        if not isinstance(transitions, list):
+            raise LogError(f"{where}: cycle.transitions must be a list")
+        branches = len(self.tables["branches"])
+        for t in transitions:
+            if not (
+                isinstance(t, dict)
+                and all(isinstance(t.get(n), str) for n in ("option", "from", "to"))
+                and isinstance(t.get("branch"), int)
+                and 0 <= t["branch"] < branches
+            ):
+                raise LogError(f"{where}: a transition needs option, from, to and a branch")
+            names += [("option", t["option"], t["from"]), ("option", t["option"], t["to"])]
+        coop = data.get("coop")
+        if coop is not None:
+            if not isinstance(coop, dict):
+                raise LogError(f"{where}: cycle.coop must be an object")
+            self.out.setdefault("coop", []).append([time, coop])
+        return names
+
+    def _tables(self, tables: Any, where: str) -> list[Name]:
+        if not isinstance(tables, dict) or tables.get("format") != BEHAVIOUR_FORMAT:
+            raise LogError(f"{where}: behaviour tables that are not {BEHAVIOUR_FORMAT}")
+        if tables.get("version") not in BEHAVIOUR_VERSIONS:
+            raise LogError(f"{where}: {BEHAVIOUR_FORMAT} version {tables.get('version')!r}")
+        names: list[Name] = []
+        try:
+            for c in tables["coop"]:
+                names.append(("option", str(c["option"]), str(c["state"])))
+            for b in tables["branches"]:
+                names += [("option", str(b["option"]), str(b["state"]))]
+                names += [("option", str(b["option"]), str(b["to"]))]
+            if not all(isinstance(n, str) for n in (*tables["inputs"], *tables["outputs"])):
+                raise TypeError("symbol names")
+        except (KeyError, TypeError) as exc:
+            raise LogError(f"{where}: behaviour tables without their fields ({exc})") from None
+        self.tables = tables
+        self.out["tables"] = {k: tables.get(k) for k in ("team", "agent", "coop")}
+        return names
+
+    def role_of(self, coop: dict[str, Any]) -> str:
+        """The capacity states a message says the robot executes ("" when none)."""
+        assert self.tables is not None
+        sent = coop.get("sent")
+        executing = sent[0] if isinstance(sent, list) and sent else []
+        states = self.tables["coop"]
+        return "+".join(
+            str(states[i]["state"])
+            for i in executing
+            if isinstance(i, int) and 0 <= i < len(states)
+        )
+
+
+def _nodes(nodes: Any, where: str) -> list[Name]:
+    if not isinstance(nodes, list):
+        raise LogError(f"{where}: cycle.tree.nodes must be a list")
+    names: list[Name] = []
+    for node in nodes:
+        if not isinstance(node, dict) or not isinstance(node.get("depth"), int):
+            raise LogError(f"{where}: a tree node needs a depth")
+        if isinstance(node.get("option"), str) and isinstance(node.get("state"), str):
+            names.append(("option", node["option"], node["state"]))
+        elif isinstance(node.get("behavior"), str):
+            names.append(("behavior", node["behavior"], ""))
+        else:
+            raise LogError(f"{where}: a tree node is an option with a state or a basic behaviour")
     return names
 
 
@@ -129,13 +217,23 @@ class PageData:
         self.robots: list[str] = []
         self.teams: list[str] = []
         self.team_of: list[int] = []
-        self.behaviour: dict[int, RobotBehaviour] = {}
+        self.behaviour: dict[int, RobotIndex] = {}
+        self._roles: list[str | None] = []
         self.linked: set[tuple[int, str, str]] = set()
         self.out: Chunk = {}
 
     def take(self) -> Chunk:
         """Everything added since the last call (the first chunk holds ``match``)."""
         chunk, self.out = self.out, {}
+        behaviour = {}
+        for index, robot in self.behaviour.items():
+            part = robot.take()
+            if "records" in part:
+                part["records"] = ",".join(part["records"])  # parsed when the page needs them
+            if part:
+                behaviour[str(index)] = part
+        if behaviour:
+            chunk["behaviour"] = behaviour
         return chunk
 
     def add(self, number: int, record: dict[str, Any], line: str) -> None:
@@ -146,11 +244,11 @@ class PageData:
             self._header(record, where)
         elif kind == "frame":
             self.out.setdefault("frames", Raw()).append(line.strip())
+            self._overlay_roles(record)
         elif kind == "event":
             self._event(record)
         elif kind == "record":
-            if self._record(record, where):
-                self.out.setdefault("records", Raw()).append(line.strip())
+            self._record(record, line, where)
         elif kind == "end":
             self.out["end"] = {"time": record.get("time"), "score": record["score"]}
 
@@ -170,6 +268,7 @@ class PageData:
             team, number = _team_of(key, self.teams)
             robots.append({"key": key, "team": team, "number": number})
             self.team_of.append(team)
+        self._roles = [None] * len(self.robots)
         self.out["match"] = {
             "format": PAGE_FORMAT,
             "source": self.name,
@@ -194,23 +293,33 @@ class PageData:
         index = self.robots.index(robot) if robot in self.robots else -1
         self.out.setdefault("marks", []).append([time, kind, _event_text(record), index])
 
-    def _record(self, record: dict[str, Any], where: str) -> bool:
-        """Check a controller's record (by folding it into the robot's behaviour as ``explain``
-        does); true when it is a behaviour record, for the page."""
+    def _record(self, record: dict[str, Any], line: str, where: str) -> None:
         data = record["data"]
         if data.get("kind") != "cycle":
-            return False  # another controller's records
+            return  # another controller's records
         index = self.robots.index(record["robot"])
-        state = self.behaviour.setdefault(index, RobotBehaviour(record["robot"]))
-        state.apply(record["time"], data, where)
-        try:
-            names = _names(data)
-        except (KeyError, TypeError, AttributeError):
-            raise LogError(f"{where}: a behaviour record names a node without its fields") from None
-        self._links(self.team_of[index], names)
-        return True
+        robot = self.behaviour.setdefault(index, RobotIndex())
+        self._links(self.team_of[index], robot.add(record["time"], data, line, where))
+        if isinstance(data.get("coop"), dict):
+            self._role(index, record["time"], robot.role_of(data["coop"]))
 
-    def _links(self, team: int, names: Iterable[tuple[str, str, str]]) -> None:
+    def _overlay_roles(self, frame: dict[str, Any]) -> None:
+        """Without behaviour records, a robot's role is the text of its overlay."""
+        overlays = frame.get("overlays")
+        if not isinstance(overlays, dict):
+            return
+        for index, key in enumerate(self.robots):
+            overlay = overlays.get(key)
+            if index not in self.behaviour and isinstance(overlay, dict):
+                if isinstance(overlay.get("text"), str):
+                    self._role(index, frame["time"], overlay["text"])
+
+    def _role(self, index: int, time: float, role: str) -> None:
+        if self._roles[index] != role:
+            self._roles[index] = role
+            self.out.setdefault("roles", []).append([index, time, role])
+
+    def _links(self, team: int, names: Iterable[Name]) -> None:
         site = self.docs.get(self.teams[team]) if 0 <= team < len(self.teams) else None
         if site is None:
             return

@@ -20,6 +20,8 @@ from sim2d.log import LogError
 sys.path.insert(0, str(Path(__file__).parent))
 from viewer_logs import ROBOTS, handmade_log  # noqa: E402
 
+RED2 = str(ROBOTS.index("red2"))
+
 
 def test_a_log_becomes_the_match_its_frames_marks_and_behaviour_records(tmp_path: Path) -> None:
     lines = handmade_log(tmp_path / "m.jsonl")
@@ -29,21 +31,24 @@ def test_a_log_becomes_the_match_its_frames_marks_and_behaviour_records(tmp_path
     assert [r["team"] for r in match["robots"]] == [0] * 4 + [1] * 4
     assert match["field"]["length"] == 6.0 and len(match["field"]["beacons"]) == 2
     assert data["frames"] == [line.strip() for line in lines if '"type":"frame"' in line]
-    assert data["records"] == [line.strip() for line in lines if '"type":"record"' in line]
+    red2 = data["behaviour"][RED2]
+    records = [line.strip() for line in lines if '"type":"record",' in line]
+    assert red2["records"] == ",".join(records)
     assert [m[1:] for m in data["marks"]] == [["kick", "red2 kicks forward", 1]]
     assert data["end"]["score"] == {"red": 0, "blue": 0}
-    page = json.loads(to_json([data]))  # the lines spliced in as they are
-    assert (
-        page[0]["frames"][30]["time"] == 3.0
-        and page[0]["records"][0]["data"]["behaviour"]["team"] == "handmade"
-    )
+    assert red2["tables"]["team"] == "handmade" and [t[0] for t in red2["trees"]] == [0, 1]
+    assert red2["shape"] == [[0.0, 0], [1.0, 1]]  # when the tree changed
+    assert [c[0] for c in red2["coop"]] == [0.0, 1.0]
+    assert [1, 1.0, "execute_pass"] in data["roles"]
+    page = json.loads(to_json([data]))  # the frame lines spliced in as they are
+    assert page[0]["frames"][30]["time"] == 3.0
 
 
 def test_other_controllers_records_stay_out_of_the_page(tmp_path: Path) -> None:
     lines = handmade_log(tmp_path / "m.jsonl")
     other = '{"type":"record","tick":0,"time":0.0,"robot":"blue1","data":{"kind":"debug","x":1}}\n'
     (tmp_path / "o.jsonl").write_text("".join([lines[0], other, *lines[1:]]), encoding="utf-8")
-    assert load(tmp_path / "o.jsonl")["records"] == load(tmp_path / "m.jsonl")["records"]
+    assert load(tmp_path / "o.jsonl")["behaviour"] == load(tmp_path / "m.jsonl")["behaviour"]
 
 
 def test_a_log_still_being_written_is_read_line_by_line(tmp_path: Path) -> None:
@@ -66,7 +71,8 @@ def test_a_log_still_being_written_is_read_line_by_line(tmp_path: Path) -> None:
                 out.close()
         assert first["match"]["source"] == str(path)
         assert first["frames"] + second["frames"] == load(tmp_path / "whole.jsonl")["frames"]
-        assert first["records"] + second["records"] == load(tmp_path / "whole.jsonl")["records"]
+        records = [c["behaviour"][RED2]["records"] for c in (first, second)]
+        assert ",".join(records) == load(tmp_path / "whole.jsonl")["behaviour"][RED2]["records"]
         assert "end" in second and "match" not in second
 
 
@@ -136,7 +142,7 @@ def test_the_page_file_holds_everything_and_log_text_stays_text(tmp_path: Path) 
     assert len(re.findall(r"<script\b", page)) == 2  # the data and the viewer itself
     assert not re.search(r"""(src|href)\s*=\s*["']?(https?:)?//""", page)  # no CDN, no network
     data = json.loads(re.search(r'id="match-data">(.*?)</script>', page, re.S).group(1))  # type: ignore[union-attr]
-    assert data[0]["records"][0]["data"]["behaviour"]["coop"][0]["option"] == hostile
+    assert data[0]["behaviour"][RED2]["tables"]["coop"][0]["option"] == hostile
 
 
 def test_doc_links_point_at_existing_pages_of_the_teams_sites(tmp_path: Path) -> None:

@@ -21,10 +21,12 @@ const $ = (id) => document.getElementById(id);
 
 // -- data ----------------------------------------------------------------------------------
 
-// The match as the page holds it: `match`, `marks`, `links`, `end` and `error` as the loader
-// sent them; `frames` (columns), `behaviour` (per robot index) and `roles` decoded here.
-const model = { match: null, frames: null, marks: [], roles: [], behaviour: {}, links: [],
-  end: null, error: null };
+// The match as the page holds it: `match`, `marks`, `roles`, `links`, `end` and `error` as the
+// loader sent them; `frames` (columns) decoded here; per robot index, `index` (its tables, trees,
+// tree changes and cooperative states, and its records not read yet) and `behaviour` (its
+// records decoded, made when the robot is first selected).
+const model = { match: null, frames: null, marks: [], roles: [], index: {}, behaviour: {},
+  links: [], end: null, error: null };
 const derived = { roles: [], bands: [], links: new Map() };
 
 // Append a chunk to the model: lists grow, objects merge, other values are replaced.
@@ -67,16 +69,10 @@ function valueAt(changes, k) {
 
 // -- decoding the log's frames and behaviour records (docs/match_log.md) --------------------
 
-const decoder = { robotIndex: new Map(), played: 0, last: null, roles: [] };
+const decoder = { robotIndex: new Map(), played: 0, last: null };
 
 function point(value, size) {
   return Array.isArray(value) && value.length === size && value.every(Number.isFinite) ? value : null;
-}
-
-function setRole(robot, time, role) {
-  if (decoder.roles[robot] === role) return;
-  decoder.roles[robot] = role;
-  model.roles.push([robot, time, role]);
 }
 
 function estimatesOf(overlays, time) {
@@ -84,7 +80,6 @@ function estimatesOf(overlays, time) {
   return model.match.robots.map((robot, r) => {
     const overlay = Object.hasOwn(overlays, robot.key) ? overlays[robot.key] : null;
     if (!isObject(overlay)) return null;
-    if (!model.behaviour[String(r)] && typeof overlay.text === "string") setRole(r, time, overlay.text);
     return [point(overlay.pose, 3), point(overlay.ball, 2)];
   });
 }
@@ -125,7 +120,7 @@ function newBehaviour(tables) {
     trees: new Map(),
     cycles: { tick: [], time: [], cycle: [], tree: [], times: [], params: [], branches: [] },
     transitions: [], read: [], inputs: {}, outputs: {}, internals: {}, calls: [], coop: [],
-    priorities: [], priorityKey: "", treeSets: new Map(),
+    priorities: [], priorityKey: "",
   };
 }
 
@@ -134,11 +129,6 @@ function message(value) {
   const lists = Array.isArray(value) ? value : [];
   const list = (i) => (Array.isArray(lists[i]) ? lists[i] : []);
   return { executing: list(0), entering: list(1), inOption: list(2) };
-}
-
-function roleOf(b, coop) {
-  return message(coop.sent).executing
-    .map((i) => (b.tables.coop[i] ? b.tables.coop[i].state : "")).filter(Boolean).join("+");
 }
 
 // One cycle record (docs/match_log.md): its columns, and the lists of what changed, by cycle
@@ -170,10 +160,7 @@ function addCycle(b, robot, record, data) {
     for (const index in data[column]) (changes[index] ||= []).push([k, data[column][index]]);
   }
   if (Array.isArray(data.calls)) b.calls.push([k, data.calls]);
-  if (isObject(data.coop)) {
-    b.coop.push([k, data.coop]);
-    setRole(robot, record.time, roleOf(b, data.coop));
-  }
+  if (isObject(data.coop)) b.coop.push([k, data.coop]);
   // priorities: in the cycles where this robot or a teammate enters a cooperative state
   const entering = data.priority !== undefined || data.priorities !== undefined;
   if (entering || b.priorityKey) {
@@ -186,17 +173,33 @@ function addCycle(b, robot, record, data) {
   }
 }
 
-function takeRecords(records) {
-  for (const record of records) {
-    const robot = decoder.robotIndex.get(record.robot);
-    const data = record.data;
-    if (robot === undefined || !isObject(data)) continue;
-    // the robot's tables come with its first cycle record
-    if (isObject(data.behaviour) && !model.behaviour[String(robot)]) {
-      model.behaviour[String(robot)] = newBehaviour(data.behaviour);
+// A robot's records, read when the page first needs them (its panels).
+function behaviourOf(robot) {
+  const index = model.index[String(robot)];
+  if (!index) return null;
+  let b = model.behaviour[String(robot)];
+  for (const text of index.pending.splice(0)) {
+    for (const record of JSON.parse(`[${text}]`)) {
+      const data = record.data;
+      if (!isObject(data)) continue;
+      if (!b && isObject(data.behaviour)) b = model.behaviour[String(robot)] = newBehaviour(data.behaviour);
+      if (b && data.kind === "cycle") addCycle(b, robot, record, data);
     }
-    const b = model.behaviour[String(robot)];
-    if (data.kind === "cycle" && b) addCycle(b, robot, record, data);
+  }
+  return b || null;
+}
+
+// A chunk's part of each robot's behaviour: the index grows, the records wait to be read.
+function takeBehaviour(parts) {
+  for (const [key, part] of Object.entries(parts)) {
+    const index = (model.index[key] ||= { tables: null, trees: new Map(), treeSets: new Map(),
+      shape: [], coop: [], pending: [] });
+    if (isObject(part.tables) && !index.tables) index.tables = part.tables;
+    for (const [id, nodes] of part.trees || []) index.trees.set(id, Array.isArray(nodes) ? nodes : []);
+    for (const item of part.shape || []) index.shape.push(item);
+    for (const item of part.coop || []) index.coop.push(item);
+    if (part.records) index.pending.push(part.records);
+    if (model.behaviour[key]) behaviourOf(Number(key));
   }
 }
 
@@ -594,9 +597,9 @@ function drawScene() {
 // -- the scoreboard ------------------------------------------------------------------------
 
 function teamBehaviour(team) {
-  for (const [index, b] of Object.entries(model.behaviour)) {
-    const robot = model.match.robots[Number(index)];
-    if (robot && robot.team === team && b.tables && b.tables.team) return b.tables.team;
+  for (const [key, index] of Object.entries(model.index)) {
+    const robot = model.match.robots[Number(key)];
+    if (robot && robot.team === team && index.tables && index.tables.team) return String(index.tables.team);
   }
   return "";
 }
@@ -907,19 +910,25 @@ function renderSymbols(b, k) {
   $("outputs").tBodies[0].replaceChildren(...outputs);
 }
 
-function coopNames(b, indices, field = "state") {
+// Names of cooperative states (indices into a robot's table `states`).
+function coopNames(states, indices, field = "state") {
   if (!Array.isArray(indices)) return "";
-  const names = indices.map((i) => (b.tables.coop[i] ? b.tables.coop[i][field] : `#${i}`));
+  const names = indices.map((i) => (states[i] ? states[i][field] : `#${i}`));
   return [...new Set(names)].join(", ");
 }
 
-function coopAt(index, time) {
-  const b = model.behaviour[String(index)];
-  if (!b || !b.cycles) return null;
-  const k = lastAtOrBefore(b.cycles.time, time);
-  const change = k < 0 ? undefined : valueAt(b.coop, k);
+// A robot's cooperative state at `time` from its index, and (when its records were read) the
+// priorities of that cycle.
+function coopAt(robot, time) {
+  const index = model.index[String(robot)];
+  if (!index || !index.tables) return null;
+  const i = lastAtOrBefore(index.coop, time, (c) => c[0]);
+  if (i < 0) return null;
+  const b = model.behaviour[String(robot)];
+  const k = b ? lastAtOrBefore(b.cycles.time, time) : -1;
   const priorities = k < 0 ? undefined : valueAt(b.priorities, k);
-  return change ? { b, coop: change[1], priorities: priorities ? priorities[1] : null } : null;
+  const states = Array.isArray(index.tables.coop) ? index.tables.coop : [];
+  return { states, coop: index.coop[i][1], priorities: priorities ? priorities[1] : null };
 }
 
 function renderTeam() {
@@ -932,9 +941,9 @@ function renderTeam() {
     const sent = found ? message(found.coop.sent) : null;
     const tr = el("tr");
     tr.append(el("td", robot.key));
-    tr.append(el("td", sent ? coopNames(found.b, sent.executing) || "-" : "-"));
-    tr.append(el("td", sent ? coopNames(found.b, sent.entering) || "-" : "-"));
-    tr.append(el("td", sent ? coopNames(found.b, sent.inOption, "option") || "-" : "-"));
+    tr.append(el("td", sent ? coopNames(found.states, sent.executing) || "-" : "-"));
+    tr.append(el("td", sent ? coopNames(found.states, sent.entering) || "-" : "-"));
+    tr.append(el("td", sent ? coopNames(found.states, sent.inOption, "option") || "-" : "-"));
     rows.push(tr);
   });
   $("team").tBodies[0].replaceChildren(...rows);
@@ -948,8 +957,8 @@ function renderTeam() {
     for (const [number, value] of Object.entries(found.coop.received)) {
       const said = message(value);
       const parts = [`from ${teamName}${number}:`];
-      const executing = coopNames(found.b, said.executing);
-      const entering = coopNames(found.b, said.entering);
+      const executing = coopNames(found.states, said.executing);
+      const entering = coopNames(found.states, said.entering);
       parts.push(executing ? `executing ${executing}` : "executing nothing");
       if (entering) parts.push(`waits to enter ${entering}`);
       if (Object.hasOwn(priorities, number)) parts.push(`priority ${show(priorities[number])}`);
@@ -961,7 +970,7 @@ function renderTeam() {
   }
   if (found && Array.isArray(found.coop.engine)) {
     const counted = found.coop.engine.map((counts, i) => {
-      const state = found.b.tables.coop[i];
+      const state = found.states[i];
       if (!state || !Array.isArray(counts)) return null;
       const [executing, entering] = counts;
       return `${state.state}: ${show(executing)} executing, ${show(entering)} entering`;
@@ -974,7 +983,7 @@ function renderTeam() {
 
 function renderRobotPanel() {
   const r = view.selected;
-  const b = r >= 0 ? model.behaviour[String(r)] : null;
+  const b = r >= 0 ? behaviourOf(r) : null;
   const k = b && b.cycles ? lastAtOrBefore(b.cycles.time, view.time) : -1;
   const key = `${r}|${k}|${model.links.length}|${b && b.cycles ? b.cycles.time.length : 0}`;
   const teamKey = `${key}|${view.time.toFixed(1)}`;
@@ -1012,18 +1021,18 @@ function renderRobotPanel() {
 
 // What a tree holds, for the search: "o:option", "s:state" and "os:option.state", each with
 // the option.state it stands for.
-function treeNames(b, id) {
-  let names = b.treeSets.get(id);
+function treeNames(index, id) {
+  let names = index.treeSets.get(id);
   if (!names) {
     names = new Map();
-    for (const node of b.trees.get(id) || []) {
+    for (const node of index.trees.get(id) || []) {
       if (node.option === undefined) continue;
       const label = `${node.option}.${node.state}`;
       for (const key of [`o:${node.option}`, `s:${node.state}`, `os:${label}`]) {
         if (!names.has(key)) names.set(key, label);
       }
     }
-    b.treeSets.set(id, names);
+    index.treeSets.set(id, names);
   }
   return names;
 }
@@ -1049,13 +1058,11 @@ function search(query) {
   };
   for (const match of [exact, part]) {
     const hits = [];
-    for (const [index, b] of Object.entries(model.behaviour)) {
-      const c = b.cycles;
+    for (const [key, index] of Object.entries(model.index)) {
       let before = null;
-      for (let k = 0; k < c.tree.length; k++) {
-        if (k > 0 && c.tree[k] === c.tree[k - 1]) continue;
-        const now = match(treeNames(b, c.tree[k]));
-        if (now && !before) hits.push({ robot: Number(index), time: c.time[k], label: now });
+      for (const [time, tree] of index.shape) {  // the cycles where the tree changed
+        const now = match(treeNames(index, tree));
+        if (now && !before) hits.push({ robot: Number(key), time, label: now });
         before = now;
       }
     }
@@ -1270,11 +1277,10 @@ function takeChunks(chunks) {
     if (chunk.match && chunk.match.format !== PAGE_FORMAT) {
       throw new Error(`this page reads viewer data version ${PAGE_FORMAT}, not ${chunk.match.format}`);
     }
-    const { frames, records, ...rest } = chunk;
+    const { frames, behaviour, ...rest } = chunk;
     append(model, rest);
     if (!model.match) continue;
-    if (!decoder.robotIndex.size) model.match.robots.forEach((r, i) => decoder.robotIndex.set(r.key, i));
-    if (records) takeRecords(records);
+    if (behaviour) takeBehaviour(behaviour);
     if (frames) takeFrames(frames);
   }
   if (!model.match) return false;
@@ -1304,7 +1310,7 @@ function startViewer() {
   if (!model.frames || !model.frames.time.length) {
     showMessage(model.error ? `The log cannot be read: ${model.error}` : "The log holds no frames yet.");
   }
-  if (!Object.keys(model.behaviour).length) {
+  if (!Object.keys(model.index).length) {
     $("robot-cycle").textContent =
       "this log holds no behaviour records (play the match with the behaviour log on)";
   }

@@ -82,12 +82,11 @@ def measure(
     log: Path, folder: Path, repeat: int, browser: Any
 ) -> tuple[float, float, float, float, float]:
     t0 = time.perf_counter()
-    chunks = [load(log)]
-    source = MatchSource(chunks)
+    source = MatchSource(load(log))
     source.answer(0)
     prepare = time.perf_counter() - t0
     page_file = folder / f"{log.stem}.html"
-    write_standalone(page_file, chunks)
+    write_standalone(page_file, load(log))
     server = ViewerHTTPServer(source, None)
     server.start()
     served: list[float] = []

@@ -107,10 +107,12 @@ def open_viewer(
         first = follower.poll()
         if follower.error is not None:
             raise LogError(follower.error)
-        source = MatchSource([first] if first else [], follower)
+        source = MatchSource(follower=follower)
+        if first:
+            source.chunks.append(first)
     else:
         sites = _sites(docs, _teams(log), DOCS_URL)
-        source = MatchSource([load(log, sites)])
+        source = MatchSource(load(log, sites))
         source.answer(0)  # made before the browser asks
     server = ViewerHTTPServer(source, Path(docs) if docs else None, port)
     if browser:
@@ -127,7 +129,7 @@ def run(ns: argparse.Namespace) -> int:
                 raise ValueError("--html writes the log as it is: leave out --live")
             target = Path(ns.html)
             sites = _sites(ns.docs, _teams(ns.log), _file_url(ns.docs, target) if ns.docs else "")
-            write_standalone(target, [load(ns.log, sites)])
+            write_standalone(target, load(ns.log, sites))
             print(f"viewer page written to {target}", file=out)
             return 0
         viewer = open_viewer(

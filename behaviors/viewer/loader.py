@@ -6,8 +6,15 @@ name, seed, robots, teams, rates and the field to draw); every chunk holds what 
 since the previous one:
 
 - ``frames``: the log's frame records, as they are in the log;
-- ``records``: the log's ``record`` lines that hold behaviour records (``docs/match_log.md``,
-  format ``xabsl-behaviour``), as they are in the log; other controllers' records are left out;
+- ``behaviour``: per robot index (a string key), what the page needs before it reads that
+  robot's behaviour records (``docs/match_log.md``, format ``xabsl-behaviour``): ``tables``
+  (team, agent, cooperative states), ``trees`` (``[id, nodes]``), ``shape`` (``[time, tree
+  id]`` when its tree changed), ``coop`` (``[time, coop]`` when it changed) and ``records``
+  (how many the robot has so far). The records themselves, as they are in the log, come
+  apart (:meth:`PageData.records`), when the page first needs a robot's; other controllers'
+  records are left out;
+- ``roles``: ``[robot index, time, role]`` when a robot's role changes (the capacity states its
+  messages say it executes; without behaviour records, its overlay's text);
 - ``marks``: timeline marks ``[time, kind, text, robot index or -1]`` (game states, goals,
   kicks, balls out, penalties);
 - ``links``: ``[team index, "option" | "state" | "behavior", name, href]`` into the
@@ -93,12 +100,16 @@ class RobotIndex:
     tables: dict[str, Any] | None = None
     tree: int | None = None
     trees: set[int] = field(default_factory=set)
-    role: str | None = None
+    lines: list[str] = field(default_factory=list)  # the record lines, for :meth:`records`
     out: Chunk = field(default_factory=dict)
 
     def take(self) -> Chunk:
         chunk, self.out = self.out, {}
         return chunk
+
+    def records(self, first: int = 0) -> Raw:
+        """The record lines from the ``first`` on, as they are in the log."""
+        return Raw(self.lines[max(0, first) :])
 
     def add(self, time: float, data: dict[str, Any], line: str, where: str) -> list[Name]:
         """One cycle record; returns the names it brings (for the doc links)."""
@@ -107,7 +118,8 @@ class RobotIndex:
             names += self._tables(data["behaviour"], where)
         if self.tables is None:
             raise LogError(f"{where}: a behaviour cycle before the robot's behaviour tables")
-        self.out.setdefault("records", []).append(line.strip())
+        self.lines.append(line.strip())
+        self.out["records"] = len(self.lines)
         tree = data.get("tree")
         if isinstance(tree, dict):
             new, nodes = tree.get("id"), tree.get("nodes")
@@ -222,14 +234,17 @@ class PageData:
         self.linked: set[tuple[int, str, str]] = set()
         self.out: Chunk = {}
 
+    def records(self, robot: int, first: int = 0) -> Raw:
+        """A robot's behaviour record lines from the ``first`` on (none when it has none)."""
+        index = self.behaviour.get(robot)
+        return index.records(first) if index is not None else Raw()
+
     def take(self) -> Chunk:
         """Everything added since the last call (the first chunk holds ``match``)."""
         chunk, self.out = self.out, {}
         behaviour = {}
         for index, robot in self.behaviour.items():
             part = robot.take()
-            if "records" in part:
-                part["records"] = ",".join(part["records"])  # parsed when the page needs them
             if part:
                 behaviour[str(index)] = part
         if behaviour:
@@ -360,13 +375,13 @@ def _event_text(record: dict[str, Any]) -> str:
     return kind.replace("_", " ")
 
 
-def load(path: str | os.PathLike[str], docs: dict[str, DocSite] | None = None) -> Chunk:
-    """The page data of a whole log as one chunk; raises :class:`LogError` naming the file and
-    line of the first damaged record."""
+def load(path: str | os.PathLike[str], docs: dict[str, DocSite] | None = None) -> PageData:
+    """A whole log read into page data (``take()`` it as one chunk); raises
+    :class:`LogError` naming the file and line of the first damaged record."""
     data = PageData(str(path), docs)
     for number, record, line in _with_lines(log_lines(path), str(path)):
         data.add(number, record, line)
-    return data.take()
+    return data
 
 
 def _with_lines(

@@ -12,7 +12,7 @@ import os
 from pathlib import Path
 from typing import Any
 
-from behaviors.viewer.loader import to_json
+from behaviors.viewer.loader import PageData, to_json
 
 STATIC = Path(__file__).parent / "static"
 SCRIPT, STYLE, SKELETON = "viewer.js", "viewer.css", "viewer.html"
@@ -45,23 +45,27 @@ def json_for_script(value: Any) -> str:
     return text.replace("<", "\\u003c").replace(">", "\\u003e").replace("&", "\\u0026")
 
 
-def standalone_page(chunks: list[dict[str, Any]]) -> str:
-    """One file holding the viewer and the match: it works offline, from any folder."""
+def standalone_page(data: PageData) -> str:
+    """One file holding the viewer and the match: it works offline, from any folder. Each
+    robot's behaviour records are an element of their own, read when the page needs them."""
     script, style = _static(SCRIPT), _static(STYLE)
     for name, text, closing in ((SCRIPT, script, "</script"), (STYLE, style, "</style")):
         if closing in text.lower():  # the project's own files; never true for a released one
             raise ValueError(f"{STATIC / name} contains {closing}, which would end its element")
+    chunk = data.take()
+    parts = [f'<script type="application/json" id="match-data">{json_for_script([chunk])}</script>']
+    for robot in sorted(int(r) for r in chunk.get("behaviour", {})):
+        records = json_for_script(data.records(robot))
+        parts.append(f'<script type="application/json" id="records-{robot}">{records}</script>')
     return _fill(
-        f"<style>\n{style}</style>",
-        f'<script type="application/json" id="match-data">{json_for_script(chunks)}</script>',
-        f'<script type="module">\n{script}</script>',
+        f"<style>\n{style}</style>", "\n".join(parts), f'<script type="module">\n{script}</script>'
     )
 
 
-def write_standalone(path: str | os.PathLike[str], chunks: list[dict[str, Any]]) -> None:
+def write_standalone(path: str | os.PathLike[str], data: PageData) -> None:
     """Write :func:`standalone_page` to ``path`` whole or not at all (a temporary file renamed)."""
     target = Path(path)
-    text = standalone_page(chunks)
+    text = standalone_page(data)
     partial = target.with_name(f".{target.name}.part")
     try:
         partial.write_text(text, encoding="utf-8")

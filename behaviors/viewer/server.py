@@ -7,7 +7,8 @@ the page uses.
 
 Routes: ``/`` the page, ``/static/<file>`` its script and style, ``/data?from=N`` the data
 chunks from the N-th on (``{"chunks": [...], "next": M, "live": bool}``; following a log, each
-request first reads what the log added), ``/docs/...`` the files of the docs folder.
+request first reads what the log added), ``/records?robot=R&from=N`` robot R's behaviour
+records from the N-th on (a JSON list), ``/docs/...`` the files of the docs folder.
 """
 
 from __future__ import annotations
@@ -20,7 +21,7 @@ from pathlib import Path
 from typing import Any
 from urllib.parse import parse_qs, unquote, urlsplit
 
-from behaviors.viewer.loader import Chunk, LogFollower
+from behaviors.viewer.loader import Chunk, LogFollower, PageData
 from behaviors.viewer.page import SCRIPT, STATIC, STYLE, json_for_script, served_page
 
 HOST = "127.0.0.1"
@@ -29,11 +30,13 @@ _PAGE_POLICY = "default-src 'self'; img-src 'self' data:; object-src 'none'; bas
 
 
 class MatchSource:
-    """The chunks of one match: loaded whole, or read from a log as it grows."""
+    """The chunks of one match: loaded whole (``MatchSource(load(log))``), or read from a log
+    as it grows (``MatchSource(follower=LogFollower(log))``)."""
 
-    def __init__(self, chunks: list[Chunk] | None = None, follower: LogFollower | None = None):
-        self.chunks: list[Chunk] = list(chunks or [])
+    def __init__(self, data: PageData | None = None, follower: LogFollower | None = None):
         self.follower = follower
+        self.data = follower.data if follower is not None else data
+        self.chunks: list[Chunk] = [data.take()] if data is not None and follower is None else []
         self._lock = threading.Lock()
         self._answers: dict[int, bytes] = {}  # a whole log's answers, made once
 
@@ -60,6 +63,12 @@ class MatchSource:
             self._answers[first] = answer
         return answer
 
+    def records(self, robot: int, first: int) -> bytes:
+        """A robot's behaviour records from the ``first`` on, as JSON bytes."""
+        with self._lock:
+            lines = self.data.records(robot, first) if self.data is not None else []
+        return json_for_script(lines).encode()
+
 
 class _Handler(BaseHTTPRequestHandler):
     server: ViewerHTTPServer
@@ -78,6 +87,13 @@ class _Handler(BaseHTTPRequestHandler):
             self._send((STATIC / name).read_bytes(), f"{kind}; charset=utf-8")
         elif path == "/data":
             self._data(parse_qs(url.query).get("from", ["0"])[0])
+        elif path == "/records":
+            query = parse_qs(url.query)
+            robot, first = query.get("robot", [""])[0], query.get("from", ["0"])[0]
+            if not (robot.isdigit() and first.isdigit()):
+                self.send_error(HTTPStatus.BAD_REQUEST, "robot and from must be whole numbers")
+                return
+            self._send(self.server.source.records(int(robot), int(first)), "application/json")
         elif path.startswith(f"/{DOCS_URL}") and self.server.docs is not None:
             self._doc(path[len(DOCS_URL) + 1 :])
         else:

@@ -25,7 +25,8 @@ RED2 = str(ROBOTS.index("red2"))
 
 def test_a_log_becomes_the_match_its_frames_marks_and_behaviour_records(tmp_path: Path) -> None:
     lines = handmade_log(tmp_path / "m.jsonl")
-    data = load(tmp_path / "m.jsonl")
+    loaded = load(tmp_path / "m.jsonl")
+    data = loaded.take()
     match = data["match"]
     assert [r["key"] for r in match["robots"]] == ROBOTS
     assert [r["team"] for r in match["robots"]] == [0] * 4 + [1] * 4
@@ -33,7 +34,7 @@ def test_a_log_becomes_the_match_its_frames_marks_and_behaviour_records(tmp_path
     assert data["frames"] == [line.strip() for line in lines if '"type":"frame"' in line]
     red2 = data["behaviour"][RED2]
     records = [line.strip() for line in lines if '"type":"record",' in line]
-    assert red2["records"] == ",".join(records)
+    assert red2["records"] == len(records) and loaded.records(1) == records
     assert [m[1:] for m in data["marks"]] == [["kick", "red2 kicks forward", 1]]
     assert data["end"]["score"] == {"red": 0, "blue": 0}
     assert red2["tables"]["team"] == "handmade" and [t[0] for t in red2["trees"]] == [0, 1]
@@ -48,7 +49,11 @@ def test_other_controllers_records_stay_out_of_the_page(tmp_path: Path) -> None:
     lines = handmade_log(tmp_path / "m.jsonl")
     other = '{"type":"record","tick":0,"time":0.0,"robot":"blue1","data":{"kind":"debug","x":1}}\n'
     (tmp_path / "o.jsonl").write_text("".join([lines[0], other, *lines[1:]]), encoding="utf-8")
-    assert load(tmp_path / "o.jsonl")["behaviour"] == load(tmp_path / "m.jsonl")["behaviour"]
+    assert (
+        load(tmp_path / "o.jsonl").take()["behaviour"]
+        == load(tmp_path / "m.jsonl").take()["behaviour"]
+    )
+    assert load(tmp_path / "o.jsonl").records(ROBOTS.index("blue1")) == []
 
 
 def test_a_log_still_being_written_is_read_line_by_line(tmp_path: Path) -> None:
@@ -70,9 +75,10 @@ def test_a_log_still_being_written_is_read_line_by_line(tmp_path: Path) -> None:
             if out is not raw:
                 out.close()
         assert first["match"]["source"] == str(path)
-        assert first["frames"] + second["frames"] == load(tmp_path / "whole.jsonl")["frames"]
-        records = [c["behaviour"][RED2]["records"] for c in (first, second)]
-        assert ",".join(records) == load(tmp_path / "whole.jsonl")["behaviour"][RED2]["records"]
+        whole = load(tmp_path / "whole.jsonl")
+        assert first["frames"] + second["frames"] == whole.take()["frames"]
+        assert second["behaviour"][RED2]["records"] == len(whole.records(1))
+        assert follower.data.records(1) == whole.records(1)
         assert "end" in second and "match" not in second
 
 
@@ -139,10 +145,12 @@ def test_the_page_file_holds_everything_and_log_text_stays_text(tmp_path: Path) 
     assert main(["view", str(tmp_path / "m.jsonl"), "--html", str(out)]) == 0
     page = out.read_text(encoding="utf-8")
     assert "<script>window.pwned" not in page and "<img src=x" not in page
-    assert len(re.findall(r"<script\b", page)) == 2  # the data and the viewer itself
+    assert len(re.findall(r"<script\b", page)) == 3  # the match, red2's records, the viewer
     assert not re.search(r"""(src|href)\s*=\s*["']?(https?:)?//""", page)  # no CDN, no network
     data = json.loads(re.search(r'id="match-data">(.*?)</script>', page, re.S).group(1))  # type: ignore[union-attr]
     assert data[0]["behaviour"][RED2]["tables"]["coop"][0]["option"] == hostile
+    records = re.search(r'id="records-1">(.*?)</script>', page, re.S).group(1)  # type: ignore[union-attr]
+    assert json.loads(records)[0]["data"]["behaviour"]["coop"][0]["option"] == hostile
 
 
 def test_doc_links_point_at_existing_pages_of_the_teams_sites(tmp_path: Path) -> None:
@@ -150,7 +158,8 @@ def test_doc_links_point_at_existing_pages_of_the_teams_sites(tmp_path: Path) ->
     handmade_log(tmp_path / "m.jsonl")
     sites = find_sites(tmp_path / "docs", ["red", "blue"], "docs/")
     links = {
-        (kind, name): href for _, kind, name, href in load(tmp_path / "m.jsonl", sites)["links"]
+        (kind, name): href
+        for _, kind, name, href in load(tmp_path / "m.jsonl", sites).take()["links"]
     }
     assert links[("option", "pass_play")] == "docs/red/option-pass_play.html"
     assert (
@@ -160,5 +169,5 @@ def test_doc_links_point_at_existing_pages_of_the_teams_sites(tmp_path: Path) ->
     assert ("behavior", "walk_to") in links
     for href in links.values():
         assert (tmp_path / href.split("#")[0]).is_file()
-    page = standalone_page([load(tmp_path / "m.jsonl", sites)])
+    page = standalone_page(load(tmp_path / "m.jsonl", sites))
     assert "option-pass_play.html" in page

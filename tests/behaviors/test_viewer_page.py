@@ -85,7 +85,7 @@ def tree_of(page: Any) -> list[tuple[str, str]]:
 def test_play_scrub_and_click_a_robot_to_read_its_tree(page: Any, tmp_path: Path) -> None:
     handmade_log(tmp_path / "m.jsonl")
     data = load(tmp_path / "m.jsonl")
-    server = serve(MatchSource([data]))
+    server = serve(MatchSource(data))
     try:
         open_page(page, server.url)
         page.get_by_role("button", name="Play").click()
@@ -130,7 +130,7 @@ def test_play_scrub_and_click_a_robot_to_read_its_tree(page: Any, tmp_path: Path
 
 def test_search_jumps_to_when_a_robot_entered_a_state(page: Any, tmp_path: Path) -> None:
     handmade_log(tmp_path / "m.jsonl")
-    server = serve(MatchSource([load(tmp_path / "m.jsonl")]))
+    server = serve(MatchSource(load(tmp_path / "m.jsonl")))
     try:
         open_page(page, server.url)
         page.locator("#search").fill("execute_pass")
@@ -149,7 +149,7 @@ def test_search_jumps_to_when_a_robot_entered_a_state(page: Any, tmp_path: Path)
 def test_option_and_state_links_open_their_doc_pages(page: Any, tmp_path: Path, docs: Path) -> None:
     handmade_log(tmp_path / "m.jsonl")
     sites = find_sites(docs, ["red", "blue"], DOCS_URL)
-    server = serve(MatchSource([load(tmp_path / "m.jsonl", sites)]), docs)
+    server = serve(MatchSource(load(tmp_path / "m.jsonl", sites)), docs)
     try:
         open_page(page, server.url)
         page.keyboard.press("2")
@@ -174,7 +174,7 @@ def test_names_from_the_log_are_shown_as_text_never_run(page: Any, tmp_path: Pat
     hostile = "<script>window.pwned=1</script><img src=x onerror='window.pwned=2'>"
     handmade_log(tmp_path / "m.jsonl", option=hostile)
     out = tmp_path / "page.html"
-    write_standalone(out, [load(tmp_path / "m.jsonl")])
+    write_standalone(out, load(tmp_path / "m.jsonl"))
     open_page(page, out.as_uri())
     page.keyboard.press("2")
     page.locator("#search").fill(hostile)
@@ -188,7 +188,7 @@ def test_names_from_the_log_are_shown_as_text_never_run(page: Any, tmp_path: Pat
 def test_the_page_file_works_offline(page: Any, tmp_path: Path) -> None:
     handmade_log(tmp_path / "m.jsonl")
     out = tmp_path / "page.html"
-    write_standalone(out, [load(tmp_path / "m.jsonl")])
+    write_standalone(out, load(tmp_path / "m.jsonl"))
     requests: list[str] = []
     page.on("request", lambda request: requests.append(request.url))
     open_page(page, out.as_uri())
@@ -200,7 +200,7 @@ def test_the_page_file_works_offline(page: Any, tmp_path: Path) -> None:
 def test_labels_of_robots_in_a_crowd_never_overlap(page: Any, tmp_path: Path) -> None:
     handmade_log(tmp_path / "m.jsonl", spread=0.12)  # eight robots within a metre
     out = tmp_path / "page.html"
-    write_standalone(out, [load(tmp_path / "m.jsonl")])
+    write_standalone(out, load(tmp_path / "m.jsonl"))
     for width in (1400, 900):
         page.set_viewport_size({"width": width, "height": 800})
         open_page(page, out.as_uri())
@@ -221,7 +221,7 @@ def test_a_damaged_log_is_a_clear_message_in_the_page(page: Any, tmp_path: Path)
     path = tmp_path / "live.jsonl"
     path.write_text("".join(lines[:30]) + '{"type": "frame"}\n', encoding="utf-8")
     follower = LogFollower(path)
-    server = serve(MatchSource([], follower))
+    server = serve(MatchSource(follower=follower))
     try:
         page.goto(server.url)
         message = page.locator("#message")
@@ -236,7 +236,7 @@ def test_the_live_view_follows_a_growing_log(page: Any, tmp_path: Path) -> None:
     path = tmp_path / "live.jsonl"
     half = len(lines) // 2
     path.write_text("".join(lines[:half]), encoding="utf-8")
-    server = serve(MatchSource([], LogFollower(path)))
+    server = serve(MatchSource(follower=LogFollower(path)))
     try:
         open_page(page, server.url)
         assert page.locator("#live").is_visible()
@@ -273,14 +273,14 @@ def test_the_live_view_follows_a_match_while_it_is_played(
     page: Any, match_being_played: tuple[Path, Any]
 ) -> None:
     log, thread = match_being_played
-    server = serve(MatchSource([], LogFollower(log, wait=True)))
+    server = serve(MatchSource(follower=LogFollower(log, wait=True)))
     try:
         open_page(page, server.url)
         assert page.locator("#live").is_visible()
         page.keyboard.press("3")
         thread.join()
         page.wait_for_function("document.getElementById('live').hidden", timeout=60_000)
-        end = load(log)["end"]["time"]
+        end = load(log).take()["end"]["time"]
         page.wait_for_function(f"Math.abs(viewer.time - {end}) < 0.2")
         assert tree_of(page) == logged_tree(log, "red3", end)
         score = page.locator("#score").inner_text()
@@ -303,7 +303,7 @@ def test_a_played_match_shows_each_robots_tree_at_a_logged_moment(
         if r["type"] == "record" and r["robot"] == "red3" and playing[0] <= r["time"] <= playing[-1]
     ]
     time, tick = cycles[len(cycles) // 2]
-    server = serve(MatchSource([load(log)]))
+    server = serve(MatchSource(load(log)))
     try:
         open_page(page, server.url)
         page.get_by_role("button", name="Play").click()
@@ -337,8 +337,8 @@ def test_match_view_shows_the_match_as_it_is_played_until_ctrl_c(page: Any, tmp_
         open_page(page, first.split()[4])
         page.wait_for_function("document.getElementById('live').hidden", timeout=240_000)
         assert page.locator("#score").inner_text() == (
-            f"red (soccer) {load(log)['end']['score']['red']} : "
-            f"{load(log)['end']['score']['blue']} (soccer) blue"
+            f"red (soccer) {load(log).take()['end']['score']['red']} : "
+            f"{load(log).take()['end']['score']['blue']} (soccer) blue"
         )
         while "the match is over" not in match.stdout.readline():
             pass

@@ -173,33 +173,57 @@ function addCycle(b, robot, record, data) {
   }
 }
 
-// A robot's records, read when the page first needs them (its panels).
-function behaviourOf(robot) {
-  const index = model.index[String(robot)];
-  if (!index) return null;
+// A robot's behaviour records are read when the page first needs them (its panels): from the
+// page file's element for that robot, or from the server (and again as a live log grows).
+function decodeRecords(robot, records) {
   let b = model.behaviour[String(robot)];
-  for (const text of index.pending.splice(0)) {
-    for (const record of JSON.parse(`[${text}]`)) {
-      const data = record.data;
-      if (!isObject(data)) continue;
-      if (!b && isObject(data.behaviour)) b = model.behaviour[String(robot)] = newBehaviour(data.behaviour);
-      if (b && data.kind === "cycle") addCycle(b, robot, record, data);
-    }
+  for (const record of records) {
+    const data = record.data;
+    if (!isObject(data)) continue;
+    if (!b && isObject(data.behaviour)) b = model.behaviour[String(robot)] = newBehaviour(data.behaviour);
+    if (b && data.kind === "cycle") addCycle(b, robot, record, data);
   }
-  return b || null;
+  const index = model.index[String(robot)];
+  index.loaded += records.length;
+  view.dirty = true;
 }
 
-// A chunk's part of each robot's behaviour: the index grows, the records wait to be read.
+function loadRecords(robot) {
+  const index = model.index[String(robot)];
+  if (!index || index.loading || index.loaded >= index.available) return;
+  const element = document.getElementById(`records-${robot}`);
+  if (element) {
+    decodeRecords(robot, JSON.parse(element.textContent));
+    element.remove();
+    return;
+  }
+  index.loading = true;
+  fetch(`records?robot=${robot}&from=${index.loaded}`, { cache: "no-store" })
+    .then((response) => {
+      if (!response.ok) throw new Error(`the viewer server answered ${response.status}`);
+      return response.json();
+    })
+    .then((records) => decodeRecords(robot, records))
+    .catch((error) => showMessage(`Cannot read ${robotName(robot)}'s records: ${error.message}`))
+    .finally(() => { index.loading = false; });
+}
+
+function behaviourOf(robot) {
+  loadRecords(robot);
+  return model.behaviour[String(robot)] || null;
+}
+
+// A chunk's part of each robot's behaviour: its index grows; records read are brought up to date.
 function takeBehaviour(parts) {
   for (const [key, part] of Object.entries(parts)) {
     const index = (model.index[key] ||= { tables: null, trees: new Map(), treeSets: new Map(),
-      shape: [], coop: [], pending: [] });
+      shape: [], coop: [], available: 0, loaded: 0, loading: false });
     if (isObject(part.tables) && !index.tables) index.tables = part.tables;
     for (const [id, nodes] of part.trees || []) index.trees.set(id, Array.isArray(nodes) ? nodes : []);
     for (const item of part.shape || []) index.shape.push(item);
     for (const item of part.coop || []) index.coop.push(item);
-    if (part.records) index.pending.push(part.records);
-    if (model.behaviour[key]) behaviourOf(Number(key));
+    if (Number.isInteger(part.records)) index.available = Math.max(index.available, part.records);
+    if (model.behaviour[key]) loadRecords(Number(key));
   }
 }
 
@@ -1002,7 +1026,9 @@ function renderRobotPanel() {
     title.append(el("small", ` ${b.tables.team} · agent ${b.tables.agent}`));
   }
   if (!b || !b.cycles || k < 0) {
+    const index = model.index[String(r)];
     $("robot-cycle").textContent = b ? "no cognition cycle yet at this time"
+      : index ? `reading ${robot.key}'s behaviour records...`
       : "this log holds no behaviour records for this robot (play with the behaviour log on)";
     $("tree").replaceChildren();
     $("transitions").replaceChildren();

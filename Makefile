@@ -7,10 +7,10 @@ PY := $(VENV)/bin/python
 
 .PHONY: demo test lint format clean
 
-$(STAMP): pyproject.toml setup.py perception/percept_glue.c  # (the C module is built at install)
+$(STAMP): pyproject.toml setup.py perception/geometric/percept_glue.c  # (the C module is built at install)
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install -q --upgrade pip
-	$(PY) -m pip install -q -e '.[dev]'
+	$(PY) -m pip install -q -e '.[dev,lsp]'
 	touch $(STAMP)
 
 demo: $(STAMP)
@@ -28,4 +28,4 @@ format: $(STAMP)
 	$(VENV)/bin/ruff check --fix .
 
 clean:
-	rm -rf $(VENV) build *.egg-info out perception/_percept_glue.*.so
+	rm -rf $(VENV) build *.egg-info out perception/geometric/_percept_glue.*.so

@@ -33,9 +33,8 @@ import numpy as np  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from perception import geometric  # noqa: E402
 from perception.acoustic import AcousticChannel, AcousticDetector, Microphones  # noqa: E402
-from perception.evaluate import (  # noqa: E402
+from perception.fitting.evaluate import (  # noqa: E402
     compare,
     error_pairs,
     false_positives,
@@ -45,12 +44,13 @@ from perception.evaluate import (  # noqa: E402
     random_frame,
     random_walk,
 )
-from perception.geometric import GeometricPerception  # noqa: E402
-from perception.noise import default_model  # noqa: E402
-from perception.pipeline import ImagePerception  # noqa: E402
-from perception.scene import Scene  # noqa: E402
+from perception.geometric.fast_camera import GeometricPerception  # noqa: E402
+from perception.geometric.noise import default_model  # noqa: E402
+from perception.image.pipeline import ImagePerception  # noqa: E402
+from perception.visibility.scene import Scene  # noqa: E402
 from sim2d.controller import Pose2D, RobotId, SoundEmission  # noqa: E402
 from sim2d.field import FieldGeometry  # noqa: E402
+from sim2d.geometry import wrap_angle  # noqa: E402
 
 BINS = (0.0, 0.5, 1.0, 1.5, 2.0, 3.0, 4.0, 5.0)
 
@@ -243,8 +243,6 @@ def print_times(fig: dict, frames: int) -> None:
     print("geometric_speedup is the last row's ratio (medians): in a match, too, other work runs")
     print("between two frames of one camera and evicts the geometric mode's code and data from")
     print("the caches (benchmarks/match_speed.py measures the camera frames inside matches)")
-    steps = "in C (perception._percept_glue)" if geometric._percept_glue else "in Python"
-    print(f"the geometric frame's steps around its kernel ran {steps}")
     print()
 
 
@@ -281,7 +279,7 @@ def acoustic_figures(trials: int, seed: int, snr_db: float = -15.0) -> dict:
         found = {d.sender: d for d in detector.detect(signal, {2: 1.0, 3: 1.0, 4: 1.0}, pan)}
         if 2 in found:
             hits += 1
-            err = (found[2].bearing - (pan + bearing) + math.pi) % (2 * math.pi) - math.pi
+            err = wrap_angle(found[2].bearing - (pan + bearing))
             bearing_err.append(err)
             range_err.append(found[2].distance - distance)
         silent += 2

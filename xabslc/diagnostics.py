@@ -11,7 +11,7 @@ from .model import Span
 
 @dataclass
 class Diagnostic:
-    severity: str  # "error" | "warning"
+    severity: str  # "error" | "warning" | "note" (context for the diagnostics around it)
     message: str
     file: str
     line: int
@@ -27,9 +27,18 @@ class Diagnostic:
     def is_error(self) -> bool:
         return self.severity == "error"
 
+    @property
+    def code(self) -> str | None:
+        """The diagnostic's stable code (``XABSL0301``), from the table in codes.py."""
+        from .codes import code_of
+
+        return code_of(self.message)
+
     def render(self) -> str:
-        """``file:line:col: severity: message``, the source line, a caret and the hint."""
-        lines = [f"{self.file}:{self.line}:{self.column}: {self.severity}: {self.message}"]
+        """``file:line:col: severity: message [CODE]``, the source line, a caret and the hint."""
+        code = self.code
+        tag = f" [{code}]" if code else ""
+        lines = [f"{self.file}:{self.line}:{self.column}: {self.severity}: {self.message}{tag}"]
         if self.source is not None:
             shown = self.source.replace("\t", " ")
             lines.append(f"  {shown}")
@@ -43,6 +52,7 @@ class Diagnostic:
         data = asdict(self)
         data.pop("length")
         data["end_column"] = self.column + self.length
+        data["code"] = self.code
         return data
 
 
@@ -58,7 +68,7 @@ def to_json(diagnostics: list[Diagnostic]) -> str:
     return json.dumps(
         {
             "errors": errors,
-            "warnings": len(diagnostics) - errors,
+            "warnings": sum(d.severity == "warning" for d in diagnostics),
             "diagnostics": [d.to_json() for d in diagnostics],
         },
         indent=2,
@@ -73,25 +83,44 @@ def did_you_mean(name: str, candidates: Iterable[str]) -> str | None:
     return f"did you mean `{found[0]}`?" if found else None
 
 
+MAX_ERRORS = 100  # a compilation stops at this many errors
+
+
+class TooManyErrors(Exception):
+    """Raised by :class:`Reporter` at its ``MAX_ERRORS``-th error to stop the compilation."""
+
+
 class Reporter:
-    """Collects diagnostics, attaching the source line each one points at."""
+    """Collects diagnostics, attaching the source line each one points at; stops the
+    compilation (:class:`TooManyErrors`) at the ``MAX_ERRORS``-th error."""
 
     def __init__(self) -> None:
         self.diagnostics: list[Diagnostic] = []
+        self.error_count = 0
         self._texts: dict[str, str] = {}
-        self._lines: dict[str, list[str]] = {}
         self._tables: dict[str, LineTable] = {}
+        self.unread: set[str] = set()  # source files that could not be read
 
-    def add_source(self, path: str, text: str) -> None:
+    def add_source(self, path: str, text: str, lines: LineTable | None = None) -> None:
+        """A file's text, and its line table if already made (an editor keeps them)."""
         self._texts[path] = text
+        if lines is not None:
+            self._tables[path] = lines
+
+    @property
+    def texts(self) -> dict[str, str]:
+        """The text of every source file read, by path."""
+        return self._texts
 
     def source_line(self, path: str, line: int) -> str | None:
-        if path not in self._lines:
-            if path not in self._texts:
-                return None
-            self._lines[path] = self._texts[path].split("\n")
-        lines = self._lines[path]
-        return lines[line - 1].rstrip("\r") if 0 < line <= len(lines) else None
+        text = self._texts.get(path)
+        if text is None:
+            return None
+        starts = self.lines(path).starts
+        if not 0 < line <= len(starts):
+            return None
+        end = starts[line] - 1 if line < len(starts) else len(text)
+        return text[starts[line - 1] : end].rstrip("\r")
 
     def report(
         self,
@@ -109,6 +138,10 @@ class Reporter:
         self.diagnostics.append(
             Diagnostic(severity, message, file, line, column, hint, source, length)
         )
+        if severity == "error":
+            self.error_count += 1
+            if self.error_count >= MAX_ERRORS:
+                raise TooManyErrors(f"stopped after {MAX_ERRORS} errors")
 
     def lines(self, file: str) -> LineTable:
         """The offset-to-line table of a source file."""
@@ -146,4 +179,4 @@ class Reporter:
 
     @property
     def errors(self) -> int:
-        return sum(d.is_error for d in self.diagnostics)
+        return self.error_count

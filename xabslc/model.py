@@ -111,6 +111,7 @@ class Namespace:
     holds_behaviors: bool
     doc: str | None = None
     span: Span | None = None
+    platform: bool = False  # declared in a platform file (``xabslc/platform.py``)
 
 
 @dataclass
@@ -351,6 +352,10 @@ class Assignment:
 class CalleeKind(Enum):
     OPTION = "option"
     BEHAVIOR = "behavior"
+
+    # Members are singletons, so identity hashing agrees with equality; Enum's own hash is
+    # Python code, and the activation check hashes kinds for every call it follows.
+    __hash__ = object.__hash__
 
 
 @dataclass

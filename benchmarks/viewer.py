@@ -82,15 +82,17 @@ def measure(
     log: Path, folder: Path, repeat: int, browser: Any
 ) -> tuple[float, float, float, float, float]:
     t0 = time.perf_counter()
-    chunks = [load(log)]
-    source = MatchSource(chunks)
+    source = MatchSource(load(log))
     source.answer(0)
     prepare = time.perf_counter() - t0
     page_file = folder / f"{log.stem}.html"
-    write_standalone(page_file, chunks)
+    write_standalone(page_file, load(log))
     server = ViewerHTTPServer(source, None)
     server.start()
-    served, opened, fps, draw = [], [], [], []
+    served: list[float] = []
+    opened: list[float] = []
+    fps: list[float] = []
+    draw: list[float] = []
     try:
         for _ in range(repeat):
             for url, into in ((server.url, served), (page_file.as_uri(), opened)):
@@ -145,7 +147,7 @@ def main(argv: list[str] | None = None) -> int:
         for behaviour, log in logs.items():
             print(f"playing seed {ns.seed} ({ns.duration:.0f} s), behaviour log {behaviour} ...",
                   file=sys.stderr, flush=True)  # fmt: skip
-            spec = MatchSpec(**base, log=str(log), behaviour_log=behaviour)  # type: ignore[arg-type]
+            spec = MatchSpec(**base, log=str(log), behaviour_log=behaviour)
             cpu[behaviour] = play(spec)
         times.write_text(json.dumps({"with": cpu[True], "without": cpu[False], "spec": base}))
     figures = {}

@@ -97,3 +97,9 @@ def test_every_diagnostic_of_the_reject_cases_has_a_code() -> None:
         result = compile_file(case / "agents.xabsl")
         for d in result.diagnostics:
             assert d.code is not None, f"{case.name}: {d.message}"
+
+
+def test_the_diagnostics_guide_lists_every_code_with_its_title() -> None:
+    guide = (Path(__file__).resolve().parents[2] / "docs" / "diagnostics.md").read_text()
+    for entry in CODES:
+        assert f"| {entry.code} | {entry.severity} | {entry.title} |" in guide, entry.code

@@ -164,7 +164,7 @@ def _parts(*parts: str | None) -> str:
 
 
 def _where(span: m.Span | None) -> str | None:
-    return f"declared in `{span.file}:{span.line}`" if span else None
+    return f"declared in `{os.path.basename(span.file)}:{span.line}`" if span else None
 
 
 def describe(p: m.Program, key: Key) -> str | None:

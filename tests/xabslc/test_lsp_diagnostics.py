@@ -121,3 +121,21 @@ def test_quick_fixes_write_what_the_hint_suggests(server: Client, team: Path) ->
     assert edit == {"range": d["range"], "newText": "ball.distance"}
     server.change(defender, text)
     assert server.diagnostics(defender) == []
+
+
+def test_a_closed_file_changed_on_disk_is_checked_when_the_editor_says(
+    server: Client, team: Path
+) -> None:
+    head = team / "options" / "head_control.xabsl"
+    text = head.read_text()
+    server.settle()
+    head.write_text(text.replace("state", "stat", 1))
+    try:
+        change = {"uri": uri(head), "type": 2}  # changed
+        server.notify("workspace/didChangeWatchedFiles", {"changes": [change]})
+        (first, *_) = server.diagnostics(head)
+        assert first["code"] == "XABSL0006"
+    finally:
+        head.write_text(text)
+    server.notify("workspace/didChangeWatchedFiles", {"changes": [change]})
+    assert server.diagnostics(head) == []

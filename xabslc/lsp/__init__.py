@@ -10,6 +10,7 @@ from __future__ import annotations
 import sys
 
 USAGE = "usage: xabslc lsp [--stdio]"
+_EXTRA = frozenset({"pygls", "lsprotocol", "cattrs", "attrs", "attr"})  # and what they need
 
 
 def run(argv: list[str]) -> int:
@@ -23,8 +24,11 @@ def run(argv: list[str]) -> int:
     try:
         from .server import server
     except ImportError as err:
+        missing = (err.name or "").split(".")[0]
+        if missing not in _EXTRA:
+            raise
         print(
-            f"xabslc: error: the language server needs pygls and lsprotocol ({err.name} is "
+            f"xabslc: error: the language server needs pygls and lsprotocol ({missing} is "
             "missing): pip install 'xabsl-soccer[lsp]'",
             file=sys.stderr,
         )

@@ -31,6 +31,7 @@ from sim2d.controller import (
     SoundEmission,
 )
 from sim2d.game import FINISHED, Game
+from sim2d.geometry import wrap_angle
 from sim2d.log import FORMAT, VERSION, LoggedMatch, MatchLog, dumps
 from sim2d.physics import Physics
 from sim2d.radio import SENT, TOO_SOON, Radio
@@ -67,12 +68,14 @@ class Match:
         config: MatchConfig | None = None,
         seed: int = 0,
         controllers: Mapping[str | RobotId, Controller] | None = None,
+        log: MatchLog | None = None,
     ) -> None:
+        """``log`` receives the lines (default: an in-memory :class:`MatchLog`); a file log
+        is closed by :meth:`close`."""
         self.config = config = config if config is not None else MatchConfig()
         if isinstance(seed, bool) or not isinstance(seed, int):
             raise ConfigError("seed", f"{seed!r} must be a whole number")
         self.seed = seed
-        self._end_written = False
         self.dt = 1.0 / config.timing.cognition_hz
         self.substeps = config.timing.physics_substeps
         self.physics = Physics(config)
@@ -96,7 +99,7 @@ class Match:
         ]
         self._truth_cache: list[tuple | None] = [None] * len(self.robots)
         self.radio = Radio(config.radio, [r.id for r in self.robots], seed)
-        self.log = MatchLog()
+        self.log = log if log is not None else MatchLog()
         self.events: list[dict[str, Any]] = []
         self.errors: dict[str, int] = {}
         self.sounds: list[SoundEmission] = []
@@ -145,16 +148,14 @@ class Match:
 
     def result(self) -> MatchResult:
         """The result so far; the log ends with an ``end`` line (taken back if play goes on)."""
-        if not self._end_written:
-            self.log.add(
-                {
-                    "type": "end",
-                    "tick": self.tick,
-                    "time": round(self.time, 4),
-                    "score": dict(self.game.score),
-                }
-            )
-            self._end_written = True
+        self.log.set_end(
+            {
+                "type": "end",
+                "tick": self.tick,
+                "time": round(self.time, 4),
+                "score": dict(self.game.score),
+            }
+        )
         return MatchResult(
             dict(self.game.score),
             list(self.events),
@@ -167,9 +168,8 @@ class Match:
 
     def step(self) -> None:
         """One cognition tick."""
-        if self._end_written:  # playing on after result(): the end line moves to the end
-            self.log.lines.pop()
-            self._end_written = False
+        if self.log.has_end:  # playing on after result(): the end line moves to the end
+            self.log.clear_end()
         clock = wallclock.perf_counter
         t0 = clock()
         now = self.time
@@ -204,6 +204,10 @@ class Match:
         prof["physics"] += t3 - t2
         prof["rules"] += t5 - t4
         prof["log"] += clock() - t5
+
+    def close(self) -> None:
+        """Finish the log: its end line (when :meth:`result` was called) and its file."""
+        self.log.close()
 
     # -- controllers ------------------------------------------------------------------------
 
@@ -268,6 +272,9 @@ class Match:
             except Exception as exc:  # a controller's failure must not stop the match
                 self._controller_error(robot.key, exc)
                 command = None
+            else:
+                if command.record:
+                    self._log_record(robot.key, tick, now, command.record)
             commands[i] = command
         return commands
 
@@ -280,20 +287,22 @@ class Match:
             entry = cache[i]
             if entry is None or entry[0] != xya or entry[1].penalized != robot.penalized:
                 x, y, a = xya
-                pose = _build(Pose2D, x=x, y=y, theta=_wrap(a))
+                pose = _build(Pose2D, x=x, y=y, theta=wrap_angle(a))
                 truth = _build(RobotTruth, id=robot.id, pose=pose, penalized=robot.penalized)
                 entry = (xya, truth)
                 cache[i] = entry
             out.append(entry[1])
         return tuple(out)
 
-    def _controller_error(self, key: str, exc: Exception) -> None:
+    def _controller_error(
+        self, key: str, exc: Exception, consequence: str = "it stands still"
+    ) -> None:
         count = self.errors.get(key, 0) + 1
         self.errors[key] = count
         error = f"{type(exc).__name__}: {exc}"
         if count == 1:
             LOG.warning(
-                "controller of %s failed at tick %d: %s (it stands still)", key, self.tick, error
+                "controller of %s failed at tick %d: %s (%s)", key, self.tick, error, consequence
             )
         if count <= MAX_LOGGED_ERRORS:
             self._emit("controller_error", robot=key, error=error, count=count)
@@ -347,6 +356,17 @@ class Match:
         self.events.append(record)
         self.log.add(record)
 
+    def _log_record(self, key: str, tick: int, now: float, data: dict) -> None:
+        """A controller's own record, as it gave it (only checked to be JSON)."""
+        try:
+            line = dumps(
+                {"type": "record", "tick": tick, "time": round(now, 4), "robot": key, "data": data}
+            )
+        except (TypeError, ValueError, RecursionError) as exc:
+            self._controller_error(key, CommandError(f"record: {exc}"), "the record is left out")
+            return
+        self.log.add_line(line)
+
     def _log_frame(self) -> None:
         """One frame line, formatted by hand (fixed decimals) because it is the hot path."""
         game = self.game
@@ -368,10 +388,12 @@ class Match:
                 try:
                     clean[key] = plain(overlay)
                 except (TypeError, ValueError) as exc:
-                    self._controller_error(key, CommandError(f"overlay: {exc}"))
+                    self._controller_error(
+                        key, CommandError(f"overlay: {exc}"), "the overlay is left out"
+                    )
             if clean:
                 line += ',"overlays":' + dumps(clean)
-        self.log.lines.append(line + "}")
+        self.log.add_line(line + "}")
 
 
 def _build(cls: type, **fields: Any) -> Any:
@@ -383,10 +405,6 @@ def _build(cls: type, **fields: Any) -> Any:
     obj = object.__new__(cls)
     obj.__dict__.update(fields)
     return obj
-
-
-def _wrap(angle: float) -> float:
-    return (angle + math.pi) % (2 * math.pi) - math.pi
 
 
 def rerun(logged: LoggedMatch, controllers: Mapping[str | RobotId, Controller]) -> MatchResult:

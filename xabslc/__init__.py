@@ -13,6 +13,7 @@ from typing import TYPE_CHECKING
 
 from .diagnostics import Diagnostic, Reporter
 from .model import Program
+from .syntax import File
 
 if TYPE_CHECKING:
     from .session import Session
@@ -88,6 +89,7 @@ def _compile(
     from .checker import check
     from .codegen import generate
     from .lint import check_activation, lint_program
+    from .platform import mark_platform
     from .session import Session
     from .sources import load
 
@@ -96,9 +98,11 @@ def _compile(
     memo = session.bodies
     files = load(agents, reporter, session.read, session.parses)
     if reporter.errors:  # still check what parsed, leaving out errors about unknown names
+        _note_left_out(files, reporter)
         check(files, reporter, agents, complete=False, memo=memo)
         return CompileResult(None, None, reporter.diagnostics)
     program = check(files, reporter, agents, memo=memo)
+    mark_platform(program, agents, reporter.texts)
     if not reporter.errors:
         check_activation(program, reporter)
     if reporter.errors:  # warnings about a broken program would only be noise
@@ -111,6 +115,21 @@ def _compile(
     if write is not None:
         write_atomically(os.fspath(write), text)
     return CompileResult(text, program, reporter.diagnostics)
+
+
+def _note_left_out(parsed: list[File], reporter: Reporter) -> None:
+    """A note after the errors of each file that did not parse: the rest is checked without it."""
+    parsed_paths = {f.path for f in parsed}
+    found = reporter.diagnostics
+    broken = {d.file for d in found if d.is_error and d.file not in parsed_paths}
+    for file in broken & set(reporter.texts):
+        last = max(i for i, d in enumerate(found) if d.file == file)
+        message = (
+            "the other files were checked without this file's declarations "
+            "(errors about names it declares are left out until it parses)"
+        )
+        first = next(d for d in found if d.file == file)
+        found.insert(last + 1, Diagnostic("note", message, file, first.line, first.column))
 
 
 def _too_deep(agents: str) -> CompileResult:

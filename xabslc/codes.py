@@ -76,7 +76,7 @@ def _symbols(extra: str) -> dict[str, str]:
 @dataclass(frozen=True)
 class Code:
     code: str  # XABSL and four digits
-    severity: str  # "error" | "warning"
+    severity: str  # "error" | "warning" | "note"
     title: str  # a short name for the kind of fault
     messages: tuple[str, ...]  # the message templates; `{}` stands for any text
     explanation: str
@@ -206,6 +206,20 @@ CODES: tuple[Code, ...] = (
         "symbols.",
         _main("head.pan = 0;", "head.pan = " + "- " * 30000 + "1;"),
         (("main.xabsl", "- " * 30000 + "1;", "1;"),),
+    ),
+    Code(
+        "XABSL0009",
+        "note",
+        "a file was left out because it does not parse",
+        (
+            "the other files were checked without this file's declarations "
+            "(errors about names it declares are left out until it parses)",
+        ),
+        "When one file has a syntax error, the compiler still checks the other files, leaving "
+        "out what the broken file declares: names it declares are not reported as unknown. "
+        "Fix the syntax error, and the rest of the program is checked in full.",
+        _main("head.pan = 30; walk(speed = 0); }", "head.pan = 30 walk(speed = 0); }"),
+        (("main.xabsl", "head.pan = 30 walk", "head.pan = 30; walk"),),
     ),
     # ---- declarations: 01xx ------------------------------------------------------------
     Code(

@@ -11,7 +11,7 @@ from .model import Span
 
 @dataclass
 class Diagnostic:
-    severity: str  # "error" | "warning"
+    severity: str  # "error" | "warning" | "note" (context for the diagnostics around it)
     message: str
     file: str
     line: int
@@ -68,7 +68,7 @@ def to_json(diagnostics: list[Diagnostic]) -> str:
     return json.dumps(
         {
             "errors": errors,
-            "warnings": len(diagnostics) - errors,
+            "warnings": sum(d.severity == "warning" for d in diagnostics),
             "diagnostics": [d.to_json() for d in diagnostics],
         },
         indent=2,
@@ -96,6 +96,11 @@ class Reporter:
         self._texts[path] = text
         if lines is not None:
             self._tables[path] = lines
+
+    @property
+    def texts(self) -> dict[str, str]:
+        """The text of every source file read, by path."""
+        return self._texts
 
     def source_line(self, path: str, line: int) -> str | None:
         text = self._texts.get(path)

@@ -220,12 +220,17 @@ def lint_program(program: m.Program, reporter: Reporter, memo: LintMemo | None =
                 "no agent or option calls it",
                 len(option.name),
             )
+    platform = {ns.name for ns in program.namespaces if ns.platform}
+
+    def own(namespace: str | None) -> bool:  # the platform's declarations may go unused
+        return namespace not in platform
+
     for symbol in program.symbols:
-        if symbol.name not in used:
+        if symbol.name not in used and own(symbol.namespace):
             message = f"{symbol.kind.value} symbol `{symbol.name}` is never used"
             warn(message, symbol.span, length=len(symbol.name))
     for constant in program.constants.values():
-        if constant.name not in used:
+        if constant.name not in used and own(constant.namespace):
             warn(
                 f"constant `{constant.name}` is never used",
                 constant.span,

@@ -19,7 +19,7 @@ from .diagnostics import Diagnostic
 
 SCHEMA_URI = "https://json.schemastore.org/sarif-2.1.0.json"
 _SUGGESTION = re.compile(r"did you mean `([^`]+)`\?")
-_LEVELS = {"error": "error", "warning": "warning"}
+_LEVELS = {"error": "error", "warning": "warning", "note": "note"}
 
 
 def suggestion(hint: str | None) -> str | None:

@@ -25,6 +25,7 @@ from .workspace import Workspace
 SOURCE = "xabslc"
 _NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_.]*\Z")
 _RENAMED = {"state": "state", "option": "option", "symbol": "symbol"}
+_SEVERITY = {"error": t.DiagnosticSeverity.Error, "warning": t.DiagnosticSeverity.Warning}
 
 
 class RenameRefused(Exception):
@@ -49,7 +50,7 @@ def to_protocol(d: Diagnostic) -> t.Diagnostic:
     return t.Diagnostic(
         range=t.Range(start, end),
         message=message,
-        severity=t.DiagnosticSeverity.Error if d.is_error else t.DiagnosticSeverity.Warning,
+        severity=_SEVERITY.get(d.severity, t.DiagnosticSeverity.Information),
         code=d.code,
         source=SOURCE,
         data={"suggestion": name} if name else None,

@@ -13,12 +13,14 @@ the same run: a fresh check of the whole corpus in this process (``compile_file(
 code=False)``), what a server without its session would redo.
 
 Prints a table and, as the last line, JSON with the keys diagnostics_ms_p50, diagnostics_ms_p95,
-completion_ms_p50 (and the corpus size and the baseline).
+completion_ms_p50 (and the corpus size, the baseline and the server's CPU time per edit, read
+from /proc: the wall clock on a busy shared machine says more about the machine).
 """
 
 from __future__ import annotations
 
 import json
+import os
 import re
 import statistics
 import sys
@@ -101,6 +103,15 @@ def make_corpus(folder: Path) -> Path:
     return folder / "agents.xabsl"
 
 
+def _cpu_ms(pid: int) -> float | None:
+    """The CPU time (user and system) a process has used, where /proc tells it."""
+    try:
+        fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    except OSError:
+        return None
+    return (int(fields[11]) + int(fields[12])) * 1000 / os.sysconf("SC_CLK_TCK")
+
+
 def _percentile(values: list[float], fraction: float) -> float:
     ordered = sorted(values)
     return ordered[min(len(ordered) - 1, round(fraction * (len(ordered) - 1)))]
@@ -127,6 +138,7 @@ def main() -> None:
             client.open(edited, text)
             client.diagnostics(edited)
             first_ms = (time.perf_counter() - start) * 1000
+            cpu_before = _cpu_ms(client.process.pid)
             for i in range(EDITS):
                 if i % 5 == 4:
                     new = text.replace("goto approach;", "goto aproach;", 1)
@@ -139,6 +151,7 @@ def main() -> None:
                 diagnostics.append((time.perf_counter() - start) * 1000)
                 errors = [d for d in found if d["severity"] == 1]
                 assert len(errors) == (i % 5 == 4), found
+            cpu_after = _cpu_ms(client.process.pid)
             client.change(edited, text)
             client.diagnostics(edited)
             line = text.splitlines().index("      pass.intent_3 = true;")
@@ -160,6 +173,10 @@ def main() -> None:
     )
     print(f"{'baseline: the whole corpus checked afresh':44} {full_ms:8.1f}")
     print(f"edit-to-diagnostics p50 / fresh check: {p50 / full_ms:.2f}")
+    cpu = None
+    if cpu_before is not None and cpu_after is not None:
+        cpu = (cpu_after - cpu_before) / EDITS  # settle requests included: next to nothing
+        print(f"the server's CPU time per edit (mean, load-independent): {cpu:.1f} ms")
     print(
         json.dumps(
             {
@@ -169,6 +186,7 @@ def main() -> None:
                 "files": len(files),
                 "lines": lines,
                 "fresh_check_ms": round(full_ms, 1),
+                "server_cpu_ms_per_edit": None if cpu is None else round(cpu, 1),
             }
         )
     )

@@ -41,13 +41,33 @@ class _Body:
 
 
 @dataclass
+class _Declared:
+    """What the namespace files declare, checked, and the diagnostics they gave: valid while
+    the namespace files are the same syntax objects (their texts unchanged)."""
+
+    key: tuple[object, ...]  # whether every file parsed, and the namespace files in order
+    enum_diagnostics: list[Diagnostic]  # the first pass over the enumerations
+    file_diagnostics: list[list[Diagnostic]]  # each namespace file's, in order
+    enumerations: dict[str, m.Enumeration]
+    values: dict[str, dict[str, str]]
+    enum_types: dict[str, m.Type]
+    namespaces: list[m.Namespace]
+    constants: dict[str, m.Constant]
+    symbols: list[m.Symbol]
+    tables: tuple[dict[str, m.Symbol], dict[str, m.Symbol], dict[str, m.Symbol]]
+    behaviors: dict[str, m.Behavior]
+
+
+@dataclass
 class BodyMemo:
-    """Checked option bodies kept between runs over one program (an editor's), by the syntax
+    """What the checker keeps between runs over one program (an editor's): the namespaces'
+    declarations while their files are unchanged, and the checked option bodies by the syntax
     object of their declaration: a body is checked again only when its file changed (a new
     object) or when something it may refer to did (the namespaces or the options' signatures).
     """
 
     bodies: dict[s.OptionDecl, _Body] = field(default_factory=dict)
+    declared: _Declared | None = None
 
 
 class Checker:
@@ -129,18 +149,34 @@ class Checker:
         p.files = [f.path for f in self.files]
         first = self.files[0] if self.files and self.files[0].path == agents_path else None
         p.title = title_of(first.header) if first else ""
-        for f in self.files:  # enumerations first: they may be used before their declaration
-            if isinstance(f.body, s.NamespaceDecl):
+        namespace_files = [f for f in self.files if isinstance(f.body, s.NamespaceDecl)]
+        key = (self.complete, *namespace_files)
+        kept = self.memo.declared if self.memo is not None else None
+        start = len(self.r.diagnostics)
+        if kept is not None and kept.key == key:
+            self._restore(kept)
+        else:
+            kept = None
+            for f in namespace_files:  # enumerations first: used before their declaration
+                assert isinstance(f.body, s.NamespaceDecl)
                 self.file = f.path
                 for item in f.body.items:
                     if isinstance(item, s.EnumDecl):
                         self._enum(item, f.body.name.text)
+        enum_diagnostics = self.r.diagnostics[start:]
+        file_diagnostics: list[list[Diagnostic]] = []
         agents_file: str | None = None
         for f in self.files:
             self.file = f.path
             body = f.body
             if isinstance(body, s.NamespaceDecl):
+                if kept is not None:
+                    self.r.diagnostics.extend(kept.file_diagnostics[len(file_diagnostics)])
+                    file_diagnostics.append([])
+                    continue
+                first = len(self.r.diagnostics)
                 self._namespace(body)
+                file_diagnostics.append(self.r.diagnostics[first:])
             elif isinstance(body, s.OptionDecl):
                 self.option_decls.append((f, body))
             elif isinstance(body, list):
@@ -160,6 +196,8 @@ class Checker:
                     f.end,
                     "a source file holds one namespace, one option or the agents",
                 )
+        if self.memo is not None and kept is None:
+            self.memo.declared = self._declared(key, enum_diagnostics, file_diagnostics)
         for f, decl in self.option_decls:
             self.file = f.path
             self._option_signature(decl)
@@ -177,6 +215,41 @@ class Checker:
             self.file = agents_path
             self.error("no agent is declared", 0, 'declare one: agent id("Title", option);')
         return p
+
+    def _declared(
+        self,
+        key: tuple[object, ...],
+        enum_diagnostics: list[Diagnostic],
+        file_diagnostics: list[list[Diagnostic]],
+    ) -> _Declared:
+        p = self.program
+        return _Declared(
+            key,
+            enum_diagnostics,
+            file_diagnostics,
+            p.enumerations,
+            self.values,
+            self._enum_types,
+            p.namespaces,
+            p.constants,
+            p.symbols,
+            (self.inputs, self.outputs, self.internals),
+            p.behaviors,
+        )
+
+    def _restore(self, kept: _Declared) -> None:
+        """The namespaces' declarations as an earlier run checked them (nothing changes them
+        after the namespaces are checked) and, in order, the diagnostics they gave."""
+        p = self.program
+        p.enumerations, self.values, self._enum_types = (
+            kept.enumerations,
+            kept.values,
+            kept.enum_types,
+        )
+        p.namespaces, p.constants, p.symbols = kept.namespaces, kept.constants, kept.symbols
+        self.inputs, self.outputs, self.internals = kept.tables
+        p.behaviors = kept.behaviors
+        self.r.diagnostics.extend(kept.enum_diagnostics)
 
     def _option_bodies(self) -> None:
         """Check every option's body, or take it from the memo when nothing it reads changed."""

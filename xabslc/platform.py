@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import os
 import re
+from functools import lru_cache
 
 from .model import Program
 
@@ -19,9 +20,10 @@ _PRAGMA = re.compile(r"^[ \t]*//[ \t]*xabsl:[ \t]*platform[ \t]*\r?$", re.MULTIL
 
 def has_pragma(text: str) -> bool:
     """True when ``text`` holds the platform pragma on a line of its own."""
-    return _PRAGMA.search(text) is not None
+    return "xabsl:" in text and _PRAGMA.search(text) is not None  # the test first: fast
 
 
+@lru_cache(maxsize=4096)  # an editor asks for every file after every edit
 def outside(file: str, folder: str) -> bool:
     """True when ``file`` does not lie in ``folder`` or below it."""
     relative = os.path.relpath(os.path.abspath(file), os.path.abspath(folder))

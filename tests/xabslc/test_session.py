@@ -49,3 +49,21 @@ def test_a_file_whose_text_is_unchanged_is_not_parsed_again(tmp_path: Path) -> N
     result = compile_file(agents, session=session, code=False)
     assert result.ok and result.code is None
     assert session.parses.parse(symbols, BASE["symbols.xabsl"]) is before
+
+
+def test_edits_of_the_namespaces_are_seen_through_the_session(tmp_path: Path) -> None:
+    for name, text in BASE.items():
+        (tmp_path / name).write_text(text)
+    agents = tmp_path / "agents.xabsl"
+    session = Session()
+    symbols = BASE["symbols.xabsl"]
+    edits = [
+        symbols.replace("ball.distance", "ball.distanse"),  # names the options use, gone
+        symbols.replace("}", '  float input ball.distance "mm";\n}'),  # defined twice
+        symbols.replace("float output", "enum colour output"),  # no such enumeration
+        symbols,
+    ]
+    for text in edits:
+        (tmp_path / "symbols.xabsl").write_text(text)
+        for _ in range(2):  # the second run takes the declarations from the session
+            assert rendered(compile_file(agents, session=session)) == rendered(compile_file(agents))

@@ -13,6 +13,7 @@ import os
 import re
 from collections.abc import Iterable, Iterator
 from dataclasses import dataclass, field
+from functools import cache
 
 from .. import CompileResult, compile_file
 from .. import model as m
@@ -22,6 +23,13 @@ from ..diagnostics import Diagnostic, Reporter
 from ..session import Session
 from ..sources import EXTENSIONS, ParseCache, read_text
 from . import index as ix
+
+
+@cache
+def normal(path: str) -> str:
+    """A path as the workspace keys files (normalised once per spelling: every run asks)."""
+    return os.path.normpath(path)
+
 
 _SKIPPED_FOLDERS = frozenset({"node_modules", "__pycache__", "site", "out", "build"})
 _AGENT = re.compile(r"^\s*agent\s+[A-Za-z_]", re.MULTILINE)
@@ -43,7 +51,7 @@ class Program:
 
 class Workspace:
     def __init__(self, roots: Iterable[str] = ()) -> None:
-        self.roots = [os.path.normpath(r) for r in roots]
+        self.roots = [normal(r) for r in roots]
         self.buffers: dict[str, str] = {}
         self.parses = ParseCache()
         self.programs: dict[str, Program] = {}
@@ -55,7 +63,7 @@ class Workspace:
 
     def read(self, path: str) -> str:
         """A file's text: its open buffer, else the disk's (raises OSError like a read)."""
-        key = os.path.normpath(path)
+        key = normal(path)
         if key in self.buffers:
             return self.buffers[key]
         stat = os.stat(key)
@@ -67,10 +75,10 @@ class Workspace:
         return text
 
     def open(self, path: str, text: str) -> None:
-        self.buffers[os.path.normpath(path)] = text
+        self.buffers[normal(path)] = text
 
     def close(self, path: str) -> None:
-        self.buffers.pop(os.path.normpath(path), None)
+        self.buffers.pop(normal(path), None)
 
     # ---- programs ------------------------------------------------------------------------
 
@@ -79,7 +87,7 @@ class Workspace:
         ``near`` and the folders above it when it lies outside them."""
         folders = list(self.roots)
         if near is not None and not any(_inside(near, r) for r in self.roots):
-            here = os.path.dirname(os.path.normpath(near))
+            here = os.path.dirname(normal(near))
             folders += [here, os.path.dirname(here)]
         for folder in folders:
             if folder in self._scanned:
@@ -101,7 +109,7 @@ class Workspace:
         return _AGENT.search(text) is not None
 
     def add_program(self, agents: str) -> Program:
-        agents = os.path.normpath(agents)
+        agents = normal(agents)
         program = self.programs.get(agents)
         if program is None:
             program = Program(agents, Session(parses=self.parses))
@@ -109,7 +117,7 @@ class Workspace:
         return program
 
     def containing(self, path: str) -> list[Program]:
-        key = os.path.normpath(path)
+        key = normal(path)
         return [p for p in self.programs.values() if key in p.files or p.agents == key]
 
     def run(self, program: Program) -> None:
@@ -117,7 +125,7 @@ class Workspace:
         read_paths: list[str] = []
 
         def read(path: str) -> str:
-            read_paths.append(os.path.normpath(path))
+            read_paths.append(normal(path))
             return self.read(path)
 
         program.session.read = read
@@ -141,13 +149,24 @@ class Workspace:
         """Every file of ``programs`` with its diagnostics from all programs that read it."""
         files = {f for p in programs for f in p.files}
         found: dict[str, list[Diagnostic]] = {f: [] for f in files}
-        for program in self.programs.values():
-            if program.result is None or not files.intersection(program.files):
-                continue
+        sources = [
+            p
+            for p in self.programs.values()
+            if p.result is not None and files.intersection(p.files)
+        ]
+        seen: set[tuple[str, str, str, int, int]] = set()  # a file read by two programs
+        for program in sources:
+            assert program.result is not None
             for d in program.result.diagnostics:
-                path = os.path.normpath(d.file) if d.file else program.agents
-                if path in found and d not in found[path]:
-                    found[path].append(d)
+                path = normal(d.file) if d.file else program.agents
+                if path not in found:
+                    continue
+                if len(sources) > 1:
+                    key = (path, d.severity, d.message, d.line, d.column)
+                    if key in seen:
+                        continue
+                    seen.add(key)
+                found[path].append(d)
         return found
 
     def syntax_only(self, path: str) -> list[Diagnostic]:
@@ -187,7 +206,7 @@ class Workspace:
 
     def option_of(self, path: str) -> str | None:
         """The option a file declares (as it last parsed)."""
-        key = os.path.normpath(path)
+        key = normal(path)
         try:
             syntax = self.parses.parse(key, self.read(key)).file or self._good.get(key)
         except OSError:
@@ -225,7 +244,7 @@ class Workspace:
 
 
 def _inside(path: str, folder: str) -> bool:
-    path = os.path.normpath(path)
+    path = normal(path)
     return path == folder or path.startswith(folder.rstrip(os.sep) + os.sep)
 
 

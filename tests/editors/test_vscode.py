@@ -9,6 +9,7 @@ import shutil
 import subprocess
 import tempfile
 from pathlib import Path
+from typing import Any
 
 import pytest
 
@@ -53,7 +54,7 @@ def _tokenizer() -> Path:
 
 
 @pytest.fixture(scope="module")
-def tokens() -> dict[str, dict]:
+def tokens() -> dict[str, dict[str, Any]]:
     folder = _tokenizer()
     env = {**os.environ, "NODE_PATH": str(folder / "node_modules")}
     done = subprocess.run(
@@ -63,15 +64,18 @@ def tokens() -> dict[str, dict]:
         env=env,
     )
     assert done.returncode == 0, done.stderr
-    return json.loads(done.stdout)
+    found: dict[str, dict[str, Any]] = json.loads(done.stdout)
+    return found
 
 
-def test_every_file_ends_outside_any_comment_or_string(tokens) -> None:
+def test_every_file_ends_outside_any_comment_or_string(tokens: dict[str, dict[str, Any]]) -> None:
     assert len(tokens) == len(SOCCER)
     assert [f for f, found in tokens.items() if found["open"]] == []
 
 
-def test_keywords_numbers_comments_and_names_get_their_scopes(tokens) -> None:
+def test_keywords_numbers_comments_and_names_get_their_scopes(
+    tokens: dict[str, dict[str, Any]],
+) -> None:
     seen: dict[str, set[str]] = {}
     for found in tokens.values():
         for text, scope in found["tokens"]:
@@ -93,7 +97,9 @@ def test_keywords_numbers_comments_and_names_get_their_scopes(tokens) -> None:
     assert "string.quoted.double.xabsl" in scopes and "constant.other.range.xabsl" in scopes
 
 
-def test_declared_names_and_dotted_names_are_single_tokens(tokens) -> None:
+def test_declared_names_and_dotted_names_are_single_tokens(
+    tokens: dict[str, dict[str, Any]],
+) -> None:
     striker = tokens[str(ROOT / "behaviors" / "soccer" / "options" / "striker.xabsl")]["tokens"]
     assert ["striker", "entity.name.function.xabsl"] in striker
     assert ["approach", "entity.name.section.state.xabsl"] in striker

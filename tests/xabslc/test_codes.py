@@ -8,7 +8,7 @@ import sys
 from pathlib import Path
 
 import pytest
-from conftest import conformance_cases
+from conftest import conformance_cases  # type: ignore[import-not-found]
 
 from xabslc import compile_file
 from xabslc.cli import main
@@ -44,7 +44,9 @@ def test_the_example_produces_its_code_and_the_fix_removes_it(entry: Code, tmp_p
 
 
 @pytest.mark.parametrize("entry", CODES, ids=[c.code for c in CODES])
-def test_explain_prints_the_explanation_and_both_examples(entry: Code, capsys) -> None:
+def test_explain_prints_the_explanation_and_both_examples(
+    entry: Code, capsys: pytest.CaptureFixture[str]
+) -> None:
     with pytest.raises(SystemExit) as done:
         main(["--explain", entry.code.lower()])
     assert done.value.code == 0
@@ -54,7 +56,7 @@ def test_explain_prints_the_explanation_and_both_examples(entry: Code, capsys) -
     assert out.strip() == explain(entry.code).strip()
 
 
-def test_explain_of_an_unknown_code_is_misuse(capsys) -> None:
+def test_explain_of_an_unknown_code_is_misuse(capsys: pytest.CaptureFixture[str]) -> None:
     with pytest.raises(SystemExit) as done:
         main(["--explain", "XABSL9999"])
     assert done.value.code == 2

@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import sys
+from collections.abc import Iterator
 from pathlib import Path
+from typing import Any
 
 import pytest
 
@@ -16,7 +18,9 @@ from lsp_team import position  # noqa: E402
 team, server = lsp_team.team, lsp_team.server  # the fixtures
 
 
-def complete_after(client: Client, path: Path, text: str, where: str, typed: str) -> dict:
+def complete_after(
+    client: Client, path: Path, text: str, where: str, typed: str
+) -> dict[str, dict[str, Any]]:
     """The completion items right after ``typed`` put in place of ``where`` in the document."""
     edited = text.replace(where, typed, 1)
     client.change(path, edited)
@@ -27,7 +31,7 @@ def complete_after(client: Client, path: Path, text: str, where: str, typed: str
 
 
 @pytest.fixture
-def striker(server: Client, team: Path):
+def striker(server: Client, team: Path) -> Iterator[tuple[Path, str]]:
     path = team / "options" / "striker.xabsl"
     text = path.read_text()
     server.open(path, text)
@@ -37,13 +41,15 @@ def striker(server: Client, team: Path):
     server.diagnostics(path)
 
 
-def test_goto_completes_the_states_of_the_option(server, striker) -> None:
+def test_goto_completes_the_states_of_the_option(server: Client, striker: tuple[Path, str]) -> None:
     path, text = striker
     items = complete_after(server, path, text, "goto kick;", "goto k")
     assert list(items) == ["approach", "kick", "pass"]
 
 
-def test_a_call_completes_the_parameters_of_the_callee(server, striker) -> None:
+def test_a_call_completes_the_parameters_of_the_callee(
+    server: Client, striker: tuple[Path, str]
+) -> None:
     path, text = striker
     items = complete_after(server, path, text, "kick_to(x = opponent_goal.x, ", "kick_to(")
     assert set(items) == {"x", "y", "speed"}
@@ -51,21 +57,27 @@ def test_a_call_completes_the_parameters_of_the_callee(server, striker) -> None:
     assert items["speed"]["detail"] == "float"
 
 
-def test_an_enumerated_argument_completes_its_values(server, striker) -> None:
+def test_an_enumerated_argument_completes_its_values(
+    server: Client, striker: tuple[Path, str]
+) -> None:
     path, text = striker
     items = complete_after(server, path, text, "pass_play(role = passer);", "pass_play(role = ")
     assert list(items)[:2] == ["passer", "receiver"] or {"passer", "receiver"} <= set(items)
     assert items["passer"]["detail"] == "enum pass_role"
 
 
-def test_a_comparison_with_an_enumerated_symbol_completes_its_values(server, striker) -> None:
+def test_a_comparison_with_an_enumerated_symbol_completes_its_values(
+    server: Client, striker: tuple[Path, str]
+) -> None:
     path, text = striker
     items = complete_after(server, path, text, "if (pass.receiver_available", "if (game.state == ")
     assert {"init", "ready", "set", "playing", "finished"} <= set(items)
     assert "ball.distance" not in items  # only values of the enumeration fit
 
 
-def test_elsewhere_symbols_prefixes_calls_with_parameters_and_keywords(server, striker) -> None:
+def test_elsewhere_symbols_prefixes_calls_with_parameters_and_keywords(
+    server: Client, striker: tuple[Path, str]
+) -> None:
     path, text = striker
     items = complete_after(server, path, text, "pass.intent = true;", "pass.intent = true; ")
     assert items["ball.distance"]["detail"] == 'float input [0..8000] "mm" (soccer_symbols)'
@@ -78,7 +90,7 @@ def test_elsewhere_symbols_prefixes_calls_with_parameters_and_keywords(server, s
     assert "soccer_symbols" in items  # the namespaces
 
 
-def test_at_completes_the_option_parameters(server, team) -> None:
+def test_at_completes_the_option_parameters(server: Client, team: Path) -> None:
     path = team / "options" / "pass_play.xabsl"
     text = path.read_text()
     server.open(path, text)
@@ -91,12 +103,13 @@ def test_at_completes_the_option_parameters(server, team) -> None:
     server.diagnostics(path)
 
 
-def rename(client: Client, path: Path, needle: str, within: int, new: str) -> dict:
+def rename(client: Client, path: Path, needle: str, within: int, new: str) -> dict[str, Any]:
     line, character = position(path.read_text(), needle, within)
-    return client.at("textDocument/rename", path, line, character, newName=new)
+    edit: dict[str, Any] = client.at("textDocument/rename", path, line, character, newName=new)
+    return edit
 
 
-def apply(edit: dict) -> dict[str, str]:
+def apply(edit: dict[str, Any]) -> dict[str, str]:
     """The renamed texts of the files an edit changes, by URI."""
     out = {}
     for target, edits in edit["changes"].items():
@@ -115,7 +128,9 @@ def apply(edit: dict) -> dict[str, str]:
     return out
 
 
-def test_rename_a_state_changes_its_declaration_and_transitions(server, striker) -> None:
+def test_rename_a_state_changes_its_declaration_and_transitions(
+    server: Client, striker: tuple[Path, str]
+) -> None:
     path, text = striker
     renamed = apply(rename(server, path, "goto kick;", 6, "shoot"))
     assert list(renamed) == [uri(path)]
@@ -124,7 +139,9 @@ def test_rename_a_state_changes_its_declaration_and_transitions(server, striker)
     assert "kick_to(" in new  # the basic behaviour of the same prefix is left alone
 
 
-def test_rename_an_option_changes_every_file(server, team, striker) -> None:
+def test_rename_an_option_changes_every_file(
+    server: Client, team: Path, striker: tuple[Path, str]
+) -> None:
     path, _ = striker
     renamed = apply(rename(server, path, "pass_play(", 1, "pass_together"))
     play, supporter = team / "options" / "pass_play.xabsl", team / "options" / "supporter.xabsl"
@@ -133,7 +150,9 @@ def test_rename_an_option_changes_every_file(server, team, striker) -> None:
     assert "pass_together(role = receiver);" in renamed[uri(supporter)]
 
 
-def test_rename_a_symbol_changes_its_declaration_and_uses(server, team, striker) -> None:
+def test_rename_a_symbol_changes_its_declaration_and_uses(
+    server: Client, team: Path, striker: tuple[Path, str]
+) -> None:
     path, _ = striker
     renamed = apply(rename(server, path, "ball.opponent_near", 1, "ball.contested"))
     symbols = team / "symbols" / "soccer_symbols.xabsl"
@@ -154,7 +173,7 @@ def test_rename_a_symbol_changes_its_declaration_and_uses(server, team, striker)
     ],
 )
 def test_rename_is_refused_where_the_new_name_clashes(
-    server, striker, needle, within, new, why
+    server: Client, striker: tuple[Path, str], needle: str, within: int, new: str, why: str
 ) -> None:
     path, _ = striker
     with pytest.raises(ServerError) as refused:

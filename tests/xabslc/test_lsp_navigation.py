@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import sys
 from pathlib import Path
+from typing import Any
 
 import pytest
 
@@ -26,12 +27,12 @@ def opened(server: Client, team: Path) -> Client:
     return server
 
 
-def ask(client: Client, method: str, path: Path, needle: str, within: int = 1, **extra):
+def ask(client: Client, method: str, path: Path, needle: str, within: int = 1, **extra: Any) -> Any:
     line, character = position(path.read_text(), needle, within)
     return client.at(method, path, line, character, **extra)
 
 
-def place(team: Path, location: dict) -> tuple[str, str]:
+def place(team: Path, location: dict[str, Any]) -> tuple[str, str]:
     """The file (relative to the team) and the text a location marks."""
     path = Path(location["uri"].removeprefix("file://"))
     lines = path.read_text().splitlines()
@@ -40,7 +41,9 @@ def place(team: Path, location: dict) -> tuple[str, str]:
     return path.relative_to(team).as_posix(), line[r["start"]["character"] : r["end"]["character"]]
 
 
-def test_hover_on_a_symbol_shows_its_declaration_range_unit_and_doc(opened, team) -> None:
+def test_hover_on_a_symbol_shows_its_declaration_range_unit_and_doc(
+    opened: Client, team: Path
+) -> None:
     striker = team / "options" / "striker.xabsl"
     shown = ask(opened, "textDocument/hover", striker, "pass.receiver_available")["contents"]
     assert shown["kind"] == "markdown"
@@ -51,14 +54,14 @@ def test_hover_on_a_symbol_shows_its_declaration_range_unit_and_doc(opened, team
     assert "namespace `soccer_symbols`" in shown
 
 
-def test_hover_on_an_option_shows_its_doc_and_parameters(opened, team) -> None:
+def test_hover_on_an_option_shows_its_doc_and_parameters(opened: Client, team: Path) -> None:
     striker = team / "options" / "striker.xabsl"
     shown = ask(opened, "textDocument/hover", striker, "pass_play(")["contents"]["value"]
     assert "enum pass_role @role;" in shown and "Pass play for two robots." in shown
     assert "`prepare` (initial)" in shown
 
 
-def test_hover_on_a_state_summarises_its_decision(opened, team) -> None:
+def test_hover_on_a_state_summarises_its_decision(opened: Client, team: Path) -> None:
     play = team / "options" / "pass_play.xabsl"
     shown = ask(opened, "textDocument/hover", play, "state prepare", within=7)["contents"]["value"]
     assert "initial state prepare" in shown
@@ -67,7 +70,7 @@ def test_hover_on_a_state_summarises_its_decision(opened, team) -> None:
     assert "activates `align_for_pass`" in shown
 
 
-def test_hover_on_a_basic_behaviour_and_a_constant(opened, team) -> None:
+def test_hover_on_a_basic_behaviour_and_a_constant(opened: Client, team: Path) -> None:
     striker = team / "options" / "striker.xabsl"
     shown = ask(opened, "textDocument/hover", striker, "kick_to(")["contents"]["value"]
     assert 'float speed [0..3] "m/s";' in shown
@@ -115,19 +118,23 @@ def test_hover_on_a_basic_behaviour_and_a_constant(opened, team) -> None:
         ("agents.xabsl", "play_soccer);", 1, "options/play_soccer.xabsl", "play_soccer"),
     ],
 )
-def test_go_to_definition(opened, team, file, needle, within, target, text) -> None:
+def test_go_to_definition(
+    opened: Client, team: Path, file: str, needle: str, within: int, target: str, text: str
+) -> None:
     (location,) = ask(opened, "textDocument/definition", team / file, needle, within)
     assert place(team, location) == (target, text)
 
 
-def test_go_to_definition_of_an_include_opens_the_file(opened, team) -> None:
+def test_go_to_definition_of_an_include_opens_the_file(opened: Client, team: Path) -> None:
     (location,) = ask(
         opened, "textDocument/definition", team / "agents.xabsl", '"options/striker', 3
     )
     assert location["uri"] == uri(team / "options" / "striker.xabsl")
 
 
-def test_find_references_of_a_state_an_option_and_an_enumeration_value(opened, team) -> None:
+def test_find_references_of_a_state_an_option_and_an_enumeration_value(
+    opened: Client, team: Path
+) -> None:
     play = team / "options" / "pass_play.xabsl"
     found = ask(
         opened,
@@ -166,7 +173,7 @@ def test_find_references_of_a_state_an_option_and_an_enumeration_value(opened, t
     assert ("options/striker.xabsl", "passer") in files
 
 
-def test_the_outline_lists_the_option_its_parameters_and_states(opened, team) -> None:
+def test_the_outline_lists_the_option_its_parameters_and_states(opened: Client, team: Path) -> None:
     play = team / "options" / "pass_play.xabsl"
     (option,) = opened.request("textDocument/documentSymbol", {"textDocument": {"uri": uri(play)}})
     assert option["name"] == "pass_play" and option["detail"] == "option"
@@ -176,7 +183,7 @@ def test_the_outline_lists_the_option_its_parameters_and_states(opened, team) ->
     assert prepare["detail"] == "initial" and prepare["selectionRange"]["start"]["line"] == 9
 
 
-def test_the_outline_of_a_namespace_lists_its_declarations(opened, team) -> None:
+def test_the_outline_of_a_namespace_lists_its_declarations(opened: Client, team: Path) -> None:
     behaviors = team / "symbols" / "soccer_behaviors.xabsl"
     (namespace,) = opened.request(
         "textDocument/documentSymbol", {"textDocument": {"uri": uri(behaviors)}}

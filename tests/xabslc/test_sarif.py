@@ -4,12 +4,13 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
+from typing import Any
 
-import jsonschema
+import jsonschema  # type: ignore[import-untyped]
 import pytest
 
 from xabslc.cli import main
-from xabslc.codes import BASE, CODES
+from xabslc.codes import BASE, CODES, Code
 
 SCHEMA = json.loads((Path(__file__).parent / "data" / "sarif-2.1.0.schema.json").read_text())
 
@@ -19,7 +20,9 @@ def write(folder: Path, files: dict[str, str]) -> None:
         (folder / name).write_text(text)
 
 
-def sarif_of(folder: Path, capsys, monkeypatch) -> tuple[int, dict]:
+def sarif_of(
+    folder: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> tuple[int, dict[str, Any]]:
     monkeypatch.chdir(folder)
     status = main(["agents.xabsl", "--diagnostics", "sarif"])
     log = json.loads(capsys.readouterr().out)
@@ -27,7 +30,9 @@ def sarif_of(folder: Path, capsys, monkeypatch) -> tuple[int, dict]:
     return status, log
 
 
-def test_a_clean_program_gives_a_valid_log_without_results(tmp_path, capsys, monkeypatch) -> None:
+def test_a_clean_program_gives_a_valid_log_without_results(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
     write(tmp_path, BASE)
     status, log = sarif_of(tmp_path, capsys, monkeypatch)
     assert status == 0
@@ -38,7 +43,9 @@ def test_a_clean_program_gives_a_valid_log_without_results(tmp_path, capsys, mon
     assert run["tool"]["driver"]["name"] == "xabslc"
 
 
-def test_an_error_names_its_rule_place_and_fix(tmp_path, capsys, monkeypatch) -> None:
+def test_an_error_names_its_rule_place_and_fix(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
     main_xabsl = BASE["main.xabsl"].replace("if (ball.distance < 500)", "if (ball.distanse < 500)")
     write(tmp_path, {**BASE, "main.xabsl": main_xabsl})
     status, log = sarif_of(tmp_path, capsys, monkeypatch)
@@ -60,7 +67,9 @@ def test_an_error_names_its_rule_place_and_fix(tmp_path, capsys, monkeypatch) ->
 
 
 @pytest.mark.parametrize("entry", CODES, ids=[c.code for c in CODES])
-def test_every_example_fault_gives_a_valid_log(entry, tmp_path, capsys, monkeypatch) -> None:
+def test_every_example_fault_gives_a_valid_log(
+    entry: Code, tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
     write(tmp_path, entry.fault_files())
     _, log = sarif_of(tmp_path, capsys, monkeypatch)
     assert entry.code in {r.get("ruleId") for r in log["runs"][0]["results"]}

@@ -4,12 +4,12 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from xabslc import compile_file
+from xabslc import CompileResult, compile_file
 from xabslc.codes import BASE
 from xabslc.session import Session
 
 
-def rendered(result) -> list[str]:
+def rendered(result: CompileResult) -> list[str]:
     return [d.render() for d in result.diagnostics]
 
 

@@ -94,3 +94,20 @@ def test_the_schema_rejects_what_the_standard_forbids() -> None:
     }
     with pytest.raises(jsonschema.ValidationError):
         jsonschema.validate(bad_region, SCHEMA)
+
+
+def test_a_file_outside_the_working_folder_gets_an_absolute_uri(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    team, elsewhere = tmp_path / "team", tmp_path / "elsewhere"
+    team.mkdir()
+    elsewhere.mkdir()
+    main_xabsl = BASE["main.xabsl"].replace("goto near;", "goto neer;")
+    write(team, {**BASE, "main.xabsl": main_xabsl})
+    monkeypatch.chdir(elsewhere)
+    assert main([str(team / "agents.xabsl"), "--diagnostics", "sarif"]) == 1
+    log = json.loads(capsys.readouterr().out)
+    jsonschema.validate(log, SCHEMA, format_checker=jsonschema.FormatChecker())
+    (result,) = log["runs"][0]["results"]
+    place = result["locations"][0]["physicalLocation"]["artifactLocation"]
+    assert place == {"uri": (team / "main.xabsl").resolve().as_uri()}

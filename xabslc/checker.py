@@ -174,9 +174,9 @@ class Checker:
                     self.r.diagnostics.extend(kept.file_diagnostics[len(file_diagnostics)])
                     file_diagnostics.append([])
                     continue
-                first = len(self.r.diagnostics)
+                reported = len(self.r.diagnostics)
                 self._namespace(body)
-                file_diagnostics.append(self.r.diagnostics[first:])
+                file_diagnostics.append(self.r.diagnostics[reported:])
             elif isinstance(body, s.OptionDecl):
                 self.option_decls.append((f, body))
             elif isinstance(body, list):

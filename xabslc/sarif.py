@@ -17,7 +17,9 @@ from urllib.parse import quote
 from .codes import CODES
 from .diagnostics import Diagnostic
 
-SCHEMA_URI = "https://docs.oasis-open.org/sarif/sarif/v2.1.0/errata01/os/schemas/sarif-schema-2.1.0.json"
+SCHEMA_URI = (
+    "https://docs.oasis-open.org/sarif/sarif/v2.1.0/errata01/os/schemas/sarif-schema-2.1.0.json"
+)
 _SUGGESTION = re.compile(r"did you mean `([^`]+)`\?")
 _LEVELS = {"error": "error", "warning": "warning", "note": "note"}
 

@@ -125,6 +125,17 @@ def test_go_to_definition(
     assert place(team, location) == (target, text)
 
 
+def test_hover_on_an_include_says_what_the_file_declares(opened: Client, team: Path) -> None:
+    agents = team / "agents.xabsl"
+    shown = ask(opened, "textDocument/hover", agents, '"symbols/soccer_behaviors', 3)
+    assert (
+        "declares namespace `soccer_behaviors` (Soccer basic behaviours)"
+        in shown["contents"]["value"]
+    )
+    shown = ask(opened, "textDocument/hover", agents, '"options/striker', 3)
+    assert "declares option `striker`" in shown["contents"]["value"]
+
+
 def test_go_to_definition_of_an_include_opens_the_file(opened: Client, team: Path) -> None:
     (location,) = ask(
         opened, "textDocument/definition", team / "agents.xabsl", '"options/striker', 3

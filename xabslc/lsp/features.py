@@ -210,7 +210,18 @@ def describe(p: m.Program, key: Key) -> str | None:
     if kind == "parameter":
         return _parameter_text(p, key)
     if kind == "file":
-        return f"included file `{name}`"
+        declares = [
+            f"option `{o.name}`"
+            for o in p.options.values()
+            if o.file and os.path.normpath(o.file) == name
+        ]
+        declares += [
+            f"namespace `{n.name}` ({n.title})"
+            for n in p.namespaces
+            if n.span and os.path.normpath(n.span.file) == name
+        ]
+        said = "declares " + ", ".join(declares) if declares else None
+        return _parts(f"included file `{name}`", said)
     if kind == "agent":
         agent = next((a for a in p.agents if a.name == name), None)
         if agent is None:

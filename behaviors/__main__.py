@@ -15,8 +15,8 @@ from pathlib import Path
 
 from behaviors import explain
 from behaviors.build import DEFAULT_BEHAVIOR, BehaviorError, agents_file, load_behavior
+from behaviors.cli_checks import check_options, match_spec
 from behaviors.match import (
-    MatchSpec,
     format_report,
     format_tournament,
     run_match,
@@ -44,6 +44,7 @@ def _common(p: argparse.ArgumentParser) -> None:
     p.add_argument("--radio-loss", type=float, default=0.0, help="message loss 0..1 (default 0)")
     p.add_argument("--no-acoustic", action="store_true", help="no acoustic robot detection")
     p.add_argument("--json", action="store_true", help="also print the report as JSON")
+    p.add_argument("-q", "--quiet", action="store_true", help="no progress on standard error")
 
 
 def parser() -> argparse.ArgumentParser:
@@ -83,24 +84,6 @@ def parser() -> argparse.ArgumentParser:
     return p
 
 
-def _spec(ns: argparse.Namespace, seed: int, **extra: object) -> MatchSpec:
-    if ns.duration <= 0:
-        raise ConfigError("--duration", f"{ns.duration} must be positive")
-    spec = MatchSpec(
-        home=ns.home,
-        away=ns.away,
-        seed=seed,
-        duration=ns.duration,
-        halves=ns.halves,
-        perception=ns.perception,
-        radio_loss=ns.radio_loss,
-        acoustic=not ns.no_acoustic,
-        **extra,  # type: ignore[arg-type]
-    )
-    spec.config()  # validates halves, durations and the radio loss
-    return spec
-
-
 def _tournament_log(folder: str | None, seed: int) -> str | None:
     """The log of one tournament match, in ``folder`` (which must exist)."""
     if folder is None:
@@ -124,20 +107,22 @@ def main(argv: Sequence[str] | None = None) -> int:
             return 2
         return 0
     try:
-        # compile both teams first: errors stop everything before kick-off
+        # check every option and compile both teams first: errors stop everything before kick-off
+        check_options(ns)
         load_behavior(ns.home)
         load_behavior(ns.away)
         if ns.command == "match":
             view = viewer.MatchView.prepare(ns, agents_file(ns.home), agents_file(ns.away))
-            spec = _spec(
+            spec = match_spec(
                 ns,
                 ns.seed,
+                "--seed",
                 video=ns.video,
                 log=view.log,
                 behaviour_log=not ns.no_behaviour_log,
             )
             view.start()
-            report = run_match(spec)
+            report = run_match(spec, out=None if ns.quiet else sys.stderr)
             print(format_report(report))
             if ns.video:
                 print(f"video written to {ns.video}")
@@ -147,13 +132,16 @@ def main(argv: Sequence[str] | None = None) -> int:
                 print(json.dumps(report.to_dict()))
             view.serve()
             return 0
-        if ns.matches < 1 or ns.jobs < 1:
-            raise ConfigError("--matches/--jobs", "must be at least 1")
         specs = [
-            _spec(ns, ns.first_seed + i, log=_tournament_log(ns.log_dir, ns.first_seed + i))
+            match_spec(
+                ns,
+                ns.first_seed + i,
+                "--first-seed",
+                log=_tournament_log(ns.log_dir, ns.first_seed + i),
+            )
             for i in range(ns.matches)
         ]
-        reports = run_tournament(specs, jobs=ns.jobs)
+        reports = run_tournament(specs, jobs=ns.jobs, out=None if ns.quiet else sys.stderr)
         print(format_tournament(reports))
         if ns.json:
             print(json.dumps([r.to_dict() for r in reports]))

@@ -20,19 +20,24 @@ import time
 from collections.abc import Callable, Iterable, Sequence
 from concurrent.futures import Executor, Future, ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, field
-from pathlib import Path
 from typing import Any, TextIO
 
 from behaviors.agent import LAYERS, AgentOptions, SoccerAgent
 from behaviors.build import DEFAULT_BEHAVIOR, Behavior, BehaviorError, load_behavior
 from behaviors.cooperation import SharedDecodings
+from behaviors.platform_check import platform_problems
+from behaviors.progress import Progress
 from behaviors.recording import BehaviourRecorder, branch_table
 from behaviors.sources import branch_sources
 from behaviors.stats import StatsRecorder, TeamStats
 from runtime import RuntimeEngineError
+from runtime.errors import MissingRegistrations
 from sim2d.config import MatchConfig, RadioConfig, RulesConfig
 from sim2d.log import MatchLog, parse_log, read_log
 from sim2d.match import Match
+from sim2d.outputs import LOG_EXTENSIONS, VIDEO_EXTENSIONS, check_output
+
+PROGRESS_EVERY = 1.0  # s of simulated time between progress updates
 
 
 @dataclass(frozen=True)
@@ -129,7 +134,9 @@ def build_agents(
                     match_seed=seed,
                     shared=shared,
                 )
-            except RuntimeEngineError as exc:  # symbols the soccer platform does not offer
+            except MissingRegistrations as exc:  # symbols the soccer platform does not offer
+                raise BehaviorError(platform_problems(exc, behaviors[team].agents_file)) from None
+            except RuntimeEngineError as exc:
                 where = behaviors[team].agents_file
                 raise BehaviorError(f"{where}: cannot run on the soccer platform: {exc}") from None
             if record:
@@ -140,11 +147,15 @@ def build_agents(
     return agents
 
 
-def run_match(
-    spec: MatchSpec,
-    progress: Callable[[float], None] | None = None,
-) -> MatchReport:
-    """Play one match. Raises ``BehaviorError`` (compile errors) before kick-off."""
+def run_match(spec: MatchSpec, out: TextIO | None = None) -> MatchReport:
+    """Play one match, showing its progress on ``out`` (none by default).
+
+    Raises ``BehaviorError`` (compile errors) and ``ConfigError`` (output paths) before
+    kick-off."""
+    if spec.log is not None:  # checked before kick-off: a bad path must not cost the match
+        check_output(spec.log, "log", LOG_EXTENSIONS)
+    if spec.video is not None:
+        check_output(spec.video, "video", VIDEO_EXTENSIONS)
     home, away = load_behavior(spec.home), load_behavior(spec.away)
     config = spec.config()
     red, blue = config.teams
@@ -161,13 +172,17 @@ def run_match(
     recorder = StatsRecorder(match, agents)
     wall0, cpu0 = time.perf_counter(), time.process_time()
     last_report = 0.0
+    half = config.rules.half_duration
     try:
-        while not match.finished:
-            match.step()
-            recorder.tick()
-            if progress is not None and match.time - last_report >= 5.0:
-                last_report = match.time
-                progress(match.time)
+        with Progress(spec.duration, "s played", "match", out) as progress:
+            while not match.finished:
+                match.step()
+                recorder.tick()
+                if out is not None and match.time - last_report >= PROGRESS_EVERY:
+                    last_report = match.time
+                    played = (match.game.half - 1) * half + match.game.half_played
+                    progress.update(played, f"{match.time:.0f} s simulated")
+            progress.update(spec.duration, f"{match.time:.0f} s simulated")
         result = match.result()
         match.close()
     except BaseException:
@@ -181,7 +196,6 @@ def run_match(
     if spec.video is not None:
         from sim2d.render import render_log
 
-        Path(spec.video).parent.mkdir(parents=True, exist_ok=True)
         logged = read_log(spec.log) if spec.log else parse_log(log.text(), "<match>")
         render_log(logged, spec.video, None, spec.video_every)
     return MatchReport(
@@ -220,60 +234,34 @@ def run_tournament(
     executor: Executor | None = None,
     out: TextIO | None = sys.stderr,
 ) -> list[MatchReport]:
-    """Play ``specs`` on ``executor`` (default: ``jobs`` processes) with a progress bar on
-    ``out``; the reports come back in the order of ``specs``."""
+    """Play ``specs`` on ``executor`` (default: ``jobs`` processes) with their progress on
+    ``out`` (None: silent); the reports come back in the order of ``specs``."""
     own = executor is None
     if executor is None:
         executor = InlineExecutor() if jobs <= 1 else ProcessPoolExecutor(max_workers=jobs)
     try:
         reports: list[MatchReport | None] = [None] * len(specs)
-        bar = ProgressBar(len(specs), out)
-        if isinstance(executor, InlineExecutor):  # one after the other, the bar moving on
-            for i, spec in enumerate(specs):
-                reports[i] = executor.submit(run_match, spec).result()
-                bar.advance()
-        else:
-            futures = {executor.submit(run_match, spec): i for i, spec in enumerate(specs)}
-            for future in as_completed(futures):
-                reports[futures[future]] = future.result()
-                bar.advance()
-        bar.close()
+        simulated = 0.0
+        with Progress(len(specs), "matches", "tournament", out) as progress:
+
+            def done(index: int, report: MatchReport) -> None:
+                nonlocal simulated
+                reports[index] = report
+                simulated += report.simulated
+                finished = sum(r is not None for r in reports)
+                progress.update(finished, f"{simulated:.0f} s simulated")
+
+            if isinstance(executor, InlineExecutor):  # one after the other, the bar moving on
+                for i, spec in enumerate(specs):
+                    done(i, executor.submit(run_match, spec).result())
+            else:
+                futures = {executor.submit(run_match, spec): i for i, spec in enumerate(specs)}
+                for future in as_completed(futures):
+                    done(futures[future], future.result())
     finally:
         if own:
             executor.shutdown(wait=True, cancel_futures=True)
     return [r for r in reports if r is not None]
-
-
-@dataclass
-class ProgressBar:
-    total: int
-    out: TextIO | None
-    done: int = 0
-    started: float = field(default_factory=time.perf_counter)
-
-    def __post_init__(self) -> None:
-        self._draw()
-
-    def advance(self) -> None:
-        self.done += 1
-        self._draw()
-
-    def _draw(self) -> None:
-        if self.out is None:
-            return
-        width = 30
-        filled = width * self.done // max(self.total, 1)
-        elapsed = time.perf_counter() - self.started
-        self.out.write(
-            f"\r[{'#' * filled}{'.' * (width - filled)}] {self.done}/{self.total} matches"
-            f"  {elapsed:5.0f} s"
-        )
-        self.out.flush()
-
-    def close(self) -> None:
-        if self.out is not None:
-            self.out.write("\n")
-            self.out.flush()
 
 
 # -- text -----------------------------------------------------------------------------------
@@ -302,7 +290,7 @@ def format_report(report: MatchReport) -> str:
             f"{sa.localization_error * 100:.0f} cm",
             f"{sb.localization_error * 100:.0f} cm",
         ),
-        ("multi-striker time", f"{sa.multi_striker_share:.1%}", f"{sb.multi_striker_share:.1%}"),
+        ("2+ going for the ball", f"{sa.crowding_share:.1%}", f"{sb.crowding_share:.1%}"),
     ]
     lines += [f"{name:24}{x:>10}{y:>10}" for name, x, y in rows]
     total = sum(report.profile.get(k, 0.0) for k in (*LAYERS, "physics")) or 1e-9
@@ -322,7 +310,7 @@ def format_tournament(reports: Iterable[MatchReport]) -> str:
     reports = list(reports)
     header = (
         f"{'seed':>5} {'score':>7} {'poss':>6} {'shots':>7} {'passes':>7} {'loc cm':>8} "
-        f"{'multi-striker':>14}"
+        f"{'2+ at ball':>14}"
     )
     lines = [header]
     wins = draws = losses = gd = 0
@@ -336,7 +324,7 @@ def format_tournament(reports: Iterable[MatchReport]) -> str:
             f"{r.spec.seed:>5} {r.score[red]:>3}:{r.score[blue]:<3} {s.possession:>6.0%} "
             f"{s.shots:>3}/{t.shots:<3} {s.passes:>3}/{t.passes:<3} "
             f"{100 * s.localization_error:>3.0f}/{100 * t.localization_error:<4.0f}"
-            f"{s.multi_striker_share:>7.1%}/{t.multi_striker_share:<6.1%}"
+            f"{s.crowding_share:>7.1%}/{t.crowding_share:<6.1%}"
         )
     if reports:
         names = reports[0].teams
@@ -344,7 +332,16 @@ def format_tournament(reports: Iterable[MatchReport]) -> str:
         lines += [
             "",
             f"home ({names[red]}, red) against away ({names[blue]}, blue): "
-            f"{wins} wins, {draws} draws, {losses} losses, goal difference {gd:+d}",
-            "columns: home/away; poss = home possession",
+            f"{_count(wins, 'win')}, {_count(draws, 'draw')}, {_count(losses, 'loss')}, "
+            f"goal difference {gd:+d}",
+            "columns: home/away; poss = home possession; 2+ at ball = share of the time two or "
+            "more robots of a team went for the ball at once",
         ]
     return "\n".join(lines)
+
+
+def _count(number: int, noun: str) -> str:
+    """``1 win``, ``2 wins``, ``1 loss``, ``0 losses``."""
+    if number == 1:
+        return f"1 {noun}"
+    return f"{number} {noun}{'es' if noun.endswith('s') else 's'}"

@@ -4,9 +4,12 @@ Three camera modes give the same percepts; ``make_camera(mode, config, seed)`` m
 
 - ``geometric`` (the default of matches): ``geometric.fast_camera.GeometricPerception``, the
   percepts straight from what the camera sees (``visibility``) with errors drawn from a
-  model fitted to the image mode. Its ``perceive`` makes the ``BallPercept``.
-- ``geometric-lasting``: the same, with errors that last from frame to frame
-  (``lasting_errors=True``), as the image mode's do.
+  model fitted to the image mode, all in one kernel call (``geometric/frame.py``); its
+  percepts, the ``BallPercept`` first, are made of what that wrote in
+  ``geometric/percept_glue.c`` (``add_object``). Its errors last while the view changes
+  little, as the image mode's do; ``geometric-lasting`` is another name of it.
+- ``geometric-fresh``: the same with errors drawn afresh every frame
+  (``lasting_errors=False``).
 - ``image``: ``image.pipeline.ImagePerception`` renders the pixels and finds the percepts in
   them with the 2008 robots' vision (``image.detect``; the ball in ``image.detect.ball``).
 
@@ -23,7 +26,8 @@ if TYPE_CHECKING:
     from sim2d.config import MatchConfig
     from sim2d.controller import SensorFrame
 
-PERCEPTION_MODES = ("geometric", "geometric-lasting", "image")
+# the last is another name of the first
+PERCEPTION_MODES = ("geometric", "geometric-fresh", "image", "geometric-lasting")
 
 
 class CameraModel(Protocol):
@@ -36,10 +40,10 @@ def make_camera(mode: str, config: MatchConfig, seed: int, match_seed: int = 0) 
     """The camera of a perception mode (one of ``PERCEPTION_MODES``) for a match's field.
 
     ``seed`` is the robot's own noise; the lighting is the match's (``match_seed``)."""
-    if mode in ("geometric", "geometric-lasting"):
+    if mode in ("geometric", "geometric-fresh", "geometric-lasting"):
         from perception.geometric.fast_camera import GeometricPerception
 
-        lasting = mode == "geometric-lasting"
+        lasting = mode != "geometric-fresh"
         return GeometricPerception(config.field, seed=seed, scan_step=16, lasting_errors=lasting)
     if mode == "image":
         from perception.image.pipeline import ImagePerception

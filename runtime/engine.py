@@ -115,7 +115,7 @@ class Engine:
         tables = link_tables(graph, self.host)
         generated = generate(graph, self.host, tables)
         if tables.problems:
-            raise MissingRegistrations(list(tables.problems.values()))
+            raise MissingRegistrations(list(tables.problems.values()), list(tables.problems))
         check_loops(graph)
         self.graph, self._tables, self._gen = graph, tables, generated
         ns = self._namespace(graph, tables, generated)
@@ -299,10 +299,7 @@ class Engine:
             return []
         branches = self._gen.branches
         taken = (entry[6] for entry in self.activation.raw[0] if len(entry) == 7)
-        return [
-            (b.option, b.state, b.leaf)
-            for b in (branches[k] for k in taken if k is not None)
-        ]
+        return [(b.option, b.state, b.leaf) for b in (branches[k] for k in taken if k is not None)]
 
     def select_agent(self, name: str) -> None:
         agent = next((a for a in self.graph.agents if a.name == name), None)
@@ -392,6 +389,8 @@ class Engine:
                 raise RegistrationError("execute() needs `now` or an engine clock")
             now = self.clock()
         now = float(now)
+        if not math.isfinite(now):
+            raise ExecutionError(f"execute(): the time must be a finite number of ms, not {now}")
         coop = self._coop
         if coop or messages:
             received = [m if isinstance(m, TeamMessage) else self.decode(m) for m in messages]

@@ -39,6 +39,15 @@ class WorldState:
         return self.ball.valid
 
 
+def best_ball(own: BallEstimate, team: TeamBall | None) -> tuple[float, float] | None:
+    """A robot's best ball estimate (field x, y): the team ball when there is one (it fuses
+    the own percepts with the teammates'), else where the own model has the ball (the last
+    known place, once it is no longer valid), None before the ball was ever seen."""
+    if team is not None:
+        return team.position
+    return own.field_position if math.isfinite(own.seen_age) else None
+
+
 @dataclass(frozen=True)
 class WorldModelConfig:
     mci: MciConfig = field(default_factory=MciConfig)

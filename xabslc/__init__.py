@@ -11,7 +11,7 @@ import sys
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
-from .diagnostics import Diagnostic, Reporter
+from .diagnostics import Diagnostic, Reporter, TooManyErrors
 from .model import Program
 from .syntax import File
 
@@ -69,8 +69,11 @@ def compile_file(
     # Long `a + b + ...` chains are checked by recursion (pure Python frames, cheap in 3.11).
     limit = sys.getrecursionlimit()
     sys.setrecursionlimit(max(limit, _RECURSION_LIMIT))
+    reporter = Reporter()
     try:
-        return _compile(os.fspath(path), write, lint, session, code or write is not None)
+        return _compile(os.fspath(path), write, lint, reporter, session, code or write is not None)
+    except TooManyErrors:
+        return CompileResult(None, None, reporter.diagnostics)
     except RecursionError:
         return _too_deep(os.fspath(path))
     finally:
@@ -83,28 +86,32 @@ def _compile(
     agents: str,
     write: str | os.PathLike[str] | None,
     lint: bool,
+    reporter: Reporter,
     session: Session | None,
     code: bool,
 ) -> CompileResult:
     from .checker import check
     from .codegen import generate
+    from .limits import check_limits
     from .lint import check_activation, lint_program
     from .platform import mark_platform
     from .session import Session
     from .sources import load
 
-    reporter = Reporter()
     session = session or Session()
     memo = session.bodies
     files = load(agents, reporter, session.read, session.parses)
     if reporter.errors:  # still check what parsed, leaving out errors about unknown names
         _note_left_out(files, reporter)
-        check(files, reporter, agents, complete=False, memo=memo)
+        left_out = _names_left_out(files, reporter)
+        check(files, reporter, agents, complete=False, memo=memo, elsewhere=left_out)
         return CompileResult(None, None, reporter.diagnostics)
     program = check(files, reporter, agents, memo=memo)
     mark_platform(program, agents, reporter.texts)
     if not reporter.errors:
         check_activation(program, reporter)
+    if not reporter.errors:
+        check_limits(program, reporter)
     if reporter.errors:  # warnings about a broken program would only be noise
         return CompileResult(None, program, reporter.diagnostics)
     if lint:
@@ -130,6 +137,28 @@ def _note_left_out(parsed: list[File], reporter: Reporter) -> None:
         )
         first = next(d for d in found if d.file == file)
         found.insert(last + 1, Diagnostic("note", message, file, first.line, first.column))
+
+
+def _names_left_out(parsed: list[File], reporter: Reporter) -> frozenset[str] | None:
+    """Every name written in the files that were read but did not parse (parameters without
+    their `@`); None when a file could not be read."""
+    from .lexer import LexError, tokenize
+
+    if reporter.unread:
+        return None
+    parsed_paths = {f.path for f in parsed}
+    names: set[str] = set()
+    for path, text in reporter.texts.items():
+        if path in parsed_paths:
+            continue
+        try:
+            tokens = tokenize(text)
+        except LexError as err:
+            tokens = err.tokens or []
+        for kind, value, _ in tokens:
+            if kind == "IDENT":
+                names.add(value.lstrip("@"))
+    return frozenset(names)
 
 
 def _too_deep(agents: str) -> CompileResult:

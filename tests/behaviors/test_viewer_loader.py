@@ -5,10 +5,10 @@ from __future__ import annotations
 import gzip
 import json
 import re
-import sys
 from pathlib import Path
 
 import pytest
+from viewer_logs import ROBOTS, handmade_log
 
 from behaviors.__main__ import main
 from behaviors.build import DEFAULT_BEHAVIOR, agents_file
@@ -16,9 +16,6 @@ from behaviors.viewer.docs import find_sites, write_sites
 from behaviors.viewer.loader import LogFollower, load, to_json
 from behaviors.viewer.page import standalone_page
 from sim2d.log import LogError
-
-sys.path.insert(0, str(Path(__file__).parent))
-from viewer_logs import ROBOTS, handmade_log  # noqa: E402
 
 
 def test_a_log_becomes_the_match_its_frames_marks_and_behaviour_records(tmp_path: Path) -> None:

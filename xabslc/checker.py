@@ -45,7 +45,7 @@ class _Declared:
     """What the namespace files declare, checked, and the diagnostics they gave: valid while
     the namespace files are the same syntax objects (their texts unchanged)."""
 
-    key: tuple[object, ...]  # whether every file parsed, and the namespace files in order
+    key: tuple[object, ...]  # whether every file parsed (and what the others write), the files
     enum_diagnostics: list[Diagnostic]  # the first pass over the enumerations
     file_diagnostics: list[list[Diagnostic]]  # each namespace file's, in order
     enumerations: dict[str, m.Enumeration]
@@ -154,7 +154,7 @@ class Checker:
         first = self.files[0] if self.files and self.files[0].path == agents_path else None
         p.title = title_of(first.header) if first else ""
         namespace_files = [f for f in self.files if isinstance(f.body, s.NamespaceDecl)]
-        key = (self.complete, *namespace_files)
+        key = (self.complete, self.elsewhere, *namespace_files)
         kept = self.memo.declared if self.memo is not None else None
         start = len(self.r.diagnostics)
         if kept is not None and kept.key == key:
@@ -175,7 +175,7 @@ class Checker:
             body = f.body
             if isinstance(body, s.NamespaceDecl):
                 if kept is not None:
-                    self.r.diagnostics.extend(kept.file_diagnostics[len(file_diagnostics)])
+                    self.r.replay(kept.file_diagnostics[len(file_diagnostics)])
                     file_diagnostics.append([])
                     continue
                 reported = len(self.r.diagnostics)
@@ -253,7 +253,7 @@ class Checker:
         p.namespaces, p.constants, p.symbols = kept.namespaces, kept.constants, kept.symbols
         self.inputs, self.outputs, self.internals = kept.tables
         p.behaviors = kept.behaviors
-        self.r.diagnostics.extend(kept.enum_diagnostics)
+        self.r.replay(kept.enum_diagnostics)
 
     def _option_bodies(self) -> None:
         """Check every option's body, or take it from the memo when nothing it reads changed."""
@@ -273,7 +273,7 @@ class Checker:
                 option.states, option.initial = body.states, body.initial
                 option.common_decision = body.common_decision
                 option.common_action = body.common_action
-                self.r.diagnostics.extend(body.diagnostics)
+                self.r.replay(body.diagnostics)
             else:
                 first = len(self.r.diagnostics)
                 self._option_body(decl, option)
@@ -291,13 +291,14 @@ class Checker:
 
     def _context(self) -> tuple[object, ...]:
         """What an option body may refer to: every namespace file (the same syntax object
-        while its text is unchanged) and every option's name and parameters."""
+        while its text is unchanged) and every option's name and parameters; and, where some
+        file did not parse, the names written in it."""
         namespaces = tuple(f for f in self.files if isinstance(f.body, s.NamespaceDecl))
         signatures = tuple(
             (o.name, tuple((q.name, q.type) for q in o.parameters))
             for o in self.program.options.values()
         )
-        return (self.complete, namespaces, signatures)
+        return (self.complete, self.elsewhere, namespaces, signatures)
 
     # ---- namespaces ----------------------------------------------------------------------
 

@@ -143,6 +143,16 @@ class Reporter:
             if self.error_count >= MAX_ERRORS:
                 raise TooManyErrors(f"stopped after {MAX_ERRORS} errors")
 
+    def replay(self, diagnostics: list[Diagnostic]) -> None:
+        """Diagnostics an earlier run made of unchanged sources (an editor's), counted as if
+        reported again."""
+        for d in diagnostics:
+            self.diagnostics.append(d)
+            if d.is_error:
+                self.error_count += 1
+                if self.error_count >= MAX_ERRORS:
+                    raise TooManyErrors(f"stopped after {MAX_ERRORS} errors")
+
     def lines(self, file: str) -> LineTable:
         """The offset-to-line table of a source file."""
         table = self._tables.get(file)

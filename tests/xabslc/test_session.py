@@ -67,3 +67,20 @@ def test_edits_of_the_namespaces_are_seen_through_the_session(tmp_path: Path) ->
         (tmp_path / "symbols.xabsl").write_text(text)
         for _ in range(2):  # the second run takes the declarations from the session
             assert rendered(compile_file(agents, session=session)) == rendered(compile_file(agents))
+
+
+def test_a_file_that_does_not_parse_is_followed_through_the_session(tmp_path: Path) -> None:
+    for name, text in BASE.items():
+        (tmp_path / name).write_text(text)
+    agents = tmp_path / "agents.xabsl"
+    session = Session()
+    broken = BASE["symbols.xabsl"].replace('"mm";', '"mm"')  # a syntax error
+    edits = [
+        broken,  # it still writes `ball.distance`: the option's uses are not reported
+        broken.replace("ball.distance", "ball.range"),  # now nothing declares it anywhere
+        broken,
+        BASE["symbols.xabsl"],
+    ]
+    for text in edits:
+        (tmp_path / "symbols.xabsl").write_text(text)
+        assert rendered(compile_file(agents, session=session)) == rendered(compile_file(agents))

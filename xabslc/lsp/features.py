@@ -25,6 +25,7 @@ from .workspace import Workspace
 SOURCE = "xabslc"
 _NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_.]*\Z")
 _RENAMED = {"state": "state", "option": "option", "symbol": "symbol"}
+_SEVERITY = {"error": t.DiagnosticSeverity.Error, "warning": t.DiagnosticSeverity.Warning}
 
 
 class RenameRefused(Exception):
@@ -49,7 +50,7 @@ def to_protocol(d: Diagnostic) -> t.Diagnostic:
     return t.Diagnostic(
         range=t.Range(start, end),
         message=message,
-        severity=t.DiagnosticSeverity.Error if d.is_error else t.DiagnosticSeverity.Warning,
+        severity=_SEVERITY.get(d.severity, t.DiagnosticSeverity.Information),
         code=d.code,
         source=SOURCE,
         data={"suggestion": name} if name else None,
@@ -164,7 +165,7 @@ def _parts(*parts: str | None) -> str:
 
 
 def _where(span: m.Span | None) -> str | None:
-    return f"declared in `{span.file}:{span.line}`" if span else None
+    return f"declared in `{os.path.basename(span.file)}:{span.line}`" if span else None
 
 
 def describe(p: m.Program, key: Key) -> str | None:
@@ -209,7 +210,18 @@ def describe(p: m.Program, key: Key) -> str | None:
     if kind == "parameter":
         return _parameter_text(p, key)
     if kind == "file":
-        return f"included file `{name}`"
+        declares = [
+            f"option `{o.name}`"
+            for o in p.options.values()
+            if o.file and os.path.normpath(o.file) == name
+        ]
+        declares += [
+            f"namespace `{n.name}` ({n.title})"
+            for n in p.namespaces
+            if n.span and os.path.normpath(n.span.file) == name
+        ]
+        said = "declares " + ", ".join(declares) if declares else None
+        return _parts(f"included file `{name}`", said)
     if kind == "agent":
         agent = next((a for a in p.agents if a.name == name), None)
         if agent is None:

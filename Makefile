@@ -10,7 +10,7 @@ PY := $(VENV)/bin/python
 $(STAMP): pyproject.toml setup.py perception/percept_glue.c  # (the C module is built at install)
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install -q --upgrade pip
-	$(PY) -m pip install -q -e '.[dev]'
+	$(PY) -m pip install -q -e '.[all,dev]'
 	touch $(STAMP)
 
 demo: $(STAMP)

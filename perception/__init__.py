@@ -1,1 +1,5 @@
 """perception package."""
+
+from xabsl_soccer.extras import require
+
+require("vision", "perception", "numpy", "numba")

@@ -10,6 +10,10 @@ from __future__ import annotations
 from importlib import import_module
 from typing import Any
 
+from xabsl_soccer.extras import require
+
+require("sim", "sim2d (the 2D simulator)", "numpy", "pymunk")
+
 _EXPORTS = {
     "MatchConfig": "sim2d.config",
     "RobotConfig": "sim2d.config",

@@ -87,7 +87,8 @@ def test_transitions_drawn_once_without_self_loops_and_common_ones_dashed(site: 
     pairs = [(a, b, "dashed" in rest) for a, b, rest in edges]
     assert len(pairs) == len(set(pairs))
     assert all(a != b for a, b, _ in pairs)
-    assert ("striker", "search", True) in pairs  # the common decision, from every other state
+    # the common decision's transition is drawn once, from the "any state" node
+    assert [(a, b) for a, b, dashed in pairs if dashed] == [("(common decision)", "search")]
     assert ("search", "search", True) not in pairs
     assert ("striker", "supporter", False) in pairs
 
@@ -110,7 +111,8 @@ def test_edge_labels_are_short_and_tooltips_full(program, site: Path) -> None:
     ]
     label = re.search(r'label="([^"]*)"', rest).group(1)
     tooltip = re.search(r'tooltip="([^"]*)"', rest).group(1)
-    assert label == shorten(longest.label).replace("\n", "\\n") and len(label) < len(tooltip)
+    shown = [line.strip() for line in label.split("\\n")]
+    assert shown == shorten(longest.label).split("\n") and len(label) < len(tooltip)
     assert tooltip == longest.condition
     svg = (site / "graphs" / "option-field_player.svg").read_text()
     assert html.escape(longest.condition, quote=False) in svg  # the tooltip survives rendering
@@ -246,7 +248,7 @@ def test_hostile_doc_text_is_escaped_in_pages_and_graphs(tmp_path: Path) -> None
     write_site(result.model, site)
     assert broken_links(site) == []
     for page in site.glob("*.html"):
-        text = page.read_text()
+        text = page.read_text().replace('<script src="static/graphs.js" defer></script>', "", 1)
         assert "<script" not in text and "<b>" not in text and "<svg onload" not in text, page
     option = (site / "option-hostile.html").read_text()
     assert "&lt;script&gt;" in option and "&lt;svg onload=alert(1)&gt;" in option

@@ -69,7 +69,8 @@ def test_cooperative_case_marks_capacity_and_synchronized(sites) -> None:
     assert '"gather" [label="gather\\nsynchronized"' in dot  # all team members
     assert '"kickoff" [label="kickoff\\nsynchronized [4]\\ntarget"' in dot
     assert '"defend" [label="defend\\ncapacity 2"' in dot
-    assert re.search(r'"roam" -> "gather" \[[^]]*style="dashed"', dot)  # common decision
+    # the common decision's transition, drawn once from the "any state" node
+    assert re.search(r'"\(common decision\)" -> "gather" \[[^]]*style="dashed"', dot)
 
 
 def test_doc_comments_of_the_sources_are_shown(sites) -> None:

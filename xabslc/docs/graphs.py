@@ -19,6 +19,8 @@ CAPACITY_FILL = "#fde2b8"
 SYNCHRONIZED_FILL = "#cfe3fa"
 COMMON_COLOR = "#7a7a7a"
 START = "(start)"  # not an identifier, so no state can have this name
+COMMON = "(common decision)"  # the source of the common decision's arrows, drawn once each
+PAD = "0.3"  # inches around a drawing: a label set in a wider font than laid out stays inside
 
 
 def quote(text: str) -> str:
@@ -61,6 +63,7 @@ def _header(name: str, graph_id: str, rankdir: str = "TB") -> list[str]:
         bgcolor="transparent",
         nodesep="0.35",
         ranksep="0.45",
+        pad=PAD,
         tooltip=name,
     )
     node = _attributes(
@@ -85,7 +88,9 @@ def coop_label(state: State) -> str | None:
 
 
 def state_machine(option: Option, edges: Iterable[Edge], self_loops: bool = False) -> str:
-    """The states of ``option`` and one arrow per transition (own solid, common dashed)."""
+    """The states of ``option`` and one arrow per transition (own solid); the common
+    decision's transitions are dashed and drawn once per target, from one "any state" node
+    (they are taken from every state alike)."""
     lines = _header(option.name, f"sm-{slug(option.name)}")
     start = _attributes(
         shape="point", width="0.14", label="", tooltip="initial state", fillcolor="black"
@@ -108,19 +113,31 @@ def state_machine(option: Option, edges: Iterable[Edge], self_loops: bool = Fals
         )
         lines.append(f"  {quote(state.name)}{attributes};")
     lines.append(f"  {quote(START)} -> {quote(option.initial)};")
-    for edge in edges:
-        if edge.self_loop and not self_loops:
-            continue
+    common = {e.target: e for e in edges if e.common}  # the same rule from every state
+    if common:
+        source = _attributes(
+            label="any state\n(common decision)",
+            shape="box",
+            style="dashed,rounded",
+            color=COMMON_COLOR,
+            fontcolor=COMMON_COLOR,
+            fontsize="9",
+            tooltip="the common decision is evaluated before each state's own decision",
+        )
+        lines.append(f"  {quote(COMMON)}{source};")
+    drawn = [e for e in edges if not e.common and (self_loops or not e.self_loop)]
+    drawn += [_from_any_state(e) for e in common.values()]
+    for edge in drawn:
         full = edge.condition or "always"
         if edge.common:
             full = f"common decision: {full}"
         lines.append(
             f"  {quote(edge.source)} -> {quote(edge.target)}"
             + _attributes(
-                label=shorten(edge.label) if edge.label else None,
+                label=_room(shorten(edge.label)) if edge.label else None,
                 tooltip=full,
                 labeltooltip=full,
-                URL=f"#{state_anchor(edge.source)}",
+                URL=None if edge.common else f"#{state_anchor(edge.source)}",
                 style="dashed" if edge.common else None,
                 color=COMMON_COLOR if edge.common else None,
                 fontcolor=COMMON_COLOR if edge.common else None,
@@ -129,6 +146,33 @@ def state_machine(option: Option, edges: Iterable[Edge], self_loops: bool = Fals
         )
     lines.append("}")
     return "\n".join(lines) + "\n"
+
+
+LABEL_ROOM = 8  # characters of an edge label per space of room kept on each side of it
+
+
+def _room(label: str) -> str:
+    """``label`` with spaces around each line: the layout keeps room for them, a browser
+    drops them, so a font wider than the renderer's metrics still does not run into a
+    neighbouring label."""
+    return "\n".join(
+        f"{' ' * (len(line) // LABEL_ROOM + 1)}{line}{' ' * (len(line) // LABEL_ROOM + 1)}"
+        for line in label.split("\n")
+    )
+
+
+_ROOM = re.compile(r"(<text\b[^>]*>)(?: |&#160;)+(.*?)(?: |&#160;)+(</text>)")
+
+
+def without_room(svg: str) -> str:
+    """The SVG of a graph with the room of :func:`_room` taken out of its texts again (the
+    layout keeps the space; the page shows the label alone)."""
+    return _ROOM.sub(r"\1\2\3", svg)
+
+
+def _from_any_state(edge: Edge) -> Edge:
+    """A common-decision edge drawn from the "any state" node."""
+    return Edge(COMMON, edge.target, True, edge.condition, edge.label, edge.paths)
 
 
 def decision_tree(option: Option, state: State) -> str:

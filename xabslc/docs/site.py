@@ -129,6 +129,7 @@ class _Builder:
     def files(self) -> dict[str, bytes]:
         self.out[MARKER] = b"xabslc documentation site\n"
         self.out["static/style.css"] = (HERE / "static" / "style.css").read_bytes()
+        self.out["static/graphs.js"] = (HERE / "static" / "graphs.js").read_bytes()
         self.page(links.INDEX, "index.html", title=self.program.title or "Behaviour")
         for agent in self.program.agents:
             options = reachable(self.program, agent.root)
@@ -157,7 +158,7 @@ class _Builder:
         self.out[f"{stem}.dot"] = dot.encode("utf-8")
         if self.renderer is None:
             return Graph(f"{stem}.dot", None)
-        svg = render_svg(dot, self.renderer, f"{stem}.dot")
+        svg = graphs.without_room(render_svg(dot, self.renderer, f"{stem}.dot"))
         self.out[f"{stem}.svg"] = svg.encode("utf-8")
         return Graph(f"{stem}.dot", Markup(inline(svg)))
 

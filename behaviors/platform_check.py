@@ -8,6 +8,7 @@ with what the platform offers instead.
 from __future__ import annotations
 
 import difflib
+from collections.abc import Iterable
 from pathlib import Path
 
 import xabslc
@@ -23,13 +24,13 @@ def offered(kind: str) -> list[str]:
     """The names of one kind (input, output, behavior, enum) the soccer platform registers."""
     host = Host()
     register(host, Inputs(is_goalie=False), Requests())
-    table = {
+    tables: dict[str, Iterable[str]] = {
         "input": host.inputs,
         "output": host.outputs,
         "behavior": host.behaviors,
         "enum": host.enumerations,
-    }.get(kind, {})
-    return sorted(table)
+    }
+    return sorted(tables.get(kind, ()))
 
 
 def platform_problems(error: MissingRegistrations, agents_file: Path) -> str:

@@ -2,7 +2,7 @@
 
 Code the engine would refuse to load must not compile. The engine (``runtime``) and the
 compiler stand alone, so each holds these numbers; ``tests/xabslc/test_limits.py`` checks that
-they agree with ``runtime.reader`` and ``runtime.loops``. docs/limits.md lists them.
+they agree with ``runtime.reader`` and ``runtime.loops``. docs/errors.md lists them.
 
 - ``MAX_CODE_NESTING``: items nested inside one another in one expression or decision tree of
   the intermediate code (every operator, input symbol, ``?:`` and ``if`` is one level; the

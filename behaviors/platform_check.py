@@ -8,7 +8,7 @@ with what the platform offers instead.
 from __future__ import annotations
 
 import difflib
-from collections.abc import Mapping
+from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
 
@@ -25,13 +25,13 @@ def offered(kind: str) -> list[str]:
     """The names of one kind (input, output, behavior, enum) the soccer platform registers."""
     host = Host()
     register(host, Inputs(is_goalie=False), Requests())
-    tables: dict[str, Mapping[str, Any]] = {
+    tables: dict[str, Iterable[str]] = {
         "input": host.inputs,
         "output": host.outputs,
         "behavior": host.behaviors,
         "enum": host.enumerations,
     }
-    return sorted(tables.get(kind, {}))
+    return sorted(tables.get(kind, ()))
 
 
 def platform_problems(error: MissingRegistrations, agents_file: Path) -> str:

@@ -21,6 +21,10 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, Protocol
 
+from xabsl_soccer.extras import require
+
+require("vision", "perception", "numpy", "numba")
+
 if TYPE_CHECKING:
     from perception.percepts import Percepts
     from sim2d.config import MatchConfig

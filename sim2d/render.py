@@ -6,7 +6,7 @@ a controller's overlay (``Command.overlay``) is drawn hollow in a lighter team c
 robot's label (its number and the overlay's text) is placed beside it where it overlaps no
 other label (:mod:`sim2d.labels`); the band at the top shows the team names, score, half, game
 state and clock, and an event caption for a few seconds. MP4 files are H.264 (yuv420p, the
-``moov`` atom first) written with PyAV (``pip install 'xabsl-soccer[video]'``), which browsers
+``moov`` atom first) written with PyAV (``pip install 'xabsl-soccer[sim]'``), which browsers
 play. Overlay keys understood:
 
 - ``"pose": [x, y, theta]`` the robot's estimated pose;
@@ -250,7 +250,7 @@ def _av() -> Any:
         import av
     except ImportError:
         raise RenderError(
-            "writing MP4 (H.264) needs PyAV: pip install 'xabsl-soccer[video]' (or write a .gif)"
+            "writing MP4 (H.264) needs PyAV: pip install 'xabsl-soccer[sim]' (or write a .gif)"
         ) from None
     return av
 

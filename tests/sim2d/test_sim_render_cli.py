@@ -172,5 +172,5 @@ def test_without_pyav_an_mp4_is_refused_before_the_match_with_the_extra_to_insta
     monkeypatch.setitem(sys.modules, "av", None)  # as if PyAV were not installed
     assert main(["--duration", "1", "--video", str(tmp_path / "m.mp4")]) == 2
     captured = capsys.readouterr()
-    assert "pip install 'xabsl-soccer[video]'" in captured.err
+    assert "pip install 'xabsl-soccer[sim]'" in captured.err
     assert "simulated" not in captured.out  # nothing was played

@@ -1,7 +1,7 @@
 """Does coordination pay? The XABSL team against the same team without roles or passes.
 
     .venv/bin/python benchmarks/coordination.py [--matches 20] [--duration 120] [--jobs 2]
-        [--first-seed 1] [--perception geometric|geometric-lasting|image]
+        [--first-seed 1] [--perception geometric|geometric-fresh|image]
 
 ``behaviors/soccer`` (capacity roles: one striker, one supporter, two defenders; synchronized
 pass play) plays ``behaviors/soccer_chase`` (the same options with capacities and

@@ -131,7 +131,7 @@ class WorldModel:
 
         self.ball.predict(motion, dt)
         pose_sigma = self.pose_uncertainty(loc.box)
-        self.seen_ball: BallMessage | None = None
+        self.seen_ball = None
         if percepts.ball is not None:  # teammates get it even if the own filter gates it
             self.ball.update(percepts.ball)
             self.seen_ball = self._percept_message(percepts.ball, loc.pose, pose_sigma)

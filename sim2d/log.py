@@ -92,9 +92,7 @@ class MatchLog:
             raise LogError(f"{self.path}: cannot write the match log ({exc.strerror})") from None
         binary: IO[bytes] | gzip.GzipFile = self._raw
         if self.path.name.endswith(".gz"):
-            binary = gzip.GzipFile(  # type: ignore[assignment]  # a binary file, as IO wants
-                filename="", mode="wb", fileobj=self._raw, mtime=0
-            )
+            binary = gzip.GzipFile(filename="", mode="wb", fileobj=self._raw, mtime=0)
         self._out = io.TextIOWrapper(binary, encoding="utf-8", newline="\n")
 
     def add(self, record: dict[str, Any]) -> None:
@@ -243,7 +241,7 @@ def _lines(raw: IO[bytes], name: str) -> Iterator[tuple[int, str]]:
         binary: IO[bytes] | gzip.GzipFile = raw
         if raw.read(2) == _GZIP_MAGIC:
             raw.seek(0)
-            binary = gzip.GzipFile(fileobj=raw, mode="rb")  # type: ignore[assignment]
+            binary = gzip.GzipFile(fileobj=raw, mode="rb")
         else:
             raw.seek(0)
         number = total = 0

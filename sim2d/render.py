@@ -203,7 +203,7 @@ class Renderer:
         else:
             cv2.polylines(img, [pts], True, color, 1, cv2.LINE_AA)
 
-    def _overlay(self, img: np.ndarray, overlay: dict[str, Any], color: tuple) -> None:
+    def _overlay(self, img: np.ndarray, overlay: dict[str, Any], color: tuple[int, ...]) -> None:
         s = self.scale
         pose = overlay.get("pose")
         if pose is not None and _is_point(pose, 3):

@@ -10,12 +10,13 @@ alternate with the seed so that neither team profits from kicking off or from a 
 are short (``--duration`` s of playing time in two halves, default 2 x 60 s; cognition at the
 agents' default 10 Hz) to keep the run near six minutes on two free cores (``--jobs``, about
 twelve on one). ``--first-seed`` picks the seed range (seeds first-seed .. first-seed +
-matches - 1). The baseline of the multi-striker share is the chase
-team's (the share of time two or more of its robots go for the ball at once).
+matches - 1). The crowding share (``TeamStats.crowding_share``: the share of playing time in
+which two or more robots of a team go for the ball at once, judged from the simulator's truth
+the same way for both teams) has the chase team's as its baseline.
 
-Target: the coordinated team wins on goal difference and holds the striker role with two or
-more robots less than 2% of the time. The last line is one JSON object with the keys
-``matches``, ``goal_difference``, ``wins``, ``losses``, ``multi_striker_share``.
+Target: the coordinated team wins on goal difference and has two or more robots going for the
+ball less than 2% of the time. The last line is one JSON object with the keys ``matches``,
+``goal_difference``, ``wins``, ``losses``, ``multi_striker_share`` (the crowding share).
 """
 
 from __future__ import annotations
@@ -67,7 +68,7 @@ def main() -> int:
         f"{ns.perception} perception, {wall:.0f} s"
     )
     print(
-        f"{'seed':>5} {'coord':>6} {'score':>7} {'passes':>7} {'multi-striker':>14} "
+        f"{'seed':>5} {'coord':>6} {'score':>7} {'passes':>7} {'2+ at ball':>14} "
         f"{'chase baseline':>15}"
     )
     gd = wins = losses = passes = chase_passes = 0
@@ -92,14 +93,13 @@ def main() -> int:
     draws = ns.matches - wins - losses
     print(
         f"\ncoordinated team: {wins} wins, {draws} draws, {losses} losses, goal difference "
-        f"{gd:+d}; two or more strikers {share:.2%} of the playing time "
+        f"{gd:+d}; two or more going for the ball {share:.2%} of the playing time "
         f"(chase team {base:.1%}, ratio {share / base if base else 0.0:.3f}); passes completed "
         f"{passes / ns.matches:.1f} a match (chase team {chase_passes / ns.matches:.1f})"
     )
     targets = gd > 0 and share < 0.02
     print(
-        "targets (goal difference > 0, multi-striker share < 2%): "
-        + ("met" if targets else "NOT met")
+        "targets (goal difference > 0, crowding share < 2%): " + ("met" if targets else "NOT met")
     )
     print(
         json.dumps(

@@ -84,6 +84,8 @@ def _run(argv: list[str] | None) -> int:
     if not os.path.isfile(args.agents):
         print(f"xabslc: error: no such file: {args.agents}", file=sys.stderr)
         return 2
+    if args.doc and _doc_folder_refused(args.doc):  # checked before the compilation
+        return 2
     if args.intermediate_code and os.path.isdir(args.intermediate_code):
         print(f"xabslc: error: {args.intermediate_code} is a directory", file=sys.stderr)
         return 2
@@ -107,6 +109,21 @@ def _run(argv: list[str] | None) -> int:
     if args.doc:
         return _doc(result.model, args.doc)
     return 0
+
+
+def _doc_folder_refused(folder: str) -> bool:
+    from pathlib import Path
+
+    try:
+        from .docs.site import DocsError, check_target
+    except ImportError:
+        return False  # reported by _doc, after the compilation's own diagnostics
+    try:
+        check_target(Path(folder))
+    except DocsError as err:
+        print(f"xabslc: error: {err}", file=sys.stderr)
+        return True
+    return False
 
 
 def _doc(model: object, folder: str) -> int:

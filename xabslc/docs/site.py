@@ -54,7 +54,7 @@ def write_site(
     Without a Graphviz renderer the pages and DOT files are written and ``warn`` says so.
     """
     target = Path(out_dir)
-    _check_target(target)
+    check_target(target)
     if self_loops is None:
         self_loops = os.environ.get(SELF_LOOPS, "").strip().lower() not in _OFF
     try:
@@ -263,7 +263,8 @@ def _summary(text: str | None) -> str:
 # ---- writing --------------------------------------------------------------------------------
 
 
-def _check_target(target: Path) -> None:
+def check_target(target: Path) -> None:
+    """DocsError unless a site may be written into ``target`` (new, empty, or an earlier site)."""
     if target.exists() and not target.is_dir():
         raise DocsError("exists and is not a folder", target)
     if target.is_dir() and any(target.iterdir()) and not (target / MARKER).is_file():

@@ -120,6 +120,8 @@ def _run(argv: list[str] | None) -> int:
     if not os.path.isfile(args.agents):
         print(f"xabslc: error: no such file: {args.agents}", file=sys.stderr)
         return 2
+    if args.doc and _doc_folder_refused(args.doc):  # checked before the compilation
+        return 2
     if args.intermediate_code and os.path.isdir(args.intermediate_code):
         print(f"xabslc: error: {args.intermediate_code} is a directory", file=sys.stderr)
         return 2
@@ -148,6 +150,21 @@ def _run(argv: list[str] | None) -> int:
         assert result.model is not None  # a compile without errors has its model
         return write_doc(result.model, args.doc)
     return 0
+
+
+def _doc_folder_refused(folder: str) -> bool:
+    from pathlib import Path
+
+    try:
+        from .docs.site import DocsError, check_target
+    except ImportError:
+        return False  # reported by _doc, after the compilation's own diagnostics
+    try:
+        check_target(Path(folder))
+    except DocsError as err:
+        print(f"xabslc: error: {err}", file=sys.stderr)
+        return True
+    return False
 
 
 def write_doc(model: Program, folder: str, **extra: Any) -> int:

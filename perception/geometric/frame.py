@@ -7,13 +7,15 @@ import numpy as np
 from perception.geometric.errors import MAX_SPURIOUS, add_noise
 from perception.jit import kernel
 from perception.kernel_tools import unpack
+from perception.visibility.camera_pose import camera_pose
 from perception.visibility.fast_view import (
     COLUMNS,
     CROSSINGS,
     GOAL_POSTS,
     LANDMARKS,
     SEGMENTS,
-    look,
+    camera_ok,
+    look_from,
 )
 from perception.visibility.view_objects import SIGHTING
 
@@ -44,19 +46,21 @@ def frame_percepts(
     seen_crossings = np.empty((len(crossings), 3))
     points = np.empty((3, int(s.point_room)))
     goal_posts, segments = unpack(tables, t + GOAL_POSTS), unpack(tables, t + SEGMENTS)
-    n_obj, n_cross, n_pts = look(
-        frame, robots, view_settings, landmarks, goal_posts, crossings, segments,
-        unpack(tables, t + COLUMNS)[0], objects, seen_crossings, points,
+    f = frame[0]
+    if not camera_ok(f.camera_height, f.pan, f.tilt):
+        return -1, 0, 0
+    fr = camera_pose(f.x, f.y, f.theta, f.camera_height, f.pan, f.tilt, 0.0)
+    n_obj, n_cross, n_pts = look_from(
+        fr, f.ball_x, f.ball_y, robots, view_settings, landmarks, goal_posts, crossings,
+        segments, unpack(tables, t + COLUMNS)[0], objects, seen_crossings, points,
     )  # fmt: skip
-    if n_obj < 0:
-        return n_obj, n_cross, n_pts
     if (
         n_obj > len(objects_out)
         or n_cross + MAX_SPURIOUS > len(crossings_out)
         or n_pts > points_out.shape[1]
     ):
         return -2, 0, 0  # (the callers size the outputs for this never to happen)
-    f, view = frame[0], memory[0]
+    view = memory[0]
     view.x, view.y, view.heading, view.tilt = f.x, f.y, f.theta + f.pan, f.tilt
     return add_noise(
         n_obj, objects, unpack(tables, t + OBJECT_KINDS)[0], n_cross, seen_crossings, n_pts,

@@ -120,56 +120,95 @@ static void release_camera(PyObject *capsule) {
 
 /* -- reading a frame ------------------------------------------------------------------------ */
 
-/* The value `path` names from `obj` on, a new reference; on failure a TypeError naming
- * `prefix` + `label` (the frame's field at fault) */
-static PyObject *follow(PyObject *obj, PyObject *path, const char *prefix, PyObject *label) {
-    Py_INCREF(obj);
-    for (Py_ssize_t i = 0; i < PyTuple_GET_SIZE(path); i++) {
-        PyObject *step = PyTuple_GET_ITEM(path, i), *next;
-        next = PyLong_Check(step) ? PyObject_GetItem(obj, step) : PyObject_GetAttr(obj, step);
-        if (next == NULL) {
-            PyObject *type, *value, *trace;
-            PyErr_Fetch(&type, &value, &trace);
-            PyErr_Format(PyExc_TypeError, "%s%U: cannot read it from %R (%S)", prefix, label, obj,
+/* "frame." or "frame.robots[j].": where the field a label names lies (robot -1: the frame) */
+static PyObject *where(Py_ssize_t robot) {
+    return robot < 0 ? PyUnicode_FromString("frame.")
+                     : PyUnicode_FromFormat("frame.robots[%zd].", robot);
+}
+
+/* One step of a path from `obj` on (an attribute name or an item number), a new reference;
+ * on failure a TypeError naming the field at fault: `label` of the frame or of its robot */
+static PyObject *step_from(PyObject *obj, PyObject *step, Py_ssize_t robot, PyObject *label) {
+    PyObject *next = PyLong_Check(step) ? PyObject_GetItem(obj, step) : PyObject_GetAttr(obj, step);
+    if (next == NULL) {
+        PyObject *type, *value, *trace, *at;
+        PyErr_Fetch(&type, &value, &trace);
+        if ((at = where(robot)) != NULL) {
+            PyErr_Format(PyExc_TypeError, "%U%U: cannot read it from %R (%S)", at, label, obj,
                          value ? value : Py_None);
-            Py_XDECREF(type);
-            Py_XDECREF(value);
-            Py_XDECREF(trace);
-            Py_DECREF(obj);
-            return NULL;
+            Py_DECREF(at);
         }
+        Py_XDECREF(type);
+        Py_XDECREF(value);
+        Py_XDECREF(trace);
+    }
+    return next;
+}
+
+/* The value `path` names from `obj` on, its steps from `first` on, a new reference */
+static PyObject *follow_from(PyObject *obj, PyObject *path, Py_ssize_t first, Py_ssize_t robot,
+                             PyObject *label) {
+    Py_INCREF(obj);
+    for (Py_ssize_t i = first; obj != NULL && i < PyTuple_GET_SIZE(path); i++) {
+        PyObject *next = step_from(obj, PyTuple_GET_ITEM(path, i), robot, label);
         Py_DECREF(obj);
         obj = next;
     }
     return obj;
 }
 
+static PyObject *follow(PyObject *obj, PyObject *path, Py_ssize_t robot, PyObject *label) {
+    return follow_from(obj, path, 0, robot, label);
+}
+
 /* One record of `reader` at `record`, read from `obj`; -1 with a TypeError naming the field */
-static int read_record(const Reader *reader, PyObject *obj, double *record, const char *prefix) {
+static int read_record(const Reader *reader, PyObject *obj, double *record, Py_ssize_t robot) {
+    /* paths in a row that start alike (pose.x, pose.y) share their first step's object */
+    PyObject *shared = NULL, *shared_step = NULL;
+    int status = -1;
     for (Py_ssize_t i = 0; i < reader->n; i++) {
         const Source *s = &reader->sources[i];
-        PyObject *value = follow(obj, s->path, prefix, s->label);
+        PyObject *value, *step = PyTuple_GET_ITEM(s->path, 0);
+        if (PyTuple_GET_SIZE(s->path) == 1) {
+            value = follow(obj, s->path, robot, s->label);
+        } else {
+            if (step != shared_step) {
+                Py_XDECREF(shared);
+                shared_step = step;
+                shared = step_from(obj, step, robot, s->label);
+                if (shared == NULL)
+                    goto done;
+            }
+            value = follow_from(shared, s->path, 1, robot, s->label);
+        }
         if (value == NULL)
-            return -1;
+            goto done;
         double d = PyFloat_AsDouble(value);
         if (d == -1.0 && PyErr_Occurred()) {
             PyErr_Clear();
-            PyErr_Format(PyExc_TypeError, "%s%U: %R is no number", prefix, s->label, value);
+            PyObject *at = where(robot);
+            if (at != NULL) {
+                PyErr_Format(PyExc_TypeError, "%U%U: %R is no number", at, s->label, value);
+                Py_DECREF(at);
+            }
             Py_DECREF(value);
-            return -1;
+            goto done;
         }
         Py_DECREF(value);
         record[s->place] = d;
     }
-    return 0;
+    status = 0;
+done:
+    Py_XDECREF(shared);
+    return status;
 }
 
 /* The frame's and its robots' records into the kernel's arrays: the robots' count; -2 and
  * *needed when their array has no room; -1 with an exception set */
 static Py_ssize_t read_frame(Camera *c, PyObject *frame, Py_ssize_t *needed) {
-    if (read_record(&c->frame, frame, c->data[c->role[FRAME_ARRAY]], "frame.") < 0)
+    if (read_record(&c->frame, frame, c->data[c->role[FRAME_ARRAY]], -1) < 0)
         return -1;
-    PyObject *robots = follow(frame, c->robots_path, "frame.", c->robots_label);
+    PyObject *robots = follow(frame, c->robots_path, -1, c->robots_label);
     if (robots == NULL)
         return -1;
     PyObject *seq = PySequence_Fast(robots, "");
@@ -186,10 +225,8 @@ static Py_ssize_t read_frame(Camera *c, PyObject *frame, Py_ssize_t *needed) {
     }
     double *records = c->data[at];
     PyObject **items = PySequence_Fast_ITEMS(seq);
-    char prefix[48];
     for (Py_ssize_t j = 0; j < n; j++) {
-        PyOS_snprintf(prefix, sizeof prefix, "frame.robots[%zd].", j);
-        if (read_record(&c->robot, items[j], records + j * c->robot.length, prefix) < 0) {
+        if (read_record(&c->robot, items[j], records + j * c->robot.length, j) < 0) {
             Py_DECREF(seq);
             return -1;
         }
@@ -221,14 +258,14 @@ static int append_new(PyObject *list, const Class *cls, PyObject *const *values)
 
 /* The team of robot j of the frame, a new reference */
 static PyObject *team_of(const Camera *c, PyObject *frame, Py_ssize_t j) {
-    PyObject *robots = follow(frame, c->robots_path, "frame.", c->robots_label);
+    PyObject *robots = follow(frame, c->robots_path, -1, c->robots_label);
     if (robots == NULL)
         return NULL;
     PyObject *robot = PySequence_GetItem(robots, j);
     Py_DECREF(robots);
     if (robot == NULL)
         return NULL;
-    PyObject *team = follow(robot, c->team_path, "a robot's ", c->team_label);
+    PyObject *team = follow(robot, c->team_path, j, c->team_label);
     Py_DECREF(robot);
     return team;
 }
@@ -336,7 +373,7 @@ static PyObject *build(const Camera *c, PyObject *frame, const long long *writte
     } else {
         points = PyList_New(0);
     }
-    if (points == NULL || (time = follow(frame, c->time_path, "frame.", c->time_label)) == NULL)
+    if (points == NULL || (time = follow(frame, c->time_path, -1, c->time_label)) == NULL)
         goto done;
     PyObject *values[7] = {time, ball, landmarks, points, crossings, robots, acoustic};
     result = make(&c->classes[PERCEPTS], values);

@@ -10,8 +10,10 @@ the evaluation. The field's tables become arrays once, in ``FastView``.
 from __future__ import annotations
 
 import math
+import operator
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -111,11 +113,18 @@ class VisibleFeatures:
     line_y: list[float]
 
 
-def read_source(obj: object, path: tuple[str | int, ...]) -> object:
-    """The value a ``FRAME_SOURCES`` path names, from ``obj`` on."""
-    for step in path:
-        obj = obj[step] if isinstance(step, int) else getattr(obj, step)  # type: ignore[index]
-    return obj
+def reader(path: tuple[str | int, ...]) -> Callable[[object], Any]:
+    """A function giving the value a ``FRAME_SOURCES`` path names, from an object on."""
+    names = ".".join(step for step in path if isinstance(step, str))
+    if not isinstance(path[-1], int):
+        return operator.attrgetter(names)
+    get, item = operator.attrgetter(names), path[-1]
+    return lambda obj: get(obj)[item]
+
+
+_FRAME_READERS = tuple(reader(path) for path in FRAME_SOURCES.values())
+_ROBOT_READERS = tuple(reader(path) for path in ROBOT_SOURCES.values())
+_ROBOTS_READER = reader(ROBOTS_SOURCE)
 
 
 class FrameRecords:
@@ -128,14 +137,17 @@ class FrameRecords:
         self._robots: dict[int, np.ndarray] = {}
 
     def __call__(self, frame: SensorFrame) -> tuple[np.ndarray, np.ndarray]:
-        self._frame[0] = tuple(read_source(frame, p) for p in FRAME_SOURCES.values())
-        each = read_source(frame, ROBOTS_SOURCE)
-        robots = self._robots.get(len(each))  # type: ignore[arg-type]
+        self._frame.view(np.float64)[:] = [read(frame) for read in _FRAME_READERS]
+        return self._frame, self.robots(frame)
+
+    def robots(self, frame: SensorFrame) -> np.ndarray:
+        """The frame's ``ROBOT`` records alone."""
+        each = _ROBOTS_READER(frame)
+        robots = self._robots.get(len(each))
         if robots is None:
-            robots = self._robots[len(each)] = np.empty(len(each), ROBOT)  # type: ignore[arg-type]
-        for i, robot in enumerate(each):  # type: ignore[arg-type]
-            robots[i] = tuple(read_source(robot, p) for p in ROBOT_SOURCES.values())
-        return self._frame, robots
+            robots = self._robots[len(each)] = np.empty(len(each), ROBOT)
+        robots.view(np.float64)[:] = [read(r) for r in each for read in _ROBOT_READERS]
+        return robots
 
 
 @kernel

@@ -10,15 +10,20 @@ field to camera coordinates.
 from __future__ import annotations
 
 import math
-from functools import lru_cache
 from typing import NamedTuple
 
 import numpy as np
 
 from perception.camera import Camera, CameraIntrinsics
+from perception.jit import kernel
 from perception.visibility.camera_pose import camera_pose
 from perception.visibility.fast_view import FastView, look_from
-from perception.visibility.features import LANDMARK_KINDS, RobotLook, field_features
+from perception.visibility.features import (
+    LANDMARK_KINDS,
+    FieldFeatures,
+    RobotLook,
+    field_features,
+)
 from perception.visibility.view_lines import ScanGrid
 from perception.visibility.view_objects import SIGHTING
 from sim2d.controller import SensorFrame
@@ -49,11 +54,24 @@ class View(NamedTuple):
         return math.atan2(self.y, self.x)
 
 
-@lru_cache(maxsize=8)
-def _view(field: FieldGeometry, k: CameraIntrinsics, look: RobotLook) -> FastView:
+_VIEWS: dict[tuple[int, CameraIntrinsics, RobotLook], tuple[FastView, FieldFeatures]] = {}
+
+
+def _view(
+    field: FieldGeometry, features: FieldFeatures, k: CameraIntrinsics, look: RobotLook
+) -> FastView:
     """The fast view of a field, camera and look for objects and crossings (no scan lines:
-    lines are found nowhere thinner than infinitely many pixels)."""
-    return FastView(field, k, look, ScanGrid((), 1, math.inf))
+    lines are found nowhere thinner than infinitely many pixels). Kept by the identity of
+    the field's ``features`` (``field_features`` gives equal fields the same; hashing a
+    ``FieldGeometry`` again would cost microseconds), which it holds on to."""
+    key = (id(features), k, look)
+    kept = _VIEWS.get(key)
+    if kept is None:
+        if len(_VIEWS) >= 8:
+            _VIEWS.clear()
+        grid = ScanGrid((), 1, math.inf)
+        kept = _VIEWS[key] = (FastView(field, k, look, grid), features)
+    return kept[0]
 
 
 class Scene:
@@ -70,18 +88,16 @@ class Scene:
         self.camera = cam = camera or Camera.from_head(frame.head)
         self.look = lk = look or RobotLook()
         self.features = field_features(f)
-        self.pose = pose = frame.pose
-        self._view = view = _view(f, cam.intrinsics, lk)
-        self._robots = view.frame_records(frame)[1].copy()  # (its arrays are reused)
+        self.pose = frame.pose
+        self._view = view = _view(f, self.features, cam.intrinsics, lk)
+        self._robots = view.frame_records.robots(frame).copy()  # (its arrays are reused)
         self._teams = [r.id.team for r in frame.robots]
         self._ball = (float(frame.ball[0]), float(frame.ball[1]))
-        h, pan, tilt, roll = cam.height, cam.pan, cam.tilt, cam.roll
-        self._pose = camera_pose(pose.x, pose.y, pose.theta, h, pan, tilt, roll)
         sightings = np.empty(view.first_robot + len(self._robots), SIGHTING)
         crossings = np.empty((len(view.crossings), 3))
+        self._map = np.empty((4, 3))
         n_obj, n_cross, _ = self._look(view.settings, view.tables, sightings, crossings)
         self._sightings, self._crossings = sightings[:n_obj], crossings[:n_cross]
-        self._map = _field_to_camera(pose.x, pose.y, pose.theta, cam.rotation, h)
         self._objects: list[View] | None = None
 
     def _look(
@@ -89,10 +105,12 @@ class Scene:
         points: np.ndarray | None = None,
     ) -> tuple[int, int, int]:  # fmt: skip
         points = np.empty((3, 0)) if points is None else points
-        bx, by = self._ball
-        return look_from(
-            self._pose, bx, by, self._robots, settings, *tables, sightings, crossings, points
-        )
+        cam, pose = self.camera, self.pose
+        return scene_view(
+            pose.x, pose.y, pose.theta, cam.height, cam.pan, cam.tilt, cam.roll, *self._ball,
+            self._robots, settings, *tables, cam.rotation, sightings, crossings, points,
+            self._map,
+        )  # fmt: skip
 
     @property
     def segments(self) -> np.ndarray:
@@ -108,8 +126,7 @@ class Scene:
     @property
     def field_to_camera_map(self) -> tuple[np.ndarray, np.ndarray]:
         """``(m, offset)``: field points p (N, 3) to camera coordinates ``p @ m + offset``."""
-        a, b = self._map
-        return a.T, b
+        return self._map[:3].T, self._map[3]
 
     # -- objects ----------------------------------------------------------------------------
 
@@ -197,18 +214,27 @@ class Scene:
         return points[:2, :n].T.copy()
 
 
-def _field_to_camera(
-    x: float, y: float, theta: float, rot: np.ndarray, height: float
-) -> tuple[np.ndarray, np.ndarray]:
-    """The map (a, b) of field points to the coordinates of a camera (axes ``rot`` as rows,
-    at ``height``) on a robot at (x, y, theta): camera point = a @ field point + b."""
+@kernel
+def scene_view(
+    x: float, y: float, theta: float, h: float, pan: float, tilt: float, roll: float,
+    bx: float, by: float, robots: np.ndarray, settings: np.ndarray, landmarks: np.ndarray,
+    goal_posts: np.ndarray, crossings: np.ndarray, segments: np.ndarray, columns: np.ndarray,
+    rot: np.ndarray, sightings: np.ndarray, crossings_out: np.ndarray, points: np.ndarray,
+    field_map: np.ndarray,
+) -> tuple[int, int, int]:  # fmt: skip
+    """``fast_view.look_from`` for a camera (axes ``rot`` as rows: ``Camera.rotation``) at
+    height h, panned, tilted and rolled, on a robot at (x, y, theta), the ball at (bx, by);
+    and into ``field_map`` (4, 3) the map (a, b) of field points to its coordinates (camera
+    point = a @ field point + b: a its first three rows, b the fourth)."""
     c, s = math.cos(theta), math.sin(theta)
-    rb = ((c, s, 0.0), (-s, c, 0.0), (0.0, 0.0, 1.0))  # field -> body rotation
+    rb = np.array(((c, s, 0.0), (-s, c, 0.0), (0.0, 0.0, 1.0)))  # field -> body rotation
     tx, ty = -c * x - s * y, s * x - c * y  # field -> body offset
-    r = rot.tolist()
-    a = np.array(
-        [[r[i][0] * rb[0][j] + r[i][1] * rb[1][j] + r[i][2] * rb[2][j] for j in range(3)]
-         for i in range(3)]
+    for i in range(3):
+        field_map[3, i] = rot[i, 0] * tx + rot[i, 1] * ty - rot[i, 2] * h
+        for j in range(3):
+            field_map[i, j] = rot[i, 0] * rb[0, j] + rot[i, 1] * rb[1, j] + rot[i, 2] * rb[2, j]
+    fr = camera_pose(x, y, theta, h, pan, tilt, roll)
+    return look_from(
+        fr, bx, by, robots, settings, landmarks, goal_posts, crossings, segments, columns,
+        sightings, crossings_out, points,
     )  # fmt: skip
-    b = np.array([r[i][0] * tx + r[i][1] * ty - r[i][2] * height for i in range(3)])
-    return a, b

@@ -88,27 +88,30 @@ def visible_objects(
             boxes[g, 0], boxes[g, 2], boxes[g, 6] = goal_span(
                 boxes[left, 0], boxes[left, 2], boxes[right, 0], boxes[right, 2]
             )
-    seen = np.empty(n, SIGHTING)
+    # the objects in view, then their records farthest first
     depth = np.empty(n)
+    in_view = np.empty(n, dtype=np.int64)
     m = np.int64(0)  # (not a literal: see perception.kernel_tools)
     for i in range(n):
         u0, v0, u1, v1, size = boxes[i, 0], boxes[i, 1], boxes[i, 2], boxes[i, 3], boxes[i, 6]
         if np.isnan(u0) or not box_in_view(u0, v0, u1, v1, size, k.width, k.height):
             continue
-        s = seen[m]
+        in_view[m] = i
+        depth[m] = boxes[i, 7]
+        m += 1
+    order = farthest_first(depth, m)
+    for j in range(m):
+        i = in_view[order[j]]
+        u0, v0, u1, v1 = boxes[i, 0], boxes[i, 1], boxes[i, 2], boxes[i, 3]
+        s = out[j]
         s.row = i
         s.x, s.y = to_body(items[i, X] - fr.px, items[i, Y] - fr.py, fr.c, fr.s)
         s.u0, s.v0, s.u1, s.v1 = u0, v0, u1, v1
-        s.u, s.v, s.size = boxes[i, 4], boxes[i, 5], size
+        s.u, s.v, s.size = boxes[i, 4], boxes[i, 5], boxes[i, 6]
         s.cut = box_is_cut(u0, v0, u1, v1, k.width, k.height)
         s.hidden = _hidden(fr, sh, items, goal_posts, i)
         s.edges_seen = not (items[i, BOTH_SIDES] and (u0 < 0 or u1 > k.width))
         s.foot_in_image = v1 <= k.height
-        depth[m] = boxes[i, 7]
-        m += 1
-    order = farthest_first(depth, m)
-    for i in range(m):
-        out[i] = seen[order[i]]
     return m
 
 

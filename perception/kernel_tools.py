@@ -11,7 +11,10 @@ kernels start as ``np.int64(0)``, not as the literal 0.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import numpy as np
+import numpy.typing as npt
 
 from perception.jit import kernel
 
@@ -49,7 +52,7 @@ def bisect_right(a: np.ndarray, x: float) -> int:
     return lo
 
 
-def pack(tables: tuple[np.ndarray, ...]) -> np.ndarray:
+def pack(tables: Sequence[npt.ArrayLike]) -> np.ndarray:
     """Float tables in one flat array, for one kernel argument in place of many (each
     argument costs numba's dispatch a fraction of a microsecond). A header of offset, rows
     and columns per table comes first; ``unpack(flat, i)`` gives table i back (a 1-d table
@@ -64,7 +67,7 @@ def pack(tables: tuple[np.ndarray, ...]) -> np.ndarray:
 
 
 @kernel
-def unpack(flat: np.ndarray, i: int) -> np.ndarray:
+def unpack(flat: np.ndarray, i: int | np.integer) -> np.ndarray:
     """Table i of ``pack``'s array, as a (rows, columns) view."""
     at, rows, cols = int(flat[3 * i]), int(flat[3 * i + 1]), int(flat[3 * i + 2])
     return flat[at : at + rows * cols].reshape((rows, cols))

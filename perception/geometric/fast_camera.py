@@ -125,7 +125,7 @@ class GeometricPerception:
         kernel ``frame.frame_percepts`` and makes the percepts of what it wrote (the
         ``BallPercept`` in ``percept_glue.c``'s ``add_object``)."""
         percepts = glue.perceive(frame, self._camera)
-        if type(percepts) is Percepts:
+        if isinstance(percepts, Percepts):
             return percepts
         if percepts is None:
             camera_error(frame, self.intrinsics)

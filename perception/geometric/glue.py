@@ -21,9 +21,10 @@ error); or, when the robot records have no room for the frame's robots, how many
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
-from numba import carray, cfunc, types
+from numba import carray, cfunc, types  # type: ignore[attr-defined]
 
 try:
     from perception.geometric import _percept_glue
@@ -66,14 +67,12 @@ ROLES = {
 }
 
 
-@cfunc(
-    types.void(
-        types.CPointer(types.voidptr), types.CPointer(types.int64), types.CPointer(types.int64)
-    ),
-    cache=True,
-    error_model="numpy",
-)
-def _entry(arrays, counts, written):
+_POINTERS = types.CPointer(types.voidptr)  # type: ignore[no-untyped-call]
+_WORDS = types.CPointer(types.int64)  # type: ignore[no-untyped-call]
+
+
+@cfunc(types.void(_POINTERS, _WORDS, _WORDS), cache=True, error_model="numpy")
+def _entry(arrays: Any, counts: Any, written: Any) -> None:
     # ``arrays[i]``: the data of argument i of ``ARGUMENTS`` (``counts[i]`` records, floats
     # or, for the points, the room of each of its two rows); ``written``: the three counts
     n_obj, n_cross, n_pts = frame_percepts(
@@ -92,21 +91,27 @@ def _entry(arrays, counts, written):
     out[0], out[1], out[2] = n_obj, n_cross, n_pts
 
 
-ENTRY: int = _entry.address  # the C function pointer
+_ADDRESS = _entry.address
+assert _ADDRESS is not None, "numba gave the entry point no address"
+ENTRY: int = _ADDRESS  # the C function pointer
 
 
 def reader(dtype: np.dtype, sources: dict[str, Path]) -> tuple[int, tuple[tuple[int, Path], ...]]:
     """How the C steps fill records of ``dtype``: their length in float64 numbers, and each
     field's place in them with the path it is read from."""
+    fields = dtype.fields
+    assert fields is not None, f"{dtype}: not a record"
     return dtype.itemsize // 8, tuple(
-        (dtype.fields[name][1] // 8, path) for name, path in sources.items()
+        (fields[name][1] // 8, path) for name, path in sources.items()
     )
 
 
 def places(dtype: np.dtype) -> tuple[int, dict[str, int]]:
     """Where the C steps find each field of a ``dtype`` record: its length in float64
     numbers, and each field's place."""
-    return dtype.itemsize // 8, {name: field[1] // 8 for name, field in dtype.fields.items()}
+    fields = dtype.fields
+    assert fields is not None, f"{dtype}: not a record"
+    return dtype.itemsize // 8, {name: field[1] // 8 for name, field in fields.items()}
 
 
 LAYOUT = (

@@ -13,7 +13,7 @@ import math
 import operator
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any, NamedTuple
+from typing import Any, NamedTuple, NoReturn
 
 import numpy as np
 
@@ -156,7 +156,7 @@ def camera_ok(h: float, pan: float, tilt: float) -> bool:
     return 0.0 < h <= MAX_CAMERA_HEIGHT and abs(pan) <= math.pi and abs(tilt) <= math.pi / 2
 
 
-def camera_error(frame: SensorFrame, k: CameraIntrinsics) -> None:
+def camera_error(frame: SensorFrame, k: CameraIntrinsics) -> NoReturn:
     """Raise the camera's own error for a frame ``camera_ok`` refuses, naming the value."""
     Camera.from_head(frame.head, k)
     raise AssertionError(f"camera_ok and Camera disagree on {frame.head}")

@@ -101,15 +101,16 @@ class Scene:
         self._objects: list[View] | None = None
 
     def _look(
-        self, settings: np.ndarray, tables: tuple, sightings: np.ndarray, crossings: np.ndarray,
-        points: np.ndarray | None = None,
+        self, settings: np.ndarray, tables: tuple[np.ndarray, ...], sightings: np.ndarray,
+        crossings: np.ndarray, points: np.ndarray | None = None,
     ) -> tuple[int, int, int]:  # fmt: skip
         points = np.empty((3, 0)) if points is None else points
-        cam, pose = self.camera, self.pose
+        cam, pose, (bx, by) = self.camera, self.pose, self._ball
+        landmarks, goal_posts, field_crossings, segments, columns = tables
         return scene_view(
-            pose.x, pose.y, pose.theta, cam.height, cam.pan, cam.tilt, cam.roll, *self._ball,
-            self._robots, settings, *tables, cam.rotation, sightings, crossings, points,
-            self._map,
+            pose.x, pose.y, pose.theta, cam.height, cam.pan, cam.tilt, cam.roll, bx, by,
+            self._robots, settings, landmarks, goal_posts, field_crossings, segments, columns,
+            cam.rotation, sightings, crossings, points, self._map,
         )  # fmt: skip
 
     @property

@@ -62,9 +62,9 @@ def page(browser: Any) -> Iterator[Any]:
     assert not errors, errors
 
 
-def open_page(page: Any, url: str) -> None:
+def open_page(page: Any, url: str, timeout: float = 30_000) -> None:
     page.goto(url)
-    page.wait_for_selector("body[data-ready='1']")
+    page.wait_for_selector("body[data-ready='1']", timeout=timeout)
 
 
 def click_robot(page: Any, index: int) -> None:
@@ -273,7 +273,7 @@ def test_the_live_view_follows_a_match_while_it_is_played(
     log, thread = match_being_played
     server = serve(MatchSource(follower=LogFollower(log, wait=True)))
     try:
-        open_page(page, server.url)
+        open_page(page, server.url, timeout=300_000)  # the first frame comes after kick-off
         assert page.locator("#live").is_visible()
         page.keyboard.press("3")
         thread.join()

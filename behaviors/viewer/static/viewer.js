@@ -7,6 +7,7 @@ const PAGE_FORMAT = 1;
 const POLL_MS = 1000;
 const TRANSITIONS_SHOWN = 8;
 const RESULTS_SHOWN = 200;
+const PANEL_MS = 100;  // the behaviour panels follow a running or scrubbed time this often
 const TEAM_COLORS = { red: "#d7263d", blue: "#1b6fd8", yellow: "#e6b800", skyblue: "#35a7e8",
   black: "#222", white: "#eee", green: "#2a9d4b", orange: "#f08c00", purple: "#7b3fb5" };
 const PALETTE = ["#d7263d", "#1b6fd8", "#2a9d4b", "#f08c00", "#7b3fb5", "#00897b"];
@@ -283,20 +284,24 @@ const view = {
   time: 0, playing: false, speed: 1, selected: -1, dirty: true, lastFrame: null,
   showPose: [], showBall: [], labels: true, following: false,
   labelBoxes: [], robotsDrawn: [], draws: 0, drawMs: 0, results: [], resultIndex: -1,
+  panelsAt: -Infinity, panelsStale: false,
   timings: {},  // ms: parse (the page file's data), fetch (the served data), decode
   panelKey: "",
 };
 
-function seek(time) {
+// Go to `time`; the panels follow at once unless the scrubber is being dragged.
+function seek(time, dragging = false) {
   view.time = Math.min(Math.max(time, 0), endTime());
   view.following = false;
   view.dirty = true;
+  if (!dragging) view.panelsAt = -Infinity;
 }
 
 function select(index) {
   if (!model.match || index < 0 || index >= model.match.robots.length) return;
   view.selected = index;
   view.dirty = true;
+  view.panelsAt = -Infinity;
 }
 
 function setPlaying(on) {
@@ -336,7 +341,19 @@ function sizeCanvas(canvas) {
   return false;
 }
 
+// The field is drawn once into its own canvas for each size, then copied every frame.
+const fieldLayer = document.createElement("canvas");
+
 function drawField(ctx, tf) {
+  if (fieldLayer.width !== ctx.canvas.width || fieldLayer.height !== ctx.canvas.height) {
+    fieldLayer.width = ctx.canvas.width;
+    fieldLayer.height = ctx.canvas.height;
+    drawFieldLines(fieldLayer.getContext("2d"), tf);
+  }
+  ctx.drawImage(fieldLayer, 0, 0);
+}
+
+function drawFieldLines(ctx, tf) {
   const f = model.match.field;
   const s = tf.scale;
   ctx.fillStyle = "#dfe5ea";
@@ -1124,12 +1141,20 @@ function jumpTo(i) {
 
 // -- drawing and playing -------------------------------------------------------------------
 
-function draw() {
+// One redraw: field, scoreboard and timeline every frame; the behaviour panels (the costly
+// part) at most every PANEL_MS while the time runs or is scrubbed, and once more when it stops.
+function draw(panels = true) {
   const started = performance.now();
   const frame = drawScene();
   drawScoreboard(frame);
   drawTimeline();
-  renderRobotPanel();
+  if (panels) {
+    renderRobotPanel();
+    view.panelsAt = started;
+    view.panelsStale = false;
+  } else {
+    view.panelsStale = true;
+  }
   view.dirty = false;
   view.draws += 1;
   view.drawMs += performance.now() - started;
@@ -1146,7 +1171,11 @@ function tick(now) {
     view.dirty = true;
   }
   lastTick = now;
-  if (view.dirty && model.frames && model.frames.time.length) draw();
+  if (model.frames && model.frames.time.length) {
+    const panels = now - view.panelsAt >= PANEL_MS;
+    if (view.dirty) draw(panels);
+    else if (view.panelsStale && panels) draw(true);
+  }
   requestAnimationFrame(tick);
 }
 
@@ -1167,7 +1196,8 @@ function buildControls() {
   speed.addEventListener("change", () => setSpeed(Number(speed.value)));
   $("play").addEventListener("click", () => setPlaying(!view.playing));
   const scrubber = $("scrubber");
-  scrubber.addEventListener("input", () => seek(Number(scrubber.value)));
+  scrubber.addEventListener("input", () => seek(Number(scrubber.value), true));
+  scrubber.addEventListener("change", () => seek(Number(scrubber.value)));
   $("show-pose").addEventListener("change", (e) => { view.showPose.fill(e.target.checked); syncToggles(); });
   $("show-ball").addEventListener("change", (e) => { view.showBall.fill(e.target.checked); syncToggles(); });
   $("show-labels").addEventListener("change", (e) => { view.labels = e.target.checked; view.dirty = true; });

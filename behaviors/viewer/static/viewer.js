@@ -28,7 +28,7 @@ const $ = (id) => document.getElementById(id);
 // records decoded, made when the robot is first selected).
 const model = { match: null, frames: null, marks: [], roles: [], index: {}, behaviour: {},
   links: [], end: null, error: null };
-const derived = { roles: [], bands: [], links: new Map() };
+const derived = { roles: [], bands: [], links: new Map(), roleColors: new Map() };
 
 // Append a chunk to the model: lists grow, objects merge, other values are replaced.
 function append(target, chunk) {
@@ -261,10 +261,12 @@ function teamColor(team) {
   return TEAM_COLORS[name] || PALETTE[team % PALETTE.length];
 }
 
+// Roles take the palette's colours in the order they first appear in the match.
 function roleColor(role) {
-  let h = 0;
-  for (let i = 0; i < role.length; i++) h = (h * 31 + role.charCodeAt(i)) >>> 0;
-  return ROLE_PALETTE[h % ROLE_PALETTE.length];
+  if (!derived.roleColors.has(role)) {
+    derived.roleColors.set(role, ROLE_PALETTE[derived.roleColors.size % ROLE_PALETTE.length]);
+  }
+  return derived.roleColors.get(role);
 }
 
 function roleAt(robot, time) {

@@ -254,9 +254,10 @@ class SoccerAgent:
             command.message = self._message(obs, state, coop).encode()
             self.last_sent = obs.time
         if opts.overlay:
-            command.overlay = {"pose": list(situation.pose), "text": self.role or req.motion[0]}
+            pose = [round(v, 2) for v in situation.pose]  # cm and 10 mrad: enough to draw
+            command.overlay = {"pose": pose, "text": self.role or req.motion[0]}
             if ball is not None:
-                command.overlay["ball"] = [ball.x, ball.y]
+                command.overlay["ball"] = [round(ball.x, 2), round(ball.y, 2)]
         return command
 
     # -- helpers ----------------------------------------------------------------------------

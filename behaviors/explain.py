@@ -47,6 +47,7 @@ class RobotBehaviour:
     trees: dict[int, list[dict[str, Any]]] = field(default_factory=dict)
     cycles: int = 0
     time: float = 0.0
+    tree_id: int = -1
     tree: list[dict[str, Any]] = field(default_factory=list)
     times: list[int] = field(default_factory=list)
     params: list[Any] = field(default_factory=list)
@@ -84,14 +85,17 @@ class RobotBehaviour:
         elapsed = round(1000 * (time - self.time)) if self.cycles else 0
         self.cycles += 1
         self.time = time
-        tree = data["tree"]
+        if "tree" not in data and not self.tree:
+            raise ValueError("the first cycle must name its tree")
+        tree = data.get("tree", self.tree_id)
         if isinstance(tree, dict):
             nodes = tree["nodes"]
             if not isinstance(nodes, list) or not all(_node_ok(n) for n in nodes):
                 raise ValueError("tree.nodes: not a list of option and behaviour nodes")
             self.trees[_index(tree["id"], 1 << 31, "tree.id")] = nodes
             tree = tree["id"]
-        self.tree = self.trees[_index(tree, 1 << 31, "tree")]
+        self.tree_id = _index(tree, 1 << 31, "tree")
+        self.tree = self.trees[self.tree_id]
         if "times" in data:
             self.times = _indices(data["times"], 1 << 62, "times")
         else:

@@ -19,15 +19,18 @@ from runtime import Activation, Engine, TeamMessage
 
 FORMAT = "xabsl-behaviour"
 VERSION = 1
-DECIMALS = 2  # decimals are rounded to 0.01 (the soccer symbols are in mm, degrees and ms)
+DECIMALS = 1  # decimals are rounded to 0.1 (the soccer symbols are in mm, degrees and ms)
 _MISSING = object()
 
 
 def plain_value(value: Any) -> Any:
-    """A symbol or parameter value as the log holds it: rounded decimals, ``None`` for a
-    decimal that is not finite."""
+    """A symbol or parameter value as the log holds it: decimals rounded (whole ones as
+    integers, the shortest text), ``None`` for a decimal that is not finite."""
     if isinstance(value, float):
-        return round(value, DECIMALS) if math.isfinite(value) else None
+        if not math.isfinite(value):
+            return None
+        value = round(value, DECIMALS)
+        return int(value) if value.is_integer() and abs(value) < 2**53 else value
     return value
 
 
@@ -102,6 +105,7 @@ class BehaviourRecorder:
         }
         self._trees: dict[tuple[Any, ...], int] = {}
         self._tree = -1
+        self._blocked: set[int] = set()  # branches blocked in the previous cycle
         self._times: list[int] = []
         self._time = 0.0  # of the previous cycle, s
         self._raw_params: list[Any] | None = None
@@ -167,6 +171,7 @@ class BehaviourRecorder:
         params: list[Any] = []
         fired: list[int] = []
         transitions = []
+        blocked: set[int] = set()
         branch_states = self._branch_states
         for entry in trace:
             params += entry[2]
@@ -179,6 +184,10 @@ class BehaviourRecorder:
                 branch = entry[6]
                 fired.append(branch)
                 source, target = branch_states[branch]
+                if target != state:  # a state the team did not allow yet: listed once a run
+                    blocked.add(branch)
+                    if branch in self._blocked:
+                        continue
                 if source != state or target != state:
                     transitions.append(
                         self._transition(i, source, state, target, branch, option_time)
@@ -191,7 +200,7 @@ class BehaviourRecorder:
         if number is None:
             number = self._trees[key] = len(self._trees)
             out["tree"] = {"id": number, "nodes": [self._node(k) for k in key]}
-        else:
+        elif number != self._tree:
             out["tree"] = number
         elapsed = round(1000 * (time - self._time))
         self._time = time
@@ -204,6 +213,7 @@ class BehaviourRecorder:
         self._unless_same(out, "branches", fired)
         if transitions:
             out["transitions"] = transitions
+        self._blocked = blocked
 
     def _transition(
         self, option: int, source: int, state: int, target: int, branch: int, option_time: int

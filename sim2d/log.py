@@ -11,7 +11,7 @@ Records (``"type"`` tells which):
 - ``frame``: ``tick``, ``time`` (s), ``state``, ``half``, ``score`` ([first team, second team]),
   ``ball`` ([x, y]), ``robots`` (per robot in header order: [x, y, theta, head pan,
   penalized 0/1]) and, when a controller drew something, ``overlays`` (robot key -> overlay).
-  Frames are written at ``timing.log_rate_hz``; lengths are rounded to 0.1 mm, angles to 0.1 mrad.
+  Frames are written at ``timing.log_rate_hz``; lengths are rounded to 1 mm, angles to 1 mrad.
 - ``event``: ``tick``, ``time``, ``kind`` (state, goal, ball_out, ball_stuck, kick, penalty,
   unpenalized, placed, half_end, controller_error, radio) and the fields of that kind.
 - ``record``: ``tick``, ``time``, ``robot`` and ``data``: a controller's own record

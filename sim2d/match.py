@@ -375,14 +375,14 @@ class Match:
         bx, by = self.physics.ball_xy
         two_pi, pi = 2 * math.pi, math.pi
         robots = ",".join(
-            f"[{x:.4f},{y:.4f},{(a + pi) % two_pi - pi:.4f},{r.pan:.4f},{r.penalized:d}]"
+            f"[{x:.3f},{y:.3f},{(a + pi) % two_pi - pi:.3f},{r.pan:.3f},{r.penalized:d}]"
             for r in self.robots
             for x, y, a in (r.xya,)
         )
         score = ",".join(str(game.score[t]) for t in self.config.teams)
         line = (
             f'{{"type":"frame","tick":{self.tick},"time":{self.time:.4f},"state":"{game.state}",'
-            f'"half":{game.half},"score":[{score}],"ball":[{bx:.4f},{by:.4f}],"robots":[{robots}]'
+            f'"half":{game.half},"score":[{score}],"ball":[{bx:.3f},{by:.3f}],"robots":[{robots}]'
         )
         if self.overlays:
             clean = {}

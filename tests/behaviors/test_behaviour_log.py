@@ -38,6 +38,7 @@ class Truth:
 def played(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, Truth]:
     folder = tmp_path_factory.mktemp("behaviour-log")
     truth = Truth()
+    blocked: dict[str, set[int]] = {}
     original = BehaviourRecorder.record
 
     def record(self: BehaviourRecorder, activation: Any, time: float, received: Any) -> Any:
@@ -45,6 +46,8 @@ def played(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, Truth]:
         robot = self.engine.graph.source
         branches = self.engine.branches
         nodes, moves = [], []
+        before = blocked.get(robot, set())
+        blocked[robot] = set()
         for e in activation.tree:
             name = e.option if isinstance(e, OptionEntry) else e.behavior
             state = e.state if isinstance(e, OptionEntry) else None
@@ -53,6 +56,10 @@ def played(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, Truth]:
             nodes.append((e.depth, name, state, params, times))
             if isinstance(e, OptionEntry):
                 branch = branches[e.branch]
+                if branch.target != e.state:  # not allowed yet: logged once a run
+                    blocked[robot].add(e.branch)
+                    if e.branch in before:
+                        continue
                 if branch.state != e.state or branch.target != e.state:
                     moves.append((e.option, branch.state, e.state, e.branch))
         reads = {r.symbol: plain_value(r.value) for r in activation.reads}

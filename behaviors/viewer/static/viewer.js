@@ -146,7 +146,7 @@ function roleOf(b, coop) {
 function addCycle(b, robot, record, data) {
   const c = b.cycles;
   const k = c.time.length;
-  let tree = data.tree;
+  let tree = data.tree ?? (k ? c.tree[k - 1] : undefined);  // left out: the previous cycle's
   if (isObject(tree)) {
     b.trees.set(tree.id, Array.isArray(tree.nodes) ? tree.nodes : []);
     tree = tree.id;

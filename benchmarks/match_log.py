@@ -9,9 +9,10 @@ the CPU seconds of each, the log sizes (plain, and gzip-compressed as ``.jsonl.g
     log_overhead = (with behaviour) / (log without behaviour) - 1
 
 (the cost of recording behaviour), beside the cost against no log at all. The default is the
-full 2 x 10 min match; ``--duration`` plays a shorter one. Last line: one JSON object.
+full 2 x 10 min match (1200 s of play); ``--duration`` plays a shorter one. Last line: one JSON
+object.
 
-    .venv/bin/python benchmarks/match_log.py [--duration 600] [--seed 1] [--repeat 2]
+    .venv/bin/python benchmarks/match_log.py [--duration 1200] [--seed 1] [--repeat 2]
 
 ``measure()`` is the same as a function, for other benchmarks.
 """
@@ -44,7 +45,7 @@ def _cpu(spec: MatchSpec) -> float:
 
 
 def measure(
-    duration: float = 600.0, seed: int = 1, halves: int = 2, repeat: int = 2
+    duration: float = 1200.0, seed: int = 1, halves: int = 2, repeat: int = 2
 ) -> dict[str, Any]:
     """Play the three matches; sizes in MB (10^6 bytes), times in CPU seconds."""
     base = MatchSpec(seed=seed, duration=duration, halves=halves)
@@ -79,7 +80,7 @@ def measure(
 
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--duration", type=float, default=600.0, help="playing seconds (600)")
+    p.add_argument("--duration", type=float, default=1200.0, help="playing seconds (1200)")
     p.add_argument("--seed", type=int, default=1)
     p.add_argument("--repeat", type=int, default=2, help="rounds of the three matches (2)")
     ns = p.parse_args()

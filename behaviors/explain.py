@@ -49,7 +49,7 @@ class RobotBehaviour:
     time: float = 0.0
     tree_id: int = -1
     tree: list[dict[str, Any]] = field(default_factory=list)
-    times: list[int] = field(default_factory=list)
+    times: list[float] = field(default_factory=list)
     params: list[Any] = field(default_factory=list)
     branches: list[int] = field(default_factory=list)
     read: list[int] = field(default_factory=list)
@@ -97,7 +97,13 @@ class RobotBehaviour:
         self.tree_id = _index(tree, 1 << 31, "tree")
         self.tree = self.trees[self.tree_id]
         if "times" in data:
-            self.times = _indices(data["times"], 1 << 62, "times")
+            times = data["times"]
+            if not isinstance(times, list) or not all(
+                isinstance(t, int | float) and not isinstance(t, bool) and math.isfinite(t)
+                for t in times
+            ):
+                raise ValueError("times: not a list of milliseconds")
+            self.times = times
         else:
             self.times = [t + elapsed for t in self.times]
         params = data.get("params", self.params)
@@ -232,7 +238,7 @@ def _coop(coop: Any, count: int) -> dict[str, Any]:
 
 def _check_tables(tables: dict[str, Any]) -> None:
     for key in ("inputs", "outputs", "internals"):
-        names = tables.get(key)
+        names = tables.setdefault(key, [])  # a behaviour without them may leave them out
         if not isinstance(names, list) or not all(_name_ok(n) for n in names):
             raise ValueError(f"behaviour.{key}: not a list of names")
     if not _name_ok(tables.get("team")) or not _name_ok(tables.get("agent")):

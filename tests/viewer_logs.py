@@ -133,7 +133,7 @@ def logged_tree(log: Path, robot: str, time: float) -> list[tuple[str, str]]:
         if record["type"] != "record" or record["robot"] != robot or record["time"] > time:
             continue
         data = record["data"]
-        if data["kind"] == "cycle":
+        if data["kind"] == "cycle" and "tree" in data:  # left out: the previous cycle's
             if isinstance(data["tree"], dict):
                 trees[data["tree"]["id"]] = data["tree"]["nodes"]
             nodes = trees[data["tree"]["id"] if isinstance(data["tree"], dict) else data["tree"]]

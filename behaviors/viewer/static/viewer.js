@@ -137,7 +137,7 @@ function message(value) {
 function addCycle(b, robot, record, data) {
   const c = b.cycles;
   const k = c.time.length;
-  let tree = data.tree;
+  let tree = data.tree ?? (k ? c.tree[k - 1] : undefined);  // left out: the previous cycle's
   if (isObject(tree)) {
     b.trees.set(tree.id, Array.isArray(tree.nodes) ? tree.nodes : []);
     tree = tree.id;

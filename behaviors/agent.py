@@ -293,10 +293,11 @@ class SoccerAgent:
         return None if self.state is None else self.state.pose
 
     @property
-    def is_striker(self) -> bool:
-        """In the striker state; for a behaviour without one: going for the ball."""
+    def in_striker_state(self) -> bool | None:
+        """In the behaviour's `field_player.striker` capacity state; None for a behaviour
+        without one."""
         if self._striker_index is None:
-            return not self.is_goalie and self.requests.motion[0] in ("approach_ball", "kick")
+            return None
         return self._striker_index in self._executing
 
 

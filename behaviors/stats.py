@@ -11,7 +11,10 @@
   ball at once, judged from the simulator's truth alone (the same rule for every team,
   whatever its behaviour calls its states): a robot goes for the ball when it is within
   ``AT_BALL_DISTANCE`` of it, or within ``CHASE_RANGE`` and closing in on it at
-  ``CHASE_SPEED`` or faster by its own movement, heading within 30 degrees of it.
+  ``CHASE_SPEED`` or faster by its own movement, heading within 30 degrees of it;
+- two-strikers share: share of playing time in which two or more robots of the team were in
+  the behaviour's ``field_player.striker`` capacity state at once, as their engines executed
+  it (None for a behaviour without that state: it is a question about the behaviour's roles).
 """
 
 from __future__ import annotations
@@ -37,6 +40,7 @@ class TeamStats:
     localization_error: float = 0.0  # m, mean
     crowding_share: float = 0.0  # share of playing time with 2+ robots going for the ball
     chasing_time: float = 0.0  # s with at least one robot going for the ball
+    two_strikers_share: float | None = None  # share of playing time; None: no striker state
 
     def to_dict(self) -> dict[str, Any]:
         return asdict(self)
@@ -51,6 +55,8 @@ class _Tally:
     loc_count: int = 0
     crowded: float = 0.0
     chasing: float = 0.0
+    two_strikers: float = 0.0
+    has_striker_state: bool = False
 
 
 @dataclass
@@ -95,6 +101,7 @@ class StatsRecorder:
                 if self._is_shot(team, previous_ball, ball):
                     self.tallies[team].shots += 1
         chasers: dict[str, int] = {}
+        strikers: dict[str, int] = {}
         for robot in robots:
             x, y, _ = robot.xya
             before = self._positions.get(robot.key, (x, y))
@@ -107,6 +114,10 @@ class StatsRecorder:
             agent = self.agents.get(robot.key)
             if agent is None:
                 continue
+            striker = agent.in_striker_state
+            if striker is not None:
+                self.tallies[team].has_striker_state = True
+                strikers[team] = strikers.get(team, 0) + striker
             pose = agent.pose
             if pose is not None and robot.id.number != 1:
                 x, y, _ = robot.xya
@@ -117,6 +128,9 @@ class StatsRecorder:
             self.tallies[team].chasing += dt
             if count >= 2:
                 self.tallies[team].crowded += dt
+        for team, count in strikers.items():
+            if count >= 2:
+                self.tallies[team].two_strikers += dt
 
     def _new_touch(self, touch: int, team: str, at: tuple[float, float]) -> None:
         if (
@@ -153,6 +167,7 @@ class StatsRecorder:
                 localization_error=t.loc_sum / t.loc_count if t.loc_count else math.nan,
                 crowding_share=t.crowded / total,
                 chasing_time=t.chasing,
+                two_strikers_share=t.two_strikers / total if t.has_striker_state else None,
             )
         return out
 

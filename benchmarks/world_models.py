@@ -29,6 +29,7 @@ import time
 from dataclasses import dataclass, replace
 from functools import partial
 from pathlib import Path
+from typing import Any
 
 # this folder holds scripts named like the packages (perception.py): import the packages
 sys.path[:] = [p for p in sys.path if Path(p or ".").resolve() != Path(__file__).resolve().parent]
@@ -399,7 +400,7 @@ class SeedRun:
 
     seed: int
     camera: str
-    figures: dict
+    figures: dict[str, Any]
     carried: list[float]
 
 
@@ -431,7 +432,7 @@ def share(hits: list[bool]) -> float:
     return sum(hits) / len(hits) if hits else math.nan
 
 
-def summary(runs: list[SeedRun]) -> dict:
+def summary(runs: list[SeedRun]) -> dict[str, float]:
     """The issue's figures over the runs' robots and scored ticks: team ball against the own
     ball while the robot sees it, ball knowledge per robot (the lowest robot's share), MCI
     closeness and the longest lock, both localisers' RMSE."""
@@ -470,7 +471,7 @@ def blocks(runs: list[SeedRun], size: int = 4) -> list[list[SeedRun]]:
     return [runs[i : i + size] for i in range(0, len(runs), size)]
 
 
-def print_summaries(title: str, rows: list[tuple[str, dict]]) -> None:
+def print_summaries(title: str, rows: list[tuple[str, dict[str, float]]]) -> None:
     print(title)
     print(f"  {'seeds':<10}{'team/own':>9}{'known':>7}{'own':>7}{'MCI<0.1m':>9}"
           f"{'locked s':>9}{'MCI m':>8}{'PF m':>8}   (known: the lowest robot's share; "
@@ -524,9 +525,14 @@ def main() -> None:
         done = pending.get()
     main_runs = [r for r in done if r.camera == args.perception]
     image_runs = [r for r in done if r.camera == "image" and args.perception != "image"]
-    pooled: dict[str, list] = {}
-    singles, best_errors, carried, resets, ms, timed = [], [], [], 0, [], []
-    for run in (r.figures for r in main_runs):
+    pooled: dict[str, list[Any]] = {}
+    singles: list[dict[int, float]] = []
+    best_errors: list[float] = []
+    carried: list[float] = []
+    resets = 0
+    ms: list[tuple[float, float]] = []
+    timed: list[tuple[float, float]] = []
+    for run in (seed_run.figures for seed_run in main_runs):
         for key in ("mci_pos", "mci_th", "in_box", "pf_pos", "pf_th", "team", "team_m", "avg",
                     "team_m1", "team_m2", "team_m_plain"):  # fmt: skip
             pooled.setdefault(key, []).extend(run[key])
@@ -537,9 +543,9 @@ def main() -> None:
         if "mci_ms" in run:
             timed.append((run["mci_ms"], run["pf_ms"]))
         ms.append((run["mci_ms_in_match"], run["pf_ms_in_match"]))
-    for run in main_runs:
-        carried += run.carried
-    r = {**pooled, "resets": resets}
+    for seed_run in main_runs:
+        carried += seed_run.carried
+    r: dict[str, Any] = {**pooled, "resets": resets}
     (r["mci_ms"], r["pf_ms"]), (r["mci_ms_in_match"], r["pf_ms_in_match"]) = (
         [statistics.mean(v) for v in zip(*rows, strict=True)] for rows in (timed, ms)
     )
@@ -577,9 +583,9 @@ def main() -> None:
           f"{len(r['avg'])} ticks with >= 2 robots seeing, {len(r['team'])} team balls; best "
           f"single: the best robot of each run; mirrored: each robot's messages mirrored in turn "
           f"for the whole run, the others' team balls)")  # fmt: skip
-    for run_singles, run in zip(singles, main_runs, strict=True):
+    for run_singles, seed_run in zip(singles, main_runs, strict=True):
         shown = "  ".join(f"#{i + 1} {v:.3f}" for i, v in sorted(run_singles.items()))
-        print(f"  seed {run.seed:>2}, single robots RMSE m: {shown}")
+        print(f"  seed {seed_run.seed:>2}, single robots RMSE m: {shown}")
     for name, key in (("team ball", "teamball_rmse_m"), ("best single", "best_single_rmse_m"),
                       ("plain average", "average_rmse_m"),
                       ("team ball, one mirrored", "teamball_rmse_mirrored_m")):  # fmt: skip

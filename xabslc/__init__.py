@@ -111,7 +111,7 @@ def _compile(
     if not reporter.errors:
         check_activation(program, reporter)
     if not reporter.errors:
-        check_limits(program, reporter)
+        check_limits(program, reporter, session.limits)
     if reporter.errors:  # warnings about a broken program would only be noise
         return CompileResult(None, program, reporter.diagnostics)
     if lint:

@@ -73,6 +73,31 @@ def _symbols(extra: str) -> dict[str, str]:
     return {"symbols.xabsl": text.replace("\n}", "\n" + extra + "}", 1)}
 
 
+_CHAIN = 401  # options in a chain one longer than the engine runs
+
+
+def _chain(length: int) -> tuple[dict[str, str], tuple[tuple[str, str, str], ...]]:
+    """An example of ``length`` options each calling the next, below the root option, and
+    its fix: the chain cut short (the cut-off files no longer included)."""
+    files: dict[str, str] = {}
+    for i in range(length):
+        call = f"step{i + 1}();" if i + 1 < length else "walk(speed = 0);"
+        files[f"step{i}.xabsl"] = (
+            f"option step{i} {{\n  initial state go {{\n    action {{ {call} }}\n  }}\n}}\n"
+        )
+    includes = "".join(f'include "step{i}.xabsl";\n' for i in range(length))
+    agents = BASE["agents.xabsl"].replace(
+        'include "main.xabsl";\n', 'include "main.xabsl";\n' + includes
+    )
+    main = _MAIN.replace("walk(speed = 0);", "step0();")
+    cut = "".join(f'include "step{i}.xabsl";\n' for i in range(3, length))
+    fix = (
+        ("agents.xabsl", cut, ""),
+        ("step2.xabsl", "step3();", "walk(speed = 0);"),
+    )
+    return {"agents.xabsl": agents, "main.xabsl": main, **files}, fix
+
+
 @dataclass(frozen=True)
 class Code:
     code: str  # XABSL and four digits
@@ -644,6 +669,42 @@ CODES: tuple[Code, ...] = (
         _main("walk(speed = 100);", "walk(speed = 100); walk(speed = 50);"),
         (("main.xabsl", " walk(speed = 50);", ""),),
     ),
+    Code(
+        "XABSL0503",
+        "error",
+        "an expression or decision beyond the engine's nesting",
+        ("{} is too deep: it nests {} levels, the engine reads at most {}",),
+        "The engine reads expressions and decision trees of at most 200 levels (each operator, "
+        "input symbol, `? :` and `if` is one; the common decision comes before each state's "
+        "own tree). Split a deep expression over internal symbols, or a deep decision over "
+        "more states.",
+        _main("head.pan = 0;", f"head.pan = {'(ball.distance + ' * 201}0{')' * 201};"),
+        (("main.xabsl", f"{'(ball.distance + ' * 201}0{')' * 201}", "0"),),
+    ),
+    Code(
+        "XABSL0504",
+        "error",
+        "a capacity or synchronized count out of range",
+        ("{} `{}` of state `{}` must be {} up to {}",),
+        "A state's `capacity N` is how many robots of the team may be in it at once (at least "
+        "1), `synchronized N` how many must enter it together; both are whole numbers up to "
+        "1,000,000.",
+        _main("target state near", "target state near capacity 0"),
+        (("main.xabsl", "near capacity 0", "near capacity 1"),),
+    ),
+    Code(
+        "XABSL0505",
+        "error",
+        "an activation tree deeper than the engine runs",
+        (
+            "the activation tree of agent `{}` is too large: options call one another {} deep, "
+            "the engine runs at most {}",
+        ),
+        "Options calling options form the activation tree; the engine runs chains of at most "
+        "400 options below an agent's root. Flatten the chain: let an option do the work of "
+        "the ones it only passes on to.",
+        *_chain(_CHAIN),
+    ),
     # ---- warnings beyond the original compiler: 06xx -----------------------------------
     Code(
         "XABSL0601",
@@ -768,8 +829,11 @@ def explain(code: str) -> str:
     lines.append("")
     lines.append(f"Messages: {'; '.join(m.replace('{}', '...') for m in entry.messages)}")
     changed = entry.changed_files()
+    shown, more = changed[:_SHOWN], len(changed) - _SHOWN
     for title, files in (("Example", fault), ("Fixed", fixed)):
-        for name in changed:
+        if more > 0:
+            lines += ["", f"{title}: {len(changed)} files changed; the first {_SHOWN}:"]
+        for name in shown:
             if name in files:
                 lines += ["", f"{title} ({name}):", *_indented(files[name])]
             else:
@@ -782,8 +846,17 @@ def explain(code: str) -> str:
     return "\n".join(lines)
 
 
+_SHOWN = 6  # files of an example shown in full
+
+
+_LINES = 30  # lines of a file shown in full
+
+
 def _indented(text: str) -> list[str]:
-    shown = [line if len(line) <= 120 else line[:117] + "..." for line in text.splitlines()]
+    lines = text.splitlines()
+    shown = [line if len(line) <= 120 else line[:117] + "..." for line in lines[:_LINES]]
+    if len(lines) > _LINES:
+        shown.append(f"... ({len(lines) - _LINES} more lines like these)")
     return ["    " + line if line else "" for line in shown]
 
 

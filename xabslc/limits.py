@@ -23,9 +23,17 @@ MAX_OPTION_DEPTH = 400
 _SPLIT = "split it over internal symbols (`internal float` ...) or over more states"
 
 
-def check_limits(program: m.Program, reporter: Reporter) -> None:
-    """Errors for everything in ``program`` beyond the engine's limits."""
+def check_limits(
+    program: m.Program, reporter: Reporter, within: dict[str, list[m.State]] | None = None
+) -> None:
+    """Errors for everything in ``program`` beyond the engine's limits. ``within``, kept by an
+    editor between runs, holds the option bodies found within them (each option's list of
+    states, which a body taken unchanged from the checker's memo keeps): they are not walked
+    again."""
     for option in program.options.values():
+        if within is not None and within.get(option.name) is option.states:
+            continue
+        errors = reporter.errors
         for state in option.states:
             _coop(state, reporter)
             place = state.span
@@ -46,6 +54,8 @@ def check_limits(program: m.Program, reporter: Reporter) -> None:
                         what = f"argument `{argument.parameter}` of `{action.callee}`"
                         if depth > MAX_CODE_NESTING:
                             _too_deep(reporter, what, depth, argument.span or action.span or place)
+        if within is not None and reporter.errors == errors:
+            within[option.name] = option.states
     _option_depth(program, reporter)
 
 

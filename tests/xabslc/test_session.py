@@ -29,6 +29,8 @@ def test_runs_in_a_session_equal_fresh_runs_through_edits(tmp_path: Path) -> Non
         BASE["main.xabsl"].replace("walk(speed", "head.pan = 1; walk(speed"),
         BASE["main.xabsl"].replace("option main {", "option main {\n  float @x;"),  # signature
         BASE["main.xabsl"].replace("{ head.pan = 0;", "{ head.pan = 0"),  # a syntax error
+        BASE["main.xabsl"].replace("target state near", "target state near capacity 0"),
+        BASE["main.xabsl"],  # within the engine's limits again
         BASE["main.xabsl"],
     ]
     for text in edits:

@@ -140,15 +140,15 @@ def remembered(seed: int, walks: int = 200) -> dict:
     """How errors last: the correlation of one feature's standardised errors in two frames
     of one walk, by the camera's view change between them (rad turned and tilted plus m
     walked), for objects (ball, landmarks) and for line means, in both modes (the
-    geometric mode as by default and with ``lasting_errors``)."""
+    geometric mode with fresh errors and with lasting ones, its default)."""
     rng = np.random.default_rng([seed, 11])
     paths = [random_walk(rng, 4) for _ in range(walks)]
     cameras = {
         "image": [ImagePerception(seed=seed * 1000 + i) for i in range(walks)],
-        "geometric": [GeometricPerception(seed=seed * 1000 + i) for i in range(walks)],
-        "lasting": [
-            GeometricPerception(seed=seed * 1000 + i, lasting_errors=True) for i in range(walks)
+        "fresh": [
+            GeometricPerception(seed=seed * 1000 + i, lasting_errors=False) for i in range(walks)
         ],
+        "lasting": [GeometricPerception(seed=seed * 1000 + i) for i in range(walks)],
     }
     out = {}
     for mode, cams in cameras.items():
@@ -204,11 +204,11 @@ def print_camera(fig: dict) -> None:
     print("Share of the (standardised) range errors that one line's points have in common in")
     print(f"a frame: image {img:5.2f} | geometric {geo:5.2f}")
     print("Errors remembered between two frames of one walk: correlation by the camera's view")
-    print("change (rad turned and tilted + m walked): image, geometric (default), geometric")
-    print("with lasting_errors=True")
+    print("change (rad turned and tilted + m walked): image, geometric with fresh errors")
+    print("(lasting_errors=False), geometric with lasting ones (the default)")
     print("  view change   " + "  ".join(f"{lo:4.2f}-{hi:4.2f}" for lo, hi in CHANGES))
     for what in ("objects", "lines"):
-        for mode in ("image", "geometric", "lasting"):
+        for mode in ("image", "fresh", "lasting"):
             row = "  ".join(f"{r:9.2f}" for r in fig["remembered"][mode, what])
             print(f"  {what:7s} {mode:9s} {row}")
     print()

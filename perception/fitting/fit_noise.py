@@ -174,7 +174,10 @@ def _simulated_shared(target: float, model: NoiseModel, situations: list, seed: 
     line the camera sees at a grazing angle, an error of its own."""
 
     def measured(share: float) -> float:
-        camera = GeometricPerception(noise=replace(model, line_point_shared=share), seed=seed)
+        # fresh errors: the share is a property of one frame, not of the errors' memory
+        camera = GeometricPerception(
+            noise=replace(model, line_point_shared=share), seed=seed, lasting_errors=False
+        )
         rows = []
         for frame, scene in situations:
             points = camera.perceive(frame).line_points

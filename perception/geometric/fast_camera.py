@@ -43,11 +43,10 @@ class GeometricPerception:
     ``row_step`` space the scan columns and rows (the image mode scans every 4th column and
     every 6th row); sparser scans give fewer line points in less time.
 
-    With ``lasting_errors`` a fitted slow share of each object's and each field line's error
-    is kept from frame to frame and forgotten as the view changes
+    With ``lasting_errors`` (the default) a fitted slow share of each object's and each field
+    line's error is kept from frame to frame and forgotten as the view changes
     (``NoiseModel.object_persistence`` and ``line_persistence``), as the image mode's errors
-    last. It is off by default: the world models are tuned on errors drawn afresh, and their
-    team ball does worse with lasting ones (see the README).
+    last; ``lasting_errors=False`` draws every frame's errors afresh.
     """
 
     def __init__(

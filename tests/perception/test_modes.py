@@ -12,8 +12,9 @@ def test_each_mode_makes_its_camera():
     config = MatchConfig()
     cameras = {mode: make_camera(mode, config, seed=1) for mode in PERCEPTION_MODES}
     assert isinstance(cameras["geometric"], GeometricPerception)
-    assert not cameras["geometric"].lasting_errors
+    assert cameras["geometric"].lasting_errors  # errors that last are the default
     assert cameras["geometric-lasting"].lasting_errors
+    assert not cameras["geometric-fresh"].lasting_errors
     assert isinstance(cameras["image"], ImagePerception)
     with pytest.raises(ValueError, match="perception mode 'pixels'"):
         make_camera("pixels", config, seed=1)

@@ -16,16 +16,14 @@ from pathlib import Path
 from behaviors import explain
 from behaviors.build import DEFAULT_BEHAVIOR, BehaviorError, agents_file, load_behavior
 from behaviors.cli_checks import check_options, match_spec
-from behaviors.match import (
-    format_report,
-    format_tournament,
-    run_match,
-    run_tournament,
-)
+from behaviors.match import MatchReport, format_report, format_tournament, run_match
 from behaviors.sensors import PERCEPTION_MODES
+from behaviors.tournament import add_options as add_tournament_options
+from behaviors.tournament import play_from_options
 from behaviors.viewer import command as viewer
 from sim2d.config import ConfigError
 from sim2d.log import LogError, check_log_path
+from xabsl_soccer.extras import MissingExtra
 
 
 def _common(p: argparse.ArgumentParser) -> None:
@@ -73,6 +71,7 @@ def parser() -> argparse.ArgumentParser:
     t.add_argument("--matches", type=int, default=4, help="number of matches (default 4)")
     t.add_argument("--first-seed", type=int, default=0, help="seed of the first match")
     t.add_argument("--jobs", type=int, default=2, help="parallel processes (default 2)")
+    add_tournament_options(t)
     t.add_argument(
         "--log-dir",
         metavar="DIR",
@@ -141,15 +140,15 @@ def main(argv: Sequence[str] | None = None) -> int:
             )
             for i in range(ns.matches)
         ]
-        reports = run_tournament(specs, jobs=ns.jobs, out=None if ns.quiet else sys.stderr)
-        print(format_tournament(reports))
+        results = play_from_options(ns, specs, out=None if ns.quiet else sys.stderr)
+        print(format_tournament(results))
         if ns.json:
-            print(json.dumps([r.to_dict() for r in reports]))
+            print(json.dumps([r.to_dict() for r in results if isinstance(r, MatchReport)]))
         return 0
     except BehaviorError as exc:
         print(exc, file=sys.stderr)
         return 1
-    except (ConfigError, ValueError) as exc:
+    except (ConfigError, ValueError, MissingExtra) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
 

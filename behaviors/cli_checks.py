@@ -12,6 +12,7 @@ import dataclasses
 from pathlib import Path
 
 from behaviors.match import MatchSpec
+from behaviors.tournament import check_results_file
 from sim2d.config import ConfigError, RulesConfig
 from sim2d.outputs import LOG_EXTENSIONS, VIDEO_EXTENSIONS, check_output
 
@@ -30,7 +31,11 @@ def check_options(ns: argparse.Namespace) -> None:
     for option, value in (("--matches", ns.matches), ("--jobs", ns.jobs)):
         if value < 1:
             raise ConfigError(option, f"{value} must be at least 1")
-    match_spec(ns, ns.first_seed, "--first-seed")
+    if ns.retries < 0:
+        raise ConfigError("--retries", f"{ns.retries} must be 0 or more")
+    if ns.resume and ns.out is None:
+        raise ConfigError("--resume", "needs --out FILE, the results to continue")
+    check_results_file(ns, match_spec(ns, ns.first_seed, "--first-seed"))
 
 
 def check_behavior_folder(path: str, option: str) -> None:

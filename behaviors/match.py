@@ -3,22 +3,17 @@
     report = run_match(MatchSpec(home="behaviors/soccer", away="my_team", seed=3))
     print(format_report(report))
 
-    reports = run_tournament([MatchSpec(seed=s) for s in range(8)], jobs=2)
-
-The home team plays red (and kicks off first), the away team blue. Reports are plain data
-(picklable and JSON-ready) so that matches can run in other processes or on other machines:
-``run_tournament`` accepts any ``concurrent.futures.Executor``-like object (``submit`` returning
-futures), e.g. ``dask.distributed.Client(...).get_executor()``.
+The home team plays red (and kicks off first), the away team blue. Specs and reports are plain
+data (picklable and JSON-ready) so that matches can run in other processes or on other machines:
+tournaments of seeded matches are :mod:`behaviors.tournament`'s.
 """
 
 from __future__ import annotations
 
 import dataclasses
 import math
-import sys
 import time
-from collections.abc import Callable, Iterable, Sequence
-from concurrent.futures import Executor, Future, ProcessPoolExecutor, as_completed
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 from typing import Any, TextIO
 
@@ -105,7 +100,36 @@ class MatchReport:
             "profile": self.profile,
             "controller_errors": self.controller_errors,
             "lost_frames": self.lost_frames,
+            "camera_frames": self.camera_frames,
         }
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> MatchReport:
+        """The report :meth:`to_dict` gave (raises KeyError or TypeError on other data)."""
+        spec = dict(data["spec"])
+        spec["rules"] = tuple((str(k), v) for k, v in spec["rules"])
+        return cls(
+            spec=MatchSpec(**spec),
+            teams=dict(data["teams"]),
+            score={team: int(goals) for team, goals in data["score"].items()},
+            stats={team: TeamStats(**stats) for team, stats in data["stats"].items()},
+            simulated=float(data["simulated"]),
+            wall=float(data["wall"]),
+            cpu=float(data["cpu"]),
+            profile=dict(data["profile"]),
+            controller_errors=dict(data["controller_errors"]),
+            lost_frames=int(data["lost_frames"]),
+            camera_frames=int(data.get("camera_frames", 0)),
+        )
+
+
+@dataclass(frozen=True)
+class MatchFailure:
+    """A tournament's match that raised or lost its worker on every attempt."""
+
+    spec: MatchSpec
+    error: str  # the last attempt's, in one line
+    attempts: int
 
 
 def build_agents(
@@ -213,57 +237,6 @@ def run_match(spec: MatchSpec, out: TextIO | None = None) -> MatchReport:
     )
 
 
-# -- tournaments ----------------------------------------------------------------------------
-
-
-class InlineExecutor(Executor):
-    """Runs each submitted call at once in this process (``--jobs 1``, tests)."""
-
-    def submit(self, fn: Callable[..., Any], /, *args: Any, **kwargs: Any) -> Future[Any]:
-        future: Future[Any] = Future()
-        try:
-            future.set_result(fn(*args, **kwargs))
-        except BaseException as exc:  # noqa: BLE001 - handed to the caller through the future
-            future.set_exception(exc)
-        return future
-
-
-def run_tournament(
-    specs: Sequence[MatchSpec],
-    jobs: int = 1,
-    executor: Executor | None = None,
-    out: TextIO | None = sys.stderr,
-) -> list[MatchReport]:
-    """Play ``specs`` on ``executor`` (default: ``jobs`` processes) with their progress on
-    ``out`` (None: silent); the reports come back in the order of ``specs``."""
-    own = executor is None
-    if executor is None:
-        executor = InlineExecutor() if jobs <= 1 else ProcessPoolExecutor(max_workers=jobs)
-    try:
-        reports: list[MatchReport | None] = [None] * len(specs)
-        simulated = 0.0
-        with Progress(len(specs), "matches", "tournament", out) as progress:
-
-            def done(index: int, report: MatchReport) -> None:
-                nonlocal simulated
-                reports[index] = report
-                simulated += report.simulated
-                finished = sum(r is not None for r in reports)
-                progress.update(finished, f"{simulated:.0f} s simulated")
-
-            if isinstance(executor, InlineExecutor):  # one after the other, the bar moving on
-                for i, spec in enumerate(specs):
-                    done(i, executor.submit(run_match, spec).result())
-            else:
-                futures = {executor.submit(run_match, spec): i for i, spec in enumerate(specs)}
-                for future in as_completed(futures):
-                    done(futures[future], future.result())
-    finally:
-        if own:
-            executor.shutdown(wait=True, cancel_futures=True)
-    return [r for r in reports if r is not None]
-
-
 # -- text -----------------------------------------------------------------------------------
 
 
@@ -305,16 +278,21 @@ def format_report(report: MatchReport) -> str:
     return "\n".join(lines)
 
 
-def format_tournament(reports: Iterable[MatchReport]) -> str:
-    """One row per match and the home team's record."""
-    reports = list(reports)
+def format_tournament(results: Iterable[MatchReport | MatchFailure]) -> str:
+    """One row per match (a failed one: its error) and the home team's record."""
+    results = list(results)
+    reports = [r for r in results if isinstance(r, MatchReport)]
     header = (
         f"{'seed':>5} {'score':>7} {'poss':>6} {'shots':>7} {'passes':>7} {'loc cm':>8} "
         f"{'2+ at ball':>14}"
     )
     lines = [header]
     wins = draws = losses = gd = 0
-    for r in reports:
+    for r in results:
+        if isinstance(r, MatchFailure):
+            tries = f" ({_count(r.attempts, 'attempt')})" if r.attempts > 1 else ""
+            lines.append(f"{r.spec.seed:>5}   error{tries}: {r.error}")
+            continue
         red, blue = list(r.score)
         s, t = r.stats[red], r.stats[blue]
         diff = r.goal_difference(red)
@@ -333,7 +311,12 @@ def format_tournament(reports: Iterable[MatchReport]) -> str:
             "",
             f"home ({names[red]}, red) against away ({names[blue]}, blue): "
             f"{_count(wins, 'win')}, {_count(draws, 'draw')}, {_count(losses, 'loss')}, "
-            f"goal difference {gd:+d}",
+            f"goal difference {gd:+d}"
+            + (
+                f"; {_count(len(results) - len(reports), 'match')} failed"
+                if len(results) > len(reports)
+                else ""
+            ),
             "columns: home/away; poss = home possession; 2+ at ball = share of the time two or "
             "more robots of a team went for the ball at once",
         ]
@@ -344,4 +327,4 @@ def _count(number: int, noun: str) -> str:
     """``1 win``, ``2 wins``, ``1 loss``, ``0 losses``."""
     if number == 1:
         return f"1 {noun}"
-    return f"{number} {noun}{'es' if noun.endswith('s') else 's'}"
+    return f"{number} {noun}{'es' if noun.endswith(('s', 'ch')) else 's'}"

@@ -35,8 +35,9 @@ import time  # noqa: E402
 import warnings  # noqa: E402
 
 from behaviors.build import CHASE_BEHAVIOR, DEFAULT_BEHAVIOR  # noqa: E402
-from behaviors.match import MatchSpec, run_tournament  # noqa: E402
+from behaviors.match import MatchReport, MatchSpec  # noqa: E402
 from behaviors.sensors import PERCEPTION_MODES  # noqa: E402
+from behaviors.tournament import LocalPool, run_tournament  # noqa: E402
 
 
 def main() -> int:
@@ -59,7 +60,11 @@ def main() -> int:
             )
         )
     started = time.perf_counter()
-    reports = run_tournament(specs, jobs=ns.jobs)
+    results = run_tournament(specs, LocalPool(ns.jobs))
+    reports = [r for r in results if isinstance(r, MatchReport)]
+    if len(reports) < len(results):
+        failed = [f"seed {r.spec.seed}: {r.error}" for r in results if r not in reports]
+        sys.exit("matches failed: " + "; ".join(failed))
     wall = time.perf_counter() - started
 
     print(

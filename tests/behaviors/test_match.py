@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-from concurrent.futures import ThreadPoolExecutor
 from io import StringIO
 from pathlib import Path
 
@@ -10,14 +9,8 @@ import pytest
 
 from behaviors.__main__ import main
 from behaviors.build import CHASE_BEHAVIOR
-from behaviors.match import (
-    InlineExecutor,
-    MatchSpec,
-    format_report,
-    format_tournament,
-    run_match,
-    run_tournament,
-)
+from behaviors.match import MatchSpec, format_report, run_match
+from behaviors.tournament import run_tournament
 
 QUICK = (("initial_duration", 0.5), ("ready_duration", 4.0), ("set_duration", 0.5))
 
@@ -52,28 +45,11 @@ def test_the_same_seed_plays_the_same_match(tmp_path: Path) -> None:
     assert logs[0].read_bytes() == logs[1].read_bytes()
 
 
-def test_tournament_on_a_thread_pool_keeps_the_order_and_shows_progress() -> None:
-    specs = [spec(seed=s, duration=2.0, acoustic=False) for s in (3, 5)]
-    out = StringIO()
-    with ThreadPoolExecutor(max_workers=2) as pool:
-        reports = run_tournament(specs, executor=pool, out=out)
-    assert [r.spec.seed for r in reports] == [3, 5]
-    assert "2/2 matches" in out.getvalue()
-    table = format_tournament(reports)
-    assert "goal difference" in table
-
-
 def test_tournament_in_this_process_moves_the_bar_after_every_match() -> None:
     out = StringIO()
     reports = run_tournament([spec(seed=s, duration=1.0, acoustic=False) for s in (2, 6)], out=out)
     assert [r.spec.seed for r in reports] == [2, 6]
     assert "1/2 matches" in out.getvalue() and "2/2 matches" in out.getvalue()
-
-
-def test_inline_executor_hands_errors_back_through_the_future() -> None:
-    future = InlineExecutor().submit(lambda: 1 / 0)
-    with pytest.raises(ZeroDivisionError):
-        future.result()
 
 
 def test_bad_option_values_are_errors_without_traceback(capsys: pytest.CaptureFixture) -> None:

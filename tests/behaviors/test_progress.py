@@ -5,8 +5,9 @@ from __future__ import annotations
 import io
 
 from behaviors.__main__ import main
-from behaviors.match import MatchSpec, run_match, run_tournament
+from behaviors.match import MatchSpec, run_match
 from behaviors.progress import PLAIN_STEPS, Progress
+from behaviors.tournament import run_tournament
 
 QUICK = (("initial_duration", 0.5), ("ready_duration", 1.0), ("set_duration", 0.5))
 

@@ -9,9 +9,10 @@ the progress and appends the row to the results file at once. A match that raise
 worker dies, becomes a :class:`MatchFailure` row (its error in one line) after ``retries``
 further attempts; the other matches go on.
 
-A dying worker process breaks a local ``ProcessPoolExecutor`` for every match in it, so the
-local pool keeps only ``jobs`` matches in flight and starts a fresh pool after a death: the
-matches that were running count one failed attempt each. A Dask scheduler re-runs the tasks of
+A dying worker process breaks a local ``ProcessPoolExecutor`` for every match in it, and which
+match's process died is not known: the local pool keeps only ``jobs`` matches in flight, starts
+a fresh pool after a death and plays the matches it lost again one at a time, so that only the
+match whose process dies on its own counts the attempt. A Dask scheduler re-runs the tasks of
 a dead worker on the others by itself and gives up on a task after its ``allowed-failures``
 deaths (``KilledWorker``).
 
@@ -136,26 +137,39 @@ def run_tournament(
     attempts = [0] * len(specs)
     waiting = list(range(len(specs)))[::-1]  # a stack: the first spec is submitted first
     running: dict[Future[MatchReport], int] = {}
+    suspects: set[int] = set()  # lost with a broken pool beside other matches: run alone
+    alone: int | None = None  # the suspect running by itself
     simulated = 0.0
     try:
         with Progress(len(specs), "matches", "tournament", out) as progress:
             while waiting or running:
-                while waiting and len(running) < backend.in_flight:
-                    index = waiting.pop()
+                while waiting and alone is None and len(running) < backend.in_flight:
+                    index = waiting[-1]
+                    if index in suspects:
+                        if running:
+                            break
+                        alone = index
+                    waiting.pop()
                     attempts[index] += 1
                     running[backend.submit(play, specs[index])] = index
                 finished, _ = wait(running, return_when=FIRST_COMPLETED)
                 for future in finished:
                     index = running.pop(future)
+                    ran_alone, alone = index == alone, None if index == alone else alone
                     error = future.exception()
                     result: Result
                     if error is None:
                         result = future.result()
                         simulated += result.simulated
+                    elif isinstance(error, BrokenProcessPool) and not ran_alone:
+                        attempts[index] -= 1  # which match's process died is not known
+                        suspects.add(index)
+                        waiting.append(index)
+                        continue
+                    elif attempts[index] <= retries:
+                        waiting.append(index)
+                        continue
                     else:
-                        if attempts[index] <= retries:
-                            waiting.append(index)
-                            continue
                         result = MatchFailure(specs[index], one_line(error), attempts[index])
                     done[index] = result
                     if results is not None:
@@ -172,7 +186,7 @@ def run_tournament(
 def one_line(error: BaseException) -> str:
     """``Kind: first line of the message``; a dead worker said as such."""
     if isinstance(error, BrokenProcessPool):
-        return "the worker process died while the match was running (the pool restarted)"
+        return "its worker process died while it ran alone in the pool"
     if type(error).__name__ == "KilledWorker":
         return "the match's worker died on every attempt the scheduler allows (KilledWorker)"
     text = str(error).strip().splitlines()

@@ -1,7 +1,8 @@
-"""Matches whose worker process dies, for the tournament tests (importable by worker processes).
+"""Matches that fail, for the tournament tests (importable by worker processes).
 
-A process killed in the middle of a match (out of memory, a crash in compiled code) is what
-``play_or_die`` stands for: it ends its process at once for the seed ``DYING_SEED``."""
+``play_or_die`` stands for a process killed in the middle of a match (out of memory, a crash in
+compiled code): it ends its process at once for the seed ``DYING_SEED``. ``play_or_raise``
+raises there instead."""
 
 from __future__ import annotations
 
@@ -16,4 +17,10 @@ EXIT_STATUS = 3
 def play_or_die(spec: MatchSpec) -> MatchReport:
     if spec.seed == DYING_SEED:
         os._exit(EXIT_STATUS)
+    return run_match(spec)
+
+
+def play_or_raise(spec: MatchSpec) -> MatchReport:
+    if spec.seed == DYING_SEED:
+        raise RuntimeError(f"seed {spec.seed} failed\non two lines")
     return run_match(spec)

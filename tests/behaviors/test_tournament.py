@@ -10,8 +10,9 @@ from pathlib import Path
 from typing import Any
 
 import pytest
-from tournament_faults import DYING_SEED, play_or_die
+from tournament_faults import DYING_SEED, play_or_die, play_or_raise
 
+from behaviors import tournament
 from behaviors.__main__ import main
 from behaviors.match import MatchFailure, MatchReport, MatchSpec, format_tournament
 from behaviors.tournament import DaskCluster, LocalPool, ResultsFile, run_tournament, settings_of
@@ -106,19 +107,21 @@ def test_a_worker_that_dies_in_the_local_pool_is_retried_and_the_pool_goes_on() 
     dead = results[1]
     assert isinstance(dead, MatchFailure) and dead.attempts == 2
     assert "worker process died" in dead.error
+    # the match in flight beside it when the pool broke played again, with no attempt charged
     assert isinstance(results[0], MatchReport) and isinstance(results[2], MatchReport)
 
 
 def test_results_are_appended_as_they_finish_and_read_back(tmp_path: Path) -> None:
     path = tmp_path / "results.jsonl"
-    specs = [spec(1), spec(2, home=str(tmp_path / "missing"))]
-    results = run_tournament(specs, results=ResultsFile(path), out=None)
+    specs = [spec(0), spec(DYING_SEED)]
+    results = run_tournament(specs, results=ResultsFile(path), out=None, play=play_or_raise)
     lines = rows(path)
-    assert [r["seed"] for r in lines] == [1, 2]
-    assert "report" in lines[0] and lines[1]["error"].startswith("BehaviorError")
+    assert [r["seed"] for r in lines] == [0, DYING_SEED]
+    assert "report" in lines[0]
+    assert lines[1]["error"] == f"RuntimeError: seed {DYING_SEED} failed"
     kept = ResultsFile(path).finished(settings_of(specs[0]))
-    assert list(kept) == [1]  # the failed seed is played again on resume
-    assert kept[1].to_dict() == results[0].to_dict()  # type: ignore[union-attr]
+    assert list(kept) == [0]  # the failed seed is played again on resume
+    assert kept[0].to_dict() == results[0].to_dict()  # type: ignore[union-attr]
 
 
 def test_resume_plays_only_the_seeds_not_in_the_file(tmp_path: Path, capsys: Any) -> None:
@@ -172,7 +175,10 @@ def test_a_damaged_results_file_is_one_line(tmp_path: Path, capsys: Any) -> None
         (["--scheduler", "tcp://127.0.0.1:9"], "--scheduler"),
     ],
 )
-def test_bad_tournament_options_are_one_line(capsys: Any, extra: list[str], option: str) -> None:
+def test_bad_tournament_options_are_one_line(
+    capsys: Any, monkeypatch: pytest.MonkeyPatch, extra: list[str], option: str
+) -> None:
+    monkeypatch.setattr(tournament, "CONNECT_TIMEOUT", 1.0)  # nothing listens there
     assert main(["tournament", *SHORT, "--matches", "1", *extra]) == 2
     err = capsys.readouterr().err
     assert err.startswith(f"error: {option}: ") and len(err.splitlines()) == 1

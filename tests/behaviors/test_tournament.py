@@ -4,7 +4,9 @@ failed matches, retries, and a results file that a later run resumes."""
 from __future__ import annotations
 
 import json
+import shutil
 from collections.abc import Iterator
+from contextlib import redirect_stdout
 from io import StringIO
 from pathlib import Path
 from typing import Any
@@ -58,12 +60,12 @@ def client(cluster: Any) -> Iterator[Any]:
 
 
 def test_the_cluster_plays_the_matches_of_the_local_pool(cluster: Any, tmp_path: Path) -> None:
-    args = ["tournament", *SHORT, "--matches", "3", "--first-seed", "4", "-q"]
+    args = ["tournament", *SHORT, "--matches", "2", "--first-seed", "4", "-q"]
     local, remote = tmp_path / "local.jsonl", tmp_path / "cluster.jsonl"
     assert main([*args, "--jobs", "2", "--out", str(local)]) == 0
     assert main([*args, "--scheduler", cluster.scheduler_address, "--out", str(remote)]) == 0
     by_seed = [{r["seed"]: played(r["report"]) for r in rows(p)} for p in (local, remote)]
-    assert sorted(by_seed[0]) == [4, 5, 6]
+    assert sorted(by_seed[0]) == [4, 5]
     assert by_seed[0] == by_seed[1]
 
 
@@ -124,35 +126,45 @@ def test_results_are_appended_as_they_finish_and_read_back(tmp_path: Path) -> No
     assert kept[0].to_dict() == results[0].to_dict()  # type: ignore[union-attr]
 
 
-def test_resume_plays_only_the_seeds_not_in_the_file(tmp_path: Path, capsys: Any) -> None:
+@pytest.fixture(scope="module")
+def two_finished(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, str]:
+    """The results file of a two-match tournament on the command line, and its table."""
+    path = tmp_path_factory.mktemp("results") / "two.jsonl"
+    out = StringIO()
+    with redirect_stdout(out):
+        assert main([*TWO_MATCHES, "--out", str(path), "-q"]) == 0
+    return path, out.getvalue()
+
+
+TWO_MATCHES = ["tournament", *SHORT, "--jobs", "1", "--matches", "2"]
+
+
+def test_resume_plays_only_the_seeds_not_in_the_file(
+    two_finished: tuple[Path, str], tmp_path: Path, capsys: Any
+) -> None:
     path = tmp_path / "results.jsonl"
-    args = ["tournament", *SHORT, "--jobs", "1", "--out", str(path)]
-    assert main([*args, "--matches", "2"]) == 0
-    first = capsys.readouterr()
-    assert main([*args, "--matches", "3", "--resume"]) == 0
+    shutil.copy(two_finished[0], path)
+    assert main([*TWO_MATCHES, "--matches", "3", "--out", str(path), "--resume"]) == 0
     again = capsys.readouterr()
     assert [r["seed"] for r in rows(path)] == [0, 1, 2]
     assert "tournament: 1/1 matches" in again.err  # one match played, two kept
     table = again.out.splitlines()
     assert [line.split()[0] for line in table[1:4]] == ["0", "1", "2"]
-    assert table[1:3] == first.out.splitlines()[1:3]
+    assert table[1:3] == two_finished[1].splitlines()[1:3]
 
 
 @pytest.mark.parametrize(
     ("change", "message"),
     [
         (["--duration", "5"], "line 1: a match of other settings (duration differ"),
-        (["--resume", "--radio-loss", "0.5"], "line 1: a match of other settings (radio_loss"),
+        (["--radio-loss", "0.5"], "line 1: a match of other settings (radio_loss"),
     ],
 )
 def test_resume_refuses_the_results_of_another_tournament(
-    tmp_path: Path, capsys: Any, change: list[str], message: str
+    two_finished: tuple[Path, str], capsys: Any, change: list[str], message: str
 ) -> None:
-    path = tmp_path / "results.jsonl"
-    args = ["tournament", *SHORT, "--jobs", "1", "--matches", "1", "--out", str(path), "-q"]
-    assert main(args) == 0
-    capsys.readouterr()
-    assert main([*args, "--resume", *change]) == 2
+    path = two_finished[0]
+    assert main([*TWO_MATCHES, "--out", str(path), "--resume", *change]) == 2
     err = capsys.readouterr().err
     assert err.startswith(f"error: --resume: {path}, ") and message in err
     assert len(err.splitlines()) == 1

@@ -304,6 +304,9 @@ def format_tournament(results: Iterable[MatchReport | MatchFailure]) -> str:
             f"{100 * s.localization_error:>3.0f}/{100 * t.localization_error:<4.0f}"
             f"{s.crowding_share:>7.1%}/{t.crowding_share:<6.1%}"
         )
+    failed = len(results) - len(reports)
+    if failed and not reports:
+        lines += ["", f"{_count(failed, 'match')}, all failed"]
     if reports:
         names = reports[0].teams
         red, blue = list(reports[0].score)
@@ -311,12 +314,7 @@ def format_tournament(results: Iterable[MatchReport | MatchFailure]) -> str:
             "",
             f"home ({names[red]}, red) against away ({names[blue]}, blue): "
             f"{_count(wins, 'win')}, {_count(draws, 'draw')}, {_count(losses, 'loss')}, "
-            f"goal difference {gd:+d}"
-            + (
-                f"; {_count(len(results) - len(reports), 'match')} failed"
-                if len(results) > len(reports)
-                else ""
-            ),
+            f"goal difference {gd:+d}" + (f"; {_count(failed, 'match')} failed" if failed else ""),
             "columns: home/away; poss = home possession; 2+ at ball = share of the time two or "
             "more robots of a team went for the ball at once",
         ]

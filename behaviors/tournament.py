@@ -3,7 +3,7 @@
     results = run_tournament(specs, LocalPool(jobs=2), retries=1, results=ResultsFile(path))
     results = run_tournament(specs, DaskCluster("tcp://scheduler:8786"))
 
-Both backends are ``concurrent.futures`` executors behind one small interface
+Both backends hand out ``concurrent.futures`` futures behind one small interface
 (:class:`Backend`): the tournament submits matches, takes each result as it finishes, shows
 the progress and appends the row to the results file at once. A match that raises, or whose
 worker dies, becomes a :class:`MatchFailure` row (its error in one line) after ``retries``
@@ -42,13 +42,11 @@ CONNECT_TIMEOUT = 10.0  # s to reach a Dask scheduler before giving up
 PER_SPEC_ONLY = ("seed", "log", "video")  # MatchSpec fields that differ between the matches
 
 PlayMatch = Callable[[MatchSpec], MatchReport]
-
-
 Result = MatchReport | MatchFailure
 
 
 class Backend(Protocol):
-    """Where matches run: an executor, how many matches to keep in flight, and its errors."""
+    """Where matches run: a future for each submitted match, and how many to keep in flight."""
 
     in_flight: int  # matches submitted at once (more wait in the tournament)
 
@@ -131,7 +129,8 @@ def run_tournament(
 ) -> list[Result]:
     """Play ``specs`` on ``backend`` (default: in this process) with their progress on ``out``
     (None: silent), each result appended to ``results`` as it finishes. Every match gets up to
-    ``1 + retries`` attempts; the results come back in the order of ``specs``."""
+    ``1 + retries`` attempts; the results come back in the order of ``specs``. The backend is
+    closed at the end (a client given to :class:`DaskCluster` stays open)."""
     backend = backend if backend is not None else LocalPool(1)
     done: list[Result | None] = [None] * len(specs)
     attempts = [0] * len(specs)

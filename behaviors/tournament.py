@@ -216,6 +216,12 @@ class ResultsFile:
             raise ConfigError(self.option, f"{self.path} is a folder")
         if not self.path.parent.is_dir():
             raise ConfigError(self.option, f"{self.path}: no such folder {self.path.parent}")
+        try:
+            self.path.open("a", encoding="utf-8").close()  # an empty file until a match ends
+        except OSError as exc:
+            raise ConfigError(
+                self.option, f"{self.path} cannot be written: {exc.strerror}"
+            ) from None
         if self.path.exists() and self.path.stat().st_size > 0:
             raise ConfigError(
                 self.option, f"{self.path} holds results already: add --resume to continue it"

@@ -184,6 +184,7 @@ def test_a_damaged_results_file_is_one_line(tmp_path: Path, capsys: Any) -> None
     [
         (["--retries", "-1"], "--retries"),
         (["--resume"], "--resume"),
+        (["--out", "/proc/results.jsonl"], "--out"),  # cannot be created, even by root
         (["--scheduler", "tcp://127.0.0.1:9"], "--scheduler"),
     ],
 )

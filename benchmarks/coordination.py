@@ -35,7 +35,7 @@ import time  # noqa: E402
 import warnings  # noqa: E402
 
 from behaviors.build import CHASE_BEHAVIOR, DEFAULT_BEHAVIOR  # noqa: E402
-from behaviors.match import MatchReport, MatchSpec  # noqa: E402
+from behaviors.match import MatchFailure, MatchReport, MatchSpec  # noqa: E402
 from behaviors.sensors import PERCEPTION_MODES  # noqa: E402
 from behaviors.tournament import LocalPool, run_tournament  # noqa: E402
 
@@ -62,8 +62,8 @@ def main() -> int:
     started = time.perf_counter()
     results = run_tournament(specs, LocalPool(ns.jobs))
     reports = [r for r in results if isinstance(r, MatchReport)]
-    if len(reports) < len(results):
-        failed = [f"seed {r.spec.seed}: {r.error}" for r in results if r not in reports]
+    failed = [f"seed {r.spec.seed}: {r.error}" for r in results if isinstance(r, MatchFailure)]
+    if failed:
         sys.exit("matches failed: " + "; ".join(failed))
     wall = time.perf_counter() - started
 

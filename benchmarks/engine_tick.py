@@ -4,7 +4,8 @@ The generated behaviour's active path is 8 options deep; each option evaluates 1
 (an else-if chain none of whose branches fires) and makes 5 assignments before calling the
 next option. The tree walker below runs the same graph by interpreting its nodes; it is the
 baseline the ratio refers to. With behaviors/soccer present, the soccer behaviour is timed too
-(a playing striker that sees the ball). Last line: one JSON object.
+(a playing striker that sees the ball). Times are CPU time of this process (the machine may
+be shared). Targets: untraced <= 6 us, traced <= 9 us. Last line: one JSON object.
 
     .venv/bin/python benchmarks/engine_tick.py
 """
@@ -161,19 +162,20 @@ class TreeWalker:
 
 
 def per_tick(steps: dict[str, tuple], rounds: int = 15) -> dict[str, float]:
-    """Median microseconds per call of each ``step(now)``, measured in interleaved rounds.
+    """Median CPU microseconds per call of each ``step(now)``, measured in interleaved rounds.
 
-    ``steps`` maps a name to ``(step, ticks per round)``; interleaving spreads the load of a
-    shared machine evenly over the variants, so their ratios stay meaningful."""
+    ``steps`` maps a name to ``(step, ticks per round)``; CPU time leaves out the time other
+    processes of a shared machine hold the core, and interleaving spreads what load remains
+    (caches, the core's clock) evenly over the variants, so their ratios stay meaningful."""
     samples: dict[str, list[float]] = {name: [] for name in steps}
     now = 0.0
     for _ in range(rounds):
         for name, (step, ticks) in steps.items():
-            start = time.perf_counter()
+            start = time.process_time()
             for _ in range(ticks):
                 now += 10.0
                 step(now)
-            samples[name].append((time.perf_counter() - start) / ticks * 1e6)
+            samples[name].append((time.process_time() - start) / ticks * 1e6)
     return {name: statistics.median(values) for name, values in samples.items()}
 
 
@@ -255,7 +257,7 @@ def main() -> None:
     for name, us in rows:
         print(f"{name:34} {us:9.2f} {us / treewalk:14.3f}x")
     speedup = treewalk / untraced
-    print(f"targets: untraced <= 10 us, traced <= 20 us; tree walker / untraced = {speedup:.1f}")
+    print(f"targets: untraced <= 6 us, traced <= 9 us; tree walker / untraced = {speedup:.1f}")
     print(json.dumps(result))
 
 

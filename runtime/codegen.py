@@ -7,11 +7,15 @@ the traced ``T<i>(now, cy, d)`` that also records the activation tree; on reques
 the explained ``E<i>(now, cy, d)``, records besides which branch of each decision fired (an index
 into :attr:`Generated.branches`) and every input symbol read. Deep expressions and
 decision trees are split into helper functions so the generated code stays within the limits
-of Python's compiler.
+of Python's compiler. The namespace entries a function reads that never change after loading
+(the value lists, records, parameter lists, host functions) are bound as its keyword-only
+defaults, so reading them is a local read; the trace list ``TR``, swapped every traced cycle,
+and the option functions stay global.
 """
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass, field, replace
 from typing import Any
 
@@ -52,6 +56,10 @@ HOIST_EXPR = 24  # expression nesting that moves a sub-expression into a helper 
 HOIST_STMT = 12  # decision nesting that moves a sub-tree into a helper function
 DISPATCH_CHAIN = 16  # states tested one after the other; more are split by bisection on `s`
 _KIND_ORDER = {Kind.DECIMAL: 0, Kind.BOOLEAN: 1, Kind.ENUM: 2}
+# namespace names fixed once the engine is loaded (not TR, not the option functions)
+_BOUND_NAME = re.compile(
+    r"(?<![\w.])(IV|OV|BN|_twice|_mod|_div|_perm|_done|_ic|_rd|(?:BF|EV|EN|[RPBCFSG])\d+)\b"
+)
 
 
 @dataclass
@@ -194,7 +202,7 @@ class _Generator:
             self.option_function(i, option, traced)
         for helper in self.helpers:
             self.lines += helper
-        return "\n".join(self.lines) + "\n"
+        return "\n".join(_bind_fixed_names(self.lines)) + "\n"
 
     def option_function(self, i: int, option: Option, traced: bool) -> None:
         out = self.lines
@@ -689,6 +697,22 @@ def _uses_state_time(roots: list[Any]) -> bool:
             return True
         pending += _children(node)
     return False
+
+
+def _bind_fixed_names(lines: list[str]) -> list[str]:
+    """The functions of ``lines`` with the fixed namespace names they read as keyword-only
+    defaults (``def X0(now, cy, *, IV=IV, R0=R0):``)."""
+    starts = [k for k, line in enumerate(lines) if line.startswith("def ")] + [len(lines)]
+    out = lines[: starts[0]]
+    for begin, end in zip(starts, starts[1:], strict=False):
+        header, body = lines[begin], lines[begin + 1 : end]
+        names = sorted(set(_BOUND_NAME.findall("\n".join(body))))
+        if names:
+            assert header.endswith("):")
+            bound = ", ".join(f"{name}={name}" for name in names)
+            header = f"{header[:-2]}, *, {bound}):"
+        out += [header, *body]
+    return out
 
 
 def _dispatch(cases: list[tuple[int, list[str]]], indent: str) -> list[str]:

@@ -15,6 +15,7 @@ import math
 import numbers
 import os
 from collections.abc import Callable, Iterable
+from math import isfinite
 from types import CodeType
 from typing import Any
 
@@ -395,7 +396,7 @@ class Engine:
                 raise RegistrationError("execute() needs `now` or an engine clock")
             now = self.clock()
         now = float(now)
-        if not math.isfinite(now):
+        if not isfinite(now):
             raise ExecutionError(f"execute(): the time must be a finite number of ms, not {now}")
         coop = self._coop
         if coop or messages:

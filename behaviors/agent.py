@@ -16,7 +16,7 @@ sensors from); behaviour and world models see percepts, odometry and messages.
 from __future__ import annotations
 
 import math
-import time as wallclock
+import time as clock_source
 
 from behaviors import inputs as symbols
 from behaviors.bindings import Inputs, Requests, register
@@ -95,7 +95,7 @@ class SoccerAgent:
         self.open_for_pass = True  # no opponent seen close by (told to teammates)
         self.role = ""  # the capacity state executed in the last cycle ("" when none)
         self.lost_frames = 0  # camera frames the perception failed on (counted, not fatal)
-        self.profile = dict.fromkeys(LAYERS, 0.0)
+        self.profile = dict.fromkeys(LAYERS, 0.0)  # CPU s per layer
         self.camera_seconds = 0.0  # of the perception time, the camera's (one frame a cycle)
         self.cycles = 0  # cognition cycles run
         self._executing: tuple[int, ...] = ()
@@ -116,9 +116,9 @@ class SoccerAgent:
         # the radio delivers on any tick: keep what arrives until the next cognition cycle
         self._inbox.extend(self.view.receive(obs.messages, obs.time))
         if obs.time < self._next_cycle - CYCLE_TOLERANCE and self.motion.last is not None:
-            began = wallclock.perf_counter()
+            began = clock_source.thread_time()
             command = self.motion.between_cycles(obs, self.requests)
-            self.profile["behaviour"] += wallclock.perf_counter() - began
+            self.profile["behaviour"] += clock_source.thread_time() - began
             return command
         self._next_cycle = max(self._next_cycle + 1.0 / self.options.cognition_hz, obs.time)
         self.cycles += 1
@@ -128,7 +128,7 @@ class SoccerAgent:
 
     def cycle(self, obs: Observation) -> Command:
         """One cognition cycle: perception, world models, behaviour, the command."""
-        clock = wallclock.perf_counter
+        clock = clock_source.thread_time
         t0 = clock()
         percepts = self._perceive(obs)
         t1 = clock()
@@ -148,13 +148,13 @@ class SoccerAgent:
     # -- the steps of a cycle ---------------------------------------------------------------
 
     def _perceive(self, obs: Observation) -> Percepts:
-        began = wallclock.perf_counter()
+        began = clock_source.thread_time()
         try:
             percepts = self.camera.perceive(obs.sensors)
         except Exception:  # noqa: BLE001 - a frame the camera model cannot make is a lost frame
             self.lost_frames += 1
             percepts = Percepts(time=obs.time)
-        self.camera_seconds += wallclock.perf_counter() - began
+        self.camera_seconds += clock_source.thread_time() - began
         if self.sound.on:
             percepts.acoustic = self.sound.listen(obs.sensors)
         return percepts

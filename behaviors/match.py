@@ -78,7 +78,7 @@ class MatchReport:
     simulated: float  # s
     wall: float  # s
     cpu: float  # s of this process
-    profile: dict[str, float] = field(default_factory=dict)  # cpu/wall s per layer
+    profile: dict[str, float] = field(default_factory=dict)  # s per layer: agents CPU, sim wall
     controller_errors: dict[str, int] = field(default_factory=dict)
     lost_frames: int = 0  # camera frames perception failed on (all robots)
     camera_frames: int = 0  # camera frames of all robots (one a cognition cycle)

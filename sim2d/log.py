@@ -269,6 +269,10 @@ def _no_constant(name: str) -> Any:
     raise ValueError(f"{name} is not a number in JSON")
 
 
+# One decoder for every line: json.loads with an option builds a new decoder each call.
+_DECODE = json.JSONDecoder(parse_constant=_no_constant).decode
+
+
 def check_records(
     lines: Iterable[tuple[int, str]], name: str
 ) -> Iterator[tuple[int, dict[str, Any]]]:
@@ -279,7 +283,7 @@ def check_records(
             continue
         where = f"{name}:{number}"
         try:
-            record = json.loads(line, parse_constant=_no_constant)
+            record = _DECODE(line)
         except json.JSONDecodeError as exc:
             raise LogError(f"{where}:{exc.colno}: not JSON ({exc.msg})") from None
         except ValueError as exc:
@@ -339,6 +343,14 @@ def _number(value: Any) -> bool:
     return isinstance(value, int | float) and not isinstance(value, bool)
 
 
+_NUMBER_TYPES = frozenset((int, float))  # the exact types JSON numbers decode to (not bool)
+
+
+def all_numbers(values: list[Any]) -> bool:
+    """Every one of the decoded JSON ``values`` a number (a set of types: quick on frame rows)."""
+    return _NUMBER_TYPES.issuperset(map(type, values))
+
+
 def _whole(value: Any) -> bool:
     return isinstance(value, int) and not isinstance(value, bool)
 
@@ -374,16 +386,16 @@ def _check_frame(record: dict[str, Any], robots: int, where: str) -> None:
     if not isinstance(record.get("state"), str) or not _whole(record.get("half")):
         raise LogError(f"{where}: frame.state must be a name and frame.half a whole number")
     score = record.get("score")
-    if not isinstance(score, list) or len(score) != 2 or not all(_number(v) for v in score):
+    if not isinstance(score, list) or len(score) != 2 or not all_numbers(score):
         raise LogError(f"{where}: frame.score must be two numbers")
     ball = record.get("ball")
-    if not isinstance(ball, list) or len(ball) != 2 or not all(_number(v) for v in ball):
+    if not isinstance(ball, list) or len(ball) != 2 or not all_numbers(ball):
         raise LogError(f"{where}: frame.ball must be [x, y]")
     rows = record.get("robots")
     if not isinstance(rows, list) or len(rows) != robots:
         raise LogError(f"{where}: frame.robots must list the {robots} robots of the header")
     for i, row in enumerate(rows):
-        if not isinstance(row, list) or len(row) != 5 or not all(_number(v) for v in row):
+        if not isinstance(row, list) or len(row) != 5 or not all_numbers(row):
             raise LogError(f"{where}: frame.robots[{i}] must be [x, y, theta, pan, penalized]")
     if "overlays" in record and not isinstance(record["overlays"], dict):
         raise LogError(f"{where}: frame.overlays must be a mapping")

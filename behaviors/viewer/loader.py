@@ -5,7 +5,11 @@ The page's data is a list of *chunks* (JSON objects). The first holds ``match`` 
 name, seed, robots, teams, rates and the field to draw); every chunk holds what the log added
 since the previous one:
 
-- ``frames``: the log's frame records, as they are in the log;
+- ``frames``: the log's frames as columns, one flat list of numbers (or names) a field, in
+  frame order: ``tick``, ``time``, ``state``, ``half`` (one value a frame), ``score``,
+  ``ball`` (two a frame), ``robots`` (five a robot a frame: x, y, theta, head pan, penalized,
+  robots in header order) and ``estimates`` (five a robot a frame from its overlay: pose x, y,
+  theta and ball x, y, each triple or pair null when the overlay has none);
 - ``behaviour``: per robot index (a string key), what the page needs before it reads that
   robot's behaviour records (``docs/match_log.md``, format ``xabsl-behaviour``): ``tables``
   (team, agent, cooperative states), ``trees`` (``[id, nodes]``), ``shape`` (``[time, tree
@@ -23,8 +27,9 @@ since the previous one:
   the log is damaged: the chunk holds what came before it).
 
 Every line is checked here, so that a bad log is refused on the command line; the page then
-indexes frames and records by time (``viewer.js``). Frames and records reach the page as the
-log's own text (:class:`Raw`), which costs no second encoding of their numbers.
+indexes frames and records by time (``viewer.js``). Columns make the frames a few long lists of
+numbers, which the browser parses far faster than one object a frame; behaviour records reach
+the page as the log's own text (:class:`Raw`), which costs no second encoding.
 """
 
 from __future__ import annotations
@@ -39,9 +44,9 @@ from typing import Any
 
 from behaviors.viewer.docs import DocSite
 from sim2d.config import ConfigError, MatchConfig
-from sim2d.log import LogError, check_records, log_lines
+from sim2d.log import LogError, all_numbers, check_records, log_lines
 
-PAGE_FORMAT = 1  # the version of the page data (checked by viewer.js)
+PAGE_FORMAT = 2  # the version of the page data (checked by viewer.js)
 GZIP_MAGIC = b"\x1f\x8b"
 _MARKED_EVENTS = ("state", "goal", "kick", "ball_out", "ball_stuck", "penalty", "unpenalized")
 
@@ -53,6 +58,17 @@ BEHAVIOUR_VERSIONS = (1,)
 
 def _number(value: Any) -> bool:
     return isinstance(value, int | float) and not isinstance(value, bool)
+
+
+FRAME_COLUMNS = ("tick", "time", "state", "half", "score", "ball", "robots", "estimates")
+_NO_ESTIMATE = [None] * 5
+
+
+def _point(value: Any, size: int) -> list[Any]:
+    """An estimate's coordinates, or ``size`` nulls when it is not ``size`` numbers."""
+    if isinstance(value, list) and len(value) == size and all_numbers(value):
+        return value
+    return [None] * size
 
 
 def _field(geometry: dict[str, Any]) -> dict[str, Any]:
@@ -258,7 +274,7 @@ class PageData:
         if kind == "header":
             self._header(record, where)
         elif kind == "frame":
-            self.out.setdefault("frames", Raw()).append(line.strip())
+            self._frame(record)
             self._overlay_roles(record)
         elif kind == "event":
             self._event(record)
@@ -299,6 +315,29 @@ class PageData:
             "docs": sorted(self.docs),
         }
 
+    def _frame(self, record: dict[str, Any]) -> None:
+        """One frame appended to the chunk's columns (see the module's description)."""
+        columns = self.out.get("frames")
+        if columns is None:
+            columns = self.out["frames"] = {name: [] for name in FRAME_COLUMNS}
+        columns["tick"].append(record["tick"])
+        columns["time"].append(record["time"])
+        columns["state"].append(record["state"])
+        columns["half"].append(record["half"])
+        columns["score"] += record["score"]
+        columns["ball"] += record["ball"]
+        robots = columns["robots"]
+        for row in record["robots"]:
+            robots += row
+        estimates = columns["estimates"]
+        overlays = record.get("overlays")
+        for key in self.robots:
+            overlay = overlays.get(key) if overlays is not None else None
+            if isinstance(overlay, dict):
+                estimates += _point(overlay.get("pose"), 3) + _point(overlay.get("ball"), 2)
+            else:
+                estimates += _NO_ESTIMATE
+
     def _event(self, record: dict[str, Any]) -> None:
         kind = record["kind"]
         time = record.get("time")
@@ -313,7 +352,9 @@ class PageData:
         if data.get("kind") != "cycle":
             return  # another controller's records
         index = self.robots.index(record["robot"])
-        robot = self.behaviour.setdefault(index, RobotIndex())
+        robot = self.behaviour.get(index)
+        if robot is None:
+            robot = self.behaviour[index] = RobotIndex()
         self._links(self.team_of[index], robot.add(record["time"], data, line, where))
         if isinstance(data.get("coop"), dict):
             self._role(index, record["time"], robot.role_of(data["coop"]))

@@ -28,7 +28,13 @@ def test_a_log_becomes_the_match_its_frames_marks_and_behaviour_records(tmp_path
     assert [r["key"] for r in match["robots"]] == ROBOTS
     assert [r["team"] for r in match["robots"]] == [0] * 4 + [1] * 4
     assert match["field"]["length"] == 6.0 and len(match["field"]["beacons"]) == 2
-    assert data["frames"] == [line.strip() for line in lines if '"type":"frame"' in line]
+    frames = [json.loads(line) for line in lines if '"type":"frame"' in line]
+    columns = data["frames"]
+    assert columns["time"] == [f["time"] for f in frames]
+    assert columns["state"] == [f["state"] for f in frames]
+    assert columns["score"] == [v for f in frames for v in f["score"]]
+    assert columns["robots"] == [v for f in frames for row in f["robots"] for v in row]
+    assert len(columns["estimates"]) == 5 * len(ROBOTS) * len(frames)
     red2 = data["behaviour"][RED2]
     records = [line.strip() for line in lines if '"type":"record",' in line]
     assert red2["records"] == len(records) and loaded.records(1) == records
@@ -38,8 +44,23 @@ def test_a_log_becomes_the_match_its_frames_marks_and_behaviour_records(tmp_path
     assert red2["shape"] == [[0.0, 0], [1.0, 1]]  # when the tree changed
     assert [c[0] for c in red2["coop"]] == [0.0, 1.0]
     assert [1, 1.0, "execute_pass"] in data["roles"]
-    page = json.loads(to_json([data]))  # the frame lines spliced in as they are
-    assert page[0]["frames"][30]["time"] == 3.0
+    page = json.loads(to_json([data]))  # the record lines spliced in as they are
+    assert page[0]["frames"]["time"][30] == 3.0
+
+
+def test_a_frames_overlays_give_the_estimates_the_page_draws(tmp_path: Path) -> None:
+    lines = handmade_log(tmp_path / "m.jsonl")
+    at = [i for i, line in enumerate(lines) if '"type":"frame"' in line][3]
+    frame = json.loads(lines[at])
+    frame["overlays"] = {"red2": {"pose": [1.0, 2.0, 0.5], "ball": "far", "text": "striker"}}
+    lines[at] = json.dumps(frame) + "\n"
+    (tmp_path / "o.jsonl").write_text("".join(lines), encoding="utf-8")
+    estimates = load(tmp_path / "o.jsonl").take()["frames"]["estimates"]
+    per_frame = 5 * len(ROBOTS)
+    fourth = estimates[3 * per_frame : 4 * per_frame]
+    red2 = ROBOTS.index("red2")
+    assert fourth[5 * red2 : 5 * red2 + 5] == [1.0, 2.0, 0.5, None, None]  # no ball: not a point
+    assert fourth[:5] == [None] * 5 and set(estimates[:per_frame]) == {None}
 
 
 def test_other_controllers_records_stay_out_of_the_page(tmp_path: Path) -> None:
@@ -73,7 +94,8 @@ def test_a_log_still_being_written_is_read_line_by_line(tmp_path: Path) -> None:
                 out.close()
         assert first["match"]["source"] == str(path)
         whole = load(tmp_path / "whole.jsonl")
-        assert first["frames"] + second["frames"] == whole.take()["frames"]
+        columns = whole.take()["frames"]
+        assert {k: first["frames"][k] + second["frames"][k] for k in columns} == columns
         assert second["behaviour"][RED2]["records"] == len(whole.records(1))
         assert follower.data.records(1) == whole.records(1)
         assert "end" in second and "match" not in second
@@ -85,7 +107,7 @@ def test_following_stops_at_a_damaged_line_and_says_where(tmp_path: Path) -> Non
     path.write_text("".join(lines[:20]) + "{not json\n", encoding="utf-8")
     chunk = LogFollower(path).poll()
     assert chunk["error"].startswith(f"{path}:21:")
-    assert len(chunk["frames"]) > 0
+    assert len(chunk["frames"]["time"]) > 0
 
 
 def _damaged(tmp_path: Path, kind: str) -> tuple[Path, int]:

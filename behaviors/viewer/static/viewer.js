@@ -3,7 +3,7 @@
 // through textContent or an attribute, never as HTML.
 
 const SPEEDS = [0.25, 0.5, 1, 2, 4, 8, 16];
-const PAGE_FORMAT = 1;
+const PAGE_FORMAT = 2;
 const POLL_MS = 1000;
 const TRANSITIONS_SHOWN = 8;
 const RESULTS_SHOWN = 200;
@@ -72,43 +72,32 @@ function valueAt(changes, k) {
 
 const decoder = { robotIndex: new Map(), played: 0, last: null };
 
-function point(value, size) {
-  return Array.isArray(value) && value.length === size && value.every(Number.isFinite) ? value : null;
-}
-
-function estimatesOf(overlays, time) {
-  if (!isObject(overlays)) return null;
-  return model.match.robots.map((robot, r) => {
-    const overlay = Object.hasOwn(overlays, robot.key) ? overlays[robot.key] : null;
-    if (!isObject(overlay)) return null;
-    return [point(overlay.pose, 3), point(overlay.ball, 2)];
-  });
-}
-
-// Frames become columns; the clock counts the playing time of the half down.
-function takeFrames(frames) {
+// Frames arrive as columns (loader.py): flat lists appended to the model's; the clock, which
+// counts the playing time of the half down, is the one column made here.
+function takeFrames(columns) {
   if (!model.frames) {
     model.frames = { tick: [], time: [], state: [], half: [], score: [], clock: [], ball: [],
       robots: [], estimates: [] };
   }
   const f = model.frames;
-  for (const frame of frames) {
-    const { time, state, half } = frame;
+  const n = columns.time.length;
+  for (const name of ["tick", "time", "state", "half", "score", "ball", "robots", "estimates"]) {
+    const column = columns[name];
+    if (!Array.isArray(column)) throw new Error(`the page data is damaged (frames.${name})`);
+    const target = f[name];
+    for (let i = 0; i < column.length; i++) target.push(column[i]);
+  }
+  for (let i = 0; i < n; i++) {
+    const time = columns.time[i];
+    const state = columns.state[i];
+    const half = columns.half[i];
     if (decoder.last) {
       const [lastTime, lastState, lastHalf] = decoder.last;
       if (half !== lastHalf) decoder.played = 0;
       else if (lastState === "PLAYING") decoder.played += time - lastTime;
     }
     decoder.last = [time, state, half];
-    f.tick.push(frame.tick);
-    f.time.push(time);
-    f.state.push(state);
-    f.half.push(half);
-    f.score.push(frame.score);
     f.clock.push(Math.max(0, model.match.half_duration - decoder.played));
-    f.ball.push(frame.ball);
-    f.robots.push(frame.robots.flat());
-    f.estimates.push(estimatesOf(frame.overlays, time));
   }
 }
 
@@ -416,27 +405,29 @@ function wrapAngle(a) {
 function posesAt(time) {
   const frames = model.frames;
   const i = Math.max(0, lastAtOrBefore(frames.time, time));
-  const a = frames.robots[i];
   const j = Math.min(i + 1, frames.time.length - 1);
-  const b = frames.robots[j];
+  const n = model.match.robots.length;
+  const rows = frames.robots;
+  const ai = 5 * n * i;
+  const bi = 5 * n * j;
   const span = frames.time[j] - frames.time[i];
   const alpha = j > i && span > 0 ? Math.min(1, Math.max(0, (time - frames.time[i]) / span)) : 0;
-  const n = model.match.robots.length;
   const poses = [];
   for (let r = 0; r < n; r++) {
-    const o = 5 * r;
-    let [x, y, theta, pan] = [a[o], a[o + 1], a[o + 2], a[o + 3]];
-    const jump = Math.hypot(b[o] - x, b[o + 1] - y) > 0.5;
+    const a = ai + 5 * r;
+    const b = bi + 5 * r;
+    let [x, y, theta, pan] = [rows[a], rows[a + 1], rows[a + 2], rows[a + 3]];
+    const jump = Math.hypot(rows[b] - x, rows[b + 1] - y) > 0.5;
     if (alpha > 0 && !jump) {
-      x += alpha * (b[o] - x);
-      y += alpha * (b[o + 1] - y);
-      theta += alpha * wrapAngle(b[o + 2] - theta);
-      pan += alpha * (b[o + 3] - pan);
+      x += alpha * (rows[b] - x);
+      y += alpha * (rows[b + 1] - y);
+      theta += alpha * wrapAngle(rows[b + 2] - theta);
+      pan += alpha * (rows[b + 3] - pan);
     }
-    poses.push({ x, y, theta, pan, penalized: a[o + 4] !== 0 });
+    poses.push({ x, y, theta, pan, penalized: rows[a + 4] !== 0 });
   }
-  let [bx, by] = frames.ball[i];
-  const [nx, ny] = frames.ball[j];
+  let [bx, by] = [frames.ball[2 * i], frames.ball[2 * i + 1]];
+  const [nx, ny] = [frames.ball[2 * j], frames.ball[2 * j + 1]];
   if (alpha > 0 && Math.hypot(nx - bx, ny - by) < 1.0) {
     bx += alpha * (nx - bx);
     by += alpha * (ny - by);
@@ -488,15 +479,14 @@ function drawRobot(ctx, tf, pose, robot, selected) {
 }
 
 function drawEstimates(ctx, tf, frame, poses) {
-  const estimates = model.frames.estimates[frame];
-  if (!estimates) return;
+  const column = model.frames.estimates;
   const s = tf.scale;
   const size = model.match.robot;
-  estimates.forEach((estimate, r) => {
-    if (!estimate) return;
-    const robot = model.match.robots[r];
+  model.match.robots.forEach((robot, r) => {
+    const o = 5 * (model.match.robots.length * frame + r);
+    const pose = column[o] === null ? null : [column[o], column[o + 1], column[o + 2]];
+    const ball = column[o + 3] === null ? null : [column[o + 3], column[o + 4]];
     const color = teamColor(robot.team);
-    const [pose, ball] = estimate;
     if (pose && view.showPose[r]) {
       const px = tf.x(pose[0]);
       const py = tf.y(pose[1]);
@@ -654,7 +644,7 @@ function clockText(seconds) {
 
 function drawScoreboard(frame) {
   const f = model.frames;
-  const [a, b] = f.score[frame];
+  const [a, b] = [f.score[2 * frame], f.score[2 * frame + 1]];
   const [ta, tb] = model.match.teams;
   const na = teamBehaviour(0);
   const nb = teamBehaviour(1);

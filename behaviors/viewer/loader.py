@@ -136,7 +136,7 @@ class RobotIndex:
             raise LogError(f"{where}: a behaviour cycle before the robot's behaviour tables")
         self.lines.append(line.strip())
         self.out["records"] = len(self.lines)
-        tree = data.get("tree")
+        tree = data.get("tree", self.tree)  # left out while the tree is the previous one
         if isinstance(tree, dict):
             new, nodes = tree.get("id"), tree.get("nodes")
             if isinstance(new, int):

@@ -74,6 +74,9 @@ def click_robot(page: Any, index: int) -> None:
 
 
 def tree_of(page: Any) -> list[tuple[str, str]]:
+    """The selected robot's tree as the panel shows it (a robot's records are read when it is
+    first selected, so the panel may fill a moment after the click)."""
+    page.wait_for_selector("#tree li[data-option]")
     pairs = page.eval_on_selector_all(
         "#tree li[data-option]", "items => items.map(li => [li.dataset.option, li.dataset.state])"
     )

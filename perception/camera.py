@@ -9,7 +9,9 @@ continuous pixels: u to the right, v down, ``(0, 0)`` the top-left corner of the
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import Any, cast
 
 import numpy as np
 
@@ -75,7 +77,7 @@ def pinhole(focal: float, centre: float, offset: float, depth: float) -> float:
     return centre + focal * offset / depth
 
 
-_pinhole = getattr(pinhole, "py_func", pinhole)
+_pinhole: Callable[..., Any] = getattr(pinhole, "py_func", pinhole)
 
 
 @dataclass(frozen=True)
@@ -111,7 +113,8 @@ class Camera:
     @property
     def rotation(self) -> np.ndarray:
         """Rows: the camera's right, down and forward axes in body coordinates."""
-        return self._rotation  # type: ignore[attr-defined]
+        # set in __post_init__ outside the dataclass fields, so unknown to mypy
+        return cast(np.ndarray, self._rotation)  # type: ignore[attr-defined]
 
     @property
     def position(self) -> np.ndarray:
@@ -122,7 +125,8 @@ class Camera:
     def to_camera(self, points: np.ndarray) -> np.ndarray:
         """Body points (..., 3) to camera coordinates (right, down, depth)."""
         p = np.asarray(points, dtype=float)
-        return (p - self.position) @ self.rotation.T
+        camera: np.ndarray = (p - self.position) @ self.rotation.T
+        return camera
 
     def project(self, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Body points (N, 3) to pixels (N, 2) and a mask of points in front of the camera."""
@@ -182,7 +186,7 @@ class Camera:
         if line is self:
             line = self._horizon_line()
             object.__setattr__(self, "_horizon", line)
-        return line  # type: ignore[return-value]
+        return cast("tuple[tuple[float, float], tuple[float, float]] | None", line)
 
     def _horizon_line(self) -> tuple[tuple[float, float], tuple[float, float]] | None:
         # ground directions at infinity: d = (cos a, sin a, 0); in camera coordinates r @ d.
@@ -224,7 +228,8 @@ class Camera:
         k = self.intrinsics
         c = np.stack([(uv[:, 0] - k.cx) / k.fx, (uv[:, 1] - k.cy) / k.fy, np.ones(len(uv))], axis=1)
         d = c @ self.rotation
-        return d / np.linalg.norm(d, axis=1, keepdims=True)
+        rays: np.ndarray = d / np.linalg.norm(d, axis=1, keepdims=True)
+        return rays
 
     def back_project(self, uv: np.ndarray, z: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
         """Pixels (N, 2) to points on the plane at height z (N, 2 body x, y) and a validity mask.
@@ -290,10 +295,10 @@ def _rotation_rows(pan: float, tilt: float, roll: float) -> tuple[Row, Row, Row]
     if roll:
         cr, sr = math.cos(roll), math.sin(roll)
         right, down = (
-            tuple(cr * r - sr * d for r, d in zip(right, down, strict=True)),
-            tuple(sr * r + cr * d for r, d in zip(right, down, strict=True)),
+            cast(Row, tuple(cr * r - sr * d for r, d in zip(right, down, strict=True))),
+            cast(Row, tuple(sr * r + cr * d for r, d in zip(right, down, strict=True))),
         )
-    return right, down, forward  # type: ignore[return-value]
+    return right, down, forward
 
 
 def clip_segment(

@@ -21,7 +21,7 @@ from __future__ import annotations
 import hashlib
 from collections.abc import Callable
 from pathlib import Path
-from typing import TypeVar
+from typing import Any, TypeVar, cast
 
 import numba
 from numba import njit
@@ -29,7 +29,7 @@ from numba import njit
 from perception.kernel_cache import drop_stale_kernels
 from sim2d import geometry
 
-F = TypeVar("F", bound=Callable)
+F = TypeVar("F", bound=Callable[..., Any])
 
 _GEOMETRY = hashlib.sha256(Path(geometry.__file__).read_bytes()).hexdigest()
 drop_stale_kernels(salt=f"numba {numba.__version__}; sim2d.geometry {_GEOMETRY}")
@@ -37,7 +37,8 @@ drop_stale_kernels(salt=f"numba {numba.__version__}; sim2d.geometry {_GEOMETRY}"
 
 def kernel(fn: F) -> F:
     """``fn`` compiled in nopython mode, cached on disk."""
-    return njit(cache=True, nogil=True, error_model="numpy")(fn)
+    # the dispatcher is called like fn itself
+    return cast(F, njit(cache=True, nogil=True, error_model="numpy")(fn))
 
 
 wrap_angle = kernel(geometry.wrap_angle)  # for kernels: the angle (radians) in [-pi, pi)

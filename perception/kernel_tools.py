@@ -57,13 +57,14 @@ def pack(tables: Sequence[npt.ArrayLike]) -> np.ndarray:
     argument costs numba's dispatch a fraction of a microsecond). A header of offset, rows
     and columns per table comes first; ``unpack(flat, i)`` gives table i back (a 1-d table
     comes back as one row)."""
-    tables = tuple(np.asarray(t, dtype=float) for t in tables)
-    shapes = [t.shape if t.ndim == 2 else (1, t.size) for t in tables]
-    header, at = [], 3 * len(tables)
+    arrays = tuple(np.asarray(t, dtype=float) for t in tables)
+    shapes = [t.shape if t.ndim == 2 else (1, t.size) for t in arrays]
+    header: list[int] = []
+    at = 3 * len(arrays)
     for rows, cols in shapes:
         header += (at, rows, cols)
         at += rows * cols
-    return np.concatenate([np.array(header, dtype=float), *(t.ravel() for t in tables)])
+    return np.concatenate([np.array(header, dtype=float), *(t.ravel() for t in arrays)])
 
 
 @kernel

@@ -76,7 +76,7 @@ def random_state(seed: int) -> np.ndarray:
 def random_word(state: np.ndarray) -> np.uint64:
     """64 random bits, advancing ``state`` (xoshiro256**: Blackman and Vigna)."""
     s0, s1, s2, s3 = state[0], state[1], state[2], state[3]
-    word = s1 * np.uint64(5)
+    word: np.uint64 = s1 * np.uint64(5)
     word = ((word << np.uint64(7)) | (word >> np.uint64(57))) * np.uint64(9)
     t = s1 << np.uint64(17)
     s2 ^= s0
@@ -125,7 +125,7 @@ def normal(state: np.ndarray) -> float:
         word = random_word(state)
         i = int(word & np.uint64(255))
         sign = float(int((word >> np.uint64(8)) & np.uint64(1)) * 2 - 1)
-        x = (word >> np.uint64(11)) * (1.0 / 9007199254740992.0) * x_edge[i]
+        x: float = (word >> np.uint64(11)) * (1.0 / 9007199254740992.0) * x_edge[i]
         if x < x_edge[i + 1]:
             return sign * x
         if i == 0:  # the tail beyond R (Marsaglia): exponential proposals
@@ -240,7 +240,7 @@ def add_noise(
             o.row, o.distance, o.bearing = sighting.row, d, b
             o.cut, o.foot_in_image = sighting.cut, sighting.foot_in_image
             m_obj += 1
-    m_cross = np.int64(0)
+    m_cross: int | np.integer = np.int64(0)
     for i in range(n_cross):
         x, y = crossings[i, 0], crossings[i, 1]
         seen, d, b = measured(x, y, matrix[CROSSING_KIND], edges, state, memory, 0, 0.0, 0.0)
@@ -257,7 +257,7 @@ def add_noise(
             s.crossing_rate, int(s.spurious_code), m_pts, points_out, state, crossings_out,
             m_cross,
         )  # fmt: skip
-    return m_obj, m_cross, m_pts
+    return m_obj, m_cross, m_pts  # type: ignore[return-value]  # numba boxes int64 counts as int
 
 
 @kernel
@@ -301,8 +301,8 @@ def _line_points(
 @kernel
 def _spurious(
     rate: float, code: int, n_pts: int, points: np.ndarray, state: np.ndarray, out: np.ndarray,
-    m: int,
-) -> int:  # fmt: skip
+    m: int | np.integer,
+) -> int | np.integer:  # fmt: skip
     """Append to the crossings ``out[:m]`` those the image mode reports where lines meet by
     chance: a Poisson number of them (at most ``MAX_SPURIOUS``), on line points kept."""
     u = uniform(state)

@@ -11,8 +11,10 @@ one colour table has to cope with several matches' light.
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from functools import lru_cache
+from typing import cast
 
 import cv2
 import numpy as np
@@ -36,6 +38,7 @@ __all__ = ["LIMIT", "Lighting", "Renderer", "SensorModel"]
 
 NOISE_PAD = 16  # the noise bank is this much larger than the image: windows start anywhere in it
 PICKS = 256  # noise windows drawn at once
+Color = tuple[int, int, int] | int  # a YUV colour, or a class number in a label image
 
 
 @dataclass(frozen=True)
@@ -58,6 +61,7 @@ class Lighting:
         )
 
     def apply(self, yuv: tuple[int, int, int]) -> tuple[int, int, int]:
+        y: float
         y, u, v = yuv
         y = min(255.0, max(0.0, self.gain * y + self.offset))
         return (
@@ -93,9 +97,11 @@ class Renderer:
         self._noise: np.ndarray | None = None
         self._shape: tuple[int, int] = (0, 0)
         self._picks: list[int] = []
-        self._templates: dict = {}
+        self._templates: dict[tuple[tuple[int, ...], Color], np.ndarray] = {}
         self._buffers: dict[str, np.ndarray] = {}
-        self._shapes: tuple | None = None
+        self._shapes: (
+            tuple[FieldGeometry, RobotLook, np.ndarray, dict[str, tuple[Part, ...]]] | None
+        ) = None
 
     def render(self, scene: Scene) -> np.ndarray:
         k = scene.camera.intrinsics
@@ -121,7 +127,9 @@ class Renderer:
 
     # -- painting ---------------------------------------------------------------------------
 
-    def _paint(self, scene: Scene, image: np.ndarray, colors: dict, line_type: int) -> None:
+    def _paint(
+        self, scene: Scene, image: np.ndarray, colors: Mapping[str, Color], line_type: int
+    ) -> None:
         cam = scene.camera
         np.copyto(image, self._template(image.shape, colors["carpet"]))
         sky = _sky_polygon(cam, self._buffer("sky", (4, 2), np.int32))
@@ -130,7 +138,9 @@ class Renderer:
         quads = self._buffer("quads", (len(scene.features.stripe_sides), 4, 2), np.int32)
         lines = _ground_quads(scene, quads)
         if len(lines):
-            cv2.fillPoly(image, lines, colors["line"], line_type, SHIFT)
+            # (OpenCV takes the (N, 4, 2) array as its sequence of quads)
+            polygons = cast(Sequence[np.ndarray], lines)
+            cv2.fillPoly(image, polygons, colors["line"], line_type, SHIFT)
         objects = scene.objects()
         if not objects:
             return
@@ -138,7 +148,7 @@ class Renderer:
         # (the six goal walls, then upright cylinders), or the ball's circle (-1)
         walls, parts = self._object_shapes(scene.field, scene.look)
         uprights: list[float] = []
-        items: list[tuple[int, object]] = []
+        items: list[tuple[int, Color]] = []
         ball = None
         for obj in objects:
             if obj.kind == "ball":
@@ -157,14 +167,14 @@ class Renderer:
         k = cam.intrinsics.vector
         object_polygons(walls, upright, m, offset, cam.rotation, cam.height, k, pts, spans)
         where = spans.tolist()
-        for j, color in items:
+        for j, fill in items:
             if j < 0:
                 centre = (round(ball.u * SCALE), round(ball.v * SCALE))  # type: ignore[union-attr]
                 radius = max(1, round(ball.size * SCALE))  # type: ignore[union-attr]
-                cv2.circle(image, centre, radius, color, -1, line_type, SHIFT)
+                cv2.circle(image, centre, radius, fill, -1, line_type, SHIFT)
             elif where[j][1]:
                 at, count = where[j]
-                cv2.fillConvexPoly(image, pts[at : at + count], color, line_type, SHIFT)
+                cv2.fillConvexPoly(image, pts[at : at + count], fill, line_type, SHIFT)
 
     def _object_shapes(
         self, f: FieldGeometry, lk: RobotLook
@@ -184,7 +194,7 @@ class Renderer:
             buf = self._buffers[name] = np.empty(shape, dtype)
         return buf[: shape[0]]
 
-    def _template(self, shape: tuple[int, ...], color: object) -> np.ndarray:
+    def _template(self, shape: tuple[int, ...], color: Color) -> np.ndarray:
         key = (shape, color)
         if key not in self._templates:
             img = np.empty(shape, dtype=np.uint8)

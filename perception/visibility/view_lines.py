@@ -74,7 +74,7 @@ def scan(
 def line_points(
     fr: CameraPose, k: Lens, sc: Scan, sh: Shadows, segments: np.ndarray, circle: np.ndarray,
     out: np.ndarray,
-) -> int:  # fmt: skip
+) -> int | np.integer:  # fmt: skip
     """Write into ``out`` (3, n) the body-frame ground points where scan lines cross the
     field lines (``segments`` rows x0, y0, dx, dy) and the centre circle (x, y, radius),
     and the line each is on (the segment's row, the circle's ``len(segments)``); returns n.
@@ -83,7 +83,7 @@ def line_points(
         return 0
     clipped = np.empty(16)
     ts = np.empty(len(sc.columns) + int(k.height / sc.row_step) + 2)
-    n = np.int64(0)  # (not a literal: see perception.kernel_tools)
+    n: int | np.integer = np.int64(0)  # (not a literal: see perception.kernel_tools)
     for i in range(len(segments)):
         if _clip(fr, k, sc.reach2, segments[i], clipped):
             n = _segment_points(fr, k, sc, sh, clipped, ts, out, n, float(i))
@@ -149,8 +149,8 @@ def _clip(fr: CameraPose, k: Lens, reach2: float, g: np.ndarray, line: np.ndarra
 @kernel
 def _segment_points(
     fr: CameraPose, k: Lens, sc: Scan, sh: Shadows, line: np.ndarray, ts: np.ndarray,
-    out: np.ndarray, n: int, line_id: float,
-) -> int:  # fmt: skip
+    out: np.ndarray, n: int | np.integer, line_id: float,
+) -> int | np.integer:  # fmt: skip
     """Append to ``out`` after its first n points the scan-line crossings of one field
     line's visible part (``_clip``), on line ``line_id``; returns the new count."""
     t0, t1, L0, T0, Z0 = line[0], line[1], line[2], line[4], line[6]
@@ -205,9 +205,9 @@ def _meets(a: float, p0: float, p1: float, z0: float, z1: float, t0: float, t1: 
 
 @kernel
 def _circle_points(
-    fr: CameraPose, k: Lens, sc: Scan, sh: Shadows, circle: np.ndarray, out: np.ndarray, n: int,
-    line_id: float,
-) -> int:  # fmt: skip
+    fr: CameraPose, k: Lens, sc: Scan, sh: Shadows, circle: np.ndarray, out: np.ndarray,
+    n: int | np.integer, line_id: float,
+) -> int | np.integer:  # fmt: skip
     """Append to ``out`` after its first n points where scan lines cross the centre circle
     (line ``line_id``); returns the new count.
 
@@ -254,21 +254,22 @@ def _circle_points(
     if not math.isnan(sc.rows_v0):
         step = sc.row_step
         v = sc.rows_v0 + max(math.ceil((vmin - sc.rows_v0) / step), 0) * step
-        a = np.empty(int(height / step) + 2)
+        planes = np.empty(int(height / step) + 2)
         m = 0
         while v <= vmax:
-            a[m] = cy - v
+            planes[m] = cy - v
             m += 1
             v += step
-        n = _circle_side(fr, k, sh, reach2, rows, a[:m], ox, oy, r, out, n, line_id)
+        n = _circle_side(fr, k, sh, reach2, rows, planes[:m], ox, oy, r, out, n, line_id)
     return n
 
 
 @kernel
 def _circle_side(
-    fr: CameraPose, k: Lens, sh: Shadows, reach2: float, side: int, planes: np.ndarray,
-    ox: float, oy: float, r: float, out: np.ndarray, n: int, line_id: float,
-) -> int:  # fmt: skip
+    fr: CameraPose, k: Lens, sh: Shadows, reach2: float, side: int | np.integer,
+    planes: np.ndarray, ox: float, oy: float, r: float, out: np.ndarray, n: int | np.integer,
+    line_id: float,
+) -> int | np.integer:  # fmt: skip
     """Append the points where scan lines meet the circle of radius r about body point
     (ox, oy) inside the image and outside shadows: columns (``side`` 0) or rows (1), whose
     planes fx X + a Z = 0 or fy Y + a Z = 0 have the values a of ``planes``."""

@@ -21,6 +21,8 @@ THRESHOLD = 10  # Y step that counts as a rise or fall
 MAX_GAP = 30  # flat samples allowed on top of a (near, thick) line
 MAX_CHROMA = 40  # |U - 128| + |V - 128| of a white line's middle
 _GREEN = int(ColorClass.GREEN)
+# a FlatScan as kernels take it: its pixel, start, first and stride arrays
+ScanArrays = tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]
 
 
 def stripe_points(
@@ -82,17 +84,19 @@ def _stripe_points(
 
 
 @kernel
-def _pixel(scan: tuple, li: int, i: int) -> int:
+def _pixel(scan: ScanArrays, li: int, i: int) -> int:
     """The flat image index of sample ``i`` (on line ``li``) of a scan ``(pixel, start,
     first, stride)`` (the arrays of a ``FlatScan``)."""
     pixel, start, first, stride = scan
-    if stride.size:
-        return first[li] + (i - start[li]) * stride[li]
-    return pixel[i]
+    if stride.size:  # (typed locals: numba cannot compile typing.cast)
+        on_line: int = first[li] + (i - start[li]) * stride[li]
+        return on_line
+    listed: int = pixel[i]
+    return listed
 
 
 @kernel
-def _brightness(image: np.ndarray, scan: tuple) -> np.ndarray:
+def _brightness(image: np.ndarray, scan: ScanArrays) -> np.ndarray:
     """Y of every sample of the scan (see ``_pixel``). Neighbouring straight lines of one
     shape that run down the image (columns) are read together, an image row at a time:
     reading the image a column at a time is much slower."""
@@ -123,7 +127,7 @@ def _brightness(image: np.ndarray, scan: tuple) -> np.ndarray:
 
 
 @kernel
-def _edge_runs(image: np.ndarray, scan: tuple) -> tuple[np.ndarray, ...]:
+def _edge_runs(image: np.ndarray, scan: ScanArrays) -> tuple[np.ndarray, ...]:
     """Runs of rising or falling brightness steps along each line of the scan (step ``i``
     goes from sample ``i`` to ``i + 1``; steps from one line into the next do not count):
     each run's line, first and last step and whether it rises. The steps that are not flat
@@ -159,7 +163,11 @@ def _edge_runs(image: np.ndarray, scan: tuple) -> tuple[np.ndarray, ...]:
 
 @kernel
 def _stripes(
-    cells: np.ndarray, image: np.ndarray, scan: tuple, lowest: np.ndarray, runs: tuple
+    cells: np.ndarray,
+    image: np.ndarray,
+    scan: ScanArrays,
+    lowest: np.ndarray,
+    runs: tuple[np.ndarray, ...],
 ) -> tuple[np.ndarray, np.ndarray]:
     """Stripes from a rising run and the falling run after it (``runs`` of ``_edge_runs``):
     scan line and centre (a continuous position in the scan) of each, the directly met
@@ -203,7 +211,9 @@ def ground_points(
 
 
 @kernel
-def ground_point(ray: tuple[float, ...], height: float, u: float, v: float) -> tuple:
+def ground_point(
+    ray: tuple[float, ...], height: float, u: float, v: float
+) -> tuple[bool, float, float]:
     """Whether the ray of pixel (u, v) meets the ground, for a camera ``height`` above it
     with ray map ``ray`` (see ``ray_map``), and where (x, y; 0, 0 when not): rays nearly
     parallel to the ground do not (``Camera.back_project``'s rule)."""

@@ -20,7 +20,7 @@ from perception.jit import kernel
 
 
 @kernel
-def set_row(a: np.ndarray, i: int, values: tuple[float, ...]) -> None:
+def set_row(a: np.ndarray, i: int | np.integer, values: tuple[float, ...]) -> None:
     """``a[i] = values`` for a tuple of floats."""
     for j in range(len(values)):
         a[i, j] = values[j]

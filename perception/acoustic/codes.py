@@ -13,7 +13,7 @@ from functools import lru_cache
 import numpy as np
 
 DEGREE = 10
-LENGTH = 2**DEGREE - 1
+LENGTH: int = 2**DEGREE - 1
 # x^10 + x^3 + 1 is primitive over GF(2): its LFSR runs through all 1023 non-zero states
 TAPS = (10, 3)
 CODES_PER_TEAM = 8
@@ -44,7 +44,7 @@ def kasami_codes(degree: int = DEGREE) -> np.ndarray:
     w = u[(np.arange(n) * q) % n]
     period = 2 ** (degree // 2) - 1
     bits = [u] + [u ^ np.roll(w, -k) for k in range(period)]
-    codes = 1.0 - 2.0 * np.array(bits, dtype=float)
+    codes: np.ndarray = 1.0 - 2.0 * np.array(bits, dtype=float)
     codes.flags.writeable = False
     return codes
 

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
+from typing import cast
 
 import numpy as np
 
@@ -216,7 +217,8 @@ def _refine(corr: np.ndarray, peaks: np.ndarray) -> tuple[np.ndarray, np.ndarray
     around the integer ``peaks`` (K, 2) of ``corr`` (K, 2, lags)."""
     n = corr.shape[2]
     idx = np.clip(peaks[..., None] + np.arange(-_HALF, _HALF + 1), 0, n - 1)  # (K, 2, 17)
-    k_i, m_i = np.indices(peaks.shape)
+    # (numpy types the unpacked rows of an array as scalars)
+    k_i, m_i = cast(tuple[np.ndarray, np.ndarray], np.indices(peaks.shape))
     values = corr[k_i[..., None], m_i[..., None], idx] @ _SINC.T  # (K, 2, 81)
     j = np.clip(np.argmax(values, axis=2), 1, len(_GRID) - 2)
     take = np.take_along_axis

@@ -4,7 +4,9 @@ and the benchmark reports. Also random test situations for both."""
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -15,6 +17,11 @@ from perception.visibility.scene import Scene, View
 from sim2d.controller import HeadState, Pose2D, RobotId, RobotTruth, SensorFrame
 from sim2d.field import FieldGeometry
 from sim2d.geometry import bearing_from, wrap_angle
+
+if TYPE_CHECKING:
+    from perception import CameraModel
+
+ErrorPair = tuple[float, float, float]  # view change, z, z'
 
 
 @dataclass(frozen=True)
@@ -93,7 +100,9 @@ def view_change(a: SensorFrame, b: SensorFrame) -> float:
     return abs(turn) + abs(b.head.tilt - a.head.tilt) + walk
 
 
-def error_pairs(paths: list, cameras: list, model: NoiseModel) -> tuple[list, list]:
+def error_pairs(
+    paths: Sequence[Sequence[SensorFrame]], cameras: Sequence[CameraModel], model: NoiseModel
+) -> tuple[list[ErrorPair], list[ErrorPair]]:
     """(view change, z, z') of one feature seen in two frames of one walk: the standardised
     distance errors of the ball and of landmarks with reliable distances, and the mean
     standardised range error of one line's points (three or more)."""
@@ -109,7 +118,7 @@ def error_pairs(paths: list, cameras: list, model: NoiseModel) -> tuple[list, li
         seen = []
         for frame in frames:
             percepts, scene = camera.perceive(frame), Scene(frame)
-            found: dict = {}
+            found: dict[str, float] = {}
             ball = scene.ball_view()
             if percepts.ball is not None and ball is not None:
                 found["ball"] = z("ball", percepts.ball.distance, ball.distance)

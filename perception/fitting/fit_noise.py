@@ -21,6 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from perception.fitting.evaluate import (
+    ErrorPair,
     compare,
     error_pairs,
     false_positives,
@@ -41,6 +42,7 @@ from perception.geometric.noise import (
 from perception.image.pipeline import ImagePerception
 from perception.image.scanlines import ROW_STEP
 from perception.visibility.scene import Scene
+from sim2d.controller import SensorFrame
 
 LINE_MIN_WIDTH_PX = 0.03
 
@@ -92,7 +94,7 @@ def fit(frames: int = 1500, seed: int = 0) -> NoiseModel:
     for kind in KINDS:
         if kind == "line_point":
             errs = np.concatenate(line_errs) if line_errs else np.zeros((0, 3))
-            per_bin = [[] for _ in range(n_bins)]
+            per_bin: list[list[tuple[float, float]]] = [[] for _ in range(n_bins)]
             for d, e, _ in errs:
                 per_bin[int(np.searchsorted(edges, d))].append((e, 0.0))
             counts = np.array([len(p) for p in per_bin], dtype=float)
@@ -141,7 +143,7 @@ def _persistence(model: NoiseModel, seed: int, walks: int) -> tuple[Persistence,
 CHANGE_BINS = (0.0, 0.01, 0.05, 0.1, 0.2, 0.35, 0.5, 0.8, 1.2, 2.0)
 
 
-def _decay_fit(pairs: list, change: float | None = None) -> tuple[float, float]:
+def _decay_fit(pairs: list[ErrorPair], change: float | None = None) -> tuple[float, float]:
     """The slow share p and the view change s that fit corr(z, z') = p exp(-c / s) to the
     pairs' correlations in bins of view change c (least squares, weighted by the bins'
     counts, over a grid of s unless ``change`` is given)."""
@@ -167,7 +169,9 @@ def _decay_fit(pairs: list, change: float | None = None) -> tuple[float, float]:
     return best[1], best[2]
 
 
-def _simulated_shared(target: float, model: NoiseModel, situations: list, seed: int) -> float:
+def _simulated_shared(
+    target: float, model: NoiseModel, situations: list[tuple[SensorFrame, Scene]], seed: int
+) -> float:
     """The ``line_point_shared`` whose geometric percepts of the same frames show the
     image mode's share ``target``, as ``evaluate.line_point_shared`` measures it (by
     bisection). The measure understates the share: a bearing error moves a point along a

@@ -35,7 +35,8 @@ def cell_class(cells: np.ndarray, image: np.ndarray, pixel: int) -> int:
         np.intp(image[p + 1]) >> _DROP,
         np.intp(image[p + 2]) >> _DROP,
     )
-    return cells[(y << (2 * BITS)) | (u << BITS) | v]
+    cls: int = cells[(y << (2 * BITS)) | (u << BITS) | v]  # (numba cannot compile cast)
+    return cls
 
 
 @kernel
@@ -71,7 +72,8 @@ class ColorTable:
         yuv = np.asarray(yuv, dtype=np.uint8)
         n = yuv.size // 3
         flat = np.ascontiguousarray(yuv).reshape(-1)
-        return classes_at(self.flat, flat, np.arange(n).reshape(n, 1))[0].reshape(yuv.shape[:-1])
+        classes: np.ndarray = classes_at(self.flat, flat, np.arange(n).reshape(n, 1))[0]
+        return classes.reshape(yuv.shape[:-1])
 
     # -- files ------------------------------------------------------------------------------
 

@@ -80,7 +80,7 @@ def box_is_cut(u0: float, v0: float, u1: float, v1: float, width: float, height:
 
 
 @kernel
-def farthest_first(depth: np.ndarray, n: int) -> np.ndarray:
+def farthest_first(depth: np.ndarray, n: int | np.integer) -> np.ndarray:
     """The order of ``depth[:n]``'s entries by decreasing depth, ties in their order (an
     insertion sort: a frame has a dozen objects, and numba's sorts take seconds to
     compile)."""

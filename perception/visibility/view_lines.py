@@ -74,7 +74,7 @@ def scan(
 def line_points(
     fr: CameraPose, k: Lens, sc: Scan, sh: Shadows, segments: np.ndarray, circle: np.ndarray,
     out: np.ndarray,
-) -> int | np.integer:  # fmt: skip
+) -> int:  # fmt: skip
     """Write into ``out`` (3, n) the body-frame ground points where scan lines cross the
     field lines (``segments`` rows x0, y0, dx, dy) and the centre circle (x, y, radius),
     and the line each is on (the segment's row, the circle's ``len(segments)``); returns n.
@@ -87,7 +87,8 @@ def line_points(
     for i in range(len(segments)):
         if _clip(fr, k, sc.reach2, segments[i], clipped):
             n = _segment_points(fr, k, sc, sh, clipped, ts, out, n, float(i))
-    return _circle_points(fr, k, sc, sh, circle, out, n, float(len(segments)))
+    # numba boxes the int64 count as int
+    return _circle_points(fr, k, sc, sh, circle, out, n, float(len(segments)))  # type: ignore[return-value]
 
 
 @kernel

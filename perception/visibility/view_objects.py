@@ -112,7 +112,7 @@ def visible_objects(
         s.hidden = _hidden(fr, sh, items, goal_posts, i)
         s.edges_seen = not (items[i, BOTH_SIDES] and (u0 < 0 or u1 > k.width))
         s.foot_in_image = v1 <= k.height
-    return m
+    return m  # type: ignore[return-value]  # numba boxes the int64 count as int
 
 
 @kernel
@@ -137,7 +137,7 @@ def reaches_image(fr: CameraPose, k: Lens, qx: float, qy: float, radius: float, 
     r0, d0, f0 = ax[0] * ex + ax[1] * ey, dx[0] * ex + dx[1] * ey, gx[0] * ex + gx[1] * ey
     umin, umax, vmin, vmax = np.inf, -np.inf, np.inf, -np.inf
     for z in (-fr.h, top - fr.h):
-        depth = f0 + gx[2] * z
+        depth: float = f0 + gx[2] * z
         if depth <= radius + NEAR:
             return depth >= -radius  # too near to bound: kept, unless wholly behind the camera
         grow = 2 + 1.5 * max(k.fx, k.fy) * radius / (depth - radius)

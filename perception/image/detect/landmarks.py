@@ -83,6 +83,9 @@ def _beacon(
     k = ctx.camera.intrinsics
     j = len(common) // 2
     line, top, bottom = common[j], upper.first[iu[j]], lower.last[il[j]]
+    u: float
+    v_top: float
+    v_bottom: float
     (u,), (v_top, v_bottom) = rows([line], [0])[0], rows([line, line], [top, bottom])[1]
     u, v_top, v_bottom = u + 0.5, float(v_top), v_bottom + 1.0
     rays = [ctx.camera.ray_point(u, v) for v in (v_top, v_bottom)]

@@ -39,7 +39,7 @@ def draw_pairs(rng: np.random.Generator, n: int, count: int) -> np.ndarray:
         raw = np.concatenate((raw, bits.random_raw(1)))
         out, used = _bounded(raw, n, 2 * count)
     if used % 2:  # the last raw output's high half is numpy's spare for the next draw
-        state = bits.state
+        state = dict(bits.state)
         state["has_uint32"], state["uinteger"] = 1, int(raw[-1] >> _HALF)
         bits.state = state
     return out.reshape(count, 2)

@@ -18,7 +18,7 @@ from perception.image.detect.line_fits import draw_pairs, take_lines
 from perception.image.detect.stripes import ground_point, ray_map, stripe_points
 from perception.image.scanlines import ScanLines, flat_scan
 from perception.jit import kernel
-from perception.percepts import LineCrossing, LinePoint, line_points
+from perception.percepts import LineCrossing, LinePoints, line_points
 
 HYPOTHESES = 64  # RANSAC point pairs per image
 THROUGH_PX = 5.0  # a line runs through a crossing when it goes on this far both ways
@@ -41,7 +41,7 @@ def detect_line_points(
     return stripe_points(ctx.pixels, k.width, ctx.ray, ctx.camera.height, ctx.table, scan)
 
 
-def to_line_points(xy: np.ndarray) -> list[LinePoint]:
+def to_line_points(xy: np.ndarray) -> LinePoints:
     return line_points(xy[:, 0].tolist(), xy[:, 1].tolist())
 
 

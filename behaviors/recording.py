@@ -111,6 +111,9 @@ class BehaviourRecorder:
         self._time = 0.0  # of the previous cycle, s
         self._raw_params: list[Any] | None = None
         self._raw_reads: list[tuple[Any, ...]] | None = None
+        self._raw_calls: list[tuple[Any, ...]] | None = None
+        self._raw_outputs: dict[str, list[Any]] = {"outputs": [], "internals": []}
+        self._coop: tuple[Any, ...] | None = None
         self._read: list[int] = []
         self._inputs: dict[int, Any] = {}
         self._outputs: list[Any] = []
@@ -136,7 +139,8 @@ class BehaviourRecorder:
         if reads != self._raw_reads:
             self._raw_reads = reads
             self._input_fields(reads, out)
-        if calls or "calls" in self._last:
+        if calls != self._raw_calls and (calls or "calls" in self._last):
+            self._raw_calls = calls
             self._unless_same(
                 out,
                 "calls",
@@ -145,14 +149,19 @@ class BehaviourRecorder:
         self._output_fields(out)
         engine = self.engine
         sent = engine.message
-        coop = [
-            _lists(sent),
-            {str(k): _lists(m) for k, m in sorted(received.items())},
-            [[c.executing, c.entering, c.in_option] for c in self._coop_states],
-        ]
-        if coop != self._last.get("coop"):
-            self._last["coop"] = coop
-            out["coop"] = {"sent": coop[0], "received": coop[1], "engine": coop[2]}
+        # compared as the tuples they are; turned into lists only when they changed
+        coop = (
+            (sent.executing, sent.entering, sent.in_option),
+            {k: (m.executing, m.entering, m.in_option) for k, m in received.items()},
+            [(c.executing, c.entering, c.in_option) for c in self._coop_states],
+        )
+        if coop != self._coop:
+            self._coop = coop
+            out["coop"] = {
+                "sent": _lists(sent),
+                "received": {str(k): _lists(m) for k, m in sorted(received.items())},
+                "engine": [list(counts) for counts in coop[2]],
+            }
         # a priority decides only between robots entering a cooperative state
         if sent.entering:
             out["priority"] = sent.priority
@@ -275,7 +284,11 @@ class BehaviourRecorder:
         if self._has_internals:
             fields.append(("internals", engine.internals, self._internals))
         for field, values, last in fields:
-            now = [plain_value(v) for v in values.values()]
+            raw = list(values.values())
+            if raw == self._raw_outputs[field]:
+                continue
+            self._raw_outputs[field] = raw
+            now = [plain_value(v) for v in raw]
             if now == last:
                 continue
             changed = {

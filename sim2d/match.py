@@ -41,6 +41,7 @@ from sim2d.scripted import scripted_settings
 __all__ = ["Match", "MatchResult", "CommandError", "check_command", "rerun", "robot_key"]
 
 MAX_LOGGED_ERRORS = 10  # per robot; later errors are only counted
+LOG_FLUSH_SECONDS = 1.0  # simulated time between log flushes, for readers following the file
 LOG = logging.getLogger("sim2d")
 # controllers by robot key ("red2") or RobotId
 Controllers = (
@@ -120,6 +121,7 @@ class Match:
             "log": 0.0,
         }
         self._log_every = max(1, round(config.timing.cognition_hz / config.timing.log_rate_hz))
+        self._flush_every = max(1, round(LOG_FLUSH_SECONDS * config.timing.cognition_hz))
         header = {
             "type": "header",
             "format": FORMAT,
@@ -204,6 +206,8 @@ class Match:
         t5 = clock()
         if self.tick % self._log_every == 0:
             self._log_frame()
+        if self.tick % self._flush_every == 0:
+            self.log.flush()
         prof = self.profile
         prof["radio"] += t1 - t0 + t4 - t3
         prof["controllers"] += t2 - t1

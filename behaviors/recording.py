@@ -285,12 +285,19 @@ class BehaviourRecorder:
             fields.append(("internals", engine.internals, self._internals))
         for field, values, last in fields:
             raw = list(values.values())
-            if raw == self._raw_outputs[field]:
+            before = self._raw_outputs[field]  # the engine's values that ``last`` holds rounded
+            if raw == before:
                 continue
-            self._raw_outputs[field] = raw
-            now = [plain_value(v) for v in raw]
+            kept = len(before)
+            now = [
+                last[i]
+                if i < kept and before[i] == v and type(before[i]) is type(v)
+                else plain_value(v)
+                for i, v in enumerate(raw)
+            ]
             if now == last:
                 continue
+            self._raw_outputs[field] = raw
             changed = {
                 str(i): v
                 for i, v in enumerate(now)

@@ -5,6 +5,7 @@ from __future__ import annotations
 import gzip
 import json
 import os
+import zlib
 from pathlib import Path
 
 import pytest
@@ -25,6 +26,18 @@ def test_the_log_is_on_disk_while_the_match_is_played(sim, tmp_path) -> None:
     assert all(json.loads(line)["type"] != "end" for line in lines)  # not finished yet
     match.close()
     assert json.loads(path.read_text().splitlines()[-1])["type"] == "end"
+
+
+def test_a_gzip_log_can_be_followed_second_by_second_while_it_is_written(sim, tmp_path) -> None:
+    path = tmp_path / "m.jsonl.gz"
+    match = Match(sim.config(), seed=1, log=MatchLog(path))
+    match.run(2.0)  # no flush by hand: the match flushes once a simulated second
+    following = zlib.decompressobj(16 + zlib.MAX_WBITS)  # a reader of the unfinished stream
+    lines = following.decompress(path.read_bytes()).decode().splitlines()
+    frames = [json.loads(line) for line in lines if '"type":"frame"' in line]
+    assert json.loads(lines[0])["type"] == "header"
+    assert frames and frames[-1]["time"] >= 1.0
+    match.close()
 
 
 def test_a_file_log_has_the_same_text_and_hash_as_one_in_memory(sim, tmp_path) -> None:

@@ -36,6 +36,7 @@ sys.path[:] = [p for p in sys.path if Path(p or ".").resolve() != Path(__file__)
 
 import numpy as np  # noqa: E402
 
+from behaviors.progress import Progress  # noqa: E402
 from perception.geometric.fast_camera import GeometricPerception  # noqa: E402
 from perception.geometric.noise import default_model  # noqa: E402
 from perception.image.pipeline import ImagePerception  # noqa: E402
@@ -493,6 +494,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seconds", type=float, default=40.0)
     parser.add_argument("--seeds", type=int, default=16, help="seeded runs, pooled")
+    parser.add_argument("--quiet", action="store_true", help="no progress on standard error")
     parser.add_argument("--first-seed", type=int, default=1, help="the seeds run from here")
     parser.add_argument("--image-seeds", type=int, default=4, help="image-mode runs beside")
     parser.add_argument("--kidnaps", type=int, default=5)
@@ -520,10 +522,17 @@ def main() -> None:
     compared = "geometric-fresh" if args.perception != "geometric-fresh" else "geometric"
     if args.plots is not None:  # the distributions compare the fast camera's two error models
         tasks += [(seed, compared, args.seconds, False) for seed in seeds[:4]]
-    with multiprocessing.Pool(min(args.jobs, len(tasks))) as pool:
-        pending = pool.map_async(run_seed, tasks, chunksize=1)
+    out = None if args.quiet else sys.stderr
+    with (
+        multiprocessing.Pool(min(args.jobs, len(tasks))) as pool,
+        Progress(len(tasks), "runs", "world models", out) as progress,
+    ):
+        pending = pool.imap(run_seed, tasks, chunksize=1)  # in task order, as each finishes
         recovery = kidnap(args.kidnaps, 1, noise, args.perception)
-        done = pending.get()
+        done = []
+        for run in pending:
+            done.append(run)
+            progress.update(len(done), f"{run.camera} camera")
     main_runs = [r for r in done if r.camera == args.perception]
     image_runs = [r for r in done if r.camera == "image" and args.perception != "image"]
     pooled: dict[str, list[Any]] = {}

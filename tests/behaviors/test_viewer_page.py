@@ -8,7 +8,8 @@ import signal
 import subprocess
 import sys
 import threading
-from collections.abc import Iterator
+import time
+from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any
 
@@ -74,13 +75,32 @@ def click_robot(page: Any, index: int) -> None:
 
 
 def tree_of(page: Any) -> list[tuple[str, str]]:
-    """The selected robot's tree as the panel shows it (a robot's records are read when it is
-    first selected, so the panel may fill a moment after the click)."""
-    page.wait_for_selector("#tree li[data-option]")
+    """The selected robot's tree as the panel shows it now."""
     pairs = page.eval_on_selector_all(
         "#tree li[data-option]", "items => items.map(li => [li.dataset.option, li.dataset.state])"
     )
     return [(option, state) for option, state in pairs]
+
+
+def settled_tree(
+    page: Any, shows: Callable[[list[tuple[str, str]]], bool], seconds: float = 30.0
+) -> list[tuple[str, str]]:
+    """The tree panel once ``shows`` holds for it, or as it is after ``seconds``: the page
+    draws on its next frame, and a robot's records are read when it is first selected."""
+    deadline = time.monotonic() + seconds
+    tree = tree_of(page)
+    while not shows(tree) and time.monotonic() < deadline:
+        page.wait_for_timeout(50)
+        tree = tree_of(page)
+    return tree
+
+
+def expect_tree(page: Any, expected: list[tuple[str, str]]) -> None:
+    assert settled_tree(page, lambda tree: tree == expected) == expected
+
+
+def expect_in_tree(page: Any, node: tuple[str, str]) -> None:
+    assert node in settled_tree(page, lambda tree: node in tree)
 
 
 def test_play_scrub_and_click_a_robot_to_read_its_tree(page: Any, tmp_path: Path) -> None:
@@ -97,9 +117,11 @@ def test_play_scrub_and_click_a_robot_to_read_its_tree(page: Any, tmp_path: Path
         page.wait_for_function("Math.abs(viewer.time - 2.05) < 1e-6")
         click_robot(page, RED2)
         page.wait_for_function(f"viewer.selected === {RED2}")
-        assert page.locator("#robot-title").inner_text().startswith("red2")
-        assert tree_of(page) == logged_tree(tmp_path / "m.jsonl", "red2", 2.05)
-        assert ("pass_play", "execute_pass") in tree_of(page)
+        page.wait_for_function(
+            "document.getElementById('robot-title').innerText.startsWith('red2')"
+        )
+        expect_tree(page, logged_tree(tmp_path / "m.jsonl", "red2", 2.05))
+        expect_in_tree(page, ("pass_play", "execute_pass"))
         assert "cycle 21 at 2.00 s" in page.locator("#robot-cycle").inner_text()
         passing = page.locator("#tree li[data-option='pass_play']").inner_text()
         assert "(speed=0.5)" in passing and "state 1.0 s · option 2.0 s" in passing
@@ -118,7 +140,7 @@ def test_play_scrub_and_click_a_robot_to_read_its_tree(page: Any, tmp_path: Path
         )
         page.keyboard.press("Shift+ArrowLeft")  # back 5 s: to the start, before the pass
         page.wait_for_function("viewer.time === 0")
-        assert ("pass_play", "approach") in tree_of(page)
+        expect_in_tree(page, ("pass_play", "approach"))
         page.keyboard.press("ArrowRight")
         page.wait_for_function("Math.abs(viewer.time - 0.1) < 1e-6")
         page.keyboard.press("ArrowUp")
@@ -139,7 +161,7 @@ def test_search_jumps_to_when_a_robot_entered_a_state(page: Any, tmp_path: Path)
         assert "1.0 s red2 pass_play.execute_pass" in page.locator("#search-results").inner_text()
         page.locator("#search").press("Enter")
         page.wait_for_function(f"viewer.selected === {RED2} && viewer.time === 1")
-        assert ("pass_play", "execute_pass") in tree_of(page)
+        expect_in_tree(page, ("pass_play", "execute_pass"))
         assert page.locator("#tree li.changed").count() >= 1  # the state just entered
         page.locator("#search").fill("pass_play.no_such_state")
         assert page.locator("#search-results li").count() == 0
@@ -194,7 +216,7 @@ def test_the_page_file_works_offline(page: Any, tmp_path: Path) -> None:
     page.on("request", lambda request: requests.append(request.url))
     open_page(page, out.as_uri())
     page.keyboard.press("2")
-    assert ("pass_play", "approach") in tree_of(page)
+    expect_in_tree(page, ("pass_play", "approach"))
     assert requests == [out.as_uri()]
 
 
@@ -283,7 +305,7 @@ def test_the_live_view_follows_a_match_while_it_is_played(
         page.wait_for_function("document.getElementById('live').hidden", timeout=60_000)
         end = load(log).take()["end"]["time"]
         page.wait_for_function(f"Math.abs(viewer.time - {end}) < 0.2")
-        assert tree_of(page) == logged_tree(log, "red3", end)
+        expect_tree(page, logged_tree(log, "red3", end))
         score = page.locator("#score").inner_text()
         assert score.startswith("red (soccer)") and score.endswith("(soccer) blue")
     finally:
@@ -306,15 +328,13 @@ def test_a_played_match_shows_each_robots_tree_at_a_logged_moment(
     time, tick = cycles[len(cycles) // 2]
     server = serve(MatchSource(load(log)))
     try:
-        open_page(page, server.url)
-        page.get_by_role("button", name="Play").click()
-        page.wait_for_function("viewer.time > 0.5")
-        page.get_by_role("button", name="Pause").click()
+        # playing and pausing are the hand-made log's test; this one reads a played match
+        open_page(page, server.url, timeout=120_000)
         page.locator("#scrubber").fill(str(time))
         page.wait_for_function(f"Math.abs(viewer.time - {time}) < 1e-6")
         click_robot(page, ROBOTS.index("red3"))
         page.wait_for_function(f"viewer.selected === {ROBOTS.index('red3')}")
-        assert tree_of(page) == logged_tree(log, "red3", time)
+        expect_tree(page, logged_tree(log, "red3", time))
         assert f"(tick {tick})" in page.locator("#robot-cycle").inner_text()
         assert page.locator("#inputs tr").count() > 0
         assert page.locator("#team tbody tr").count() == 4

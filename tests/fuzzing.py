@@ -7,6 +7,9 @@ every run, no example database), so the suite stays deterministic and bounded in
 from __future__ import annotations
 
 import re
+import tempfile
+from collections.abc import Callable
+from pathlib import Path
 
 from hypothesis import HealthCheck, settings
 from hypothesis import strategies as st
@@ -56,3 +59,17 @@ def mutate(text: str, steps: list[tuple[str, float, float, int]], pieces: list[s
         else:
             parts.insert(i, piece)
     return "".join(parts)
+
+
+def read_damaged(
+    text: str, read: Callable[[Path], object], error: type[Exception], name: str = "m.jsonl"
+) -> None:
+    """Write ``text`` into a file ``name`` of a fresh folder and ``read`` it: the reader gives
+    its result, or raises ``error`` with a message that starts with the file's path."""
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / name
+        path.write_text(text, encoding="utf-8")
+        try:
+            read(path)
+        except error as raised:
+            assert str(raised).startswith(str(path)), raised

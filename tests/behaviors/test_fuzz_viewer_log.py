@@ -10,7 +10,7 @@ from __future__ import annotations
 import tempfile
 from pathlib import Path
 
-from fuzzing import FUZZ, mutate, mutation
+from fuzzing import FUZZ, mutate, mutation, read_damaged
 from hypothesis import given
 from hypothesis import strategies as st
 from viewer_logs import handmade_log
@@ -38,10 +38,4 @@ PIECES = [
 @FUZZ
 @given(st.lists(mutation, min_size=1, max_size=4))
 def test_a_damaged_behaviour_log_is_a_log_error_or_page_data(steps: list) -> None:
-    with tempfile.TemporaryDirectory() as tmp:
-        path = Path(tmp) / "m.jsonl"
-        path.write_text(mutate(LOG, steps, PIECES), encoding="utf-8")
-        try:
-            load(path)
-        except LogError as error:
-            assert str(error).startswith(str(path))
+    read_damaged(mutate(LOG, steps, PIECES), load, LogError)

@@ -6,10 +6,7 @@ duplications, truncations, foreign values); the text stays UTF-8.
 
 from __future__ import annotations
 
-import tempfile
-from pathlib import Path
-
-from fuzzing import FUZZ, mutate, mutation
+from fuzzing import FUZZ, mutate, mutation, read_damaged
 from hypothesis import given
 from hypothesis import strategies as st
 
@@ -26,10 +23,4 @@ PIECES = ['"header"', '"frame"', '"end"', "null", "[]", "{}", "1e400", "-1", '"x
 @FUZZ
 @given(st.lists(mutation, min_size=1, max_size=4))
 def test_a_damaged_log_is_a_log_error_or_a_log(steps: list) -> None:
-    with tempfile.TemporaryDirectory() as tmp:
-        path = Path(tmp) / "m.jsonl"
-        path.write_text(mutate(LOG, steps, PIECES), encoding="utf-8")
-        try:
-            read_log(path)
-        except LogError as error:
-            assert str(error).startswith(str(path))
+    read_damaged(mutate(LOG, steps, PIECES), read_log, LogError)
